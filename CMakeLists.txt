@@ -1,0 +1,37 @@
+cmake_minimum_required(VERSION 3.25)
+project(stickslip VERSION 0.1.0 LANGUAGES C CXX ASM)
+
+# One build tree is either the host (tools, simulator, tests) or one board.
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(STICKSLIP_SANITIZE "Build host code with ASan and UBSan" OFF)
+
+# The same warnings on every project target, host and board.
+add_library(stickslip_warnings INTERFACE)
+target_compile_options(stickslip_warnings INTERFACE -Wall -Wextra -Wconversion -Wshadow -Werror)
+
+# What the controller code (core, hal backends for boards, firmware) may use.
+add_library(stickslip_embedded_rules INTERFACE)
+target_compile_options(stickslip_embedded_rules INTERFACE
+  $<$<COMPILE_LANGUAGE:CXX>:-fno-exceptions -fno-rtti -fno-threadsafe-statics>)
+
+if(STICKSLIP_SANITIZE AND NOT CMAKE_CROSSCOMPILING)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+add_subdirectory(core)
+
+if(CMAKE_CROSSCOMPILING)
+  add_subdirectory(hal)
+  add_subdirectory(firmware)
+else()
+  enable_testing()
+  add_subdirectory(hal)
+  add_subdirectory(firmware)
+  add_subdirectory(tools)
+  add_subdirectory(host_tests)
+endif()

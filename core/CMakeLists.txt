@@ -1,0 +1,21 @@
+# The method itself: integer-only, allocation-free, hardware-free.
+add_library(stickslip_core STATIC
+  clearance/clearance.cpp
+  filter/filter.cpp
+  filter/slippery_mask.cpp
+  fixed/angle.cpp
+  map/voxel_map.cpp
+  tables/tables_view.cpp
+)
+# Include paths begin with the folder: "core/...".
+target_include_directories(stickslip_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(stickslip_core PRIVATE stickslip_warnings PUBLIC stickslip_embedded_rules)
+
+# core/ must build for a Cortex-M3 without an FPU and pull in no soft-float
+# or heap routine. The script cross-compiles it and checks with nm.
+if(NOT CMAKE_CROSSCOMPILING)
+  add_test(NAME core_builds_for_cortex_m3_without_float_or_heap
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tools/ci/check_core_cortex_m3.sh
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cortex_m3_check)
+  set_tests_properties(core_builds_for_cortex_m3_without_float_or_heap PROPERTIES LABELS "unit;target")
+endif()

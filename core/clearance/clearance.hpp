@@ -1,0 +1,64 @@
+// Conservative clearance of a point, a sphere, a link and the manipulator
+// (method §2, Table 1), in micrometres.
+//
+//   f_p(p) = V(p) * δ - ceil(ρ√3/2)
+//   f_s(s) = f_p(c) - r
+//   f_m    = min over the link's spheres, f_r = min over links
+//
+// Why it is safe: V(p) * δ <= d(centre of p's voxel) by the map's contract,
+// and d is 1-Lipschitz, so d(p) >= d(centre) - |p - centre| >= f_p(p).
+// Error budget (how far below the true sphere-to-obstacle distance the value
+// can be): ρ√3 + δ + 1 µm in the worst case. ρ√3/2 is the subtraction above;
+// the centre-to-point offset can cost another ρ√3/2 when the nearest obstacle
+// lies beyond the centre; δ is the code's rounding down. The sphere fit adds
+// β on top, relative to the link's true surface. No piecewise-constant
+// lookup can do better than ρ√3 in the worst case: d can change by the voxel
+// diagonal ρ√3 inside one voxel, and a safe constant must sit at its minimum.
+#pragma once
+
+#include <cstdint>
+
+#include "core/fixed/rotation.hpp"
+#include "core/map/voxel_map.hpp"
+#include "core/model/sphere_model.hpp"
+
+namespace core {
+
+// The clearance reported for a point outside the map: deeply in collision.
+inline constexpr std::int32_t kOutsideMapClearanceUm = -(std::int32_t{1} << 30);
+
+// Counts voxel reads, so tests can prove the documented per-call bound.
+struct WorkCounter {
+  std::uint32_t voxel_reads = 0;
+};
+
+inline std::int32_t PointClearanceUm(const VoxelMapView& map, const Vec3Um& p, WorkCounter& work) {
+  VoxelIndex v{};
+  if (!map.Locate(p, v)) return kOutsideMapClearanceUm;
+  ++work.voxel_reads;
+  return std::int32_t{map.CodeAt(v)} * map.geometry().code_step_um - map.half_diagonal_um();
+}
+
+inline std::int32_t SphereClearanceUm(const VoxelMapView& map, const Vec3Um& centre_world_um,
+                                      std::int32_t radius_um, WorkCounter& work) {
+  const std::int32_t point = PointClearanceUm(map, centre_world_um, work);
+  if (point == kOutsideMapClearanceUm) return kOutsideMapClearanceUm;
+  return point - radius_um;
+}
+
+struct ClearanceReport {
+  std::int32_t manipulator_um;       // f_r
+  std::int32_t link_um[kMaxLinks];   // f_m per link
+};
+
+// Clearance of every link posed by poses[0 .. link_count). One voxel read per
+// sphere. Links without spheres report INT32_MAX.
+void EvaluateClearance(const VoxelMapView& map, const ManipulatorModel& model, const PoseUm* poses,
+                       ClearanceReport& out, WorkCounter& work);
+
+// Per-sphere clearances, in model order (link 0's spheres first), for tools
+// and tests that need more than the minima.
+void EvaluateSphereClearances(const VoxelMapView& map, const ManipulatorModel& model, const PoseUm* poses,
+                              std::int32_t* out_um, std::uint32_t out_capacity, WorkCounter& work);
+
+}  // namespace core

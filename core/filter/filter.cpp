@@ -1,0 +1,130 @@
+#include "core/filter/filter.hpp"
+
+#include "core/fixed/fixed_math.hpp"
+
+namespace core {
+namespace {
+
+// f_r at the candidate, marking the commanded link's spheres below k.
+void EvaluateWithContacts(const VoxelMapView& map, const ManipulatorModel& model, const PoseUm* poses,
+                          const FilterSettings& settings, ClearanceReport& out, FilterWorkspace& ws,
+                          std::uint32_t& contacts, WorkCounter& work) {
+  out.manipulator_um = fx::kInt32Max;
+  for (std::uint32_t l = 0; l < kMaxLinks; ++l) out.link_um[l] = fx::kInt32Max;
+  for (auto& word : ws.contact_bits) word = 0;
+  contacts = 0;
+  for (std::uint32_t l = 0; l < model.link_count; ++l) {
+    const LinkModel& link = model.links[l];
+    const bool mark = (l == settings.commanded_link);
+    std::int32_t link_min = fx::kInt32Max;
+    for (std::uint32_t s = 0; s < link.sphere_count; ++s) {
+      const SphereUm& sphere = link.spheres[s];
+      const std::int32_t c = SphereClearanceUm(map, Apply(poses[l], sphere.centre_um), sphere.radius_um, work);
+      link_min = fx::Min(link_min, c);
+      if (mark && c < settings.k_um) {
+        ws.contact_bits[s / 32] |= std::uint32_t{1} << (s % 32);
+        ++contacts;
+      }
+    }
+    out.link_um[l] = link_min;
+    out.manipulator_um = fx::Min(out.manipulator_um, link_min);
+  }
+}
+
+// Our acceptance rule: clear of k, or (back-out) not making things worse.
+bool Acceptable(const ClearanceReport& candidate, const ClearanceReport& current, std::int32_t k_um) {
+  if (candidate.manipulator_um >= k_um) return true;
+  return current.manipulator_um < k_um && candidate.manipulator_um >= current.manipulator_um;
+}
+
+FilterResult Zero(FilterResult r, FilterOutcome outcome) {
+  r.command_um = {0, 0, 0};
+  r.rotation_passed = false;
+  r.outcome = outcome;
+  r.accepted = r.current;
+  return r;
+}
+
+}  // namespace
+
+const char* FilterOutcomeName(FilterOutcome outcome) {
+  switch (outcome) {
+    case FilterOutcome::kFree: return "free";
+    case FilterOutcome::kBackOut: return "back_out";
+    case FilterOutcome::kStuck: return "stuck";
+    case FilterOutcome::kSlid: return "slid";
+    case FilterOutcome::kSlipBlocked: return "slip_blocked";
+    case FilterOutcome::kRecheckFailed: return "recheck_failed";
+    case FilterOutcome::kUnreachable: return "unreachable";
+  }
+  return "unknown";
+}
+
+FilterResult FilterCommand(const VoxelMapView& map, const ManipulatorModel& model, const PoseUm* current,
+                           const Vec3Um& command_um, const FilterSettings& settings,
+                           const PoseProvider& poses_for, FilterWorkspace& ws) {
+  WorkCounter work;
+  FilterResult r{};
+  r.lambda = LambdaMask{};
+  EvaluateClearance(map, model, current, r.current, work);
+
+  auto finish = [&](FilterResult res) {
+    res.voxel_reads = work.voxel_reads;
+    return res;
+  };
+
+  if (model.link_count > kMaxLinks || settings.commanded_link >= model.link_count ||
+      model.TotalSpheres() > kMaxSpheres) {
+    return finish(Zero(r, FilterOutcome::kUnreachable));
+  }
+  if (!poses_for(command_um, true, ws.candidate)) return finish(Zero(r, FilterOutcome::kUnreachable));
+
+  ClearanceReport candidate{};
+  EvaluateWithContacts(map, model, ws.candidate, settings, candidate, ws, r.contact_spheres, work);
+  if (Acceptable(candidate, r.current, settings.k_um)) {
+    r.command_um = command_um;
+    r.rotation_passed = true;
+    r.outcome = candidate.manipulator_um >= settings.k_um ? FilterOutcome::kFree : FilterOutcome::kBackOut;
+    r.accepted = candidate;
+    return finish(r);
+  }
+
+  const LinkModel& moving = model.links[settings.commanded_link];
+  // Sticky (method §3.1): the commanded link is sticky, or what collides is
+  // another (sticky) link, so there is nothing to slide along.
+  if (moving.mode == LinkMode::kSticky || r.contact_spheres == 0) {
+    return finish(Zero(r, FilterOutcome::kStuck));
+  }
+
+  // Slippery (method §3.2): Λ is the minimum over the spheres in contact,
+  // each judged from the voxel at its centre at X_m.
+  LambdaMask lambda{};
+  const PoseUm& pose_now = current[settings.commanded_link];
+  for (std::uint32_t s = 0; s < moving.sphere_count; ++s) {
+    if ((ws.contact_bits[s / 32] & (std::uint32_t{1} << (s % 32))) == 0) continue;
+    VoxelIndex v_a{};
+    if (!map.Locate(Apply(pose_now, moving.spheres[s].centre_um), v_a)) {
+      lambda = {false, false, false};  // no map, no safe direction
+      break;
+    }
+    lambda = And(lambda, SlipperyMask(map, v_a, command_um, work));
+  }
+  r.lambda = lambda;
+  const Vec3Um filtered = ApplyMask(lambda, command_um);
+  if (IsZero(filtered)) return finish(Zero(r, FilterOutcome::kSlipBlocked));
+
+  // Re-check the whole manipulator: safety never rests on the voxel
+  // prediction alone.
+  if (!poses_for(filtered, false, ws.candidate)) return finish(Zero(r, FilterOutcome::kUnreachable));
+  ClearanceReport recheck{};
+  EvaluateClearance(map, model, ws.candidate, recheck, work);
+  if (!Acceptable(recheck, r.current, settings.k_um)) return finish(Zero(r, FilterOutcome::kRecheckFailed));
+
+  r.command_um = filtered;
+  r.rotation_passed = false;
+  r.outcome = FilterOutcome::kSlid;
+  r.accepted = recheck;
+  return finish(r);
+}
+
+}  // namespace core

@@ -1,0 +1,99 @@
+// The RTCA filter between the operator and the machine (method §3):
+// sticky (§3.1) with our back-out rule, and slippery (§3.2) with a re-check
+// of the whole manipulator that falls back to zero motion.
+#pragma once
+
+#include <cstdint>
+
+#include "core/clearance/clearance.hpp"
+#include "core/filter/slippery_mask.hpp"
+#include "core/fixed/rotation.hpp"
+#include "core/map/voxel_map.hpp"
+#include "core/model/sphere_model.hpp"
+
+namespace core {
+
+enum class FilterOutcome : std::uint8_t {
+  kFree = 0,          // no impending collision: passed unaltered
+  kBackOut,           // already below k, and the command does not reduce f_r: passed
+  kStuck,             // sticky: zero motion
+  kSlid,              // slippery: some components removed, re-check passed
+  kSlipBlocked,       // slippery: every commanded component points into the obstacle
+  kRecheckFailed,     // slippery: Λ·ΔX still collides somewhere; zero motion
+  kUnreachable,       // the motion model could not realise the command; zero motion
+};
+
+const char* FilterOutcomeName(FilterOutcome outcome);
+
+// Maps a Cartesian translation of the commanded link to the poses of every
+// link. with_rotation = false asks for the commanded link's attitude to be
+// held (method §4: in slippery contact only translations pass). Returns false
+// if the motion cannot be realised (for example, joint limits).
+// A non-owning callable reference: no heap, no virtual call.
+class PoseProvider {
+ public:
+  template <typename F>
+  explicit PoseProvider(F& f)
+      : context_(&f), call_([](void* c, const Vec3Um& t, bool r, PoseUm* out) {
+          return (*static_cast<F*>(c))(t, r, out);
+        }) {}
+
+  bool operator()(const Vec3Um& translation_um, bool with_rotation, PoseUm* out_poses) const {
+    return call_(context_, translation_um, with_rotation, out_poses);
+  }
+
+ private:
+  void* context_;
+  bool (*call_)(void*, const Vec3Um&, bool, PoseUm*);
+};
+
+struct FilterSettings {
+  std::int32_t k_um;             // minimum allowable clearance
+  std::uint32_t commanded_link;  // the link the translation command moves
+};
+
+struct FilterResult {
+  Vec3Um command_um;          // ΔX: the filtered translation
+  bool rotation_passed;       // false when the command's rotation was removed or zeroed
+  FilterOutcome outcome;
+  LambdaMask lambda;          // Λ of the slippery step (all ones otherwise)
+  ClearanceReport current;    // at X_m
+  ClearanceReport accepted;   // at X_m + ΔX (equals current when ΔX = 0)
+  std::uint32_t contact_spheres;  // commanded-link spheres below k at X_m + ΔX_I
+  std::uint32_t voxel_reads;
+};
+
+// Documented worst case of voxel reads in one call: the current
+// configuration, the commanded one and the re-check read every sphere once;
+// the Λ step reads at most 8 voxels per sphere of the commanded link.
+constexpr std::uint32_t MaxVoxelReadsPerFilter(std::uint32_t total_spheres, std::uint32_t commanded_link_spheres) {
+  return 3 * total_spheres + kMaxReadsPerSlipperyMask * commanded_link_spheres;
+}
+
+// Scratch memory for one call, owned by the caller (statically, on the target).
+struct FilterWorkspace {
+  PoseUm candidate[kMaxLinks];
+  std::uint32_t contact_bits[kMaxSpheres / 32];
+};
+
+// Filters one translation command. `current` holds the poses at X_m. Every
+// loop is bounded by the model's sphere counts (<= kMaxSpheres) and links.
+FilterResult FilterCommand(const VoxelMapView& map, const ManipulatorModel& model, const PoseUm* current,
+                           const Vec3Um& command_um, const FilterSettings& settings,
+                           const PoseProvider& poses_for, FilterWorkspace& workspace);
+
+// A pose provider for the simplest motion: one rigid link translates, the
+// rest stay. Used by tests and by tools that probe a single link.
+struct TranslateOneLink {
+  const PoseUm* current;
+  std::uint32_t link_count;
+  std::uint32_t link;
+
+  bool operator()(const Vec3Um& translation_um, bool /*with_rotation*/, PoseUm* out) const {
+    for (std::uint32_t l = 0; l < link_count && l < kMaxLinks; ++l) out[l] = current[l];
+    out[link].translation_um = Add(current[link].translation_um, translation_um);
+    return true;
+  }
+};
+
+}  // namespace core

@@ -1,0 +1,66 @@
+#include "core/filter/slippery_mask.hpp"
+
+#include "core/fixed/fixed_math.hpp"
+
+namespace core {
+namespace {
+
+constexpr int Sign(std::int32_t v) { return (v > 0) - (v < 0); }
+
+}  // namespace
+
+LambdaMask SlipperyMask(const VoxelMapView& map, const VoxelIndex& v_a, const Vec3Um& d, WorkCounter& work) {
+  const int sx = Sign(d.x);
+  const int sy = Sign(d.y);
+  const int sz = Sign(d.z);
+  const std::uint32_t ax = fx::AbsU32(d.x);
+  const std::uint32_t ay = fx::AbsU32(d.y);
+  const std::uint32_t az = fx::AbsU32(d.z);
+
+  auto lower = [&](int i, int j, int k, std::uint8_t here) {
+    ++work.voxel_reads;
+    return map.CodeAt(v_a, i, j, k) < here;
+  };
+
+  ++work.voxel_reads;
+  const std::uint8_t here = map.CodeAt(v_a);
+  // A zero component is "not commanded": λ stays 1 and it adds nothing.
+  LambdaMask m;
+  // Faces: one component at a time.
+  if (sx != 0 && lower(sx, 0, 0, here)) m.x = false;
+  if (sy != 0 && lower(0, sy, 0, here)) m.y = false;
+  if (sz != 0 && lower(0, 0, sz, here)) m.z = false;
+  const bool cx = sx != 0 && m.x;
+  const bool cy = sy != 0 && m.y;
+  const bool cz = sz != 0 && m.z;
+  // Edges: two surviving components whose combination collides.
+  bool ex = cx, ey = cy, ez = cz;  // still commanded and surviving
+  if (ex && ey && lower(sx, sy, 0, here)) {
+    if (ax >= ay) ey = false; else ex = false;
+  }
+  if (ex && ez && lower(sx, 0, sz, here)) {
+    if (ax >= az) ez = false; else ex = false;
+  }
+  if (ey && ez && lower(0, sy, sz, here)) {
+    if (ay >= az) ez = false; else ey = false;
+  }
+  // The three-component corner.
+  if (ex && ey && ez && lower(sx, sy, sz, here)) {
+    if (ax >= ay && ax >= az) {
+      ey = false;
+      ez = false;
+    } else if (ay >= az) {
+      ex = false;
+      ez = false;
+    } else {
+      ex = false;
+      ey = false;
+    }
+  }
+  if (cx && !ex) m.x = false;
+  if (cy && !ey) m.y = false;
+  if (cz && !ez) m.z = false;
+  return m;
+}
+
+}  // namespace core

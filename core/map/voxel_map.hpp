@@ -1,0 +1,110 @@
+// A non-owning view over a precomputed voxel distance map (method §2).
+//
+// Meaning of a code c stored for voxel v: c * code_step_um is never more than
+// the Euclidean distance from v's centre to the nearest obstacle surface
+// (0 inside an obstacle). Codes saturate at 255: "at least 255 * step".
+// Voxels are cubes of edge voxel_um (ρ); voxel (i, j, k) spans
+// origin + [i, i+1) * ρ on x, and likewise on y and z. x varies fastest.
+//
+// Any point outside the map reads as code 0: no known clearance is treated as
+// in collision.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "core/fixed/length.hpp"
+#include "core/status.hpp"
+
+namespace core {
+
+inline constexpr std::uint8_t kCodeMax = 255;
+
+struct VoxelGridGeometry {
+  std::uint16_t nx;
+  std::uint16_t ny;
+  std::uint16_t nz;
+  Vec3Um origin_um;           // min corner of voxel (0, 0, 0)
+  std::int32_t voxel_um;      // ρ, edge length
+  std::int32_t code_step_um;  // δ, quantisation step of the codes
+};
+
+// Documented bounds on the geometry a view accepts.
+inline constexpr std::int32_t kMinVoxelUm = 1000;        // 1 mm
+inline constexpr std::int32_t kMaxVoxelUm = 10000000;    // 10 m
+inline constexpr std::int32_t kMinCodeStepUm = 100;      // 0.1 mm
+inline constexpr std::int32_t kMaxCodeStepUm = 1000000;  // 1 m
+// The map must stay inside ±2000 m so that every index computation fits.
+inline constexpr std::int64_t kMaxMapExtentUm = 2000LL * kUmPerM;
+
+struct VoxelIndex {
+  std::uint32_t i;
+  std::uint32_t j;
+  std::uint32_t k;
+};
+
+class VoxelMapView {
+ public:
+  constexpr VoxelMapView() = default;
+
+  // Checks every field and that code_count == nx * ny * nz.
+  // Returns kInvalidArgument (zero dimension, resolution or step outside
+  // bounds, null codes) or kOutOfRange (sizes disagree, map too large).
+  static Result<VoxelMapView> Create(const VoxelGridGeometry& geometry, const std::uint8_t* codes,
+                                     std::size_t code_count);
+
+  const VoxelGridGeometry& geometry() const { return geometry_; }
+  std::size_t voxel_count() const {
+    return std::size_t{geometry_.nx} * geometry_.ny * geometry_.nz;
+  }
+  const std::uint8_t* codes() const { return codes_; }
+
+  // ceil(ρ√3/2): the farthest a point can be from its voxel's centre.
+  std::int32_t half_diagonal_um() const { return half_diagonal_um_; }
+
+  // The voxel containing p, or false if p lies outside the map.
+  bool Locate(const Vec3Um& p, VoxelIndex& out) const {
+    const std::int64_t dx = std::int64_t{p.x} - geometry_.origin_um.x;
+    const std::int64_t dy = std::int64_t{p.y} - geometry_.origin_um.y;
+    const std::int64_t dz = std::int64_t{p.z} - geometry_.origin_um.z;
+    if (dx < 0 || dy < 0 || dz < 0) return false;
+    // int32 minus int32 is below 2^32, so the offsets fit uint32 and the
+    // divisions are single hardware instructions on a Cortex-M3.
+    const std::uint32_t rho = static_cast<std::uint32_t>(geometry_.voxel_um);
+    const std::uint32_t i = static_cast<std::uint32_t>(dx) / rho;
+    const std::uint32_t j = static_cast<std::uint32_t>(dy) / rho;
+    const std::uint32_t k = static_cast<std::uint32_t>(dz) / rho;
+    if (i >= geometry_.nx || j >= geometry_.ny || k >= geometry_.nz) return false;
+    out = {i, j, k};
+    return true;
+  }
+
+  // Code of voxel (i, j, k) offset by (di, dj, dk) in {-1, 0, 1}; 0 when the
+  // neighbour lies outside the map.
+  std::uint8_t CodeAt(const VoxelIndex& v, int di, int dj, int dk) const {
+    const std::uint32_t i = v.i + static_cast<std::uint32_t>(di);  // wraps to huge when -1 at 0
+    const std::uint32_t j = v.j + static_cast<std::uint32_t>(dj);
+    const std::uint32_t k = v.k + static_cast<std::uint32_t>(dk);
+    if (i >= geometry_.nx || j >= geometry_.ny || k >= geometry_.nz) return 0;
+    return codes_[(std::size_t{k} * geometry_.ny + j) * geometry_.nx + i];
+  }
+
+  std::uint8_t CodeAt(const VoxelIndex& v) const { return CodeAt(v, 0, 0, 0); }
+
+  // V(p) of method §2: the code of the voxel containing p, 0 outside.
+  std::uint8_t CodeAtPoint(const Vec3Um& p) const {
+    VoxelIndex v{};
+    if (!Locate(p, v)) return 0;
+    return CodeAt(v);
+  }
+
+  // Centre of a voxel, in µm.
+  Vec3Um CentreOf(const VoxelIndex& v) const;
+
+ private:
+  VoxelGridGeometry geometry_{};
+  const std::uint8_t* codes_ = nullptr;
+  std::int32_t half_diagonal_um_ = 0;
+};
+
+}  // namespace core

@@ -1,0 +1,112 @@
+// The table image, version 1: one binary blob that the table tools write and
+// both the firmware and the host HAL read. All fields are little-endian.
+//
+//   offset  size  field
+//   0       4     magic "SSLP" (0x504C5353)
+//   4       2     format version (1)
+//   6       2     header size in bytes (128)
+//   8       4     image size in bytes, header included
+//   12      4     CRC-32 of the whole image, computed with these 4 bytes as 0
+//   16      4     machine id (hash of the machine description)
+//   20      24    machine name, NUL-padded
+//   44      4     flags (0)
+//   48      6     nx, ny, nz (u16 each); 54: 2 bytes reserved, 0
+//   56      12    map origin x, y, z (i32 µm): min corner of voxel (0,0,0)
+//   68      4     ρ, voxel edge (i32 µm)
+//   72      4     δ, code step (i32 µm)
+//   76      8     voxel codes: offset, size (= nx*ny*nz, one u8 per voxel)
+//   84      8     link table: offset, link count (32 bytes a link)
+//   92      8     sphere table: offset, sphere count (16 bytes a sphere)
+//   100     8     kinematics: offset, size (88 bytes, ExcavatorParams)
+//   108     4     suggested minimum clearance k (i32 µm)
+//   112     4     worst map slack measured by the generator (i32 µm)
+//   116     4     sphere-model overapproximation β measured (i32 µm)
+//   120     4     site id (hash of the site description)
+//   124     4     reserved, 0
+//
+// Link record: name[16], first sphere (u32), sphere count (u32), mode (u8:
+// 0 sticky, 1 slippery), 3 bytes 0, reserved u32 0.
+// Sphere record: x, y, z, radius (i32 µm, link frame).
+// Kinematics record: the ExcavatorParams fields in declaration order, i32 each.
+// Sections start on 16-byte boundaries and never overlap.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+namespace core::image {
+
+inline constexpr std::uint32_t kMagic = 0x504C5353u;  // "SSLP" read as LE u32
+inline constexpr std::uint16_t kFormatVersion = 1;
+inline constexpr std::uint32_t kHeaderBytes = 128;
+inline constexpr std::uint32_t kLinkRecordBytes = 32;
+inline constexpr std::uint32_t kSphereRecordBytes = 16;
+inline constexpr std::uint32_t kKinematicsBytes = 88;
+inline constexpr std::uint32_t kSectionAlign = 16;
+inline constexpr std::uint32_t kMachineNameBytes = 24;
+inline constexpr std::uint32_t kLinkNameBytes = 16;
+
+namespace offset {
+inline constexpr std::size_t kMagic = 0;
+inline constexpr std::size_t kVersion = 4;
+inline constexpr std::size_t kHeaderSize = 6;
+inline constexpr std::size_t kImageSize = 8;
+inline constexpr std::size_t kCrc = 12;
+inline constexpr std::size_t kMachineId = 16;
+inline constexpr std::size_t kMachineName = 20;
+inline constexpr std::size_t kFlags = 44;
+inline constexpr std::size_t kNx = 48;
+inline constexpr std::size_t kNy = 50;
+inline constexpr std::size_t kNz = 52;
+inline constexpr std::size_t kReserved54 = 54;
+inline constexpr std::size_t kOriginX = 56;
+inline constexpr std::size_t kOriginY = 60;
+inline constexpr std::size_t kOriginZ = 64;
+inline constexpr std::size_t kVoxelUm = 68;
+inline constexpr std::size_t kCodeStepUm = 72;
+inline constexpr std::size_t kCodesOffset = 76;
+inline constexpr std::size_t kCodesSize = 80;
+inline constexpr std::size_t kLinksOffset = 84;
+inline constexpr std::size_t kLinkCount = 88;
+inline constexpr std::size_t kSpheresOffset = 92;
+inline constexpr std::size_t kSphereCount = 96;
+inline constexpr std::size_t kKinematicsOffset = 100;
+inline constexpr std::size_t kKinematicsSize = 104;
+inline constexpr std::size_t kSuggestedKUm = 108;
+inline constexpr std::size_t kMapSlackUm = 112;
+inline constexpr std::size_t kSphereBetaUm = 116;
+inline constexpr std::size_t kSiteId = 120;
+inline constexpr std::size_t kReserved124 = 124;
+}  // namespace offset
+
+namespace link_offset {
+inline constexpr std::size_t kName = 0;
+inline constexpr std::size_t kFirstSphere = 16;
+inline constexpr std::size_t kSphereCount = 20;
+inline constexpr std::size_t kMode = 24;
+}  // namespace link_offset
+
+// Little-endian field access, independent of the host's byte order and of
+// alignment.
+constexpr std::uint16_t ReadU16(const std::uint8_t* p) {
+  return static_cast<std::uint16_t>(p[0] | (p[1] << 8));
+}
+constexpr std::uint32_t ReadU32(const std::uint8_t* p) {
+  return std::uint32_t{p[0]} | (std::uint32_t{p[1]} << 8) | (std::uint32_t{p[2]} << 16) |
+         (std::uint32_t{p[3]} << 24);
+}
+constexpr std::int32_t ReadI32(const std::uint8_t* p) { return static_cast<std::int32_t>(ReadU32(p)); }
+
+constexpr void WriteU16(std::uint8_t* p, std::uint16_t v) {
+  p[0] = static_cast<std::uint8_t>(v);
+  p[1] = static_cast<std::uint8_t>(v >> 8);
+}
+constexpr void WriteU32(std::uint8_t* p, std::uint32_t v) {
+  for (int i = 0; i < 4; ++i) p[i] = static_cast<std::uint8_t>(v >> (8 * i));
+}
+constexpr void WriteI32(std::uint8_t* p, std::int32_t v) { WriteU32(p, static_cast<std::uint32_t>(v)); }
+
+// CRC-32 of an image with its CRC field taken as zero.
+std::uint32_t ComputeImageCrc(const std::uint8_t* image, std::size_t size);
+
+}  // namespace core::image

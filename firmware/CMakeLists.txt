@@ -1,0 +1,1 @@
+# The controller program: startup, the cycle loop, fault handling.

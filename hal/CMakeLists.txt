@@ -1,0 +1,1 @@
+# The hardware boundary: hal/include declares, one backend per platform defines.

@@ -1,0 +1,1 @@
+stickslip_add_gtest(core_smoke_test SOURCES smoke_test.cpp LIBS stickslip_core)

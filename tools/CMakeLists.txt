@@ -1,0 +1,1 @@
+# Host programs: table generation, the simulator front end, benchmarks.
