@@ -9,7 +9,8 @@ add_library(stickslip_core STATIC
 )
 # Include paths begin with the folder: "core/...".
 target_include_directories(stickslip_core PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(stickslip_core PRIVATE stickslip_warnings PUBLIC stickslip_embedded_rules)
+# The rules are PRIVATE: host tools include core headers and may throw.
+target_link_libraries(stickslip_core PRIVATE stickslip_warnings stickslip_embedded_rules)
 
 # core/ must build for a Cortex-M3 without an FPU and pull in no soft-float
 # or heap routine. The script cross-compiles it and checks with nm.

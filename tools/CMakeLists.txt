@@ -1,1 +1,11 @@
 # Host programs: table generation, the simulator front end, benchmarks.
+find_package(nlohmann_json 3 REQUIRED)
+
+# Shared by every host tool: errors, atomic output, strict JSON.
+add_library(stickslip_tool_common STATIC
+  common/atomic_file.cpp
+  common/json_reader.cpp
+  tables/image_writer.cpp
+)
+target_include_directories(stickslip_tool_common PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(stickslip_tool_common PUBLIC stickslip_core nlohmann_json::nlohmann_json PRIVATE stickslip_warnings)

@@ -1,0 +1,85 @@
+// The data that crosses the controller step (method §1): what the HAL reads,
+// what the core returns, and what goes out as telemetry.
+#pragma once
+
+#include <cstdint>
+
+#include "core/filter/filter.hpp"
+#include "core/fixed/angle.hpp"
+#include "core/fixed/length.hpp"
+#include "core/kinematics/excavator_params.hpp"
+
+namespace core {
+
+// Measured or commanded joint angles: swing, boom, stick, bucket.
+struct JointAngles {
+  BinaryAngle q[kJointCount];
+
+  friend constexpr bool operator==(const JointAngles&, const JointAngles&) = default;
+};
+
+// Full joystick deflection on each axis.
+inline constexpr std::int16_t kStickFull = 1000;
+
+// The operator's joystick, each axis in [-kStickFull, kStickFull]
+// (per-mille of full deflection), in cylindrical coordinates about the swing
+// axis at the bucket (method §4): reach out (+) / in, swing left (+, counter-
+// clockwise seen from above) / right, lift up (+) / down, curl in (+) / out.
+struct OperatorCommand {
+  std::int16_t reach;
+  std::int16_t swing;
+  std::int16_t lift;
+  std::int16_t curl;
+  bool acknowledge;  // the fault-acknowledge button
+
+  friend constexpr bool operator==(const OperatorCommand&, const OperatorCommand&) = default;
+};
+
+constexpr bool AtNeutral(const OperatorCommand& c) {
+  return c.reach == 0 && c.swing == 0 && c.lift == 0 && c.curl == 0;
+}
+
+// Why the machine is, or is not, moving this cycle.
+enum class CycleStatus : std::uint8_t {
+  kRunning = 0,      // command filtered and applied
+  kJointLimited,     // applied, but clipped at a joint limit
+  kSafeState,        // latched fault: zero motion until acknowledged at neutral
+  kAwaitingNeutral,  // acknowledged, waiting for the joystick to return to neutral
+};
+
+// Fault codes latched into the safe state; reported on telemetry.
+enum class FaultCode : std::uint8_t {
+  kNone = 0,
+  kTablesInvalid,    // the table image failed validation at boot
+  kSensorFault,      // joint sensors unreadable or out of range
+  kOperatorFault,    // operator link lost or command out of range
+  kCycleOverrun,     // the cycle missed its period
+  kHardFault,        // a CPU fault handler ran
+  kClearanceLost,    // measured configuration far below k (beyond noise)
+  kWatchdog,
+};
+
+const char* FaultCodeName(FaultCode code);
+const char* CycleStatusName(CycleStatus status);
+
+// One record per cycle. Fixed size, integers only, so host and target emit
+// byte-identical telemetry for the same inputs.
+struct TelemetryRecord {
+  std::uint32_t cycle;
+  std::uint64_t time_us;
+  JointAngles measured;
+  JointAngles setpoint;
+  OperatorCommand command;
+  Vec3Um commanded_um;   // ΔX_I: operator command as a Cartesian bucket translation
+  Vec3Um filtered_um;    // ΔX after the filter
+  std::int32_t link_clearance_um[kMaxLinks];
+  std::int32_t manipulator_clearance_um;
+  FilterOutcome outcome;
+  LambdaMask lambda;
+  CycleStatus status;
+  FaultCode fault;
+  std::uint32_t voxel_reads;
+  std::uint32_t contact_spheres;
+};
+
+}  // namespace core

@@ -1,0 +1,125 @@
+#include "tools/tables/image_writer.hpp"
+
+#include <cstring>
+
+#include "core/tables/image_format.hpp"
+#include "tools/common/tool_error.hpp"
+
+namespace tools {
+namespace {
+
+using namespace core::image;
+
+std::uint32_t AlignUp(std::uint64_t v) {
+  return static_cast<std::uint32_t>((v + kSectionAlign - 1) / kSectionAlign * kSectionAlign);
+}
+
+void PutName(std::uint8_t* dst, const std::string& name, std::size_t capacity, const char* what) {
+  if (name.size() > capacity) {
+    throw ToolError("", what, "name \"" + name + "\" is longer than " + std::to_string(capacity) + " bytes");
+  }
+  std::memcpy(dst, name.data(), name.size());
+}
+
+}  // namespace
+
+std::uint32_t Fnv1a32(const std::string& text) {
+  std::uint32_t h = 2166136261u;
+  for (unsigned char c : text) {
+    h ^= c;
+    h *= 16777619u;
+  }
+  return h == 0 ? 1u : h;
+}
+
+std::vector<std::uint8_t> BuildTablesImage(const ImageContents& c) {
+  const auto& g = c.geometry;
+  const std::uint64_t voxels = std::uint64_t{g.nx} * g.ny * g.nz;
+  if (c.codes.size() != voxels) {
+    throw ToolError("", "voxel codes", "expected " + std::to_string(voxels) + " codes, have " +
+                                           std::to_string(c.codes.size()));
+  }
+  std::uint64_t sphere_count = 0;
+  for (const auto& l : c.links) sphere_count += l.spheres.size();
+  if (c.links.size() > core::kMaxLinks) {
+    throw ToolError("", "links", std::to_string(c.links.size()) + " links exceed the controller's capacity of " +
+                                     std::to_string(core::kMaxLinks));
+  }
+  if (sphere_count > core::kMaxSpheres) {
+    throw ToolError("", "spheres", std::to_string(sphere_count) + " spheres exceed the controller's capacity of " +
+                                       std::to_string(core::kMaxSpheres) + "; use a coarser sphere accuracy");
+  }
+
+  const std::uint32_t codes_offset = kHeaderBytes;
+  const std::uint32_t links_offset = AlignUp(codes_offset + voxels);
+  const std::uint32_t spheres_offset = AlignUp(links_offset + c.links.size() * kLinkRecordBytes);
+  const std::uint32_t kin_offset = AlignUp(spheres_offset + sphere_count * kSphereRecordBytes);
+  const std::uint32_t kin_size = c.kinematics ? kKinematicsBytes : 0;
+  const std::uint64_t total = AlignUp(std::uint64_t{kin_offset} + kin_size);
+  if (total > 0xFFFFFFFFull) throw ToolError("", "image", "image would exceed 4 GiB");
+
+  std::vector<std::uint8_t> img(total, 0);
+  std::uint8_t* h = img.data();
+  WriteU32(h + offset::kMagic, kMagic);
+  WriteU16(h + offset::kVersion, kFormatVersion);
+  WriteU16(h + offset::kHeaderSize, static_cast<std::uint16_t>(kHeaderBytes));
+  WriteU32(h + offset::kImageSize, static_cast<std::uint32_t>(total));
+  WriteU32(h + offset::kMachineId, c.machine_id);
+  PutName(h + offset::kMachineName, c.machine_name, kMachineNameBytes, "machine name");
+  WriteU16(h + offset::kNx, g.nx);
+  WriteU16(h + offset::kNy, g.ny);
+  WriteU16(h + offset::kNz, g.nz);
+  WriteI32(h + offset::kOriginX, g.origin_um.x);
+  WriteI32(h + offset::kOriginY, g.origin_um.y);
+  WriteI32(h + offset::kOriginZ, g.origin_um.z);
+  WriteI32(h + offset::kVoxelUm, g.voxel_um);
+  WriteI32(h + offset::kCodeStepUm, g.code_step_um);
+  WriteU32(h + offset::kCodesOffset, codes_offset);
+  WriteU32(h + offset::kCodesSize, static_cast<std::uint32_t>(voxels));
+  WriteU32(h + offset::kLinksOffset, links_offset);
+  WriteU32(h + offset::kLinkCount, static_cast<std::uint32_t>(c.links.size()));
+  WriteU32(h + offset::kSpheresOffset, spheres_offset);
+  WriteU32(h + offset::kSphereCount, static_cast<std::uint32_t>(sphere_count));
+  WriteU32(h + offset::kKinematicsOffset, kin_size ? kin_offset : 0);
+  WriteU32(h + offset::kKinematicsSize, kin_size);
+  WriteI32(h + offset::kSuggestedKUm, c.suggested_k_um);
+  WriteI32(h + offset::kMapSlackUm, c.map_slack_um);
+  WriteI32(h + offset::kSphereBetaUm, c.sphere_beta_um);
+  WriteU32(h + offset::kSiteId, c.site_id);
+
+  std::memcpy(h + codes_offset, c.codes.data(), c.codes.size());
+  std::uint32_t first = 0;
+  std::uint8_t* sp = h + spheres_offset;
+  for (std::size_t l = 0; l < c.links.size(); ++l) {
+    std::uint8_t* rec = h + links_offset + l * kLinkRecordBytes;
+    PutName(rec + link_offset::kName, c.links[l].name, kLinkNameBytes, "link name");
+    WriteU32(rec + link_offset::kFirstSphere, first);
+    WriteU32(rec + link_offset::kSphereCount, static_cast<std::uint32_t>(c.links[l].spheres.size()));
+    rec[link_offset::kMode] = c.links[l].mode == core::LinkMode::kSlippery ? 1 : 0;
+    for (const auto& s : c.links[l].spheres) {
+      WriteI32(sp + 0, s.centre_um.x);
+      WriteI32(sp + 4, s.centre_um.y);
+      WriteI32(sp + 8, s.centre_um.z);
+      WriteI32(sp + 12, s.radius_um);
+      sp += kSphereRecordBytes;
+    }
+    first += static_cast<std::uint32_t>(c.links[l].spheres.size());
+  }
+  if (c.kinematics) {
+    const core::ExcavatorParams& p = *c.kinematics;
+    std::int32_t f[kKinematicsBytes / 4] = {p.base_position_um.x, p.base_position_um.y, p.base_position_um.z,
+                                            p.base_heading.raw,    p.swing_height_um,    p.boom_foot_x_um,
+                                            p.boom_foot_z_um,      p.boom_length_um,     p.stick_length_um,
+                                            p.bucket_length_um};
+    for (std::uint32_t j = 0; j < core::kJointCount; ++j) {
+      f[10 + j] = p.joint_min[j].raw;
+      f[14 + j] = p.joint_max[j].raw;
+      f[18 + j] = p.joint_rate_max_per_s[j].raw;
+    }
+    for (std::uint32_t i = 0; i < kKinematicsBytes / 4; ++i) WriteI32(h + kin_offset + 4 * i, f[i]);
+  }
+  WriteU32(h + offset::kCrc, ComputeImageCrc(img.data(), img.size()));
+  return img;
+}
+
+}  // namespace tools
