@@ -23,13 +23,16 @@ if(STICKSLIP_SANITIZE AND NOT CMAKE_CROSSCOMPILING)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+if(NOT CMAKE_CROSSCOMPILING)
+  enable_testing()
+endif()
+
 add_subdirectory(core)
 
 if(CMAKE_CROSSCOMPILING)
   add_subdirectory(hal)
   add_subdirectory(firmware)
 else()
-  enable_testing()
   add_subdirectory(hal)
   add_subdirectory(firmware)
   add_subdirectory(tools)

@@ -1,6 +1,7 @@
 # The method itself: integer-only, allocation-free, hardware-free.
 add_library(stickslip_core STATIC
   clearance/clearance.cpp
+  cycle/telemetry_codec.cpp
   filter/filter.cpp
   filter/slippery_mask.cpp
   fixed/angle.cpp
