@@ -1,0 +1,69 @@
+// The controller step (method §1, §4): a pure function of the measured
+// joints, the operator's command, the time, the tables and its own state.
+// It returns joint setpoints, a status and one telemetry record. Host and
+// target run exactly this code.
+#pragma once
+
+#include <cstdint>
+
+#include "core/cycle/cycle_types.hpp"
+#include "core/filter/filter.hpp"
+#include "core/kinematics/excavator_params.hpp"
+#include "core/tables/tables_view.hpp"
+
+namespace core {
+
+struct ControllerConfig {
+  std::int32_t k_um;                 // minimum allowable clearance
+  std::uint32_t period_us;           // cycle period t_c (10 ms default)
+  std::int32_t reach_speed_um_per_s; // full stick: radial bucket speed
+  std::int32_t lift_speed_um_per_s;  // full stick: vertical bucket speed
+  std::int32_t swing_speed_um_per_s; // full stick: tangential bucket speed at the bucket
+  BinaryAngle curl_rate_per_s;       // full stick: bucket curl rate
+  LinkMode link_mode[kExcavatorLinkCount];  // default: bucket slippery, the rest sticky
+  bool use_image_modes;              // true: take modes from the table image instead
+};
+
+ControllerConfig DefaultControllerConfig();
+
+// Everything the step remembers between cycles. Statically allocated by the
+// caller; no heap.
+struct ControllerState {
+  std::uint32_t cycle;
+  FaultCode latched_fault;
+  CycleStatus status;
+  bool acknowledged;
+  bool have_setpoint;
+  JointAngles last_setpoint;
+  FilterWorkspace workspace;
+};
+
+// Validates the tables for control (kinematics present, links match) and
+// clears the state. Returns kFailedPrecondition when the tables cannot drive
+// an excavator; the caller then latches kTablesInvalid.
+Status InitController(const TablesView& tables, const ControllerConfig& config, ControllerState& state);
+
+struct CycleInput {
+  JointAngles measured;
+  bool measured_valid;
+  OperatorCommand command;
+  bool command_valid;
+  std::uint64_t time_us;
+};
+
+struct CycleOutput {
+  JointAngles setpoint;
+  bool motion_enabled;   // false: hold (safe state)
+  CycleStatus status;
+  TelemetryRecord telemetry;
+};
+
+// One control cycle. Worst-case work: see docs/cycle-budget.md and
+// MaxVoxelReadsPerCycle().
+void Step(const TablesView& tables, const ControllerConfig& config, ControllerState& state, const CycleInput& in,
+          CycleOutput& out);
+
+// Latch a fault from outside the step (boot validation, CPU fault handlers).
+void LatchFault(ControllerState& state, FaultCode code);
+
+}  // namespace core

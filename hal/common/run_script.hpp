@@ -1,0 +1,59 @@
+// A compiled scenario ("run script"): the operator's per-cycle commands plus
+// the run's settings, in a binary form that both the host HAL and the board
+// HAL replay. The host's scenario compiler (tools/sim) turns a JSON scenario,
+// including its seeded random operator errors, into this; the boards embed it.
+//
+// Layout, little-endian:
+//   0   4  magic "SSRS" (0x53525353)
+//   4   2  version (1);  6: 2 bytes 0
+//   8   4  cycle count N
+//   12  4  period µs
+//   16  16 initial joints (4 x i32 binary angle)
+//   32  4  plant lag time constant µs
+//   36  4  encoder LSB (binary-angle counts)
+//   40  4  sensor noise amplitude (counts)
+//   44  4  noise seed
+//   48  4  k µm (0: use the table image's suggestion)
+//   52  4  expected machine id (0: any)
+//   56  8  reserved 0
+//   64  N * 9 commands: reach, swing, lift, curl (i16), flags (u8: bit0 acknowledge,
+//        bit1 operator link lost)
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "core/cycle/cycle_types.hpp"
+#include "hal/common/plant_model.hpp"
+
+namespace hal {
+
+inline constexpr std::uint32_t kRunScriptMagic = 0x53525353u;
+inline constexpr std::uint16_t kRunScriptVersion = 1;
+inline constexpr std::size_t kRunScriptHeaderBytes = 64;
+inline constexpr std::size_t kRunScriptCommandBytes = 9;
+
+struct RunSettings {
+  std::uint32_t cycle_count;
+  std::uint32_t period_us;
+  core::JointAngles initial_joints;
+  PlantConfig plant;
+  std::int32_t k_um;
+  std::uint32_t machine_id;
+};
+
+class RunScript {
+ public:
+  // False (and a reason) when the bytes are not a valid script.
+  bool Load(const std::uint8_t* data, std::size_t size, const char*& error);
+  const RunSettings& settings() const { return settings_; }
+  // The command of cycle i (i < cycle_count); returns false if the operator
+  // link is lost in that cycle.
+  bool CommandAt(std::uint32_t cycle, core::OperatorCommand& out) const;
+
+ private:
+  RunSettings settings_{};
+  const std::uint8_t* commands_ = nullptr;
+};
+
+}  // namespace hal
