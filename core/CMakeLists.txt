@@ -5,6 +5,8 @@ add_library(stickslip_core STATIC
   filter/filter.cpp
   filter/slippery_mask.cpp
   fixed/angle.cpp
+  kinematics/excavator_kinematics.cpp
+  cycle/controller.cpp
   map/voxel_map.cpp
   tables/tables_view.cpp
 )

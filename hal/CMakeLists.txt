@@ -1,1 +1,13 @@
 # The hardware boundary: hal/include declares, one backend per platform defines.
+# hal/common: integer code both backends share (plant model, run script).
+add_library(stickslip_hal_common STATIC
+  common/plant_model.cpp
+  common/run_script.cpp
+  common/simulated_machine.cpp
+)
+target_include_directories(stickslip_hal_common PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(stickslip_hal_common PUBLIC stickslip_core PRIVATE stickslip_warnings stickslip_embedded_rules)
+
+if(NOT CMAKE_CROSSCOMPILING)
+  add_subdirectory(host)
+endif()

@@ -22,6 +22,15 @@ struct ControllerConfig {
   BinaryAngle curl_rate_per_s;       // full stick: bucket curl rate
   LinkMode link_mode[kExcavatorLinkCount];  // default: bucket slippery, the rest sticky
   bool use_image_modes;              // true: take modes from the table image instead
+  // No tunnelling: the most any sphere centre may move in one cycle. Must be
+  // <= k, so the discrete check cannot step over an obstacle thinner than k.
+  std::int32_t max_sphere_step_um;
+  // Re-synchronise the reference to the measured joints when any joint lags
+  // its last setpoint by more than this.
+  BinaryAngle tracking_window;
+  // Latch kClearanceLost when the measured configuration's clearance falls
+  // below this (0: the conservative estimate says contact is possible).
+  std::int32_t clearance_fault_um;
 };
 
 ControllerConfig DefaultControllerConfig();
@@ -32,11 +41,22 @@ struct ControllerState {
   std::uint32_t cycle;
   FaultCode latched_fault;
   CycleStatus status;
-  bool acknowledged;
   bool have_setpoint;
   JointAngles last_setpoint;
+  ManipulatorModel model;  // the image's model with the configured modes
+  // Per joint: an upper bound on the distance from the joint's axis to any
+  // sphere centre it moves (µm), for the no-tunnelling bound.
+  std::int32_t joint_reach_um[kJointCount];
   FilterWorkspace workspace;
 };
+
+// Documented worst case of voxel reads per cycle: the filter's bound plus
+// one read per sphere for the measured-configuration monitor.
+std::uint32_t MaxVoxelReadsPerCycle(const ManipulatorModel& model);
+
+// Upper bound on any sphere centre's displacement (µm) when the joints move
+// from `from` to `to`: sum over joints of |Δθ| (rad) * joint_reach_um.
+std::int64_t SphereStepBoundUm(const ControllerState& state, const JointAngles& from, const JointAngles& to);
 
 // Validates the tables for control (kinematics present, links match) and
 // clears the state. Returns kFailedPrecondition when the tables cannot drive

@@ -71,9 +71,13 @@ constexpr std::uint32_t Isqrt64(std::uint64_t value) {
   return static_cast<std::uint32_t>(root);
 }
 
-// ceil(sqrt(value)).
+// ceil(sqrt(value)), exact for value <= (2^32 - 1)^2. Above that the true
+// ceiling, 2^32, does not fit: the result saturates at UINT32_MAX instead of
+// wrapping to 0. Sums of three squared int32 (NormCeilUm) stay below 3 * 2^62,
+// inside the exact range.
 constexpr std::uint32_t IsqrtCeil64(std::uint64_t value) {
   const std::uint32_t r = Isqrt64(value);
+  if (r == 0xFFFFFFFFu) return r;
   return (std::uint64_t{r} * r < value) ? r + 1 : r;
 }
 

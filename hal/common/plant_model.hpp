@@ -33,7 +33,6 @@ class PlantModel {
   core::ExcavatorParams params_{};
   PlantConfig config_{};
   core::JointAngles actual_{};
-  std::int64_t velocity_[core::kJointCount] = {};
   std::uint32_t rng_ = 1;
 };
 

@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "core/cycle/controller.hpp"
 #include "core/cycle/cycle_types.hpp"
 #include "core/status.hpp"
 
@@ -21,6 +22,10 @@ const std::uint8_t* TableImage(std::size_t& size_bytes);
 
 // The machine identity this controller is built or configured for.
 std::uint32_t ExpectedMachineId();
+
+// Site- or run-specific settings on top of core::DefaultControllerConfig()
+// (for example k and the period from a run script).
+void AdjustControllerConfig(core::ControllerConfig& config);
 
 // Joint sensors. False when a reading is unavailable or implausible.
 bool ReadJoints(core::JointAngles& out);

@@ -1,0 +1,310 @@
+#include "core/cycle/controller.hpp"
+
+#include "core/clearance/clearance.hpp"
+#include "core/fixed/fixed_math.hpp"
+#include "core/kinematics/excavator_kinematics.hpp"
+
+namespace core {
+namespace {
+
+constexpr std::int64_t kUsPerS = 1000000;
+
+// Per-cycle increment of a rate, for a deflection in per-mille.
+std::int64_t Increment(std::int64_t rate_per_s, std::int16_t deflection, std::uint32_t period_us) {
+  return fx::DivRound(rate_per_s * deflection * static_cast<std::int64_t>(period_us), kUsPerS * kStickFull);
+}
+
+bool InRange(std::int16_t axis) { return axis >= -kStickFull && axis <= kStickFull; }
+
+bool CommandPlausible(const OperatorCommand& c) {
+  return InRange(c.reach) && InRange(c.swing) && InRange(c.lift) && InRange(c.curl);
+}
+
+// Measured joints must lie inside the limits, with a margin for sensor noise.
+bool JointsPlausible(const ExcavatorParams& p, const JointAngles& q) {
+  constexpr std::int64_t kMargin = std::int64_t{1} << 24;  // 1.4°
+  for (std::uint32_t j = 0; j < kJointCount; ++j) {
+    if (q.q[j].raw < std::int64_t{p.joint_min[j].raw} - kMargin) return false;
+    if (q.q[j].raw > std::int64_t{p.joint_max[j].raw} + kMargin) return false;
+  }
+  return true;
+}
+
+std::int32_t MaxSphereNormUm(const LinkModel& link) {
+  std::int32_t m = 0;
+  for (std::uint32_t s = 0; s < link.sphere_count; ++s) {
+    m = fx::Max(m, static_cast<std::int32_t>(NormCeilUm(link.spheres[s].centre_um)));
+  }
+  return m;
+}
+
+// What the filter's pose provider needs, and what it leaves behind.
+struct MotionContext {
+  const ExcavatorParams* params;
+  const ControllerConfig* config;
+  const ControllerState* state;
+  JointAngles reference;
+  Vec3Um teeth_um;
+  BinaryAngle attitude;
+  BinaryAngle curl_step;
+  // Results of the most recent call: the filter's accepted candidate is
+  // always its last call.
+  JointAngles last_q;
+  bool last_clipped;
+
+  bool operator()(const Vec3Um& translation_um, bool with_rotation, PoseUm* out) {
+    const BinaryAngle att = with_rotation ? AddWrap(attitude, curl_step) : attitude;
+    const IkResult ik = InverseKinematics(*params, Add(teeth_um, translation_um), att, reference);
+    if (ik.status == IkStatus::kUnreachable) return false;
+    JointAngles q = ik.q;
+    bool clipped = ik.status == IkStatus::kClipped;
+    // Joint rate limits: scale the whole joint step, keeping its direction.
+    std::int64_t delta[kJointCount];
+    std::int64_t worst_num = 1, worst_den = 1;  // largest |Δθ| / limit, as a fraction
+    for (std::uint32_t j = 0; j < kJointCount; ++j) {
+      delta[j] = SubWrap(q.q[j], reference.q[j]).raw;
+      const std::int64_t limit = fx::Max(
+          1, static_cast<std::int32_t>(Increment(params->joint_rate_max_per_s[j].raw, kStickFull, config->period_us)));
+      if (fx::Abs64(delta[j]) * worst_den > limit * worst_num) {
+        worst_num = fx::Abs64(delta[j]);
+        worst_den = limit;
+      }
+    }
+    if (worst_num > worst_den) {
+      clipped = true;
+      for (std::uint32_t j = 0; j < kJointCount; ++j) {
+        const std::int64_t scaled = delta[j] * worst_den / worst_num;  // rounds toward zero: stays within
+        q.q[j] = AddWrap(reference.q[j], {static_cast<std::int32_t>(scaled)});
+      }
+    }
+    // No tunnelling: refuse any step that could carry a sphere further than
+    // the configured bound (<= k) in one cycle.
+    if (SphereStepBoundUm(*state, reference, q) > config->max_sphere_step_um) return false;
+    const ExcavatorPoses poses = ForwardKinematics(*params, q);
+    for (std::uint32_t l = 0; l < kExcavatorLinkCount; ++l) out[l] = poses.link[l];
+    last_q = q;
+    last_clipped = clipped;
+    return true;
+  }
+};
+
+void FillClearances(TelemetryRecord& t, const ClearanceReport& c) {
+  for (std::uint32_t l = 0; l < kMaxLinks; ++l) t.link_clearance_um[l] = c.link_um[l];
+  t.manipulator_clearance_um = c.manipulator_um;
+}
+
+}  // namespace
+
+const char* FaultCodeName(FaultCode code) {
+  switch (code) {
+    case FaultCode::kNone: return "none";
+    case FaultCode::kTablesInvalid: return "tables_invalid";
+    case FaultCode::kSensorFault: return "sensor_fault";
+    case FaultCode::kOperatorFault: return "operator_fault";
+    case FaultCode::kCycleOverrun: return "cycle_overrun";
+    case FaultCode::kHardFault: return "hard_fault";
+    case FaultCode::kClearanceLost: return "clearance_lost";
+    case FaultCode::kWatchdog: return "watchdog";
+  }
+  return "unknown";
+}
+
+const char* CycleStatusName(CycleStatus status) {
+  switch (status) {
+    case CycleStatus::kRunning: return "running";
+    case CycleStatus::kJointLimited: return "joint_limited";
+    case CycleStatus::kSafeState: return "safe_state";
+    case CycleStatus::kAwaitingNeutral: return "awaiting_neutral";
+  }
+  return "unknown";
+}
+
+ControllerConfig DefaultControllerConfig() {
+  ControllerConfig c{};
+  c.k_um = 100000;  // 10 cm
+  c.period_us = 10000;
+  c.reach_speed_um_per_s = 500000;
+  c.lift_speed_um_per_s = 500000;
+  c.swing_speed_um_per_s = 500000;
+  c.curl_rate_per_s = AngleFromMillidegrees(30000);
+  for (auto& m : c.link_mode) m = LinkMode::kSticky;
+  c.link_mode[kLinkBucket] = LinkMode::kSlippery;
+  c.use_image_modes = false;
+  c.max_sphere_step_um = 50000;  // 5 cm: half of the default k
+  c.tracking_window = AngleFromMillidegrees(1000);
+  c.clearance_fault_um = 0;
+  return c;
+}
+
+std::uint32_t MaxVoxelReadsPerCycle(const ManipulatorModel& model) {
+  const std::uint32_t bucket = model.link_count > kLinkBucket ? model.links[kLinkBucket].sphere_count : 0;
+  return MaxVoxelReadsPerFilter(model.TotalSpheres(), bucket) + model.TotalSpheres();
+}
+
+std::int64_t SphereStepBoundUm(const ControllerState& state, const JointAngles& from, const JointAngles& to) {
+  // |Δθ| in binary angle times reach, times 2π / 2^32 (2π rounded up to
+  // 6434 / 1024 so the bound stays an upper bound).
+  std::int64_t total = 0;
+  for (std::uint32_t j = 0; j < kJointCount; ++j) {
+    const std::uint64_t d = fx::AbsU32(SubWrap(to.q[j], from.q[j]).raw);
+    const std::uint64_t reach = static_cast<std::uint64_t>(state.joint_reach_um[j]);
+    const std::uint64_t arc = ((d * reach + 0xFFFF) >> 16) * 6434;  // d < 2^31, reach < 2^25
+    total += static_cast<std::int64_t>((arc + (std::uint64_t{1} << 26) - 1) >> 26);
+  }
+  return total;
+}
+
+Status InitController(const TablesView& tables, const ControllerConfig& config, ControllerState& state) {
+  state = ControllerState{};
+  state.status = CycleStatus::kRunning;
+  if (!tables.has_kinematics || tables.model.link_count != kExcavatorLinkCount) {
+    state.latched_fault = FaultCode::kTablesInvalid;
+    state.status = CycleStatus::kSafeState;
+    return Status::kFailedPrecondition;
+  }
+  if (config.period_us == 0 || config.k_um <= 0 || config.max_sphere_step_um <= 0 ||
+      config.max_sphere_step_um > config.k_um) {
+    state.latched_fault = FaultCode::kTablesInvalid;
+    state.status = CycleStatus::kSafeState;
+    return Status::kInvalidArgument;
+  }
+  state.model = tables.model;
+  if (!config.use_image_modes) {
+    for (std::uint32_t l = 0; l < kExcavatorLinkCount; ++l) state.model.links[l].mode = config.link_mode[l];
+  }
+  const ExcavatorParams& p = tables.kinematics;
+  const std::int32_t house = MaxSphereNormUm(tables.model.links[kLinkHouse]);
+  const std::int32_t boom = MaxSphereNormUm(tables.model.links[kLinkBoom]);
+  const std::int32_t stick = MaxSphereNormUm(tables.model.links[kLinkStick]);
+  const std::int32_t bucket = MaxSphereNormUm(tables.model.links[kLinkBucket]);
+  const std::int32_t foot = static_cast<std::int32_t>(NormCeilUm({p.boom_foot_x_um, 0, p.boom_foot_z_um}));
+  const std::int32_t l1 = p.boom_length_um, l2 = p.stick_length_um;
+  // Triangle inequality along the chain from each joint's axis.
+  state.joint_reach_um[kBucket] = bucket;
+  state.joint_reach_um[kStick] = fx::Max(stick, l2 + bucket);
+  state.joint_reach_um[kBoom] = fx::Max(fx::Max(boom, l1 + stick), l1 + l2 + bucket);
+  state.joint_reach_um[kSwing] =
+      fx::Max(fx::Max(house, foot + boom), fx::Max(foot + l1 + stick, foot + l1 + l2 + bucket));
+  return Status::kOk;
+}
+
+void LatchFault(ControllerState& state, FaultCode code) {
+  if (state.latched_fault == FaultCode::kNone) state.latched_fault = code;
+  state.status = CycleStatus::kSafeState;
+  state.have_setpoint = false;
+}
+
+void Step(const TablesView& tables, const ControllerConfig& config, ControllerState& state, const CycleInput& in,
+          CycleOutput& out) {
+  out = CycleOutput{};
+  TelemetryRecord& t = out.telemetry;
+  t.cycle = state.cycle++;
+  t.time_us = in.time_us;
+  t.measured = in.measured;
+  t.command = in.command;
+  t.outcome = FilterOutcome::kStuck;
+  t.lambda = LambdaMask{};
+  const ExcavatorParams& p = tables.kinematics;
+  const ManipulatorModel& model = state.model;
+  WorkCounter monitor;
+
+  if (state.latched_fault != FaultCode::kTablesInvalid) {
+    if (!in.measured_valid || !JointsPlausible(p, in.measured)) LatchFault(state, FaultCode::kSensorFault);
+    if (!in.command_valid || !CommandPlausible(in.command)) LatchFault(state, FaultCode::kOperatorFault);
+  }
+
+  ClearanceReport measured{};
+  if (state.latched_fault != FaultCode::kTablesInvalid) {
+    const ExcavatorPoses now = ForwardKinematics(p, in.measured);
+    EvaluateClearance(tables.map, model, now.link, measured, monitor);
+    if (state.latched_fault == FaultCode::kNone && measured.manipulator_um < config.clearance_fault_um) {
+      LatchFault(state, FaultCode::kClearanceLost);
+    }
+  }
+
+  // Safe state: hold, until acknowledged with the joystick at neutral.
+  if (state.latched_fault != FaultCode::kNone) {
+    out.setpoint = in.measured;
+    out.motion_enabled = false;
+    state.status = CycleStatus::kSafeState;
+    const bool clearable = state.latched_fault != FaultCode::kTablesInvalid && in.measured_valid &&
+                           in.command_valid && CommandPlausible(in.command) && JointsPlausible(p, in.measured) &&
+                           measured.manipulator_um >= config.clearance_fault_um;
+    if (clearable && in.command.acknowledge) {
+      if (AtNeutral(in.command)) {
+        state.latched_fault = FaultCode::kNone;
+        state.have_setpoint = false;
+        state.status = CycleStatus::kRunning;
+      } else {
+        state.status = CycleStatus::kAwaitingNeutral;
+      }
+    }
+    t.fault = state.latched_fault;
+    t.status = state.status;
+    t.setpoint = out.setpoint;
+    FillClearances(t, measured);
+    t.voxel_reads = monitor.voxel_reads;
+    out.status = state.status;
+    return;
+  }
+
+  // The reference configuration: the last setpoint while the machine tracks
+  // it, otherwise what was measured.
+  JointAngles reference = in.measured;
+  if (state.have_setpoint) {
+    bool tracking = true;
+    for (std::uint32_t j = 0; j < kJointCount; ++j) {
+      tracking = tracking && fx::AbsU32(SubWrap(state.last_setpoint.q[j], in.measured.q[j]).raw) <=
+                                 static_cast<std::uint32_t>(config.tracking_window.raw);
+    }
+    if (tracking) reference = state.last_setpoint;
+  }
+  const ExcavatorPoses fk = ForwardKinematics(p, reference);
+
+  // Operator command (cylindrical, at the teeth) -> Cartesian ΔX_I.
+  const OperatorCommand& c = in.command;
+  const auto d_r = static_cast<std::int32_t>(Increment(config.reach_speed_um_per_s, c.reach, config.period_us));
+  const auto d_t = static_cast<std::int32_t>(Increment(config.swing_speed_um_per_s, c.swing, config.period_us));
+  const auto d_z = static_cast<std::int32_t>(Increment(config.lift_speed_um_per_s, c.lift, config.period_us));
+  const BinaryAngle curl = {static_cast<std::int32_t>(Increment(config.curl_rate_per_s.raw, c.curl, config.period_us))};
+  const Vec3Um command = CylindricalToCartesian(fk.arm_heading, d_r, d_t, d_z);
+  t.commanded_um = command;
+
+  FilterResult f{};
+  bool clipped = false;
+  MotionContext motion{&p, &config, &state, reference, fk.teeth_um, fk.attitude, curl, reference, false};
+  if (IsZero(command) && curl.raw == 0) {
+    // At rest the setpoint stays exactly where it is: no IK round trip, no drift.
+    WorkCounter work;
+    EvaluateClearance(tables.map, model, fk.link, f.current, work);
+    f.accepted = f.current;
+    f.outcome = FilterOutcome::kFree;
+    f.lambda = LambdaMask{};
+    f.voxel_reads = work.voxel_reads;
+    out.setpoint = reference;
+  } else {
+    const PoseProvider provider(motion);
+    f = FilterCommand(tables.map, model, fk.link, command, {config.k_um, kLinkBucket}, provider, state.workspace);
+    const bool moved = f.outcome == FilterOutcome::kFree || f.outcome == FilterOutcome::kBackOut ||
+                       f.outcome == FilterOutcome::kSlid;
+    out.setpoint = moved ? motion.last_q : reference;
+    clipped = moved && motion.last_clipped;
+  }
+  state.status = clipped ? CycleStatus::kJointLimited : CycleStatus::kRunning;
+  state.last_setpoint = out.setpoint;
+  state.have_setpoint = true;
+  out.motion_enabled = true;
+  out.status = state.status;
+
+  t.setpoint = out.setpoint;
+  t.filtered_um = f.command_um;
+  t.outcome = f.outcome;
+  t.lambda = f.lambda;
+  t.status = out.status;
+  t.fault = FaultCode::kNone;
+  FillClearances(t, f.accepted);
+  t.voxel_reads = f.voxel_reads + monitor.voxel_reads;
+  t.contact_spheres = f.contact_spheres;
+}
+
+}  // namespace core

@@ -1,0 +1,138 @@
+#include "core/kinematics/excavator_kinematics.hpp"
+
+#include "core/fixed/fixed_math.hpp"
+
+namespace core {
+namespace {
+
+PoseUm Translation(std::int32_t x, std::int32_t y, std::int32_t z) { return {kIdentityQ30, {x, y, z}}; }
+
+PoseUm Yaw(BinaryAngle a) { return {RotationZ(SinCos(a)), {0, 0, 0}}; }
+
+PoseUm Pitch(BinaryAngle a) { return {RotationPitchUp(SinCos(a)), {0, 0, 0}}; }
+
+std::int32_t MulQ30(std::int32_t a_um, std::int32_t q30) { return fx::MulShiftRound(a_um, q30, kQ30Bits); }
+
+// Clamp a joint into [min, max], comparing as signed angles.
+BinaryAngle Clamp(BinaryAngle v, BinaryAngle lo, BinaryAngle hi, bool& clipped) {
+  if (v.raw < lo.raw) {
+    clipped = true;
+    return lo;
+  }
+  if (v.raw > hi.raw) {
+    clipped = true;
+    return hi;
+  }
+  return v;
+}
+
+}  // namespace
+
+ExcavatorPoses ForwardKinematics(const ExcavatorParams& p, const JointAngles& q) {
+  ExcavatorPoses out{};
+  const PoseUm base = Compose(Translation(p.base_position_um.x, p.base_position_um.y, p.base_position_um.z),
+                              Yaw(p.base_heading));
+  const PoseUm house = Compose(Compose(base, Translation(0, 0, p.swing_height_um)), Yaw(q.q[kSwing]));
+  const PoseUm boom = Compose(Compose(house, Translation(p.boom_foot_x_um, 0, p.boom_foot_z_um)), Pitch(q.q[kBoom]));
+  const PoseUm stick = Compose(Compose(boom, Translation(p.boom_length_um, 0, 0)), Pitch(q.q[kStick]));
+  const PoseUm bucket = Compose(Compose(stick, Translation(p.stick_length_um, 0, 0)), Pitch(q.q[kBucket]));
+  out.link[kLinkTracks] = base;
+  out.link[kLinkHouse] = house;
+  out.link[kLinkBoom] = boom;
+  out.link[kLinkStick] = stick;
+  out.link[kLinkBucket] = bucket;
+  out.teeth_um = Apply(bucket, {p.bucket_length_um, 0, 0});
+  out.attitude = AddWrap(AddWrap(q.q[kBoom], q.q[kStick]), q.q[kBucket]);
+  out.arm_heading = AddWrap(p.base_heading, q.q[kSwing]);
+  return out;
+}
+
+CylindricalUm ToCylindrical(const ExcavatorParams& p, const Vec3Um& w) {
+  const std::int32_t dx = fx::SubSat(w.x, p.base_position_um.x);
+  const std::int32_t dy = fx::SubSat(w.y, p.base_position_um.y);
+  const PolarResult polar = ToPolar(dx, dy);
+  return {static_cast<std::int32_t>(polar.magnitude), polar.angle, fx::SubSat(w.z, p.base_position_um.z)};
+}
+
+Vec3Um CylindricalToCartesian(BinaryAngle heading, std::int32_t d_radius_um, std::int32_t d_tangential_um,
+                              std::int32_t d_height_um) {
+  const SinCosQ30 sc = SinCos(heading);
+  // Radial unit (c, s), tangential unit (-s, c): swing left is counter-clockwise.
+  return {fx::SubSat(MulQ30(d_radius_um, sc.cos_q30), MulQ30(d_tangential_um, sc.sin_q30)),
+          fx::AddSat(MulQ30(d_radius_um, sc.sin_q30), MulQ30(d_tangential_um, sc.cos_q30)), d_height_um};
+}
+
+IkResult InverseKinematics(const ExcavatorParams& p, const Vec3Um& teeth_um, BinaryAngle attitude,
+                           const JointAngles& hint) {
+  IkResult r{hint, IkStatus::kOk};
+  // Into the base frame's horizontal polar coordinates.
+  const std::int64_t dx = std::int64_t{teeth_um.x} - p.base_position_um.x;
+  const std::int64_t dy = std::int64_t{teeth_um.y} - p.base_position_um.y;
+  if (fx::Abs64(dx) > fx::kInt32Max || fx::Abs64(dy) > fx::kInt32Max) {
+    r.status = IkStatus::kUnreachable;
+    return r;
+  }
+  const PolarResult polar = ToPolar(static_cast<std::int32_t>(dx), static_cast<std::int32_t>(dy));
+  BinaryAngle swing = hint.q[kSwing];
+  if (polar.magnitude > 0) swing = SubWrap(polar.angle, p.base_heading);
+  // The radius is signed along the arm plane: a tool point behind the swing
+  // axis (possible when the arm is tucked in) keeps the hint's swing.
+  std::int64_t radius = polar.magnitude;
+  if (polar.magnitude > 0) {
+    const BinaryAngle off = SubWrap(swing, hint.q[kSwing]);
+    if (off.raw > kAngle90.raw || off.raw < kAngleMinus90.raw) {
+      swing = hint.q[kSwing];
+      radius = -radius;
+    }
+  }
+  const std::int64_t height = std::int64_t{teeth_um.z} - p.base_position_um.z - p.swing_height_um;
+
+  // Bucket pin = teeth - L3 (cos φ, sin φ) in the arm plane.
+  const SinCosQ30 phi = SinCos(attitude);
+  const std::int64_t pin_r = radius - MulQ30(p.bucket_length_um, phi.cos_q30);
+  const std::int64_t pin_z = height - MulQ30(p.bucket_length_um, phi.sin_q30);
+  // Relative to the boom foot pin.
+  const std::int64_t u = pin_r - p.boom_foot_x_um;
+  const std::int64_t w = pin_z - p.boom_foot_z_um;
+  if (fx::Abs64(u) > fx::kInt32Max / 2 || fx::Abs64(w) > fx::kInt32Max / 2) {
+    r.status = IkStatus::kUnreachable;
+    return r;
+  }
+  const std::int64_t l1 = p.boom_length_um;
+  const std::int64_t l2 = p.stick_length_um;
+  const std::int64_t d2 = u * u + w * w;  // µm², < 2^62
+  const std::int64_t reach_max = l1 + l2;
+  const std::int64_t reach_min = fx::Abs64(l1 - l2);
+  if (d2 > reach_max * reach_max || d2 < reach_min * reach_min || d2 == 0) {
+    r.status = IkStatus::kUnreachable;
+    return r;
+  }
+  // Law of cosines for the stick: cos θ2 = (d² - l1² - l2²) / (2 l1 l2), in
+  // Q30. Both terms are scaled down by 2^16 first so the Q30 shift fits.
+  const std::int64_t num = (d2 - l1 * l1 - l2 * l2) >> 16;
+  const std::int64_t den = (2 * l1 * l2) >> 16;
+  std::int64_t cos2 = fx::DivRound(num * kQ30One, den);
+  if (cos2 > kQ30One) cos2 = kQ30One;
+  if (cos2 < -kQ30One) cos2 = -kQ30One;
+  const std::uint64_t one2 = std::uint64_t{1} << 60;
+  const auto sin2_mag = static_cast<std::int32_t>(fx::Isqrt64(one2 - static_cast<std::uint64_t>(cos2 * cos2)));
+  // Elbow down: the stick folds under the boom, θ2 = -acos(cos2).
+  const BinaryAngle theta2 = {-ToPolar(static_cast<std::int32_t>(cos2), sin2_mag).angle.raw};
+  const SinCosQ30 t2 = SinCos(theta2);
+  // θ1 = atan2(w, u) - atan2(l2 sin θ2, l1 + l2 cos θ2).
+  const BinaryAngle to_pin = ToPolar(static_cast<std::int32_t>(u), static_cast<std::int32_t>(w)).angle;
+  const std::int32_t k1 = static_cast<std::int32_t>(l1 + MulQ30(static_cast<std::int32_t>(l2), t2.cos_q30));
+  const std::int32_t k2 = MulQ30(static_cast<std::int32_t>(l2), t2.sin_q30);
+  const BinaryAngle theta1 = SubWrap(to_pin, ToPolar(k1, k2).angle);
+  const BinaryAngle theta3 = SubWrap(SubWrap(attitude, theta1), theta2);
+
+  bool clipped = false;
+  r.q.q[kSwing] = Clamp(swing, p.joint_min[kSwing], p.joint_max[kSwing], clipped);
+  r.q.q[kBoom] = Clamp(theta1, p.joint_min[kBoom], p.joint_max[kBoom], clipped);
+  r.q.q[kStick] = Clamp(theta2, p.joint_min[kStick], p.joint_max[kStick], clipped);
+  r.q.q[kBucket] = Clamp(theta3, p.joint_min[kBucket], p.joint_max[kBucket], clipped);
+  if (clipped) r.status = IkStatus::kClipped;
+  return r;
+}
+
+}  // namespace core

@@ -1,0 +1,92 @@
+#include "firmware/controller_loop.hpp"
+
+#include "core/cycle/controller.hpp"
+#include "core/tables/tables_view.hpp"
+#include "firmware/text.hpp"
+#include "hal/hal.hpp"
+
+namespace firmware {
+namespace {
+
+// Static: the cycle's working memory is fixed at link time, never on the
+// heap and not on a small stack.
+core::TablesView g_tables;
+core::ControllerState g_state;
+
+void LogTables(const core::TablesView& t) {
+  const auto& g = t.map.geometry();
+  hal::Log(Line()
+               .Text("tables ok: machine ")
+               .Text(t.info.machine_name)
+               .Text(" id ")
+               .Hex32(t.info.machine_id)
+               .Text(" crc ")
+               .Hex32(t.info.crc32)
+               .c_str());
+  hal::Log(Line()
+               .Text("map ")
+               .Dec(g.nx)
+               .Text("x")
+               .Dec(g.ny)
+               .Text("x")
+               .Dec(g.nz)
+               .Text(" voxels at ")
+               .Dec(g.voxel_um)
+               .Text(" um, step ")
+               .Dec(g.code_step_um)
+               .Text(" um; spheres ")
+               .Dec(t.model.TotalSpheres())
+               .c_str());
+}
+
+}  // namespace
+
+int RunController() {
+  if (hal::Init() != core::Status::kOk) hal::Log("hal init failed: motion disabled");
+  core::ControllerConfig config = core::DefaultControllerConfig();
+  hal::AdjustControllerConfig(config);
+
+  std::size_t image_bytes = 0;
+  const std::uint8_t* image = hal::TableImage(image_bytes);
+  core::ImageFault fault = core::ImageFault::kNone;
+  const core::Status parsed = core::ParseTablesImage(image, image_bytes, hal::ExpectedMachineId(), g_tables, fault);
+  if (parsed != core::Status::kOk) {
+    hal::Log(Line().Text("TABLES REJECTED: ").Text(core::ImageFaultName(fault)).c_str());
+    hal::Log("motion disabled: safe state latched until valid tables are flashed");
+    g_state = core::ControllerState{};
+    core::LatchFault(g_state, core::FaultCode::kTablesInvalid);
+  } else if (core::InitController(g_tables, config, g_state) != core::Status::kOk) {
+    hal::Log("TABLES REJECTED: no excavator kinematics or wrong link count; motion disabled");
+  } else {
+    LogTables(g_tables);
+  }
+
+  bool have_time = false;
+  std::uint64_t last_time_us = 0;
+  core::CycleOutput out{};
+  while (hal::KeepRunning()) {  // a controller runs until power-off; a test's script ends it
+    const std::uint64_t now_us = hal::WaitForNextCycle();
+    // A late cycle means the last one overran: the filter's result may be stale.
+    if (have_time && now_us - last_time_us > config.period_us + config.period_us / 2) {
+      core::LatchFault(g_state, core::FaultCode::kCycleOverrun);
+    }
+    have_time = true;
+    last_time_us = now_us;
+
+    core::CycleInput in{};
+    in.time_us = now_us;
+    in.measured_valid = hal::ReadJoints(in.measured);
+    in.command_valid = hal::ReadOperator(in.command);
+    core::Step(g_tables, config, g_state, in, out);
+    if (out.motion_enabled) {
+      hal::WriteSetpoints(out.setpoint);
+    } else {
+      hal::CommandSafeState();
+    }
+    hal::KickWatchdog();
+    hal::SendTelemetry(out.telemetry);
+  }
+  return g_state.latched_fault == core::FaultCode::kNone ? 0 : 1;
+}
+
+}  // namespace firmware

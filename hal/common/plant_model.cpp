@@ -1,0 +1,58 @@
+#include "hal/common/plant_model.hpp"
+
+#include "core/fixed/fixed_math.hpp"
+
+namespace hal {
+namespace {
+
+constexpr std::int64_t kUsPerS = 1000000;
+
+}  // namespace
+
+void PlantModel::Init(const core::ExcavatorParams& params, const PlantConfig& config,
+                      const core::JointAngles& initial) {
+  params_ = params;
+  config_ = config;
+  actual_ = initial;
+  rng_ = config.noise_seed == 0 ? 0x9E3779B9u : config.noise_seed;
+}
+
+void PlantModel::Step(const core::JointAngles& setpoint, bool moving, std::uint32_t period_us) {
+  if (!moving) return;  // valves centred: the cylinders hold
+  for (std::uint32_t j = 0; j < core::kJointCount; ++j) {
+    const std::int64_t error = core::SubWrap(setpoint.q[j], actual_.q[j]).raw;
+    // First-order lag: move error * dt / τ this period (all of it if τ <= dt).
+    std::int64_t step = error;
+    if (config_.lag_time_constant_us > period_us) {
+      step = error * static_cast<std::int64_t>(period_us) / config_.lag_time_constant_us;
+    }
+    const std::int64_t limit = std::int64_t{params_.joint_rate_max_per_s[j].raw} * period_us / kUsPerS;
+    if (step > limit) step = limit;
+    if (step < -limit) step = -limit;
+    actual_.q[j] = core::AddWrap(actual_.q[j], {static_cast<std::int32_t>(step)});
+  }
+}
+
+core::JointAngles PlantModel::Measure() {
+  core::JointAngles m = actual_;
+  for (std::uint32_t j = 0; j < core::kJointCount; ++j) {
+    std::int64_t v = m.q[j].raw;
+    if (config_.noise_amplitude > 0) {
+      // xorshift32: deterministic on every platform.
+      rng_ ^= rng_ << 13;
+      rng_ ^= rng_ >> 17;
+      rng_ ^= rng_ << 5;
+      const std::int64_t span = 2 * std::int64_t{config_.noise_amplitude} + 1;
+      v += static_cast<std::int64_t>(rng_ % static_cast<std::uint64_t>(span)) - config_.noise_amplitude;
+    }
+    if (config_.encoder_lsb > 1) {
+      // Encoders report whole steps: round towards -inf to a multiple of the LSB.
+      const std::int64_t lsb = config_.encoder_lsb;
+      v = (v >= 0 ? v / lsb : -((-v + lsb - 1) / lsb)) * lsb;
+    }
+    m.q[j] = {core::fx::SaturateToInt32(v)};
+  }
+  return m;
+}
+
+}  // namespace hal

@@ -1,0 +1,60 @@
+#include "hal/common/run_script.hpp"
+
+#include "core/tables/image_format.hpp"
+
+namespace hal {
+
+using core::image::ReadI32;
+using core::image::ReadU16;
+using core::image::ReadU32;
+
+bool RunScript::Load(const std::uint8_t* data, std::size_t size, const char*& error) {
+  error = nullptr;
+  if (data == nullptr || size < kRunScriptHeaderBytes) {
+    error = "run script truncated: shorter than its header";
+    return false;
+  }
+  if (ReadU32(data) != kRunScriptMagic) {
+    error = "not a run script (bad magic)";
+    return false;
+  }
+  if (ReadU16(data + 4) != kRunScriptVersion) {
+    error = "unsupported run script version";
+    return false;
+  }
+  RunSettings s{};
+  s.cycle_count = ReadU32(data + 8);
+  s.period_us = ReadU32(data + 12);
+  for (std::uint32_t j = 0; j < core::kJointCount; ++j) s.initial_joints.q[j] = {ReadI32(data + 16 + 4 * j)};
+  s.plant.lag_time_constant_us = ReadU32(data + 32);
+  s.plant.encoder_lsb = ReadI32(data + 36);
+  s.plant.noise_amplitude = ReadI32(data + 40);
+  s.plant.noise_seed = ReadU32(data + 44);
+  s.k_um = ReadI32(data + 48);
+  s.machine_id = ReadU32(data + 52);
+  if (s.period_us == 0 || s.plant.encoder_lsb < 0 || s.plant.noise_amplitude < 0 || s.k_um < 0) {
+    error = "run script settings out of range";
+    return false;
+  }
+  if ((size - kRunScriptHeaderBytes) / kRunScriptCommandBytes < s.cycle_count) {
+    error = "run script truncated: fewer commands than its cycle count";
+    return false;
+  }
+  settings_ = s;
+  commands_ = data + kRunScriptHeaderBytes;
+  return true;
+}
+
+bool RunScript::CommandAt(std::uint32_t cycle, core::OperatorCommand& out) const {
+  out = core::OperatorCommand{};
+  if (commands_ == nullptr || cycle >= settings_.cycle_count) return false;
+  const std::uint8_t* c = commands_ + std::size_t{cycle} * kRunScriptCommandBytes;
+  out.reach = static_cast<std::int16_t>(ReadU16(c));
+  out.swing = static_cast<std::int16_t>(ReadU16(c + 2));
+  out.lift = static_cast<std::int16_t>(ReadU16(c + 4));
+  out.curl = static_cast<std::int16_t>(ReadU16(c + 6));
+  out.acknowledge = (c[8] & 1) != 0;
+  return (c[8] & 2) == 0;
+}
+
+}  // namespace hal

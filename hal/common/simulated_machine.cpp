@@ -1,0 +1,41 @@
+#include "hal/common/simulated_machine.hpp"
+
+namespace hal {
+
+bool SimulatedMachine::Init(const std::uint8_t* script, std::size_t script_bytes,
+                            const core::ExcavatorParams& params, const char*& error) {
+  if (!script_.Load(script, script_bytes, error)) return false;
+  plant_.Init(params, script_.settings().plant, script_.settings().initial_joints);
+  setpoint_ = script_.settings().initial_joints;
+  moving_ = false;
+  started_ = false;
+  cycle_ = 0;
+  time_us_ = 0;
+  return true;
+}
+
+std::uint64_t SimulatedMachine::AdvanceCycle() {
+  if (started_) {
+    plant_.Step(setpoint_, moving_, script_.settings().period_us);
+    ++cycle_;
+    time_us_ += script_.settings().period_us;
+  }
+  started_ = true;
+  return time_us_;
+}
+
+bool SimulatedMachine::ReadJoints(core::JointAngles& out) {
+  out = plant_.Measure();
+  return true;
+}
+
+bool SimulatedMachine::ReadOperator(core::OperatorCommand& out) const { return script_.CommandAt(cycle_, out); }
+
+void SimulatedMachine::WriteSetpoints(const core::JointAngles& setpoints) {
+  setpoint_ = setpoints;
+  moving_ = true;
+}
+
+void SimulatedMachine::CommandSafeState() { moving_ = false; }
+
+}  // namespace hal

@@ -1,0 +1,53 @@
+// The simulated machine behind both the host HAL and the board HAL when no
+// real excavator is attached: a run script's operator, the integer plant,
+// and virtual time. Each backend forwards its hal:: calls here, so the same
+// script and tables give bit-identical telemetry on host and target.
+//
+// Per cycle, in the order the controller loop calls it:
+//   AdvanceCycle()   the plant moves for one period under the last setpoint
+//                    (or holds after CommandSafeState); returns the time
+//   ReadJoints()     the plant's encoders
+//   ReadOperator()   the script's command for this cycle
+//   WriteSetpoints() / CommandSafeState()
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "core/cycle/cycle_types.hpp"
+#include "core/kinematics/excavator_params.hpp"
+#include "hal/common/plant_model.hpp"
+#include "hal/common/run_script.hpp"
+
+namespace hal {
+
+class SimulatedMachine {
+ public:
+  // `params` drive the plant's rate limits; pass the table image's
+  // kinematics (or defaults when the image is invalid: the plant then never
+  // moves, since the controller holds).
+  bool Init(const std::uint8_t* script, std::size_t script_bytes, const core::ExcavatorParams& params,
+            const char*& error);
+
+  std::uint64_t AdvanceCycle();
+  bool ReadJoints(core::JointAngles& out);
+  bool ReadOperator(core::OperatorCommand& out) const;
+  void WriteSetpoints(const core::JointAngles& setpoints);
+  void CommandSafeState();
+  bool KeepRunning() const { return cycle_ < script_.settings().cycle_count; }
+
+  const RunScript& script() const { return script_; }
+  const PlantModel& plant() const { return plant_; }
+  std::uint32_t cycle() const { return cycle_; }
+
+ private:
+  RunScript script_{};
+  PlantModel plant_{};
+  core::JointAngles setpoint_{};
+  bool moving_ = false;
+  bool started_ = false;
+  std::uint32_t cycle_ = 0;  // index of the cycle being run
+  std::uint64_t time_us_ = 0;
+};
+
+}  // namespace hal
