@@ -31,8 +31,11 @@ constexpr BinaryAngle SubWrap(BinaryAngle a, BinaryAngle b) {
 }
 
 // Angles of exact millidegrees, for configuration constants. 2^32 / 360000.
+// Whole turns are dropped first: INT32_MIN * 2^32 would overflow int64, and
+// the remainder keeps mdeg's sign, so rounding half away from zero (never a
+// tie: 2^26 * r / 5625 has an odd denominator) gives the same angle mod 2^32.
 constexpr BinaryAngle AngleFromMillidegrees(std::int32_t mdeg) {
-  const std::int64_t scaled = (std::int64_t{mdeg} << 32);
+  const std::int64_t scaled = std::int64_t{mdeg % 360000} * (std::int64_t{1} << 32);
   const std::int64_t q = scaled >= 0 ? (scaled + 180000) / 360000 : -((-scaled + 180000) / 360000);
   return {static_cast<std::int32_t>(static_cast<std::uint32_t>(static_cast<std::uint64_t>(q)))};
 }
@@ -42,7 +45,8 @@ struct SinCosQ30 {
   std::int32_t cos_q30;
 };
 
-// |error| <= 4e-9 (a few LSB of Q30); see host_tests/core/fixed/angle_test.cpp.
+// |error| <= 24 LSB of Q30 (2.2e-8) on each output; measured maximum 19.7
+// LSB over 1e8 random angles (host_tests/core/fixed/angle_test.cpp).
 SinCosQ30 SinCos(BinaryAngle angle);
 
 struct PolarResult {
