@@ -1,1 +1,7 @@
+# Core engine tests (issue 2), mirroring core/. Each binary stays fast under
+# the debug ASan/UBSan build: the whole set runs in well under a minute.
 stickslip_add_gtest(core_smoke_test SOURCES smoke_test.cpp LIBS stickslip_core)
+
+stickslip_add_gtest(core_fixed_test
+  SOURCES fixed/fixed_math_test.cpp fixed/angle_test.cpp fixed/rotation_test.cpp
+  LIBS stickslip_core)
