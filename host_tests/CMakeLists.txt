@@ -15,3 +15,4 @@ function(stickslip_add_gtest name)
 endfunction()
 
 add_subdirectory(core)
+add_subdirectory(tools)

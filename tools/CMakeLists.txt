@@ -5,6 +5,7 @@ find_package(nlohmann_json 3 REQUIRED)
 add_library(stickslip_tool_common STATIC
   common/atomic_file.cpp
   common/json_reader.cpp
+  common/mesh.cpp
   tables/image_writer.cpp
 )
 target_include_directories(stickslip_tool_common PUBLIC ${PROJECT_SOURCE_DIR})

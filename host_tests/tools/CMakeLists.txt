@@ -1,0 +1,2 @@
+# Host tool tests, mirroring tools/.
+add_subdirectory(mesh)
