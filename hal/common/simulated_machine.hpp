@@ -34,7 +34,11 @@ class SimulatedMachine {
   bool ReadOperator(core::OperatorCommand& out) const;
   void WriteSetpoints(const core::JointAngles& setpoints);
   void CommandSafeState();
-  bool KeepRunning() const { return cycle_ < script_.settings().cycle_count; }
+  // True while another cycle of the script remains to be run.
+  bool KeepRunning() const {
+    const std::uint32_t next = started_ ? cycle_ + 1 : 0;
+    return next < script_.settings().cycle_count;
+  }
 
   const RunScript& script() const { return script_; }
   const PlantModel& plant() const { return plant_; }

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "core/cycle/controller.hpp"
 #include "core/cycle/cycle_types.hpp"
 #include "hal/common/simulated_machine.hpp"
 

@@ -1,0 +1,359 @@
+// The HAL on the MPS2 boards in QEMU (mps2-an385, mps2-an500).
+//
+// - Cycle timer: SysTick on the core clock, one interrupt per period;
+//   WaitForNextCycle sleeps (WFI) until the next boundary, so the period is
+//   real (virtual) time. Missed boundaries are counted, and the plant and
+//   the script move on by one period each, so an overrun shows in the time
+//   the controller sees.
+// - Machine: no excavator is wired to a QEMU board, so the joints and the
+//   operator are hal::SimulatedMachine (hal/common), exactly the integer
+//   plant and script player the host HAL uses: the same tables and script
+//   give bit-identical telemetry on host and board.
+// - Operator: the run script is EMBEDDED in flash (the .run_script slot at
+//   0x001C0000, linker/mps2-zbt-ssram.ld), not streamed over the UART.
+// - Tables: the .table_image slot at 0x00200000; the image header says how
+//   many of its 2 MiB are valid.
+// - Console and telemetry: CMSDK UART0, one "TLM <hex>" line per cycle.
+// - Watchdog: CMSDK APB watchdog, 4 periods, NMI on expiry (a fault).
+#include <cstddef>
+#include <cstdint>
+
+#include "core/cycle/telemetry_codec.hpp"
+#include "core/tables/tables_view.hpp"
+#include "hal/common/simulated_machine.hpp"
+#include "hal/hal.hpp"
+#include "hal/mps2/board.hpp"
+#include "hal/mps2/line_buffer.hpp"
+#include "hal/mps2/mps2_registers.hpp"
+
+#ifndef STICKSLIP_BOARD_NAME
+#define STICKSLIP_BOARD_NAME "mps2"
+#endif
+#ifndef STICKSLIP_EXPECTED_MACHINE_ID
+#define STICKSLIP_EXPECTED_MACHINE_ID 0u
+#endif
+
+// The fixed flash slots (linker/mps2-zbt-ssram.ld). Sizes are absolute
+// linker symbols: their addresses are the values.
+extern "C" const std::uint8_t __run_script_slot[];
+extern "C" const std::uint8_t __run_script_slot_bytes[];
+extern "C" const std::uint8_t __table_image_slot[];
+extern "C" const std::uint8_t __table_image_slot_bytes[];
+
+namespace hal {
+namespace {
+
+using mps2::Reg;
+
+// A boundary is late by this many periods before the plant stops catching
+// up (the controller has latched an overrun long before).
+constexpr std::uint32_t kMaxCatchUpPeriods = 1000;
+constexpr std::uint32_t kWatchdogPeriods = 4;
+constexpr std::uint32_t kMinPeriodUs = 100;
+
+struct StepCost {
+  std::uint32_t samples;
+  std::uint32_t min_ticks;
+  std::uint32_t max_ticks;
+  std::uint32_t max_cycle;
+  std::uint64_t total_ticks;
+};
+
+struct Board {
+  bool initialised;
+  core::Status init_status;
+  bool script_ok;
+  SimulatedMachine machine;
+  std::uint32_t period_us;
+  std::uint32_t period_ticks;
+  bool timer_started;
+  std::uint32_t consumed_boundaries;
+  // Step cost: SysTick from the last read before core::Step (ReadOperator)
+  // to the first write after it (setpoints or safe state).
+  bool step_open;
+  std::uint32_t step_start_cvr;
+  std::uint32_t step_start_boundaries;
+  StepCost cost;
+  std::uint32_t telemetry_lines;
+  std::uint32_t setpoint_writes;
+  std::uint32_t safe_state_holds;
+  std::uint32_t overruns;
+  bool summary_printed;
+  core::FaultCode cpu_fault;
+};
+
+Board g_board;
+core::TablesView g_plant_view;  // static: far too big for a small stack
+volatile std::uint32_t g_boundaries = 0;
+
+const std::uint8_t* ScriptSlot(std::size_t& bytes) {
+  bytes = reinterpret_cast<std::uintptr_t>(__run_script_slot_bytes);
+  return __run_script_slot;
+}
+
+void StartCycleTimer() {
+  Reg(mps2::systick::kCsr) = 0;
+  Reg(mps2::systick::kRvr) = g_board.period_ticks - 1;
+  Reg(mps2::systick::kCvr) = 0;  // any write clears: the first period starts now
+  Reg(mps2::systick::kCsr) = mps2::systick::kEnable | mps2::systick::kTickInt | mps2::systick::kCoreClock;
+}
+
+void StartWatchdog() {
+  Reg(mps2::watchdog::kLock) = mps2::watchdog::kUnlockKey;
+  Reg(mps2::watchdog::kLoad) = g_board.period_ticks * kWatchdogPeriods;
+  Reg(mps2::watchdog::kCtrl) = 1;  // INTEN: expiry raises NMI
+  Reg(mps2::watchdog::kLock) = 0;
+}
+
+void StopWatchdog() {
+  Reg(mps2::watchdog::kLock) = mps2::watchdog::kUnlockKey;
+  Reg(mps2::watchdog::kCtrl) = 0;
+  Reg(mps2::watchdog::kLock) = 0;
+}
+
+// SysTick ticks since the step began; SysTick counts down from
+// period_ticks - 1 and each wrap is one boundary.
+std::uint32_t StepTicksNow() {
+  const std::uint32_t cvr = Reg(mps2::systick::kCvr);
+  const std::uint32_t wraps = g_boundaries - g_board.step_start_boundaries;
+  const std::int64_t ticks = std::int64_t{wraps} * g_board.period_ticks + g_board.step_start_cvr - cvr;
+  return ticks < 0 ? 0u : static_cast<std::uint32_t>(ticks);
+}
+
+void CloseStep() {
+  if (!g_board.step_open) return;
+  g_board.step_open = false;
+  const std::uint32_t ticks = StepTicksNow();
+  StepCost& c = g_board.cost;
+  if (c.samples == 0 || ticks < c.min_ticks) c.min_ticks = ticks;
+  if (c.samples == 0 || ticks > c.max_ticks) {
+    c.max_ticks = ticks;
+    c.max_cycle = g_board.machine.cycle();
+  }
+  c.total_ticks += ticks;
+  ++c.samples;
+}
+
+void LogSettings(const RunSettings& rs) {
+  mps2::ConsoleWriteLine(mps2::LineBuffer()
+                             .Text("run script: ")
+                             .Dec(rs.cycle_count)
+                             .Text(" cycles of ")
+                             .Dec(rs.period_us)
+                             .Text(" us, k ")
+                             .Dec(static_cast<std::uint32_t>(rs.k_um))
+                             .Text(" um, machine ")
+                             .Hex(rs.machine_id)
+                             .Text(" (embedded at ")
+                             .Hex(static_cast<std::uint32_t>(reinterpret_cast<std::uintptr_t>(__run_script_slot)))
+                             .Text(")")
+                             .c_str());
+}
+
+}  // namespace
+
+core::Status Init() {
+  Board& b = g_board;
+  if (b.initialised) return b.init_status;
+  b.initialised = true;
+  mps2::ConsoleInit();
+  mps2::ConsoleWriteLine("stickslip firmware on " STICKSLIP_BOARD_NAME ": boot");
+
+  // The plant's rate limits come from the image's kinematics, exactly as on
+  // the host (hal/host): any machine id, defaults if the image is invalid.
+  std::size_t image_bytes = 0;
+  const std::uint8_t* image = TableImage(image_bytes);
+  core::ImageFault fault = core::ImageFault::kNone;
+  core::ExcavatorParams params{};
+  if (core::ParseTablesImage(image, image_bytes, core::kAnyMachine, g_plant_view, fault) == core::Status::kOk &&
+      g_plant_view.has_kinematics) {
+    params = g_plant_view.kinematics;
+  }
+
+  std::size_t script_bytes = 0;
+  const std::uint8_t* script = ScriptSlot(script_bytes);
+  const char* error = nullptr;
+  b.script_ok = b.machine.Init(script, script_bytes, params, error);
+  b.init_status = core::Status::kOk;
+  b.period_us = 10000;
+  if (!b.script_ok) {
+    mps2::ConsoleWriteLine(mps2::LineBuffer().Text("RUN SCRIPT REJECTED: ").Text(error).c_str());
+    b.init_status = core::Status::kFailedPrecondition;
+  } else {
+    const RunSettings& rs = b.machine.script().settings();
+    LogSettings(rs);
+    const std::uint64_t ticks = std::uint64_t{rs.period_us} * (mps2::kCoreClockHz / 1000000u);
+    if (rs.period_us < kMinPeriodUs || ticks - 1 > mps2::systick::kMaxReload) {
+      mps2::ConsoleWriteLine("RUN SCRIPT REJECTED: period outside 100 us .. 671 ms (SysTick range)");
+      b.init_status = core::Status::kOutOfRange;
+    } else {
+      b.period_us = rs.period_us;
+    }
+  }
+  b.period_ticks = b.period_us * (mps2::kCoreClockHz / 1000000u);
+  return b.init_status;
+}
+
+const std::uint8_t* TableImage(std::size_t& size_bytes) {
+  size_bytes = reinterpret_cast<std::uintptr_t>(__table_image_slot_bytes);
+  return __table_image_slot;
+}
+
+std::uint32_t ExpectedMachineId() {
+  const std::uint32_t from_script = g_board.machine.script().settings().machine_id;
+  return from_script != 0 ? from_script : static_cast<std::uint32_t>(STICKSLIP_EXPECTED_MACHINE_ID);
+}
+
+void AdjustControllerConfig(core::ControllerConfig& config) {
+  // The same adjustments as the host HAL, so both run one configuration.
+  if (!g_board.script_ok) return;
+  const RunSettings& rs = g_board.machine.script().settings();
+  config.period_us = g_board.period_us;
+  if (rs.k_um > 0) config.k_um = rs.k_um;
+  if (config.max_sphere_step_um > config.k_um) config.max_sphere_step_um = config.k_um / 2;
+}
+
+bool ReadJoints(core::JointAngles& out) { return g_board.machine.ReadJoints(out); }
+
+bool ReadOperator(core::OperatorCommand& out) {
+  const bool ok = g_board.machine.ReadOperator(out);
+  // The controller loop steps the core right after this read.
+  g_board.step_start_boundaries = g_boundaries;
+  g_board.step_start_cvr = Reg(mps2::systick::kCvr);
+  g_board.step_open = g_board.timer_started;
+  return ok;
+}
+
+void WriteSetpoints(const core::JointAngles& setpoints) {
+  CloseStep();
+  if (g_board.cpu_fault != core::FaultCode::kNone) return;  // a latched CPU fault holds for good
+  g_board.machine.WriteSetpoints(setpoints);
+  ++g_board.setpoint_writes;
+}
+
+void CommandSafeState() {
+  CloseStep();
+  g_board.machine.CommandSafeState();
+  ++g_board.safe_state_holds;
+}
+
+std::uint64_t WaitForNextCycle() {
+  Board& b = g_board;
+  if (!b.timer_started) {
+    // The cycle grid starts with the first cycle, after the boot checks.
+    b.timer_started = true;
+    b.consumed_boundaries = 0;
+    g_boundaries = 0;
+    StartCycleTimer();
+    StartWatchdog();
+    return b.machine.AdvanceCycle();
+  }
+  // Sleep until a boundary. Interrupts are masked around the check so that a
+  // tick between the check and WFI still wakes the core (WFI wakes on a
+  // pending interrupt even with PRIMASK set).
+  for (;;) {
+    __asm__ volatile("cpsid i" ::: "memory");
+    const bool due = g_boundaries != b.consumed_boundaries;
+    if (!due) __asm__ volatile("wfi" ::: "memory");
+    __asm__ volatile("cpsie i" ::: "memory");
+    if (due) break;
+  }
+  const std::uint32_t now = g_boundaries;
+  const std::uint32_t elapsed = now - b.consumed_boundaries;
+  b.consumed_boundaries = now;
+  if (elapsed > 1) ++b.overruns;
+  std::uint64_t time_us = 0;
+  for (std::uint32_t i = 0; i < elapsed && i < kMaxCatchUpPeriods; ++i) time_us = b.machine.AdvanceCycle();
+  return time_us;
+}
+
+void KickWatchdog() {
+  if (g_board.timer_started) Reg(mps2::watchdog::kIntClr) = 1;
+}
+
+void SendTelemetry(const core::TelemetryRecord& record) {
+  std::uint8_t bytes[core::kTelemetryBytes];
+  char hex[2 * core::kTelemetryBytes + 1];
+  core::EncodeTelemetry(record, bytes);
+  core::TelemetryToHex(bytes, hex);
+  mps2::ConsoleWrite("TLM ");
+  mps2::ConsoleWriteLine(hex);
+  ++g_board.telemetry_lines;
+}
+
+void Log(const char* text) { mps2::ConsoleWriteLine(text); }
+
+bool KeepRunning() {
+  const bool more = g_board.cpu_fault == core::FaultCode::kNone && g_board.machine.KeepRunning();
+  if (!more && !g_board.summary_printed) {
+    StopWatchdog();
+    mps2::PrintRunSummary();
+  }
+  return more;
+}
+
+namespace mps2 {
+
+void PrintRunSummary() {
+  Board& b = g_board;
+  b.summary_printed = true;
+  ConsoleWriteLine(LineBuffer()
+                       .Text("RUN END cycles=")
+                       .Dec(b.telemetry_lines)
+                       .Text(" setpoint_writes=")
+                       .Dec(b.setpoint_writes)
+                       .Text(" safe_state_holds=")
+                       .Dec(b.safe_state_holds)
+                       .Text(" overruns=")
+                       .Dec(b.overruns)
+                       .c_str());
+  const StepCost& c = b.cost;
+  // One SysTick tick is one core clock (25 MHz): 40 ns, which under QEMU's
+  // -icount shift=0 (1 ns per instruction) is 40 instructions.
+  ConsoleWriteLine(LineBuffer()
+                       .Text("STEP COST ticks: samples=")
+                       .Dec(c.samples)
+                       .Text(" min=")
+                       .Dec(c.min_ticks)
+                       .Text(" max=")
+                       .Dec(c.max_ticks)
+                       .Text(" max_cycle=")
+                       .Dec(c.max_cycle)
+                       .Text(" mean=")
+                       .Dec(c.samples == 0 ? 0 : c.total_ticks / c.samples)
+                       .Text(" ns_per_tick=")
+                       .Dec(1000000000u / kCoreClockHz)
+                       .c_str());
+}
+
+core::FaultCode LatchCpuFault(core::FaultCode code, std::uint32_t exception_number, std::uint32_t faulting_pc) {
+  Board& b = g_board;
+  if (b.cpu_fault == core::FaultCode::kNone) b.cpu_fault = code;
+  b.machine.CommandSafeState();  // valves centred before anything else
+  ++b.safe_state_holds;
+  ConsoleInit();
+  ConsoleWriteLine(LineBuffer()
+                       .Text("FAULT ")
+                       .Text(core::FaultCodeName(code))
+                       .Text(": exception ")
+                       .Dec(exception_number)
+                       .Text(" pc ")
+                       .Hex(faulting_pc)
+                       .Text(" cfsr ")
+                       .Hex(Reg(scb::kCfsr))
+                       .Text(" hfsr ")
+                       .Hex(Reg(scb::kHfsr))
+                       .Text(" bfar ")
+                       .Hex(Reg(scb::kBfar))
+                       .c_str());
+  ConsoleWriteLine("FAULT: safe state commanded and latched; motion disabled");
+  return b.cpu_fault;
+}
+
+core::FaultCode LatchedCpuFault() { return g_board.cpu_fault; }
+
+}  // namespace mps2
+}  // namespace hal
+
+// The cycle timer's interrupt: count boundaries; the loop does the rest.
+extern "C" void SysTick_Handler() { hal::g_boundaries = hal::g_boundaries + 1; }

@@ -1,0 +1,200 @@
+#include "tools/sim/run_report.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <numeric>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "core/cycle/controller.hpp"
+#include "tools/common/atomic_file.hpp"
+#include "tools/sim/site_outputs.hpp"
+
+namespace tools::sim {
+namespace {
+
+std::string Fixed(double v, int digits) {
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(digits);
+  s << v;
+  return s.str();
+}
+
+}  // namespace
+
+bool RunReport::Passed() const {
+  if (!tables_valid) return false;
+  if (sticky_min_clearance_m < k_m - 1e-9) return false;
+  if (have_dig && dug_beyond_m3 > dug_beyond_tolerance_m3) return false;
+  return true;
+}
+
+RunReport ReportRun(const RunResult& result, const ReportOptions& options) {
+  const RunTrace& trace = result.trace;
+  RunReport r;
+  r.cycles = trace.samples.size();
+  r.tables_valid = result.tables_valid;
+  r.k_m = trace.k_m;
+  r.sticky_min_clearance_m = std::numeric_limits<double>::infinity();
+  std::vector<double> link_min(trace.link_names.size(), std::numeric_limits<double>::infinity());
+  std::uint64_t reads = 0;
+  std::size_t contact_cycles = 0;
+  for (const TraceSample& s : trace.samples) {
+    const core::TelemetryRecord& t = s.telemetry;
+    r.outcome_cycles[t.fault != core::FaultCode::kNone ? std::string("safe_state") : core::FilterOutcomeName(t.outcome)]++;
+    if (t.fault != core::FaultCode::kNone) continue;
+    for (std::size_t l = 0; l < link_min.size(); ++l) link_min[l] = std::min(link_min[l], t.link_clearance_um[l] * 1e-6);
+    r.max_voxel_reads = std::max(r.max_voxel_reads, t.voxel_reads);
+    reads += t.voxel_reads;
+    if (t.outcome == core::FilterOutcome::kSlid || t.contact_spheres > 0) ++contact_cycles;
+  }
+  for (std::size_t l = 0; l < link_min.size(); ++l) {
+    r.link_min_clearance_m[trace.link_names[l]] = link_min[l];
+    if (trace.link_modes[l] == core::LinkMode::kSticky) r.sticky_min_clearance_m = std::min(r.sticky_min_clearance_m, link_min[l]);
+  }
+  r.mean_voxel_reads = r.cycles ? static_cast<double>(reads) / static_cast<double>(r.cycles) : 0;
+  r.slippery_contact_s = static_cast<double>(contact_cycles) * trace.period_s;
+  if (!trace.link_spheres.empty()) {
+    core::ManipulatorModel model{};
+    model.link_count = static_cast<std::uint32_t>(trace.link_spheres.size());
+    for (std::size_t l = 0; l < trace.link_spheres.size(); ++l) {
+      model.links[l] = {trace.link_spheres[l].data(), static_cast<std::uint32_t>(trace.link_spheres[l].size()),
+                        trace.link_modes[l]};
+    }
+    r.voxel_read_bound = core::MaxVoxelReadsPerCycle(model);
+  }
+
+  if (!options.out_dir.empty()) std::filesystem::create_directories(options.out_dir);
+  if (!options.site_path.empty() && result.tables_valid) AddSiteOutputs(trace, options, r);
+  if (!options.out_dir.empty()) {
+    WriteCycleCsv(trace, options.out_dir + "/log.csv");
+    r.files.push_back(options.out_dir + "/log.csv");
+  }
+
+  std::ostringstream o;
+  o << "scenario " << trace.scenario_name << ": " << r.cycles << " cycles (" << Fixed(static_cast<double>(r.cycles) * trace.period_s, 2)
+    << " s at " << Fixed(trace.period_s * 1000, 1) << " ms), k = " << Fixed(r.k_m * 100, 1) << " cm\n";
+  if (!result.tables_valid) o << "  TABLES REFUSED: " << result.tables_error << " (safe state for the whole run)\n";
+  o << "  minimum clearance per link (conservative estimate):\n";
+  for (std::size_t l = 0; l < link_min.size(); ++l) {
+    o << "    " << trace.link_names[l] << " (" << (trace.link_modes[l] == core::LinkMode::kSlippery ? "slippery" : "sticky")
+      << "): " << (std::isfinite(link_min[l]) ? Fixed(link_min[l] * 100, 1) + " cm" : std::string("n/a")) << "\n";
+  }
+  o << "  sticky links >= k: " << (r.sticky_min_clearance_m >= r.k_m - 1e-9 ? "yes" : "NO") << "\n";
+  if (r.have_dig) {
+    o << "  true min clearance of sticky links (exact geometry): " << Fixed(r.sticky_min_true_clearance_m * 100, 1) << " cm\n";
+    o << "  dug beyond the stencil: " << Fixed(r.dug_beyond_m3 * 1000, 2) << " L (tolerance " << Fixed(r.dug_beyond_tolerance_m3 * 1000, 2)
+      << " L)\n";
+    o << "  target removed: " << Fixed(r.target_fraction * 100, 1) << " % of " << Fixed(r.target_m3, 2) << " m^3\n";
+    o << "  deepest teeth point into the stencil: " << Fixed(r.max_teeth_penetration_m * 100, 2) << " cm (<= 0 means never inside)\n";
+  }
+  o << "  slippery contact: " << Fixed(r.slippery_contact_s, 2) << " s\n  filter outcomes:";
+  for (const auto& [name, n] : r.outcome_cycles) o << " " << name << "=" << n;
+  o << "\n  filter work per cycle: mean " << Fixed(r.mean_voxel_reads, 0) << ", max " << r.max_voxel_reads
+    << " voxel reads (documented bound " << r.voxel_read_bound << ")\n";
+  for (const auto& f : r.files) o << "  wrote " << f << "\n";
+  r.text = o.str();
+
+  nlohmann::json j;
+  j["scenario"] = trace.scenario_name;
+  j["cycles"] = r.cycles;
+  j["period_s"] = trace.period_s;
+  j["k_m"] = r.k_m;
+  j["tables_valid"] = r.tables_valid;
+  j["tables_error"] = result.tables_error;
+  for (const auto& [name, v] : r.link_min_clearance_m) j["link_min_clearance_m"][name] = std::isfinite(v) ? v : -1.0;
+  j["sticky_min_clearance_m"] = std::isfinite(r.sticky_min_clearance_m) ? r.sticky_min_clearance_m : -1.0;
+  j["slippery_contact_s"] = r.slippery_contact_s;
+  j["outcome_cycles"] = r.outcome_cycles;
+  j["voxel_reads"] = {{"max", r.max_voxel_reads}, {"mean", r.mean_voxel_reads}, {"bound", r.voxel_read_bound}};
+  if (r.have_dig) {
+    j["dig"] = {{"beyond_stencil_m3", r.dug_beyond_m3},
+                {"beyond_tolerance_m3", r.dug_beyond_tolerance_m3},
+                {"target_m3", r.target_m3},
+                {"removed_target_m3", r.removed_target_m3},
+                {"target_fraction", r.target_fraction},
+                {"max_teeth_penetration_m", r.max_teeth_penetration_m},
+                {"sticky_min_true_clearance_m", r.sticky_min_true_clearance_m}};
+  }
+  j["passed"] = r.Passed();
+  r.json = j.dump(2) + "\n";
+  if (!options.out_dir.empty()) {
+    WriteFileAtomically(options.out_dir + "/summary.json", r.json);
+    r.files.push_back(options.out_dir + "/summary.json");
+  }
+  return r;
+}
+
+void SweepReport::Add(std::uint64_t seed, const RunReport& run) { runs_.emplace_back(seed, run); }
+
+bool SweepReport::AllPassed() const {
+  return !runs_.empty() && std::all_of(runs_.begin(), runs_.end(), [](const auto& r) { return r.second.Passed(); });
+}
+
+namespace {
+
+struct Spread {
+  double min = std::numeric_limits<double>::infinity(), max = -std::numeric_limits<double>::infinity(), sum = 0;
+  std::size_t n = 0;
+  void Add(double v) {
+    min = std::min(min, v);
+    max = std::max(max, v);
+    sum += v;
+    ++n;
+  }
+  double mean() const { return n ? sum / static_cast<double>(n) : 0; }
+};
+
+}  // namespace
+
+std::string SweepReport::Text(const Scenario& scenario) const {
+  Spread beyond, fraction, sticky, contact, teeth;
+  std::size_t passed = 0;
+  for (const auto& [seed, r] : runs_) {
+    beyond.Add(r.dug_beyond_m3 * 1000);
+    fraction.Add(r.target_fraction * 100);
+    sticky.Add(r.sticky_min_clearance_m * 100);
+    contact.Add(r.slippery_contact_s);
+    teeth.Add(r.max_teeth_penetration_m * 100);
+    passed += r.Passed() ? 1 : 0;
+  }
+  std::ostringstream o;
+  o << "# Sweep: " << scenario.name << "\n\n"
+    << runs_.size() << " runs with operator error ±" << Fixed(scenario.error.direction_deg, 0) << "° direction, ±"
+    << Fixed(scenario.error.magnitude * 100, 0) << "% magnitude (re-drawn every " << Fixed(scenario.error.hold_s, 2)
+    << " s). Passed: " << passed << "/" << runs_.size() << ".\n\n"
+    << "| quantity | min | mean | max |\n|---|---|---|---|\n";
+  auto row = [&](const char* name, const Spread& s, int d) {
+    o << "| " << name << " | " << Fixed(s.min, d) << " | " << Fixed(s.mean(), d) << " | " << Fixed(s.max, d) << " |\n";
+  };
+  row("dug beyond the stencil (L)", beyond, 2);
+  row("target removed (%)", fraction, 1);
+  row("sticky links' min clearance (cm)", sticky, 1);
+  row("deepest teeth point into the stencil (cm)", teeth, 2);
+  row("slippery contact (s)", contact, 2);
+  return o.str();
+}
+
+std::string SweepReport::Json(const Scenario& scenario) const {
+  nlohmann::json j;
+  j["scenario"] = scenario.name;
+  j["direction_deg"] = scenario.error.direction_deg;
+  j["magnitude"] = scenario.error.magnitude;
+  for (const auto& [seed, r] : runs_) {
+    j["runs"].push_back({{"seed", seed},
+                         {"passed", r.Passed()},
+                         {"beyond_stencil_m3", r.dug_beyond_m3},
+                         {"target_fraction", r.target_fraction},
+                         {"sticky_min_clearance_m", r.sticky_min_clearance_m},
+                         {"max_teeth_penetration_m", r.max_teeth_penetration_m},
+                         {"slippery_contact_s", r.slippery_contact_s}});
+  }
+  j["all_passed"] = AllPassed();
+  return j.dump(2) + "\n";
+}
+
+}  // namespace tools::sim

@@ -1,0 +1,151 @@
+#include "tools/sim/scenario.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "core/fixed/angle.hpp"
+#include "core/tables/image_format.hpp"
+#include "hal/common/run_script.hpp"
+#include "tools/common/json_reader.hpp"
+#include "tools/common/tool_error.hpp"
+#include "tools/common/vec3.hpp"
+
+namespace tools::sim {
+namespace {
+
+constexpr double kTurn = 4294967296.0;
+
+std::int32_t DegreesToBinary(double deg) {
+  double wrapped = std::remainder(deg, 360.0);
+  return static_cast<std::int32_t>(static_cast<std::int64_t>(std::llround(wrapped / 360.0 * kTurn)));
+}
+
+std::int16_t Axis(double v) {
+  return static_cast<std::int16_t>(std::lround(std::clamp(v, -1.0, 1.0) * core::kStickFull));
+}
+
+// Rodrigues rotation of v about a unit axis.
+Vec3 RotateAbout(const Vec3& v, const Vec3& axis, double angle) {
+  const double c = std::cos(angle), s = std::sin(angle);
+  return v * c + Cross(axis, v) * s + axis * (Dot(axis, v) * (1 - c));
+}
+
+}  // namespace
+
+Scenario LoadScenario(const std::string& path) {
+  const nlohmann::json doc = JsonReader::ParseFile(path);
+  const JsonReader r(doc, path, "");
+  r.RequireKeys({"name", "description", "period_ms", "k_m", "initial_joints_deg", "plant", "operator_error", "phases"});
+  Scenario s;
+  s.path = path;
+  s.name = r.String("name");
+  s.description = r.StringOr("description", "");
+  s.period_s = r.NumberOr("period_ms", 10, 1, 100) / 1000.0;
+  s.k_m = r.NumberOr("k_m", 0, 0, 2);
+  if (r.Has("initial_joints_deg")) {
+    const JsonReader j = r.Object("initial_joints_deg");
+    j.RequireKeys({"swing", "boom", "stick", "bucket"});
+    s.initial_joints_deg[0] = j.Number("swing", -180, 180);
+    s.initial_joints_deg[1] = j.Number("boom", -180, 180);
+    s.initial_joints_deg[2] = j.Number("stick", -180, 180);
+    s.initial_joints_deg[3] = j.Number("bucket", -180, 180);
+  }
+  if (r.Has("plant")) {
+    const JsonReader p = r.Object("plant");
+    p.RequireKeys({"lag_ms", "encoder_bits", "noise_deg", "noise_seed"});
+    s.plant.lag_s = p.NumberOr("lag_ms", 50, 0, 2000) / 1000.0;
+    s.plant.encoder_bits = static_cast<int>(p.IntegerOr("encoder_bits", 20, 8, 32));
+    s.plant.noise_deg = p.NumberOr("noise_deg", 0, 0, 5);
+    s.plant.noise_seed = static_cast<std::uint32_t>(p.IntegerOr("noise_seed", 1, 0, 0xFFFFFFFFll));
+  }
+  if (r.Has("operator_error")) {
+    const JsonReader e = r.Object("operator_error");
+    e.RequireKeys({"direction_deg", "magnitude", "hold_ms", "seed"});
+    s.error.direction_deg = e.NumberOr("direction_deg", 0, 0, 90);
+    s.error.magnitude = e.NumberOr("magnitude", 0, 0, 1);
+    s.error.hold_s = e.NumberOr("hold_ms", 500, 10, 60000) / 1000.0;
+    s.error.seed = static_cast<std::uint64_t>(e.IntegerOr("seed", 1, 0, std::numeric_limits<std::int64_t>::max()));
+  }
+  const JsonReader phases = r.Array("phases");
+  if (phases.Size() == 0) phases.Fail("expected at least one phase, found none");
+  for (std::size_t i = 0; i < phases.Size(); ++i) {
+    const JsonReader ph = phases.At(i);
+    ph.RequireKeys({"name", "duration_s", "reach", "swing", "lift", "curl", "acknowledge", "link_lost"});
+    Phase p;
+    p.name = ph.String("name");
+    p.duration_s = ph.Number("duration_s", 0.01, 3600);
+    p.reach = ph.NumberOr("reach", 0, -1, 1);
+    p.swing = ph.NumberOr("swing", 0, -1, 1);
+    p.lift = ph.NumberOr("lift", 0, -1, 1);
+    p.curl = ph.NumberOr("curl", 0, -1, 1);
+    p.acknowledge = ph.BoolOr("acknowledge", false);
+    p.link_lost = ph.BoolOr("link_lost", false);
+    s.phases.push_back(p);
+  }
+  return s;
+}
+
+CompiledScript CompileRunScript(const Scenario& s, std::uint32_t machine_id, std::int32_t k_um,
+                                std::uint64_t seed_override) {
+  using core::image::WriteI32;
+  using core::image::WriteU16;
+  using core::image::WriteU32;
+  CompiledScript out;
+  std::uint64_t cycles = 0;
+  for (const Phase& p : s.phases) {
+    PhaseInfo info{p.name, static_cast<std::size_t>(cycles),
+                   static_cast<std::size_t>(std::llround(p.duration_s / s.period_s))};
+    if (info.cycle_count == 0) info.cycle_count = 1;
+    cycles += info.cycle_count;
+    out.phases.push_back(info);
+  }
+  if (cycles > 10'000'000) throw ToolError(s.path, "phases", "scenario longer than 10^7 cycles");
+  out.cycle_count = static_cast<std::uint32_t>(cycles);
+  out.bytes.assign(hal::kRunScriptHeaderBytes + cycles * hal::kRunScriptCommandBytes, 0);
+  std::uint8_t* h = out.bytes.data();
+  WriteU32(h + 0, hal::kRunScriptMagic);
+  WriteU16(h + 4, hal::kRunScriptVersion);
+  WriteU32(h + 8, out.cycle_count);
+  WriteU32(h + 12, static_cast<std::uint32_t>(std::llround(s.period_s * 1e6)));
+  for (int j = 0; j < 4; ++j) WriteI32(h + 16 + 4 * j, DegreesToBinary(s.initial_joints_deg[j]));
+  WriteU32(h + 32, static_cast<std::uint32_t>(std::llround(s.plant.lag_s * 1e6)));
+  WriteI32(h + 36, s.plant.encoder_bits >= 32 ? 1 : static_cast<std::int32_t>(1u << (32 - s.plant.encoder_bits)));
+  WriteI32(h + 40, static_cast<std::int32_t>(std::llround(s.plant.noise_deg / 360.0 * kTurn)));
+  WriteU32(h + 44, s.plant.noise_seed);
+  WriteI32(h + 48, k_um);
+  WriteU32(h + 52, machine_id);
+
+  // The operator's error: a fresh direction and magnitude error every hold_s.
+  std::mt19937_64 rng(seed_override != 0 ? seed_override : s.error.seed);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  const auto hold_cycles = static_cast<std::uint64_t>(std::max(1.0, std::round(s.error.hold_s / s.period_s)));
+  Vec3 axis{0, 0, 1};
+  double angle = 0, gain = 1;
+  std::uint8_t* c = h + hal::kRunScriptHeaderBytes;
+  std::uint64_t cycle = 0;
+  for (const PhaseInfo& info : out.phases) {
+    const Phase& p = s.phases[static_cast<std::size_t>(&info - out.phases.data())];
+    for (std::size_t i = 0; i < info.cycle_count; ++i, ++cycle, c += hal::kRunScriptCommandBytes) {
+      if (cycle % hold_cycles == 0 && (s.error.direction_deg > 0 || s.error.magnitude > 0)) {
+        // Uniform random axis by rejection; uniform angle and gain.
+        do {
+          axis = {unit(rng), unit(rng), unit(rng)};
+        } while (Norm(axis) > 1.0 || Norm(axis) < 1e-3);
+        axis = Normalized(axis);
+        angle = unit(rng) * s.error.direction_deg * std::numbers::pi / 180.0;
+        gain = 1.0 + unit(rng) * s.error.magnitude;
+      }
+      // The error acts on the translation components (reach, swing, lift).
+      Vec3 v = RotateAbout({p.reach, p.swing, p.lift}, axis, angle) * gain;
+      WriteU16(c + 0, static_cast<std::uint16_t>(Axis(v.x)));
+      WriteU16(c + 2, static_cast<std::uint16_t>(Axis(v.y)));
+      WriteU16(c + 4, static_cast<std::uint16_t>(Axis(v.z)));
+      WriteU16(c + 6, static_cast<std::uint16_t>(Axis(p.curl * gain)));
+      c[8] = static_cast<std::uint8_t>((p.acknowledge ? 1 : 0) | (p.link_lost ? 2 : 0));
+    }
+  }
+  return out;
+}
+
+}  // namespace tools::sim

@@ -1,0 +1,67 @@
+// Scenario files (JSON, docs/simulation.md): the operator's strategy as
+// timed phases of motion components (method §4), the simulated plant, and
+// the operator's random error. Compiled into a hal::RunScript, the binary
+// form that both the host HAL and the boards replay.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "tools/sim/run_trace.hpp"
+
+namespace tools::sim {
+
+struct Phase {
+  std::string name;
+  double duration_s = 0;
+  // Joystick deflection per axis in [-1, 1]: reach out +, swing left +,
+  // lift up +, curl in +.
+  double reach = 0, swing = 0, lift = 0, curl = 0;
+  bool acknowledge = false;  // hold the fault-acknowledge button
+  bool link_lost = false;    // simulate a lost operator link
+};
+
+// The operator's imprecision, re-drawn every hold_s: the command's direction
+// is turned by up to direction_deg about a random axis, and its magnitude
+// scaled by a factor in [1 - magnitude, 1 + magnitude].
+struct OperatorError {
+  double direction_deg = 0;
+  double magnitude = 0;
+  double hold_s = 0.5;
+  std::uint64_t seed = 1;
+};
+
+struct PlantSettings {
+  double lag_s = 0.05;        // first-order hydraulic lag
+  int encoder_bits = 20;      // encoder resolution: 2^bits steps per turn
+  double noise_deg = 0;       // ± uniform sensor noise
+  std::uint32_t noise_seed = 1;
+};
+
+struct Scenario {
+  std::string name;
+  std::string path;
+  std::string description;
+  double period_s = 0.01;
+  double k_m = 0;  // 0: the table image's suggestion, else the controller default
+  double initial_joints_deg[4] = {0, 20, -100, -60};  // swing, boom, stick, bucket
+  PlantSettings plant;
+  OperatorError error;
+  std::vector<Phase> phases;
+};
+
+// Throws ToolError with file and key for bad input.
+Scenario LoadScenario(const std::string& path);
+
+struct CompiledScript {
+  std::vector<std::uint8_t> bytes;
+  std::vector<PhaseInfo> phases;
+  std::uint32_t cycle_count = 0;
+};
+
+// seed_override > 0 replaces the scenario's error seed (for sweeps).
+CompiledScript CompileRunScript(const Scenario& scenario, std::uint32_t machine_id, std::int32_t k_um,
+                                std::uint64_t seed_override = 0);
+
+}  // namespace tools::sim

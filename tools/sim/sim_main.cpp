@@ -1,0 +1,184 @@
+// stickslip-sim: runs the controller's firmware loop against the simulated
+// excavator for a scenario, and reports what it dug.
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+#include "tools/common/atomic_file.hpp"
+#include "tools/common/cli_args.hpp"
+#include "tools/common/json_reader.hpp"
+#include "tools/common/tool_error.hpp"
+#include "tools/sim/run_report.hpp"
+#include "tools/sim/runner.hpp"
+#include "tools/sim/scenario.hpp"
+#include "tools/tables/image_writer.hpp"
+
+namespace {
+
+constexpr const char* kUsage = R"(stickslip-sim: run the Stickslip controller against a simulated excavator
+
+usage:
+  stickslip-sim run --tables T.img --scenario S.json (--machine M.json | --machine-id HEX)
+                    [--site SITE.json] [--out DIR] [--seed N] [--k METRES] [--tlm FILE] [--quiet]
+      Runs the firmware's main loop for the scenario. Writes DIR/log.csv (one row per cycle),
+      DIR/summary.json and, with --site, the soil model, metrics and SVG pictures.
+      --tlm writes the per-cycle telemetry as "TLM <hex>" lines, as the firmware prints them.
+  stickslip-sim compile --scenario S.json (--machine M.json | --machine-id HEX) -o RUN.bin [--seed N] [--k METRES]
+      Compiles the scenario (phases and seeded operator error) into the binary run script that the
+      boards embed.
+  stickslip-sim sweep --tables T.img --scenario S.json --machine M.json --site SITE.json --seeds N
+                      [--first-seed S] [--direction-deg D] [--magnitude M] [--out DIR] [--check]
+      Runs the scenario N times with random operator error (default ±30° direction, ±50% magnitude)
+      and reports the spread. --check exits 1 if any run dug beyond the stencil or a sticky link
+      came closer than k.
+
+exit codes: 0 success; 1 a --check failed; 2 bad input; 3 the tables were refused (the machine stayed
+in the safe state).
+)";
+
+std::uint32_t MachineId(const tools::CliArgs& args) {
+  if (args.Has("--machine-id")) {
+    const std::string v = args.Value("--machine-id");
+    std::size_t used = 0;
+    unsigned long id = 0;
+    try {
+      id = std::stoul(v, &used, 16);
+    } catch (...) {
+      used = 0;
+    }
+    if (used != v.size() || id == 0 || id > 0xFFFFFFFFul) {
+      throw tools::ToolError("command line", "--machine-id", "expected a non-zero 32-bit hex id, found \"" + v + "\"");
+    }
+    return static_cast<std::uint32_t>(id);
+  }
+  if (!args.Has("--machine")) {
+    throw tools::ToolError("command line", "--machine", "give the machine description (--machine M.json) or --machine-id");
+  }
+  // The identity the table tools stamp into images: FNV-1a of the canonical JSON.
+  return tools::Fnv1a32(tools::JsonReader::ParseFile(args.Value("--machine")).dump());
+}
+
+std::int32_t KUm(const tools::CliArgs& args) {
+  return static_cast<std::int32_t>(std::llround(args.Number("--k", 0, 0, 2) * 1e6));
+}
+
+std::uint64_t Seed(const tools::CliArgs& args) {
+  return static_cast<std::uint64_t>(args.Number("--seed", 0, 0, 9.0e15));
+}
+
+int Compile(const tools::CliArgs& args) {
+  const tools::sim::Scenario scenario = tools::sim::LoadScenario(args.Value("--scenario"));
+  const auto script = tools::sim::CompileRunScript(scenario, MachineId(args), KUm(args), Seed(args));
+  tools::WriteFileAtomically(args.Value("-o"), script.bytes.data(), script.bytes.size());
+  std::cout << "run script: " << script.cycle_count << " cycles, " << script.bytes.size() << " bytes -> "
+            << args.Value("-o") << "\n";
+  return 0;
+}
+
+tools::sim::RunInputs Inputs(const tools::CliArgs& args, const tools::sim::Scenario& scenario, std::uint64_t seed) {
+  tools::sim::RunInputs in;
+  in.image = tools::ReadBinaryFile(args.Value("--tables"));
+  const std::uint32_t machine_id = MachineId(args);
+  in.script = tools::sim::CompileRunScript(scenario, machine_id, KUm(args), seed);
+  in.scenario_name = scenario.name;
+  in.period_s = scenario.period_s;
+  in.expected_machine_id = machine_id;
+  return in;
+}
+
+int Run(const tools::CliArgs& args) {
+  const tools::sim::Scenario scenario = tools::sim::LoadScenario(args.Value("--scenario"));
+  tools::sim::RunInputs in = Inputs(args, scenario, Seed(args));
+  in.collect_tlm = args.Has("--tlm");
+  const tools::sim::RunResult result = tools::sim::RunSimulation(in);
+  if (args.Has("--tlm")) {
+    std::string text;
+    for (const auto& l : result.tlm_lines) text += l + "\n";
+    tools::WriteFileAtomically(args.Value("--tlm"), text);
+  }
+  const std::string out_dir = args.ValueOr("--out", "");
+  tools::sim::ReportOptions options;
+  options.out_dir = out_dir;
+  options.site_path = args.ValueOr("--site", "");
+  options.quiet = args.Flag("--quiet");
+  const tools::sim::RunReport report = tools::sim::ReportRun(result, options);
+  if (!options.quiet) std::cout << report.text;
+  if (!result.tables_valid) {
+    std::cerr << "stickslip-sim: tables refused: " << result.tables_error
+              << "; the machine stayed in the safe state for the whole run\n";
+    return 3;
+  }
+  return 0;
+}
+
+int Sweep(const tools::CliArgs& args) {
+  tools::sim::Scenario scenario = tools::sim::LoadScenario(args.Value("--scenario"));
+  scenario.error.direction_deg = args.Number("--direction-deg", 30, 0, 90);
+  scenario.error.magnitude = args.Number("--magnitude", 0.5, 0, 1);
+  const int seeds = static_cast<int>(args.Number("--seeds", 20, 1, 100000));
+  const auto first = static_cast<std::uint64_t>(args.Number("--first-seed", 1, 1, 9.0e15));
+  tools::sim::SweepReport sweep;
+  for (int i = 0; i < seeds; ++i) {
+    const std::uint64_t seed = first + static_cast<std::uint64_t>(i);
+    const tools::sim::RunResult result = tools::sim::RunSimulation(Inputs(args, scenario, seed));
+    if (!result.tables_valid) {
+      std::cerr << "stickslip-sim: tables refused: " << result.tables_error << "\n";
+      return 3;
+    }
+    tools::sim::ReportOptions options;
+    options.site_path = args.Value("--site");
+    options.quiet = true;
+    options.pictures = false;
+    sweep.Add(seed, tools::sim::ReportRun(result, options));
+    std::cerr << "\rseed " << (i + 1) << "/" << seeds << std::flush;
+  }
+  std::cerr << "\n";
+  const std::string text = sweep.Text(scenario);
+  std::cout << text;
+  if (args.Has("--out")) {
+    std::filesystem::create_directories(args.Value("--out"));
+    tools::WriteFileAtomically(args.Value("--out") + "/sweep.md", text);
+    tools::WriteFileAtomically(args.Value("--out") + "/sweep.json", sweep.Json(scenario));
+  }
+  return args.Flag("--check") && !sweep.AllPassed() ? 1 : 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    const std::string cmd = argc > 1 ? argv[1] : "";
+    if (cmd.empty() || cmd == "--help" || cmd == "-h" || cmd == "help") {
+      std::cout << kUsage;
+      return cmd.empty() ? 2 : 0;
+    }
+    for (int i = 2; i < argc; ++i) {
+      if (std::string(argv[i]) == "--help") {
+        std::cout << kUsage;
+        return 0;
+      }
+    }
+    if (cmd == "run") {
+      return Run(tools::CliArgs(argc, argv, 2, {"--tables", "--scenario", "--machine", "--machine-id", "--site", "--out", "--seed", "--k", "--tlm"}, {"--quiet"}));
+    }
+    if (cmd == "compile") {
+      return Compile(tools::CliArgs(argc, argv, 2, {"--scenario", "--machine", "--machine-id", "-o", "--seed", "--k"}, {}));
+    }
+    if (cmd == "sweep") {
+      return Sweep(tools::CliArgs(argc, argv, 2,
+                                  {"--tables", "--scenario", "--machine", "--machine-id", "--site", "--seeds", "--first-seed",
+                                   "--direction-deg", "--magnitude", "--out", "--k"},
+                                  {"--check"}));
+    }
+    throw tools::ToolError("command line", cmd, "unknown command; expected run, compile or sweep (see --help)");
+  } catch (const tools::ToolError& e) {
+    std::cerr << "stickslip-sim: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "stickslip-sim: error: " << e.what() << "\n";
+    return 2;
+  }
+}
