@@ -12,8 +12,10 @@ Result<VoxelMapView> VoxelMapView::Create(const VoxelGridGeometry& geometry, con
   if (geometry.code_step_um < kMinCodeStepUm || geometry.code_step_um > kMaxCodeStepUm) {
     return Status::kInvalidArgument;
   }
-  const std::size_t expected = std::size_t{geometry.nx} * geometry.ny * geometry.nz;
-  if (code_count != expected) return Status::kOutOfRange;
+  // In 64 bits: on a 32-bit target nx * ny * nz can exceed size_t and wrap
+  // to a small count, which would then pass and let CodeAt read past codes.
+  const std::uint64_t expected = std::uint64_t{geometry.nx} * geometry.ny * geometry.nz;
+  if (std::uint64_t{code_count} != expected) return Status::kOutOfRange;
   const std::int64_t corners[3][2] = {
       {geometry.origin_um.x, std::int64_t{geometry.origin_um.x} + std::int64_t{geometry.nx} * geometry.voxel_um},
       {geometry.origin_um.y, std::int64_t{geometry.origin_um.y} + std::int64_t{geometry.ny} * geometry.voxel_um},
