@@ -5,3 +5,5 @@ stickslip_add_gtest(core_smoke_test SOURCES smoke_test.cpp LIBS stickslip_core)
 stickslip_add_gtest(core_fixed_test
   SOURCES fixed/fixed_math_test.cpp fixed/angle_test.cpp fixed/rotation_test.cpp
   LIBS stickslip_core)
+
+stickslip_add_gtest(core_map_test SOURCES map/voxel_map_test.cpp LIBS stickslip_core)
