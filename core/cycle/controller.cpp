@@ -30,6 +30,8 @@ bool JointsPlausible(const ExcavatorParams& p, const JointAngles& q) {
   return true;
 }
 
+std::int32_t MulQ30(std::int32_t a_um, std::int32_t q30) { return fx::MulShiftRound(a_um, q30, kQ30Bits); }
+
 std::int32_t MaxSphereNormUm(const LinkModel& link) {
   std::int32_t m = 0;
   for (std::uint32_t s = 0; s < link.sphere_count; ++s) {
@@ -46,6 +48,7 @@ struct MotionContext {
   JointAngles reference;
   Vec3Um teeth_um;
   BinaryAngle attitude;
+  BinaryAngle heading;
   BinaryAngle curl_step;
   // Results of the most recent call: the filter's accepted candidate is
   // always its last call.
@@ -53,8 +56,21 @@ struct MotionContext {
   bool last_clipped;
 
   bool operator()(const Vec3Um& translation_um, bool with_rotation, PoseUm* out) {
-    const BinaryAngle att = with_rotation ? AddWrap(attitude, curl_step) : attitude;
-    const IkResult ik = InverseKinematics(*params, Add(teeth_um, translation_um), att, reference);
+    BinaryAngle att = attitude;
+    Vec3Um target = Add(teeth_um, translation_um);
+    if (with_rotation && curl_step.raw != 0) {
+      // Curl turns the bucket about its pin: the teeth swing on a circle of
+      // radius L3 in the arm plane while the pin stays.
+      att = AddWrap(attitude, curl_step);
+      const SinCosQ30 now = SinCos(attitude);
+      const SinCosQ30 next = SinCos(att);
+      const std::int32_t l3 = params->bucket_length_um;
+      const Vec3Um swing_of_teeth = CylindricalToCartesian(
+          heading, fx::SubSat(MulQ30(l3, next.cos_q30), MulQ30(l3, now.cos_q30)), 0,
+          fx::SubSat(MulQ30(l3, next.sin_q30), MulQ30(l3, now.sin_q30)));
+      target = Add(target, swing_of_teeth);
+    }
+    const IkResult ik = InverseKinematics(*params, target, att, reference);
     if (ik.status == IkStatus::kUnreachable) return false;
     JointAngles q = ik.q;
     bool clipped = ik.status == IkStatus::kClipped;
@@ -272,7 +288,7 @@ void Step(const TablesView& tables, const ControllerConfig& config, ControllerSt
 
   FilterResult f{};
   bool clipped = false;
-  MotionContext motion{&p, &config, &state, reference, fk.teeth_um, fk.attitude, curl, reference, false};
+  MotionContext motion{&p, &config, &state, reference, fk.teeth_um, fk.attitude, fk.arm_heading, curl, reference, false};
   if (IsZero(command) && curl.raw == 0) {
     // At rest the setpoint stays exactly where it is: no IK round trip, no drift.
     WorkCounter work;

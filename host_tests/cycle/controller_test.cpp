@@ -1,0 +1,229 @@
+// The controller step on its own: faults, the latched safe state and its
+// acknowledgement, the no-tunnelling bound, joint limits, work bound.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "core/cycle/controller.hpp"
+#include "core/kinematics/excavator_kinematics.hpp"
+#include "test_tables.hpp"
+
+namespace {
+
+constexpr double kTurn = 4294967296.0;
+
+core::BinaryAngle Deg(double d) { return core::AngleFromMillidegrees(static_cast<std::int32_t>(std::lround(d * 1000))); }
+
+const test_support::TestTables& FreeTables() {
+  // Nothing nearby: the only obstacle is far below the map's floor region.
+  static const auto t = test_support::MakeTables(
+      test_support::TestContents({}, [](double, double, double z) { return z + 4.9; }));
+  return t;
+}
+
+const test_support::TestTables& CornerTables() {
+  static const auto t =
+      test_support::MakeTables(test_support::TestContents({}, test_support::CornerStencil(8.0, -1.8, 4.0)));
+  return t;
+}
+
+core::JointAngles Start() {
+  core::JointAngles q{};
+  q.q[0] = Deg(0);
+  q.q[1] = Deg(20);
+  q.q[2] = Deg(-100);
+  q.q[3] = Deg(-10);  // teeth pointing down, as an operator digs a corner
+  return q;
+}
+
+struct Harness {
+  const test_support::TestTables& tables;
+  core::ControllerConfig config = core::DefaultControllerConfig();
+  core::ControllerState state{};
+  core::JointAngles joints = Start();
+  std::uint64_t time_us = 0;
+
+  explicit Harness(const test_support::TestTables& t) : tables(t) {
+    EXPECT_EQ(core::InitController(tables.view, config, state), core::Status::kOk);
+  }
+
+  // One cycle with an ideal plant: the joints reach the setpoint.
+  core::CycleOutput Cycle(const core::OperatorCommand& cmd, bool joints_valid = true, bool cmd_valid = true) {
+    core::CycleInput in{joints, joints_valid, cmd, cmd_valid, time_us};
+    core::CycleOutput out{};
+    core::Step(tables.view, config, state, in, out);
+    if (out.motion_enabled) joints = out.setpoint;
+    time_us += config.period_us;
+    return out;
+  }
+};
+
+core::OperatorCommand Cmd(int reach, int swing, int lift, int curl, bool ack = false) {
+  return {static_cast<std::int16_t>(reach), static_cast<std::int16_t>(swing), static_cast<std::int16_t>(lift),
+          static_cast<std::int16_t>(curl), ack};
+}
+
+TEST(Controller, FreeCommandMovesTheTeethByTheCommandedAmount) {
+  Harness h(FreeTables());
+  const auto before = core::ForwardKinematics(h.tables.view.kinematics, h.joints);
+  const auto out = h.Cycle(Cmd(1000, 0, 0, 0));
+  ASSERT_EQ(out.telemetry.outcome, core::FilterOutcome::kFree);
+  const auto after = core::ForwardKinematics(h.tables.view.kinematics, h.joints);
+  // Full reach at 0.5 m/s for 10 ms: 5 mm outwards, along +x at swing 0.
+  EXPECT_NEAR(after.teeth_um.x - before.teeth_um.x, 5000, 40);
+  EXPECT_NEAR(after.teeth_um.z - before.teeth_um.z, 0, 40);
+  EXPECT_EQ(out.telemetry.commanded_um, out.telemetry.filtered_um);
+}
+
+TEST(Controller, NeutralJoystickHoldsTheSetpointExactly) {
+  Harness h(FreeTables());
+  const core::JointAngles start = h.joints;
+  for (int i = 0; i < 100; ++i) h.Cycle(Cmd(0, 0, 0, 0));
+  EXPECT_EQ(h.joints, start);  // no IK round-trip drift at rest
+}
+
+TEST(Controller, SafeStateLatchesUntilAcknowledgedAtNeutral) {
+  Harness h(FreeTables());
+  // A sensor fault latches the safe state.
+  auto out = h.Cycle(Cmd(500, 0, 0, 0), /*joints_valid=*/false);
+  EXPECT_FALSE(out.motion_enabled);
+  EXPECT_EQ(out.telemetry.fault, core::FaultCode::kSensorFault);
+  // It stays latched when the sensor recovers...
+  out = h.Cycle(Cmd(500, 0, 0, 0));
+  EXPECT_FALSE(out.motion_enabled);
+  EXPECT_EQ(out.status, core::CycleStatus::kSafeState);
+  // ...and acknowledging while the stick is deflected does not clear it.
+  out = h.Cycle(Cmd(500, 0, 0, 0, true));
+  EXPECT_FALSE(out.motion_enabled);
+  EXPECT_EQ(out.status, core::CycleStatus::kAwaitingNeutral);
+  out = h.Cycle(Cmd(500, 0, 0, 0));
+  EXPECT_FALSE(out.motion_enabled);
+  // Acknowledge at neutral clears it; motion resumes on the next cycle.
+  out = h.Cycle(Cmd(0, 0, 0, 0, true));
+  EXPECT_EQ(out.telemetry.fault, core::FaultCode::kNone);
+  out = h.Cycle(Cmd(500, 0, 0, 0));
+  EXPECT_TRUE(out.motion_enabled);
+  EXPECT_EQ(out.telemetry.outcome, core::FilterOutcome::kFree);
+}
+
+TEST(Controller, OperatorLinkLossAndOutOfRangeCommandsLatchOperatorFault) {
+  Harness h(FreeTables());
+  auto out = h.Cycle(Cmd(0, 0, 0, 0), true, /*cmd_valid=*/false);
+  EXPECT_EQ(out.telemetry.fault, core::FaultCode::kOperatorFault);
+  Harness g(FreeTables());
+  out = g.Cycle(Cmd(1001, 0, 0, 0));
+  EXPECT_EQ(out.telemetry.fault, core::FaultCode::kOperatorFault);
+  EXPECT_FALSE(out.motion_enabled);
+}
+
+TEST(Controller, ImplausibleJointsLatchSensorFault) {
+  Harness h(FreeTables());
+  h.joints.q[core::kBoom] = Deg(120);  // far outside the boom's limits
+  const auto out = h.Cycle(Cmd(0, 0, 0, 0));
+  EXPECT_EQ(out.telemetry.fault, core::FaultCode::kSensorFault);
+}
+
+TEST(Controller, InvalidTablesLatchAForeverSafeState) {
+  test_support::TestTables broken = FreeTables();
+  broken.view.has_kinematics = false;
+  core::ControllerState state{};
+  EXPECT_NE(core::InitController(broken.view, core::DefaultControllerConfig(), state), core::Status::kOk);
+  EXPECT_EQ(state.latched_fault, core::FaultCode::kTablesInvalid);
+  core::CycleOutput out{};
+  for (int i = 0; i < 3; ++i) {
+    core::Step(broken.view, core::DefaultControllerConfig(), state, {Start(), true, Cmd(0, 0, 0, 0, true), true, 0}, out);
+    EXPECT_FALSE(out.motion_enabled);
+    EXPECT_EQ(out.telemetry.fault, core::FaultCode::kTablesInvalid);  // acknowledging cannot clear it
+  }
+}
+
+TEST(Controller, StickyLinkStopsBeforeK) {
+  Harness h(CornerTables());
+  // Make the bucket sticky: approaching the wall then stops instead of sliding.
+  h.config.link_mode[core::kLinkBucket] = core::LinkMode::kSticky;
+  ASSERT_EQ(core::InitController(h.tables.view, h.config, h.state), core::Status::kOk);
+  core::FilterOutcome last{};
+  for (int i = 0; i < 1500; ++i) last = h.Cycle(Cmd(700, 0, -700, 0)).telemetry.outcome;
+  EXPECT_EQ(last, core::FilterOutcome::kStuck);
+  EXPECT_GE(h.Cycle(Cmd(700, 0, -700, 0)).telemetry.manipulator_clearance_um, h.config.k_um);
+}
+
+TEST(Controller, SlipperyBucketRemovesCurlInContactAndHoldsAttitude) {
+  Harness h(CornerTables());
+  // Reach out at constant height until the bucket slides on the wall alone.
+  for (int i = 0; i < 1000; ++i) h.Cycle(Cmd(700, 0, 0, 0));
+  // One curl direction turns the teeth into the stencil: in contact the
+  // filter then passes only the translation, so the attitude is held.
+  int slid_with_curl = 0;
+  for (int curl : {1000, -1000}) {
+    Harness probe = h;
+    const auto before = core::ForwardKinematics(probe.tables.view.kinematics, probe.joints);
+    const auto out = probe.Cycle(Cmd(700, 0, -500, curl));
+    const auto after = core::ForwardKinematics(probe.tables.view.kinematics, probe.joints);
+    if (out.telemetry.outcome == core::FilterOutcome::kSlid) {
+      ++slid_with_curl;
+      EXPECT_EQ(after.attitude.raw, before.attitude.raw) << "curl " << curl;
+    } else {
+      // Free: the curl passed with the rest of the command.
+      EXPECT_EQ(out.telemetry.outcome, core::FilterOutcome::kFree) << "curl " << curl;
+      EXPECT_NE(after.attitude.raw, before.attitude.raw) << "curl " << curl;
+    }
+  }
+  EXPECT_GE(slid_with_curl, 1);
+}
+
+TEST(Controller, NoSphereMovesMoreThanTheStepBoundInOneCycle) {
+  Harness h(FreeTables());
+  std::mt19937_64 rng(21);
+  std::uniform_int_distribution<int> axis(-1000, 1000);
+  const auto& view = h.tables.view;
+  for (int i = 0; i < 3000; ++i) {
+    const core::JointAngles before = h.joints;
+    const auto poses_before = core::ForwardKinematics(view.kinematics, before);
+    h.Cycle(Cmd(axis(rng), axis(rng), axis(rng), axis(rng)));
+    const auto poses_after = core::ForwardKinematics(view.kinematics, h.joints);
+    const std::int64_t bound = core::SphereStepBoundUm(h.state, before, h.joints);
+    ASSERT_LE(bound, h.config.max_sphere_step_um);
+    for (std::uint32_t l = 0; l < view.model.link_count; ++l) {
+      for (std::uint32_t s = 0; s < view.model.links[l].sphere_count; ++s) {
+        const auto& c = view.model.links[l].spheres[s].centre_um;
+        const core::Vec3Um moved = core::Sub(core::Apply(poses_after.link[l], c), core::Apply(poses_before.link[l], c));
+        // The bound really bounds the motion (plus FK rounding).
+        ASSERT_LE(static_cast<std::int64_t>(core::NormCeilUm(moved)), bound + 10) << "cycle " << i << " link " << l;
+      }
+    }
+  }
+}
+
+TEST(Controller, StepBoundRefusesATunnellingStep) {
+  Harness h(FreeTables());
+  core::JointAngles jump = h.joints;
+  jump.q[core::kSwing] = core::AddWrap(jump.q[core::kSwing], Deg(2));  // ~0.3 m at the bucket
+  EXPECT_GT(core::SphereStepBoundUm(h.state, h.joints, jump), h.config.max_sphere_step_um);
+}
+
+TEST(Controller, JointLimitIsReportedInStatus) {
+  Harness h(FreeTables());
+  // Curl the bucket in until the bucket joint reaches its limit.
+  bool limited = false;
+  for (int i = 0; i < 2000 && !limited; ++i) limited = h.Cycle(Cmd(0, 0, 0, 1000)).status == core::CycleStatus::kJointLimited;
+  EXPECT_TRUE(limited);
+  EXPECT_LE(h.joints.q[core::kBucket].raw, h.tables.view.kinematics.joint_max[core::kBucket].raw);
+}
+
+TEST(Controller, VoxelReadsStayWithinTheDocumentedBound) {
+  Harness h(CornerTables());
+  const std::uint32_t bound = core::MaxVoxelReadsPerCycle(h.state.model);
+  std::uint32_t worst = 0;
+  std::mt19937_64 rng(22);
+  std::uniform_int_distribution<int> axis(-1000, 1000);
+  for (int i = 0; i < 3000; ++i) {
+    const auto out = h.Cycle(i < 1500 ? Cmd(700, 0, -700, 0) : Cmd(axis(rng), axis(rng), axis(rng), 0));
+    worst = std::max(worst, out.telemetry.voxel_reads);
+    ASSERT_LE(out.telemetry.voxel_reads, bound);
+  }
+  EXPECT_GT(worst, 2 * h.state.model.TotalSpheres());  // contact cycles do more than the nominal 2N
+}
+
+}  // namespace
