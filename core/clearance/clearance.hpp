@@ -18,6 +18,7 @@
 
 #include <cstdint>
 
+#include "core/fixed/fixed_math.hpp"
 #include "core/fixed/rotation.hpp"
 #include "core/map/voxel_map.hpp"
 #include "core/model/sphere_model.hpp"
@@ -43,7 +44,9 @@ inline std::int32_t SphereClearanceUm(const VoxelMapView& map, const Vec3Um& cen
                                       std::int32_t radius_um, WorkCounter& work) {
   const std::int32_t point = PointClearanceUm(map, centre_world_um, work);
   if (point == kOutsideMapClearanceUm) return kOutsideMapClearanceUm;
-  return point - radius_um;
+  // Saturating: the radius is any int32 here (tables cap it at 5 m, callers
+  // need not), and a plain subtraction could overflow.
+  return fx::SubSat(point, radius_um);
 }
 
 struct ClearanceReport {
