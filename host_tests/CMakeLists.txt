@@ -14,6 +14,7 @@ function(stickslip_add_gtest name)
   gtest_discover_tests(${name} PROPERTIES LABELS "${ARG_LABELS}" DISCOVERY_TIMEOUT 60)
 endfunction()
 
+add_subdirectory(reference)
 add_subdirectory(core)
 
 # Synthetic tables shared by the kinematics, cycle and simulation tests.
@@ -23,3 +24,4 @@ target_link_libraries(stickslip_test_support PUBLIC stickslip_tool_common PRIVAT
 
 add_subdirectory(cycle)
 add_subdirectory(tools)
+add_subdirectory(firmware)  # the firmware on the QEMU boards (label "target")

@@ -7,3 +7,7 @@ stickslip_add_gtest(core_fixed_test
   LIBS stickslip_core)
 
 stickslip_add_gtest(core_map_test SOURCES map/voxel_map_test.cpp LIBS stickslip_core)
+
+stickslip_add_gtest(core_clearance_test
+  SOURCES clearance/clearance_test.cpp clearance/tightness_test.cpp
+  LIBS stickslip_core stickslip_reference)
