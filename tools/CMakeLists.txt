@@ -1,6 +1,9 @@
 # Host programs: table generation, the simulator front end, benchmarks.
 find_package(nlohmann_json 3 REQUIRED)
 
+# All host programs land in <build>/bin, where tools/dev and scripts find them.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
 # Shared by every host tool: errors, atomic output, strict JSON.
 add_library(stickslip_tool_common STATIC
   common/atomic_file.cpp
@@ -11,3 +14,4 @@ add_library(stickslip_tool_common STATIC
 target_include_directories(stickslip_tool_common PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(stickslip_tool_common PUBLIC stickslip_core nlohmann_json::nlohmann_json PRIVATE stickslip_warnings)
 add_subdirectory(sim)
+add_subdirectory(site)
