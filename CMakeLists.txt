@@ -27,11 +27,17 @@ if(NOT CMAKE_CROSSCOMPILING)
   enable_testing()
 endif()
 
+if(CMAKE_CROSSCOMPILING)
+  include(tools/cmake/board.cmake)  # CPU flags, target options, linker script
+endif()
+
 add_subdirectory(core)
 
 if(CMAKE_CROSSCOMPILING)
   add_subdirectory(hal)
+  add_subdirectory(hal/mps2)
   add_subdirectory(firmware)
+  add_subdirectory(firmware/board)
 else()
   add_subdirectory(hal)
   add_subdirectory(firmware)

@@ -24,3 +24,4 @@ target_link_libraries(stickslip_test_support PUBLIC stickslip_tool_common PRIVAT
 
 add_subdirectory(cycle)
 add_subdirectory(tools)
+add_subdirectory(firmware)  # the firmware on the QEMU boards (label "target")

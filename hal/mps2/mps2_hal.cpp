@@ -14,7 +14,7 @@
 // - Tables: the .table_image slot at 0x00200000; the image header says how
 //   many of its 2 MiB are valid.
 // - Console and telemetry: CMSDK UART0, one "TLM <hex>" line per cycle.
-// - Watchdog: CMSDK APB watchdog, 4 periods, NMI on expiry (a fault).
+// - Watchdog: CMSDK APB watchdog, 8 periods, NMI on expiry (a fault).
 #include <cstddef>
 #include <cstdint>
 
@@ -48,7 +48,9 @@ using mps2::Reg;
 // A boundary is late by this many periods before the plant stops catching
 // up (the controller has latched an overrun long before).
 constexpr std::uint32_t kMaxCatchUpPeriods = 1000;
-constexpr std::uint32_t kWatchdogPeriods = 4;
+// Watchdog timeout in periods of the 25 MHz clock. (Under QEMU's -icount
+// this timer was seen to count twice as fast: still 4 periods of slack.)
+constexpr std::uint32_t kWatchdogPeriods = 8;
 constexpr std::uint32_t kMinPeriodUs = 100;
 
 struct StepCost {
@@ -268,7 +270,11 @@ std::uint64_t WaitForNextCycle() {
 }
 
 void KickWatchdog() {
-  if (g_board.timer_started) Reg(mps2::watchdog::kIntClr) = 1;
+  if (!g_board.timer_started) return;
+  // The watchdog ignores every write while locked.
+  Reg(mps2::watchdog::kLock) = mps2::watchdog::kUnlockKey;
+  Reg(mps2::watchdog::kIntClr) = 1;  // clears and reloads the count
+  Reg(mps2::watchdog::kLock) = 0;
 }
 
 void SendTelemetry(const core::TelemetryRecord& record) {

@@ -1,0 +1,113 @@
+# The firmware on the QEMU boards, tested from the host build (CTest label
+# "target"). The host configure builds both board images as external
+# projects of this same source tree (the board presets' settings), and a
+# host program generates the tables and run scripts they are tested with;
+# the tests reflash copies of the ELF (objcopy --update-section), run them in
+# qemu-system-arm and check the UART.
+include(ExternalProject)
+
+add_executable(stickslip-fw-testdata fw_test_data.cpp)
+target_link_libraries(stickslip-fw-testdata PRIVATE stickslip_tool_common stickslip_hal_common stickslip_warnings)
+
+add_executable(stickslip-fw-host-tlm host_tlm.cpp)
+target_link_libraries(stickslip-fw-host-tlm PRIVATE stickslip_hal_host stickslip_firmware_loop stickslip_tool_common
+                      stickslip_warnings)
+
+set(fw_data ${CMAKE_CURRENT_BINARY_DIR}/data)
+add_custom_command(OUTPUT ${fw_data}/demo.img ${fw_data}/demo.run
+  COMMAND stickslip-fw-testdata ${fw_data}
+  DEPENDS stickslip-fw-testdata
+  COMMENT "Firmware test data: tables and run scripts")
+add_custom_target(stickslip_fw_test_data ALL DEPENDS ${fw_data}/demo.img ${fw_data}/demo.run)
+
+find_program(STICKSLIP_ARM_GXX arm-none-eabi-g++)
+find_program(STICKSLIP_QEMU_ARM qemu-system-arm)
+if(NOT STICKSLIP_ARM_GXX OR NOT STICKSLIP_QEMU_ARM)
+  # Not silently skipped: a failing test says what is missing.
+  message(WARNING "arm-none-eabi-g++ or qemu-system-arm not found: the firmware tests cannot run (tools/dev deps)")
+  add_test(NAME firmware_toolchain_installed COMMAND ${CMAKE_COMMAND} -E false)
+  set_tests_properties(firmware_toolchain_installed PROPERTIES LABELS target)
+  return()
+endif()
+
+set(qemu_run bash ${CMAKE_CURRENT_SOURCE_DIR}/qemu_run.sh)
+set(m3_flags -mcpu=cortex-m3 -mthumb -mfloat-abi=soft)
+
+foreach(board mps2-an385 mps2-an500)
+  set(dir ${CMAKE_CURRENT_BINARY_DIR}/${board})
+  set(fw ${dir}/firmware/board/stickslip-fw.elf)
+  ExternalProject_Add(stickslip_fw_${board}
+    SOURCE_DIR ${PROJECT_SOURCE_DIR}
+    BINARY_DIR ${dir}
+    # The board preset's settings, in the host's generator so that the
+    # default build step shares the parent's make jobserver.
+    CONFIGURE_COMMAND ${CMAKE_COMMAND} --preset ${board} -G ${CMAKE_GENERATOR} -S ${PROJECT_SOURCE_DIR} -B ${dir}
+    INSTALL_COMMAND ""
+    BUILD_ALWAYS ON
+    BUILD_BYPRODUCTS ${fw} ${dir}/firmware/board/stickslip-fault-probe.elf
+                     ${dir}/firmware/board/stickslip-watchdog-probe.elf)
+
+  set(demo --tables ${fw_data}/demo.img --script ${fw_data}/demo.run)
+  add_test(NAME fw_${board}_runs_demo
+           COMMAND ${qemu_run} --board ${board} --elf ${fw} ${demo} --exit 0
+                   --expect "stickslip firmware on ${board}: boot" --expect "tables ok: machine fw-test-demo"
+                   --expect "RUN END cycles=343 " --reject "REJECTED" --reject "FAULT" --expect "overruns=0")
+  add_test(NAME fw_${board}_telemetry_bit_identical_to_host
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_tlm.sh ${board} ${fw} ${fw_data}/demo.img
+                   ${fw_data}/demo.run ${CMAKE_CURRENT_BINARY_DIR}/compare-${board}
+                   -- $<TARGET_FILE:stickslip-fw-host-tlm> ${fw_data}/demo.img ${fw_data}/demo.run)
+
+  # Boot validation: each broken check keeps motion disabled and says why.
+  set(refuse --exit 1 --expect "motion disabled" --expect "setpoint_writes=0 " --reject "tables ok")
+  add_test(NAME fw_${board}_refuses_bad_magic
+           COMMAND ${qemu_run} --board ${board} --elf ${fw} --tables ${fw_data}/bad_magic.img
+                   --script ${fw_data}/demo.run ${refuse} --expect "TABLES REJECTED: bad magic")
+  add_test(NAME fw_${board}_refuses_bad_version
+           COMMAND ${qemu_run} --board ${board} --elf ${fw} --tables ${fw_data}/bad_version.img
+                   --script ${fw_data}/demo.run ${refuse} --expect "TABLES REJECTED: unsupported format version")
+  add_test(NAME fw_${board}_refuses_oversize_image
+           COMMAND ${qemu_run} --board ${board} --elf ${fw} --tables ${fw_data}/oversize.img
+                   --script ${fw_data}/demo.run ${refuse} --expect "TABLES REJECTED: truncated")
+  add_test(NAME fw_${board}_refuses_crc_mismatch
+           COMMAND ${qemu_run} --board ${board} --elf ${fw} --tables ${fw_data}/bad_crc.img
+                   --script ${fw_data}/demo.run ${refuse} --expect "TABLES REJECTED: CRC-32 mismatch")
+  add_test(NAME fw_${board}_refuses_other_machine
+           COMMAND ${qemu_run} --board ${board} --elf ${fw} --tables ${fw_data}/demo.img
+                   --script ${fw_data}/other_machine.run ${refuse}
+                   --expect "TABLES REJECTED: machine identity mismatch")
+  add_test(NAME fw_${board}_refuses_when_nothing_flashed
+           COMMAND ${qemu_run} --board ${board} --elf ${fw} --exit 1
+                   --expect "RUN SCRIPT REJECTED" --expect "TABLES REJECTED: bad magic" --reject "tables ok")
+
+  # Faults: latched, safe state commanded, reported, distinct exit codes.
+  add_test(NAME fw_${board}_cpu_fault_commands_safe_state
+           COMMAND ${qemu_run} --board ${board} --elf ${dir}/firmware/board/stickslip-fault-probe.elf
+                   --script ${fw_data}/demo.run --exit 3 --expect "FAULT hard_fault: exception 6"
+                   --expect "safe state commanded" --reject "still running")
+  add_test(NAME fw_${board}_watchdog_commands_safe_state
+           COMMAND ${qemu_run} --board ${board} --elf ${dir}/firmware/board/stickslip-watchdog-probe.elf
+                   --script ${fw_data}/demo.run --exit 4 --expect "FAULT watchdog: exception 2"
+                   --expect "safe state commanded" --reject "never fired")
+
+  add_test(NAME fw_${board}_heap_is_a_link_error
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_no_heap_link.sh ${dir})
+  add_test(NAME fw_${board}_links_no_heap_routine
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_symbols.sh no-heap ${fw})
+  add_test(NAME fw_${board}_slots_at_documented_addresses
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_symbols.sh slots ${fw})
+
+  set(board_tests fw_${board}_runs_demo fw_${board}_telemetry_bit_identical_to_host fw_${board}_refuses_bad_magic
+      fw_${board}_refuses_bad_version fw_${board}_refuses_oversize_image fw_${board}_refuses_crc_mismatch
+      fw_${board}_refuses_other_machine fw_${board}_refuses_when_nothing_flashed
+      fw_${board}_cpu_fault_commands_safe_state fw_${board}_watchdog_commands_safe_state
+      fw_${board}_heap_is_a_link_error fw_${board}_links_no_heap_routine fw_${board}_slots_at_documented_addresses)
+  set_tests_properties(${board_tests} PROPERTIES LABELS target TIMEOUT 180)
+endforeach()
+# The heap probes build in the board trees: never two at once in one tree.
+set_tests_properties(fw_mps2-an385_heap_is_a_link_error PROPERTIES RESOURCE_LOCK fw_build_mps2-an385)
+set_tests_properties(fw_mps2-an500_heap_is_a_link_error PROPERTIES RESOURCE_LOCK fw_build_mps2-an500)
+
+add_test(NAME fw_mps2-an385_has_no_soft_float
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_symbols.sh no-soft-float
+                 ${CMAKE_CURRENT_BINARY_DIR}/mps2-an385/firmware/board/stickslip-fw.elf ${m3_flags})
+set_tests_properties(fw_mps2-an385_has_no_soft_float PROPERTIES LABELS target)

@@ -1,0 +1,291 @@
+// Host-side generator of the firmware tests' inputs: table images (through
+// tools::BuildTablesImage, the writer the table tools use) and run scripts
+// (the binary layout of hal/common/run_script.hpp), plus the corrupted
+// images for the boot-validation tests.
+//
+//   stickslip-fw-testdata OUTDIR [--paper]
+//
+// writes OUTDIR/
+//   demo.img, demo.run           small site (168k voxels, 46 spheres): a
+//                                floor the bucket slides on, an operator
+//                                fault and its acknowledgement
+//   bad_magic.img, bad_version.img, oversize.img, bad_crc.img
+//                                demo.img with exactly one check broken
+//   other_machine.run            demo.run, but for another machine id
+// and with --paper the paper's configuration (method §6): 133x133x93 =
+// 1,645,077 voxels at 15 cm and 957 spheres, for the cost report:
+//   paper.img, paper_nominal.run (free motion), paper_worst.run (every
+//   bucket sphere in slippery contact, each cycle re-checked).
+//
+// The machine is synthetic but excavator-sized (boom 5.7 m, stick 2.9 m,
+// bucket 1.5 m). Its bucket is modelled by a flat grid of spheres under the
+// bucket frame, so that with the bucket level a floor touches every bucket
+// sphere at once: the filter's worst case.
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "core/kinematics/excavator_kinematics.hpp"
+#include "core/tables/image_format.hpp"
+#include "hal/common/run_script.hpp"
+#include "tools/common/atomic_file.hpp"
+#include "tools/common/tool_error.hpp"
+#include "tools/tables/image_writer.hpp"
+
+namespace {
+
+using core::AngleFromMillidegrees;
+using core::kUmPerM;
+
+constexpr std::int32_t Mm(double mm) { return static_cast<std::int32_t>(mm * 1000.0); }
+
+core::ExcavatorParams MachineParams() {
+  core::ExcavatorParams p{};
+  p.base_position_um = {0, 0, 0};
+  p.base_heading = {0};
+  p.swing_height_um = Mm(1000);
+  p.boom_foot_x_um = Mm(200);
+  p.boom_foot_z_um = Mm(800);
+  p.boom_length_um = Mm(5700);
+  p.stick_length_um = Mm(2900);
+  p.bucket_length_um = Mm(1500);
+  const std::int32_t min_mdeg[4] = {-170000, -60000, -160000, -90000};
+  const std::int32_t max_mdeg[4] = {170000, 70000, -20000, 150000};
+  const std::int32_t rate_mdeg[4] = {30000, 25000, 30000, 40000};
+  for (int j = 0; j < 4; ++j) {
+    p.joint_min[j] = AngleFromMillidegrees(min_mdeg[j]);
+    p.joint_max[j] = AngleFromMillidegrees(max_mdeg[j]);
+    p.joint_rate_max_per_s[j] = AngleFromMillidegrees(rate_mdeg[j]);
+  }
+  return p;
+}
+
+// boom + stick + bucket = 0: the bucket frame is level, its grid horizontal.
+core::JointAngles LevelBucketJoints() {
+  core::JointAngles q{};
+  q.q[core::kSwing] = AngleFromMillidegrees(0);
+  q.q[core::kBoom] = AngleFromMillidegrees(10000);
+  q.q[core::kStick] = AngleFromMillidegrees(-80000);
+  q.q[core::kBucket] = AngleFromMillidegrees(70000);
+  return q;
+}
+
+// Spheres along a segment of a link's x axis, `rows` copies spread across y.
+void Row(std::vector<core::SphereUm>& out, int count, std::int32_t x0, std::int32_t x1, std::int32_t z,
+         std::int32_t radius, int rows = 1, std::int32_t y_span = 0) {
+  for (int r = 0; r < rows; ++r) {
+    const std::int32_t y = rows == 1 ? 0 : -y_span / 2 + static_cast<std::int32_t>(std::int64_t{y_span} * r / (rows - 1));
+    for (int i = 0; i < count; ++i) {
+      const std::int32_t x = count == 1 ? x0 : x0 + static_cast<std::int32_t>(std::int64_t{x1 - x0} * i / (count - 1));
+      out.push_back({{x, y, z}, radius});
+    }
+  }
+}
+
+constexpr std::int32_t kBucketGridZUm = -300000;  // the grid's plane in the bucket frame
+constexpr std::int32_t kBucketSphereRadiusUm = 120000;
+
+std::vector<tools::ImageLink> MachineLinks(bool paper) {
+  std::vector<tools::ImageLink> links(core::kExcavatorLinkCount);
+  links[core::kLinkTracks].name = "tracks";
+  links[core::kLinkHouse].name = "house";
+  links[core::kLinkBoom].name = "boom";
+  links[core::kLinkStick].name = "stick";
+  links[core::kLinkBucket].name = "bucket";
+  links[core::kLinkBucket].mode = core::LinkMode::kSlippery;
+  if (paper) {
+    // 200 + 250 + 200 + 150 + 157 = 957 spheres, as in the paper.
+    Row(links[core::kLinkTracks].spheres, 25, Mm(-2000), Mm(2000), Mm(500), Mm(450), 8, Mm(2800));
+    Row(links[core::kLinkHouse].spheres, 25, Mm(-1500), Mm(1500), Mm(-400), Mm(400), 10, Mm(2200));
+    Row(links[core::kLinkBoom].spheres, 50, Mm(0), Mm(5700), 0, Mm(350), 4, Mm(600));
+    Row(links[core::kLinkStick].spheres, 50, Mm(0), Mm(2900), 0, Mm(250), 3, Mm(400));
+    Row(links[core::kLinkBucket].spheres, 13, Mm(200), Mm(1500), kBucketGridZUm, kBucketSphereRadiusUm, 12, Mm(1100));
+    links[core::kLinkBucket].spheres.push_back({{Mm(850), 0, kBucketGridZUm}, kBucketSphereRadiusUm});
+  } else {
+    Row(links[core::kLinkTracks].spheres, 3, Mm(-2000), Mm(2000), Mm(500), Mm(500), 2, Mm(2800));
+    Row(links[core::kLinkHouse].spheres, 3, Mm(-1500), Mm(1500), Mm(-400), Mm(500), 2, Mm(2000));
+    Row(links[core::kLinkBoom].spheres, 8, Mm(0), Mm(5700), 0, Mm(400));
+    Row(links[core::kLinkStick].spheres, 6, Mm(0), Mm(2900), 0, Mm(300));
+    Row(links[core::kLinkBucket].spheres, 5, Mm(200), Mm(1500), kBucketGridZUm, kBucketSphereRadiusUm, 4, Mm(1000));
+  }
+  return links;
+}
+
+// Lowest world height of the bucket grid's sphere centres at joints q.
+std::int32_t BucketGridHeightUm(const core::ExcavatorParams& p, const core::JointAngles& q) {
+  const core::ExcavatorPoses poses = core::ForwardKinematics(p, q);
+  return core::Apply(poses.link[core::kLinkBucket], {Mm(850), 0, kBucketGridZUm}).z;
+}
+
+struct Site {
+  core::VoxelGridGeometry geometry;
+  std::int32_t floor_z_um;  // obstacle: everything below this plane
+};
+
+// Codes: the exact distance from each voxel centre to the floor plane,
+// rounded down to the code step (method §2: conservative), 0 below it.
+std::vector<std::uint8_t> FloorCodes(const Site& s) {
+  const auto& g = s.geometry;
+  std::vector<std::uint8_t> codes(std::size_t{g.nx} * g.ny * g.nz);
+  for (std::uint32_t k = 0; k < g.nz; ++k) {
+    const std::int64_t centre_z = std::int64_t{g.origin_um.z} + std::int64_t{k} * g.voxel_um + g.voxel_um / 2;
+    const std::int64_t d = centre_z - s.floor_z_um;
+    const std::int64_t code = d <= 0 ? 0 : std::min<std::int64_t>(core::kCodeMax, d / g.code_step_um);
+    const std::size_t layer = std::size_t{k} * g.nx * g.ny;
+    for (std::size_t i = 0; i < std::size_t{g.nx} * g.ny; ++i) codes[layer + i] = static_cast<std::uint8_t>(code);
+  }
+  return codes;
+}
+
+std::vector<std::uint8_t> BuildImage(bool paper, std::uint32_t machine_id, const Site& site) {
+  tools::ImageContents c;
+  c.machine_id = machine_id;
+  c.machine_name = paper ? "fw-test-paper" : "fw-test-demo";
+  c.site_id = tools::Fnv1a32(paper ? "fw-test-paper-site" : "fw-test-demo-site");
+  c.geometry = site.geometry;
+  c.codes = FloorCodes(site);
+  c.links = MachineLinks(paper);
+  c.kinematics = MachineParams();
+  c.suggested_k_um = 100000;
+  c.map_slack_um = (site.geometry.voxel_um * 866 + 999) / 1000 + site.geometry.code_step_um;
+  c.sphere_beta_um = 0;
+  return tools::BuildTablesImage(c);
+}
+
+struct Phase {
+  std::uint32_t cycles;
+  std::int16_t reach, swing, lift, curl;
+  std::uint8_t flags;  // bit 0 acknowledge, bit 1 operator link lost
+};
+
+std::vector<std::uint8_t> BuildScript(const std::vector<Phase>& phases, std::uint32_t machine_id,
+                                      const core::JointAngles& initial, std::int32_t noise) {
+  std::uint32_t cycles = 0;
+  for (const Phase& ph : phases) cycles += ph.cycles;
+  std::vector<std::uint8_t> s(hal::kRunScriptHeaderBytes + std::size_t{cycles} * hal::kRunScriptCommandBytes, 0);
+  using core::image::WriteI32;
+  using core::image::WriteU16;
+  using core::image::WriteU32;
+  WriteU32(&s[0], hal::kRunScriptMagic);
+  WriteU16(&s[4], hal::kRunScriptVersion);
+  WriteU32(&s[8], cycles);
+  WriteU32(&s[12], 10000);  // 10 ms
+  for (std::uint32_t j = 0; j < core::kJointCount; ++j) WriteI32(&s[16 + 4 * j], initial.q[j].raw);
+  WriteU32(&s[32], 50000);   // 50 ms hydraulic lag
+  WriteI32(&s[36], 1 << 12); // encoder: 2^20 steps per turn
+  WriteI32(&s[40], noise);
+  WriteU32(&s[44], 12345);
+  WriteI32(&s[48], 100000);  // k = 10 cm
+  WriteU32(&s[52], machine_id);
+  std::size_t at = hal::kRunScriptHeaderBytes;
+  for (const Phase& ph : phases) {
+    for (std::uint32_t i = 0; i < ph.cycles; ++i, at += hal::kRunScriptCommandBytes) {
+      WriteU16(&s[at + 0], static_cast<std::uint16_t>(ph.reach));
+      WriteU16(&s[at + 2], static_cast<std::uint16_t>(ph.swing));
+      WriteU16(&s[at + 4], static_cast<std::uint16_t>(ph.lift));
+      WriteU16(&s[at + 6], static_cast<std::uint16_t>(ph.curl));
+      s[at + 8] = ph.flags;
+    }
+  }
+  return s;
+}
+
+void Write(const std::filesystem::path& path, const std::vector<std::uint8_t>& bytes) {
+  tools::WriteFileAtomically(path.string(), std::string(bytes.begin(), bytes.end()));
+}
+
+// A copy of `image` with one header field changed and the CRC made valid
+// again, so that exactly the intended check fails.
+std::vector<std::uint8_t> WithField(std::vector<std::uint8_t> image, std::size_t offset, std::uint32_t value,
+                                    bool width16) {
+  if (width16) {
+    core::image::WriteU16(&image[offset], static_cast<std::uint16_t>(value));
+  } else {
+    core::image::WriteU32(&image[offset], value);
+  }
+  core::image::WriteU32(&image[core::image::offset::kCrc], core::image::ComputeImageCrc(image.data(), image.size()));
+  return image;
+}
+
+void WriteDemo(const std::filesystem::path& dir) {
+  const std::uint32_t id = tools::Fnv1a32("stickslip firmware test machine");
+  const core::ExcavatorParams params = MachineParams();
+  const core::JointAngles q0 = LevelBucketJoints();
+  // ρ = 20 cm, δ = 2 cm; the floor 0.6 m below the bucket grid at start.
+  Site site{{70, 60, 40, {-3 * kUmPerM, -6 * kUmPerM, -3 * kUmPerM}, 200000, 20000}, 0};
+  site.floor_z_um = BucketGridHeightUm(params, q0) - 600000;
+  const std::vector<std::uint8_t> image = BuildImage(false, id, site);
+  Write(dir / "demo.img", image);
+
+  const std::vector<Phase> phases = {
+      {20, 0, 0, 0, 0, 0},          // at rest
+      {110, 0, 0, -800, 0, 0},      // down onto the floor: slippery stop on z
+      {90, 600, 300, -600, 0, 0},   // out, swing and down: slides along the floor
+      {60, -800, 0, -300, 0, 0},    // in and down: slides back
+      {30, 0, 0, 1000, 0, 0},       // up, free
+      {3, 0, 0, 0, 0, 2},           // operator link lost: safe state
+      {5, 300, 0, 0, 0, 1},         // acknowledge off neutral: still held
+      {5, 0, 0, 0, 0, 1},           // acknowledge at neutral: released
+      {20, 500, -400, 0, 200, 0},   // free motion with curl
+  };
+  Write(dir / "demo.run", BuildScript(phases, id, q0, 2048));
+  Write(dir / "other_machine.run", BuildScript(phases, id ^ 0x00010000u, q0, 2048));
+
+  using namespace core::image;
+  std::vector<std::uint8_t> bad_magic = WithField(image, offset::kMagic, 0x504C5354u, false);  // "TSLP"
+  Write(dir / "bad_magic.img", bad_magic);
+  Write(dir / "bad_version.img", WithField(image, offset::kVersion, kFormatVersion + 1, true));
+  // Declares more bytes than the 2 MiB flash slot holds.
+  Write(dir / "oversize.img", WithField(image, offset::kImageSize, 3u << 20, false));
+  std::vector<std::uint8_t> flipped = image;
+  flipped[ReadU32(&image[offset::kCodesOffset]) + 1000] ^= 0x10;  // one bit of one voxel code
+  Write(dir / "bad_crc.img", flipped);
+
+  std::cout << "demo: machine id 0x" << std::hex << id << std::dec << ", " << image.size() << " bytes, floor at "
+            << site.floor_z_um << " um\n";
+}
+
+void WritePaper(const std::filesystem::path& dir) {
+  const std::uint32_t id = tools::Fnv1a32("stickslip firmware paper-size machine");
+  const core::ExcavatorParams params = MachineParams();
+  const core::JointAngles q0 = LevelBucketJoints();
+  // 133 x 133 x 93 voxels of 15 cm: 19.95 x 19.95 x 13.95 m, 1,645,077 voxels.
+  Site site{{133, 133, 93, {-9975000, -9975000, -4500000}, 150000, 10000}, 0};
+  const std::int32_t grid_z = BucketGridHeightUm(params, q0);
+  // Contact threshold of a grid sphere: code * δ < k + ρ√3/2 + r. Start 3 cm
+  // above it, so that the first commanded descent puts every bucket sphere
+  // in slippery contact.
+  site.floor_z_um = grid_z - (100000 + 129904 + kBucketSphereRadiusUm + 30000);
+  const std::vector<std::uint8_t> image = BuildImage(true, id, site);
+  Write(dir / "paper.img", image);
+  // Nominal: up, out and swinging, away from every obstacle.
+  Write(dir / "paper_nominal.run", BuildScript({{5, 0, 0, 0, 0, 0}, {60, 500, 400, 600, 0, 0}}, id, q0, 0));
+  // Worst case: down, out and swinging at once (all three components, so
+  // each contact sphere reads its 7 neighbours), sliding on the floor.
+  Write(dir / "paper_worst.run", BuildScript({{5, 0, 0, 0, 0, 0}, {60, 400, 300, -1000, 0, 0}}, id, q0, 0));
+  std::cout << "paper: machine id 0x" << std::hex << id << std::dec << ", " << image.size() << " bytes, "
+            << site.geometry.nx * site.geometry.ny * site.geometry.nz << " voxels, floor at " << site.floor_z_um
+            << " um, bucket grid at " << grid_z << " um\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    if (argc < 2 || argc > 3 || (argc == 3 && std::string(argv[2]) != "--paper")) {
+      throw tools::ToolError("command line", "arguments", "usage: stickslip-fw-testdata OUTDIR [--paper]");
+    }
+    const std::filesystem::path dir = argv[1];
+    std::filesystem::create_directories(dir);
+    WriteDemo(dir);
+    if (argc == 3) WritePaper(dir);
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "stickslip-fw-testdata: " << e.what() << "\n";
+    return 2;
+  }
+}
