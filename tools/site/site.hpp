@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -16,27 +17,89 @@ namespace tools::site {
 
 struct Grid {
   Vec3 origin_m;        // min corner of the mapped box
-  Vec3 extent_m;        // size of the mapped box
+  Vec3 extent_m;        // size of the mapped box (rounded up to whole voxels)
   double voxel_m = 0.15;       // ρ
-  double code_step_m = 0.016;  // δ
+  double code_step_m = 0.016;  // δ: 255 codes saturate at 4.08 m
+};
+
+// The integer geometry the image stores: origin, ρ and δ rounded to µm,
+// n = ceil(extent / ρ) voxels per axis. Throws ToolError when it does not fit
+// the core's limits (u16 dims, ±2000 m).
+core::VoxelGridGeometry GridGeometry(const Grid& grid, const std::string& file_for_errors = "");
+
+// Voxel centre in metres, exactly as core::VoxelMapView::CentreOf places it
+// (origin + i * ρ + floor(ρ / 2), in µm).
+Vec3 VoxelCentre(const core::VoxelGridGeometry& g, std::int64_t i, std::int64_t j, std::int64_t k);
+
+// A rigid pose: world = rotation * local + translation. Roll-pitch-yaw means
+// R = Rz(yaw) * Ry(pitch) * Rx(roll).
+struct Pose {
+  double r[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  Vec3 translation_m;
+
+  static Pose FromRpy(const Vec3& rpy_rad, const Vec3& translation_m);
+  Vec3 ToWorld(const Vec3& local) const;
+  Vec3 ToLocal(const Vec3& world) const;
+  Vec3 RotateToWorld(const Vec3& v) const;
+};
+
+enum class ObstacleKind { kBox, kCylinder, kMesh, kHeightfield, kPointCloud, kCorner, kTrench, kWave };
+const char* ObstacleKindName(ObstacleKind kind);
+
+// An analytic solid that an obstacle is made of, for peers that have such
+// primitives (the FCL benchmark). Box: full edge lengths in size_m, centred
+// on the pose. Cylinder: size_m = (radius, radius, length), axis = local z,
+// centred on the pose.
+struct Primitive {
+  enum class Shape { kBox, kCylinder };
+  Shape shape = Shape::kBox;
+  Pose pose;
+  Vec3 size_m;
+};
+
+struct Soil;
+
+// Result of one geometric query of an obstacle (see Obstacle::Query).
+struct Probe {
+  double distance_m = 0;  // min(exact distance to the solid, cap); 0 inside
+  double depth_m = 0;     // a lower bound on the distance to the outside; 0 outside
 };
 
 // One obstacle's exact geometry. Implementations: box, cylinder, mesh,
-// heightfield, point cloud, and the three stencils.
+// heightfield, point cloud, and the three stencils (method §4).
 class Obstacle {
  public:
   virtual ~Obstacle() = default;
+  virtual ObstacleKind Kind() const = 0;
+  const std::string& name() const { return name_; }
+  void set_name(std::string name) { name_ = std::move(name); }
   virtual std::string Describe() const = 0;
+
+  // The one query the map generator needs. distance_m never exceeds the
+  // exact Euclidean distance from p to the solid (it is exact, up to a
+  // documented sub-millimetre bound for the wave stencil); queries may stop
+  // early once the distance is known to be >= cap_m.
+  virtual Probe Query(const Vec3& p, double cap_m) const = 0;
   // Exact Euclidean distance from p to the obstacle's solid (0 inside).
-  virtual double Distance(const Vec3& p) const = 0;
+  double Distance(const Vec3& p) const { return Query(p, std::numeric_limits<double>::infinity()).distance_m; }
   virtual bool Inside(const Vec3& p) const = 0;
   virtual mesh::Aabb Bounds() const = 0;
-  // A closed or open triangulation of the surface (for pictures and for the
-  // FCL benchmark peer).
+  // A triangulation of the surface (for pictures and for the FCL benchmark
+  // peer). Closed for every kind but the point cloud (small octahedra).
   virtual std::vector<mesh::Triangle> Triangulate() const = 0;
+  // The analytic pieces, when the obstacle is a union of boxes/cylinders;
+  // empty otherwise (use Triangulate()).
+  virtual std::vector<Primitive> Primitives() const { return {}; }
+
   virtual bool IsStencil() const { return false; }
-  // Stencils only: is p inside the volume the stencil asks to dig?
-  virtual bool InDigVolume(const Vec3& /*p*/) const { return false; }
+  // Stencils only: is p inside the volume the stencil asks to dig (between
+  // the stencil's surfaces and the initial soil surface, over its footprint)?
+  virtual bool InDigVolume(const Vec3& /*p*/, const Soil& /*soil*/) const { return false; }
+  // Stencils only: a world box around the dig volume (below the soil).
+  virtual mesh::Aabb DigBounds(const Soil& /*soil*/) const { return {}; }
+
+ private:
+  std::string name_;
 };
 
 // The soil the bucket cuts: a heightfield of the initial ground surface.
@@ -45,47 +108,72 @@ struct Soil {
   // Optional .asc grid (row-major, north row first as in ESRI ASCII).
   std::vector<double> heights_m;
   std::size_t cols = 0, rows = 0;
-  double x0_m = 0, y0_m = 0, cell_m = 0;
+  double x0_m = 0, y0_m = 0, cell_m = 0;  // centre of the south-west sample; spacing
+  // Flat: surface_z_m. Grid: the triangulated surface through the samples
+  // (each cell split along its south-west to north-east diagonal), clamped
+  // to the edge values outside the grid.
   double SurfaceZ(double x, double y) const;
 };
 
 struct Site {
   std::string name;
   std::string path;
-  std::uint32_t site_id = 0;  // Fnv1a32 of the canonical JSON dump
+  std::uint32_t site_id = 0;  // Fnv1a32 of the canonical JSON dump and every referenced file
   Grid grid;
   Vec3 machine_position_m;     // where the excavator's base frame stands
   double machine_heading_rad = 0;
   double suggested_k_m = 0.1;  // default minimum clearance for this site
+  bool has_suggested_k = false;  // false: the machine's default applies
   Soil soil;
   std::vector<std::unique_ptr<Obstacle>> obstacles;
 
-  double Distance(const Vec3& p) const;   // min over obstacles
+  double Distance(const Vec3& p) const;   // min over obstacles; +inf without any
   bool InsideAnyObstacle(const Vec3& p) const;
   bool InsideStencilSolid(const Vec3& p) const;
   bool InDigVolume(const Vec3& p) const;  // any stencil's dig volume
+  mesh::Aabb DigBounds() const;           // union of the stencils' dig boxes
 };
 
 // Throws ToolError naming file and key on bad input.
 Site LoadSite(const std::string& path);
+// The same from text; relative file names resolve against base_dir.
+Site ParseSite(const std::string& json_text, const std::string& path_for_errors, const std::string& base_dir);
 
 struct MapOptions {
   double memory_budget_bytes = 2.0e9;  // refuse grids that would not fit
-  bool progress = false;               // progress lines on stderr
+  bool progress = false;               // progress lines on stderr for steps > 1 s
+  // Voxels whose EDT lower bound is below this get exact distances to the
+  // primitives; < 0: every voxel that is not saturated (the default).
+  double refine_band_m = -1;
+  unsigned threads = 0;                // 0: std::thread::hardware_concurrency()
+  std::size_t slack_samples = 4096;    // random voxels re-checked against Site::Distance
+  std::uint32_t seed = 1;
+  double voxel_override_m = 0;         // > 0: use this ρ instead of the file's (benchmarks)
 };
 
 struct SiteMap {
   core::VoxelGridGeometry geometry{};
   std::vector<std::uint8_t> codes;  // x fastest
-  double worst_slack_m = 0;         // max over checked voxels of (exact distance - code * δ)
+  double worst_slack_m = 0;         // max over checked voxels of (min(exact, 255 δ) - code * δ)
+  std::size_t slack_checked = 0;    // voxels whose slack was measured
+  std::size_t occupied_voxels = 0;  // conservatively rasterised (padded grid)
+  std::size_t refined_voxels = 0;   // voxels given exact distances
+  std::size_t padded_voxels = 0;    // EDT grid incl. padding for obstacles beyond the map
+  double raster_seconds = 0;
   double edt_seconds = 0;
+  double refine_seconds = 0;
   double total_seconds = 0;
   std::size_t peak_bytes = 0;       // working memory the generation used
 };
 
+// Working memory GenerateSiteMap would need for this site at voxel_m.
+double EstimateMapBytes(const Site& site, double voxel_m);
+
 // Voxelises conservatively, runs the exact EDT, refines near surfaces with
 // exact distances and quantises with floor. Guarantees code * δ <= exact
-// distance from each voxel centre to the obstacles' true surfaces.
+// distance from each voxel centre to the obstacles' true surfaces. Throws
+// ToolError (key grid.voxel) when the grid would exceed the memory budget,
+// saying how much it needs and which ρ would fit.
 SiteMap GenerateSiteMap(const Site& site, const MapOptions& options);
 
 }  // namespace tools::site

@@ -1,0 +1,290 @@
+// LoadSite: the strict reader of docs/site-format.md.
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+
+#include "core/fixed/length.hpp"
+#include "tools/common/atomic_file.hpp"
+#include "tools/common/json_reader.hpp"
+#include "tools/common/tool_error.hpp"
+#include "tools/site/geometry.hpp"
+#include "tools/site/grid_files.hpp"
+#include "tools/site/obstacles.hpp"
+#include "tools/site/site.hpp"
+#include "tools/tables/image_writer.hpp"
+
+namespace tools::site {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDeg = kPi / 180;
+constexpr double kMaxCoordM = 2000;  // the core's ±2000 m
+constexpr const char* kFormat = "stickslip-site/1";
+
+Vec3 ReadVec(const JsonReader& r, const char* key, double min, double max) {
+  double v[3];
+  r.NumberArray(key, v, 3, min, max);
+  return {v[0], v[1], v[2]};
+}
+
+Pose ReadPose(const JsonReader& r, bool position_required) {
+  const Vec3 position =
+      position_required || r.Has("position") ? ReadVec(r, "position", -kMaxCoordM, kMaxCoordM) : Vec3{};
+  if (r.Has("rpy_deg") && r.Has("heading_deg")) r.Fail("heading_deg", "give either rpy_deg or heading_deg, not both");
+  Vec3 rpy{};
+  if (r.Has("rpy_deg")) rpy = ReadVec(r, "rpy_deg", -360, 360) * kDeg;
+  if (r.Has("heading_deg")) rpy.z = r.Number("heading_deg", -360, 360) * kDeg;
+  return Pose::FromRpy(rpy, position);
+}
+
+struct Loader {
+  std::string path;
+  std::string base_dir;
+  std::string hashed;  // canonical content for the site id
+  const Grid* grid = nullptr;
+
+  std::string ResolveFile(const JsonReader& r, const char* key) {
+    const std::string name = r.String(key);
+    if (name.empty()) r.Fail(key, "expected a file name, found an empty string");
+    std::filesystem::path p(name);
+    if (p.is_relative() && !base_dir.empty()) p = std::filesystem::path(base_dir) / p;
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(p, ec)) r.Fail(key, "no such file \"" + p.string() + "\"");
+    const std::vector<std::uint8_t> bytes = ReadBinaryFile(p.string());
+    hashed += "\n" + name + "\n";
+    hashed.append(bytes.begin(), bytes.end());
+    return p.string();
+  }
+
+  std::unique_ptr<Obstacle> ReadObstacle(const JsonReader& r) {
+    const std::string type =
+        r.Choice("type", {"box", "cylinder", "mesh", "heightfield", "point_cloud", "corner", "trench", "wave"});
+    std::unique_ptr<Obstacle> o;
+    if (type == "box") {
+      r.RequireKeys({"type", "name", "position", "rpy_deg", "heading_deg", "size"});
+      o = MakeBox(ReadPose(r, true), ReadVec(r, "size", 0.001, 4000));
+    } else if (type == "cylinder") {
+      r.RequireKeys({"type", "name", "position", "rpy_deg", "heading_deg", "radius", "length"});
+      const Pose pose = ReadPose(r, true);
+      o = MakeCylinder(pose, r.Number("radius", 0.001, 1000), r.Number("length", 0.001, 4000));
+    } else if (type == "mesh") {
+      r.RequireKeys({"type", "name", "file", "scale", "position", "rpy_deg", "heading_deg"});
+      const std::string file = ResolveFile(r, "file");
+      const double scale = r.NumberOr("scale", 1.0, 1e-6, 1e6);
+      const Pose pose = ReadPose(r, false);
+      mesh::Mesh m = mesh::LoadStl(file, scale);
+      mesh::RequireClosed(m, r.path() + ".file");
+      for (auto& t : m.triangles) {
+        t.a = pose.ToWorld(t.a);
+        t.b = pose.ToWorld(t.b);
+        t.c = pose.ToWorld(t.c);
+      }
+      o = MakeMesh(m);
+    } else if (type == "heightfield") {
+      r.RequireKeys({"type", "name", "file", "position", "bottom_z"});
+      const std::string file = ResolveFile(r, "file");
+      const Vec3 shift = r.Has("position") ? ReadVec(r, "position", -kMaxCoordM, kMaxCoordM) : Vec3{};
+      HeightGrid g = LoadAscGrid(file);
+      g.x0 += shift.x;
+      g.y0 += shift.y;
+      for (double& h : g.heights) h += shift.z;
+      const double lowest = g.MinHeight();
+      const double bottom = r.NumberOr("bottom_z", grid->origin_m.z - 5.0, -kMaxCoordM, kMaxCoordM);
+      if (!(bottom < lowest)) {
+        r.Fail("bottom_z", "must be below the grid's lowest height " + std::to_string(lowest) + " m, found " +
+                               std::to_string(bottom));
+      }
+      o = MakeHeightfield(std::move(g), bottom);
+    } else if (type == "point_cloud") {
+      r.RequireKeys({"type", "name", "file", "radius", "scale", "position", "rpy_deg", "heading_deg"});
+      const std::string file = ResolveFile(r, "file");
+      const double radius = r.NumberOr("radius", 0.0, 0.0, 10.0);
+      const double scale = r.NumberOr("scale", 1.0, 1e-6, 1e6);
+      const Pose pose = ReadPose(r, false);
+      std::vector<Vec3> pts = LoadXyzPoints(file);
+      for (auto& p : pts) p = pose.ToWorld(p * scale);
+      o = MakePointCloud(std::move(pts), radius);
+    } else if (type == "corner") {
+      r.RequireKeys({"type", "name", "position", "rpy_deg", "heading_deg", "length", "width", "depth", "height",
+                     "thickness"});
+      CornerParams p;
+      const Pose pose = ReadPose(r, true);
+      p.length_m = r.Number("length", 0.01, 1000);
+      p.width_m = r.Number("width", 0.01, 1000);
+      p.depth_m = r.Number("depth", 0.0, 1000);
+      p.height_m = r.NumberOr("height", 0.0, -1000, 1000);
+      p.thickness_m = r.NumberOr("thickness", 1.0, 0.01, 100);
+      if (p.height_m <= -p.depth_m) r.Fail("height", "the wall top must be above the floor at -depth");
+      o = MakeCorner(pose, p);
+    } else if (type == "trench") {
+      r.RequireKeys({"type", "name", "position", "rpy_deg", "heading_deg", "length", "width", "depth", "height",
+                     "thickness"});
+      TrenchParams p;
+      const Pose pose = ReadPose(r, true);
+      p.length_m = r.Number("length", 0.01, 1000);
+      p.width_m = r.Number("width", 0.01, 1000);
+      p.depth_m = r.Number("depth", 0.0, 1000);
+      p.height_m = r.NumberOr("height", 0.0, -1000, 1000);
+      p.thickness_m = r.NumberOr("thickness", 1.0, 0.01, 100);
+      if (p.height_m <= -p.depth_m) r.Fail("height", "the wall tops must be above the floor at -depth");
+      o = MakeTrench(pose, p);
+    } else {
+      r.RequireKeys({"type", "name", "position", "rpy_deg", "heading_deg", "length", "width", "depth", "amplitude",
+                     "wavelength", "phase_deg", "thickness"});
+      WaveParams p;
+      const Pose pose = ReadPose(r, true);
+      p.length_m = r.Number("length", 0.01, 1000);
+      p.width_m = r.Number("width", 0.01, 1000);
+      p.depth_m = r.Number("depth", -1000, 1000);
+      p.amplitude_m = r.Number("amplitude", 0.0, 100);
+      p.wavelength_m = r.Number("wavelength", 0.01, 1000);
+      p.phase_rad = r.NumberOr("phase_deg", 0.0, -360, 360) * kDeg;
+      p.thickness_m = r.NumberOr("thickness", 1.0, 0.01, 100);
+      o = MakeWave(pose, p);
+    }
+    o->set_name(r.StringOr("name", ""));
+    return o;
+  }
+};
+
+}  // namespace
+
+core::VoxelGridGeometry GridGeometry(const Grid& grid, const std::string& file) {
+  core::VoxelGridGeometry g{};
+  const double rho_um = std::round(grid.voxel_m * 1e6);
+  const double delta_um = std::round(grid.code_step_m * 1e6);
+  if (!(rho_um >= core::kMinVoxelUm && rho_um <= core::kMaxVoxelUm)) {
+    throw ToolError(file, "grid.voxel", "out of range: expected ρ in [0.001, 10] m, found " + std::to_string(grid.voxel_m));
+  }
+  if (!(delta_um >= core::kMinCodeStepUm && delta_um <= core::kMaxCodeStepUm)) {
+    throw ToolError(file, "grid.code_step",
+                    "out of range: expected δ in [0.0001, 1] m, found " + std::to_string(grid.code_step_m));
+  }
+  g.voxel_um = static_cast<std::int32_t>(rho_um);
+  g.code_step_um = static_cast<std::int32_t>(delta_um);
+  const double o[3] = {grid.origin_m.x, grid.origin_m.y, grid.origin_m.z};
+  const double e[3] = {grid.extent_m.x, grid.extent_m.y, grid.extent_m.z};
+  std::int32_t origin_um[3];
+  std::uint16_t n[3];
+  for (int a = 0; a < 3; ++a) {
+    const double cells = std::ceil(e[a] * 1e6 / rho_um - 1e-9);
+    if (!(cells >= 1 && cells <= 65535)) {
+      throw ToolError(file, "grid.extent",
+                      "extent " + std::to_string(e[a]) + " m at ρ = " + std::to_string(rho_um * 1e-6) + " m gives " +
+                          std::to_string(cells) + " voxels along " + "xyz"[a] + "; the image holds 1 to 65535");
+    }
+    n[a] = static_cast<std::uint16_t>(cells);
+    const double lo = std::round(o[a] * 1e6);
+    const double hi = lo + cells * rho_um;
+    if (!(lo >= -static_cast<double>(core::kMaxMapExtentUm) && hi <= static_cast<double>(core::kMaxMapExtentUm))) {
+      throw ToolError(file, "grid.origin", "the map must lie within ±2000 m of the world origin");
+    }
+    origin_um[a] = static_cast<std::int32_t>(lo);
+  }
+  g.nx = n[0];
+  g.ny = n[1];
+  g.nz = n[2];
+  g.origin_um = {origin_um[0], origin_um[1], origin_um[2]};
+  return g;
+}
+
+Vec3 VoxelCentre(const core::VoxelGridGeometry& g, std::int64_t i, std::int64_t j, std::int64_t k) {
+  const std::int64_t half = g.voxel_um / 2;
+  return {static_cast<double>(g.origin_um.x + i * g.voxel_um + half) * 1e-6,
+          static_cast<double>(g.origin_um.y + j * g.voxel_um + half) * 1e-6,
+          static_cast<double>(g.origin_um.z + k * g.voxel_um + half) * 1e-6};
+}
+
+double Site::Distance(const Vec3& p) const {
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& o : obstacles) best = std::min(best, o->Query(p, best).distance_m);
+  return best;
+}
+
+bool Site::InsideAnyObstacle(const Vec3& p) const {
+  return std::any_of(obstacles.begin(), obstacles.end(), [&p](const auto& o) { return o->Inside(p); });
+}
+
+bool Site::InsideStencilSolid(const Vec3& p) const {
+  return std::any_of(obstacles.begin(), obstacles.end(),
+                     [&p](const auto& o) { return o->IsStencil() && o->Inside(p); });
+}
+
+bool Site::InDigVolume(const Vec3& p) const {
+  return std::any_of(obstacles.begin(), obstacles.end(),
+                     [&](const auto& o) { return o->IsStencil() && o->InDigVolume(p, soil); });
+}
+
+mesh::Aabb Site::DigBounds() const {
+  mesh::Aabb b = geo::EmptyAabb();
+  for (const auto& o : obstacles) {
+    if (o->IsStencil()) geo::Grow(b, o->DigBounds(soil));
+  }
+  return b;
+}
+
+Site ParseSite(const std::string& text, const std::string& path, const std::string& base_dir) {
+  const nlohmann::json doc = JsonReader::ParseText(text, path);
+  const JsonReader top(doc, path, "");
+  top.RequireKeys({"format", "name", "description", "grid", "machine", "suggested_k", "soil", "obstacles"});
+  const std::string format = top.String("format");
+  if (format != kFormat) {
+    top.Fail("format", std::string("expected \"") + kFormat + "\", found \"" + format + "\"");
+  }
+  Site site;
+  site.path = path;
+  site.name = top.StringOr("name", std::filesystem::path(path).stem().string());
+  if (top.Has("description")) (void)top.String("description");
+
+  const JsonReader g = top.Object("grid");
+  g.RequireKeys({"origin", "extent", "voxel", "code_step"});
+  site.grid.origin_m = ReadVec(g, "origin", -kMaxCoordM, kMaxCoordM);
+  site.grid.extent_m = ReadVec(g, "extent", 0.001, 2 * kMaxCoordM);
+  site.grid.voxel_m = g.Number("voxel", 0.001, 10);
+  site.grid.code_step_m = g.NumberOr("code_step", 0.016, 0.0001, 1);
+  (void)GridGeometry(site.grid, path);
+
+  const JsonReader m = top.Object("machine");
+  m.RequireKeys({"position", "heading_deg"});
+  site.machine_position_m = ReadVec(m, "position", -kMaxCoordM, kMaxCoordM);
+  site.machine_heading_rad = m.NumberOr("heading_deg", 0.0, -360, 360) * kDeg;
+
+  if (top.Has("suggested_k")) {
+    site.suggested_k_m = top.Number("suggested_k", 0.0, 10.0);
+    site.has_suggested_k = true;
+  }
+
+  Loader loader{path, base_dir, "", &site.grid};
+  if (top.Has("soil")) {
+    const JsonReader s = top.Object("soil");
+    s.RequireKeys({"surface_z", "heightfield"});
+    if (s.Has("surface_z") == s.Has("heightfield")) s.Fail("give exactly one of surface_z or heightfield");
+    if (s.Has("surface_z")) {
+      site.soil.surface_z_m = s.Number("surface_z", -kMaxCoordM, kMaxCoordM);
+    } else {
+      const HeightGrid hg = LoadAscGrid(loader.ResolveFile(s, "heightfield"));
+      site.soil.heights_m = hg.heights;
+      site.soil.cols = hg.cols;
+      site.soil.rows = hg.rows;
+      site.soil.x0_m = hg.x0;
+      site.soil.y0_m = hg.y0;
+      site.soil.cell_m = hg.cell;
+      site.soil.surface_z_m = hg.MinHeight();
+    }
+  }
+
+  if (top.Has("obstacles")) {
+    const JsonReader list = top.Array("obstacles");
+    for (std::size_t i = 0; i < list.Size(); ++i) site.obstacles.push_back(loader.ReadObstacle(list.At(i)));
+  }
+  site.site_id = Fnv1a32(doc.dump() + loader.hashed);
+  return site;
+}
+
+Site LoadSite(const std::string& path) {
+  const std::string base = std::filesystem::path(path).parent_path().string();
+  return ParseSite(ReadTextFile(path), path, base);
+}
+
+}  // namespace tools::site

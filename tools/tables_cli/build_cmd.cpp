@@ -1,0 +1,151 @@
+// stickslip-tables build: site + machine -> one verified table image.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+
+#include "core/tables/tables_view.hpp"
+#include "tools/common/atomic_file.hpp"
+#include "tools/common/cli_args.hpp"
+#include "tools/common/tool_error.hpp"
+#include "tools/machine/machine_model.hpp"
+#include "tools/site/site.hpp"
+#include "tools/tables/image_writer.hpp"
+#include "tools/tables_cli/commands.hpp"
+
+namespace tools::tables_cli {
+namespace {
+
+constexpr const char* kHelp =
+    "usage: stickslip-tables build --site SITE.json --machine MACHINE.json -o OUT.img [options]\n"
+    "\n"
+    "Generates the site's voxel distance map and the machine's sphere model, places\n"
+    "the machine at the site's machine position and heading, and writes one table\n"
+    "image (verified by the core's own parser before it is written; written to a\n"
+    "temporary file and renamed, so a failed run leaves no output).\n"
+    "\n"
+    "options:\n"
+    "  --site FILE            site description (docs/site-format.md)\n"
+    "  --machine FILE         machine description (docs/machine-format.md)\n"
+    "  -o, --output FILE      the image to write\n"
+    "  --accuracy M           sphere-model target accuracy in metres (default: the file's)\n"
+    "  --memory-budget GB     refuse maps needing more working memory (default 2)\n"
+    "  --refine-band M        exact refinement only below this EDT bound (default: all\n"
+    "                         unsaturated voxels)\n"
+    "  --threads N            worker threads (default: all cores)\n"
+    "  --quiet                no progress lines on stderr\n"
+    "  --help                 this text\n";
+
+using Clock = std::chrono::steady_clock;
+double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+std::int32_t CeilUm(double m) { return static_cast<std::int32_t>(std::ceil(m * 1e6)); }
+
+core::BinaryAngle AngleFromRadians(double rad) {
+  constexpr double kTurn = 4294967296.0;
+  double turns = rad / (2 * 3.14159265358979323846);
+  turns -= std::floor(turns);  // [0, 1)
+  const auto raw = static_cast<std::uint32_t>(static_cast<std::uint64_t>(std::llround(turns * kTurn)) & 0xFFFFFFFFu);
+  return {static_cast<std::int32_t>(raw)};
+}
+
+}  // namespace
+
+int RunBuild(int argc, char** argv) {
+  const CliArgs args(argc, argv, 2,
+                     {"--site", "--machine", "-o", "--output", "--accuracy", "--memory-budget", "--refine-band",
+                      "--threads"},
+                     {"--quiet", "--help", "-h"});
+  if (args.Flag("--help") || args.Flag("-h")) {
+    std::fputs(kHelp, stdout);
+    return 0;
+  }
+  if (!args.positional().empty()) {
+    throw ToolError("command line", args.positional()[0], "unexpected argument (see --help)");
+  }
+  const std::string site_path = args.Value("--site");
+  const std::string machine_path = args.Value("--machine");
+  if (args.Has("-o") && args.Has("--output")) throw ToolError("command line", "-o", "give -o or --output, not both");
+  const std::string out_path = args.Has("-o") ? args.Value("-o") : args.Value("--output");
+  const bool progress = !args.Flag("--quiet");
+
+  const auto t0 = Clock::now();
+  const site::Site site = site::LoadSite(site_path);
+  site::MapOptions options;
+  options.memory_budget_bytes = args.Number("--memory-budget", 2.0, 0.001, 1024) * 1e9;
+  options.refine_band_m = args.Number("--refine-band", -1, -1, 1000);
+  options.threads = static_cast<unsigned>(args.Number("--threads", 0, 0, 64));
+  options.progress = progress;
+  const site::SiteMap map = site::GenerateSiteMap(site, options);
+
+  const auto t_machine = Clock::now();
+  const machine::GeneratedMachine m =
+      machine::GenerateMachine(machine_path, args.Number("--accuracy", 0, 0, 10), progress);
+  const double machine_seconds = Since(t_machine);
+
+  ImageContents c;
+  c.machine_id = m.machine_id;
+  c.machine_name = m.name;
+  c.site_id = site.site_id;
+  c.geometry = map.geometry;
+  c.codes = map.codes;
+  c.links = m.links;
+  core::ExcavatorParams kin = m.kinematics;
+  // The site places the machine (method §4: the base frame on the ground).
+  const double pos[3] = {site.machine_position_m.x, site.machine_position_m.y, site.machine_position_m.z};
+  std::int32_t pos_um[3];
+  for (int a = 0; a < 3; ++a) pos_um[a] = static_cast<std::int32_t>(std::llround(pos[a] * 1e6));
+  kin.base_position_um = {pos_um[0], pos_um[1], pos_um[2]};
+  kin.base_heading = AngleFromRadians(site.machine_heading_rad);
+  c.kinematics = kin;
+  const double k_m = site.has_suggested_k ? site.suggested_k_m : m.suggested_k_m;
+  c.suggested_k_um = static_cast<std::int32_t>(std::llround(k_m * 1e6));
+  c.map_slack_um = CeilUm(map.worst_slack_m);
+  c.sphere_beta_um = CeilUm(m.beta_max_m);
+  const std::vector<std::uint8_t> image = BuildTablesImage(c);
+
+  // Refuse to write what the controller would refuse to load.
+  core::TablesView view{};
+  core::ImageFault fault = core::ImageFault::kNone;
+  std::vector<std::uint32_t> aligned((image.size() + 3) / 4);
+  std::memcpy(aligned.data(), image.data(), image.size());
+  if (core::ParseTablesImage(reinterpret_cast<const std::uint8_t*>(aligned.data()), image.size(), m.machine_id, view,
+                             fault) != core::Status::kOk) {
+    throw ToolError(out_path, "", std::string("internal error: the built image does not parse: ") +
+                                      core::ImageFaultName(fault) + "; nothing written");
+  }
+  WriteFileAtomically(out_path, image.data(), image.size());
+  const double total = Since(t0);
+
+  const auto& g = map.geometry;
+  const std::size_t voxels = std::size_t{g.nx} * g.ny * g.nz;
+  std::size_t spheres = 0;
+  for (const auto& l : m.links) spheres += l.spheres.size();
+  std::printf("site      %s (%s), id %s\n", site.name.c_str(), site.path.c_str(), Hex32(site.site_id).c_str());
+  std::printf("map       %u x %u x %u = %zu voxels, rho %.3f m, delta %.4f m (saturates at %.2f m)\n", g.nx, g.ny,
+              g.nz, voxels, g.voxel_um * 1e-6, g.code_step_um * 1e-6, 255 * g.code_step_um * 1e-6);
+  std::printf("          %zu occupied, %zu refined exactly, %zu in the padded EDT grid\n", map.occupied_voxels,
+              map.refined_voxels, map.padded_voxels);
+  std::printf("slack     worst %.4f m over %zu voxels checked (code * delta <= exact distance)\n",
+              map.worst_slack_m, map.slack_checked);
+  std::printf("machine   %s (%s), id %s, %zu links, %zu spheres, beta %.4f m (target %.3f m)\n", m.name.c_str(),
+              machine_path.c_str(), Hex32(m.machine_id).c_str(), m.links.size(), spheres, m.beta_max_m,
+              m.target_accuracy_m);
+  for (std::size_t i = 0; i < m.links.size(); ++i) {
+    const auto& l = m.links[i];
+    const double beta = i < m.reports.size() ? m.reports[i].beta_m : 0;
+    const double gap = i < m.reports.size() ? m.reports[i].coverage_gap_m : 0;
+    std::printf("  link %-16s %-8s %5zu spheres  beta %.4f m  coverage gap %.4f m\n", l.name.c_str(),
+                l.mode == core::LinkMode::kSlippery ? "slippery" : "sticky", l.spheres.size(), beta, gap);
+  }
+  std::printf("placement base (%.3f, %.3f, %.3f) m, heading %.2f deg\n", pos[0], pos[1], pos[2],
+              site.machine_heading_rad * 180 / 3.14159265358979323846);
+  std::printf("k         %.3f m (%s)\n", k_m, site.has_suggested_k ? "site" : "machine");
+  std::printf("timings   map %.3f s (rasterise %.3f, EDT %.3f, refine %.3f), machine %.3f s, total %.3f s\n",
+              map.total_seconds, map.raster_seconds, map.edt_seconds, map.refine_seconds, machine_seconds, total);
+  std::printf("wrote     %s: %zu bytes, CRC-32 %s, peak RSS %.0f MB\n", out_path.c_str(), image.size(),
+              Hex32(view.info.crc32).c_str(), static_cast<double>(PeakRssBytes()) / 1e6);
+  return 0;
+}
+
+}  // namespace tools::tables_cli
