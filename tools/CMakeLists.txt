@@ -16,3 +16,4 @@ target_link_libraries(stickslip_tool_common PUBLIC stickslip_core nlohmann_json:
 add_subdirectory(sim)
 add_subdirectory(site)
 add_subdirectory(tables_cli)
+add_subdirectory(machine)

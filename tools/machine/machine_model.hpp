@@ -1,6 +1,7 @@
 // Machine description (JSON) -> the kinematic parameters and the sphere
 // model that go into the table image (method §2 "spherical model"). The
-// format is documented in docs/machine-format.md.
+// format is documented in docs/machine-format.md; the coverage certificate
+// and the β bound in tools/machine/sphere_cover.hpp.
 #pragma once
 
 #include <cstdint>
@@ -8,6 +9,8 @@
 #include <vector>
 
 #include "core/kinematics/excavator_params.hpp"
+#include "core/model/sphere_model.hpp"
+#include "tools/machine/link_geometry.hpp"
 #include "tools/tables/image_writer.hpp"
 
 namespace tools::machine {
@@ -15,9 +18,14 @@ namespace tools::machine {
 struct LinkReport {
   std::string name;
   std::size_t sphere_count = 0;
-  double beta_m = 0;            // measured overapproximation: farthest sphere surface point beyond the geometry
+  double beta_m = 0;            // farthest sphere surface point beyond the geometry: rigorous upper bound
+  double beta_sampled_m = 0;    // the same, measured on 256 sampled points per sphere (a lower estimate)
   double coverage_gap_m = 0;    // largest distance of a sampled geometry point outside the union (0 = covered)
-  std::size_t samples = 0;      // surface points checked for coverage
+  std::size_t samples = 0;      // surface and interior points checked for coverage
+  std::size_t certificate_cells = 0;  // cells of the exact coverage certificate
+  std::size_t uncovered_cells = 0;    // certificate cells no sphere contains (0 = coverage proven)
+  std::size_t fallback_spheres = 0;   // spheres added for cells no candidate reached
+  core::LinkMode mode = core::LinkMode::kSticky;
 };
 
 struct GeneratedMachine {
@@ -29,11 +37,44 @@ struct GeneratedMachine {
   double beta_max_m = 0;           // worst β over all links
   double suggested_k_m = 0;        // the description's default minimum clearance k
   std::vector<LinkReport> reports;
+  std::size_t TotalSpheres() const;
 };
 
 // Loads, validates and generates. Throws ToolError with file and key for any
 // bad input (unknown keys, wrong types, out-of-range values, missing STL).
 // `accuracy_m` overrides the file's target accuracy when > 0.
 GeneratedMachine GenerateMachine(const std::string& path, double accuracy_m = 0, bool progress = false);
+
+// The link names, in core::LinkId order, as they appear in the file and the image.
+inline constexpr const char* kLinkNames[core::kExcavatorLinkCount] = {"tracks", "house", "boom", "stick", "bucket"};
+
+// Accepted range of the target accuracy (m): finer would need more spheres
+// than the controller holds; coarser is no model at all.
+inline constexpr double kMinAccuracyM = 0.02;
+inline constexpr double kMaxAccuracyM = 1.0;
+
+struct LinkDescription {
+  std::string name;
+  core::LinkMode mode = core::LinkMode::kSticky;
+  LinkGeometry geometry;
+};
+
+// A parsed and validated description, before sphere generation.
+struct MachineDescription {
+  std::string path;
+  std::string name;
+  std::uint32_t machine_id = 0;
+  double target_accuracy_m = 0.10;
+  double suggested_k_m = 0.10;
+  core::ExcavatorParams kinematics{};
+  std::vector<LinkDescription> links;  // core::LinkId order
+};
+
+MachineDescription LoadMachineDescription(const std::string& path);
+MachineDescription ParseMachineDescription(const std::string& json_text, const std::string& path_for_errors);
+
+// Degrees to a binary angle; ±180 map to the extreme representable angles
+// (so [-180, 180] means "no limit").
+core::BinaryAngle AngleFromDegrees(double degrees);
 
 }  // namespace tools::machine
