@@ -13,7 +13,8 @@
 //   0x001C0000, linker/mps2-zbt-ssram.ld), not streamed over the UART.
 // - Tables: the .table_image slot at 0x00200000; the image header says how
 //   many of its 2 MiB are valid.
-// - Console and telemetry: CMSDK UART0, one "TLM <hex>" line per cycle.
+// - Console and telemetry: CMSDK UART0, one "TLM <hex>" line per cycle,
+//   then one "CST <ticks>" line: SysTick ticks spent in core::Step.
 // - Watchdog: CMSDK APB watchdog, 8 periods, NMI on expiry (a fault).
 #include <cstddef>
 #include <cstdint>
@@ -76,6 +77,7 @@ struct Board {
   std::uint32_t step_start_cvr;
   std::uint32_t step_start_boundaries;
   StepCost cost;
+  std::uint32_t last_step_ticks;
   std::uint32_t telemetry_lines;
   std::uint32_t setpoint_writes;
   std::uint32_t safe_state_holds;
@@ -134,6 +136,7 @@ void CloseStep() {
   }
   c.total_ticks += ticks;
   ++c.samples;
+  g_board.last_step_ticks = ticks;
 }
 
 void LogSettings(const RunSettings& rs) {
@@ -284,6 +287,9 @@ void SendTelemetry(const core::TelemetryRecord& record) {
   core::TelemetryToHex(bytes, hex);
   mps2::ConsoleWrite("TLM ");
   mps2::ConsoleWriteLine(hex);
+  // The step's cost this cycle, in SysTick ticks (see PrintRunSummary).
+  mps2::ConsoleWriteLine(mps2::LineBuffer().Text("CST ").Dec(g_board.last_step_ticks).c_str());
+  g_board.last_step_ticks = 0;
   ++g_board.telemetry_lines;
 }
 

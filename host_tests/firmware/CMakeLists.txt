@@ -57,6 +57,16 @@ foreach(board mps2-an385 mps2-an500)
                    ${fw_data}/demo.run ${CMAKE_CURRENT_BINARY_DIR}/compare-${board}
                    -- $<TARGET_FILE:stickslip-fw-host-tlm> ${fw_data}/demo.img ${fw_data}/demo.run)
 
+  if(TARGET stickslip-sim)
+    # The same against the simulator itself: it compiles the scenario (with
+    # seeded operator error) into the run script the board embeds.
+    add_test(NAME fw_${board}_telemetry_bit_identical_to_simulator
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_with_sim.sh ${board} ${fw} ${fw_data}/demo.img
+                     ${CMAKE_CURRENT_SOURCE_DIR}/data/fw_demo_scenario.json ${fw_data}/demo.machine_id
+                     $<TARGET_FILE:stickslip-sim> ${CMAKE_CURRENT_BINARY_DIR}/sim-compare-${board})
+    set_tests_properties(fw_${board}_telemetry_bit_identical_to_simulator PROPERTIES LABELS target TIMEOUT 180)
+  endif()
+
   # Boot validation: each broken check keeps motion disabled and says why.
   set(refuse --exit 1 --expect "motion disabled" --expect "setpoint_writes=0 " --reject "tables ok")
   add_test(NAME fw_${board}_refuses_bad_magic

@@ -12,6 +12,7 @@
 //   bad_magic.img, bad_version.img, oversize.img, bad_crc.img
 //                                demo.img with exactly one check broken
 //   other_machine.run            demo.run, but for another machine id
+//   demo.machine_id              demo.img's machine id, hex text
 // and with --paper the paper's configuration (method §6): 133x133x93 =
 // 1,645,077 voxels at 15 cm and 957 spheres, for the cost report:
 //   paper.img, paper_nominal.run (free motion), paper_worst.run (every
@@ -220,6 +221,9 @@ void WriteDemo(const std::filesystem::path& dir) {
   site.floor_z_um = BucketGridHeightUm(params, q0) - 600000;
   const std::vector<std::uint8_t> image = BuildImage(false, id, site);
   Write(dir / "demo.img", image);
+  char id_text[16];
+  std::snprintf(id_text, sizeof id_text, "0x%08x\n", id);
+  tools::WriteFileAtomically((dir / "demo.machine_id").string(), id_text);
 
   const std::vector<Phase> phases = {
       {20, 0, 0, 0, 0, 0},          // at rest
