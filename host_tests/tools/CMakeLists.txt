@@ -1,2 +1,3 @@
 # Host tool tests, mirroring tools/.
 add_subdirectory(mesh)
+add_subdirectory(sim)
