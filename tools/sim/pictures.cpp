@@ -30,9 +30,14 @@ constexpr double kLegendX = kLeft + kPlotW + 25;
 constexpr double kPageW = kLegendX + kLegendW + 15;
 
 const char* const kLinkColours[] = {"#6b6b6b", "#1f77b4", "#2ca02c", "#9467bd", "#d62728"};
-constexpr const char* kStencilColour = "#3a7bd5";
-constexpr const char* kOtherColour = "#8c8c8c";
-constexpr const char* kTargetColour = "#f2c14e";
+// Opaque pastel fills: sampled sections are drawn as abutting rectangles,
+// and translucent ones would darken where they overlap.
+constexpr const char* kStencilColour = "#9dbbe6";
+constexpr const char* kOtherColour = "#b4b4b4";
+constexpr const char* kTargetColour = "#f2c65a";     // still to dig
+constexpr const char* kTargetDugColour = "#fbeecb";  // dug
+constexpr const char* kBeyondColour = "#e8112d";     // stencil solid that was dug
+constexpr const char* kDigOutlineColour = "#d08000";
 constexpr const char* kInitialSoilColour = "#8b5a2b";
 constexpr const char* kFinalSoilColour = "#111111";
 constexpr const char* kTeethColour = "#e6007e";
@@ -119,7 +124,7 @@ struct Bounds2 {
   bool Valid() const { return x_lo <= x_hi && y_lo <= y_hi; }
 };
 
-enum Cell : int { kNone = 0, kStencil, kOther, kTarget };
+enum Cell : int { kNone = 0, kStencil, kBeyond, kOther, kTarget, kTargetDug };
 
 // Which region a point of a section is in, with a bounding-box pre-test so
 // that costly obstacles (meshes) are only asked near themselves.
@@ -141,16 +146,22 @@ class Classifier {
         continue;
       }
       if (!site_.obstacles[i]->Inside(p)) continue;
-      if (site_.obstacles[i]->IsStencil()) return kStencil;
+      if (site_.obstacles[i]->IsStencil()) return Dug(p) ? kBeyond : kStencil;
       other = true;
     }
     if (other) return kOther;
     const std::optional<double> h = soil_.InitialZAt(p.x, p.y);
-    if (h && p.z <= *h && site_.InDigVolume(p)) return kTarget;
+    if (h && p.z <= *h && site_.InDigVolume(p)) return Dug(p) ? kTargetDug : kTarget;
     return kNone;
   }
 
  private:
+  // Between the final and the initial ground: removed soil.
+  bool Dug(const Vec3& p) const {
+    const std::optional<double> h0 = soil_.InitialZAt(p.x, p.y), h1 = soil_.ZAt(p.x, p.y);
+    return h0 && h1 && p.z > *h1 && p.z <= *h0;
+  }
+
   const site::Site& site_;
   const SoilModel& soil_;
   std::vector<mesh::Aabb> bounds_;
@@ -158,9 +169,11 @@ class Classifier {
 
 std::string CellFill(Cell c) {
   switch (c) {
-    case kStencil: return std::string("fill=\"") + kStencilColour + "\" fill-opacity=\"0.55\"";
-    case kOther: return std::string("fill=\"") + kOtherColour + "\" fill-opacity=\"0.7\"";
-    case kTarget: return std::string("fill=\"") + kTargetColour + "\" fill-opacity=\"0.45\"";
+    case kStencil: return std::string("fill=\"") + kStencilColour + "\"";
+    case kOther: return std::string("fill=\"") + kOtherColour + "\"";
+    case kTarget: return std::string("fill=\"") + kTargetColour + "\"";
+    case kTargetDug: return std::string("fill=\"") + kTargetDugColour + "\"";
+    case kBeyond: return std::string("fill=\"") + kBeyondColour + "\"";
     case kNone: break;
   }
   return "fill=\"none\"";
@@ -237,9 +250,11 @@ void DrawProfiles(Document& doc, const Frame& f, const std::vector<Points>& init
 
 std::vector<LegendEntry> RegionLegend() {
   return {
-      {LegendEntry::Kind::kFill, kStencilColour, "stencil solid", 0.55},
-      {LegendEntry::Kind::kFill, kOtherColour, "other obstacles", 0.7},
-      {LegendEntry::Kind::kFill, kTargetColour, "target (dig volume)", 0.45},
+      {LegendEntry::Kind::kFill, kStencilColour, "stencil solid", 1},
+      {LegendEntry::Kind::kFill, kOtherColour, "other obstacles", 1},
+      {LegendEntry::Kind::kFill, kBeyondColour, "dug beyond the stencil", 1},
+      {LegendEntry::Kind::kFill, kTargetColour, "target, still to dig", 1},
+      {LegendEntry::Kind::kFill, kTargetDugColour, "target, dug", 1},
       {LegendEntry::Kind::kDashed, kInitialSoilColour, "initial soil", 1},
       {LegendEntry::Kind::kLine, kFinalSoilColour, "final soil", 1},
   };
@@ -410,6 +425,11 @@ std::string PlanViewSvg(const RunTrace& trace, const site::Site& site, const Soi
     }
   }
   for (const Vec3& t : sc.teeth_m) b.Add(t.x, t.y);
+  const mesh::Aabb dig = site.DigBounds();
+  if (dig.min.x <= dig.max.x && dig.min.y <= dig.max.y) {
+    b.Add(dig.min.x, dig.min.y);
+    b.Add(dig.max.x, dig.max.y);
+  }
   double max_depth = 0;
   for (std::size_t iy = 0; iy < g.ny; ++iy) {
     for (std::size_t ix = 0; ix < g.nx; ++ix) {
@@ -423,8 +443,9 @@ std::string PlanViewSvg(const RunTrace& trace, const site::Site& site, const Soi
   const Frame f(xr, yr, kLeft, kTop, kPlotW, plot_h, true);
 
   std::vector<LegendEntry> legend = {
-      {LegendEntry::Kind::kFill, kStencilColour, "stencil footprint", 0.2},
-      {LegendEntry::Kind::kFill, kOtherColour, "other obstacles", 0.55},
+      {LegendEntry::Kind::kFill, kStencilColour, "stencil footprint", 0.5},
+      {LegendEntry::Kind::kFill, kOtherColour, "other obstacles", 0.8},
+      {LegendEntry::Kind::kDashed, kDigOutlineColour, "dig area (bounds)", 1},
       {LegendEntry::Kind::kLine, kTeethColour, "teeth path", 1},
       {LegendEntry::Kind::kDashed, "#555555", "side view section", 1},
   };
@@ -443,8 +464,10 @@ std::string PlanViewSvg(const RunTrace& trace, const site::Site& site, const Soi
   // Obstacle footprints: their triangles projected on x-y.
   for (const auto& o : site.obstacles) {
     const bool stencil = o->IsStencil();
-    const std::string style = stencil ? std::string("fill=\"") + kStencilColour + "\" fill-opacity=\"0.2\" stroke=\"none\""
-                                      : std::string("fill=\"") + kOtherColour + "\" fill-opacity=\"0.55\" stroke=\"none\"";
+    // One path per obstacle, filled once (nonzero rule over consistently
+    // oriented triangles), so overlapping faces do not darken or cancel.
+    const std::string style = stencil ? std::string("fill=\"") + kStencilColour + "\" fill-opacity=\"0.5\" stroke=\"none\""
+                                      : std::string("fill=\"") + kOtherColour + "\" fill-opacity=\"0.8\" stroke=\"none\"";
     const std::vector<mesh::Triangle> tris = o->Triangulate();
     svg::PathBuilder pb;
     if (tris.size() > kMaxTrianglesDrawn || tris.empty()) {
@@ -459,18 +482,29 @@ std::string PlanViewSvg(const RunTrace& trace, const site::Site& site, const Soi
     for (const mesh::Triangle& t : tris) {
       const double ax = f.X(t.a.x), ay = f.Y(t.a.y), bx = f.X(t.b.x), by = f.Y(t.b.y), cx = f.X(t.c.x), cy = f.Y(t.c.y);
       if (!std::isfinite(ax + ay + bx + by + cx + cy)) continue;
-      const double area2 = std::fabs((bx - ax) * (cy - ay) - (cx - ax) * (by - ay));
-      if (area2 < 0.05) continue;  // vertical faces project to nothing
+      const double cross = (bx - ax) * (cy - ay) - (cx - ax) * (by - ay);
+      if (std::fabs(cross) < 0.05) continue;  // vertical faces project to nothing
       if (std::max({ax, bx, cx}) < f.LeftPx() || std::min({ax, bx, cx}) > f.LeftPx() + f.WidthPx() ||
           std::max({ay, by, cy}) < f.TopPx() || std::min({ay, by, cy}) > f.TopPx() + f.HeightPx()) {
         continue;
       }
       pb.MoveTo(ax, ay);
-      pb.LineTo(bx, by);
-      pb.LineTo(cx, cy);
+      if (cross > 0) {
+        pb.LineTo(bx, by);
+        pb.LineTo(cx, cy);
+      } else {
+        pb.LineTo(cx, cy);
+        pb.LineTo(bx, by);
+      }
       pb.Close();
     }
     doc.Path(pb.Data(), style);
+  }
+
+  // The stencils' dig area (its bounding box), for orientation.
+  if (dig.min.x <= dig.max.x && dig.min.y <= dig.max.y) {
+    doc.Rect(f.X(dig.min.x), f.Y(dig.max.y), f.Length(dig.max.x - dig.min.x), f.Length(dig.max.y - dig.min.y),
+             std::string("fill=\"none\" stroke=\"") + kDigOutlineColour + "\" stroke-width=\"1.2\" stroke-dasharray=\"5,3\"");
   }
 
   // Cut depth: one rectangle per run of cells at the same level.
@@ -633,7 +667,7 @@ std::string SoilProfilesSvg(const RunTrace& trace, const site::Site& site, const
     const Range zr{z_lo - 0.5, z_hi + 0.3};
     const double top = kTop + static_cast<double>(k) * (kPanelH + kGap);
     const Frame f(p.u, zr, kLeft, top, kPlotW, kPanelH, false);
-    doc.Text(kLeft, top - 8, p.title + Fmt(" (vertical scale x%.1f)", f.ScaleY() / f.ScaleX()), 12, "start");
+    doc.Text(kLeft, top - 8, p.title + Fmt(" (vertical exaggeration x%.1f)", f.ScaleY() / f.ScaleX()), 12, "start");
     const std::string clip = "panel" + std::to_string(k);
     doc.ClipToFrame(clip, f);
     doc.BeginGroup("clip-path=\"url(#" + clip + ")\"");

@@ -254,6 +254,28 @@ TEST(Pictures, UncutSoilStillGivesPictures) {
   EXPECT_EQ(CheckXml(tools::sim::PlanViewSvg(trace, site, soil), c), "");
 }
 
+TEST(Pictures, SoilDugBeyondTheStencilIsDrawnInRed) {
+  const tools::site::Site site = sim_test::FloorSite(false);
+  tools::sim::RunTrace trace = sim_test::EmptyTrace();
+  sim_test::AddLine(trace, {7, 0, -0.5}, {4, 0, -0.5}, 30, 0);
+  tools::sim::SoilModel soil(site);
+  soil.SweepEdge({7, 0, -1.3}, {0, 1, 0}, {4, 0, -1.3}, {0, 1, 0}, 1.0);  // 30 cm into the floor
+  const std::string red = "fill=\"#e8112d\"";
+  const auto count = [&](const std::string& text) {
+    std::size_t n = 0;
+    for (std::size_t at = text.find(red); at != std::string::npos; at = text.find(red, at + 1)) ++n;
+    return n;
+  };
+  const std::string side = tools::sim::SideViewSvg(trace, site, soil);
+  const std::string profiles = tools::sim::SoilProfilesSvg(trace, site, soil);
+  EXPECT_GE(count(side), 5u);  // the legend's swatch, and the sampled rows
+  EXPECT_GE(count(profiles), 5u);
+
+  tools::sim::SoilModel clean(site);
+  clean.SweepEdge({7, 0, -0.9}, {0, 1, 0}, {4, 0, -0.9}, {0, 1, 0}, 1.0);
+  EXPECT_EQ(count(tools::sim::SideViewSvg(trace, site, clean)), 1u);  // legend only
+}
+
 TEST(Pictures, EmptyOrNonFiniteTracesGiveClearErrorsAndNoFiles) {
   const tools::site::Site site = sim_test::FloorSite();
   const tools::sim::SoilModel soil(site);
