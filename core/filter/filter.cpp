@@ -37,6 +37,17 @@ bool Acceptable(const ClearanceReport& candidate, const ClearanceReport& current
   return current.manipulator_um < k_um && candidate.manipulator_um >= current.manipulator_um;
 }
 
+// The model against the compile-time capacities. The total is summed in 64
+// bits: ManipulatorModel::TotalSpheres() is uint32 and per-link counts near
+// 2^32 wrap it to a small number, which would pass a plain check and then
+// overrun FilterWorkspace::contact_bits.
+bool ModelFits(const ManipulatorModel& model, std::uint32_t commanded_link) {
+  if (model.link_count > kMaxLinks || commanded_link >= model.link_count) return false;
+  std::uint64_t total = 0;
+  for (std::uint32_t l = 0; l < model.link_count; ++l) total += model.links[l].sphere_count;
+  return total <= kMaxSpheres;
+}
+
 FilterResult Zero(FilterResult r, FilterOutcome outcome) {
   r.command_um = {0, 0, 0};
   r.rotation_passed = false;
@@ -66,17 +77,20 @@ FilterResult FilterCommand(const VoxelMapView& map, const ManipulatorModel& mode
   WorkCounter work;
   FilterResult r{};
   r.lambda = LambdaMask{};
-  EvaluateClearance(map, model, current, r.current, work);
 
   auto finish = [&](FilterResult res) {
     res.voxel_reads = work.voxel_reads;
     return res;
   };
 
-  if (model.link_count > kMaxLinks || settings.commanded_link >= model.link_count ||
-      model.TotalSpheres() > kMaxSpheres) {
+  // Checked before anything is read, so a malformed model costs no work and
+  // cannot overrun the workspace; its clearance is unknown.
+  if (!ModelFits(model, settings.commanded_link)) {
+    r.current.manipulator_um = kOutsideMapClearanceUm;
+    for (auto& c : r.current.link_um) c = kOutsideMapClearanceUm;
     return finish(Zero(r, FilterOutcome::kUnreachable));
   }
+  EvaluateClearance(map, model, current, r.current, work);
   if (!poses_for(command_um, true, ws.candidate)) return finish(Zero(r, FilterOutcome::kUnreachable));
 
   ClearanceReport candidate{};
