@@ -11,3 +11,8 @@ stickslip_add_gtest(core_map_test SOURCES map/voxel_map_test.cpp LIBS stickslip_
 stickslip_add_gtest(core_clearance_test
   SOURCES clearance/clearance_test.cpp clearance/tightness_test.cpp
   LIBS stickslip_core stickslip_reference)
+
+stickslip_add_gtest(core_filter_test
+  SOURCES filter/sticky_test.cpp filter/slippery_test.cpp filter/slippery_mask_test.cpp filter/filter_test.cpp
+          filter/reference_comparison_test.cpp
+  LIBS stickslip_core stickslip_reference)

@@ -51,9 +51,10 @@ Vec3 VoxelCentreUm(const core::VoxelGridGeometry& g, std::int64_t i, std::int64_
 }
 
 std::uint8_t QuantiseCode(double distance_um, std::int32_t step_um) {
-  const double q = std::floor((distance_um - 1e-6) / static_cast<double>(step_um));
-  if (!(q > 0)) return 0;
+  if (!(distance_um > 0)) return 0;
+  double q = std::floor(distance_um / static_cast<double>(step_um));
   if (q >= 255) return 255;
+  if (q > 0 && q * step_um > distance_um) q -= 1;  // the division rounded up across an integer
   return static_cast<std::uint8_t>(q);
 }
 

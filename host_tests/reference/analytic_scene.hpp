@@ -71,8 +71,9 @@ double DistanceUm(const Ball& b, const Vec3& p);
 // The documented voxel centre: origin + i * ρ + floor(ρ / 2), per axis.
 Vec3 VoxelCentreUm(const core::VoxelGridGeometry& g, std::int64_t i, std::int64_t j, std::int64_t k);
 
-// floor(d / δ), saturated at 255. A margin of 1e-6 µm absorbs the double
-// rounding of d, so the code never exceeds the true floor.
+// floor(d / δ), saturated at 255, with code * δ <= d checked in double (so
+// exact multiples of δ keep their code: 15 cm at δ = 1 cm is code 15). d
+// itself carries the double rounding of the scene, ~1e-9 µm.
 std::uint8_t QuantiseCode(double distance_um, std::int32_t step_um);
 
 // Codes of every voxel, x fastest, from exact distances at the centres.

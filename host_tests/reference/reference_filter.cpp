@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace ref {
 namespace {
@@ -12,19 +13,21 @@ bool IsZero(const Vec3& v) { return v.x == 0 && v.y == 0 && v.z == 0; }
 
 // §3.1 with our back-out rule: clear of k, or already below k and not worse.
 bool Acceptable(double candidate, double current, double k, Margins& m) {
-  m.Compare(candidate, k);
+  m.CompareToK(candidate, k);
   if (candidate >= k) return true;
-  m.Compare(current, k);
+  m.CompareToK(current, k);
   if (current >= k) return false;
-  m.Compare(candidate, current);
+  m.CompareEstimates(candidate, current);
   return candidate >= current;
 }
 
 }  // namespace
 
-void Margins::Compare(double a, double b) {
-  if (std::isinf(a) && std::isinf(b) && a == b) return;  // exactly equal in any arithmetic
-  clearance_gap_um = std::min(clearance_gap_um, std::fabs(a - b));
+void Margins::CompareToK(double f, double k) { k_gap_um = std::min(k_gap_um, std::fabs(f - k)); }
+
+void Margins::CompareEstimates(double a, double b) {
+  if (a == b) return;  // an exact tie (including -inf against -inf)
+  estimate_gap_um = std::min(estimate_gap_um, std::fabs(a - b));
 }
 
 void Margins::Face(double gap_um) {
@@ -60,9 +63,16 @@ RefModel FromCore(const core::ManipulatorModel& model) {
 }
 
 RefMap::RefMap(const Scene& scene, const core::VoxelGridGeometry& geometry, bool quantised)
-    : scene_(scene),
+    : scene_(&scene),
       g_(geometry),
       quantised_(quantised),
+      half_diagonal_um_(static_cast<double>(geometry.voxel_um) * std::sqrt(3.0) / 2.0) {}
+
+RefMap::RefMap(const core::VoxelGridGeometry& geometry, std::vector<std::uint8_t> codes)
+    : scene_(nullptr),
+      codes_(std::move(codes)),
+      g_(geometry),
+      quantised_(true),
       half_diagonal_um_(static_cast<double>(geometry.voxel_um) * std::sqrt(3.0) / 2.0) {}
 
 bool RefMap::Locate(const Vec3& p, std::int64_t v[3], Margins* margins) const {
@@ -82,7 +92,10 @@ bool RefMap::Locate(const Vec3& p, std::int64_t v[3], Margins* margins) const {
 
 double RefMap::D(std::int64_t i, std::int64_t j, std::int64_t k) const {
   if (i < 0 || j < 0 || k < 0 || i >= g_.nx || j >= g_.ny || k >= g_.nz) return 0;
-  const double d = scene_.DistanceUm(VoxelCentreUm(g_, i, j, k));
+  if (scene_ == nullptr) {
+    return static_cast<double>(codes_[static_cast<std::size_t>(i + g_.nx * (j + g_.ny * k))]) * g_.code_step_um;
+  }
+  const double d = scene_->DistanceUm(VoxelCentreUm(g_, i, j, k));
   if (!quantised_) return d;
   return static_cast<double>(QuantiseCode(d, g_.code_step_um)) * g_.code_step_um;
 }
@@ -91,6 +104,12 @@ double RefMap::PointClearanceUm(const Vec3& p, Margins* margins) const {
   std::int64_t v[3];
   if (!Locate(p, v, margins)) return -kInf;
   return D(v[0], v[1], v[2]) - half_diagonal_um_;
+}
+
+double RefMap::SphereClearanceUm(const Vec3& c, double r_um, Margins* margins) const {
+  std::int64_t v[3];
+  if (!Locate(c, v, margins)) return -kInf;
+  return (D(v[0], v[1], v[2]) - r_um) - half_diagonal_um_;
 }
 
 RefLambda RefSlipperyMask(const RefMap& map, const std::int64_t v[3], const Vec3& d) {
@@ -134,7 +153,7 @@ RefClearance Evaluate(const RefMap& map, const RefModel& model, const std::vecto
     double link_min = kInf;
     c.sphere_um.emplace_back();
     for (const RefSphere& s : model[l].spheres) {
-      const double f = map.PointClearanceUm(Apply(poses[l], s.centre_um), margins) - s.radius_um;
+      const double f = map.SphereClearanceUm(Apply(poses[l], s.centre_um), s.radius_um, margins);
       c.sphere_um.back().push_back(f);
       link_min = std::min(link_min, f);
     }
@@ -170,10 +189,11 @@ RefFilterResult RefFilterCommand(const RefMap& map, const RefModel& model, const
   std::vector<RefPose> poses;
   if (!poses_for(command, true, poses)) return zero(core::FilterOutcome::kUnreachable);
   const RefClearance cand = Evaluate(map, model, poses, &m);
+  r.candidate_um = cand.manipulator_um;
   std::vector<bool> contact(model[commanded_link].spheres.size(), false);
   for (std::size_t s = 0; s < contact.size(); ++s) {
     const double f = cand.sphere_um[commanded_link][s];
-    m.Compare(f, k);
+    m.CompareToK(f, k);
     contact[s] = f < k;
     r.contact_spheres += contact[s] ? 1 : 0;
   }

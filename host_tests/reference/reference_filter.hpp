@@ -49,16 +49,28 @@ using RefModel = std::vector<RefLink>;
 RefModel FromCore(const core::ManipulatorModel& model);
 
 // Tracks how close the reference's decisions came to flipping.
+//   k_gap_um: min |f - k| over the comparisons of a clearance with k.
+//   estimate_gap_um: min |a - b| over comparisons of two clearances
+//     (candidate vs current f_r); exact ties are left out. With a quantised
+//     map both sides are (integer - ρ√3/2), so this gap is an integer and
+//     the core, which subtracts its own constant from both, decides alike.
+//   face_gap_um: min distance of a located point to a voxel face (0, a
+//     point exactly on a face, is exact in both and left out).
 struct Margins {
-  double clearance_gap_um = kInf;  // min |a - b| over every clearance comparison
-  double face_gap_um = kInf;       // min distance of a located point to a voxel face (0 excluded: exact)
-  void Compare(double a, double b);
+  double k_gap_um = kInf;
+  double estimate_gap_um = kInf;
+  double face_gap_um = kInf;
+  void CompareToK(double f, double k);
+  void CompareEstimates(double a, double b);
   void Face(double gap_um);
 };
 
 class RefMap {
  public:
+  // D from the scene's exact distance at each voxel centre.
   RefMap(const Scene& scene, const core::VoxelGridGeometry& geometry, bool quantised);
+  // D = code * δ from explicit codes (x fastest), for hand-built maps.
+  RefMap(const core::VoxelGridGeometry& geometry, std::vector<std::uint8_t> codes);
 
   const core::VoxelGridGeometry& geometry() const { return g_; }
   double half_diagonal_um() const { return half_diagonal_um_; }
@@ -69,9 +81,13 @@ class RefMap {
   double D(std::int64_t i, std::int64_t j, std::int64_t k) const;
   // f_p of method §2; -infinity outside the grid.
   double PointClearanceUm(const Vec3& p, Margins* margins) const;
+  // f_s = f_p(c) - r, computed as (D - r) - ρ√3/2 so that spheres with
+  // equal D - r get bit-identical clearances (ties stay ties).
+  double SphereClearanceUm(const Vec3& c, double r_um, Margins* margins) const;
 
  private:
-  const Scene& scene_;
+  const Scene* scene_;
+  std::vector<std::uint8_t> codes_;
   core::VoxelGridGeometry g_;
   bool quantised_;
   double half_diagonal_um_;
@@ -107,8 +123,9 @@ struct RefFilterResult {
   core::FilterOutcome outcome = core::FilterOutcome::kFree;
   RefLambda lambda;
   Vec3 command_um;
-  double current_um = 0;
-  double accepted_um = 0;
+  double current_um = 0;    // f_r at X_m
+  double candidate_um = 0;  // f_r at X_m + ΔX_I (as commanded)
+  double accepted_um = 0;   // f_r where the result leaves the machine
   std::uint32_t contact_spheres = 0;
   Margins margins;
 };

@@ -1,0 +1,91 @@
+// A small test bench for FilterCommand: a map (analytic or hand-built),
+// links of spheres with poses, and one call with TranslateOneLink.
+#pragma once
+
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include "core/filter/filter.hpp"
+#include "host_tests/reference/analytic_scene.hpp"
+
+namespace filter_test {
+
+// Most tests use ρ = 10 cm and δ = 1 cm over a 4 m cube at the origin, so a
+// voxel centre is at (i + 0.5) * 10 cm and hd = 86603 µm.
+inline constexpr std::int32_t kRho = 100000;
+inline constexpr std::int32_t kStep = 10000;
+inline constexpr std::uint16_t kN = 40;
+
+inline core::VoxelGridGeometry StandardGrid() { return {kN, kN, kN, {0, 0, 0}, kRho, kStep}; }
+
+// Metres to µm, exactly for the decimal positions the tests use.
+inline std::int32_t M(double metres) { return static_cast<std::int32_t>(metres * 1e6 + (metres >= 0 ? 0.5 : -0.5)); }
+inline core::Vec3Um PointM(double x, double y, double z) { return {M(x), M(y), M(z)}; }
+
+struct Link {
+  std::vector<core::SphereUm> spheres;
+  core::LinkMode mode;
+  core::PoseUm pose;
+};
+
+class Rig {
+ public:
+  explicit Rig(ref::OwnedMap map) : map_(std::move(map)), view_(map_.View()) {}
+  Rig(const Rig&) = delete;  // view_ points into map_
+  Rig& operator=(const Rig&) = delete;
+
+  // A link whose frame sits at `origin_um` (identity rotation).
+  std::uint32_t AddLink(std::vector<core::SphereUm> spheres, core::LinkMode mode, core::Vec3Um origin_um) {
+    links_.push_back({std::move(spheres), mode, {core::kIdentityQ30, origin_um}});
+    return static_cast<std::uint32_t>(links_.size() - 1);
+  }
+
+  core::ManipulatorModel Model() const {
+    core::ManipulatorModel m{};
+    for (std::size_t l = 0; l < links_.size(); ++l) {
+      m.links[l] = {links_[l].spheres.data(), static_cast<std::uint32_t>(links_[l].spheres.size()), links_[l].mode};
+    }
+    m.link_count = static_cast<std::uint32_t>(links_.size());
+    return m;
+  }
+
+  std::vector<core::PoseUm> Poses() const {
+    std::vector<core::PoseUm> p;
+    for (const Link& l : links_) p.push_back(l.pose);
+    return p;
+  }
+
+  core::FilterResult Filter(const core::Vec3Um& command_um, std::int32_t k_um, std::uint32_t link) {
+    const core::ManipulatorModel model = Model();
+    const std::vector<core::PoseUm> poses = Poses();
+    core::TranslateOneLink motion{poses.data(), model.link_count, link};
+    core::PoseProvider provider(motion);
+    return core::FilterCommand(view_, model, poses.data(), command_um, {k_um, link}, provider, workspace_);
+  }
+
+  // Moves a link by what the filter passed, as the machine would.
+  void Move(std::uint32_t link, const core::Vec3Um& delta_um) {
+    links_[link].pose.translation_um = core::Add(links_[link].pose.translation_um, delta_um);
+  }
+
+  const core::VoxelMapView& map() const { return view_; }
+  std::vector<Link>& links() { return links_; }
+  core::FilterWorkspace& workspace() { return workspace_; }
+
+ private:
+  ref::OwnedMap map_;
+  core::VoxelMapView view_;
+  std::vector<Link> links_;
+  core::FilterWorkspace workspace_{};
+};
+
+inline ref::OwnedMap HandBuiltMap(const core::VoxelGridGeometry& g, std::uint8_t fill) {
+  return {g, std::vector<std::uint8_t>(std::size_t{g.nx} * g.ny * g.nz, fill)};
+}
+
+inline std::uint8_t& CodeRef(ref::OwnedMap& m, std::uint32_t i, std::uint32_t j, std::uint32_t k) {
+  return m.codes[i + std::size_t{m.geometry.nx} * (j + std::size_t{m.geometry.ny} * k)];
+}
+
+}  // namespace filter_test
