@@ -1,3 +1,4 @@
 # Host tool tests, mirroring tools/.
 add_subdirectory(mesh)
 add_subdirectory(sim)
+add_subdirectory(site)

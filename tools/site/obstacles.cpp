@@ -69,9 +69,9 @@ class BoxObstacle final : public Obstacle {
     return "box" + Quoted(name()) + ": " + Fmt(2 * half_.x) + " x " + Fmt(2 * half_.y) + " x " + Fmt(2 * half_.z) +
            " m at " + FmtVec(pose_.translation_m);
   }
-  Probe Query(const Vec3& p, double /*cap*/) const override {
+  Probe Query(const Vec3& p, double cap) const override {
     const geo::BoxProbe b = geo::ProbeCentredBox(pose_.ToLocal(p), half_);
-    return {b.distance, b.depth};
+    return {std::min(b.distance, cap), b.depth};
   }
   bool Inside(const Vec3& p) const override {
     const Vec3 l = pose_.ToLocal(p);
@@ -103,14 +103,14 @@ class CylinderObstacle final : public Obstacle {
     return "cylinder" + Quoted(name()) + ": radius " + Fmt(radius_) + " m, length " + Fmt(2 * half_length_) +
            " m at " + FmtVec(pose_.translation_m);
   }
-  Probe Query(const Vec3& p, double /*cap*/) const override {
+  Probe Query(const Vec3& p, double cap) const override {
     // The solid is a disc times an interval: the distance is the norm of
     // the radial and axial excesses, exactly.
     const Vec3 l = pose_.ToLocal(p);
     const double radial = std::hypot(l.x, l.y) - radius_;
     const double axial = std::fabs(l.z) - half_length_;
     const double orr = std::max(radial, 0.0), oa = std::max(axial, 0.0);
-    return {std::sqrt(orr * orr + oa * oa), std::max(0.0, -std::max(radial, axial))};
+    return {std::min(cap, std::sqrt(orr * orr + oa * oa)), std::max(0.0, -std::max(radial, axial))};
   }
   bool Inside(const Vec3& p) const override {
     const Vec3 l = pose_.ToLocal(p);
@@ -381,7 +381,7 @@ class SlabStencil final : public Obstacle {
     return std::string(ObstacleKindName(kind_)) + " stencil" + Quoted(name()) + ": " + params_ + " at " +
            FmtVec(pose_.translation_m);
   }
-  Probe Query(const Vec3& p, double /*cap*/) const override {
+  Probe Query(const Vec3& p, double cap) const override {
     // Distance to a union is the min over its parts; the deepest part is a
     // lower bound on the union's depth.
     const Vec3 l = pose_.ToLocal(p);
@@ -391,6 +391,7 @@ class SlabStencil final : public Obstacle {
       r.distance_m = std::min(r.distance_m, q.distance);
       r.depth_m = std::max(r.depth_m, q.depth);
     }
+    r.distance_m = std::min(r.distance_m, cap);
     return r;
   }
   bool Inside(const Vec3& p) const override {

@@ -69,8 +69,9 @@ std::unique_ptr<Obstacle> MakeCorner(const Pose& pose, const CornerParams& p);
 std::unique_ptr<Obstacle> MakeTrench(const Pose& pose, const TrenchParams& p);
 std::unique_ptr<Obstacle> MakeWave(const Pose& pose, const WaveParams& p);
 
-// The wave stencil's distance is a lower bound, exact to within this much
-// (chord sag of its polyline); every other kind is exact.
+// The wave stencil's distance is a lower bound, within twice this of the
+// exact distance (the chord sag of its polyline, subtracted once to stay
+// below the curve); every other kind is exact.
 double WaveSagBoundM(const WaveParams& p);
 
 }  // namespace tools::site
