@@ -64,6 +64,9 @@ class VoxelMapView {
 
   // The voxel containing p, or false if p lies outside the map.
   bool Locate(const Vec3Um& p, VoxelIndex& out) const {
+    // A default-constructed view (no map, ρ = 0) has no voxels: all outside,
+    // and no division by zero.
+    if (codes_ == nullptr) return false;
     const std::int64_t dx = std::int64_t{p.x} - geometry_.origin_um.x;
     const std::int64_t dy = std::int64_t{p.y} - geometry_.origin_um.y;
     const std::int64_t dz = std::int64_t{p.z} - geometry_.origin_um.z;

@@ -91,8 +91,10 @@ Status ImageFaultStatus(ImageFault fault) {
   return Status::kInvalidArgument;
 }
 
-Status ParseTablesImage(const std::uint8_t* img, std::size_t available, std::uint32_t expected_machine_id,
-                        TablesView& out, ImageFault& fault) {
+namespace {
+
+Status ParseInto(const std::uint8_t* img, std::size_t available, std::uint32_t expected_machine_id, TablesView& out,
+                 ImageFault& fault) {
   fault = ImageFault::kNone;
   out = TablesView{};
   if (img == nullptr || available < image::kHeaderBytes) return Fail(fault, ImageFault::kTruncated);
@@ -203,6 +205,17 @@ Status ParseTablesImage(const std::uint8_t* img, std::size_t available, std::uin
     out.has_kinematics = true;
   }
   return Status::kOk;
+}
+
+}  // namespace
+
+Status ParseTablesImage(const std::uint8_t* img, std::size_t available, std::uint32_t expected_machine_id,
+                        TablesView& out, ImageFault& fault) {
+  const Status status = ParseInto(img, available, expected_machine_id, out, fault);
+  // A refused image leaves no half-filled view behind (links, map or
+  // kinematics that were read before the fault): `out` is empty.
+  if (status != Status::kOk) out = TablesView{};
+  return status;
 }
 
 }  // namespace core

@@ -61,7 +61,8 @@ struct TablesView {
 
 // Checks, in order: size, magic, version, header size, declared size, CRC,
 // machine identity, alignment, sections, map geometry, links, spheres,
-// kinematics. The view points into `image`, which must outlive it.
+// kinematics. The view points into `image`, which must outlive it. On any
+// fault `out` is left default-constructed (no links, an empty map).
 // Cost: one CRC pass over the image plus O(links + spheres).
 Status ParseTablesImage(const std::uint8_t* image, std::size_t available_bytes, std::uint32_t expected_machine_id,
                         TablesView& out, ImageFault& fault);
