@@ -169,6 +169,18 @@ TEST_P(LocateTest, FacesAndOffsets) {
 
 INSTANTIATE_TEST_SUITE_P(EvenAndOddResolution, LocateTest, ::testing::Values(100000, 150001, 1000, 1001, 9999999));
 
+TEST(VoxelMap, ADefaultViewIsEmptyEverythingOutside) {
+  // What a refused table image leaves behind. Regression: Locate divided by
+  // ρ = 0.
+  const VoxelMapView empty;
+  VoxelIndex v{};
+  EXPECT_FALSE(empty.Locate({0, 0, 0}, v));
+  EXPECT_FALSE(empty.Locate({5, 5, 5}, v));
+  EXPECT_EQ(empty.CodeAtPoint({1, 2, 3}), 0);
+  EXPECT_EQ(empty.CodeAt({0, 0, 0}, 1, 1, 1), 0);
+  EXPECT_EQ(empty.voxel_count(), 0u);
+}
+
 TEST(VoxelMap, CodeAtNeighboursOutsideReadZero) {
   constexpr std::uint16_t n = 3;
   std::vector<std::uint8_t> codes(n * n * n);
