@@ -2,3 +2,4 @@
 add_subdirectory(mesh)
 add_subdirectory(sim)
 add_subdirectory(site)
+add_subdirectory(tables_cli)

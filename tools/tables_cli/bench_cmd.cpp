@@ -46,7 +46,7 @@ int RunBenchSite(int argc, char** argv) {
   const site::Site site = site::LoadSite(args.Value("--site"));
   site::MapOptions options;
   options.voxel_override_m = args.Number("--voxel", 0, 0.001, 10);
-  options.memory_budget_bytes = args.Number("--memory-budget", 2.0, 0.001, 1024) * 1e9;
+  options.memory_budget_bytes = args.Number("--memory-budget", 2.0, 1e-6, 1024) * 1e9;
   options.refine_band_m = args.Number("--refine-band", -1, -1, 1000);
   options.threads = static_cast<unsigned>(args.Number("--threads", 0, 0, 64));
   options.progress = !args.Flag("--quiet");

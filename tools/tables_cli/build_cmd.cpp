@@ -72,7 +72,7 @@ int RunBuild(int argc, char** argv) {
   const auto t0 = Clock::now();
   const site::Site site = site::LoadSite(site_path);
   site::MapOptions options;
-  options.memory_budget_bytes = args.Number("--memory-budget", 2.0, 0.001, 1024) * 1e9;
+  options.memory_budget_bytes = args.Number("--memory-budget", 2.0, 1e-6, 1024) * 1e9;
   options.refine_band_m = args.Number("--refine-band", -1, -1, 1000);
   options.threads = static_cast<unsigned>(args.Number("--threads", 0, 0, 64));
   options.progress = progress;

@@ -1,0 +1,12 @@
+# The table image round trip (gtest) and stickslip-tables from the outside.
+stickslip_add_gtest(tables_image_test
+  SOURCES image_test.cpp ${PROJECT_SOURCE_DIR}/tools/tables_cli/slices.cpp
+  LIBS stickslip_site)
+
+foreach(case help usage_errors build_and_inspect failed_build_leaves_nothing inspect_rejects_corruption embed
+             cmake_embed bench_site)
+  add_test(NAME tables_cli_${case}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh ${case} $<TARGET_FILE:stickslip-tables>
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work)
+  set_tests_properties(tables_cli_${case} PROPERTIES LABELS "unit;cli" TIMEOUT 300)
+endforeach()

@@ -1,0 +1,154 @@
+#!/usr/bin/env bash
+# stickslip-tables from the outside: exit codes, messages that name the
+# file and key, outputs that appear whole or not at all, images the core's
+# parser accepts, and embedding that assembles.
+#   cli_test.sh CASE TABLES_BINARY SOURCE_DIR WORK_DIR
+set -uo pipefail
+case_name="$1"; tables="$2"; src="$3"; work="$4/$1"
+data="$src/host_tests/tools/tables_cli/data"
+rm -rf "$work"; mkdir -p "$work"; cd "$work" || exit 1
+
+fail() { echo "FAIL [$case_name]: $*"; exit 1; }
+# run EXPECTED_EXIT cmd... : runs, keeps stdout+stderr in $out, checks the exit code.
+run() {
+  local want="$1"; shift
+  out="$("$@" 2>&1)"; local got=$?
+  [ "$got" -eq "$want" ] || fail "exit $got (wanted $want) from: $*"$'\n'"$out"
+}
+has() { grep -qF -- "$1" <<<"$out" || fail "output lacks \"$1\":"$'\n'"$out"; }
+no_temp_files() { ! ls "$1" 2>/dev/null | grep -q '\.tmp\.' || fail "temporary file left in $1: $(ls "$1")"; }
+
+build_tiny() {  # OUT
+  run 0 "$tables" build --site "$data/tiny-site.json" --machine "$data/tiny-machine.json" -o "$1" --quiet
+}
+
+case "$case_name" in
+  help)
+    run 0 "$tables" --help; has "commands:"; has "bench-site"
+    for c in build inspect embed bench-site; do
+      run 0 "$tables" "$c" --help; has "usage: stickslip-tables $c"
+    done
+    ;;
+  usage_errors)
+    run 2 "$tables"; has "usage:"
+    run 2 "$tables" frobnicate; has "unknown command \"frobnicate\""
+    run 1 "$tables" build --machine m.json -o x.img; has "--site: required option missing"
+    run 1 "$tables" build --site s.json --colour red; has "--colour: unknown option"
+    run 1 "$tables" inspect; has "expected exactly one image file"
+    run 1 "$tables" inspect a.img --axis w; has "--axis: expected x, y or z"
+    run 1 "$tables" bench-site --site "$data/tiny-site.json" --voxel fine; has "--voxel: expected a number"
+    run 1 "$tables" inspect missing.img; has "missing.img: cannot open"
+    ;;
+  build_and_inspect)
+    build_tiny out.img
+    has "30 x 30 x 20 = 18000 voxels"; has "worst"; has "spheres"; has "beta"; has "wrote"
+    [ -s out.img ] || fail "no image written"
+    no_temp_files .
+    run 0 "$tables" inspect out.img
+    has "CRC-32"; has "ok"; has "tiny-test-excavator"; has "histogram"; has "5 links"
+    has "base (0.100, -0.200, 0.000) m, heading 90.00 deg"; has "suggested k 0.200 m"
+    id="$(sed -n 's/^machine .*id \(0x[0-9a-f]*\)$/\1/p' <<<"$out")"
+    [ -n "$id" ] || fail "no machine id in inspect output"
+    run 0 "$tables" inspect out.img --machine-id "$id"
+    run 1 "$tables" inspect out.img --machine-id 0x12345678; has "machine identity mismatch"
+    run 0 "$tables" inspect out.img --slices pics --axis y --at 0.25,0.75
+    [ -s pics/slice_y_007.pgm ] && [ -s pics/slice_y_022.svg ] || fail "slices missing: $(ls pics)"
+    [ "$(head -c 2 pics/slice_y_007.pgm)" = "P5" ] || fail "not a binary PGM"
+    grep -q '<svg' pics/slice_y_022.svg || fail "not an SVG"
+    # 30 x 20 pixels after the header lines.
+    grep -qa '^30 20$' pics/slice_y_007.pgm || fail "PGM size is not 30 x 20"
+    run 0 "$tables" inspect out.img --slices pics --at-m 0.55 --format pgm
+    [ -s pics/slice_z_010.pgm ] || fail "slice at z = 0.55 m missing: $(ls pics)"
+    ;;
+  failed_build_leaves_nothing)
+    sed 's/"name": "shed"/"name": "shed", "colour": "red"/' "$data/tiny-site.json" > bad-site.json
+    run 1 "$tables" build --site bad-site.json --machine "$data/tiny-machine.json" -o out.img --quiet
+    has "bad-site.json: obstacles[1].colour: unknown key"
+    [ ! -e out.img ] || fail "failed build left out.img"
+    no_temp_files .
+    # A failure never replaces an existing image either.
+    build_tiny keep.img
+    cp keep.img before.img
+    run 1 "$tables" build --site "$data/tiny-site.json" --machine "$data/tiny-machine.json" -o keep.img \
+      --memory-budget 0.00001 --quiet
+    has "grid.voxel"; has "needs"; has "would fit"
+    cmp -s keep.img before.img || fail "failed build changed the existing image"
+    no_temp_files .
+    run 1 "$tables" build --site "$data/tiny-site.json" --machine missing-machine.json -o new.img --quiet
+    has "missing-machine.json"
+    [ ! -e new.img ] || fail "failed build left new.img"
+    run 1 "$tables" build --site "$data/tiny-site.json" --machine "$data/tiny-machine.json" -o no/such/dir/x.img --quiet
+    has "no/such/dir/x.img"
+    ;;
+  inspect_rejects_corruption)
+    build_tiny good.img
+    size=$(stat -c %s good.img)
+    cp good.img flipped.img
+    # Flip one bit in the middle of the voxel codes.
+    byte=$(od -An -tu1 -j 5000 -N1 flipped.img | tr -d ' ')
+    printf "$(printf '\\%03o' $(( byte ^ 16 )))" | dd of=flipped.img bs=1 seek=5000 conv=notrunc status=none
+    cmp -s good.img flipped.img && fail "the bit flip did not change the file"
+    run 1 "$tables" inspect flipped.img; has "CRC-32 mismatch"
+    head -c $((size - 7)) good.img > short.img
+    run 1 "$tables" inspect short.img; has "truncated"
+    printf 'not a table image at all, but long enough to hold a header of one hundred and twenty-eight bytes......................................' > text.img
+    run 1 "$tables" inspect text.img; has "bad magic"
+    run 1 "$tables" embed flipped.img -o flipped.S; has "refusing to embed an invalid image"
+    [ ! -e flipped.S ] || fail "embed of a corrupt image wrote flipped.S"
+    ;;
+  embed)
+    build_tiny tables.img
+    run 0 "$tables" embed tables.img -o tables.S; has "wrote tables.S"
+    run 0 "$tables" embed tables.img -o bytes.S --bytes --symbol site_tables
+    run 0 "$tables" embed tables.img -o tables.cpp
+    run 1 "$tables" embed tables.img -o tables.txt; has "expected .S, .s, .cpp or .cc"
+    run 1 "$tables" embed tables.img -o x.S --symbol 9lives; has "--symbol: expected a C identifier"
+    for cc in cc arm-none-eabi-gcc; do
+      command -v "$cc" >/dev/null || { [ "$cc" = cc ] && fail "no host C compiler"; continue; }
+      for f in tables.S bytes.S; do
+        "$cc" -c "$f" -o "$f.$cc.o" || fail "$cc cannot assemble $f"
+      done
+      prefix=""; [ "$cc" = arm-none-eabi-gcc ] && prefix="arm-none-eabi-"
+      "${prefix}nm" "tables.S.$cc.o" | grep -q ' stickslip_table_image$' || fail "no symbol in tables.S.$cc.o"
+      "${prefix}nm" "bytes.S.$cc.o" | grep -q ' site_tables_size$' || fail "no size symbol in bytes.S.$cc.o"
+      for o in "tables.S.$cc.o" "bytes.S.$cc.o"; do
+        "${prefix}objcopy" -O binary -j .table_image "$o" "$o.bin" || fail "objcopy $o"
+        cmp -s "$o.bin" tables.img || fail "$o does not hold the image bytes"
+      done
+    done
+    c++ -std=c++20 -c tables.cpp -o tables.cpp.o || fail "tables.cpp does not compile"
+    objcopy -O binary -j .table_image tables.cpp.o tables.cpp.bin && cmp -s tables.cpp.bin tables.img \
+      || fail "tables.cpp.o does not hold the image bytes"
+    nm tables.cpp.o | grep -q ' R stickslip_table_image_size$' || fail "no size symbol in tables.cpp.o"
+    ;;
+  cmake_embed)
+    # The CMake function the firmware build uses: no host tool involved.
+    build_tiny tables.img
+    mkdir -p proj
+    cat > proj/CMakeLists.txt <<EOF
+cmake_minimum_required(VERSION 3.25)
+project(embed_check C ASM)
+include("$src/tools/tables_cli/embed_tables_image.cmake")
+add_library(check STATIC check.c)
+stickslip_embed_tables_image(check IMAGE "$work/tables.img" SYMBOL board_tables)
+EOF
+    echo 'extern const unsigned char board_tables[]; const unsigned char* first(void) { return board_tables; }' > proj/check.c
+    cmake -S proj -B proj/build >/dev/null || fail "configure"
+    cmake --build proj/build >/dev/null || fail "build"
+    obj="$(find proj/build -name '*board_tables.S.o' | head -1)"
+    [ -n "$obj" ] || fail "no object for the embedded image"
+    objcopy -O binary -j .table_image "$obj" embedded.bin && cmp -s embedded.bin tables.img \
+      || fail "the object does not hold the image bytes"
+    nm "$obj" | grep -q ' board_tables_size$' || fail "no size symbol"
+    ;;
+  bench_site)
+    run 0 "$tables" bench-site --site "$src/tools/reference/sites/paper-corner.json" --json --quiet
+    for k in '"site":"paper-corner"' '"voxels":1687864' '"edt_s":' '"total_s":' '"peak_rss_bytes":' '"worst_slack_m":'; do
+      has "$k"
+    done
+    run 0 "$tables" bench-site --site "$data/tiny-site.json" --voxel 0.1 --quiet
+    has "60 x 60 x 40 = 144000 voxels"; has "EDT"; has "peak RSS"
+    ;;
+  *) fail "unknown case" ;;
+esac
+echo "PASS [$case_name]"
