@@ -25,7 +25,7 @@ using Points = std::vector<std::pair<double, double>>;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Page layout (pixels): plot on the left, legend on the right.
-constexpr double kLeft = 80, kTop = 50, kPlotW = 760, kLegendW = 190;
+constexpr double kLeft = 80, kTop = 50, kPlotW = 760, kLegendW = 250;
 constexpr double kLegendX = kLeft + kPlotW + 25;
 constexpr double kPageW = kLegendX + kLegendW + 15;
 
@@ -36,7 +36,12 @@ constexpr const char* kStencilColour = "#9dbbe6";
 constexpr const char* kOtherColour = "#b4b4b4";
 constexpr const char* kTargetColour = "#f2c65a";     // still to dig
 constexpr const char* kTargetDugColour = "#fbeecb";  // dug
-constexpr const char* kBeyondColour = "#e8112d";     // stencil solid that was dug
+// Stencil solid that was dug: red and black stripes, unlike anything else.
+constexpr const char* kBeyondFill = "url(#beyond)";
+constexpr const char* kBeyondPattern =
+    "<pattern id=\"beyond\" width=\"8\" height=\"8\" patternUnits=\"userSpaceOnUse\" "
+    "patternTransform=\"rotate(45)\"><rect width=\"8\" height=\"8\" fill=\"#ff1a1a\"/>"
+    "<rect width=\"3\" height=\"8\" fill=\"#000000\"/></pattern>";
 constexpr const char* kDigOutlineColour = "#d08000";
 constexpr const char* kInitialSoilColour = "#8b5a2b";
 constexpr const char* kFinalSoilColour = "#111111";
@@ -173,7 +178,7 @@ std::string CellFill(Cell c) {
     case kOther: return std::string("fill=\"") + kOtherColour + "\"";
     case kTarget: return std::string("fill=\"") + kTargetColour + "\"";
     case kTargetDug: return std::string("fill=\"") + kTargetDugColour + "\"";
-    case kBeyond: return std::string("fill=\"") + kBeyondColour + "\"";
+    case kBeyond: return std::string("fill=\"") + kBeyondFill + "\"";
     case kNone: break;
   }
   return "fill=\"none\"";
@@ -252,7 +257,7 @@ std::vector<LegendEntry> RegionLegend() {
   return {
       {LegendEntry::Kind::kFill, kStencilColour, "stencil solid", 1},
       {LegendEntry::Kind::kFill, kOtherColour, "other obstacles", 1},
-      {LegendEntry::Kind::kFill, kBeyondColour, "dug beyond the stencil", 1},
+      {LegendEntry::Kind::kFill, kBeyondFill, "dug beyond the stencil", 1},
       {LegendEntry::Kind::kFill, kTargetColour, "target, still to dig", 1},
       {LegendEntry::Kind::kFill, kTargetDugColour, "target, dug", 1},
       {LegendEntry::Kind::kDashed, kInitialSoilColour, "initial soil", 1},
@@ -268,7 +273,11 @@ double MomentOpacity(std::size_t i, std::size_t n) {
 void DrawMomentList(Document& doc, double x, double y, const Scene& sc) {
   doc.Text(x, y, "moments (numbers at the teeth):", 11, "start", "font-weight=\"bold\"");
   for (std::size_t i = 0; i < sc.snaps.size(); ++i) {
-    doc.Text(x, y + 15 * static_cast<double>(i + 1), std::to_string(i + 1) + ": " + sc.snaps[i].moment.label, 10);
+    std::string line = std::to_string(i + 1) + ": " + sc.snaps[i].moment.label;
+    // About 5.5 px per character at 10 px: keep the list inside the page.
+    constexpr std::size_t kMaxChars = 44;
+    if (line.size() > kMaxChars) line = line.substr(0, kMaxChars - 3) + "...";
+    doc.Text(x, y + 15 * static_cast<double>(i + 1), line, 10);
   }
 }
 
@@ -305,6 +314,9 @@ std::vector<PictureMoment> PictureMoments(const RunTrace& trace, std::size_t max
     std::string phase = s.phase < trace.phases.size() && !trace.phases[s.phase].name.empty()
                             ? trace.phases[s.phase].name
                             : "phase " + std::to_string(s.phase);
+    // Long phase names are shortened so the time stays readable in the list.
+    constexpr std::size_t kMaxPhaseChars = 24;
+    if (phase.size() > kMaxPhaseChars) phase = phase.substr(0, kMaxPhaseChars - 2) + "..";
     const bool first = i == 0 || trace.samples[i].phase != trace.samples[i - 1].phase;
     out.push_back({i, phase + (first ? " start" : " end") + ", t = " +
                           Fmt("%.2f", static_cast<double>(i) * trace.period_s) + " s"});
@@ -370,6 +382,7 @@ std::string SideViewSvg(const RunTrace& trace, const site::Site& site, const Soi
                             Fmt("%.1f", sc.heading_rad * 180.0 / 3.14159265358979323846) + " deg)";
   Document doc(kPageW, page_h, title);
   doc.Title(title);
+  doc.AddDef(kBeyondPattern);
   doc.ClipToFrame("plot", f);
   doc.BeginGroup("clip-path=\"url(#plot)\"");
   DrawSectionFill(doc, f, Classifier(site, soil), [&](double s, double z) { return sc.At(s, z); },
@@ -408,7 +421,7 @@ std::string SideViewSvg(const RunTrace& trace, const site::Site& site, const Soi
   }
   doc.EndGroup();
   svg::DrawAxes(doc, f, "distance from the swing axis along the arm heading (m)", "height z (m)");
-  svg::DrawLegend(doc, kLegendX, kTop, legend);
+  svg::DrawLegend(doc, kLegendX, kTop, legend, kLegendW);
   DrawMomentList(doc, kLegendX, kTop + 8 + 16 * static_cast<double>(legend.size()) + 22, sc);
   return doc.Finish();
 }
@@ -450,7 +463,9 @@ std::string PlanViewSvg(const RunTrace& trace, const site::Site& site, const Soi
       {LegendEntry::Kind::kDashed, "#555555", "side view section", 1},
   };
   for (std::size_t l = 0; l < trace.link_spheres.size(); ++l) {
-    legend.push_back({LegendEntry::Kind::kCircle, LinkColour(l), LinkName(trace, l) + " spheres", 1});
+    legend.push_back({LegendEntry::Kind::kCircle, LinkColour(l),
+                      LinkName(trace, l) + (l == core::kLinkBucket ? " spheres (every moment)" : " spheres (moment 1)"),
+                      1});
   }
   constexpr int kLevels = 8;
   const double page_h = PageHeight(plot_h, legend.size() + kLevels + 2, sc.snaps.size());
@@ -548,6 +563,8 @@ std::string PlanViewSvg(const RunTrace& trace, const site::Site& site, const Soi
     doc.BeginGroup("fill=\"none\" stroke-opacity=\"" + Num(MomentOpacity(m, sc.snaps.size())) + "\"");
     for (std::size_t l = 0; l < s.spheres.size(); ++l) {
       const bool bucket = l == core::kLinkBucket;
+      // The whole machine once; the bucket at every moment (the cut stays visible).
+      if (!bucket && m != 0) continue;
       const std::string style =
           "stroke=\"" + LinkColour(l) + "\" stroke-width=\"" + (bucket ? "1.2" : "0.6") + "\"";
       for (const WorldSphere& w : s.spheres[l]) {
@@ -559,7 +576,7 @@ std::string PlanViewSvg(const RunTrace& trace, const site::Site& site, const Soi
   }
   doc.EndGroup();
   svg::DrawAxes(doc, f, "x (m)", "y (m)");
-  svg::DrawLegend(doc, kLegendX, kTop, legend);
+  svg::DrawLegend(doc, kLegendX, kTop, legend, kLegendW);
   // Colour bar for the cut depth.
   double y = kTop + 8 + 16 * static_cast<double>(legend.size()) + 20;
   doc.Text(kLegendX, y, max_depth > 1e-3 ? "cut depth (m):" : "cut depth: no soil was cut", 11, "start",
@@ -589,12 +606,19 @@ std::string SoilProfilesSvg(const RunTrace& trace, const site::Site& site, const
   for (const Vec3& t : sc.teeth_m) {
     if (t.z < deepest.z) deepest = t;
   }
+  // Prefer cuts over the stencils' dig area: that is where the shape matters.
+  const mesh::Aabb dig = site.DigBounds();
+  bool best_in_dig = false;
   for (std::size_t iy = 0; iy < g.ny; ++iy) {
     for (std::size_t ix = 0; ix < g.nx; ++ix) {
       const double d = soil.InitialZ(ix, iy) - soil.Z(ix, iy);
-      if (d > best) {
+      const double x = g.CentreX(ix), y = g.CentreY(iy);
+      const bool in_dig = x >= dig.min.x && x <= dig.max.x && y >= dig.min.y && y <= dig.max.y;
+      if (d <= 1e-3 || (best_in_dig && !in_dig)) continue;
+      if (d > best || (in_dig && !best_in_dig)) {
         best = d;
-        deepest = {g.CentreX(ix), g.CentreY(iy), soil.Z(ix, iy)};
+        best_in_dig = in_dig;
+        deepest = {x, y, soil.Z(ix, iy)};
       }
     }
   }
@@ -637,7 +661,7 @@ std::string SoilProfilesSvg(const RunTrace& trace, const site::Site& site, const
   const std::vector<Panel> panels = {
       {"along the arm plane (heading " + Fmt("%.1f", sc.heading_rad * 180.0 / 3.14159265358979323846) + " deg)",
        "distance from the swing axis (m)", centre_line, ch, sh, ul},
-      {"across the arm plane, through the deepest cut at x = " + Fmt("%.2f", deepest.x) + ", y = " +
+      {std::string("across the arm plane, through the deepest cut") + (best_in_dig ? " in the dig area" : "") + " at x = " + Fmt("%.2f", deepest.x) + ", y = " +
            Fmt("%.2f", deepest.y),
        "lateral offset, positive to the left of the arm (m)", {deepest.x, deepest.y, 0}, -sh, ch, {-width, width}},
   };
@@ -648,6 +672,7 @@ std::string SoilProfilesSvg(const RunTrace& trace, const site::Site& site, const
                             ": soil before and after" + (cut ? "" : " (no soil was cut)");
   Document doc(kPageW, page_h, title);
   doc.Title(title);
+  doc.AddDef(kBeyondPattern);
   const Classifier cls(site, soil);
   for (std::size_t k = 0; k < panels.size(); ++k) {
     const Panel& p = panels[k];
@@ -678,7 +703,7 @@ std::string SoilProfilesSvg(const RunTrace& trace, const site::Site& site, const
     doc.EndGroup();
     svg::DrawAxes(doc, f, p.x_label, "z (m)");
   }
-  svg::DrawLegend(doc, kLegendX, kTop, RegionLegend());
+  svg::DrawLegend(doc, kLegendX, kTop, RegionLegend(), kLegendW);
   return doc.Finish();
 }
 

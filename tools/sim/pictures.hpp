@@ -6,7 +6,8 @@
 //    initial and final soil profile, the teeth path, and the sphere sections
 //    at chosen moments (each moment in its own arm plane);
 //  - plan_view.svg: obstacle footprints, the cut depth map, the teeth path,
-//    the spheres at the same moments and the section line;
+//    the machine's spheres at the first moment and the bucket's at every
+//    moment, and the section line;
 //  - soil_profiles.svg: the soil before and after, along the arm plane and
 //    across it through the deepest cut, with the stencil.
 #pragma once
@@ -24,7 +25,7 @@ namespace tools::sim {
 
 struct PictureOptions {
   std::string file_prefix;      // prepended to each file name, e.g. "corner_"
-  std::size_t max_moments = 12; // sphere snapshots drawn
+  std::size_t max_moments = 8;  // machine snapshots drawn
   double section_step_m = 0;    // obstacle sampling step in sections; 0: about 300 steps across
   // The sample whose arm heading defines the side view's plane. Default: the
   // first sample with the teeth below the initial ground, else the first

@@ -111,6 +111,8 @@ void Document::EndGroup() {
   --open_groups_;
 }
 
+void Document::AddDef(const std::string& element) { defs_ += element + "\n"; }
+
 void Document::ClipToFrame(const std::string& id, const Frame& f) {
   defs_ += "<clipPath id=\"" + Escape(id) + "\"><rect x=\"" + Num(f.LeftPx()) + "\" y=\"" + Num(f.TopPx()) +
            "\" width=\"" + Num(f.WidthPx()) + "\" height=\"" + Num(f.HeightPx()) + "\"/></clipPath>\n";
@@ -191,9 +193,9 @@ void DrawAxes(Document& doc, const Frame& f, const std::string& x_label, const s
            "transform=\"rotate(-90 " + Num(yl_x) + " " + Num(yl_y) + ")\"");
 }
 
-void DrawLegend(Document& doc, double x, double y, const std::vector<LegendEntry>& entries) {
+void DrawLegend(Document& doc, double x, double y, const std::vector<LegendEntry>& entries, double width) {
   if (entries.empty()) return;
-  const double row = 16, width = 190;
+  const double row = 16;
   const double height = 8 + row * static_cast<double>(entries.size());
   doc.Rect(x, y, width, height, R"(fill="white" fill-opacity="0.9" stroke="#444" stroke-width="0.8")");
   for (std::size_t i = 0; i < entries.size(); ++i) {

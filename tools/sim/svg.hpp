@@ -63,6 +63,8 @@ class Document {
             const std::string& extra = "");
   void BeginGroup(const std::string& attributes);
   void EndGroup();
+  // Raw element text for <defs> (patterns, gradients).
+  void AddDef(const std::string& element);
   // A clip path with this id covering the frame's plot area.
   void ClipToFrame(const std::string& id, const Frame& frame);
   // Title line at the top of the page.
@@ -103,7 +105,8 @@ struct LegendEntry {
 };
 
 // A boxed legend with its top-left corner at (x_px, y_px).
-void DrawLegend(Document& doc, double x_px, double y_px, const std::vector<LegendEntry>& entries);
+void DrawLegend(Document& doc, double x_px, double y_px, const std::vector<LegendEntry>& entries,
+                double width_px = 190);
 
 // A step of 1, 2 or 5 × 10^n giving about `target_ticks` ticks over span.
 double NiceStep(double span, int target_ticks);

@@ -201,7 +201,7 @@ TEST(Pictures, WritesThreeWellFormedSvgFilesWithTheirContent) {
   const auto& plan = counts["corner_plan_view.svg"];
   EXPECT_GE(plan.at("path"), 1);       // the stencil's footprint (the building is off the window)
   EXPECT_GE(plan.at("polyline"), 1);   // teeth path
-  EXPECT_GE(plan.at("circle"), 6 * 5); // spheres at 6 moments
+  EXPECT_GE(plan.at("circle"), 9 + 5 * 5); // the machine at moment 1, the bucket at 6 moments
   EXPECT_GE(plan.at("rect"), 20);      // cut depth map
   const auto& soil_svg = counts["corner_soil_profiles.svg"];
   EXPECT_GE(soil_svg.at("polyline"), 4);  // two profiles in two panels
@@ -214,7 +214,7 @@ TEST(Pictures, WritesThreeWellFormedSvgFilesWithTheirContent) {
 
 TEST(Pictures, MomentsAreTheStartAndEndOfEachPhase) {
   const tools::sim::RunTrace trace = DigTrace();
-  const auto m = tools::sim::PictureMoments(trace, 12);
+  const auto m = tools::sim::PictureMoments(trace, 8);
   ASSERT_EQ(m.size(), 6u);
   EXPECT_EQ(m[0].sample, 0u);
   EXPECT_EQ(m[1].sample, 40u);
@@ -260,7 +260,7 @@ TEST(Pictures, SoilDugBeyondTheStencilIsDrawnInRed) {
   sim_test::AddLine(trace, {7, 0, -0.5}, {4, 0, -0.5}, 30, 0);
   tools::sim::SoilModel soil(site);
   soil.SweepEdge({7, 0, -1.3}, {0, 1, 0}, {4, 0, -1.3}, {0, 1, 0}, 1.0);  // 30 cm into the floor
-  const std::string red = "fill=\"#e8112d\"";
+  const std::string red = "fill=\"url(#beyond)\"";
   const auto count = [&](const std::string& text) {
     std::size_t n = 0;
     for (std::size_t at = text.find(red); at != std::string::npos; at = text.find(red, at + 1)) ++n;
