@@ -312,12 +312,13 @@ void PrintRunSummary() {
   ConsoleWriteLine(LineBuffer()
                        .Text("RUN END cycles=")
                        .Dec(b.telemetry_lines)
+                       .Text(" overruns=")
+                       .Dec(b.overruns)
                        .Text(" setpoint_writes=")
                        .Dec(b.setpoint_writes)
                        .Text(" safe_state_holds=")
                        .Dec(b.safe_state_holds)
-                       .Text(" overruns=")
-                       .Dec(b.overruns)
+                       .Text(" end")
                        .c_str());
   const StepCost& c = b.cost;
   // One SysTick tick is one core clock (25 MHz): 40 ns, which under QEMU's

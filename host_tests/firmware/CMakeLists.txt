@@ -14,11 +14,11 @@ target_link_libraries(stickslip-fw-host-tlm PRIVATE stickslip_hal_host stickslip
                       stickslip_warnings)
 
 set(fw_data ${CMAKE_CURRENT_BINARY_DIR}/data)
-add_custom_command(OUTPUT ${fw_data}/demo.img ${fw_data}/demo.run
-  COMMAND stickslip-fw-testdata ${fw_data}
+add_custom_command(OUTPUT ${fw_data}/demo.img ${fw_data}/demo.run ${fw_data}/paper.img
+  COMMAND stickslip-fw-testdata ${fw_data} --paper
   DEPENDS stickslip-fw-testdata
   COMMENT "Firmware test data: tables and run scripts")
-add_custom_target(stickslip_fw_test_data ALL DEPENDS ${fw_data}/demo.img ${fw_data}/demo.run)
+add_custom_target(stickslip_fw_test_data ALL DEPENDS ${fw_data}/demo.img ${fw_data}/demo.run ${fw_data}/paper.img)
 
 find_program(STICKSLIP_ARM_GXX arm-none-eabi-g++)
 find_program(STICKSLIP_QEMU_ARM qemu-system-arm)
@@ -51,7 +51,7 @@ foreach(board mps2-an385 mps2-an500)
   add_test(NAME fw_${board}_runs_demo
            COMMAND ${qemu_run} --board ${board} --elf ${fw} ${demo} --exit 0
                    --expect "stickslip firmware on ${board}: boot" --expect "tables ok: machine fw-test-demo"
-                   --expect "RUN END cycles=343 " --reject "REJECTED" --reject "FAULT" --expect "overruns=0")
+                   --expect "RUN END cycles=343 " --reject "REJECTED" --reject "FAULT" --expect "overruns=0 ")
   add_test(NAME fw_${board}_telemetry_bit_identical_to_host
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_tlm.sh ${board} ${fw} ${fw_data}/demo.img
                    ${fw_data}/demo.run ${CMAKE_CURRENT_BINARY_DIR}/compare-${board}
@@ -89,6 +89,12 @@ foreach(board mps2-an385 mps2-an500)
            COMMAND ${qemu_run} --board ${board} --elf ${fw} --exit 1
                    --expect "RUN SCRIPT REJECTED" --expect "TABLES REJECTED: bad magic" --reject "tables ok")
 
+  # The paper-size image boots; a period the cycle cannot keep is an overrun.
+  add_test(NAME fw_${board}_overrun_latches_fault
+           COMMAND ${qemu_run} --board ${board} --elf ${fw} --tables ${fw_data}/paper.img
+                   --script ${fw_data}/paper_overrun.run --exit 1 --expect "tables ok: machine fw-test-paper"
+                   --expect "spheres 957" --reject "overruns=0 " --reject "FAULT")
+
   # Faults: latched, safe state commanded, reported, distinct exit codes.
   add_test(NAME fw_${board}_cpu_fault_commands_safe_state
            COMMAND ${qemu_run} --board ${board} --elf ${dir}/firmware/board/stickslip-fault-probe.elf
@@ -108,7 +114,7 @@ foreach(board mps2-an385 mps2-an500)
 
   set(board_tests fw_${board}_runs_demo fw_${board}_telemetry_bit_identical_to_host fw_${board}_refuses_bad_magic
       fw_${board}_refuses_bad_version fw_${board}_refuses_oversize_image fw_${board}_refuses_crc_mismatch
-      fw_${board}_refuses_other_machine fw_${board}_refuses_when_nothing_flashed
+      fw_${board}_refuses_other_machine fw_${board}_refuses_when_nothing_flashed fw_${board}_overrun_latches_fault
       fw_${board}_cpu_fault_commands_safe_state fw_${board}_watchdog_commands_safe_state
       fw_${board}_heap_is_a_link_error fw_${board}_links_no_heap_routine fw_${board}_slots_at_documented_addresses)
   set_tests_properties(${board_tests} PROPERTIES LABELS target TIMEOUT 180)

@@ -16,7 +16,8 @@
 // and with --paper the paper's configuration (method §6): 133x133x93 =
 // 1,645,077 voxels at 15 cm and 957 spheres, for the cost report:
 //   paper.img, paper_nominal.run (free motion), paper_worst.run (every
-//   bucket sphere in slippery contact, each cycle re-checked).
+//   bucket sphere in slippery contact, each cycle re-checked), and
+//   paper_overrun.run (a 0.5 ms period the cycle cannot keep).
 //
 // The machine is synthetic but excavator-sized (boom 5.7 m, stick 2.9 m,
 // bucket 1.5 m). Its bucket is modelled by a flat grid of spheres under the
@@ -164,7 +165,8 @@ struct Phase {
 };
 
 std::vector<std::uint8_t> BuildScript(const std::vector<Phase>& phases, std::uint32_t machine_id,
-                                      const core::JointAngles& initial, std::int32_t noise) {
+                                      const core::JointAngles& initial, std::int32_t noise,
+                                      std::uint32_t period_us = 10000) {
   std::uint32_t cycles = 0;
   for (const Phase& ph : phases) cycles += ph.cycles;
   std::vector<std::uint8_t> s(hal::kRunScriptHeaderBytes + std::size_t{cycles} * hal::kRunScriptCommandBytes, 0);
@@ -174,7 +176,7 @@ std::vector<std::uint8_t> BuildScript(const std::vector<Phase>& phases, std::uin
   WriteU32(&s[0], hal::kRunScriptMagic);
   WriteU16(&s[4], hal::kRunScriptVersion);
   WriteU32(&s[8], cycles);
-  WriteU32(&s[12], 10000);  // 10 ms
+  WriteU32(&s[12], period_us);
   for (std::uint32_t j = 0; j < core::kJointCount; ++j) WriteI32(&s[16 + 4 * j], initial.q[j].raw);
   WriteU32(&s[32], 50000);   // 50 ms hydraulic lag
   WriteI32(&s[36], 1 << 12); // encoder: 2^20 steps per turn
@@ -271,6 +273,9 @@ void WritePaper(const std::filesystem::path& dir) {
   // Worst case: down, out and swinging at once (all three components, so
   // each contact sphere reads its 7 neighbours), sliding on the floor.
   Write(dir / "paper_worst.run", BuildScript({{5, 0, 0, 0, 0, 0}, {60, 400, 300, -1000, 0, 0}}, id, q0, 0));
+  // A 0.5 ms period: a moving cycle at this size needs more than that, so
+  // the board overruns and the controller must latch kCycleOverrun.
+  Write(dir / "paper_overrun.run", BuildScript({{5, 0, 0, 0, 0, 0}, {20, 500, 400, 600, 0, 0}}, id, q0, 0, 500));
   std::cout << "paper: machine id 0x" << std::hex << id << std::dec << ", " << image.size() << " bytes, "
             << site.geometry.nx * site.geometry.ny * site.geometry.nz << " voxels, floor at " << site.floor_z_um
             << " um, bucket grid at " << grid_z << " um\n";
