@@ -30,6 +30,8 @@ bool RunReport::Passed() const {
   if (!tables_valid) return false;
   if (sticky_min_clearance_m < k_m - 1e-9) return false;
   if (have_dig && dug_beyond_m3 > dug_beyond_tolerance_m3) return false;
+  if (have_dig && sticky_min_true_clearance_m < k_m - 1e-9) return false;
+  if (have_dig && max_teeth_penetration_m > 0) return false;
   return true;
 }
 
