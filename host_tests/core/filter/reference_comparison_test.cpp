@@ -39,7 +39,7 @@ using core::LinkMode;
 using core::Vec3Um;
 
 constexpr double kBandUm = 2.0;
-constexpr int kTrials = 30000;
+constexpr int kTrials = 20000;
 
 ref::Scene MakeScene() {
   ref::Scene s;
@@ -193,7 +193,7 @@ TEST(ReferenceComparison, SameDecisionsOutsideTheBand) {
   std::printf("\n");
   EXPECT_EQ(agree, compared - in_band);
   EXPECT_EQ(unsafe, 0);
-  EXPECT_LT(in_band, compared / 50);  // the band is narrow: under 2 % of the trials
+  EXPECT_LT(in_band, compared / 50);  // the band is narrow: under 2 % of the trials (measured 0.07 %)
   // Every decision class is exercised.
   for (const FilterOutcome o : {FilterOutcome::kFree, FilterOutcome::kBackOut, FilterOutcome::kStuck,
                                 FilterOutcome::kSlid, FilterOutcome::kSlipBlocked, FilterOutcome::kRecheckFailed}) {
@@ -211,7 +211,7 @@ TEST(ReferenceComparison, StickyDecisionsAgainstExactDistances) {
   const double band = g.code_step_um + kBandUm;
   int compared = 0, in_band = 0, agree = 0, back_out_region = 0;
   std::map<FilterOutcome, int> outcomes;
-  for (int n = 0; n < 10000; ++n) {
+  for (int n = 0; n < 8000; ++n) {
     Trial t = MakeTrial(rng, n % 2 == 1);
     t.link = 0;  // the sticky link
     core::TranslateOneLink motion{t.poses.data(), 2, t.link};

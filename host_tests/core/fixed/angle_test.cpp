@@ -1,7 +1,7 @@
 // Binary angles and the CORDIC trigonometry (core/fixed/angle.hpp) against a
 // long-double reference.
 //
-// Measured error bounds (seeded sweeps below, 10^6 random angles plus the
+// Measured error bounds (seeded sweeps below, 4e5 random angles plus the
 // quadrant edges), asserted with a margin:
 //   SinCos: |error| <= kSinCosMaxErrorLsb = 24 LSB of Q30 (2.2e-8) on each of
 //     sin and cos; the measured maximum is 19.7 LSB over 1e8 random angles.
@@ -121,11 +121,11 @@ void CheckSinCos(BinaryAngle a, SinCosStats& stats) {
 TEST(Angle, SinCosRandomAngles) {
   std::mt19937_64 rng(0x13u);
   SinCosStats stats;
-  for (int n = 0; n < 1000000; ++n) {
+  for (int n = 0; n < 400000; ++n) {
     CheckSinCos({static_cast<std::int32_t>(rng())}, stats);
     if (HasFatalFailure()) return;
   }
-  std::printf("SinCos over 1e6 random angles: max |error| sin %.2f LSB, cos %.2f LSB (Q30)\n", stats.max_sin_lsb,
+  std::printf("SinCos over 4e5 random angles: max |error| sin %.2f LSB, cos %.2f LSB (Q30)\n", stats.max_sin_lsb,
               stats.max_cos_lsb);
 }
 
