@@ -28,13 +28,14 @@ constexpr const char* kHelp =
     "  --refine-band M      exact refinement only below this EDT bound (default: all)\n"
     "  --threads N          worker threads (default: all cores)\n"
     "  --json               one JSON object on stdout instead of text\n"
+    "  --label NAME         a case name, echoed as \"case\" in the JSON\n"
     "  --quiet              no progress lines on stderr\n"
     "  --help               this text\n";
 
 }  // namespace
 
 int RunBenchSite(int argc, char** argv) {
-  const CliArgs args(argc, argv, 2, {"--site", "--voxel", "--memory-budget", "--refine-band", "--threads"},
+  const CliArgs args(argc, argv, 2, {"--site", "--voxel", "--memory-budget", "--refine-band", "--threads", "--label"},
                      {"--json", "--quiet", "--help", "-h"});
   if (args.Flag("--help") || args.Flag("-h")) {
     std::fputs(kHelp, stdout);
@@ -59,10 +60,11 @@ int RunBenchSite(int argc, char** argv) {
 
   if (args.Flag("--json")) {
     nlohmann::ordered_json j;
+    j["case"] = args.ValueOr("--label", site.name);
     j["site"] = site.name;
     j["site_file"] = site.path;
-    j["voxel_m"] = g.voxel_um * 1e-6;
-    j["code_step_m"] = g.code_step_um * 1e-6;
+    j["voxel_m"] = g.voxel_um / 1e6;
+    j["code_step_m"] = g.code_step_um / 1e6;
     j["dims"] = {g.nx, g.ny, g.nz};
     j["voxels"] = voxels;
     j["padded_voxels"] = map.padded_voxels;
