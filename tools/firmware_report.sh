@@ -9,7 +9,8 @@
 #     1,645,077 voxels), free motion and the worst case (every bucket sphere
 #     in slippery contact, re-checked), measured in QEMU with -icount
 #     shift=0: one instruction = 1 ns of virtual time, SysTick counts the
-#     25 MHz core clock, so one tick = 40 instructions.
+#     25 MHz core clock, so one tick = 40 instructions;
+#   - a per-function profile of the M7 worst case (tools/firmware_profile.sh).
 #
 #   tools/firmware_report.sh BOARD_BUILD_ROOT HOST_BUILD OUT_DIR
 # BOARD_BUILD_ROOT holds mps2-an385/ and mps2-an500/ (board preset builds);
@@ -150,6 +151,15 @@ high_water() { grep -h '^STACK' "$out/$1-paper_worst.log" | sed -n 's/.*max_used
     echo "instructions per read: the Q30 pose transform of the sphere centre with rounding and saturation, the"
     echo "voxel location and the code lookup); see docs/firmware.md for where it goes."
   fi
+  echo
+  echo "Where the worst case goes on mps2-an500 (tools/firmware_profile.sh: QEMU's block and execution logs,"
+  echo "20 cycles of the worst-case script, 5 of them at rest; boot work such as the stack paint and"
+  echo "InitController is spread over those cycles):"
+  echo
+  echo '```'
+  bash "$root/tools/firmware_profile.sh" mps2-an500 "$boards_dir/mps2-an500/firmware/board/stickslip-fw.elf" \
+    "$data/paper.img" "$data/paper_worst.run" 20
+  echo '```'
   echo
   echo "Caveat: QEMU counts instructions, not cycles. A Cortex-M7 issues up to two per cycle but pays for"
   echo "flash wait states, divisions (UDIV 2-12 cycles) and 64-bit multiplies; instructions are the"
