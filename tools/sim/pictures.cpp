@@ -522,12 +522,29 @@ std::string PlanViewSvg(const RunTrace& trace, const site::Site& site, const Soi
              std::string("fill=\"none\" stroke=\"") + kDigOutlineColour + "\" stroke-width=\"1.2\" stroke-dasharray=\"5,3\"");
   }
 
+  // Spheres under the cut map, thin: the whole machine at the first moment,
+  // the bucket at every moment.
+  for (std::size_t m = 0; m < sc.snaps.size(); ++m) {
+    const Snapshot& s = sc.snaps[m];
+    for (std::size_t l = 0; l < s.spheres.size(); ++l) {
+      const bool bucket = l == core::kLinkBucket;
+      if (!bucket && m != 0) continue;
+      const double op = bucket ? MomentOpacity(m, sc.snaps.size()) : 0.8;
+      doc.BeginGroup("fill=\"none\" stroke=\"" + LinkColour(l) + "\" stroke-width=\"0.6\" stroke-opacity=\"" + Num(op) +
+                     "\"");
+      for (const WorldSphere& w : s.spheres[l]) {
+        doc.Circle(f.X(w.centre_m.x), f.Y(w.centre_m.y), std::max(0.3, f.Length(w.radius_m)), "");
+      }
+      doc.EndGroup();
+    }
+  }
+
   // Cut depth: one rectangle per run of cells at the same level.
   const auto level = [&](double d) {
     if (d <= 1e-3 || max_depth <= 0) return -1;
     return std::min(kLevels - 1, static_cast<int>(d / max_depth * kLevels));
   };
-  doc.BeginGroup("shape-rendering=\"crispEdges\"");
+  doc.BeginGroup("shape-rendering=\"crispEdges\" fill-opacity=\"0.85\"");
   for (std::size_t iy = 0; iy < g.ny; ++iy) {
     int run = -1;
     std::size_t start = 0;
@@ -560,18 +577,6 @@ std::string PlanViewSvg(const RunTrace& trace, const site::Site& site, const Soi
   doc.Polyline(path, std::string("fill=\"none\" stroke=\"") + kTeethColour + "\" stroke-width=\"1.2\"");
   for (std::size_t m = 0; m < sc.snaps.size(); ++m) {
     const Snapshot& s = sc.snaps[m];
-    doc.BeginGroup("fill=\"none\" stroke-opacity=\"" + Num(MomentOpacity(m, sc.snaps.size())) + "\"");
-    for (std::size_t l = 0; l < s.spheres.size(); ++l) {
-      const bool bucket = l == core::kLinkBucket;
-      // The whole machine once; the bucket at every moment (the cut stays visible).
-      if (!bucket && m != 0) continue;
-      const std::string style =
-          "stroke=\"" + LinkColour(l) + "\" stroke-width=\"" + (bucket ? "1.2" : "0.6") + "\"";
-      for (const WorldSphere& w : s.spheres[l]) {
-        doc.Circle(f.X(w.centre_m.x), f.Y(w.centre_m.y), std::max(0.3, f.Length(w.radius_m)), style);
-      }
-    }
-    doc.EndGroup();
     doc.Text(f.X(s.teeth_m.x) + 4, f.Y(s.teeth_m.y) - 4, std::to_string(m + 1), 11, "start", "font-weight=\"bold\"");
   }
   doc.EndGroup();
