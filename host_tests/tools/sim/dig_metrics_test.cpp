@@ -62,16 +62,16 @@ TEST(DigMetrics, CuttingFiveCentimetresBelowTheFloorIsAreaTimesFiveCentimetres) 
 TEST(DigMetrics, TargetVolumeAndFractionRemoved) {
   const tools::site::Site site = sim_test::FloorSite();
   SoilModel soil(site);
-  // The dig volume: 10 m x 10 m from the floor (z = -1) up to the ground.
+  // The dig volume: 4 m x 4 m from the floor (z = -1) up to the ground.
   auto v = ComputeSoilVolumes(soil, site);
-  EXPECT_NEAR(v.target_m3, 100.0, 1e-3);
+  EXPECT_NEAR(v.target_m3, 16.0, 1e-3);
   EXPECT_EQ(v.target_removed_m3, 0.0);
   EXPECT_EQ(v.target_fraction, 0.0);
 
   CutBand(soil, -1.0);
   v = ComputeSoilVolumes(soil, site);
   EXPECT_NEAR(v.target_removed_m3, v.cut_area_m2, 1e-4);
-  EXPECT_NEAR(v.target_fraction, v.cut_area_m2 / 100.0, 1e-6);
+  EXPECT_NEAR(v.target_fraction, v.cut_area_m2 / 16.0, 1e-6);
 
   // Soil cut outside the stencil's footprint is neither target nor beyond.
   SoilModel outside(site);
@@ -185,13 +185,13 @@ TEST(RunMetrics, SlipperyContactTimeOutcomesAndWork) {
 TEST(RunMetrics, TeethPenetrationIsSignedDistanceIntoTheStencil) {
   const tools::site::Site site = sim_test::FloorSite();
   tools::sim::RunTrace trace = sim_test::EmptyTrace();
-  sim_test::AddLine(trace, {7, 0, -0.5}, {6, 0, -0.9}, 10, 0);
+  sim_test::AddLine(trace, {5, 0, -0.5}, {4.5, 0, -0.9}, 10, 0);
   auto m = ComputeRunMetrics(trace, site);
   ASSERT_TRUE(m.max_teeth_penetration_m.has_value());
   EXPECT_NEAR(*m.max_teeth_penetration_m, -0.1, 1e-5);  // 10 cm above the floor
   EXPECT_EQ(m.max_teeth_penetration_sample, 10u);
 
-  sim_test::AddSample(trace, {6, 0, -1.2});  // 20 cm into the floor (1.8 m from its other faces)
+  sim_test::AddSample(trace, {4.5, 0, -1.2});  // 20 cm into the floor (0.5 m or more from its other faces)
   m = ComputeRunMetrics(trace, site);
   EXPECT_NEAR(*m.max_teeth_penetration_m, 0.2, 1e-5);
   EXPECT_EQ(m.max_teeth_penetration_sample, 11u);

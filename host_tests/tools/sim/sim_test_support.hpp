@@ -71,8 +71,8 @@ class FakeBox : public tools::site::Obstacle {
 };
 
 // A flat site at z = 0 with a floor stencil: solid z in [-2, -1] over
-// x in [0, 10], y in [-5, 5]; the dig volume is the same footprint from the
-// floor up to the ground. Optionally a building box beyond the floor.
+// x in [1, 5], y in [-2, 2]; the dig volume is the same footprint from the
+// floor up to the ground (16 m3). Optionally a building box beyond it.
 inline tools::site::Site FloorSite(bool with_building = true) {
   tools::site::Site site;
   site.name = "floor test site";
@@ -81,7 +81,7 @@ inline tools::site::Site FloorSite(bool with_building = true) {
   site.grid.extent_m = {14, 12, 8};
   site.soil.surface_z_m = 0;
   site.obstacles.push_back(
-      std::make_unique<FakeBox>(Vec3{0, -5, -2}, Vec3{10, 5, -1}, true, Vec3{0, -5, -1}, Vec3{10, 5, 0}));
+      std::make_unique<FakeBox>(Vec3{1, -2, -2}, Vec3{5, 2, -1}, true, Vec3{1, -2, -1}, Vec3{5, 2, 0}));
   if (with_building) site.obstacles.push_back(std::make_unique<FakeBox>(Vec3{10.5, -3, 0}, Vec3{11.5, 3, 3}));
   return site;
 }
