@@ -7,8 +7,10 @@
 # plus stickslip-fw-code.bin (the code flash from 0x00000000, without the
 # slots) and a link map per image.
 
-# The slots get the files named by STICKSLIP_TABLE_IMAGE / STICKSLIP_RUN_SCRIPT,
-# or one erased block each: a board with nothing flashed refuses motion.
+# The slots get the files named by STICKSLIP_TABLE_IMAGE (through the table
+# tools' stickslip_embed_tables_image(), into stickslip-fw only) and
+# STICKSLIP_RUN_SCRIPT, or one erased block each: a board with nothing
+# flashed refuses motion.
 function(stickslip_slot_directive out_var file)
   if(file)
     if(NOT EXISTS "${file}")
@@ -19,10 +21,19 @@ function(stickslip_slot_directive out_var file)
     set(${out_var} "  .fill 32, 4, 0xFFFFFFFF" PARENT_SCOPE)
   endif()
 endfunction()
-stickslip_slot_directive(STICKSLIP_TABLE_IMAGE_DIRECTIVE "${STICKSLIP_TABLE_IMAGE}")
+if(STICKSLIP_TABLE_IMAGE)
+  # The table tools' own embedding (tools/tables_cli), for stickslip-fw below.
+  if(NOT EXISTS "${STICKSLIP_TABLE_IMAGE}")
+    message(FATAL_ERROR "STICKSLIP_TABLE_IMAGE not found: ${STICKSLIP_TABLE_IMAGE}")
+  endif()
+  include(${PROJECT_SOURCE_DIR}/tools/tables_cli/embed_tables_image.cmake)
+  set(STICKSLIP_TABLE_IMAGE_DIRECTIVE "  /* stickslip-fw: stickslip_embed_tables_image(), the test probes: none */")
+else()
+  stickslip_slot_directive(STICKSLIP_TABLE_IMAGE_DIRECTIVE "")
+endif()
 stickslip_slot_directive(STICKSLIP_RUN_SCRIPT_DIRECTIVE "${STICKSLIP_RUN_SCRIPT}")
 configure_file(slots.S.in ${CMAKE_CURRENT_BINARY_DIR}/slots.S @ONLY)
-set(slot_files ${STICKSLIP_TABLE_IMAGE} ${STICKSLIP_RUN_SCRIPT})
+set(slot_files ${STICKSLIP_RUN_SCRIPT})
 set_source_files_properties(${CMAKE_CURRENT_BINARY_DIR}/slots.S PROPERTIES OBJECT_DEPENDS "${slot_files}")
 
 add_library(stickslip_board_startup OBJECT startup.cpp freestanding.cpp ${CMAKE_CURRENT_BINARY_DIR}/slots.S)
@@ -39,6 +50,9 @@ function(stickslip_board_image name main_source)
 endfunction()
 
 stickslip_board_image(stickslip-fw board_main.cpp)
+if(STICKSLIP_TABLE_IMAGE)
+  stickslip_embed_tables_image(stickslip-fw IMAGE ${STICKSLIP_TABLE_IMAGE})
+endif()
 add_custom_command(TARGET stickslip-fw POST_BUILD
   COMMAND ${CMAKE_OBJCOPY} -O binary -R .table_image -R .run_script $<TARGET_FILE:stickslip-fw>
           ${CMAKE_CURRENT_BINARY_DIR}/stickslip-fw-code.bin

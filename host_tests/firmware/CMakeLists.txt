@@ -123,6 +123,13 @@ endforeach()
 set_tests_properties(fw_mps2-an385_heap_is_a_link_error PROPERTIES RESOURCE_LOCK fw_build_mps2-an385)
 set_tests_properties(fw_mps2-an500_heap_is_a_link_error PROPERTIES RESOURCE_LOCK fw_build_mps2-an500)
 
+# The link-time path into the slots (STICKSLIP_TABLE_IMAGE / STICKSLIP_RUN_SCRIPT)
+# gives the same run as the host (one board: it is a build of its own).
+add_test(NAME fw_mps2-an385_link_time_embedding
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_link_time_embedding.sh mps2-an385 ${PROJECT_SOURCE_DIR}
+                 ${fw_data} ${CMAKE_CURRENT_BINARY_DIR}/embedded-mps2-an385 $<TARGET_FILE:stickslip-fw-host-tlm>)
+set_tests_properties(fw_mps2-an385_link_time_embedding PROPERTIES LABELS target TIMEOUT 300)
+
 add_test(NAME fw_mps2-an385_has_no_soft_float
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_symbols.sh no-soft-float
                  ${CMAKE_CURRENT_BINARY_DIR}/mps2-an385/firmware/board/stickslip-fw.elf ${m3_flags})
