@@ -1,5 +1,6 @@
 # Host tool tests, mirroring tools/.
 add_subdirectory(mesh)
+add_subdirectory(machine)
 add_subdirectory(sim)
 add_subdirectory(site)
 add_subdirectory(tables_cli)

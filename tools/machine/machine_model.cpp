@@ -208,7 +208,8 @@ GeneratedMachine GenerateMachine(const std::string& path, double accuracy_m, boo
     CoverOptions o;
     o.accuracy_m = g.target_accuracy_m;
     o.progress = progress;
-    o.label = link.name;
+    o.label = "links." + link.name;
+    o.file = path;
     const CoverResult c = CoverLink(link.geometry, o);
     if (c.uncovered_cells != 0) {
       throw ToolError(path, "links." + link.name,

@@ -1,6 +1,7 @@
 #include "tools/machine/sphere_cover.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -10,6 +11,8 @@
 #include <queue>
 #include <thread>
 #include <unordered_map>
+
+#include "tools/common/tool_error.hpp"
 
 namespace tools::machine {
 namespace {
@@ -26,6 +29,9 @@ constexpr double kMarginM = 10e-6;
 constexpr double kRoundingBudgetM = 5e-6;
 constexpr double kMaxRadiusM = 0.98 * core::kMaxSphereRadiusUm / kUmPerMetre;
 constexpr int kLevels = 3;  // root cells are 2^3 finest cells across
+// Memory guards (a few hundred bytes per surface cell, 9 per lattice point).
+constexpr double kMaxSurfaceCells = 4e6;
+constexpr double kMaxLatticePoints = 4e7;
 
 double Coord(const Vec3& v, int axis) { return axis == 0 ? v.x : axis == 1 ? v.y : v.z; }
 void SetCoord(Vec3& v, int axis, double value) { (axis == 0 ? v.x : axis == 1 ? v.y : v.z) = value; }
@@ -84,23 +90,29 @@ int ClipTriangle(const Tri& t, const Vec3& lo, const Vec3& hi, Vec3* out) {
 
 double Dist2(const Vec3& a, const Vec3& b) { return Dot(a - b, a - b); }
 
-// The octree of certificate cells, with per-node counts of uncovered leaves
-// so that a large ball's gain is counted without visiting every cell.
+// The octree of certificate cells. Each node keeps the tight box of the
+// certificate points below it, how many of its leaves are still uncovered
+// and their summed weight, so that a ball's gain is counted without visiting
+// every cell it contains.
 class CellTree {
  public:
   struct Node {
     Vec3 lo;
     double edge = 0;
+    Vec3 bmin, bmax;  // tight box of the certificate points below (inside the cell)
     std::int32_t parent = -1;
     std::uint32_t child_first = 0;
     std::uint32_t child_count = 0;
     std::int32_t leaf = -1;
     std::uint32_t uncovered = 0;
+    double weight = 0;  // summed weight of the uncovered leaves below
   };
   struct Leaf {
     std::uint32_t node = 0;
     std::uint32_t key_first = 0;
     std::uint32_t key_count = 0;  // 0: the cell is inside the solid; its 8 corners are the points
+    Vec3 mean;                    // centroid of the points: inside their hull
+    double reach = 0;             // distance from the centroid to the farthest point
   };
 
   CellTree(const LinkGeometry& g, double h) : g_(g), h_(h) {
@@ -114,7 +126,7 @@ class CellTree {
     for (const auto& poly : g.OuterPolyhedra()) {
       for (const Triangle& t : poly) {
         Tri tri{t.a, t.b, t.c, Cross(t.b - t.a, t.c - t.a), {}};
-        if (Dot(tri.n, tri.n) == 0) continue;  // no area: covered by its neighbours' clips
+        if (Dot(tri.n, tri.n) == 0) continue;  // no area: its edges belong to neighbours
         tri.box.min = {std::min({t.a.x, t.b.x, t.c.x}), std::min({t.a.y, t.b.y, t.c.y}), std::min({t.a.z, t.b.z, t.c.z})};
         tri.box.max = {std::max({t.a.x, t.b.x, t.c.x}), std::max({t.a.y, t.b.y, t.c.y}), std::max({t.a.z, t.b.z, t.c.z})};
         tris_.push_back(tri);
@@ -136,18 +148,22 @@ class CellTree {
       for (int y = 0; y < ny_; ++y) {
         for (int x = 0; x < nx_; ++x) {
           const Vec3 lo = origin_ + Vec3{x * root_edge_, y * root_edge_, z * root_edge_};
-          roots_[RootIndex(x, y, z)] = Build(lo, root_edge_, bins[RootIndex(x, y, z)], -1);
+          roots_[RootIndex(x, y, z)] = Build(lo, root_edge_, bins[RootIndex(x, y, z)]);
         }
       }
     }
-    // Parents were unknown while children were built first.
     for (std::uint32_t i = 0; i < nodes_.size(); ++i) {
-      for (std::uint32_t k = 0; k < nodes_[i].child_count; ++k) nodes_[children_[nodes_[i].child_first + k]].parent = static_cast<std::int32_t>(i);
+      for (std::uint32_t k = 0; k < nodes_[i].child_count; ++k) {
+        nodes_[children_[nodes_[i].child_first + k]].parent = static_cast<std::int32_t>(i);
+      }
     }
     covered_by_.assign(leaves_.size(), -1);
+    leaf_weight_.assign(leaves_.size(), 1.0);
+    for (const Leaf& l : leaves_) AddUp(l.node, 1.0);
   }
 
   std::size_t leaf_count() const { return leaves_.size(); }
+  std::size_t node_count() const { return nodes_.size(); }
   std::size_t point_count() const {
     std::size_t n = 0;
     for (const Leaf& l : leaves_) n += l.key_count == 0 ? 8 : l.key_count;
@@ -159,38 +175,67 @@ class CellTree {
     return n;
   }
   const std::vector<Leaf>& leaves() const { return leaves_; }
-  const std::vector<Vec3>& keys() const { return keys_; }
-  const Node& node(std::uint32_t i) const { return nodes_[i]; }
-  Vec3 origin() const { return origin_; }
 
-  // Number of uncovered leaves whose points all lie within rr of c.
-  std::uint32_t Gain(const Vec3& c, double rr) const {
-    std::uint32_t total = 0;
-    ForRoots(c, rr, [&](std::uint32_t n) { total += GainAt(n, c, rr * rr); });
+  // The ball's cover, compactly: the largest nodes whose points all lie in
+  // it, and the single leaves it covers under nodes it only overlaps.
+  std::vector<std::uint32_t> CoverList(const Vec3& c, double rr) const {
+    std::vector<std::uint32_t> out;
+    ForRoots(c, rr, [&](std::uint32_t n) { ListAt(n, c, rr * rr, out); });
+    return out;
+  }
+
+  // Every leaf under the nodes of a cover list.
+  std::vector<std::uint32_t> Leaves(const std::vector<std::uint32_t>& list) const {
+    std::vector<std::uint32_t> out;
+    for (std::uint32_t n : list) LeavesUnder(n, out);
+    return out;
+  }
+
+  // Leaf weight = 1 / (number of candidates covering it)^power: the greedy
+  // step then favours cells few candidates can cover (edges, corners, thin
+  // features) over the easy ones.
+  void SetWeights(const std::vector<std::vector<std::uint32_t>>& lists, double power) {
+    std::vector<std::uint32_t> adds(nodes_.size(), 0);
+    for (const auto& list : lists) {
+      for (std::uint32_t n : list) ++adds[n];
+    }
+    for (Node& n : nodes_) n.weight = 0;
+    for (std::uint32_t i = 0; i < leaves_.size(); ++i) {
+      std::uint32_t count = 0;
+      for (std::int32_t n = static_cast<std::int32_t>(leaves_[i].node); n >= 0; n = nodes_[static_cast<std::size_t>(n)].parent) {
+        count += adds[static_cast<std::size_t>(n)];
+      }
+      leaf_weight_[i] = power == 0 ? 1.0 : std::pow(double(std::max<std::uint32_t>(count, 1)), -power);
+      if (covered_by_[i] < 0) {
+        for (std::int32_t n = static_cast<std::int32_t>(leaves_[i].node); n >= 0; n = nodes_[static_cast<std::size_t>(n)].parent) {
+          nodes_[static_cast<std::size_t>(n)].weight += leaf_weight_[i];
+        }
+      }
+    }
+  }
+
+  // Weight of the still uncovered leaves of a cover list.
+  double Gain(const std::vector<std::uint32_t>& list) const {
+    double total = 0;
+    for (std::uint32_t n : list) {
+      if (nodes_[n].uncovered > 0) total += std::max(0.0, nodes_[n].weight);
+    }
     return total;
   }
 
-  // Marks the uncovered leaves that the ball covers; returns how many.
-  std::uint32_t Mark(const Vec3& c, double rr, std::int32_t sphere) {
+  // Marks the uncovered leaves of a cover list as covered by `sphere`.
+  std::uint32_t Mark(const std::vector<std::uint32_t>& list, std::int32_t sphere) {
     std::vector<std::uint32_t> hit;
-    ForRoots(c, rr, [&](std::uint32_t n) { Collect(n, c, rr * rr, true, hit); });
+    for (std::uint32_t n : list) UncoveredUnder(n, hit);
     for (std::uint32_t leaf : hit) {
       covered_by_[leaf] = sphere;
-      for (std::int32_t n = static_cast<std::int32_t>(leaves_[leaf].node); n >= 0; n = nodes_[static_cast<std::size_t>(n)].parent) {
-        --nodes_[static_cast<std::size_t>(n)].uncovered;
-      }
+      AddUp(leaves_[leaf].node, -leaf_weight_[leaf]);
     }
     return static_cast<std::uint32_t>(hit.size());
   }
 
-  // Every leaf (covered or not) the ball covers.
-  std::vector<std::uint32_t> Covered(const Vec3& c, double rr) const {
-    std::vector<std::uint32_t> hit;
-    ForRoots(c, rr, [&](std::uint32_t n) { Collect(n, c, rr * rr, false, hit); });
-    return hit;
-  }
+  bool Covered(std::uint32_t leaf) const { return covered_by_[leaf] >= 0; }
 
-  // Leaves no ball has covered.
   std::vector<std::uint32_t> UncoveredLeaves() const {
     std::vector<std::uint32_t> out;
     for (std::uint32_t i = 0; i < leaves_.size(); ++i) {
@@ -201,31 +246,30 @@ class CellTree {
 
   bool LeafCovered(std::uint32_t leaf, const Vec3& c, double rr2) const {
     const Leaf& l = leaves_[leaf];
-    if (l.key_count == 0) return FarCorner2(nodes_[l.node], c) <= rr2;
+    if (FarCorner2(nodes_[l.node], c) <= rr2) return true;
+    if (l.key_count == 0) return false;
+    // The centroid is in the points' hull, so the farthest point is at least
+    // as far as it; and no point is farther than centroid + reach.
+    const double d2 = Dist2(l.mean, c);
+    if (d2 > rr2) return false;
+    if (std::sqrt(d2) + l.reach <= std::sqrt(rr2)) return true;
     for (std::uint32_t k = l.key_first; k < l.key_first + l.key_count; ++k) {
       if (Dist2(keys_[k], c) > rr2) return false;
     }
     return true;
   }
 
-  // Centre of a leaf's points and the distance to the farthest of them.
+  // A ball around a leaf's points: their box centre and farthest distance.
   void LeafBall(std::uint32_t leaf, Vec3& centre, double& radius) const {
     const Leaf& l = leaves_[leaf];
     const Node& n = nodes_[l.node];
-    std::vector<Vec3> pts;
-    if (l.key_count == 0) {
-      for (int i = 0; i < 8; ++i) pts.push_back(n.lo + Vec3{(i & 1) * n.edge, ((i >> 1) & 1) * n.edge, ((i >> 2) & 1) * n.edge});
-    } else {
-      pts.assign(keys_.begin() + l.key_first, keys_.begin() + l.key_first + l.key_count);
-    }
-    Aabb b{pts[0], pts[0]};
-    for (const Vec3& p : pts) {
-      b.min = {std::min(b.min.x, p.x), std::min(b.min.y, p.y), std::min(b.min.z, p.z)};
-      b.max = {std::max(b.max.x, p.x), std::max(b.max.y, p.y), std::max(b.max.z, p.z)};
-    }
-    centre = (b.min + b.max) * 0.5;
+    centre = (n.bmin + n.bmax) * 0.5;
     radius = 0;
-    for (const Vec3& p : pts) radius = std::max(radius, Norm(p - centre));
+    if (l.key_count == 0) {
+      radius = Norm(n.bmax - n.bmin) * 0.5;
+      return;
+    }
+    for (std::uint32_t k = l.key_first; k < l.key_first + l.key_count; ++k) radius = std::max(radius, Norm(keys_[k] - centre));
   }
 
  private:
@@ -253,10 +297,25 @@ class CellTree {
     }
   }
 
+  void AddUp(std::uint32_t node, double w) {
+    const bool cover = w < 0;
+    for (std::int32_t n = static_cast<std::int32_t>(node); n >= 0; n = nodes_[static_cast<std::size_t>(n)].parent) {
+      Node& x = nodes_[static_cast<std::size_t>(n)];
+      x.weight += w;
+      if (cover) {
+        --x.uncovered;
+      } else {
+        ++x.uncovered;
+      }
+    }
+  }
+
+  // Both tests use the tight box of the points, not the cell: near the
+  // surface most of a cell is outside the solid and has no points.
   static double Near2(const Node& n, const Vec3& c) {
     double d = 0;
     for (int a = 0; a < 3; ++a) {
-      const double lo = Coord(n.lo, a), hi = lo + n.edge, v = Coord(c, a);
+      const double lo = Coord(n.bmin, a), hi = Coord(n.bmax, a), v = Coord(c, a);
       const double e = v < lo ? lo - v : v > hi ? v - hi : 0;
       d += e * e;
     }
@@ -266,34 +325,44 @@ class CellTree {
   static double FarCorner2(const Node& n, const Vec3& c) {
     double d = 0;
     for (int a = 0; a < 3; ++a) {
-      const double lo = Coord(n.lo, a), hi = lo + n.edge, v = Coord(c, a);
+      const double lo = Coord(n.bmin, a), hi = Coord(n.bmax, a), v = Coord(c, a);
       const double e = std::max(std::fabs(v - lo), std::fabs(v - hi));
       d += e * e;
     }
     return d;
   }
 
-  std::uint32_t GainAt(std::uint32_t i, const Vec3& c, double rr2) const {
+  void ListAt(std::uint32_t i, const Vec3& c, double rr2, std::vector<std::uint32_t>& out) const {
     const Node& n = nodes_[i];
-    if (n.uncovered == 0 || Near2(n, c) > rr2) return 0;
-    if (FarCorner2(n, c) <= rr2) return n.uncovered;
-    if (n.leaf >= 0) return LeafCovered(static_cast<std::uint32_t>(n.leaf), c, rr2) ? 1u : 0u;
-    std::uint32_t total = 0;
-    for (std::uint32_t k = 0; k < n.child_count; ++k) total += GainAt(children_[n.child_first + k], c, rr2);
-    return total;
-  }
-
-  // Leaves under node i that the ball covers; with `only_uncovered`, only
-  // those not covered yet.
-  void Collect(std::uint32_t i, const Vec3& c, double rr2, bool only_uncovered, std::vector<std::uint32_t>& out) const {
-    const Node& n = nodes_[i];
-    if ((only_uncovered && n.uncovered == 0) || Near2(n, c) > rr2) return;
-    if (n.leaf >= 0) {
-      const auto leaf = static_cast<std::uint32_t>(n.leaf);
-      if ((!only_uncovered || covered_by_[leaf] < 0) && LeafCovered(leaf, c, rr2)) out.push_back(leaf);
+    if (Near2(n, c) > rr2) return;
+    if (FarCorner2(n, c) <= rr2) {
+      out.push_back(i);
       return;
     }
-    for (std::uint32_t k = 0; k < n.child_count; ++k) Collect(children_[n.child_first + k], c, rr2, only_uncovered, out);
+    if (n.leaf >= 0) {
+      if (LeafCovered(static_cast<std::uint32_t>(n.leaf), c, rr2)) out.push_back(i);
+      return;
+    }
+    for (std::uint32_t k = 0; k < n.child_count; ++k) ListAt(children_[n.child_first + k], c, rr2, out);
+  }
+
+  void LeavesUnder(std::uint32_t i, std::vector<std::uint32_t>& out) const {
+    const Node& n = nodes_[i];
+    if (n.leaf >= 0) {
+      out.push_back(static_cast<std::uint32_t>(n.leaf));
+      return;
+    }
+    for (std::uint32_t k = 0; k < n.child_count; ++k) LeavesUnder(children_[n.child_first + k], out);
+  }
+
+  void UncoveredUnder(std::uint32_t i, std::vector<std::uint32_t>& out) const {
+    const Node& n = nodes_[i];
+    if (n.uncovered == 0) return;
+    if (n.leaf >= 0) {
+      out.push_back(static_cast<std::uint32_t>(n.leaf));
+      return;
+    }
+    for (std::uint32_t k = 0; k < n.child_count; ++k) UncoveredUnder(children_[n.child_first + k], out);
   }
 
   std::int32_t NewLeaf(const Vec3& lo, double edge, std::uint32_t key_first, std::uint32_t key_count) {
@@ -302,14 +371,29 @@ class CellTree {
     n.lo = lo;
     n.edge = edge;
     n.leaf = static_cast<std::int32_t>(leaves_.size());
-    n.uncovered = 1;
+    n.bmin = lo;
+    n.bmax = lo + Vec3{edge, edge, edge};
+    Leaf leaf{static_cast<std::uint32_t>(idx), key_first, key_count, {}, 0};
+    if (key_count > 0) {
+      n.bmin = n.bmax = keys_[key_first];
+      Vec3 sum;
+      for (std::uint32_t k = key_first; k < key_first + key_count; ++k) {
+        const Vec3& p = keys_[k];
+        n.bmin = {std::min(n.bmin.x, p.x), std::min(n.bmin.y, p.y), std::min(n.bmin.z, p.z)};
+        n.bmax = {std::max(n.bmax.x, p.x), std::max(n.bmax.y, p.y), std::max(n.bmax.z, p.z)};
+        sum = sum + p;
+      }
+      leaf.mean = sum * (1.0 / key_count);
+      for (std::uint32_t k = key_first; k < key_first + key_count; ++k) leaf.reach = std::max(leaf.reach, Norm(keys_[k] - leaf.mean));
+      leaf.reach *= 1 + 1e-12;
+    }
     nodes_.push_back(n);
-    leaves_.push_back({static_cast<std::uint32_t>(idx), key_first, key_count});
+    leaves_.push_back(leaf);
     return idx;
   }
 
   // Builds the subtree of one cell; -1 when the cell misses the solid.
-  std::int32_t Build(const Vec3& lo, double edge, const std::vector<std::uint32_t>& candidates, std::int32_t parent) {
+  std::int32_t Build(const Vec3& lo, double edge, const std::vector<std::uint32_t>& candidates) {
     const Vec3 hi = lo + Vec3{edge, edge, edge};
     std::vector<std::uint32_t> tris;
     for (std::uint32_t t : candidates) {
@@ -318,6 +402,7 @@ class CellTree {
     const Vec3 centre = lo + Vec3{edge, edge, edge} * 0.5;
     const bool finest = edge <= h_ * 1.0001;
     if (tris.empty()) {
+      // No surface in the cell: wholly inside or wholly outside.
       if (!g_.MaybeInsideOuter(centre)) return -1;
       // Inside: keep cells small near the surface, where spheres are small.
       if (finest || g_.Depth(centre) >= 1.5 * edge) return NewLeaf(lo, edge, 0, 0);
@@ -345,29 +430,29 @@ class CellTree {
       if (count == 0) return -1;
       return NewLeaf(lo, edge, first, count);
     }
-    // Split into eight.
     std::int32_t kids[8];
-    std::uint32_t uncovered = 0;
     int kid_count = 0;
     const double half = edge * 0.5;
     for (int i = 0; i < 8; ++i) {
       const Vec3 clo = lo + Vec3{(i & 1) * half, ((i >> 1) & 1) * half, ((i >> 2) & 1) * half};
-      const std::int32_t k = Build(clo, half, tris, -1);
-      if (k >= 0) {
-        kids[kid_count++] = k;
-        uncovered += nodes_[static_cast<std::size_t>(k)].uncovered;
-      }
+      const std::int32_t k = Build(clo, half, tris);
+      if (k >= 0) kids[kid_count++] = k;
     }
     if (kid_count == 0) return -1;
     const auto idx = static_cast<std::int32_t>(nodes_.size());
     Node n;
     n.lo = lo;
     n.edge = edge;
-    n.parent = parent;
     n.child_first = static_cast<std::uint32_t>(children_.size());
     n.child_count = static_cast<std::uint32_t>(kid_count);
-    n.uncovered = uncovered;
-    for (int i = 0; i < kid_count; ++i) children_.push_back(static_cast<std::uint32_t>(kids[i]));
+    n.bmin = nodes_[static_cast<std::size_t>(kids[0])].bmin;
+    n.bmax = nodes_[static_cast<std::size_t>(kids[0])].bmax;
+    for (int i = 0; i < kid_count; ++i) {
+      const Node& k = nodes_[static_cast<std::size_t>(kids[i])];
+      n.bmin = {std::min(n.bmin.x, k.bmin.x), std::min(n.bmin.y, k.bmin.y), std::min(n.bmin.z, k.bmin.z)};
+      n.bmax = {std::max(n.bmax.x, k.bmax.x), std::max(n.bmax.y, k.bmax.y), std::max(n.bmax.z, k.bmax.z)};
+      children_.push_back(static_cast<std::uint32_t>(kids[i]));
+    }
     nodes_.push_back(n);
     return idx;
   }
@@ -384,6 +469,7 @@ class CellTree {
   std::vector<Leaf> leaves_;
   std::vector<Vec3> keys_;
   std::vector<std::int32_t> covered_by_;
+  std::vector<double> leaf_weight_;
 };
 
 struct Candidate {
@@ -458,6 +544,9 @@ core::SphereUm Round(const Vec3& c, double r) {
   return {{um(c.x), um(c.y), um(c.z)}, r_um};
 }
 
+using Clock = std::chrono::steady_clock;
+double Seconds(Clock::time_point since) { return std::chrono::duration<double>(Clock::now() - since).count(); }
+
 void Progress(const CoverOptions& o, const char* fmt, double a, double b = 0, double c = 0) {
   if (!o.progress) return;
   std::fprintf(stderr, "  %s: ", o.label.c_str());
@@ -527,17 +616,56 @@ double BetaBound(const LinkGeometry& g, const std::vector<core::SphereUm>& spher
   return beta;
 }
 
+namespace {
+
+// Leaves of the tree that none of the (µm) spheres contains whole.
+std::size_t UncoveredLeaves(const CellTree& tree, const std::vector<core::SphereUm>& spheres) {
+  std::vector<char> ok(tree.leaf_count(), 0);
+  for (const auto& s : spheres) {
+    for (std::uint32_t l : tree.Leaves(tree.CoverList(SphereGrid::Centre(s), s.radius_um / kUmPerMetre))) ok[l] = 1;
+  }
+  return static_cast<std::size_t>(std::count(ok.begin(), ok.end(), 0));
+}
+
+}  // namespace
+
+std::size_t CertificateGaps(const LinkGeometry& g, const std::vector<core::SphereUm>& spheres, double cell_m) {
+  if (g.empty()) return 0;
+  const CellTree tree(g, cell_m);
+  return UncoveredLeaves(tree, spheres);
+}
+
 CoverResult CoverLink(const LinkGeometry& g, const CoverOptions& o) {
   CoverResult result;
   if (g.empty()) return result;
   const double accuracy = o.accuracy_m;
-  const double h = o.cell_m > 0 ? o.cell_m : accuracy / 4;
-  const double spacing = o.candidate_m > 0 ? o.candidate_m : 2 * h;
+  const double h = o.cell_m > 0 ? o.cell_m : accuracy / 2;
+  const double spacing = o.candidate_m > 0 ? o.candidate_m : accuracy / 3;
 
+  // Refuse sizes that would exhaust memory rather than crash: the cell
+  // count grows with surface / h^2, the candidate lattice with volume / s^3.
+  {
+    double area = 0;
+    for (const Part& p : g.parts()) area += p.SurfaceArea();
+    const Aabb b = g.Bounds();
+    const Vec3 e = b.max - b.min;
+    const double surface_cells = area / (h * h);
+    const double lattice = (e.x / spacing + 1) * (e.y / spacing + 1) * (e.z / spacing + 1);
+    if (surface_cells > kMaxSurfaceCells || lattice > kMaxLatticePoints) {
+      char msg[256];
+      std::snprintf(msg, sizeof msg,
+                    "geometry of %.1f m^2 surface in a %.1f x %.1f x %.1f m box at %.3f m accuracy would need about "
+                    "%.3g cells and %.3g candidate points (limits %.3g and %.3g); use a coarser accuracy",
+                    area, e.x, e.y, e.z, accuracy, surface_cells, lattice, kMaxSurfaceCells, kMaxLatticePoints);
+      throw ToolError(o.file, o.label, msg);
+    }
+  }
+
+  const auto t0 = Clock::now();
   CellTree tree(g, h);
   result.certificate_cells = tree.leaf_count();
   result.certificate_points = tree.point_count();
-  Progress(o, "%.0f certificate cells, %.0f points", double(tree.leaf_count()), double(tree.point_count()));
+  Progress(o, "%.2f s: %.0f certificate cells", Seconds(t0), double(tree.leaf_count()));
 
   // Candidate centres: a lattice inside the solid, plus, where the lattice
   // misses a thin part, the centres of surface cells that are inside.
@@ -556,15 +684,42 @@ CoverResult CoverLink(const LinkGeometry& g, const CoverOptions& o) {
       if (x < 0 || y < 0 || z < 0 || x >= nx || y >= ny || z >= nz) return -1;
       return (static_cast<long>(z) * ny + y) * nx + x;
     };
+    std::vector<double> rad(has.size(), -1.0);
+    auto at = [&](int x, int y, int z) { return (static_cast<std::size_t>(z) * ny + y) * nx + x; };
+    auto point = [&](int x, int y, int z) {
+      return b.min + Vec3{(x + 0.5) * spacing, (y + 0.5) * spacing, (z + 0.5) * spacing};
+    };
     for (int z = 0; z < nz; ++z) {
       for (int y = 0; y < ny; ++y) {
         for (int x = 0; x < nx; ++x) {
-          const Vec3 p = b.min + Vec3{(x + 0.5) * spacing, (y + 0.5) * spacing, (z + 0.5) * spacing};
-          const double d = g.Depth(p);
-          if (d > 0) {
-            cands.push_back({p, std::min(d + a_eff, kMaxRadiusM)});
-            has[static_cast<std::size_t>((static_cast<long>(z) * ny + y) * nx + x)] = 1;
+          const double d = g.Depth(point(x, y, z));
+          if (d > 0) rad[at(x, y, z)] = std::min(d + a_eff, kMaxRadiusM);
+        }
+      }
+    }
+    // A candidate whose ball lies inside a neighbour's ball (|c_i - c_j| +
+    // r_i <= r_j, within a small tolerance) is never a better choice: the
+    // depth grows at slope 1 away from the nearest face, so this keeps only
+    // centres near the medial axis, where the useful spheres are.
+    const double tol = o.dominance_tolerance_m >= 0 ? o.dominance_tolerance_m : 0.05 * spacing;
+    for (int z = 0; z < nz; ++z) {
+      for (int y = 0; y < ny; ++y) {
+        for (int x = 0; x < nx; ++x) {
+          const double r = rad[at(x, y, z)];
+          if (r <= 0) continue;
+          has[at(x, y, z)] = 1;
+          bool dominated = false;
+          for (int dz = -1; dz <= 1 && !dominated; ++dz) {
+            for (int dy = -1; dy <= 1 && !dominated; ++dy) {
+              for (int dx = -1; dx <= 1 && !dominated; ++dx) {
+                const int u = x + dx, v = y + dy, w = z + dz;
+                if ((dx | dy | dz) == 0 || u < 0 || v < 0 || w < 0 || u >= nx || v >= ny || w >= nz) continue;
+                const double rn = rad[at(u, v, w)];
+                dominated = rn > 0 && spacing * std::sqrt(double(dx * dx + dy * dy + dz * dz)) + r <= rn + tol;
+              }
+            }
           }
+          if (!dominated) cands.push_back({point(x, y, z), r});
         }
       }
     }
@@ -581,51 +736,60 @@ CoverResult CoverLink(const LinkGeometry& g, const CoverOptions& o) {
       has[static_cast<std::size_t>(k)] = 1;
     }
   }
-  Progress(o, "%.0f candidate centres", double(cands.size()));
+  Progress(o, "%.2f s: %.0f candidate centres", Seconds(t0), double(cands.size()));
 
-  // Lazy greedy: gains only fall as cells get covered, so a stale gain is an
-  // upper bound and the best candidate is found by re-evaluating the top.
-  std::vector<std::uint32_t> gain(cands.size());
+  // Each candidate's cover, computed once; weights from how many candidates
+  // cover each cell.
+  std::vector<std::vector<std::uint32_t>> lists(cands.size());
   {
     const unsigned threads = std::max(1u, std::min(8u, std::thread::hardware_concurrency()));
     std::vector<std::thread> pool;
     for (unsigned t = 0; t < threads; ++t) {
       pool.emplace_back([&, t] {
-        for (std::size_t i = t; i < cands.size(); i += threads) gain[i] = tree.Gain(cands[i].c, cands[i].r - kMarginM);
+        for (std::size_t i = t; i < cands.size(); i += threads) lists[i] = tree.CoverList(cands[i].c, cands[i].r - kMarginM);
       });
     }
     for (auto& th : pool) th.join();
   }
-  using Entry = std::pair<std::uint32_t, std::uint32_t>;  // gain, candidate
+  tree.SetWeights(lists, o.weight_power);
+  Progress(o, "%.2f s: candidate covers listed", Seconds(t0));
+
+  // Lazy greedy: gains only fall as cells get covered, so a stale gain is an
+  // upper bound and the best candidate is found by re-evaluating the top.
+  using Entry = std::pair<double, std::uint32_t>;  // gain, candidate
   std::priority_queue<Entry> heap;
   for (std::uint32_t i = 0; i < cands.size(); ++i) {
-    if (gain[i] > 0) heap.push({gain[i], i});
+    const double gain = tree.Gain(lists[i]);
+    if (gain > 0) heap.push({gain, i});
   }
   std::vector<Candidate> chosen;
+  std::vector<std::uint32_t> chosen_list;  // index into `lists` of each chosen sphere's cover
   while (!heap.empty() && tree.uncovered() > 0) {
     const Entry top = heap.top();
     heap.pop();
-    const Candidate& cand = cands[top.second];
-    const std::uint32_t now = tree.Gain(cand.c, cand.r - kMarginM);
-    if (now == 0) continue;
+    const double now = tree.Gain(lists[top.second]);
+    if (!(now > 0)) continue;
     if (!heap.empty() && now < heap.top().first) {
       heap.push({now, top.second});
       continue;
     }
-    tree.Mark(cand.c, cand.r - kMarginM, static_cast<std::int32_t>(chosen.size()));
-    chosen.push_back(cand);
+    if (tree.Mark(lists[top.second], static_cast<std::int32_t>(chosen.size())) == 0) continue;
+    chosen.push_back(cands[top.second]);
+    chosen_list.push_back(top.second);
   }
-  Progress(o, "greedy chose %.0f spheres", double(chosen.size()));
+  Progress(o, "%.2f s: greedy chose %.0f spheres", Seconds(t0), double(chosen.size()));
 
   // Cells no candidate reaches (tiny features between lattice points): a
-  // sphere of their own, centred on their points.
+  // sphere of their own around their points.
   for (std::uint32_t leaf : tree.UncoveredLeaves()) {
     Vec3 c;
     double r;
     tree.LeafBall(leaf, c, r);
-    const Candidate extra{c, r + 2 * kMarginM};
-    tree.Mark(extra.c, extra.r - kMarginM, static_cast<std::int32_t>(chosen.size()));
-    chosen.push_back(extra);
+    if (tree.Covered(leaf)) continue;  // an earlier fallback sphere took it
+    chosen.push_back({c, r + 2 * kMarginM});
+    chosen_list.push_back(static_cast<std::uint32_t>(lists.size()));
+    lists.push_back(tree.CoverList(c, r + kMarginM));
+    tree.Mark(lists.back(), static_cast<std::int32_t>(chosen.size() - 1));
     ++result.fallback_spheres;
   }
 
@@ -635,7 +799,7 @@ CoverResult CoverLink(const LinkGeometry& g, const CoverOptions& o) {
     std::vector<std::vector<std::uint32_t>> covers(chosen.size());
     std::vector<std::uint32_t> count(tree.leaf_count(), 0);
     for (std::size_t s = 0; s < chosen.size(); ++s) {
-      covers[s] = tree.Covered(chosen[s].c, chosen[s].r - kMarginM);
+      covers[s] = tree.Leaves(lists[chosen_list[s]]);
       for (std::uint32_t l : covers[s]) ++count[l];
     }
     std::vector<std::size_t> order(chosen.size());
@@ -660,14 +824,9 @@ CoverResult CoverLink(const LinkGeometry& g, const CoverOptions& o) {
 
   // Round to µm (outwards) and re-check the certificate on what is emitted.
   for (const Candidate& c : chosen) result.spheres.push_back(Round(c.c, c.r));
-  {
-    std::vector<char> ok(tree.leaf_count(), 0);
-    for (const auto& s : result.spheres) {
-      for (std::uint32_t l : tree.Covered(SphereGrid::Centre(s), s.radius_um / kUmPerMetre)) ok[l] = 1;
-    }
-    result.uncovered_cells = static_cast<std::size_t>(std::count(ok.begin(), ok.end(), 0));
-  }
+  result.uncovered_cells = UncoveredLeaves(tree, result.spheres);
 
+  Progress(o, "%.2f s: pruned and certified", Seconds(t0));
   result.beta_bound_m = BetaBound(g, result.spheres);
   result.beta_sampled_m = SampledBeta(g, result.spheres, 256);
 
@@ -677,8 +836,7 @@ CoverResult CoverLink(const LinkGeometry& g, const CoverOptions& o) {
   samples.insert(samples.end(), inside.begin(), inside.end());
   result.samples = samples.size();
   result.coverage_gap_m = CoverageGap(result.spheres, samples);
-  Progress(o, "%.0f spheres, beta <= %.4f m (sampled %.4f m)", double(result.spheres.size()), result.beta_bound_m,
-           result.beta_sampled_m);
+  Progress(o, "%.2f s: %.0f spheres, beta <= %.4f m", Seconds(t0), double(result.spheres.size()), result.beta_bound_m);
   return result;
 }
 

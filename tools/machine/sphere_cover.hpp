@@ -38,10 +38,13 @@ namespace tools::machine {
 
 struct CoverOptions {
   double accuracy_m = 0.10;  // target β
-  double cell_m = 0;         // finest certificate cell edge; 0: accuracy / 4
-  double candidate_m = 0;    // spacing of candidate centres; 0: 2 * cell
+  double cell_m = 0;         // finest certificate cell edge; 0: accuracy / 2
+  double candidate_m = 0;    // spacing of candidate centres; 0: accuracy / 3
+  double dominance_tolerance_m = -1;  // candidates nearly inside a neighbour's ball are dropped; < 0: 5% of the spacing
+  double weight_power = 3.0; // cells weigh 1 / (candidates covering them)^power in the greedy step
   bool progress = false;     // progress lines on stderr
-  std::string label;         // names the link in progress lines
+  std::string label;         // names the link in progress lines and errors ("links.boom")
+  std::string file;          // the description file, for errors
 };
 
 struct CoverResult {
@@ -56,7 +59,13 @@ struct CoverResult {
   std::size_t samples = 0;    // geometry points (surface and interior) checked
 };
 
+// Throws ToolError (options.file, options.label) when the geometry is too
+// large for the accuracy (memory guard).
 CoverResult CoverLink(const LinkGeometry& geometry, const CoverOptions& options);
+
+// Re-runs the coverage certificate (cells of edge cell_m) on given spheres:
+// the number of cells no single sphere contains. 0 proves coverage.
+std::size_t CertificateGaps(const LinkGeometry& geometry, const std::vector<core::SphereUm>& spheres, double cell_m);
 
 // Independent checks, also used by the tests.
 // Largest distance by which any point lies outside the union of spheres (0
