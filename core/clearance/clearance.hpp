@@ -54,6 +54,15 @@ struct ClearanceReport {
   std::int32_t link_um[kMaxLinks];   // f_m per link
 };
 
+// f_m of one link posed by `pose`: the minimum over its spheres of exactly
+// SphereClearanceUm(map, Apply(pose, centre), radius), INT32_MAX without
+// spheres. With below_bits, also sets bit s of below_bits[s / 32] for every
+// sphere s whose clearance is below mark_below_um (the caller clears the bits
+// and sizes them for the link) and adds their number to *below_count.
+std::int32_t EvaluateLinkClearance(const VoxelMapView& map, const LinkModel& link, const PoseUm& pose,
+                                   WorkCounter& work, std::int32_t mark_below_um = fx::kInt32Min,
+                                   std::uint32_t* below_bits = nullptr, std::uint32_t* below_count = nullptr);
+
 // Clearance of every link posed by poses[0 .. link_count). One voxel read per
 // sphere. Links without spheres report INT32_MAX.
 void EvaluateClearance(const VoxelMapView& map, const ManipulatorModel& model, const PoseUm* poses,
