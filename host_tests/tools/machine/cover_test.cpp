@@ -232,42 +232,42 @@ mesh::Mesh LPrism(double s) {
   return m;
 }
 
-TEST(CoverTest, PosedBox) {
+TEST(SphereCoverTest, PosedBox) {
   const Vec3 c{0.3, -0.2, 0.5}, size{1.1, 0.5, 0.35}, rpy{0.3, -0.5, 1.1};
   LinkGeometry g;
   g.Add(Part::Box(c, size, rpy));
   CheckCover(g, BoxSolid(c, size, rpy), 0.10);
 }
 
-TEST(CoverTest, AxisAlignedBoxAtFinerAccuracy) {
+TEST(SphereCoverTest, AxisAlignedBoxAtFinerAccuracy) {
   const Vec3 c{0, 0, 0}, size{0.6, 0.4, 0.3};
   LinkGeometry g;
   g.Add(Part::Box(c, size));
   CheckCover(g, BoxSolid(c, size, {}), 0.05);
 }
 
-TEST(CoverTest, ObliqueCylinder) {
+TEST(SphereCoverTest, ObliqueCylinder) {
   const Vec3 a{-0.4, 0.1, 0.2}, b{0.5, -0.3, 0.6};
   LinkGeometry g;
   g.Add(Part::Cylinder(a, b, 0.3));
   CheckCover(g, RoundSolid(a, b, 0.3, false), 0.10);
 }
 
-TEST(CoverTest, Sphere) {
+TEST(SphereCoverTest, Sphere) {
   LinkGeometry g;
   g.Add(Part::Sphere({0.1, 0.2, -0.3}, 0.45));
   Solid s = RoundSolid({0.1, 0.2, -0.3}, {0.1, 0.2, -0.3 + 1e-12}, 0.45, true);
   CheckCover(g, s, 0.10);
 }
 
-TEST(CoverTest, ObliqueCapsule) {
+TEST(SphereCoverTest, ObliqueCapsule) {
   const Vec3 a{0, 0, 0}, b{0.8, 0.4, -0.3};
   LinkGeometry g;
   g.Add(Part::Capsule(a, b, 0.2));
   CheckCover(g, RoundSolid(a, b, 0.2, true), 0.10);
 }
 
-TEST(CoverTest, NonConvexMesh) {
+TEST(SphereCoverTest, NonConvexMesh) {
   const mesh::Mesh m = LPrism(0.6);
   mesh::RequireClosed(m, "L");
   LinkGeometry g;
@@ -275,7 +275,7 @@ TEST(CoverTest, NonConvexMesh) {
   CheckCover(g, MeshSolid(m), 0.10);
 }
 
-TEST(CoverTest, ReferenceBucketMesh) {
+TEST(SphereCoverTest, ReferenceBucketMesh) {
   const mesh::Mesh m = mesh::LoadStl(kBucketStl);
   LinkGeometry g;
   g.Add(Part::Mesh(m));
@@ -284,7 +284,7 @@ TEST(CoverTest, ReferenceBucketMesh) {
   for (double y = -0.6; y <= 0.6 + 1e-9; y += 0.05) EXPECT_TRUE(InUnion(r.spheres, {1.5, y, 0.0})) << y;
 }
 
-TEST(CoverTest, ThinPlateBelowTheCandidateSpacing) {
+TEST(SphereCoverTest, ThinPlateBelowTheCandidateSpacing) {
   // 8 mm thick: thinner than the candidate lattice, so coverage relies on
   // the surface-cell candidates.
   const Vec3 c{0, 0, 0.013}, size{0.5, 0.4, 0.008};
@@ -293,7 +293,7 @@ TEST(CoverTest, ThinPlateBelowTheCandidateSpacing) {
   CheckCover(g, BoxSolid(c, size, {}), 0.10);
 }
 
-TEST(CoverTest, UnionOfOverlappingParts) {
+TEST(SphereCoverTest, UnionOfOverlappingParts) {
   LinkGeometry g;
   g.Add(Part::Box({0, 0, 0}, {0.8, 0.4, 0.4}));
   g.Add(Part::Cylinder({0.4, -0.2, 0}, {0.4, 0.2, 0}, 0.3));
@@ -310,7 +310,7 @@ TEST(CoverTest, UnionOfOverlappingParts) {
   CheckCover(g, both, 0.10);
 }
 
-TEST(CoverTest, CertificateDetectsEveryMissingSphereAndShrinking) {
+TEST(SphereCoverTest, CertificateDetectsEveryMissingSphereAndShrinking) {
   const Vec3 c{0, 0, 0}, size{0.5, 0.3, 0.25};
   LinkGeometry g;
   g.Add(Part::Box(c, size, {0.2, 0.1, 0}));
@@ -333,7 +333,7 @@ TEST(CoverTest, CertificateDetectsEveryMissingSphereAndShrinking) {
   EXPECT_EQ(CoverageGap(r.spheres, pts), 0.0);
 }
 
-TEST(CoverTest, CoarserAccuracyNeedsFewerSpheres) {
+TEST(SphereCoverTest, CoarserAccuracyNeedsFewerSpheres) {
   LinkGeometry g;
   g.Add(Part::Box({0, 0, 0}, {1.0, 0.6, 0.5}));
   CoverOptions fine, coarse;
@@ -345,7 +345,7 @@ TEST(CoverTest, CoarserAccuracyNeedsFewerSpheres) {
   EXPECT_GT(b.beta_bound_m, 0.08);
 }
 
-TEST(CoverTest, BetaBoundIsAnUpperBoundOfSampledBeta) {
+TEST(SphereCoverTest, BetaBoundIsAnUpperBoundOfSampledBeta) {
   // Hand-made spheres: one centred in a box with a radius 0.3 over its
   // depth, one centred outside.
   LinkGeometry g;
@@ -358,7 +358,7 @@ TEST(CoverTest, BetaBoundIsAnUpperBoundOfSampledBeta) {
   EXPECT_GT(sampled, 0.29);  // the poles of the first sphere reach 0.3 beyond the faces
 }
 
-TEST(CoverTest, OversizedGeometryIsRefusedNotCrashed) {
+TEST(SphereCoverTest, OversizedGeometryIsRefusedNotCrashed) {
   LinkGeometry g;
   g.Add(Part::Box({0, 0, 0}, {40, 40, 40}));
   CoverOptions o;

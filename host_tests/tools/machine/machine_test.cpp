@@ -320,7 +320,7 @@ TEST(MachineIdTest, ChangesWithContentNotWithLayout) {
             id);
 }
 
-TEST(AngleTest, DegreesToBinaryAngles) {
+TEST(MachineAngleTest, DegreesToBinaryAngles) {
   EXPECT_EQ(AngleFromDegrees(180).raw, std::numeric_limits<std::int32_t>::max());
   EXPECT_EQ(AngleFromDegrees(-180).raw, std::numeric_limits<std::int32_t>::min());
   EXPECT_EQ(AngleFromDegrees(90).raw, core::kAngle90.raw);
@@ -328,7 +328,7 @@ TEST(AngleTest, DegreesToBinaryAngles) {
   EXPECT_EQ(AngleFromDegrees(60).raw, core::AngleFromMillidegrees(60000).raw);
 }
 
-TEST(EmptyLinkTest, ALinkWithoutGeometryHasNoSpheres) {
+TEST(MachineEmptyLinkTest, ALinkWithoutGeometryHasNoSpheres) {
   // Allowed (a machine without modelled tracks, say); the link just has no
   // spheres.
   const std::string text = Edited("\"stick\": {\n      \"mode\": \"sticky\",\n      \"geometry\": [\n        {\"type\": \"box\", \"centre_m\": [1.2, 0, 0.05], \"size_m\": [3.5, 0.42, 0.5]}\n      ]",

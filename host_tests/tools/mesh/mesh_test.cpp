@@ -102,7 +102,7 @@ void ExpectSameTriangles(const Mesh& a, const Mesh& b) {
   }
 }
 
-TEST(StlTest, BinaryRoundTrip) {
+TEST(MeshStlTest, BinaryRoundTrip) {
   const Mesh box = BoxMesh({-1, -0.5, 0}, {2, 0.25, 3});  // float-exact coordinates
   const std::string path = WriteFile("box.stl", BinaryStl(box));
   const Mesh back = LoadStl(path);
@@ -110,20 +110,20 @@ TEST(StlTest, BinaryRoundTrip) {
   ExpectSameTriangles(box, back);
 }
 
-TEST(StlTest, BinaryWhoseHeaderStartsWithSolidIsStillBinary) {
+TEST(MeshStlTest, BinaryWhoseHeaderStartsWithSolidIsStillBinary) {
   std::vector<std::uint8_t> bytes = BinaryStl(BoxMesh({0, 0, 0}, {1, 1, 1}));
   std::memcpy(bytes.data(), "solid trap", 10);  // many exporters do this
   const Mesh back = ParseStl(bytes, "trap.stl");
   EXPECT_EQ(back.triangles.size(), 12u);
 }
 
-TEST(StlTest, AsciiRoundTripIsExact) {
+TEST(MeshStlTest, AsciiRoundTripIsExact) {
   Mesh box = BoxMesh({0.1, -0.3, 1.0 / 3.0}, {2.7, 0.9, 5.5});
   const std::string path = WriteFile("box_ascii.stl", AsciiStl(box, "part 1"));
   ExpectSameTriangles(box, LoadStl(path));
 }
 
-TEST(StlTest, AsciiAcceptsUppercaseKeywordsAndSeveralSolids) {
+TEST(MeshStlTest, AsciiAcceptsUppercaseKeywordsAndSeveralSolids) {
   const std::string one =
       "SOLID a\n FACET NORMAL 0 0 1\n OUTER LOOP\n VERTEX 0 0 0\n VERTEX 1 0 0\n VERTEX 0 1 0\n ENDLOOP\n "
       "ENDFACET\nENDSOLID a\n";
@@ -133,7 +133,7 @@ TEST(StlTest, AsciiAcceptsUppercaseKeywordsAndSeveralSolids) {
   EXPECT_EQ(m.triangles[1].b.x, 1.0);
 }
 
-TEST(StlTest, ScaleConvertsUnits) {
+TEST(MeshStlTest, ScaleConvertsUnits) {
   const std::string path = WriteFile("mm.stl", AsciiStl(BoxMesh({0, 0, 0}, {1000, 500, 250})));
   const Aabb b = Bounds(LoadStl(path, 0.001));
   EXPECT_DOUBLE_EQ(b.max.x, 1.0);
@@ -141,7 +141,7 @@ TEST(StlTest, ScaleConvertsUnits) {
   EXPECT_DOUBLE_EQ(b.max.z, 0.25);
 }
 
-TEST(StlTest, MissingFileNamesThePath) {
+TEST(MeshStlTest, MissingFileNamesThePath) {
   const std::string path = TempPath("does_not_exist.stl");
   std::remove(path.c_str());
   const std::string msg = ErrorOf([&] { LoadStl(path); });
@@ -149,14 +149,14 @@ TEST(StlTest, MissingFileNamesThePath) {
   EXPECT_CONTAINS(msg, "cannot open");
 }
 
-TEST(StlTest, EmptyFileIsAnError) {
+TEST(MeshStlTest, EmptyFileIsAnError) {
   const std::string path = WriteFile("empty.stl", std::string());
   const std::string msg = ErrorOf([&] { LoadStl(path); });
   EXPECT_CONTAINS(msg, path);
   EXPECT_CONTAINS(msg, "empty file");
 }
 
-TEST(StlTest, TruncatedBinaryNamesTheTriangle) {
+TEST(MeshStlTest, TruncatedBinaryNamesTheTriangle) {
   std::vector<std::uint8_t> bytes = BinaryStl(BoxMesh({0, 0, 0}, {1, 1, 1}));
   bytes.resize(84 + 50 * 7 + 20);  // triangle 7 is cut
   const std::string path = WriteFile("cut.stl", bytes);
@@ -167,7 +167,7 @@ TEST(StlTest, TruncatedBinaryNamesTheTriangle) {
   EXPECT_CONTAINS(msg, "12 triangles");
 }
 
-TEST(StlTest, ShorterThanHeaderIsTruncated) {
+TEST(MeshStlTest, ShorterThanHeaderIsTruncated) {
   std::vector<std::uint8_t> bytes = BinaryStl(BoxMesh({0, 0, 0}, {1, 1, 1}));
   bytes.resize(40);
   bytes[3] = 0;  // binary content
@@ -176,7 +176,7 @@ TEST(StlTest, ShorterThanHeaderIsTruncated) {
   EXPECT_CONTAINS(msg, "84-byte header");
 }
 
-TEST(StlTest, TrailingBytesAreMalformed) {
+TEST(MeshStlTest, TrailingBytesAreMalformed) {
   std::vector<std::uint8_t> bytes = BinaryStl(BoxMesh({0, 0, 0}, {1, 1, 1}));
   bytes.push_back(0);
   bytes.push_back(0);
@@ -185,7 +185,7 @@ TEST(StlTest, TrailingBytesAreMalformed) {
   EXPECT_CONTAINS(msg, "byte offset 684");
 }
 
-TEST(StlTest, NonFiniteBinaryCoordinateNamesTheTriangle) {
+TEST(MeshStlTest, NonFiniteBinaryCoordinateNamesTheTriangle) {
   std::vector<std::uint8_t> bytes = BinaryStl(BoxMesh({0, 0, 0}, {1, 1, 1}));
   const float nan = std::nanf("");
   std::memcpy(bytes.data() + 84 + 50 * 3 + 12 + 4, &nan, 4);
@@ -194,13 +194,13 @@ TEST(StlTest, NonFiniteBinaryCoordinateNamesTheTriangle) {
   EXPECT_CONTAINS(msg, "non-finite");
 }
 
-TEST(StlTest, BinaryWithNoTrianglesIsAnError) {
+TEST(MeshStlTest, BinaryWithNoTrianglesIsAnError) {
   Mesh none;
   const std::string msg = ErrorOf([&] { ParseStl(BinaryStl(none), "none.stl"); });
   EXPECT_CONTAINS(msg, "no triangles");
 }
 
-TEST(StlTest, MalformedAsciiNamesTheLine) {
+TEST(MeshStlTest, MalformedAsciiNamesTheLine) {
   std::string text = AsciiStl(BoxMesh({0, 0, 0}, {1, 1, 1}));
   // Line 10 is the second facet's first vertex ("solid" is line 1, a facet is 7 lines).
   const std::size_t pos = text.find("vertex", text.find("facet", text.find("endfacet")));
@@ -210,21 +210,21 @@ TEST(StlTest, MalformedAsciiNamesTheLine) {
   EXPECT_CONTAINS(msg, "expected \"vertex\", found \"vertx\"");
 }
 
-TEST(StlTest, AsciiBadNumberNamesTheLine) {
+TEST(MeshStlTest, AsciiBadNumberNamesTheLine) {
   const std::string text = "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0.5.5 0\n";
   const std::string msg = ErrorOf([&] { ParseStl(std::vector<std::uint8_t>(text.begin(), text.end()), "num.stl"); });
   EXPECT_CONTAINS(msg, "line 5");
   EXPECT_CONTAINS(msg, "expected a vertex coordinate, found \"0.5.5\"");
 }
 
-TEST(StlTest, AsciiNonFiniteNumberIsAnError) {
+TEST(MeshStlTest, AsciiNonFiniteNumberIsAnError) {
   const std::string text = "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 nan\n";
   const std::string msg = ErrorOf([&] { ParseStl(std::vector<std::uint8_t>(text.begin(), text.end()), "nan.stl"); });
   EXPECT_CONTAINS(msg, "line 4");
   EXPECT_CONTAINS(msg, "non-finite");
 }
 
-TEST(StlTest, TruncatedAsciiNamesTheLastLine) {
+TEST(MeshStlTest, TruncatedAsciiNamesTheLastLine) {
   std::string text = AsciiStl(BoxMesh({0, 0, 0}, {1, 1, 1}));
   text.resize(text.size() / 2);
   text.resize(text.rfind('\n') + 1);
@@ -234,13 +234,13 @@ TEST(StlTest, TruncatedAsciiNamesTheLastLine) {
   EXPECT_CONTAINS(msg, "line " + std::to_string(lines + 1));
 }
 
-TEST(StlTest, AsciiWithoutTrianglesIsAnError) {
+TEST(MeshStlTest, AsciiWithoutTrianglesIsAnError) {
   const std::string text = "solid nothing\nendsolid nothing\n";
   EXPECT_CONTAINS(ErrorOf([&] { ParseStl(std::vector<std::uint8_t>(text.begin(), text.end()), "e.stl"); }),
                   "no triangles");
 }
 
-TEST(StlTest, TextThatIsNotStlIsMalformed) {
+TEST(MeshStlTest, TextThatIsNotStlIsMalformed) {
   const std::string text = "this is not an STL file but long enough to be mistaken for a binary header, "
                            "if one were careless about it.\n";
   const std::string msg = ErrorOf([&] { ParseStl(std::vector<std::uint8_t>(text.begin(), text.end()), "t.stl"); });
@@ -248,14 +248,14 @@ TEST(StlTest, TextThatIsNotStlIsMalformed) {
   EXPECT_CONTAINS(msg, "expected \"solid\"");
 }
 
-TEST(ClosedTest, BoxAndExtrusionAreClosed) {
+TEST(MeshClosedTest, BoxAndExtrusionAreClosed) {
   EXPECT_NO_THROW(RequireClosed(BoxMesh({0, 0, 0}, {1, 2, 3}), "box"));
   EXPECT_NO_THROW(RequireClosed(LPrism(), "L"));
   EXPECT_NEAR(SignedVolume(BoxMesh({0, 0, 0}, {1, 2, 3})), 6.0, 1e-12);
   EXPECT_NEAR(SignedVolume(LPrism()), 3.0, 1e-12);
 }
 
-TEST(ClosedTest, HoleIsReportedWithWhat) {
+TEST(MeshClosedTest, HoleIsReportedWithWhat) {
   Mesh m = BoxMesh({0, 0, 0}, {1, 1, 1});
   m.source = "part.stl";
   m.triangles.erase(m.triangles.begin() + 4);
@@ -264,19 +264,19 @@ TEST(ClosedTest, HoleIsReportedWithWhat) {
   EXPECT_CONTAINS(msg, "not closed");
 }
 
-TEST(ClosedTest, FlippedTriangleIsReported) {
+TEST(MeshClosedTest, FlippedTriangleIsReported) {
   Mesh m = BoxMesh({0, 0, 0}, {1, 1, 1});
   std::swap(m.triangles[5].b, m.triangles[5].c);
   EXPECT_CONTAINS(ErrorOf([&] { RequireClosed(m, "m"); }), "same direction");
 }
 
-TEST(ClosedTest, RepeatedVertexIsReported) {
+TEST(MeshClosedTest, RepeatedVertexIsReported) {
   Mesh m = BoxMesh({0, 0, 0}, {1, 1, 1});
   m.triangles[2].b = m.triangles[2].a;
   EXPECT_CONTAINS(ErrorOf([&] { RequireClosed(m, "m"); }), "repeats a vertex");
 }
 
-TEST(ClosedTest, EmptyMeshIsNotClosed) {
+TEST(MeshClosedTest, EmptyMeshIsNotClosed) {
   EXPECT_CONTAINS(ErrorOf([&] { RequireClosed(Mesh{}, "m"); }), "no triangles");
 }
 
@@ -299,7 +299,7 @@ double ReferenceDistance(const Vec3& p, const Triangle& t) {
   return best;
 }
 
-TEST(DistanceTest, PointTriangleMatchesReferenceAndSampling) {
+TEST(MeshDistanceTest, PointTriangleMatchesReferenceAndSampling) {
   std::mt19937_64 rng(20240601);
   std::uniform_real_distribution<double> u(-2, 2);
   std::uniform_real_distribution<double> w(0, 1);
@@ -323,7 +323,7 @@ TEST(DistanceTest, PointTriangleMatchesReferenceAndSampling) {
   }
 }
 
-TEST(DistanceTest, DegenerateTriangleIsItsSegment) {
+TEST(MeshDistanceTest, DegenerateTriangleIsItsSegment) {
   const Triangle t{{0, 0, 0}, {1, 0, 0}, {2, 0, 0}};
   EXPECT_NEAR(PointTriangleDistance({1, 1, 0}, t), 1.0, 1e-15);
   EXPECT_NEAR(PointTriangleDistance({3, 0, 0}, t), 1.0, 1e-15);
@@ -331,7 +331,7 @@ TEST(DistanceTest, DegenerateTriangleIsItsSegment) {
   EXPECT_NEAR(PointTriangleDistance({1, 1, 3}, point), 2.0, 1e-15);
 }
 
-TEST(InsideTest, WindingNumberAndQueryOnNonConvexPrism) {
+TEST(MeshInsideTest, WindingNumberAndQueryOnNonConvexPrism) {
   const Mesh m = LPrism();
   const MeshQuery q(m);
   std::mt19937_64 rng(7);
@@ -354,7 +354,7 @@ TEST(InsideTest, WindingNumberAndQueryOnNonConvexPrism) {
   EXPECT_GT(inside, 200);  // the sample really tested both sides
 }
 
-TEST(InsideTest, PointsNearEdgesAndVerticesAreClassified) {
+TEST(MeshInsideTest, PointsNearEdgesAndVerticesAreClassified) {
   // Points just off the reflex edge of the L and off its corners: where a
   // face-normal sign test alone would fail.
   const Mesh m = LPrism();
@@ -369,7 +369,7 @@ TEST(InsideTest, PointsNearEdgesAndVerticesAreClassified) {
   }
 }
 
-TEST(TransformTest, RpyConventionAndTransformedMesh) {
+TEST(MeshTransformTest, RpyConventionAndTransformedMesh) {
   const double h = std::acos(0.0);  // 90 degrees
   auto near = [](Vec3 a, Vec3 b) { return Norm(a - b) < 1e-12; };
   EXPECT_TRUE(near(RotateRpy({1, 0, 0}, {0, 0, h}), {0, 1, 0}));   // yaw: x -> y
