@@ -1,8 +1,8 @@
 #include "tools/machine/sphere_cover.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -97,8 +97,6 @@ double Dist2(const Vec3& a, const Vec3& b) { return Dot(a - b, a - b); }
 class CellTree {
  public:
   struct Node {
-    Vec3 lo;
-    double edge = 0;
     Vec3 bmin, bmax;  // tight box of the certificate points below (inside the cell)
     std::int32_t parent = -1;
     std::uint32_t child_first = 0;
@@ -160,6 +158,7 @@ class CellTree {
     covered_by_.assign(leaves_.size(), -1);
     leaf_weight_.assign(leaves_.size(), 1.0);
     for (const Leaf& l : leaves_) AddUp(l.node, 1.0);
+    uncovered_total_ = leaves_.size();
   }
 
   std::size_t leaf_count() const { return leaves_.size(); }
@@ -169,11 +168,7 @@ class CellTree {
     for (const Leaf& l : leaves_) n += l.key_count == 0 ? 8 : l.key_count;
     return n;
   }
-  std::size_t uncovered() const {
-    std::size_t n = 0;
-    for (std::int32_t r : roots_) n += r >= 0 ? nodes_[static_cast<std::size_t>(r)].uncovered : 0;
-    return n;
-  }
+  std::size_t uncovered() const { return uncovered_total_; }
   const std::vector<Leaf>& leaves() const { return leaves_; }
 
   // The ball's cover, compactly: the largest nodes whose points all lie in
@@ -231,6 +226,7 @@ class CellTree {
       covered_by_[leaf] = sphere;
       AddUp(leaves_[leaf].node, -leaf_weight_[leaf]);
     }
+    uncovered_total_ -= hit.size();
     return static_cast<std::uint32_t>(hit.size());
   }
 
@@ -368,8 +364,6 @@ class CellTree {
   std::int32_t NewLeaf(const Vec3& lo, double edge, std::uint32_t key_first, std::uint32_t key_count) {
     const auto idx = static_cast<std::int32_t>(nodes_.size());
     Node n;
-    n.lo = lo;
-    n.edge = edge;
     n.leaf = static_cast<std::int32_t>(leaves_.size());
     n.bmin = lo;
     n.bmax = lo + Vec3{edge, edge, edge};
@@ -441,8 +435,6 @@ class CellTree {
     if (kid_count == 0) return -1;
     const auto idx = static_cast<std::int32_t>(nodes_.size());
     Node n;
-    n.lo = lo;
-    n.edge = edge;
     n.child_first = static_cast<std::uint32_t>(children_.size());
     n.child_count = static_cast<std::uint32_t>(kid_count);
     n.bmin = nodes_[static_cast<std::size_t>(kids[0])].bmin;
@@ -470,6 +462,7 @@ class CellTree {
   std::vector<Vec3> keys_;
   std::vector<std::int32_t> covered_by_;
   std::vector<double> leaf_weight_;
+  std::size_t uncovered_total_ = 0;
 };
 
 struct Candidate {
