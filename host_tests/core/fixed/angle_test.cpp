@@ -151,6 +151,17 @@ TEST(Angle, SinCosQuadrantEdges) {
   EXPECT_NEAR(core::SinCos({std::numeric_limits<std::int32_t>::max()}).cos_q30, -core::kQ30One, kSinCosMaxErrorLsb);
 }
 
+TEST(Angle, SinCosKnownWorstAngles) {
+  // Regression cases: the angles that broke the first (8 LSB) bound, and the
+  // worst one of a 1e8-angle sweep (19.7 LSB).
+  SinCosStats stats;
+  for (const std::int32_t raw : {-1370579392, 266, -548457550}) {
+    CheckSinCos({raw}, stats);
+    if (HasFatalFailure()) return;
+  }
+  EXPECT_GT(std::max(stats.max_sin_lsb, stats.max_cos_lsb), 8.0);  // the bound is not loose by design
+}
+
 TEST(Angle, SinCosIsOddAndEvenWithinTheBound) {
   std::mt19937_64 rng(0x14u);
   for (int n = 0; n < 100000; ++n) {
