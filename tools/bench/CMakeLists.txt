@@ -6,7 +6,7 @@
 
 # The scene (table image + exact solids) and the three constructed cycles,
 # shared by the benchmark and the callgrind driver. No FCL in here.
-add_library(stickslip_bench_scene STATIC scene.cpp cases.cpp)
+add_library(stickslip_bench_scene STATIC scene.cpp cases.cpp fast_path_check.cpp)
 target_link_libraries(stickslip_bench_scene PUBLIC stickslip_tool_common PRIVATE stickslip_warnings)
 # The reference site and machine, when the table tools' libraries are built.
 if(TARGET stickslip_site AND TARGET stickslip_machine)

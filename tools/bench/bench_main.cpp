@@ -26,6 +26,7 @@
 #include "core/cycle/controller.hpp"
 #include "core/kinematics/excavator_kinematics.hpp"
 #include "tools/bench/cases.hpp"
+#include "tools/bench/fast_path_check.hpp"
 #include "tools/bench/fcl_peer.hpp"
 #include "tools/bench/scene.hpp"
 #include "tools/common/atomic_file.hpp"
@@ -412,6 +413,12 @@ int Run(int argc, char** argv) {
   for (const auto& q : tools::bench::RandomConfigurations(w.scene.tables.kinematics, opt.smoke ? 12 : 60, 6)) {
     configurations.push_back(q);
   }
+  const tools::bench::FastPathCheck fast =
+      tools::bench::CheckClearanceFastPath(w.scene, configurations, opt.smoke ? 3000 : 20000, 11);
+  std::cout << "clearance fast path vs the plain formula: " << fast.spheres_compared << " spheres, "
+            << fast.mismatches << " mismatches (" << fast.in_map << " of them in the map)\n";
+  require(fast.mismatches == 0, "core/clearance's fast path equals the plain formula (" + fast.first_mismatch + ")");
+
   std::ostringstream mc;
   mc << "\n## Conservativeness against FCL's exact distances\n\n";
   for (const auto& [label, peer] : {std::pair<std::string, FclPeer*>{"primitives (P)", w.peer.get()},
