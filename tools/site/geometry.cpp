@@ -203,14 +203,19 @@ TriangleBvh::Nearest TriangleBvh::Query(const Vec3& p, double cap) const {
 PointKdTree::PointKdTree(std::vector<Vec3> points) : points_(std::move(points)), bounds_(EmptyAabb()) {
   for (const auto& p : points_) Grow(bounds_, p);
   axis_.assign(points_.size(), 0);
+  boxes_.assign(points_.size(), EmptyAabb());
   Build(0, points_.size(), 0);
 }
 
 void PointKdTree::Build(std::size_t begin, std::size_t end, int depth) {
   // depth bounds recursion at log2(n) levels.
-  if (end - begin <= 1) return;
+  if (end <= begin) return;
   mesh::Aabb box = EmptyAabb();
   for (std::size_t i = begin; i < end; ++i) Grow(box, points_[i]);
+  if (end - begin == 1) {
+    boxes_[begin] = box;
+    return;
+  }
   const Vec3 size = box.max - box.min;
   const std::uint8_t axis = size.x >= size.y && size.x >= size.z ? 0 : (size.y >= size.z ? 1 : 2);
   auto key = [axis](const Vec3& v) { return axis == 0 ? v.x : (axis == 1 ? v.y : v.z); };
@@ -220,6 +225,7 @@ void PointKdTree::Build(std::size_t begin, std::size_t end, int depth) {
                    points_.begin() + static_cast<std::ptrdiff_t>(end),
                    [&](const Vec3& l, const Vec3& r) { return key(l) < key(r); });
   axis_[mid] = axis;
+  boxes_[mid] = box;
   Build(begin, mid, depth + 1);
   Build(mid + 1, end, depth + 1);
 }
@@ -227,6 +233,9 @@ void PointKdTree::Build(std::size_t begin, std::size_t end, int depth) {
 void PointKdTree::Search(std::size_t begin, std::size_t end, const Vec3& p, double& best_sq) const {
   if (begin >= end) return;
   const std::size_t mid = begin + (end - begin) / 2;
+  // Prune on the subtree's tight box: far more selective than the split
+  // plane alone when the points lie on a surface far from the query.
+  if (AabbDistanceSq(boxes_[mid], p) >= best_sq) return;
   const Vec3& m = points_[mid];
   const double d = DistSq(p, m);
   if (d < best_sq) best_sq = d;
@@ -235,10 +244,10 @@ void PointKdTree::Search(std::size_t begin, std::size_t end, const Vec3& p, doub
   const double diff = axis == 0 ? p.x - m.x : (axis == 1 ? p.y - m.y : p.z - m.z);
   if (diff < 0) {
     Search(begin, mid, p, best_sq);
-    if (diff * diff < best_sq) Search(mid + 1, end, p, best_sq);
+    Search(mid + 1, end, p, best_sq);
   } else {
     Search(mid + 1, end, p, best_sq);
-    if (diff * diff < best_sq) Search(begin, mid, p, best_sq);
+    Search(begin, mid, p, best_sq);
   }
 }
 

@@ -105,6 +105,7 @@ class PointKdTree {
 
   std::vector<Vec3> points_;
   std::vector<std::uint8_t> axis_;  // split axis of each subtree's median element
+  std::vector<mesh::Aabb> boxes_;   // tight box of each subtree, at its median element
   mesh::Aabb bounds_;
 };
 

@@ -215,7 +215,10 @@ class MeshObstacle final : public Obstacle {
   }
   Probe Query(const Vec3& p, double cap) const override {
     if (geo::AabbDistanceSq(bounds_, p) >= cap * cap) return {cap, 0};  // outside the box: outside the solid
-    const auto n = bvh_.Query(p, kInf);
+    // A capped search is much cheaper; only when no surface lies within
+    // the cap does the sign need the nearest triangle, however far.
+    auto n = bvh_.Query(p, cap);
+    if (!n.found) n = bvh_.Query(p, kInf);
     if (!n.found) return {cap, 0};
     const double d = std::sqrt(n.distance_sq);
     if (Dot(p - n.closest.point, Pseudonormal(n.triangle, n.closest.feature)) < 0) return {0, d};

@@ -4,7 +4,8 @@
 //    comes within h = ρ√3/2 (rounded up) of its centre, so every solid
 //    point lies in an occupied voxel. An octree descent over each
 //    obstacle's box prunes with the 1-Lipschitz distance and fills solid
-//    interiors with a depth bound.
+//    interiors with a depth bound. Voxels whose centre is inside a solid
+//    are marked as such: their code is 0 without any further query.
 // 2. Exact EDT (edt.hpp) over occupied-voxel centres: E(v). Every solid
 //    point q lies in an occupied u, so |c_v - q| >= E(v) - h: L = E - h is
 //    a lower bound on the true distance. The EDT grid is padded beyond the
@@ -101,10 +102,9 @@ Layout MakeLayout(const Site& site, double voxel_m) {
 }
 
 double LayoutBytes(const Layout& l) {
-  // Occupancy (1 B) and squared EDT (4 B) over the padded grid, then the
-  // EDT and the codes (1 B a map voxel) together.
-  return std::max(5.0 * static_cast<double>(l.PaddedVoxels()),
-                  4.0 * static_cast<double>(l.PaddedVoxels()) + static_cast<double>(l.MapVoxels()));
+  // Occupancy (1 B) and squared EDT (4 B) over the padded grid, and the
+  // codes (1 B a map voxel), all alive during refinement.
+  return 5.0 * static_cast<double>(l.PaddedVoxels()) + static_cast<double>(l.MapVoxels());
 }
 
 // Progress lines on stderr, only once a step has run for a second.
@@ -130,6 +130,10 @@ class Progress {
   Clock::time_point start_, last_;
 };
 
+// Occupancy values.
+constexpr std::uint8_t kNearSolid = 1;     // the solid comes within h of the centre
+constexpr std::uint8_t kCentreInside = 2;  // the centre is in the solid: distance 0
+
 // Octree descent over an obstacle's voxel box, marking every voxel whose
 // centre is within h of the solid.
 struct Rasteriser {
@@ -137,11 +141,11 @@ struct Rasteriser {
   const Obstacle& o;
   std::uint8_t* occ;
 
-  void MarkAll(const std::int64_t lo[3], const std::int64_t hi[3]) const {
+  void MarkAll(const std::int64_t lo[3], const std::int64_t hi[3], std::uint8_t value) const {
     for (std::int64_t k = lo[2]; k <= hi[2]; ++k)
       for (std::int64_t j = lo[1]; j <= hi[1]; ++j) {
         std::uint8_t* row = occ + l.PaddedIndex(0, j, k);
-        std::fill(row + lo[0], row + hi[0] + 1, std::uint8_t{1});
+        for (std::int64_t i = lo[0]; i <= hi[0]; ++i) row[i] = std::max(row[i], value);
       }
   }
 
@@ -151,8 +155,12 @@ struct Rasteriser {
     const double r = Norm(b - a) * 0.5 + 1e-9;  // every centre of the box is within r of c
     const Probe q = o.Query(c, r + l.h_m + 1e-6);
     if (q.distance_m > r + l.h_m) return;  // 1-Lipschitz: no centre comes within h
-    if (q.depth_m >= r || (lo[0] == hi[0] && lo[1] == hi[1] && lo[2] == hi[2])) {
-      MarkAll(lo, hi);
+    if (q.depth_m >= r) {
+      MarkAll(lo, hi, kCentreInside);
+      return;
+    }
+    if (lo[0] == hi[0] && lo[1] == hi[1] && lo[2] == hi[2]) {
+      MarkAll(lo, hi, q.distance_m == 0 ? kCentreInside : kNearSolid);
       return;
     }
     int axis = 0;
@@ -252,14 +260,17 @@ SiteMap GenerateSiteMap(const Site& site, const MapOptions& options) {
     }
     progress.Done();
   }
-  out.occupied_voxels = static_cast<std::size_t>(std::count(occ.begin(), occ.end(), std::uint8_t{1}));
+  out.occupied_voxels = static_cast<std::size_t>(occ.size() - static_cast<std::size_t>(std::count(occ.begin(), occ.end(), std::uint8_t{0})));
   out.raster_seconds = Seconds(t);
 
   // 2. Exact EDT.
   t = Clock::now();
   std::vector<std::uint32_t> edt2(l.PaddedVoxels());
-  edt::SquaredEdt(occ.data(), l.n[0], l.n[1], l.n[2], l.cap_sq, edt2.data(), threads);
-  std::vector<std::uint8_t>().swap(occ);
+  {
+    Progress progress(options.progress, "EDT");
+    edt::SquaredEdt(occ.data(), l.n[0], l.n[1], l.n[2], l.cap_sq, edt2.data(), threads);
+    progress.Done();
+  }
   out.edt_seconds = Seconds(t);
 
   // 3./4. Refinement and quantisation.
@@ -276,9 +287,15 @@ SiteMap GenerateSiteMap(const Site& site, const MapOptions& options) {
   ParallelFor(ny * nz, threads, [&](std::size_t row, unsigned worker) {
     WorkerStats& s = stats[worker];
     const std::int64_t j = static_cast<std::int64_t>(row % ny), k = static_cast<std::int64_t>(row / ny);
-    const std::uint32_t* e = edt2.data() + l.PaddedIndex(l.pad_lo[0], j + l.pad_lo[1], k + l.pad_lo[2]);
+    const std::size_t first = l.PaddedIndex(l.pad_lo[0], j + l.pad_lo[1], k + l.pad_lo[2]);
+    const std::uint32_t* e = edt2.data() + first;
+    const std::uint8_t* inside = occ.data() + first;
     std::uint8_t* codes = out.codes.data() + row * nx;
     for (std::size_t i = 0; i < nx; ++i) {
+      if (inside[i] == kCentreInside) {
+        codes[i] = 0;  // exact: the centre is in a solid
+        continue;
+      }
       const double lower = std::max(0.0, std::sqrt(static_cast<double>(e[i])) * l.rho_m - l.h_m);
       if (lower >= l.saturate_m) {
         codes[i] = 255;
@@ -310,6 +327,7 @@ SiteMap GenerateSiteMap(const Site& site, const MapOptions& options) {
   });
   progress.Done();
   std::vector<std::uint32_t>().swap(edt2);
+  std::vector<std::uint8_t>().swap(occ);
   out.refine_seconds = Seconds(t);
   for (const auto& s : stats) {
     out.refined_voxels += s.refined;

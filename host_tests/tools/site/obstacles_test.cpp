@@ -93,6 +93,18 @@ TEST(Obstacles, PointCloudMatchesBruteForce) {
   std::uniform_real_distribution<double> u(-2, 2);
   std::vector<Vec3> pts;
   for (int i = 0; i < 500; ++i) pts.push_back({u(rng), u(rng), u(rng)});
+  // A scanned wall: points on a thin plane, queried from far off it (the
+  // kd-tree prunes on subtree boxes).
+  std::vector<Vec3> wall;
+  for (int i = 0; i < 400; ++i) wall.push_back({0.01 * u(rng), u(rng), u(rng)});
+  auto planar = MakePointCloud(wall, 0.0);
+  ExpectMatches(*planar,
+                [&](const Vec3& p) {
+                  double best = 1e300;
+                  for (const auto& q : wall) best = std::min(best, Norm(p - q));
+                  return best;
+                },
+                0, 14);
   for (double r : {0.0, 0.15}) {
     auto cloud = MakePointCloud(pts, r);
     ExpectMatches(*cloud,
