@@ -8,6 +8,7 @@ namespace core {
 namespace {
 
 constexpr std::int64_t kUsPerS = 1000000;
+constexpr std::int32_t kSlideBackOffUm = 4;
 
 // Per-cycle increment of a rate, for a deflection in per-mille.
 std::int64_t Increment(std::int64_t rate_per_s, std::int16_t deflection, std::uint32_t period_us) {
@@ -50,14 +51,31 @@ struct MotionContext {
   BinaryAngle attitude;
   BinaryAngle heading;
   BinaryAngle curl_step;
+  Vec3Um command;  // ΔX_I, to tell which components a slide removed
   // Results of the most recent call: the filter's accepted candidate is
   // always its last call.
   JointAngles last_q;
   bool last_clipped;
 
+  // In a slide, a component the filter removed becomes a back-off of
+  // kSlideBackOffUm away from the obstacle instead of an exact 0. Why: the
+  // IK/FK round trip moves spheres by a few µm, and a sphere resting exactly
+  // on a voxel face would drop into the next voxel, whose code is ρ/δ steps
+  // lower, and fail the re-check: the bucket would freeze on the stencil.
+  // The back-off is imperceptible, points away from the obstacle, and the
+  // filter's re-check still judges the configuration it produces.
+  Vec3Um SlideBackOff(const Vec3Um& kept) const {
+    auto axis = [](std::int32_t kept_c, std::int32_t commanded_c) {
+      if (kept_c != 0 || commanded_c == 0) return std::int32_t{0};
+      return commanded_c > 0 ? -kSlideBackOffUm : kSlideBackOffUm;
+    };
+    return {axis(kept.x, command.x), axis(kept.y, command.y), axis(kept.z, command.z)};
+  }
+
   bool operator()(const Vec3Um& translation_um, bool with_rotation, PoseUm* out) {
     BinaryAngle att = attitude;
     Vec3Um target = Add(teeth_um, translation_um);
+    if (!with_rotation) target = Add(target, SlideBackOff(translation_um));
     if (with_rotation && curl_step.raw != 0) {
       // Curl turns the bucket about its pin: the teeth swing on a circle of
       // radius L3 in the arm plane while the pin stays.
@@ -288,7 +306,7 @@ void Step(const TablesView& tables, const ControllerConfig& config, ControllerSt
 
   FilterResult f{};
   bool clipped = false;
-  MotionContext motion{&p, &config, &state, reference, fk.teeth_um, fk.attitude, fk.arm_heading, curl, reference, false};
+  MotionContext motion{&p, &config, &state, reference, fk.teeth_um, fk.attitude, fk.arm_heading, curl, command, reference, false};
   if (IsZero(command) && curl.raw == 0) {
     // At rest the setpoint stays exactly where it is: no IK round trip, no drift.
     WorkCounter work;

@@ -141,4 +141,11 @@ FilterResult FilterCommand(const VoxelMapView& map, const ManipulatorModel& mode
   return finish(r);
 }
 
+bool TranslateOneLink::operator()(const Vec3Um& translation_um, bool /*with_rotation*/, PoseUm* out) const {
+  if (link >= link_count || link >= kMaxLinks) return false;  // no such link: unrealisable
+  for (std::uint32_t l = 0; l < link_count && l < kMaxLinks; ++l) out[l] = current[l];
+  out[link].translation_um = Add(current[link].translation_um, translation_um);
+  return true;
+}
+
 }  // namespace core

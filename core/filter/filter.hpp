@@ -89,12 +89,9 @@ struct TranslateOneLink {
   std::uint32_t link_count;
   std::uint32_t link;
 
-  bool operator()(const Vec3Um& translation_um, bool /*with_rotation*/, PoseUm* out) const {
-    if (link >= link_count || link >= kMaxLinks) return false;  // no such link: unrealisable
-    for (std::uint32_t l = 0; l < link_count && l < kMaxLinks; ++l) out[l] = current[l];
-    out[link].translation_um = Add(current[link].translation_um, translation_um);
-    return true;
-  }
+  // Out of line: inlined into a caller with a short pose array, GCC's
+  // -Warray-bounds (release builds) cannot see that link_count bounds the copy.
+  bool operator()(const Vec3Um& translation_um, bool with_rotation, PoseUm* out) const;
 };
 
 }  // namespace core

@@ -32,6 +32,7 @@ bool RunReport::Passed() const {
   if (have_dig && dug_beyond_m3 > dug_beyond_tolerance_m3) return false;
   if (have_dig && sticky_min_true_clearance_m < k_m - 1e-9) return false;
   if (have_dig && max_teeth_penetration_m > 0) return false;
+  if (have_dig && !shape.WithinTolerance()) return false;
   return true;
 }
 
@@ -92,6 +93,12 @@ RunReport ReportRun(const RunResult& result, const ReportOptions& options) {
     o << "  dug beyond the stencil: " << Fixed(r.dug_beyond_m3 * 1000, 2) << " L (tolerance " << Fixed(r.dug_beyond_tolerance_m3 * 1000, 2)
       << " L)\n";
     o << "  target removed: " << Fixed(r.target_fraction * 100, 1) << " % of " << Fixed(r.target_m3, 2) << " m^3\n";
+    o << "  shape: soil left above the stencil where cut: mean " << Fixed(r.shape.residual_mean_m * 100, 1) << " cm, p90 "
+      << Fixed(r.shape.residual_p90_m * 100, 1) << " cm (tolerance k + rho*sqrt3 + delta + beta = "
+      << Fixed(r.shape.tolerance_m * 100, 1) << " cm) over " << r.shape.cut_cells << " cells\n";
+    o << "  teeth offset from the stencil while sliding: " << Fixed(r.shape.contact_offset_min_m * 100, 1) << " .. "
+      << Fixed(r.shape.contact_offset_max_m * 100, 1) << " cm, mean " << Fixed(r.shape.contact_offset_mean_m * 100, 1)
+      << " cm\n";
     o << "  deepest teeth point into the stencil: " << Fixed(r.max_teeth_penetration_m * 100, 2) << " cm (<= 0 means never inside)\n";
   }
   o << "  slippery contact: " << Fixed(r.slippery_contact_s, 2) << " s\n  filter outcomes:";
@@ -120,7 +127,16 @@ RunReport ReportRun(const RunResult& result, const ReportOptions& options) {
                 {"removed_target_m3", r.removed_target_m3},
                 {"target_fraction", r.target_fraction},
                 {"max_teeth_penetration_m", r.max_teeth_penetration_m},
-                {"sticky_min_true_clearance_m", r.sticky_min_true_clearance_m}};
+                {"sticky_min_true_clearance_m", r.sticky_min_true_clearance_m},
+                {"shape", {{"tolerance_m", r.shape.tolerance_m},
+                           {"cut_cells", r.shape.cut_cells},
+                           {"residual_mean_m", r.shape.residual_mean_m},
+                           {"residual_p90_m", r.shape.residual_p90_m},
+                           {"residual_max_m", r.shape.residual_max_m},
+                           {"contact_samples", r.shape.contact_samples},
+                           {"contact_offset_min_m", r.shape.contact_offset_min_m},
+                           {"contact_offset_mean_m", r.shape.contact_offset_mean_m},
+                           {"contact_offset_max_m", r.shape.contact_offset_max_m}}}};
   }
   j["passed"] = r.Passed();
   r.json = j.dump(2) + "\n";
@@ -154,7 +170,7 @@ struct Spread {
 }  // namespace
 
 std::string SweepReport::Text(const Scenario& scenario) const {
-  Spread beyond, fraction, sticky, contact, teeth;
+  Spread beyond, fraction, sticky, contact, teeth, residual, offset;
   std::size_t passed = 0;
   for (const auto& [seed, r] : runs_) {
     beyond.Add(r.dug_beyond_m3 * 1000);
@@ -162,6 +178,8 @@ std::string SweepReport::Text(const Scenario& scenario) const {
     sticky.Add(r.sticky_min_clearance_m * 100);
     contact.Add(r.slippery_contact_s);
     teeth.Add(r.max_teeth_penetration_m * 100);
+    residual.Add(r.shape.residual_p90_m * 100);
+    offset.Add(r.shape.contact_offset_mean_m * 100);
     passed += r.Passed() ? 1 : 0;
   }
   std::ostringstream o;
@@ -178,6 +196,11 @@ std::string SweepReport::Text(const Scenario& scenario) const {
   row("sticky links' min clearance (cm)", sticky, 1);
   row("deepest teeth point into the stencil (cm)", teeth, 2);
   row("slippery contact (s)", contact, 2);
+  row("soil left above the stencil, p90 (cm)", residual, 1);
+  row("teeth offset from the stencil while sliding, mean (cm)", offset, 1);
+  if (!runs_.empty()) {
+    o << "\nShape tolerance (k + ρ√3 + δ + β): " << Fixed(runs_.front().second.shape.tolerance_m * 100, 1) << " cm.\n";
+  }
   return o.str();
 }
 
@@ -193,7 +216,9 @@ std::string SweepReport::Json(const Scenario& scenario) const {
                          {"target_fraction", r.target_fraction},
                          {"sticky_min_clearance_m", r.sticky_min_clearance_m},
                          {"max_teeth_penetration_m", r.max_teeth_penetration_m},
-                         {"slippery_contact_s", r.slippery_contact_s}});
+                         {"slippery_contact_s", r.slippery_contact_s},
+                         {"residual_p90_m", r.shape.residual_p90_m},
+                         {"contact_offset_mean_m", r.shape.contact_offset_mean_m}});
   }
   j["all_passed"] = AllPassed();
   return j.dump(2) + "\n";

@@ -10,6 +10,7 @@
 
 #include "tools/sim/runner.hpp"
 #include "tools/sim/scenario.hpp"
+#include "tools/sim/shape_metrics.hpp"
 
 namespace tools::sim {
 
@@ -41,8 +42,10 @@ struct RunReport {
   double removed_target_m3 = 0;
   double target_fraction = 0;
   double max_teeth_penetration_m = 0;
+  ShapeMetrics shape;
   std::vector<std::string> files;
-  bool Passed() const;  // nothing beyond the stencil, sticky links clear of k
+  // Nothing beyond the stencil, sticky links clear of k, the shape within tolerance.
+  bool Passed() const;
 };
 
 RunReport ReportRun(const RunResult& result, const ReportOptions& options);

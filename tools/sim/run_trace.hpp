@@ -32,6 +32,10 @@ struct RunTrace {
   std::string scenario_name;
   double period_s = 0.01;
   double k_m = 0.1;
+  // From the table image: what bounds the clearance estimate's slack.
+  double voxel_m = 0;      // ρ
+  double code_step_m = 0;  // δ
+  double sphere_beta_m = 0;
   core::ExcavatorParams params{};                          // from the table image
   std::vector<std::vector<core::SphereUm>> link_spheres;   // link frames, core::LinkId order
   std::vector<std::string> link_names;

@@ -32,6 +32,9 @@ void DescribeImage(const std::vector<std::uint8_t>& image, RunTrace& trace, bool
   error = valid ? "" : core::ImageFaultName(fault);
   if (!valid) return;
   trace.params = view.kinematics;
+  trace.voxel_m = view.map.geometry().voxel_um * 1e-6;
+  trace.code_step_m = view.map.geometry().code_step_um * 1e-6;
+  trace.sphere_beta_m = view.info.sphere_beta_um * 1e-6;
   const core::ControllerConfig defaults = core::DefaultControllerConfig();
   for (std::uint32_t l = 0; l < view.model.link_count; ++l) {
     const core::LinkModel& link = view.model.links[l];

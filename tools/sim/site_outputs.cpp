@@ -2,6 +2,7 @@
 
 #include "tools/sim/dig_metrics.hpp"
 #include "tools/sim/pictures.hpp"
+#include "tools/sim/shape_metrics.hpp"
 #include "tools/sim/soil.hpp"
 #include "tools/site/site.hpp"
 
@@ -20,6 +21,7 @@ void AddSiteOutputs(const RunTrace& trace, const ReportOptions& options, RunRepo
   report.target_fraction = dig.soil.target_fraction;
   report.sticky_min_true_clearance_m = dig.run.sticky_min_true_m;
   report.max_teeth_penetration_m = dig.run.max_teeth_penetration_m.value_or(0.0);
+  report.shape = ComputeShapeMetrics(trace, site, soil);
   if (!options.out_dir.empty()) {
     WriteDigMetricsJson(options.out_dir + "/dig_metrics.json", dig);
     report.files.push_back(options.out_dir + "/dig_metrics.json");
