@@ -75,6 +75,13 @@ struct Loader {
       const Pose pose = ReadPose(r, false);
       mesh::Mesh m = mesh::LoadStl(file, scale);
       mesh::RequireClosed(m, r.path() + ".file");
+      // Closed and consistently oriented, but possibly inside out: the
+      // pseudonormal sign test needs outward faces, so turn it around.
+      const double volume = mesh::SignedVolume(m);
+      if (!(std::fabs(volume) > 0)) r.Fail("file", "the mesh in \"" + file + "\" encloses no volume");
+      if (volume < 0) {
+        for (auto& t : m.triangles) std::swap(t.b, t.c);
+      }
       for (auto& t : m.triangles) {
         t.a = pose.ToWorld(t.a);
         t.b = pose.ToWorld(t.b);

@@ -138,6 +138,17 @@ TEST(SiteLoad, MeshesMustBeClosedAndWhole) {
                               dir.dir() + "/s.json", dir.dir());
   EXPECT_TRUE(site.obstacles[0]->Inside({1.5, 1.5, 1.5}));
   EXPECT_NEAR(site.obstacles[0]->Distance({3, 1.5, 1.5}), 1.0, 1e-9);
+  // An inside-out (but closed) mesh is turned around, not read as its
+  // complement.
+  tools::mesh::Mesh inverted;
+  inverted.triangles = BoxTriangles({0, 0, 0}, {1, 1, 1}, {});
+  for (auto& t : inverted.triangles) std::swap(t.b, t.c);
+  dir.Write("inv.stl", tools::mesh::AsciiStl(inverted));
+  const auto inv = ParseSite(With(R"("obstacles": [{"type": "mesh", "file": "inv.stl"}])"), dir.dir() + "/s.json",
+                             dir.dir());
+  EXPECT_TRUE(inv.obstacles[0]->Inside({0.5, 0.5, 0.5}));
+  EXPECT_FALSE(inv.obstacles[0]->Inside({1.5, 0.5, 0.5}));
+  EXPECT_NEAR(inv.obstacles[0]->Distance({2, 0.5, 0.5}), 1.0, 1e-9);
 }
 
 TEST(AscGrid, ParsesHeaderVariantsAndRejectsBadFilesWithLines) {
