@@ -460,7 +460,14 @@ class WaveStencil final : public Obstacle {
     bottom_ = -p.depth_m - p.amplitude_m - p.thickness_m;
     poly_.resize(segments_ + 1);
     for (std::size_t i = 0; i <= segments_; ++i) poly_[i] = Floor(static_cast<double>(i) * step_);
+    for (std::size_t b = 0; b * kBlock < segments_; ++b) {
+      const auto first = poly_.begin() + static_cast<std::ptrdiff_t>(b * kBlock);
+      const auto last = poly_.begin() + static_cast<std::ptrdiff_t>(std::min(segments_, (b + 1) * kBlock)) + 1;
+      block_zmin_.push_back(*std::min_element(first, last));
+      block_zmax_.push_back(*std::max_element(first, last));
+    }
   }
+  static constexpr std::size_t kBlock = 16;  // segments per pruning block
   static std::size_t SegmentCount(const WaveParams& p) {
     const double curvature = p.amplitude_m * std::pow(2 * kPi / p.wavelength_m, 2);
     const double h = curvature > 0 ? std::sqrt(8 * kTargetSagM / curvature) : p.length_m;
@@ -561,15 +568,30 @@ class WaveStencil final : public Obstacle {
     best = std::min(best, SegmentDistance(x, z, len, bottom_, len, poly_[segments_]));
     const double xc = std::clamp(x, 0.0, len);
     best = std::min(best, std::hypot(x - xc, z - PolyAt(xc)));
-    const double reach = std::min(best, cap);
-    // Only segments whose x-range meets [x - reach, x + reach] can be nearer.
-    const double lo = std::max(0.0, (x - reach) / step_), hi = std::min(static_cast<double>(segments_), (x + reach) / step_);
-    if (hi < 0 || lo > static_cast<double>(segments_)) return best;
-    const std::size_t i0 = static_cast<std::size_t>(std::floor(lo));
-    const std::size_t i1 = std::min(segments_, static_cast<std::size_t>(std::ceil(hi)));
-    for (std::size_t i = i0; i < i1; ++i) {
-      best = std::min(best, SegmentDistance(x, z, static_cast<double>(i) * step_, poly_[i],
-                                            static_cast<double>(i + 1) * step_, poly_[i + 1]));
+    best = std::min(best, cap);
+    // Blocks of segments with their z range give a lower bound each; walk
+    // outwards from x and stop once the x gap alone reaches the best.
+    const std::size_t blocks = block_zmin_.size();
+    const double block_len = step_ * kBlock;
+    const double u = std::clamp(x / block_len, 0.0, static_cast<double>(blocks) - 0.5);
+    const std::size_t start = std::min(blocks - 1, static_cast<std::size_t>(u));
+    auto visit = [&](std::size_t b) {
+      const double bx0 = static_cast<double>(b) * block_len, bx1 = std::min(len, bx0 + block_len);
+      const double dx = std::max({bx0 - x, 0.0, x - bx1});
+      if (dx >= best) return false;
+      const double dz = std::max({block_zmin_[b] - z, 0.0, z - block_zmax_[b]});
+      if (dx * dx + dz * dz < best * best) {
+        const std::size_t i1 = std::min(segments_, (b + 1) * kBlock);
+        for (std::size_t i = b * kBlock; i < i1; ++i) {
+          best = std::min(best, SegmentDistance(x, z, static_cast<double>(i) * step_, poly_[i],
+                                                static_cast<double>(i + 1) * step_, poly_[i + 1]));
+        }
+      }
+      return true;
+    };
+    for (std::size_t b = start; b < blocks && visit(b); ++b) {
+    }
+    for (std::size_t b = start; b-- > 0 && visit(b);) {
     }
     return best;
   }
@@ -581,6 +603,7 @@ class WaveStencil final : public Obstacle {
   double step_ = 0;
   double bottom_ = 0;
   std::vector<double> poly_;
+  std::vector<double> block_zmin_, block_zmax_;
 };
 
 }  // namespace
