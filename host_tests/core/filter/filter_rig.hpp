@@ -50,9 +50,11 @@ class Rig {
     return m;
   }
 
+  // Always kMaxLinks entries (the unused ones identity), so that no
+  // compiler sees a pose array shorter than the core's loops' bound.
   std::vector<core::PoseUm> Poses() const {
-    std::vector<core::PoseUm> p;
-    for (const Link& l : links_) p.push_back(l.pose);
+    std::vector<core::PoseUm> p(core::kMaxLinks, core::kIdentityPose);
+    for (std::size_t l = 0; l < links_.size(); ++l) p[l] = links_[l].pose;
     return p;
   }
 

@@ -92,7 +92,11 @@ Trial MakeTrial(std::mt19937_64& rng, bool rotate) {
   const Vec3Um bucket{Uniform(rng, 400000, 4600000), Uniform(rng, 400000, 4600000), Uniform(rng, 700000, 2400000)};
   const Vec3Um stick = core::Add(bucket, {Uniform(rng, -300000, 300000), Uniform(rng, -300000, 300000),
                                           Uniform(rng, 500000, 900000)});
-  t.poses = {{rotation(), stick}, {rotation(), bucket}};
+  // kMaxLinks entries, the unused ones identity: no compiler then sees a
+  // pose array shorter than the core's loop bound (-Warray-bounds at -O2).
+  t.poses.assign(core::kMaxLinks, core::kIdentityPose);
+  t.poses[0] = {rotation(), stick};
+  t.poses[1] = {rotation(), bucket};
   // Commands: some components zero, some ties of magnitude.
   const std::int32_t base = Uniform(rng, 1, 350000);
   for (std::int32_t* c : {&t.command.x, &t.command.y, &t.command.z}) {
@@ -139,7 +143,7 @@ TEST(ReferenceComparison, SameDecisionsOutsideTheBand) {
           core::FilterCommand(map, t.model, t.poses.data(), t.command, {t.k_um, t.link}, provider, ws);
 
       std::vector<ref::RefPose> rposes;
-      for (const auto& p : t.poses) rposes.push_back(ref::FromCore(p));
+      for (std::size_t l = 0; l < t.spheres.size(); ++l) rposes.push_back(ref::FromCore(t.poses[l]));
       const ref::RefModel rmodel = ref::FromCore(t.model);
       const ref::RefFilterResult want = ref::RefFilterCommand(rmap, rmodel, rposes, ref::ToRef(t.command), t.k_um,
                                                               t.link, ref::TranslateOneLinkRef(rposes, t.link));
@@ -149,7 +153,7 @@ TEST(ReferenceComparison, SameDecisionsOutsideTheBand) {
       // Safety, whatever the band: a motion the core accepts as clear of k
       // is clear of k in truth (exact distances at the core's centres).
       if (got.command_um != Vec3Um{0, 0, 0} && got.accepted.manipulator_um >= t.k_um) {
-        std::vector<core::PoseUm> after(2);
+        std::vector<core::PoseUm> after(core::kMaxLinks);
         motion(got.command_um, got.outcome == FilterOutcome::kFree, after.data());
         if (TrueClearance(scene, t, after) < t.k_um) ++unsafe;
       }
@@ -220,7 +224,7 @@ TEST(ReferenceComparison, StickyDecisionsAgainstExactDistances) {
     const core::FilterResult got =
         core::FilterCommand(map, t.model, t.poses.data(), t.command, {t.k_um, t.link}, provider, ws);
     std::vector<ref::RefPose> rposes;
-    for (const auto& p : t.poses) rposes.push_back(ref::FromCore(p));
+    for (std::size_t l = 0; l < t.spheres.size(); ++l) rposes.push_back(ref::FromCore(t.poses[l]));
     const ref::RefFilterResult want = ref::RefFilterCommand(exact, ref::FromCore(t.model), rposes,
                                                             ref::ToRef(t.command), t.k_um, 0,
                                                             ref::TranslateOneLinkRef(rposes, 0));
