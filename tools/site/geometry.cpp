@@ -109,7 +109,7 @@ TriangleBvh::TriangleBvh(std::vector<mesh::Triangle> triangles) : triangles_(std
     const auto& t = triangles_[i];
     centroids[i] = (t.a + t.b + t.c) * (1.0 / 3.0);
   }
-  nodes_.reserve(2 * triangles_.size() / 2 + 1);
+  nodes_.reserve(triangles_.size());  // about n/2 nodes for leaves of up to 4
   Build(0, static_cast<std::uint32_t>(triangles_.size()), centroids);
 }
 

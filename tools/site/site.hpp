@@ -7,6 +7,7 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/map/voxel_map.hpp"
@@ -75,10 +76,11 @@ class Obstacle {
   void set_name(std::string name) { name_ = std::move(name); }
   virtual std::string Describe() const = 0;
 
-  // The one query the map generator needs. distance_m never exceeds the
-  // exact Euclidean distance from p to the solid (it is exact, up to a
-  // documented sub-millimetre bound for the wave stencil); queries may stop
-  // early once the distance is known to be >= cap_m.
+  // The one query the map generator needs. distance_m is min(exact
+  // Euclidean distance from p to the solid, cap_m) and never more: exact
+  // for every kind but the wave stencil, whose value is a lower bound within
+  // 2 * WaveSagBoundM (< 0.5 mm). Queries stop early once the distance is
+  // known to be >= cap_m.
   virtual Probe Query(const Vec3& p, double cap_m) const = 0;
   // Exact Euclidean distance from p to the obstacle's solid (0 inside).
   double Distance(const Vec3& p) const { return Query(p, std::numeric_limits<double>::infinity()).distance_m; }
