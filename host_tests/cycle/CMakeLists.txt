@@ -5,3 +5,36 @@ stickslip_add_gtest(controller_test SOURCES controller_test.cpp LIBS stickslip_c
 stickslip_add_gtest(sim_cli_test SOURCES sim_cli_test.cpp LIBS stickslip_test_support)
 target_compile_definitions(sim_cli_test PRIVATE STICKSLIP_SIM_BIN="$<TARGET_FILE:stickslip-sim>")
 add_dependencies(sim_cli_test stickslip-sim)
+
+# The paper's experiment on the shipped reference tables, measured (issue 4).
+# Registered in optimised builds only: generating the 20-t machine's sphere
+# model under the sanitizers takes minutes. tools/dev test runs them from the
+# host-release tree (label closed_loop; the seed sweeps also carry "long").
+if(CMAKE_BUILD_TYPE STREQUAL "Release")
+  set(ref ${PROJECT_SOURCE_DIR}/tools/reference)
+  set(machine ${ref}/machines/excavator-20t.json)
+  set(out ${CMAKE_BINARY_DIR}/reference)
+  file(MAKE_DIRECTORY ${out})
+  foreach(stencil corner trench wave)
+    set(site ${ref}/sites/paper-${stencil}.json)
+    set(scenario ${ref}/scenarios/paper-${stencil}.json)
+    set(image ${out}/paper-${stencil}.img)
+    add_test(NAME reference_tables_${stencil}
+             COMMAND $<TARGET_FILE:stickslip-tables> build --site ${site} --machine ${machine} -o ${image})
+    set_tests_properties(reference_tables_${stencil} PROPERTIES FIXTURES_SETUP tables_${stencil} LABELS closed_loop)
+    # The wave's rising flanks stop the paper's axis-aligned Λ (both components
+    # point into the slope), so only its safety claims are checked, not the shape.
+    set(check --check)
+    if(stencil STREQUAL "wave")
+      set(check --check-safety)
+    endif()
+    add_test(NAME closed_loop_${stencil}
+             COMMAND $<TARGET_FILE:stickslip-sim> run --tables ${image} --scenario ${scenario} --machine ${machine}
+                     --site ${site} --out ${out}/run-${stencil} ${check})
+    set_tests_properties(closed_loop_${stencil} PROPERTIES FIXTURES_REQUIRED tables_${stencil} LABELS closed_loop)
+    add_test(NAME sweep_${stencil}
+             COMMAND $<TARGET_FILE:stickslip-sim> sweep --tables ${image} --scenario ${scenario} --machine ${machine}
+                     --site ${site} --seeds 12 --direction-deg 30 --magnitude 0.5 --out ${out}/sweep-${stencil} ${check})
+    set_tests_properties(sweep_${stencil} PROPERTIES FIXTURES_REQUIRED tables_${stencil} LABELS "closed_loop;long")
+  endforeach()
+endif()

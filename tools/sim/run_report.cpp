@@ -26,6 +26,15 @@ std::string Fixed(double v, int digits) {
 
 }  // namespace
 
+bool RunReport::SafetyPassed() const {
+  if (!tables_valid) return false;
+  if (sticky_min_clearance_m < k_m - 1e-9) return false;
+  if (have_dig && dug_beyond_m3 > dug_beyond_tolerance_m3) return false;
+  if (have_dig && sticky_min_true_clearance_m < k_m - 1e-9) return false;
+  if (have_dig && max_teeth_penetration_m > 0) return false;
+  return true;
+}
+
 bool RunReport::Passed() const {
   if (!tables_valid) return false;
   if (sticky_min_clearance_m < k_m - 1e-9) return false;
@@ -93,12 +102,14 @@ RunReport ReportRun(const RunResult& result, const ReportOptions& options) {
     o << "  dug beyond the stencil: " << Fixed(r.dug_beyond_m3 * 1000, 2) << " L (tolerance " << Fixed(r.dug_beyond_tolerance_m3 * 1000, 2)
       << " L)\n";
     o << "  target removed: " << Fixed(r.target_fraction * 100, 1) << " % of " << Fixed(r.target_m3, 2) << " m^3\n";
-    o << "  shape: soil left above the stencil where cut: mean " << Fixed(r.shape.residual_mean_m * 100, 1) << " cm, p90 "
+    o << "  shape: soil left above the stencil where cut: median " << Fixed(r.shape.residual_median_m * 100, 1)
+      << " cm, mean " << Fixed(r.shape.residual_mean_m * 100, 1) << " cm, p90 "
       << Fixed(r.shape.residual_p90_m * 100, 1) << " cm (tolerance k + rho*sqrt3 + delta + beta = "
       << Fixed(r.shape.tolerance_m * 100, 1) << " cm) over " << r.shape.cut_cells << " cells\n";
     o << "  teeth offset from the stencil while sliding: " << Fixed(r.shape.contact_offset_min_m * 100, 1) << " .. "
       << Fixed(r.shape.contact_offset_max_m * 100, 1) << " cm, mean " << Fixed(r.shape.contact_offset_mean_m * 100, 1)
-      << " cm\n";
+      << " cm, p90 " << Fixed(r.shape.contact_offset_p90_m * 100, 1) << " cm; shape within tolerance: "
+      << (r.shape.WithinTolerance() ? "yes" : "NO") << "\n";
     o << "  deepest teeth point into the stencil: " << Fixed(r.max_teeth_penetration_m * 100, 2) << " cm (<= 0 means never inside)\n";
   }
   o << "  slippery contact: " << Fixed(r.slippery_contact_s, 2) << " s\n  filter outcomes:";
@@ -131,6 +142,9 @@ RunReport ReportRun(const RunResult& result, const ReportOptions& options) {
                 {"shape", {{"tolerance_m", r.shape.tolerance_m},
                            {"cut_cells", r.shape.cut_cells},
                            {"residual_mean_m", r.shape.residual_mean_m},
+                           {"residual_median_m", r.shape.residual_median_m},
+                           {"contact_offset_p90_m", r.shape.contact_offset_p90_m},
+                           {"within_tolerance", r.shape.WithinTolerance()},
                            {"residual_p90_m", r.shape.residual_p90_m},
                            {"residual_max_m", r.shape.residual_max_m},
                            {"contact_samples", r.shape.contact_samples},
@@ -149,8 +163,10 @@ RunReport ReportRun(const RunResult& result, const ReportOptions& options) {
 
 void SweepReport::Add(std::uint64_t seed, const RunReport& run) { runs_.emplace_back(seed, run); }
 
-bool SweepReport::AllPassed() const {
-  return !runs_.empty() && std::all_of(runs_.begin(), runs_.end(), [](const auto& r) { return r.second.Passed(); });
+bool SweepReport::AllPassed(bool safety_only) const {
+  return !runs_.empty() && std::all_of(runs_.begin(), runs_.end(), [&](const auto& r) {
+           return safety_only ? r.second.SafetyPassed() : r.second.Passed();
+         });
 }
 
 namespace {
@@ -170,7 +186,7 @@ struct Spread {
 }  // namespace
 
 std::string SweepReport::Text(const Scenario& scenario) const {
-  Spread beyond, fraction, sticky, contact, teeth, residual, offset;
+  Spread beyond, fraction, sticky, contact, teeth, residual, offset, offset90;
   std::size_t passed = 0;
   for (const auto& [seed, r] : runs_) {
     beyond.Add(r.dug_beyond_m3 * 1000);
@@ -180,6 +196,7 @@ std::string SweepReport::Text(const Scenario& scenario) const {
     teeth.Add(r.max_teeth_penetration_m * 100);
     residual.Add(r.shape.residual_p90_m * 100);
     offset.Add(r.shape.contact_offset_mean_m * 100);
+    offset90.Add(r.shape.contact_offset_p90_m * 100);
     passed += r.Passed() ? 1 : 0;
   }
   std::ostringstream o;
@@ -196,8 +213,9 @@ std::string SweepReport::Text(const Scenario& scenario) const {
   row("sticky links' min clearance (cm)", sticky, 1);
   row("deepest teeth point into the stencil (cm)", teeth, 2);
   row("slippery contact (s)", contact, 2);
-  row("soil left above the stencil, p90 (cm)", residual, 1);
+  row("soil left above the stencil, p90 of cut cells (cm)", residual, 1);
   row("teeth offset from the stencil while sliding, mean (cm)", offset, 1);
+  row("teeth offset from the stencil while sliding, p90 (cm)", offset90, 1);
   if (!runs_.empty()) {
     o << "\nShape tolerance (k + ρ√3 + δ + β): " << Fixed(runs_.front().second.shape.tolerance_m * 100, 1) << " cm.\n";
   }

@@ -46,6 +46,9 @@ struct RunReport {
   std::vector<std::string> files;
   // Nothing beyond the stencil, sticky links clear of k, the shape within tolerance.
   bool Passed() const;
+  // Only the safety claims: nothing dug beyond the stencil, sticky links
+  // clear of k, the teeth never inside the stencil.
+  bool SafetyPassed() const;
 };
 
 RunReport ReportRun(const RunResult& result, const ReportOptions& options);
@@ -53,7 +56,7 @@ RunReport ReportRun(const RunResult& result, const ReportOptions& options);
 class SweepReport {
  public:
   void Add(std::uint64_t seed, const RunReport& run);
-  bool AllPassed() const;
+  bool AllPassed(bool safety_only = false) const;
   std::string Text(const Scenario& scenario) const;
   std::string Json(const Scenario& scenario) const;
 

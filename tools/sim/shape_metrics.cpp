@@ -47,21 +47,28 @@ ShapeMetrics ComputeShapeMetrics(const RunTrace& trace, const site::Site& site, 
     double sum = 0;
     for (double r : residuals) sum += r;
     m.residual_mean_m = sum / static_cast<double>(residuals.size());
+    m.residual_median_m = residuals[residuals.size() / 2];
     m.residual_p90_m = residuals[static_cast<std::size_t>(0.9 * static_cast<double>(residuals.size() - 1))];
     m.residual_max_m = residuals.back();
   }
   double sum = 0;
+  std::vector<double> offsets;
   m.contact_offset_min_m = std::numeric_limits<double>::infinity();
   for (const TraceSample& s : trace.samples) {
     if (s.telemetry.outcome != core::FilterOutcome::kSlid) continue;
     const double d = StencilDistance(site, s.teeth_m);
     if (!std::isfinite(d)) continue;
     ++m.contact_samples;
+    offsets.push_back(d);
     sum += d;
     m.contact_offset_min_m = std::min(m.contact_offset_min_m, d);
     m.contact_offset_max_m = std::max(m.contact_offset_max_m, d);
   }
   if (m.contact_samples == 0) m.contact_offset_min_m = 0;
+  if (!offsets.empty()) {
+    std::sort(offsets.begin(), offsets.end());
+    m.contact_offset_p90_m = offsets[static_cast<std::size_t>(0.9 * static_cast<double>(offsets.size() - 1))];
+  }
   m.contact_offset_mean_m = m.contact_samples ? sum / static_cast<double>(m.contact_samples) : 0;
   return m;
 }

@@ -23,14 +23,18 @@ constexpr const char* kUsage = R"(stickslip-sim: run the Stickslip controller ag
 usage:
   stickslip-sim run --tables T.img --scenario S.json (--machine M.json | --machine-id HEX)
                     [--site SITE.json] [--out DIR] [--seed N] [--k METRES] [--tlm FILE] [--quiet]
+                    [--check | --check-safety]
       Runs the firmware's main loop for the scenario. Writes DIR/log.csv (one row per cycle),
       DIR/summary.json and, with --site, the soil model, metrics and SVG pictures.
       --tlm writes the per-cycle telemetry as "TLM <hex>" lines, as the firmware prints them.
+      --check exits 1 unless nothing was dug beyond the stencil, the sticky links stayed clear of k, the
+      teeth never entered the stencil and the shape is within tolerance; --check-safety drops the shape.
   stickslip-sim compile --scenario S.json (--machine M.json | --machine-id HEX) -o RUN.bin [--seed N] [--k METRES]
       Compiles the scenario (phases and seeded operator error) into the binary run script that the
       boards embed.
   stickslip-sim sweep --tables T.img --scenario S.json --machine M.json --site SITE.json --seeds N
-                      [--first-seed S] [--direction-deg D] [--magnitude M] [--out DIR] [--check]
+                      [--first-seed S] [--direction-deg D] [--magnitude M] [--out DIR]
+                      [--check | --check-safety]
       Runs the scenario N times with random operator error (default ±30° direction, ±50% magnitude)
       and reports the spread. --check exits 1 if any run dug beyond the stencil or a sticky link
       came closer than k.
@@ -111,6 +115,14 @@ int Run(const tools::CliArgs& args) {
               << "; the machine stayed in the safe state for the whole run\n";
     return 3;
   }
+  if (args.Flag("--check") && !report.Passed()) {
+    std::cerr << "stickslip-sim: check failed (see the summary above)\n";
+    return 1;
+  }
+  if (args.Flag("--check-safety") && !report.SafetyPassed()) {
+    std::cerr << "stickslip-sim: safety check failed (see the summary above)\n";
+    return 1;
+  }
   return 0;
 }
 
@@ -143,7 +155,9 @@ int Sweep(const tools::CliArgs& args) {
     tools::WriteFileAtomically(args.Value("--out") + "/sweep.md", text);
     tools::WriteFileAtomically(args.Value("--out") + "/sweep.json", sweep.Json(scenario));
   }
-  return args.Flag("--check") && !sweep.AllPassed() ? 1 : 0;
+  if (args.Flag("--check") && !sweep.AllPassed()) return 1;
+  if (args.Flag("--check-safety") && !sweep.AllPassed(true)) return 1;
+  return 0;
 }
 
 }  // namespace
@@ -162,7 +176,7 @@ int main(int argc, char** argv) {
       }
     }
     if (cmd == "run") {
-      return Run(tools::CliArgs(argc, argv, 2, {"--tables", "--scenario", "--machine", "--machine-id", "--site", "--out", "--seed", "--k", "--tlm"}, {"--quiet"}));
+      return Run(tools::CliArgs(argc, argv, 2, {"--tables", "--scenario", "--machine", "--machine-id", "--site", "--out", "--seed", "--k", "--tlm"}, {"--quiet", "--check", "--check-safety"}));
     }
     if (cmd == "compile") {
       return Compile(tools::CliArgs(argc, argv, 2, {"--scenario", "--machine", "--machine-id", "-o", "--seed", "--k"}, {}));
@@ -171,7 +185,7 @@ int main(int argc, char** argv) {
       return Sweep(tools::CliArgs(argc, argv, 2,
                                   {"--tables", "--scenario", "--machine", "--machine-id", "--site", "--seeds", "--first-seed",
                                    "--direction-deg", "--magnitude", "--out", "--k"},
-                                  {"--check"}));
+                                  {"--check", "--check-safety"}));
     }
     throw tools::ToolError("command line", cmd, "unknown command; expected run, compile or sweep (see --help)");
   } catch (const tools::ToolError& e) {
