@@ -108,7 +108,7 @@ std::int32_t LinkClearance(const VoxelMapView& map, const LinkModel& link, const
   const std::int64_t step = g.code_step_um;
   const std::int64_t hd = map.half_diagonal_um();
   std::int64_t link_min = fx::kInt32Max;
-  std::uint32_t reads = 0;
+  std::uint32_t outside = 0;  // reads = spheres - outside: no counter on the common path
   for (std::uint32_t s = 0; s < link.sphere_count; ++s) {  // bounded by the table, checked at load
     const SphereUm& sphere = link.spheres[s];
     const std::int64_t cx = sphere.centre_um.x, cy = sphere.centre_um.y, cz = sphere.centre_um.z;
@@ -117,20 +117,19 @@ std::int32_t LinkClearance(const VoxelMapView& map, const LinkModel& link, const
     const std::int64_t dz = RoundQ30(f.r[2][0] * cx + f.r[2][1] * cy + f.r[2][2] * cz) + f.offset[2];
     std::int64_t c = kOutsideMapClearanceUm;
     // Negative or >= 2^32 offsets are outside (the map spans < 2^32 µm).
-    if (((dx | dy | dz) >> 32) == 0) {
-      const std::size_t i = static_cast<std::size_t>((static_cast<std::uint64_t>(dx) * inv.m) >> inv.shift);
-      const std::size_t j = static_cast<std::size_t>((static_cast<std::uint64_t>(dy) * inv.m) >> inv.shift);
-      const std::size_t k = static_cast<std::size_t>((static_cast<std::uint64_t>(dz) * inv.m) >> inv.shift);
-      if (i < nx && j < ny && k < nz) {
-        ++reads;
-        // PointClearanceUm, then SphereClearanceUm's radius (saturated later).
-        c = std::int64_t{codes[(k * ny + j) * nx + i]} * step - hd - sphere.radius_um;
-      }
+    const std::size_t i = static_cast<std::size_t>((static_cast<std::uint64_t>(dx) * inv.m) >> inv.shift);
+    const std::size_t j = static_cast<std::size_t>((static_cast<std::uint64_t>(dy) * inv.m) >> inv.shift);
+    const std::size_t k = static_cast<std::size_t>((static_cast<std::uint64_t>(dz) * inv.m) >> inv.shift);
+    if (((dx | dy | dz) >> 32) == 0 && i < nx && j < ny && k < nz) {
+      // PointClearanceUm, then SphereClearanceUm's radius (saturated later).
+      c = std::int64_t{codes[(k * ny + j) * nx + i]} * step - hd - sphere.radius_um;
+    } else {
+      ++outside;
     }
     sink(s, c);
     link_min = c < link_min ? c : link_min;
   }
-  work.voxel_reads += reads;
+  work.voxel_reads += link.sphere_count - outside;
   return fx::SaturateToInt32(link_min);
 }
 

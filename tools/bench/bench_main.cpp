@@ -210,9 +210,11 @@ ConservativenessResult CheckConservative(const World& w, FclPeer& peer,
       }
       r.smallest_margin_m = std::min(r.smallest_margin_m, gap);
       // The gap means something only where the error budget applies: FCL
-      // sees no contact, and the code is neither 0 (inside) nor saturated.
+      // sees no contact (by a millimetre: FCL's mesh distance for a sphere
+      // touching the surface can come out a hair above 0), and the code is
+      // neither 0 (inside) nor saturated.
       const double code_m = our_m + t.map.half_diagonal_um() * 1e-6 + spheres[s].radius_m;
-      const bool meaningful = ours[s] != core::kOutsideMapClearanceUm && fcl[s] > 0 && code_m > 1e-9 &&
+      const bool meaningful = ours[s] != core::kOutsideMapClearanceUm && fcl[s] > 1e-3 && code_m > 1e-9 &&
                               code_m < saturated_m - 1e-9;
       if (meaningful && gap > r.largest_gap_m) {
         r.largest_gap_m = gap;
@@ -427,7 +429,7 @@ int Run(int argc, char** argv) {
     mc << "- FCL " << label << ": " << cons.spheres_checked << " sphere clearances at " << cons.configurations
        << " configurations (the cases and seeded random ones): violations (ours > FCL) " << cons.violations
        << "; smallest margin FCL − ours " << Fmt("%.4f", cons.smallest_margin_m)
-       << " m; largest gap (FCL > 0, code neither 0 nor saturated) " << Fmt("%.4f", cons.largest_gap_m) << " m at "
+       << " m; largest gap (FCL > 1 mm, code neither 0 nor saturated) " << Fmt("%.4f", cons.largest_gap_m) << " m at "
        << cons.largest_gap_where << "; configurations where FCL's inflated check collides but ours says f_r >= k: "
        << cons.boolean_disagreements << "\n";
     require(cons.violations == 0,
