@@ -13,7 +13,9 @@ mkdir -p "$out"
 echo "== tables: paper-corner site + 20-t excavator"
 "$bin/stickslip-tables" build --site "$ref/sites/paper-corner.json" --machine "$machine" \
   -o "$out/paper-corner.img"
-"$bin/stickslip-tables" inspect "$out/paper-corner.img" --slices "$out/slices" > "$out/tables.txt"
+"$bin/stickslip-tables" inspect "$out/paper-corner.img" --slices "$out/slices" --axis z --at-m -1.0,0.5 \
+  > "$out/tables.txt"
+"$bin/stickslip-tables" inspect "$out/paper-corner.img" --slices "$out/slices" --axis y --at-m 0 >/dev/null
 echo "   (inspection and distance-map slices: $out/tables.txt, $out/slices/)"
 
 echo "== corner-stencil dig"
