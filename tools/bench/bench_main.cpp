@@ -131,6 +131,7 @@ struct World {
   Cases cases;
   std::unique_ptr<FclPeer> peer;       // primitives where the site has them
   std::unique_ptr<FclPeer> mesh_peer;  // every obstacle as a BVH mesh
+  std::unique_ptr<FclPeer> fine_peer;  // the meshes refined to ρ-sized triangles
   std::vector<WorldSphere> worst_spheres;    // at the worst case's measured joints
   std::vector<WorldSphere> nominal_spheres;  // at the nominal case's
 };
@@ -287,7 +288,8 @@ void RegisterBenchmarks(World& w, bool smoke) {
   }
 
   for (const auto& [prefix, peer] : {std::pair<std::string, FclPeer*>{"fcl", w.peer.get()},
-                                     std::pair<std::string, FclPeer*>{"fcl_mesh", w.mesh_peer.get()}}) {
+                                     std::pair<std::string, FclPeer*>{"fcl_mesh", w.mesh_peer.get()},
+                                     std::pair<std::string, FclPeer*>{"fcl_fine", w.fine_peer.get()}}) {
     FclPeer* p = peer;
     once(benchmark::RegisterBenchmark((prefix + "/distance_per_sphere").c_str(), [&w, p](benchmark::State& st) {
       p->Place(w.worst_spheres);
@@ -341,10 +343,12 @@ std::string SceneSummary(const World& w) {
     s << (l ? ", " : "") << t.link_names[l] << " " << t.model.links[l].sphere_count;
   }
   s << "), k " << w.scene.k_m << " m\n";
-  s << "- FCL peer, two representations of the same obstacles: (P) " << w.peer->solid_count()
+  s << "- FCL peer, three representations of the same obstacles: (P) " << w.peer->solid_count()
     << " solids, boxes and cylinders as FCL primitives where the site has them (" << w.peer->triangle_count()
     << " mesh triangles otherwise); (M) " << w.mesh_peer->solid_count() << " BVH meshes (OBBRSS), "
-    << w.mesh_peer->triangle_count() << " triangles from Obstacle::Triangulate(). " << w.scene.sphere_count()
+    << w.mesh_peer->triangle_count() << " triangles from Obstacle::Triangulate(); (F) the same meshes refined to "
+    << w.fine_peer->triangle_count() << " triangles of edge <= ρ, like a surveyed or CAD model of the site. "
+    << w.scene.sphere_count()
     << " sphere objects; the boolean check: two DynamicAABBTree managers, spheres inflated by k\n";
   s << "- worst-case bound on voxel reads per cycle (MaxVoxelReadsPerCycle): "
     << core::MaxVoxelReadsPerCycle(t.model) << "\n";
@@ -375,6 +379,11 @@ int Run(int argc, char** argv) {
   const auto t2 = std::chrono::steady_clock::now();
   w.peer = std::make_unique<FclPeer>(w.scene, w.scene.solids, w.scene.k_m);
   w.mesh_peer = std::make_unique<FclPeer>(w.scene, w.scene.mesh_solids, w.scene.k_m);
+  // Smoke runs (debug, sanitizers) refine to 4 ρ so they stay quick.
+  w.fine_peer = std::make_unique<FclPeer>(
+      w.scene,
+      tools::bench::RefineMeshes(w.scene.mesh_solids, w.scene.tables.map.geometry().voxel_um * 1e-6 * (opt.smoke ? 4 : 1)),
+      w.scene.k_m);
   w.worst_spheres = tools::bench::PlaceSpheres(w.scene.tables, w.cases.worst.input.measured);
   w.nominal_spheres = tools::bench::PlaceSpheres(w.scene.tables, w.cases.nominal.input.measured);
   if (!opt.write_image.empty()) {
@@ -424,10 +433,15 @@ int Run(int argc, char** argv) {
   std::ostringstream mc;
   mc << "\n## Conservativeness against FCL's exact distances\n\n";
   for (const auto& [label, peer] : {std::pair<std::string, FclPeer*>{"primitives (P)", w.peer.get()},
-                                    std::pair<std::string, FclPeer*>{"meshes (M)", w.mesh_peer.get()}}) {
-    const ConservativenessResult cons = CheckConservative(w, *peer, configurations);
+                                    std::pair<std::string, FclPeer*>{"meshes (M)", w.mesh_peer.get()},
+                                    std::pair<std::string, FclPeer*>{"fine meshes (F)", w.fine_peer.get()}}) {
+    // The fine meshes cost FCL about a second per configuration: the cases only.
+    const bool fine = peer == w.fine_peer.get();
+    const ConservativenessResult cons = CheckConservative(
+        w, *peer, fine ? std::vector<core::JointAngles>(configurations.begin(), configurations.begin() + 4) : configurations);
     mc << "- FCL " << label << ": " << cons.spheres_checked << " sphere clearances at " << cons.configurations
-       << " configurations (the cases and seeded random ones): violations (ours > FCL) " << cons.violations
+       << (fine ? " configurations (the cases)" : " configurations (the cases and seeded random ones)")
+       << ": violations (ours > FCL) " << cons.violations
        << "; smallest margin FCL − ours " << Fmt("%.4f", cons.smallest_margin_m)
        << " m; largest gap (FCL > 1 mm, code neither 0 nor saturated) " << Fmt("%.4f", cons.largest_gap_m) << " m at "
        << cons.largest_gap_where << "; configurations where FCL's inflated check collides but ours says f_r >= k: "
@@ -463,27 +477,31 @@ int Run(int argc, char** argv) {
   };
   const PeerTimes fp = peer_times("fcl");
   const PeerTimes fm = peer_times("fcl_mesh");
+  const PeerTimes ff = peer_times("fcl_fine");
   const std::size_t spread_samples = opt.smoke ? 50 : 20000;
   const Spread spread = MeasureSpread(w, w.cases.worst, spread_samples);
 
   std::ostringstream mt;
   const std::uint32_t n = w.scene.sphere_count();
-  auto row = [&](const std::string& what, double ours, double p, double m) {
+  auto row = [&](const std::string& what, double ours, double p, double m, double f) {
     mt << "| " << what << " | " << Time(ours) << " | " << Time(p) << " | " << Ratio(p, ours) << " | " << Time(m)
-       << " | " << Ratio(m, ours) << " |\n";
+       << " | " << Ratio(m, ours) << " | " << Time(f) << " | " << Ratio(f, ours) << " |\n";
   };
   mt << "\n## Side by side (one run, mean CPU time per call)\n\n"
-     << "| what | ours | FCL (P) | (P) / ours | FCL (M) | (M) / ours |\n|---|---|---|---|---|---|\n";
+     << "| what | ours | FCL (P) | (P) / ours | FCL (M) | (M) / ours | FCL (F) | (F) / ours |\n"
+     << "|---|---|---|---|---|---|---|---|\n";
   row("clearance of all " + std::to_string(n) + " spheres vs per-sphere `fcl::distance` (worst-case joints)",
-      clearance, fp.distance, fm.distance);
+      clearance, fp.distance, fm.distance, ff.distance);
   row("**full cycle, worst-case slippery** vs one inflated broadphase check (same joints)", worst, fp.check,
-      fm.check);
-  row("**full cycle, worst-case slippery** vs per-sphere distances (same joints)", worst, fp.distance, fm.distance);
+      fm.check, ff.check);
+  row("**full cycle, worst-case slippery** vs per-sphere distances (same joints)", worst, fp.distance, fm.distance,
+      ff.distance);
   row("full cycle, nominal vs one inflated broadphase check (nominal joints)", nominal, fp.check_nominal,
-      fm.check_nominal);
-  row("full cycle, sticky stop vs one inflated broadphase check (worst-case joints)", sticky, fp.check, fm.check);
+      fm.check_nominal, ff.check_nominal);
+  row("full cycle, sticky stop vs one inflated broadphase check (worst-case joints)", sticky, fp.check, fm.check,
+      ff.check);
   mt << "| forward kinematics: 5 link frames and all " << n << " sphere centres | " << Time(fk)
-     << " | | | | |\n"
+     << " | | | | | | |\n"
      << "\nFCL's check includes moving its " << n << " sphere objects and updating the broadphase tree, as one "
      << "check per cycle must; ours includes forward and inverse kinematics. Worst-case cycle over "
      << spread_samples << " separately timed steps (wall clock): median " << Time(spread.p50_s) << ", p99 "
@@ -503,13 +521,14 @@ int Run(int argc, char** argv) {
     return peer_s > 0 && ours_s > 0 && peer_s / ours_s >= target ? "yes" : "no";
   };
   mt << "\n## Time targets (issue 6)\n\n"
-     << "| target | FCL (P) | met | FCL (M) | met |\n|---|---|---|---|---|\n"
+     << "| target | FCL (P) | met | FCL (M) | met | FCL (F) | met |\n|---|---|---|---|---|---|---|\n"
      << "| worst-case cycle ≥ 300× faster than FCL's boolean check | " << Ratio(fp.check, worst) << " | "
      << verdict(fp.check, worst, 300) << " | " << Ratio(fm.check, worst) << " | " << verdict(fm.check, worst, 300)
-     << " |\n"
+     << " | " << Ratio(ff.check, worst) << " | " << verdict(ff.check, worst, 300) << " |\n"
      << "| worst-case cycle ≥ 10,000× faster than FCL's distances | " << Ratio(fp.distance, worst) << " | "
      << verdict(fp.distance, worst, 10000) << " | " << Ratio(fm.distance, worst) << " | "
-     << verdict(fm.distance, worst, 10000) << " |\n";
+     << verdict(fm.distance, worst, 10000) << " | " << Ratio(ff.distance, worst) << " | "
+     << verdict(ff.distance, worst, 10000) << " |\n";
   std::cout << mt.str();
   md << mt.str();
   if (opt.smoke) std::cout << "(smoke mode: one iteration each; times are not meaningful)\n";

@@ -205,6 +205,31 @@ std::vector<std::uint8_t> ImageBytes(const Scene& scene) {
   return {data, data + scene.image_bytes};
 }
 
+std::vector<PeerSolid> RefineMeshes(const std::vector<PeerSolid>& meshes, double max_edge_m) {
+  std::vector<PeerSolid> out;
+  for (const PeerSolid& m : meshes) {
+    PeerSolid r = m;
+    r.triangles.clear();
+    std::vector<mesh::Triangle> todo = m.triangles;
+    while (!todo.empty()) {  // each split quarters the area: terminates
+      const mesh::Triangle t = todo.back();
+      todo.pop_back();
+      const double longest = std::max({Norm(t.b - t.a), Norm(t.c - t.b), Norm(t.a - t.c)});
+      if (longest <= max_edge_m) {
+        r.triangles.push_back(t);
+        continue;
+      }
+      const Vec3 ab = (t.a + t.b) * 0.5, bc = (t.b + t.c) * 0.5, ca = (t.c + t.a) * 0.5;
+      todo.push_back({t.a, ab, ca});
+      todo.push_back({ab, t.b, bc});
+      todo.push_back({ca, bc, t.c});
+      todo.push_back({ab, bc, ca});
+    }
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
 std::vector<WorldSphere> PlaceSpheres(const core::TablesView& tables, const core::JointAngles& q) {
   const core::ExcavatorPoses poses = core::ForwardKinematics(tables.kinematics, q);
   std::vector<WorldSphere> out;

@@ -90,6 +90,11 @@ std::vector<std::uint8_t> ImageBytes(const Scene& scene);
 // returns false for a synthetic scene.
 bool TimeMapGeneration(const Scene& scene, MapTiming& out);
 
+// The same meshes with every triangle split (4-way, at edge midpoints) until
+// no edge is longer than max_edge_m: what a surveyed or CAD model of the same
+// site looks like at the map's resolution. The surface is unchanged.
+std::vector<PeerSolid> RefineMeshes(const std::vector<PeerSolid>& meshes, double max_edge_m);
+
 // A sphere placed in the world, in metres, from the fixed-point FK: the same
 // centres the core evaluates.
 struct WorldSphere {
