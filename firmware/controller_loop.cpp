@@ -2,7 +2,7 @@
 
 #include "core/cycle/controller.hpp"
 #include "core/tables/tables_view.hpp"
-#include "firmware/text.hpp"
+#include "hal/common/text_line.hpp"
 #include "hal/hal.hpp"
 
 namespace firmware {
@@ -15,7 +15,7 @@ core::ControllerState g_state;
 
 void LogTables(const core::TablesView& t) {
   const auto& g = t.map.geometry();
-  hal::Log(Line()
+  hal::Log(hal::TextLine()
                .Text("tables ok: machine ")
                .Text(t.info.machine_name)
                .Text(" id ")
@@ -23,7 +23,7 @@ void LogTables(const core::TablesView& t) {
                .Text(" crc ")
                .Hex32(t.info.crc32)
                .c_str());
-  hal::Log(Line()
+  hal::Log(hal::TextLine()
                .Text("map ")
                .Dec(g.nx)
                .Text("x")
@@ -51,7 +51,7 @@ int RunController() {
   core::ImageFault fault = core::ImageFault::kNone;
   const core::Status parsed = core::ParseTablesImage(image, image_bytes, hal::ExpectedMachineId(), g_tables, fault);
   if (parsed != core::Status::kOk) {
-    hal::Log(Line().Text("TABLES REJECTED: ").Text(core::ImageFaultName(fault)).c_str());
+    hal::Log(hal::TextLine().Text("TABLES REJECTED: ").Text(core::ImageFaultName(fault)).c_str());
     hal::Log("motion disabled: safe state latched until valid tables are flashed");
     g_state = core::ControllerState{};
     core::LatchFault(g_state, core::FaultCode::kTablesInvalid);

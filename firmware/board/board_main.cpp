@@ -5,16 +5,16 @@
 #include "firmware/board/startup.hpp"
 #include "firmware/controller_loop.hpp"
 #include "hal/mps2/board.hpp"
-#include "hal/mps2/line_buffer.hpp"
+#include "hal/common/text_line.hpp"
 
 int main() {
   const int result = firmware::RunController();
-  hal::mps2::ConsoleWriteLine(hal::mps2::LineBuffer()
+  hal::mps2::ConsoleWriteLine(hal::TextLine()
                                   .Text("STACK max_used=")
                                   .Dec(firmware::board::StackHighWaterBytes())
                                   .Text(" capacity=")
                                   .Dec(firmware::board::StackCapacityBytes())
                                   .c_str());
-  hal::mps2::ConsoleWriteLine(hal::mps2::LineBuffer().Text("EXIT ").Dec(static_cast<std::uint32_t>(result)).c_str());
+  hal::mps2::ConsoleWriteLine(hal::TextLine().Text("EXIT ").Dec(static_cast<std::uint32_t>(result)).c_str());
   return result == 0 ? hal::mps2::kExitOk : hal::mps2::kExitFaultLatched;
 }

@@ -24,7 +24,7 @@
 #include "hal/common/simulated_machine.hpp"
 #include "hal/hal.hpp"
 #include "hal/mps2/board.hpp"
-#include "hal/mps2/line_buffer.hpp"
+#include "hal/common/text_line.hpp"
 #include "hal/mps2/mps2_registers.hpp"
 
 #ifndef STICKSLIP_BOARD_NAME
@@ -140,7 +140,7 @@ void CloseStep() {
 }
 
 void LogSettings(const RunSettings& rs) {
-  mps2::ConsoleWriteLine(mps2::LineBuffer()
+  mps2::ConsoleWriteLine(TextLine()
                              .Text("run script: ")
                              .Dec(rs.cycle_count)
                              .Text(" cycles of ")
@@ -148,9 +148,9 @@ void LogSettings(const RunSettings& rs) {
                              .Text(" us, k ")
                              .Dec(static_cast<std::uint32_t>(rs.k_um))
                              .Text(" um, machine ")
-                             .Hex(rs.machine_id)
+                             .Hex32(rs.machine_id)
                              .Text(" (embedded at ")
-                             .Hex(static_cast<std::uint32_t>(reinterpret_cast<std::uintptr_t>(__run_script_slot)))
+                             .Hex32(static_cast<std::uint32_t>(reinterpret_cast<std::uintptr_t>(__run_script_slot)))
                              .Text(")")
                              .c_str());
 }
@@ -182,7 +182,7 @@ core::Status Init() {
   b.init_status = core::Status::kOk;
   b.period_us = 10000;
   if (!b.script_ok) {
-    mps2::ConsoleWriteLine(mps2::LineBuffer().Text("RUN SCRIPT REJECTED: ").Text(error).c_str());
+    mps2::ConsoleWriteLine(TextLine().Text("RUN SCRIPT REJECTED: ").Text(error).c_str());
     b.init_status = core::Status::kFailedPrecondition;
   } else {
     const RunSettings& rs = b.machine.script().settings();
@@ -288,7 +288,7 @@ void SendTelemetry(const core::TelemetryRecord& record) {
   mps2::ConsoleWrite("TLM ");
   mps2::ConsoleWriteLine(hex);
   // The step's cost this cycle, in SysTick ticks (see PrintRunSummary).
-  mps2::ConsoleWriteLine(mps2::LineBuffer().Text("CST ").Dec(g_board.last_step_ticks).c_str());
+  mps2::ConsoleWriteLine(TextLine().Text("CST ").Dec(g_board.last_step_ticks).c_str());
   g_board.last_step_ticks = 0;
   ++g_board.telemetry_lines;
 }
@@ -309,7 +309,7 @@ namespace mps2 {
 void PrintRunSummary() {
   Board& b = g_board;
   b.summary_printed = true;
-  ConsoleWriteLine(LineBuffer()
+  ConsoleWriteLine(TextLine()
                        .Text("RUN END cycles=")
                        .Dec(b.telemetry_lines)
                        .Text(" overruns=")
@@ -323,7 +323,7 @@ void PrintRunSummary() {
   const StepCost& c = b.cost;
   // One SysTick tick is one core clock (25 MHz): 40 ns, which under QEMU's
   // -icount shift=0 (1 ns per instruction) is 40 instructions.
-  ConsoleWriteLine(LineBuffer()
+  ConsoleWriteLine(TextLine()
                        .Text("STEP COST ticks: samples=")
                        .Dec(c.samples)
                        .Text(" min=")
@@ -345,19 +345,19 @@ core::FaultCode LatchCpuFault(core::FaultCode code, std::uint32_t exception_numb
   b.machine.CommandSafeState();  // valves centred before anything else
   ++b.safe_state_holds;
   ConsoleInit();
-  ConsoleWriteLine(LineBuffer()
+  ConsoleWriteLine(TextLine()
                        .Text("FAULT ")
                        .Text(core::FaultCodeName(code))
                        .Text(": exception ")
                        .Dec(exception_number)
                        .Text(" pc ")
-                       .Hex(faulting_pc)
+                       .Hex32(faulting_pc)
                        .Text(" cfsr ")
-                       .Hex(Reg(scb::kCfsr))
+                       .Hex32(Reg(scb::kCfsr))
                        .Text(" hfsr ")
-                       .Hex(Reg(scb::kHfsr))
+                       .Hex32(Reg(scb::kHfsr))
                        .Text(" bfar ")
-                       .Hex(Reg(scb::kBfar))
+                       .Hex32(Reg(scb::kBfar))
                        .c_str());
   ConsoleWriteLine("FAULT: safe state commanded and latched; motion disabled");
   return b.cpu_fault;
