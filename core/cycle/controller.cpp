@@ -285,13 +285,17 @@ void Step(const TablesView& tables, const ControllerConfig& config, ControllerSt
   // The reference configuration: the last setpoint while the machine tracks
   // it, otherwise what was measured.
   JointAngles reference = in.measured;
+  bool from_setpoint = false;
   if (state.have_setpoint) {
     bool tracking = true;
     for (std::uint32_t j = 0; j < kJointCount; ++j) {
       tracking = tracking && fx::AbsU32(SubWrap(state.last_setpoint.q[j], in.measured.q[j]).raw) <=
                                  static_cast<std::uint32_t>(config.tracking_window.raw);
     }
-    if (tracking) reference = state.last_setpoint;
+    if (tracking) {
+      reference = state.last_setpoint;
+      from_setpoint = true;
+    }
   }
   const ExcavatorPoses fk = ForwardKinematics(p, reference);
 
@@ -310,7 +314,11 @@ void Step(const TablesView& tables, const ControllerConfig& config, ControllerSt
   if (IsZero(command) && curl.raw == 0) {
     // At rest the setpoint stays exactly where it is: no IK round trip, no drift.
     WorkCounter work;
-    EvaluateClearance(tables.map, model, fk.link, f.current, work);
+    if (from_setpoint) {
+      f.current = state.last_setpoint_clearance;
+    } else {
+      EvaluateClearance(tables.map, model, fk.link, f.current, work);
+    }
     f.accepted = f.current;
     f.outcome = FilterOutcome::kFree;
     f.lambda = LambdaMask{};
@@ -318,7 +326,10 @@ void Step(const TablesView& tables, const ControllerConfig& config, ControllerSt
     out.setpoint = reference;
   } else {
     const PoseProvider provider(motion);
-    f = FilterCommand(tables.map, model, fk.link, command, {config.k_um, kLinkBucket}, provider, state.workspace);
+    const FilterSettings settings{config.k_um, kLinkBucket};
+    f = from_setpoint ? FilterCommand(tables.map, model, fk.link, state.last_setpoint_clearance, command, settings,
+                                      provider, state.workspace)
+                      : FilterCommand(tables.map, model, fk.link, command, settings, provider, state.workspace);
     const bool moved = f.outcome == FilterOutcome::kFree || f.outcome == FilterOutcome::kBackOut ||
                        f.outcome == FilterOutcome::kSlid;
     out.setpoint = moved ? motion.last_q : reference;
@@ -326,6 +337,7 @@ void Step(const TablesView& tables, const ControllerConfig& config, ControllerSt
   }
   state.status = clipped ? CycleStatus::kJointLimited : CycleStatus::kRunning;
   state.last_setpoint = out.setpoint;
+  state.last_setpoint_clearance = f.accepted;  // computed at exactly FK(out.setpoint)
   state.have_setpoint = true;
   out.motion_enabled = true;
   out.status = state.status;

@@ -43,6 +43,9 @@ struct ControllerState {
   CycleStatus status;
   bool have_setpoint;
   JointAngles last_setpoint;
+  // f_r at last_setpoint, as the last cycle computed it: exactly what this
+  // cycle would compute again when it starts from that setpoint.
+  ClearanceReport last_setpoint_clearance;
   ManipulatorModel model;  // the image's model with the configured modes
   // Per joint: an upper bound on the distance from the joint's axis to any
   // sphere centre it moves (µm), for the no-tunnelling bound.

@@ -14,18 +14,12 @@ void EvaluateWithContacts(const VoxelMapView& map, const ManipulatorModel& model
   for (auto& word : ws.contact_bits) word = 0;
   contacts = 0;
   for (std::uint32_t l = 0; l < model.link_count; ++l) {
-    const LinkModel& link = model.links[l];
+    // The fast per-link pass: bit for bit SphereClearanceUm(Apply(...)) per
+    // sphere, marking the commanded link's spheres below k.
     const bool mark = (l == settings.commanded_link);
-    std::int32_t link_min = fx::kInt32Max;
-    for (std::uint32_t s = 0; s < link.sphere_count; ++s) {
-      const SphereUm& sphere = link.spheres[s];
-      const std::int32_t c = SphereClearanceUm(map, Apply(poses[l], sphere.centre_um), sphere.radius_um, work);
-      link_min = fx::Min(link_min, c);
-      if (mark && c < settings.k_um) {
-        ws.contact_bits[s / 32] |= std::uint32_t{1} << (s % 32);
-        ++contacts;
-      }
-    }
+    const std::int32_t link_min =
+        mark ? EvaluateLinkClearance(map, model.links[l], poses[l], work, settings.k_um, ws.contact_bits, &contacts)
+             : EvaluateLinkClearance(map, model.links[l], poses[l], work);
     out.link_um[l] = link_min;
     out.manipulator_um = fx::Min(out.manipulator_um, link_min);
   }
@@ -71,9 +65,12 @@ const char* FilterOutcomeName(FilterOutcome outcome) {
   return "unknown";
 }
 
-FilterResult FilterCommand(const VoxelMapView& map, const ManipulatorModel& model, const PoseUm* current,
-                           const Vec3Um& command_um, const FilterSettings& settings,
-                           const PoseProvider& poses_for, FilterWorkspace& ws) {
+namespace {
+
+// Both public forms: `known` is f_r at `current` when the caller has it.
+FilterResult Filter(const VoxelMapView& map, const ManipulatorModel& model, const PoseUm* current,
+                    const ClearanceReport* known, const Vec3Um& command_um, const FilterSettings& settings,
+                    const PoseProvider& poses_for, FilterWorkspace& ws) {
   WorkCounter work;
   FilterResult r{};
   r.lambda = LambdaMask{};
@@ -90,7 +87,11 @@ FilterResult FilterCommand(const VoxelMapView& map, const ManipulatorModel& mode
     for (auto& c : r.current.link_um) c = kOutsideMapClearanceUm;
     return finish(Zero(r, FilterOutcome::kUnreachable));
   }
-  EvaluateClearance(map, model, current, r.current, work);
+  if (known != nullptr) {
+    r.current = *known;
+  } else {
+    EvaluateClearance(map, model, current, r.current, work);
+  }
   if (!poses_for(command_um, true, ws.candidate)) return finish(Zero(r, FilterOutcome::kUnreachable));
 
   ClearanceReport candidate{};
@@ -139,6 +140,20 @@ FilterResult FilterCommand(const VoxelMapView& map, const ManipulatorModel& mode
   r.outcome = FilterOutcome::kSlid;
   r.accepted = recheck;
   return finish(r);
+}
+
+}  // namespace
+
+FilterResult FilterCommand(const VoxelMapView& map, const ManipulatorModel& model, const PoseUm* current,
+                           const Vec3Um& command_um, const FilterSettings& settings,
+                           const PoseProvider& poses_for, FilterWorkspace& workspace) {
+  return Filter(map, model, current, nullptr, command_um, settings, poses_for, workspace);
+}
+
+FilterResult FilterCommand(const VoxelMapView& map, const ManipulatorModel& model, const PoseUm* current,
+                           const ClearanceReport& current_report, const Vec3Um& command_um,
+                           const FilterSettings& settings, const PoseProvider& poses_for, FilterWorkspace& workspace) {
+  return Filter(map, model, current, &current_report, command_um, settings, poses_for, workspace);
 }
 
 bool TranslateOneLink::operator()(const Vec3Um& translation_um, bool /*with_rotation*/, PoseUm* out) const {

@@ -82,6 +82,14 @@ FilterResult FilterCommand(const VoxelMapView& map, const ManipulatorModel& mode
                            const Vec3Um& command_um, const FilterSettings& settings,
                            const PoseProvider& poses_for, FilterWorkspace& workspace);
 
+// The same, with f_r at `current` already known (for example the previous
+// cycle's accepted report, computed at exactly these poses): one voxel read
+// per sphere fewer. `current_report` must be what EvaluateClearance would
+// return for `current`.
+FilterResult FilterCommand(const VoxelMapView& map, const ManipulatorModel& model, const PoseUm* current,
+                           const ClearanceReport& current_report, const Vec3Um& command_um,
+                           const FilterSettings& settings, const PoseProvider& poses_for, FilterWorkspace& workspace);
+
 // A pose provider for the simplest motion: one rigid link translates, the
 // rest stay. Used by tests and by tools that probe a single link.
 struct TranslateOneLink {

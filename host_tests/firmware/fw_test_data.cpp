@@ -17,7 +17,7 @@
 // 1,645,077 voxels at 15 cm and 957 spheres, for the cost report:
 //   paper.img, paper_nominal.run (free motion), paper_worst.run (every
 //   bucket sphere in slippery contact, each cycle re-checked), and
-//   paper_overrun.run (a 0.5 ms period the cycle cannot keep).
+//   paper_overrun.run (a 0.1 ms period the cycle cannot keep).
 //
 // The machine is synthetic but excavator-sized (boom 5.7 m, stick 2.9 m,
 // bucket 1.5 m). Its bucket is modelled by a flat grid of spheres under the
@@ -273,9 +273,9 @@ void WritePaper(const std::filesystem::path& dir) {
   // Worst case: down, out and swinging at once (all three components, so
   // each contact sphere reads its 7 neighbours), sliding on the floor.
   Write(dir / "paper_worst.run", BuildScript({{5, 0, 0, 0, 0, 0}, {60, 400, 300, -1000, 0, 0}}, id, q0, 0));
-  // A 0.5 ms period: a moving cycle at this size needs more than that, so
+  // A 0.1 ms period: even the cheapest cycle at this size needs about twice that, so
   // the board overruns and the controller must latch kCycleOverrun.
-  Write(dir / "paper_overrun.run", BuildScript({{5, 0, 0, 0, 0, 0}, {20, 500, 400, 600, 0, 0}}, id, q0, 0, 500));
+  Write(dir / "paper_overrun.run", BuildScript({{5, 0, 0, 0, 0, 0}, {20, 500, 400, 600, 0, 0}}, id, q0, 0, 100));
   std::cout << "paper: machine id 0x" << std::hex << id << std::dec << ", " << image.size() << " bytes, "
             << site.geometry.nx * site.geometry.ny * site.geometry.nz << " voxels, floor at " << site.floor_z_um
             << " um, bucket grid at " << grid_z << " um\n";
