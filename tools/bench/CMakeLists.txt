@@ -10,7 +10,7 @@ add_library(stickslip_bench_scene STATIC scene.cpp cases.cpp fast_path_check.cpp
 target_link_libraries(stickslip_bench_scene PUBLIC stickslip_tool_common PRIVATE stickslip_warnings)
 # The reference site and machine, when the table tools' libraries are built.
 if(TARGET stickslip_site AND TARGET stickslip_machine)
-  target_link_libraries(stickslip_bench_scene PUBLIC stickslip_site stickslip_machine)
+  target_link_libraries(stickslip_bench_scene PUBLIC stickslip_image_compose stickslip_site stickslip_machine)
   target_compile_definitions(stickslip_bench_scene PRIVATE STICKSLIP_BENCH_HAVE_REFERENCE=1)
   set(STICKSLIP_BENCH_REFERENCE ON)
 else()

@@ -8,6 +8,7 @@
 #include "core/kinematics/excavator_kinematics.hpp"
 #include "tools/common/atomic_file.hpp"
 #include "tools/common/tool_error.hpp"
+#include "tools/tables/compose_image.hpp"
 #include "tools/tables/image_writer.hpp"
 
 #if STICKSLIP_BENCH_HAVE_REFERENCE
@@ -293,23 +294,8 @@ Scene BuildReferenceScene(const std::string& site_path, const std::string& machi
   scene.map_timing.refined_voxels = map.refined_voxels;
   scene.map_timing.worst_slack_m = map.worst_slack_m;
 
-  ImageContents c;
-  c.machine_id = m.machine_id;
-  c.machine_name = m.name;
-  c.site_id = site.site_id;
-  c.geometry = map.geometry;
-  c.codes = map.codes;
-  c.links = m.links;
-  core::ExcavatorParams k = m.kinematics;
-  k.base_position_um = {Um(site.machine_position_m.x), Um(site.machine_position_m.y), Um(site.machine_position_m.z)};
-  k.base_heading = core::AngleFromMillidegrees(
-      static_cast<std::int32_t>(std::lround(site.machine_heading_rad * 180000.0 / 3.14159265358979323846)));
-  c.kinematics = k;
-  scene.k_m = site.has_suggested_k ? site.suggested_k_m : m.suggested_k_m;
-  if (!(scene.k_m > 0)) scene.k_m = 0.1;
-  c.suggested_k_um = Um(scene.k_m);
-  c.map_slack_um = static_cast<std::int32_t>(std::ceil(map.worst_slack_m * 1e6));
-  c.sphere_beta_um = static_cast<std::int32_t>(std::ceil(m.beta_max_m * 1e6));
+  const ImageContents c = ComposeImage(site, map, m);
+  scene.k_m = c.suggested_k_um * 1e-6;
   ParseInto(scene, BuildTablesImage(c), m.machine_id);
 
   for (const auto& o : site.obstacles) {

@@ -7,7 +7,7 @@ add_executable(stickslip-tables
   inspect_cmd.cpp
   slices.cpp
 )
-target_link_libraries(stickslip-tables PRIVATE stickslip_site stickslip_machine stickslip_tool_common stickslip_warnings)
+target_link_libraries(stickslip-tables PRIVATE stickslip_image_compose stickslip_site stickslip_machine stickslip_tool_common stickslip_warnings)
 
 # stickslip_embed_tables_image() for the firmware build.
 include(${CMAKE_CURRENT_SOURCE_DIR}/embed_tables_image.cmake)

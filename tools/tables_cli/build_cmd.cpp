@@ -10,6 +10,7 @@
 #include "tools/common/tool_error.hpp"
 #include "tools/machine/machine_model.hpp"
 #include "tools/site/site.hpp"
+#include "tools/tables/compose_image.hpp"
 #include "tools/tables/image_writer.hpp"
 #include "tools/tables_cli/commands.hpp"
 
@@ -39,15 +40,6 @@ constexpr const char* kHelp =
 using Clock = std::chrono::steady_clock;
 double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-std::int32_t CeilUm(double m) { return static_cast<std::int32_t>(std::ceil(m * 1e6)); }
-
-core::BinaryAngle AngleFromRadians(double rad) {
-  constexpr double kTurn = 4294967296.0;
-  double turns = rad / (2 * 3.14159265358979323846);
-  turns -= std::floor(turns);  // [0, 1)
-  const auto raw = static_cast<std::uint32_t>(static_cast<std::uint64_t>(std::llround(turns * kTurn)) & 0xFFFFFFFFu);
-  return {static_cast<std::int32_t>(raw)};
-}
 
 }  // namespace
 
@@ -83,25 +75,7 @@ int RunBuild(int argc, char** argv) {
       machine::GenerateMachine(machine_path, args.Number("--accuracy", 0, 0, 10), progress);
   const double machine_seconds = Since(t_machine);
 
-  ImageContents c;
-  c.machine_id = m.machine_id;
-  c.machine_name = m.name;
-  c.site_id = site.site_id;
-  c.geometry = map.geometry;
-  c.codes = map.codes;
-  c.links = m.links;
-  core::ExcavatorParams kin = m.kinematics;
-  // The site places the machine (method §4: the base frame on the ground).
-  const double pos[3] = {site.machine_position_m.x, site.machine_position_m.y, site.machine_position_m.z};
-  std::int32_t pos_um[3];
-  for (int a = 0; a < 3; ++a) pos_um[a] = static_cast<std::int32_t>(std::llround(pos[a] * 1e6));
-  kin.base_position_um = {pos_um[0], pos_um[1], pos_um[2]};
-  kin.base_heading = AngleFromRadians(site.machine_heading_rad);
-  c.kinematics = kin;
-  const double k_m = site.has_suggested_k ? site.suggested_k_m : m.suggested_k_m;
-  c.suggested_k_um = static_cast<std::int32_t>(std::llround(k_m * 1e6));
-  c.map_slack_um = CeilUm(map.worst_slack_m);
-  c.sphere_beta_um = CeilUm(m.beta_max_m);
+  const ImageContents c = ComposeImage(site, map, m);
   const std::vector<std::uint8_t> image = BuildTablesImage(c);
 
   // Refuse to write what the controller would refuse to load.
@@ -138,9 +112,10 @@ int RunBuild(int argc, char** argv) {
     std::printf("  link %-16s %-8s %5zu spheres  beta %.4f m  coverage gap %.4f m\n", l.name.c_str(),
                 l.mode == core::LinkMode::kSlippery ? "slippery" : "sticky", l.spheres.size(), beta, gap);
   }
-  std::printf("placement base (%.3f, %.3f, %.3f) m, heading %.2f deg\n", pos[0], pos[1], pos[2],
+  std::printf("placement base (%.3f, %.3f, %.3f) m, heading %.2f deg\n", site.machine_position_m.x,
+              site.machine_position_m.y, site.machine_position_m.z,
               site.machine_heading_rad * 180 / 3.14159265358979323846);
-  std::printf("k         %.3f m (%s)\n", k_m, site.has_suggested_k ? "site" : "machine");
+  std::printf("k         %.3f m (%s)\n", c.suggested_k_um * 1e-6, site.has_suggested_k ? "site" : "machine");
   std::printf("timings   map %.3f s (rasterise %.3f, EDT %.3f, refine %.3f), machine %.3f s, total %.3f s\n",
               map.total_seconds, map.raster_seconds, map.edt_seconds, map.refine_seconds, machine_seconds, total);
   std::printf("wrote     %s: %zu bytes, CRC-32 %s, peak RSS %.0f MB\n", out_path.c_str(), image.size(),
