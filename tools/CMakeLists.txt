@@ -10,6 +10,7 @@ add_library(stickslip_tool_common STATIC
   common/json_reader.cpp
   common/mesh.cpp
   tables/image_writer.cpp
+  tables/sphere_order.cpp
 )
 target_include_directories(stickslip_tool_common PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(stickslip_tool_common PUBLIC stickslip_core nlohmann_json::nlohmann_json PRIVATE stickslip_warnings)

@@ -2,8 +2,10 @@
 
 #include <cstring>
 
+#include "core/clearance/clearance.hpp"
 #include "core/tables/image_format.hpp"
 #include "tools/common/tool_error.hpp"
+#include "tools/tables/sphere_order.hpp"
 
 namespace tools {
 namespace {
@@ -96,7 +98,8 @@ std::vector<std::uint8_t> BuildTablesImage(const ImageContents& c) {
     WriteU32(rec + link_offset::kFirstSphere, first);
     WriteU32(rec + link_offset::kSphereCount, static_cast<std::uint32_t>(c.links[l].spheres.size()));
     rec[link_offset::kMode] = c.links[l].mode == core::LinkMode::kSlippery ? 1 : 0;
-    for (const auto& s : c.links[l].spheres) {
+    // Compact groups of the core's cluster size: cheaper culling (sphere_order.hpp).
+    for (const auto& s : ClusterOrder(c.links[l].spheres, core::kClusterSize)) {
       WriteI32(sp + 0, s.centre_um.x);
       WriteI32(sp + 4, s.centre_um.y);
       WriteI32(sp + 8, s.centre_um.z);

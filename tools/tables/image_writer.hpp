@@ -32,7 +32,8 @@ struct ImageContents {
   std::int32_t sphere_beta_um = 0;
 };
 
-// Lays out and CRCs the image. Throws ToolError when a name is too long or a
+// Lays out and CRCs the image. Each link's spheres are written in
+// ClusterOrder (tools/tables/sphere_order.hpp), not in the given order. Throws ToolError when a name is too long or a
 // capacity of the core (links, spheres) would be exceeded.
 std::vector<std::uint8_t> BuildTablesImage(const ImageContents& contents);
 

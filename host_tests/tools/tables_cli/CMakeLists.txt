@@ -10,3 +10,4 @@ foreach(case help usage_errors build_and_inspect failed_build_leaves_nothing ins
                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work)
   set_tests_properties(tables_cli_${case} PROPERTIES LABELS "unit;cli" TIMEOUT 300)
 endforeach()
+stickslip_add_gtest(tables_sphere_order_test SOURCES sphere_order_test.cpp LIBS stickslip_test_support)
