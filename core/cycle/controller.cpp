@@ -172,7 +172,11 @@ ControllerConfig DefaultControllerConfig() {
 
 std::uint32_t MaxVoxelReadsPerCycle(const ManipulatorModel& model) {
   const std::uint32_t bucket = model.link_count > kLinkBucket ? model.links[kLinkBucket].sphere_count : 0;
-  return MaxVoxelReadsPerFilter(model.TotalSpheres(), bucket) + model.TotalSpheres();
+  // Culled passes (monitor, candidate, re-check) may each read one voxel per
+  // cluster on top of their spheres.
+  const std::uint32_t culled_passes = 3;
+  return MaxVoxelReadsPerFilter(model.TotalSpheres(), bucket) + model.TotalSpheres() +
+         culled_passes * ClusterCount(model);
 }
 
 std::int64_t SphereStepBoundUm(const ControllerState& state, const JointAngles& from, const JointAngles& to) {
@@ -203,6 +207,7 @@ Status InitController(const TablesView& tables, const ControllerConfig& config, 
     return Status::kInvalidArgument;
   }
   state.model = tables.model;
+  BuildClusterBounds(state.model, state.clusters);
   if (!config.use_image_modes) {
     for (std::uint32_t l = 0; l < kExcavatorLinkCount; ++l) state.model.links[l].mode = config.link_mode[l];
   }
@@ -250,7 +255,9 @@ void Step(const TablesView& tables, const ControllerConfig& config, ControllerSt
   ClearanceReport measured{};
   if (state.latched_fault != FaultCode::kTablesInvalid) {
     const ExcavatorPoses now = ForwardKinematics(p, in.measured);
-    EvaluateClearance(tables.map, model, now.link, measured, monitor);
+    // Culled: exact below the fault threshold and k (telemetry), lower bounds above.
+    EvaluateClearanceCulled(tables.map, model, state.clusters, now.link, fx::Max(config.k_um, config.clearance_fault_um),
+                            measured, monitor);
     if (state.latched_fault == FaultCode::kNone && measured.manipulator_um < config.clearance_fault_um) {
       LatchFault(state, FaultCode::kClearanceLost);
     }
@@ -317,7 +324,7 @@ void Step(const TablesView& tables, const ControllerConfig& config, ControllerSt
     if (from_setpoint) {
       f.current = state.last_setpoint_clearance;
     } else {
-      EvaluateClearance(tables.map, model, fk.link, f.current, work);
+      EvaluateClearanceCulled(tables.map, model, state.clusters, fk.link, config.k_um, f.current, work);
     }
     f.accepted = f.current;
     f.outcome = FilterOutcome::kFree;
@@ -326,7 +333,8 @@ void Step(const TablesView& tables, const ControllerConfig& config, ControllerSt
     out.setpoint = reference;
   } else {
     const PoseProvider provider(motion);
-    const FilterSettings settings{config.k_um, kLinkBucket};
+    FilterSettings settings{config.k_um, kLinkBucket};
+    settings.clusters = &state.clusters;  // culled with threshold k
     f = from_setpoint ? FilterCommand(tables.map, model, fk.link, state.last_setpoint_clearance, command, settings,
                                       provider, state.workspace)
                       : FilterCommand(tables.map, model, fk.link, command, settings, provider, state.workspace);

@@ -47,6 +47,9 @@ struct ControllerState {
   // cycle would compute again when it starts from that setpoint.
   ClearanceReport last_setpoint_clearance;
   ManipulatorModel model;  // the image's model with the configured modes
+  // Bounding spheres of model's clusters: the cycle's clearance passes are
+  // culled (core/clearance/clearance.hpp), with decisions exact below k.
+  ClusterBounds clusters;
   // Per joint: an upper bound on the distance from the joint's axis to any
   // sphere centre it moves (µm), for the no-tunnelling bound.
   std::int32_t joint_reach_um[kJointCount];

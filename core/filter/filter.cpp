@@ -16,10 +16,20 @@ void EvaluateWithContacts(const VoxelMapView& map, const ManipulatorModel& model
   for (std::uint32_t l = 0; l < model.link_count; ++l) {
     // The fast per-link pass: bit for bit SphereClearanceUm(Apply(...)) per
     // sphere, marking the commanded link's spheres below k.
+    // With cluster bounds, culled with threshold k: the same decisions and
+    // contact bits (core/clearance/clearance.hpp).
     const bool mark = (l == settings.commanded_link);
-    const std::int32_t link_min =
-        mark ? EvaluateLinkClearance(map, model.links[l], poses[l], work, settings.k_um, ws.contact_bits, &contacts)
-             : EvaluateLinkClearance(map, model.links[l], poses[l], work);
+    std::int32_t link_min = 0;
+    if (settings.clusters != nullptr) {
+      link_min = mark ? EvaluateLinkClearanceCulled(map, model.links[l], *settings.clusters, l, poses[l], settings.k_um,
+                                                    work, settings.k_um, ws.contact_bits, &contacts)
+                      : EvaluateLinkClearanceCulled(map, model.links[l], *settings.clusters, l, poses[l], settings.k_um,
+                                                    work);
+    } else {
+      link_min = mark ? EvaluateLinkClearance(map, model.links[l], poses[l], work, settings.k_um, ws.contact_bits,
+                                              &contacts)
+                      : EvaluateLinkClearance(map, model.links[l], poses[l], work);
+    }
     out.link_um[l] = link_min;
     out.manipulator_um = fx::Min(out.manipulator_um, link_min);
   }
@@ -132,7 +142,11 @@ FilterResult Filter(const VoxelMapView& map, const ManipulatorModel& model, cons
   // prediction alone.
   if (!poses_for(filtered, false, ws.candidate)) return finish(Zero(r, FilterOutcome::kUnreachable));
   ClearanceReport recheck{};
-  EvaluateClearance(map, model, ws.candidate, recheck, work);
+  if (settings.clusters != nullptr) {
+    EvaluateClearanceCulled(map, model, *settings.clusters, ws.candidate, settings.k_um, recheck, work);
+  } else {
+    EvaluateClearance(map, model, ws.candidate, recheck, work);
+  }
   if (!Acceptable(recheck, r.current, settings.k_um)) return finish(Zero(r, FilterOutcome::kRecheckFailed));
 
   r.command_um = filtered;

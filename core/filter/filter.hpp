@@ -50,6 +50,12 @@ class PoseProvider {
 struct FilterSettings {
   std::int32_t k_um;             // minimum allowable clearance
   std::uint32_t commanded_link;  // the link the translation command moves
+  // Cluster bounds of the model (core/clearance/clearance.hpp), or nullptr.
+  // With them the candidate pass and the final re-check are culled with
+  // threshold k: every decision and contact bit is the exact path's (on
+  // refined maps), link values >= k are lower bounds, and each culled pass
+  // may read up to ClusterCount(model) voxels more than its spheres.
+  const ClusterBounds* clusters = nullptr;
 };
 
 struct FilterResult {
