@@ -4,6 +4,7 @@ add_library(stickslip_core STATIC
   cycle/telemetry_codec.cpp
   filter/filter.cpp
   filter/slippery_mask.cpp
+  filter/tangent_slide.cpp
   fixed/angle.cpp
   kinematics/excavator_kinematics.cpp
   cycle/controller.cpp

@@ -167,15 +167,17 @@ ControllerConfig DefaultControllerConfig() {
   c.max_sphere_step_um = 50000;  // 5 cm: half of the default k
   c.tracking_window = AngleFromMillidegrees(1000);
   c.clearance_fault_um = 0;
+  c.slide = SlideRule::kMaskThenTangent;
   return c;
 }
 
-std::uint32_t MaxVoxelReadsPerCycle(const ManipulatorModel& model) {
+std::uint32_t MaxVoxelReadsPerCycle(const ManipulatorModel& model, SlideRule slide) {
   const std::uint32_t bucket = model.link_count > kLinkBucket ? model.links[kLinkBucket].sphere_count : 0;
-  // Culled passes (monitor, candidate, re-check) may each read one voxel per
-  // cluster on top of their spheres.
-  const std::uint32_t culled_passes = 3;
-  return MaxVoxelReadsPerFilter(model.TotalSpheres(), bucket) + model.TotalSpheres() +
+  // Culled passes (monitor, current, candidate, re-checks: one for Λ, three
+  // under the tangent rule) may each read one voxel per cluster on top of
+  // their spheres.
+  const std::uint32_t culled_passes = slide == SlideRule::kPaperMask ? 4 : 6;
+  return MaxVoxelReadsPerFilter(model.TotalSpheres(), bucket, slide) + model.TotalSpheres() +
          culled_passes * ClusterCount(model);
 }
 
@@ -333,13 +335,12 @@ void Step(const TablesView& tables, const ControllerConfig& config, ControllerSt
     out.setpoint = reference;
   } else {
     const PoseProvider provider(motion);
-    FilterSettings settings{config.k_um, kLinkBucket};
+    FilterSettings settings{config.k_um, kLinkBucket, config.slide};
     settings.clusters = &state.clusters;  // culled with threshold k
     f = from_setpoint ? FilterCommand(tables.map, model, fk.link, state.last_setpoint_clearance, command, settings,
                                       provider, state.workspace)
                       : FilterCommand(tables.map, model, fk.link, command, settings, provider, state.workspace);
-    const bool moved = f.outcome == FilterOutcome::kFree || f.outcome == FilterOutcome::kBackOut ||
-                       f.outcome == FilterOutcome::kSlid;
+    const bool moved = Moves(f.outcome);
     out.setpoint = moved ? motion.last_q : reference;
     clipped = moved && motion.last_clipped;
   }

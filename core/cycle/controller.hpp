@@ -31,6 +31,9 @@ struct ControllerConfig {
   // Latch kClearanceLost when the measured configuration's clearance falls
   // below this (0: the conservative estimate says contact is possible).
   std::int32_t clearance_fault_um;
+  // How the slippery bucket slides (core/filter/filter.hpp): the paper's Λ,
+  // or Λ then the tangent slide for sloped stencils (the default).
+  SlideRule slide;
 };
 
 ControllerConfig DefaultControllerConfig();
@@ -58,7 +61,8 @@ struct ControllerState {
 
 // Documented worst case of voxel reads per cycle: the filter's bound plus
 // one read per sphere for the measured-configuration monitor.
-std::uint32_t MaxVoxelReadsPerCycle(const ManipulatorModel& model);
+// The default rule's bound is the larger, so it holds for either rule.
+std::uint32_t MaxVoxelReadsPerCycle(const ManipulatorModel& model, SlideRule slide = SlideRule::kMaskThenTangent);
 
 // Upper bound on any sphere centre's displacement (µm) when the joints move
 // from `from` to `to`: sum over joints of |Δθ| (rad) * joint_reach_um.

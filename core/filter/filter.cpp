@@ -52,6 +52,17 @@ bool ModelFits(const ManipulatorModel& model, std::uint32_t commanded_link) {
   return total <= kMaxSpheres;
 }
 
+bool InContact(const FilterWorkspace& ws, std::uint32_t s) {
+  return (ws.contact_bits[s / 32] & (std::uint32_t{1} << (s % 32))) != 0;
+}
+
+FilterResult Slid(FilterResult r, const Vec3Um& command_um, FilterOutcome outcome) {
+  r.command_um = command_um;
+  r.rotation_passed = false;
+  r.outcome = outcome;
+  return r;
+}
+
 FilterResult Zero(FilterResult r, FilterOutcome outcome) {
   r.command_um = {0, 0, 0};
   r.rotation_passed = false;
@@ -71,11 +82,31 @@ const char* FilterOutcomeName(FilterOutcome outcome) {
     case FilterOutcome::kSlipBlocked: return "slip_blocked";
     case FilterOutcome::kRecheckFailed: return "recheck_failed";
     case FilterOutcome::kUnreachable: return "unreachable";
+    case FilterOutcome::kSlidTangent: return "slid_tangent";
+    case FilterOutcome::kClimbed: return "climbed";
   }
   return "unknown";
 }
 
 namespace {
+
+// Re-checks the whole manipulator at `slid`, attitude held: safety never
+// rests on the voxel prediction alone. kSlid when acceptable, with its
+// report in *accepted.
+FilterOutcome Recheck(const VoxelMapView& map, const ManipulatorModel& model, const Vec3Um& slid,
+                      const ClearanceReport& current, const FilterSettings& settings, const PoseProvider& poses_for,
+                      FilterWorkspace& ws, ClearanceReport& accepted, WorkCounter& work) {
+  if (!poses_for(slid, false, ws.candidate)) return FilterOutcome::kUnreachable;
+  ClearanceReport recheck{};
+  if (settings.clusters != nullptr) {
+    EvaluateClearanceCulled(map, model, *settings.clusters, ws.candidate, settings.k_um, recheck, work);
+  } else {
+    EvaluateClearance(map, model, ws.candidate, recheck, work);
+  }
+  if (!Acceptable(recheck, current, settings.k_um)) return FilterOutcome::kRecheckFailed;
+  accepted = recheck;
+  return FilterOutcome::kSlid;
+}
 
 // Both public forms: `known` is f_r at `current` when the caller has it.
 FilterResult Filter(const VoxelMapView& map, const ManipulatorModel& model, const PoseUm* current,
@@ -99,6 +130,9 @@ FilterResult Filter(const VoxelMapView& map, const ManipulatorModel& model, cons
   }
   if (known != nullptr) {
     r.current = *known;
+  } else if (settings.clusters != nullptr) {
+    // Culled with T = k too: the decisions below only compare values < k.
+    EvaluateClearanceCulled(map, model, *settings.clusters, current, settings.k_um, r.current, work);
   } else {
     EvaluateClearance(map, model, current, r.current, work);
   }
@@ -122,38 +156,66 @@ FilterResult Filter(const VoxelMapView& map, const ManipulatorModel& model, cons
   }
 
   // Slippery (method §3.2): Λ is the minimum over the spheres in contact,
-  // each judged from the voxel at its centre at X_m.
+  // each judged from the voxel at its centre at X_m. The tangent rule also
+  // takes the mean surface normal over the same voxels.
+  const bool tangent_rule = settings.slide == SlideRule::kMaskThenTangent;
   LambdaMask lambda{};
+  NormalSum normals;
+  bool outside = false;
   const PoseUm& pose_now = current[settings.commanded_link];
   for (std::uint32_t s = 0; s < moving.sphere_count; ++s) {
-    if ((ws.contact_bits[s / 32] & (std::uint32_t{1} << (s % 32))) == 0) continue;
+    if (!InContact(ws, s)) continue;
     VoxelIndex v_a{};
     if (!map.Locate(Apply(pose_now, moving.spheres[s].centre_um), v_a)) {
       lambda = {false, false, false};  // no map, no safe direction
+      outside = true;
       break;
     }
     lambda = And(lambda, SlipperyMask(map, v_a, command_um, work));
+    DirectionQ14 n{};
+    if (tangent_rule && SurfaceNormal(map, v_a, n, work)) normals.Add(n);
   }
   r.lambda = lambda;
-  const Vec3Um filtered = ApplyMask(lambda, command_um);
-  if (IsZero(filtered)) return finish(Zero(r, FilterOutcome::kSlipBlocked));
+  const Vec3Um masked = ApplyMask(lambda, command_um);
+  DirectionQ14 normal{};
+  const bool have_normal = tangent_rule && !outside && normals.Mean(normal);
 
-  // Re-check the whole manipulator: safety never rests on the voxel
-  // prediction alone.
-  if (!poses_for(filtered, false, ws.candidate)) return finish(Zero(r, FilterOutcome::kUnreachable));
-  ClearanceReport recheck{};
-  if (settings.clusters != nullptr) {
-    EvaluateClearanceCulled(map, model, *settings.clusters, ws.candidate, settings.k_um, recheck, work);
-  } else {
-    EvaluateClearance(map, model, ws.candidate, recheck, work);
+  // The candidates, each re-checked over the whole manipulator in turn; the
+  // first that passes is taken. Where Λ keeps at least as much of the command
+  // as the tangent (axis-aligned faces, corners), the paper's order: Λ, then
+  // the tangent, then a step straight out. Where the tangent keeps more (a
+  // slope, or Λ keeps only a stray component), the tangent, then the step
+  // out, then Λ: a tangent that fails on a slope has met the map's voxel
+  // steps, and stepping out crosses them, where Λ's stray component would
+  // only wander along the slope.
+  struct Candidate {
+    Vec3Um command_um;
+    FilterOutcome outcome;
+  };
+  Candidate candidates[3] = {{masked, FilterOutcome::kSlid}, {}, {}};
+  std::uint32_t count = 1;
+  if (have_normal) {
+    std::uint64_t kept_um2 = 0;
+    const Candidate slide{TangentSlide(command_um, normal, &kept_um2), FilterOutcome::kSlidTangent};
+    const Candidate climb{Climb(command_um, normal), FilterOutcome::kClimbed};
+    if (kept_um2 > NormSquaredUm2(masked)) {
+      candidates[0] = slide;
+      candidates[1] = climb;
+      candidates[2] = {masked, FilterOutcome::kSlid};
+    } else {
+      candidates[1] = slide;
+      candidates[2] = climb;
+    }
+    count = 3;
   }
-  if (!Acceptable(recheck, r.current, settings.k_um)) return finish(Zero(r, FilterOutcome::kRecheckFailed));
-
-  r.command_um = filtered;
-  r.rotation_passed = false;
-  r.outcome = FilterOutcome::kSlid;
-  r.accepted = recheck;
-  return finish(r);
+  FilterOutcome failure = FilterOutcome::kSlipBlocked;
+  for (std::uint32_t c = 0; c < count; ++c) {  // at most 3 re-checks
+    const Candidate& next = candidates[c];
+    if (IsZero(next.command_um) || (c > 0 && next.command_um == candidates[0].command_um)) continue;
+    failure = Recheck(map, model, next.command_um, r.current, settings, poses_for, ws, r.accepted, work);
+    if (failure == FilterOutcome::kSlid) return finish(Slid(r, next.command_um, next.outcome));
+  }
+  return finish(Zero(r, failure));
 }
 
 }  // namespace

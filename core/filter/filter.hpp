@@ -7,6 +7,7 @@
 
 #include "core/clearance/clearance.hpp"
 #include "core/filter/slippery_mask.hpp"
+#include "core/filter/tangent_slide.hpp"
 #include "core/fixed/rotation.hpp"
 #include "core/map/voxel_map.hpp"
 #include "core/model/sphere_model.hpp"
@@ -21,9 +22,21 @@ enum class FilterOutcome : std::uint8_t {
   kSlipBlocked,       // slippery: every commanded component points into the obstacle
   kRecheckFailed,     // slippery: Λ·ΔX still collides somewhere; zero motion
   kUnreachable,       // the motion model could not realise the command; zero motion
+  kSlidTangent,       // slippery, our extension: slid along the surface normal's tangent plane
+  kClimbed,           // slippery, our extension: no slide passed; stepped out along the normal
 };
 
 const char* FilterOutcomeName(FilterOutcome outcome);
+
+// The outcomes that slide: slippery contact with a command that moves.
+constexpr bool IsSlide(FilterOutcome o) {
+  return o == FilterOutcome::kSlid || o == FilterOutcome::kSlidTangent || o == FilterOutcome::kClimbed;
+}
+
+// The outcomes whose command the machine executes.
+constexpr bool Moves(FilterOutcome o) {
+  return o == FilterOutcome::kFree || o == FilterOutcome::kBackOut || IsSlide(o);
+}
 
 // Maps a Cartesian translation of the commanded link to the poses of every
 // link. with_rotation = false asks for the commanded link's attitude to be
@@ -47,9 +60,17 @@ class PoseProvider {
   bool (*call_)(void*, const Vec3Um&, bool, PoseUm*);
 };
 
+// How a slippery link slides when its command would collide.
+enum class SlideRule : std::uint8_t {
+  kPaperMask = 0,        // method §3.2 only: Λ, else zero motion
+  kMaskThenTangent = 1,  // Λ; where it gives nothing or fails the re-check, the
+                         // tangent slide (core/filter/tangent_slide.hpp); else zero
+};
+
 struct FilterSettings {
   std::int32_t k_um;             // minimum allowable clearance
   std::uint32_t commanded_link;  // the link the translation command moves
+  SlideRule slide = SlideRule::kPaperMask;
   // Cluster bounds of the model (core/clearance/clearance.hpp), or nullptr.
   // With them the candidate pass and the final re-check are culled with
   // threshold k: every decision and contact bit is the exact path's (on
@@ -71,9 +92,14 @@ struct FilterResult {
 
 // Documented worst case of voxel reads in one call: the current
 // configuration, the commanded one and the re-check read every sphere once;
-// the Λ step reads at most 8 voxels per sphere of the commanded link.
-constexpr std::uint32_t MaxVoxelReadsPerFilter(std::uint32_t total_spheres, std::uint32_t commanded_link_spheres) {
-  return 3 * total_spheres + kMaxReadsPerSlipperyMask * commanded_link_spheres;
+// the Λ step reads at most 8 voxels per sphere of the commanded link. The
+// tangent rule adds two more re-checks (tangent, climb) and 6 reads per
+// commanded-link sphere.
+constexpr std::uint32_t MaxVoxelReadsPerFilter(std::uint32_t total_spheres, std::uint32_t commanded_link_spheres,
+                                               SlideRule slide = SlideRule::kPaperMask) {
+  const std::uint32_t paper = 3 * total_spheres + kMaxReadsPerSlipperyMask * commanded_link_spheres;
+  if (slide == SlideRule::kPaperMask) return paper;
+  return paper + 2 * total_spheres + kMaxReadsPerSurfaceNormal * commanded_link_spheres;
 }
 
 // Scratch memory for one call, owned by the caller (statically, on the target).

@@ -20,7 +20,7 @@ struct Start {
 };
 
 bool Moved(core::FilterOutcome o) {
-  return o == core::FilterOutcome::kFree || o == core::FilterOutcome::kBackOut || o == core::FilterOutcome::kSlid;
+  return core::Moves(o);
 }
 
 core::ControllerState FreshState(const Scene& scene, const core::ControllerConfig& config) {
@@ -116,7 +116,8 @@ double MaxBucketClearanceM(const Scene& scene, const core::JointAngles& q) {
 std::uint32_t ChecksFor(core::FilterOutcome outcome) {
   switch (outcome) {
     case core::FilterOutcome::kSlid:
-    case core::FilterOutcome::kRecheckFailed: return 4;
+    case core::FilterOutcome::kRecheckFailed: return 4;  // 5 if the tangent slide was tried as well
+    case core::FilterOutcome::kSlidTangent: return 5;    // Λ's re-check failed, the tangent's passed
     default: return 3;
   }
 }
@@ -187,7 +188,7 @@ Cases FindCases(const Scene& scene) {
     if (!Drive(scene, worst, starts[t].q, push,
                [&](const core::CycleOutput& o) {
                  const auto out = o.telemetry.outcome;
-                 return (out == core::FilterOutcome::kSlid || out == core::FilterOutcome::kRecheckFailed) &&
+                 return (core::IsSlide(out) || out == core::FilterOutcome::kRecheckFailed) &&
                         o.telemetry.contact_spheres == bucket_spheres;
                },
                cases.worst)) {

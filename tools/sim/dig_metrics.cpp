@@ -210,7 +210,7 @@ RunMetrics ComputeRunMetrics(const RunTrace& trace, const site::Site& site, cons
         m.links[l].telemetry_min_sample = i;
       }
     }
-    if (t.outcome == core::FilterOutcome::kSlid || t.contact_spheres > 0) ++m.slippery_contact_cycles;
+    if (core::IsSlide(t.outcome) || t.contact_spheres > 0) ++m.slippery_contact_cycles;
     ++m.outcome_cycles[core::FilterOutcomeName(t.outcome)];
     ++m.status_cycles[core::CycleStatusName(t.status)];
     m.max_voxel_reads = std::max(m.max_voxel_reads, t.voxel_reads);

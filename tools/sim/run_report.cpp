@@ -36,12 +36,9 @@ bool RunReport::SafetyPassed() const {
 }
 
 bool RunReport::Passed() const {
-  if (!tables_valid) return false;
-  if (sticky_min_clearance_m < k_m - 1e-9) return false;
-  if (have_dig && dug_beyond_m3 > dug_beyond_tolerance_m3) return false;
-  if (have_dig && sticky_min_true_clearance_m < k_m - 1e-9) return false;
-  if (have_dig && max_teeth_penetration_m > 0) return false;
+  if (!SafetyPassed()) return false;
   if (have_dig && !shape.WithinTolerance()) return false;
+  if (have_dig && target_fraction < min_target_fraction) return false;
   return true;
 }
 
@@ -51,6 +48,7 @@ RunReport ReportRun(const RunResult& result, const ReportOptions& options) {
   r.cycles = trace.samples.size();
   r.tables_valid = result.tables_valid;
   r.k_m = trace.k_m;
+  r.min_target_fraction = options.min_target_fraction;
   r.sticky_min_clearance_m = std::numeric_limits<double>::infinity();
   std::vector<double> link_min(trace.link_names.size(), std::numeric_limits<double>::infinity());
   std::uint64_t reads = 0;
@@ -62,7 +60,7 @@ RunReport ReportRun(const RunResult& result, const ReportOptions& options) {
     for (std::size_t l = 0; l < link_min.size(); ++l) link_min[l] = std::min(link_min[l], t.link_clearance_um[l] * 1e-6);
     r.max_voxel_reads = std::max(r.max_voxel_reads, t.voxel_reads);
     reads += t.voxel_reads;
-    if (t.outcome == core::FilterOutcome::kSlid || t.contact_spheres > 0) ++contact_cycles;
+    if (core::IsSlide(t.outcome) || t.contact_spheres > 0) ++contact_cycles;
   }
   for (std::size_t l = 0; l < link_min.size(); ++l) {
     r.link_min_clearance_m[trace.link_names[l]] = link_min[l];
@@ -101,7 +99,12 @@ RunReport ReportRun(const RunResult& result, const ReportOptions& options) {
     o << "  true min clearance of sticky links (exact geometry): " << Fixed(r.sticky_min_true_clearance_m * 100, 1) << " cm\n";
     o << "  dug beyond the stencil: " << Fixed(r.dug_beyond_m3 * 1000, 2) << " L (tolerance " << Fixed(r.dug_beyond_tolerance_m3 * 1000, 2)
       << " L)\n";
-    o << "  target removed: " << Fixed(r.target_fraction * 100, 1) << " % of " << Fixed(r.target_m3, 2) << " m^3\n";
+    o << "  target removed: " << Fixed(r.target_fraction * 100, 1) << " % of " << Fixed(r.target_m3, 2) << " m^3";
+    if (r.min_target_fraction > 0) {
+      o << " (the scenario expects >= " << Fixed(r.min_target_fraction * 100, 1) << " %: "
+        << (r.target_fraction >= r.min_target_fraction ? "yes" : "NO, the dig stalled") << ")";
+    }
+    o << "\n";
     o << "  shape: soil left above the stencil where cut: median " << Fixed(r.shape.residual_median_m * 100, 1)
       << " cm, mean " << Fixed(r.shape.residual_mean_m * 100, 1) << " cm, p90 "
       << Fixed(r.shape.residual_p90_m * 100, 1) << " cm (tolerance k + rho*sqrt3 + delta + beta = "
@@ -186,7 +189,7 @@ struct Spread {
 }  // namespace
 
 std::string SweepReport::Text(const Scenario& scenario) const {
-  Spread beyond, fraction, sticky, contact, teeth, residual, offset, offset90;
+  Spread beyond, fraction, sticky, contact, teeth, median, residual, offset, offset90;
   std::size_t passed = 0;
   for (const auto& [seed, r] : runs_) {
     beyond.Add(r.dug_beyond_m3 * 1000);
@@ -194,6 +197,7 @@ std::string SweepReport::Text(const Scenario& scenario) const {
     sticky.Add(r.sticky_min_clearance_m * 100);
     contact.Add(r.slippery_contact_s);
     teeth.Add(r.max_teeth_penetration_m * 100);
+    median.Add(r.shape.residual_median_m * 100);
     residual.Add(r.shape.residual_p90_m * 100);
     offset.Add(r.shape.contact_offset_mean_m * 100);
     offset90.Add(r.shape.contact_offset_p90_m * 100);
@@ -213,11 +217,16 @@ std::string SweepReport::Text(const Scenario& scenario) const {
   row("sticky links' min clearance (cm)", sticky, 1);
   row("deepest teeth point into the stencil (cm)", teeth, 2);
   row("slippery contact (s)", contact, 2);
+  row("soil left above the stencil, median of cut cells (cm): the shape criterion", median, 1);
   row("soil left above the stencil, p90 of cut cells (cm)", residual, 1);
   row("teeth offset from the stencil while sliding, mean (cm)", offset, 1);
   row("teeth offset from the stencil while sliding, p90 (cm)", offset90, 1);
   if (!runs_.empty()) {
-    o << "\nShape tolerance (k + ρ√3 + δ + β): " << Fixed(runs_.front().second.shape.tolerance_m * 100, 1) << " cm.\n";
+    o << "\nShape tolerance (k + ρ√3 + δ + β): " << Fixed(runs_.front().second.shape.tolerance_m * 100, 1) << " cm.";
+    if (scenario.min_target_fraction > 0) {
+      o << " The strategy must remove at least " << Fixed(scenario.min_target_fraction * 100, 1) << " % of the target.";
+    }
+    o << "\n";
   }
   return o.str();
 }

@@ -19,6 +19,7 @@ struct ReportOptions {
   std::string site_path;  // "" : no soil, no dig metrics, no pictures
   bool quiet = false;
   bool pictures = true;
+  double min_target_fraction = 0;  // the scenario's "min_target_removed"
 };
 
 struct RunReport {
@@ -41,10 +42,12 @@ struct RunReport {
   double target_m3 = 0;
   double removed_target_m3 = 0;
   double target_fraction = 0;
+  double min_target_fraction = 0;  // what the strategy must remove, at least
   double max_teeth_penetration_m = 0;
   ShapeMetrics shape;
   std::vector<std::string> files;
-  // Nothing beyond the stencil, sticky links clear of k, the shape within tolerance.
+  // The safety claims, the shape within tolerance, and at least the
+  // scenario's minimum of the target removed (a stalled dig fails).
   bool Passed() const;
   // Only the safety claims: nothing dug beyond the stencil, sticky links
   // clear of k, the teeth never inside the stencil.

@@ -55,7 +55,7 @@ ShapeMetrics ComputeShapeMetrics(const RunTrace& trace, const site::Site& site, 
   std::vector<double> offsets;
   m.contact_offset_min_m = std::numeric_limits<double>::infinity();
   for (const TraceSample& s : trace.samples) {
-    if (s.telemetry.outcome != core::FilterOutcome::kSlid) continue;
+    if (!core::IsSlide(s.telemetry.outcome)) continue;
     const double d = StencilDistance(site, s.teeth_m);
     if (!std::isfinite(d)) continue;
     ++m.contact_samples;

@@ -22,7 +22,7 @@ using core::ClusterBounds;
 using core::Vec3Um;
 
 // The filter with and without cluster bounds, on random machines, poses and
-// commands near the obstacles: every decision identical.
+// commands near the obstacles, under both slide rules: every decision identical.
 TEST(ClusterFilter, DecisionsIdenticalWithAndWithoutClusters) {
   const World w = MakeWorld(100000, 10000);
   std::mt19937_64 rng(0xC6u);
@@ -45,8 +45,10 @@ TEST(ClusterFilter, DecisionsIdenticalWithAndWithoutClusters) {
     {
       core::TranslateOneLink motion{poses.data(), model.link_count, link};
       const core::PoseProvider provider(motion);
-      const core::FilterSettings exact_settings{k, link};
-      core::FilterSettings culled_settings{k, link};
+      // Both slide rules: odd trials the tangent rule (its extra candidates and re-checks).
+      const core::SlideRule rule = (trial / 2) % 2 ? core::SlideRule::kMaskThenTangent : core::SlideRule::kPaperMask;
+      const core::FilterSettings exact_settings{k, link, rule};
+      core::FilterSettings culled_settings{k, link, rule};
       culled_settings.clusters = &c;
       core::FilterWorkspace ws_exact{}, ws_culled{};
       const core::FilterResult e = core::FilterCommand(w.view, model, poses.data(), command, exact_settings, provider, ws_exact);
@@ -59,15 +61,23 @@ TEST(ClusterFilter, DecisionsIdenticalWithAndWithoutClusters) {
       EXPECT_EQ(v.lambda.y, e.lambda.y);
       EXPECT_EQ(v.lambda.z, e.lambda.z);
       EXPECT_EQ(v.contact_spheres, e.contact_spheres);
-      EXPECT_EQ(v.current.manipulator_um, e.current.manipulator_um);  // not culled
+      // The current pass is culled too: exact below k, both at or above it otherwise.
+      if (v.current.manipulator_um < k) {
+        EXPECT_EQ(v.current.manipulator_um, e.current.manipulator_um);
+      } else {
+        EXPECT_GE(e.current.manipulator_um, k);
+      }
       if (v.accepted.manipulator_um < k) {
         EXPECT_EQ(v.accepted.manipulator_um, e.accepted.manipulator_um);
       } else {
         EXPECT_GE(e.accepted.manipulator_um, k);
       }
-      EXPECT_LE(v.voxel_reads, e.voxel_reads + 3 * core::ClusterCount(model));
+      // Culled passes: current, candidate and up to 1 (paper) or 3 (tangent) re-checks.
+      EXPECT_LE(v.voxel_reads, e.voxel_reads + 5 * core::ClusterCount(model));
       switch (e.outcome) {
-        case core::FilterOutcome::kSlid: ++slid; break;
+        case core::FilterOutcome::kSlid:
+        case core::FilterOutcome::kSlidTangent:
+        case core::FilterOutcome::kClimbed: ++slid; break;
         case core::FilterOutcome::kStuck: ++stuck; break;
         case core::FilterOutcome::kFree: ++free_; break;
         default: ++other;

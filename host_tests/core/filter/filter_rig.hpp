@@ -63,8 +63,11 @@ class Rig {
     const std::vector<core::PoseUm> poses = Poses();
     core::TranslateOneLink motion{poses.data(), model.link_count, link};
     core::PoseProvider provider(motion);
-    return core::FilterCommand(view_, model, poses.data(), command_um, {k_um, link}, provider, workspace_);
+    return core::FilterCommand(view_, model, poses.data(), command_um, {k_um, link, slide_}, provider, workspace_);
   }
+
+  // The slide rule of later Filter() calls (the paper's Λ by default).
+  void SetSlideRule(core::SlideRule slide) { slide_ = slide; }
 
   // Moves a link by what the filter passed, as the machine would.
   void Move(std::uint32_t link, const core::Vec3Um& delta_um) {
@@ -80,6 +83,7 @@ class Rig {
   core::VoxelMapView view_;
   std::vector<Link> links_;
   core::FilterWorkspace workspace_{};
+  core::SlideRule slide_ = core::SlideRule::kPaperMask;
 };
 
 inline ref::OwnedMap HandBuiltMap(const core::VoxelGridGeometry& g, std::uint8_t fill) {

@@ -1,0 +1,68 @@
+#include "core/filter/tangent_slide.hpp"
+
+#include "core/fixed/fixed_math.hpp"
+
+namespace core {
+namespace {
+
+// v scaled to length 2^14; false for the zero vector. |components| < 2^40 so
+// the squares' sum fits 64 bits.
+bool Normalise(std::int64_t vx, std::int64_t vy, std::int64_t vz, DirectionQ14& out) {
+  const std::uint64_t norm2 = static_cast<std::uint64_t>(vx * vx) + static_cast<std::uint64_t>(vy * vy) +
+                              static_cast<std::uint64_t>(vz * vz);
+  const std::int64_t norm = fx::Isqrt64(norm2);
+  if (norm == 0) return false;
+  out = {static_cast<std::int32_t>(fx::DivRound(vx * kQ14One, norm)),
+         static_cast<std::int32_t>(fx::DivRound(vy * kQ14One, norm)),
+         static_cast<std::int32_t>(fx::DivRound(vz * kQ14One, norm))};
+  return true;
+}
+
+}  // namespace
+
+bool SurfaceNormal(const VoxelMapView& map, const VoxelIndex& v, DirectionQ14& out, WorkCounter& work) {
+  auto code = [&](int di, int dj, int dk) {
+    ++work.voxel_reads;
+    return std::int64_t{map.CodeAt(v, di, dj, dk)};
+  };
+  const std::int64_t gx = code(1, 0, 0) - code(-1, 0, 0);
+  const std::int64_t gy = code(0, 1, 0) - code(0, -1, 0);
+  const std::int64_t gz = code(0, 0, 1) - code(0, 0, -1);
+  return Normalise(gx, gy, gz, out);
+}
+
+bool NormalSum::Mean(DirectionQ14& out) const {
+  if (count == 0) return false;
+  // Each term is at most 2^14 + 1 in magnitude and count <= kMaxSpheres.
+  return Normalise(x, y, z, out);
+}
+
+Vec3Um TangentSlide(const Vec3Um& d_um, const DirectionQ14& n, std::uint64_t* kept_um2) {
+  const std::int64_t dot = std::int64_t{d_um.x} * n.x + std::int64_t{d_um.y} * n.y + std::int64_t{d_um.z} * n.z;
+  if (dot >= 0) {
+    *kept_um2 = NormSquaredUm2(d_um);
+    return d_um;
+  }
+  // t = d - n (d·n): n is Q14, so n·dot carries 2^28.
+  const std::int64_t one2 = std::int64_t{kQ14One} * kQ14One;
+  const std::int64_t tx = d_um.x - fx::DivRound(n.x * dot, one2);
+  const std::int64_t ty = d_um.y - fx::DivRound(n.y * dot, one2);
+  const std::int64_t tz = d_um.z - fx::DivRound(n.z * dot, one2);
+  *kept_um2 = static_cast<std::uint64_t>(tx * tx) + static_cast<std::uint64_t>(ty * ty) + static_cast<std::uint64_t>(tz * tz);
+  const std::int64_t slid = fx::Isqrt64(*kept_um2);
+  // The lift, rounded up so a slide of a few µm still rises.
+  const std::int64_t lift = (slid + kLiftDivisor - 1) / kLiftDivisor;
+  return {fx::SaturateToInt32(tx + fx::DivRound(n.x * lift, kQ14One)),
+          fx::SaturateToInt32(ty + fx::DivRound(n.y * lift, kQ14One)),
+          fx::SaturateToInt32(tz + fx::DivRound(n.z * lift, kQ14One))};
+}
+
+Vec3Um Climb(const Vec3Um& d_um, const DirectionQ14& n) {
+  const std::int64_t size = fx::Isqrt64(static_cast<std::uint64_t>(std::int64_t{d_um.x} * d_um.x) +
+                                        static_cast<std::uint64_t>(std::int64_t{d_um.y} * d_um.y) +
+                                        static_cast<std::uint64_t>(std::int64_t{d_um.z} * d_um.z));
+  return {fx::SaturateToInt32(fx::DivRound(n.x * size, kQ14One)), fx::SaturateToInt32(fx::DivRound(n.y * size, kQ14One)),
+          fx::SaturateToInt32(fx::DivRound(n.z * size, kQ14One))};
+}
+
+}  // namespace core

@@ -1,0 +1,78 @@
+// The tangent slide: our extension of slippery motion (method §3.2) to
+// stencils that are not aligned with the voxel grid.
+//
+// Why: the paper's Λ keeps or drops whole axis components. On a sloped face
+// (the wave stencil's flanks) both the horizontal and the vertical component
+// of "in and down" point into the surface, Λ drops both, and the bucket
+// stops although motion along the slope is safe. The tangent slide removes
+// only the component of the command along the surface normal, estimated from
+// the distance map itself, and keeps the rest. It runs only where Λ gives
+// nothing or its re-check fails, so on axis-aligned stencils the paper's rule
+// decides exactly as before; its result is re-checked like Λ's, so safety
+// never rests on the normal estimate.
+#pragma once
+
+#include <cstdint>
+
+#include "core/clearance/clearance.hpp"
+#include "core/fixed/length.hpp"
+#include "core/map/voxel_map.hpp"
+
+namespace core {
+
+// A direction with components in Q14 (2^14 = 1). A unit vector has length
+// 2^14 to within rounding.
+struct DirectionQ14 {
+  std::int32_t x;
+  std::int32_t y;
+  std::int32_t z;
+};
+
+inline constexpr std::int32_t kQ14One = 1 << 14;
+
+// Voxel reads of one SurfaceNormal call: the six face neighbours.
+inline constexpr std::uint32_t kMaxReadsPerSurfaceNormal = 6;
+
+// The outward unit normal of the obstacle surface near voxel v: the central
+// difference gradient of the codes, which rises away from obstacles. Returns
+// false, with no direction, where the codes are flat (saturated, or a ridge
+// equidistant from two faces): there is no surface to slide along.
+bool SurfaceNormal(const VoxelMapView& map, const VoxelIndex& v, DirectionQ14& out, WorkCounter& work);
+
+// Accumulates unit normals of the spheres in contact; Mean() normalises.
+struct NormalSum {
+  std::int64_t x = 0;
+  std::int64_t y = 0;
+  std::int64_t z = 0;
+  std::uint32_t count = 0;
+
+  void Add(const DirectionQ14& n) {
+    x += n.x;
+    y += n.y;
+    z += n.z;
+    ++count;
+  }
+  // The unit mean direction; false when empty or the normals cancel.
+  bool Mean(DirectionQ14& out) const;
+};
+
+// The lift, as a fraction of the slid step, added along the normal: with it
+// the bucket rises by at most 1/4 of its slide per cycle (a 14° climb).
+// Why: the map's clearance is constant per voxel, so a sphere sliding along a
+// slope at exactly k enters voxels whose centres lie nearer the surface and
+// reads up to ρ√3/2 less; without a lift the re-check would fail and stop the
+// slide. The operator's next command into the surface brings the bucket back.
+inline constexpr std::int32_t kLiftDivisor = 4;
+
+// The command with its component into the surface removed and the lift added,
+// for the outward unit normal n. A command that does not point into the
+// surface (d·n >= 0) is returned unchanged. *kept_um2 receives the squared
+// length of what was kept before the lift: the slide's progress along the
+// command. Every component stays within ±(|d| + |d|/4 + 2) µm, so no overflow
+// for any int32 command below 2^30.
+Vec3Um TangentSlide(const Vec3Um& d_um, const DirectionQ14& n, std::uint64_t* kept_um2);
+
+// A step of |d| straight out along n: where the slide itself fails.
+Vec3Um Climb(const Vec3Um& d_um, const DirectionQ14& n);
+
+}  // namespace core
