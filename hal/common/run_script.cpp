@@ -32,7 +32,9 @@ bool RunScript::Load(const std::uint8_t* data, std::size_t size, const char*& er
   s.plant.noise_seed = ReadU32(data + 44);
   s.k_um = ReadI32(data + 48);
   s.machine_id = ReadU32(data + 52);
-  if (s.period_us == 0 || s.plant.encoder_lsb < 0 || s.plant.noise_amplitude < 0 || s.k_um < 0) {
+  s.slide_rule = data[56];
+  if (s.period_us == 0 || s.plant.encoder_lsb < 0 || s.plant.noise_amplitude < 0 || s.k_um < 0 ||
+      s.slide_rule > static_cast<std::uint8_t>(RunSlideRule::kMaskThenTangent)) {
     error = "run script settings out of range";
     return false;
   }
@@ -43,6 +45,16 @@ bool RunScript::Load(const std::uint8_t* data, std::size_t size, const char*& er
   settings_ = s;
   commands_ = data + kRunScriptHeaderBytes;
   return true;
+}
+
+void ApplyRunSettings(const RunSettings& rs, core::ControllerConfig& config) {
+  config.period_us = rs.period_us;
+  if (rs.k_um > 0) config.k_um = rs.k_um;
+  if (rs.slide_rule == static_cast<std::uint8_t>(RunSlideRule::kPaperMask)) config.slide = core::SlideRule::kPaperMask;
+  if (rs.slide_rule == static_cast<std::uint8_t>(RunSlideRule::kMaskThenTangent)) {
+    config.slide = core::SlideRule::kMaskThenTangent;
+  }
+  if (config.max_sphere_step_um > config.k_um) config.max_sphere_step_um = config.k_um / 2;
 }
 
 bool RunScript::CommandAt(std::uint32_t cycle, core::OperatorCommand& out) const {

@@ -23,6 +23,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "core/cycle/controller.hpp"
 #include "core/cycle/cycle_types.hpp"
 #include "hal/common/plant_model.hpp"
 
@@ -40,7 +41,15 @@ struct RunSettings {
   PlantConfig plant;
   std::int32_t k_um;
   std::uint32_t machine_id;
+  std::uint8_t slide_rule;  // RunSlideRule: which slide the bucket uses
 };
+
+// Byte 56 of the header. kDefault keeps the controller's default rule.
+enum class RunSlideRule : std::uint8_t { kDefault = 0, kPaperMask = 1, kMaskThenTangent = 2 };
+
+// The script's choices applied to a controller configuration: the same on
+// the host and on the boards, so both run one configuration.
+void ApplyRunSettings(const RunSettings& rs, core::ControllerConfig& config);
 
 class RunScript {
  public:

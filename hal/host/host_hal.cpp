@@ -72,8 +72,7 @@ std::uint32_t ExpectedMachineId() {
 void AdjustControllerConfig(core::ControllerConfig& config) {
   HostState& s = State();
   const RunSettings& rs = s.machine.script().settings();
-  config.period_us = rs.period_us;
-  if (rs.k_um > 0) config.k_um = rs.k_um;
+  ApplyRunSettings(rs, config);
   if (s.run != nullptr && s.run->k_override_um > 0) config.k_um = s.run->k_override_um;
   if (config.max_sphere_step_um > config.k_um) config.max_sphere_step_um = config.k_um / 2;
   s.config = config;

@@ -213,9 +213,8 @@ void AdjustControllerConfig(core::ControllerConfig& config) {
   // The same adjustments as the host HAL, so both run one configuration.
   if (!g_board.script_ok) return;
   const RunSettings& rs = g_board.machine.script().settings();
+  ApplyRunSettings(rs, config);
   config.period_us = g_board.period_us;
-  if (rs.k_um > 0) config.k_um = rs.k_um;
-  if (config.max_sphere_step_um > config.k_um) config.max_sphere_step_um = config.k_um / 2;
 }
 
 bool ReadJoints(core::JointAngles& out) { return g_board.machine.ReadJoints(out); }

@@ -22,12 +22,7 @@ if(CMAKE_BUILD_TYPE STREQUAL "Release")
     add_test(NAME reference_tables_${stencil}
              COMMAND $<TARGET_FILE:stickslip-tables> build --site ${site} --machine ${machine} -o ${image})
     set_tests_properties(reference_tables_${stencil} PROPERTIES FIXTURES_SETUP tables_${stencil} LABELS closed_loop)
-    # The wave's rising flanks stop the paper's axis-aligned Λ (both components
-    # point into the slope), so only its safety claims are checked, not the shape.
     set(check --check)
-    if(stencil STREQUAL "wave")
-      set(check --check-safety)
-    endif()
     add_test(NAME closed_loop_${stencil}
              COMMAND $<TARGET_FILE:stickslip-sim> run --tables ${image} --scenario ${scenario} --machine ${machine}
                      --site ${site} --out ${out}/run-${stencil} ${check})
@@ -37,4 +32,14 @@ if(CMAKE_BUILD_TYPE STREQUAL "Release")
                      --site ${site} --seeds 12 --direction-deg 30 --magnitude 0.5 --out ${out}/sweep-${stencil} ${check})
     set_tests_properties(sweep_${stencil} PROPERTIES FIXTURES_REQUIRED tables_${stencil} LABELS "closed_loop;long")
   endforeach()
+  # Why the tangent slide exists: with the paper's axis-aligned Λ alone the
+  # wave's rising flanks stall the bucket (both "in" and "down" point into the
+  # slope) and the dig stalls short of the scenario's minimum, while nothing
+  # unsafe happens. (The pass expression decides; the exit code is 1.)
+  add_test(NAME closed_loop_wave_paper_rule_stalls
+           COMMAND $<TARGET_FILE:stickslip-sim> run --tables ${out}/paper-wave.img
+                   --scenario ${ref}/scenarios/paper-wave.json --machine ${machine}
+                   --site ${ref}/sites/paper-wave.json --out ${out}/run-wave-paper --slide paper --check)
+  set_tests_properties(closed_loop_wave_paper_rule_stalls PROPERTIES FIXTURES_REQUIRED tables_wave LABELS closed_loop
+                       PASS_REGULAR_EXPRESSION "sticky links >= k: yes.*dug beyond the stencil: 0.00 L.*NO, the dig stalled")
 endif()

@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <utility>
 #include <sstream>
 #include <string>
 
@@ -142,6 +144,56 @@ TEST_F(SimCli, CompileWritesARunScript) {
   const Outcome o = Sim("compile --scenario " + Path("short.json") + " --machine-id " + Id() + " -o " + Path("run.bin"));
   ASSERT_EQ(o.exit_code, 0) << o.output;
   EXPECT_EQ(fs::file_size(Path("run.bin")), 64u + 20u * 9u);
+}
+
+TEST_F(SimCli, SlideRuleIsCheckedAndReachesTheRunScript) {
+  Write("slide.json", R"({"name": "s", "slide": "sideways", "phases": [{"name": "p", "duration_s": 0.2}]})");
+  Outcome o = Sim(RunArgs("good.img", "slide.json"));
+  EXPECT_EQ(o.exit_code, 2);
+  EXPECT_NE(o.output.find("slide: expected \"paper\""), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("found \"sideways\""), std::string::npos) << o.output;
+  o = Sim(RunArgs("good.img", "short.json") + " --slide diagonal");
+  EXPECT_EQ(o.exit_code, 2);
+  EXPECT_NE(o.output.find("--slide: expected \"paper\""), std::string::npos) << o.output;
+  // Byte 56 of the header: 0 the controller's default, 1 paper, 2 tangent.
+  for (const auto& [flag, code] : {std::pair<std::string, int>{"", 0}, {" --slide paper", 1}, {" --slide tangent", 2}}) {
+    o = Sim("compile --scenario " + Path("short.json") + " --machine-id " + Id() + " -o " + Path("slide.bin") + flag);
+    ASSERT_EQ(o.exit_code, 0) << o.output;
+    std::ifstream bin(Path("slide.bin"), std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(bin)), std::istreambuf_iterator<char>());
+    ASSERT_GT(bytes.size(), 56u);
+    EXPECT_EQ(static_cast<int>(static_cast<unsigned char>(bytes[56])), code) << flag;
+  }
+}
+
+TEST_F(SimCli, MinimumTargetRemovedIsRangeChecked) {
+  Write("min.json", R"({"name": "m", "min_target_removed": 1.5, "phases": [{"name": "p", "duration_s": 0.2}]})");
+  const Outcome o = Sim(RunArgs("good.img", "min.json"));
+  EXPECT_EQ(o.exit_code, 2);
+  EXPECT_NE(o.output.find("min_target_removed: out of range"), std::string::npos) << o.output;
+}
+
+TEST_F(SimCli, PhaseNamesWithCommasAreQuotedInTheLog) {
+  Write("comma.json", R"({"name": "c", "phases": [{"name": "in, then \"down\"", "duration_s": 0.05, "reach": -0.5}]})");
+  const fs::path out = dir_ / "comma_run";
+  const Outcome o = Sim(RunArgs("good.img", "comma.json") + " --out " + out.string());
+  ASSERT_EQ(o.exit_code, 0) << o.output;
+  std::ifstream csv(out / "log.csv");
+  std::string header, row;
+  std::getline(csv, header);
+  std::getline(csv, row);
+  EXPECT_NE(row.find(",\"in, then \"\"down\"\"\","), std::string::npos) << row;
+  // The quoted field keeps the column count of the header.
+  auto columns = [](const std::string& line) {
+    int n = 1;
+    bool quoted = false;
+    for (char c : line) {
+      if (c == '"') quoted = !quoted;
+      if (c == ',' && !quoted) ++n;
+    }
+    return n;
+  };
+  EXPECT_EQ(columns(row), columns(header));
 }
 
 }  // namespace

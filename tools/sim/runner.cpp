@@ -102,6 +102,22 @@ RunResult RunSimulation(const RunInputs& in) {
   return result;
 }
 
+namespace {
+
+// A CSV field (RFC 4180): quoted, with quotes doubled, when it holds a comma,
+// a quote or a line break, so a phase name cannot shift the columns.
+std::string CsvField(const std::string& text) {
+  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
+  std::string quoted = "\"";
+  for (char c : text) {
+    if (c == '"') quoted += '"';
+    quoted += c;
+  }
+  return quoted + '"';
+}
+
+}  // namespace
+
 void WriteCycleCsv(const RunTrace& trace, const std::string& path) {
   std::ostringstream o;
   o.setf(std::ios::fixed);
@@ -117,7 +133,7 @@ void WriteCycleCsv(const RunTrace& trace, const std::string& path) {
   for (const TraceSample& s : trace.samples) {
     const core::TelemetryRecord& t = s.telemetry;
     o.precision(3);
-    o << t.cycle << ',' << static_cast<double>(t.time_us) * 1e-6 << ',' << (s.phase < trace.phases.size() ? trace.phases[s.phase].name : "");
+    o << t.cycle << ',' << static_cast<double>(t.time_us) * 1e-6 << ',' << CsvField(s.phase < trace.phases.size() ? trace.phases[s.phase].name : "");
     o.precision(4);
     for (const auto& q : t.measured.q) o << ',' << q.raw * kDegPerBinary;
     for (const auto& q : t.setpoint.q) o << ',' << q.raw * kDegPerBinary;

@@ -33,16 +33,25 @@ Vec3 RotateAbout(const Vec3& v, const Vec3& axis, double angle) {
 
 }  // namespace
 
+hal::RunSlideRule ParseSlideRule(const std::string& name, const std::string& where, const std::string& key) {
+  if (name == "paper") return hal::RunSlideRule::kPaperMask;
+  if (name == "tangent") return hal::RunSlideRule::kMaskThenTangent;
+  throw ToolError(where, key, "expected \"paper\" (method §3.2's Λ only) or \"tangent\" (Λ, then the tangent slide), found \"" +
+                                  name + "\"");
+}
+
 Scenario LoadScenario(const std::string& path) {
   const nlohmann::json doc = JsonReader::ParseFile(path);
   const JsonReader r(doc, path, "");
-  r.RequireKeys({"name", "description", "period_ms", "k_m", "initial_joints_deg", "plant", "operator_error", "phases"});
+  r.RequireKeys({"name", "description", "period_ms", "k_m", "initial_joints_deg", "plant", "operator_error", "phases", "slide", "min_target_removed"});
   Scenario s;
   s.path = path;
   s.name = r.String("name");
   s.description = r.StringOr("description", "");
   s.period_s = r.NumberOr("period_ms", 10, 1, 100) / 1000.0;
   s.k_m = r.NumberOr("k_m", 0, 0, 2);
+  s.min_target_fraction = r.NumberOr("min_target_removed", 0, 0, 1);
+  if (r.Has("slide")) s.slide = ParseSlideRule(r.String("slide"), path, "slide");
   if (r.Has("initial_joints_deg")) {
     const JsonReader j = r.Object("initial_joints_deg");
     j.RequireKeys({"swing", "boom", "stick", "bucket"});
@@ -115,6 +124,7 @@ CompiledScript CompileRunScript(const Scenario& s, std::uint32_t machine_id, std
   WriteU32(h + 44, s.plant.noise_seed);
   WriteI32(h + 48, k_um);
   WriteU32(h + 52, machine_id);
+  h[56] = static_cast<std::uint8_t>(s.slide);
 
   // The operator's error: a fresh direction and magnitude error every hold_s.
   std::mt19937_64 rng(seed_override != 0 ? seed_override : s.error.seed);

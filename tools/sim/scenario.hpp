@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "hal/common/run_script.hpp"
 #include "tools/sim/run_trace.hpp"
 
 namespace tools::sim {
@@ -45,6 +46,8 @@ struct Scenario {
   std::string description;
   double period_s = 0.01;
   double k_m = 0;  // 0: the table image's suggestion, else the controller default
+  hal::RunSlideRule slide = hal::RunSlideRule::kDefault;  // "slide": "paper" or "tangent"
+  double min_target_fraction = 0;  // "min_target_removed": what the strategy must dig, 0..1
   double initial_joints_deg[4] = {0, 20, -100, -60};  // swing, boom, stick, bucket
   PlantSettings plant;
   OperatorError error;
@@ -53,6 +56,9 @@ struct Scenario {
 
 // Throws ToolError with file and key for bad input.
 Scenario LoadScenario(const std::string& path);
+
+// "paper" or "tangent"; anything else is a ToolError at `where`, `key`.
+hal::RunSlideRule ParseSlideRule(const std::string& name, const std::string& where, const std::string& key);
 
 struct CompiledScript {
   std::vector<std::uint8_t> bytes;

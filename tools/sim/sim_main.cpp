@@ -23,18 +23,21 @@ constexpr const char* kUsage = R"(stickslip-sim: run the Stickslip controller ag
 usage:
   stickslip-sim run --tables T.img --scenario S.json (--machine M.json | --machine-id HEX)
                     [--site SITE.json] [--out DIR] [--seed N] [--k METRES] [--tlm FILE] [--quiet]
-                    [--check | --check-safety]
+                    [--slide paper|tangent] [--check | --check-safety]
       Runs the firmware's main loop for the scenario. Writes DIR/log.csv (one row per cycle),
       DIR/summary.json and, with --site, the soil model, metrics and SVG pictures.
       --tlm writes the per-cycle telemetry as "TLM <hex>" lines, as the firmware prints them.
       --check exits 1 unless nothing was dug beyond the stencil, the sticky links stayed clear of k, the
       teeth never entered the stencil and the shape is within tolerance; --check-safety drops the shape.
+      --slide overrides the scenario's slide rule: "paper" is method §3.2's Λ alone, "tangent" (the
+      controller's default) adds the tangent slide for sloped stencils (docs/slides.md).
   stickslip-sim compile --scenario S.json (--machine M.json | --machine-id HEX) -o RUN.bin [--seed N] [--k METRES]
+                       [--slide paper|tangent]
       Compiles the scenario (phases and seeded operator error) into the binary run script that the
       boards embed.
   stickslip-sim sweep --tables T.img --scenario S.json --machine M.json --site SITE.json --seeds N
                       [--first-seed S] [--direction-deg D] [--magnitude M] [--out DIR]
-                      [--check | --check-safety]
+                      [--slide paper|tangent] [--check | --check-safety]
       Runs the scenario N times with random operator error (default ±30° direction, ±50% magnitude)
       and reports the spread. --check exits 1 if any run dug beyond the stencil or a sticky link
       came closer than k.
@@ -69,12 +72,19 @@ std::int32_t KUm(const tools::CliArgs& args) {
   return static_cast<std::int32_t>(std::llround(args.Number("--k", 0, 0, 2) * 1e6));
 }
 
+// --slide overrides the scenario's "slide".
+tools::sim::Scenario LoadScenarioWithOptions(const tools::CliArgs& args) {
+  tools::sim::Scenario scenario = tools::sim::LoadScenario(args.Value("--scenario"));
+  if (args.Has("--slide")) scenario.slide = tools::sim::ParseSlideRule(args.Value("--slide"), "command line", "--slide");
+  return scenario;
+}
+
 std::uint64_t Seed(const tools::CliArgs& args) {
   return static_cast<std::uint64_t>(args.Number("--seed", 0, 0, 9.0e15));
 }
 
 int Compile(const tools::CliArgs& args) {
-  const tools::sim::Scenario scenario = tools::sim::LoadScenario(args.Value("--scenario"));
+  const tools::sim::Scenario scenario = LoadScenarioWithOptions(args);
   const auto script = tools::sim::CompileRunScript(scenario, MachineId(args), KUm(args), Seed(args));
   tools::WriteFileAtomically(args.Value("-o"), script.bytes.data(), script.bytes.size());
   std::cout << "run script: " << script.cycle_count << " cycles, " << script.bytes.size() << " bytes -> "
@@ -94,7 +104,7 @@ tools::sim::RunInputs Inputs(const tools::CliArgs& args, const tools::sim::Scena
 }
 
 int Run(const tools::CliArgs& args) {
-  const tools::sim::Scenario scenario = tools::sim::LoadScenario(args.Value("--scenario"));
+  const tools::sim::Scenario scenario = LoadScenarioWithOptions(args);
   tools::sim::RunInputs in = Inputs(args, scenario, Seed(args));
   in.collect_tlm = args.Has("--tlm");
   const tools::sim::RunResult result = tools::sim::RunSimulation(in);
@@ -108,6 +118,7 @@ int Run(const tools::CliArgs& args) {
   options.out_dir = out_dir;
   options.site_path = args.ValueOr("--site", "");
   options.quiet = args.Flag("--quiet");
+  options.min_target_fraction = scenario.min_target_fraction;
   const tools::sim::RunReport report = tools::sim::ReportRun(result, options);
   if (!options.quiet) std::cout << report.text;
   if (!result.tables_valid) {
@@ -127,7 +138,7 @@ int Run(const tools::CliArgs& args) {
 }
 
 int Sweep(const tools::CliArgs& args) {
-  tools::sim::Scenario scenario = tools::sim::LoadScenario(args.Value("--scenario"));
+  tools::sim::Scenario scenario = LoadScenarioWithOptions(args);
   scenario.error.direction_deg = args.Number("--direction-deg", 30, 0, 90);
   scenario.error.magnitude = args.Number("--magnitude", 0.5, 0, 1);
   const int seeds = static_cast<int>(args.Number("--seeds", 20, 1, 100000));
@@ -144,6 +155,7 @@ int Sweep(const tools::CliArgs& args) {
     options.site_path = args.Value("--site");
     options.quiet = true;
     options.pictures = false;
+    options.min_target_fraction = scenario.min_target_fraction;
     sweep.Add(seed, tools::sim::ReportRun(result, options));
     std::cerr << "\rseed " << (i + 1) << "/" << seeds << std::flush;
   }
@@ -176,15 +188,15 @@ int main(int argc, char** argv) {
       }
     }
     if (cmd == "run") {
-      return Run(tools::CliArgs(argc, argv, 2, {"--tables", "--scenario", "--machine", "--machine-id", "--site", "--out", "--seed", "--k", "--tlm"}, {"--quiet", "--check", "--check-safety"}));
+      return Run(tools::CliArgs(argc, argv, 2, {"--tables", "--scenario", "--machine", "--machine-id", "--site", "--out", "--seed", "--k", "--tlm", "--slide"}, {"--quiet", "--check", "--check-safety"}));
     }
     if (cmd == "compile") {
-      return Compile(tools::CliArgs(argc, argv, 2, {"--scenario", "--machine", "--machine-id", "-o", "--seed", "--k"}, {}));
+      return Compile(tools::CliArgs(argc, argv, 2, {"--scenario", "--machine", "--machine-id", "-o", "--seed", "--k", "--slide"}, {}));
     }
     if (cmd == "sweep") {
       return Sweep(tools::CliArgs(argc, argv, 2,
                                   {"--tables", "--scenario", "--machine", "--machine-id", "--site", "--seeds", "--first-seed",
-                                   "--direction-deg", "--magnitude", "--out", "--k"},
+                                   "--direction-deg", "--magnitude", "--out", "--k", "--slide"},
                                   {"--check", "--check-safety"}));
     }
     throw tools::ToolError("command line", cmd, "unknown command; expected run, compile or sweep (see --help)");

@@ -1,0 +1,1 @@
+stickslip_add_gtest(hal_common_test SOURCES run_script_test.cpp LIBS stickslip_hal_common)
