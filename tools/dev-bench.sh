@@ -89,9 +89,11 @@ cpu="$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ *//')"
       printf "| %s | %s | %d | %d × %d | %.1f | %d | %.1f |\n", c, o, ir, s, k, ir / (s * k), v, ir / v }'
   done
   echo
-  echo "A check is one pass over every sphere of the model (the monitor at X_m, the filter's X_m and candidate,"
-  echo "and the re-check after Λ); the cycle's figure also carries its forward and inverse kinematics, the Λ"
-  echo "step over the bucket's spheres in contact ($(fact worst contact_spheres) of $(fact worst bucket_spheres) in the worst case) and the telemetry record."
+  echo "A check is one pass over every sphere of the model, as the cycle's telemetry counts them (clearance_passes):"
+  echo "the monitor at X_m, the filter's X_m (when not reused) and candidate, and one re-check per slide candidate"
+  echo "tried (Λ, the tangent slide, the step out; docs/slides.md). The cycle's figure also carries its forward and"
+  echo "inverse kinematics, Λ and the surface normals over the bucket's spheres in contact ($(fact worst contact_spheres) of $(fact worst bucket_spheres) in the worst case)"
+  echo "and the telemetry record."
   echo
   worst_per="$(awk -v ir="${ir[worst]}" -v s="$(fact worst spheres)" -v k="$(fact worst checks)" 'BEGIN {printf "%.1f", ir / (s * k)}')"
   clear_per="$(awk -v ir="${ir[clearance]}" -v s="$(fact clearance spheres)" 'BEGIN {printf "%.1f", ir / s}')"

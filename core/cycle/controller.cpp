@@ -255,8 +255,10 @@ void Step(const TablesView& tables, const ControllerConfig& config, ControllerSt
   }
 
   ClearanceReport measured{};
+  std::uint32_t monitor_passes = 0;
   if (state.latched_fault != FaultCode::kTablesInvalid) {
     const ExcavatorPoses now = ForwardKinematics(p, in.measured);
+    monitor_passes = 1;
     // Culled: exact below the fault threshold and k (telemetry), lower bounds above.
     EvaluateClearanceCulled(tables.map, model, state.clusters, now.link, fx::Max(config.k_um, config.clearance_fault_um),
                             measured, monitor);
@@ -287,6 +289,7 @@ void Step(const TablesView& tables, const ControllerConfig& config, ControllerSt
     t.setpoint = out.setpoint;
     FillClearances(t, measured);
     t.voxel_reads = monitor.voxel_reads;
+    t.clearance_passes = static_cast<std::uint8_t>(monitor_passes);
     out.status = state.status;
     return;
   }
@@ -327,6 +330,7 @@ void Step(const TablesView& tables, const ControllerConfig& config, ControllerSt
       f.current = state.last_setpoint_clearance;
     } else {
       EvaluateClearanceCulled(tables.map, model, state.clusters, fk.link, config.k_um, f.current, work);
+      f.clearance_passes = 1;
     }
     f.accepted = f.current;
     f.outcome = FilterOutcome::kFree;
@@ -360,6 +364,7 @@ void Step(const TablesView& tables, const ControllerConfig& config, ControllerSt
   FillClearances(t, f.accepted);
   t.voxel_reads = f.voxel_reads + monitor.voxel_reads;
   t.contact_spheres = f.contact_spheres;
+  t.clearance_passes = static_cast<std::uint8_t>(f.clearance_passes + monitor_passes);  // <= 6
 }
 
 }  // namespace core

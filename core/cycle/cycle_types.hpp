@@ -80,6 +80,7 @@ struct TelemetryRecord {
   FaultCode fault;
   std::uint32_t voxel_reads;
   std::uint32_t contact_spheres;
+  std::uint8_t clearance_passes;  // whole-manipulator clearance passes this cycle, the monitor's included
 };
 
 }  // namespace core

@@ -46,6 +46,7 @@ void EncodeTelemetry(const TelemetryRecord& r, std::uint8_t (&out)[kTelemetryByt
   w.U8(static_cast<std::uint8_t>(r.fault));
   w.U32(r.voxel_reads);
   w.U32(r.contact_spheres);
+  w.U8(r.clearance_passes);
 }
 
 void TelemetryToHex(const std::uint8_t (&bytes)[kTelemetryBytes], char (&out)[2 * kTelemetryBytes + 1]) {

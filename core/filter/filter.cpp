@@ -116,8 +116,10 @@ FilterResult Filter(const VoxelMapView& map, const ManipulatorModel& model, cons
   FilterResult r{};
   r.lambda = LambdaMask{};
 
+  std::uint32_t passes = 0;
   auto finish = [&](FilterResult res) {
     res.voxel_reads = work.voxel_reads;
+    res.clearance_passes = passes;
     return res;
   };
 
@@ -133,13 +135,16 @@ FilterResult Filter(const VoxelMapView& map, const ManipulatorModel& model, cons
   } else if (settings.clusters != nullptr) {
     // Culled with T = k too: the decisions below only compare values < k.
     EvaluateClearanceCulled(map, model, *settings.clusters, current, settings.k_um, r.current, work);
+    ++passes;
   } else {
     EvaluateClearance(map, model, current, r.current, work);
+    ++passes;
   }
   if (!poses_for(command_um, true, ws.candidate)) return finish(Zero(r, FilterOutcome::kUnreachable));
 
   ClearanceReport candidate{};
   EvaluateWithContacts(map, model, ws.candidate, settings, candidate, ws, r.contact_spheres, work);
+  ++passes;
   if (Acceptable(candidate, r.current, settings.k_um)) {
     r.command_um = command_um;
     r.rotation_passed = true;
@@ -213,6 +218,7 @@ FilterResult Filter(const VoxelMapView& map, const ManipulatorModel& model, cons
     const Candidate& next = candidates[c];
     if (IsZero(next.command_um) || (c > 0 && next.command_um == candidates[0].command_um)) continue;
     failure = Recheck(map, model, next.command_um, r.current, settings, poses_for, ws, r.accepted, work);
+    ++passes;
     if (failure == FilterOutcome::kSlid) return finish(Slid(r, next.command_um, next.outcome));
   }
   return finish(Zero(r, failure));

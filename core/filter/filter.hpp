@@ -88,6 +88,7 @@ struct FilterResult {
   ClearanceReport accepted;   // at X_m + ΔX (equals current when ΔX = 0)
   std::uint32_t contact_spheres;  // commanded-link spheres below k at X_m + ΔX_I
   std::uint32_t voxel_reads;
+  std::uint32_t clearance_passes;  // whole-manipulator passes run: X_m (unless known), the candidate, re-checks
 };
 
 // Documented worst case of voxel reads in one call: the current

@@ -212,6 +212,38 @@ TEST(Controller, JointLimitIsReportedInStatus) {
   EXPECT_LE(h.joints.q[core::kBucket].raw, h.tables.view.kinematics.joint_max[core::kBucket].raw);
 }
 
+TEST(Controller, TelemetryCountsTheClearancePassesOfEachCycle) {
+  Harness h(FreeTables());
+  // First cycle at rest: the monitor and the filter's X_m (no setpoint yet).
+  EXPECT_EQ(h.Cycle(Cmd(0, 0, 0, 0)).telemetry.clearance_passes, 2);
+  // At rest on the last setpoint: its clearance is reused, only the monitor runs.
+  EXPECT_EQ(h.Cycle(Cmd(0, 0, 0, 0)).telemetry.clearance_passes, 1);
+  // Free motion while tracking: the monitor and the candidate.
+  const auto moving = h.Cycle(Cmd(500, 0, 0, 0));
+  ASSERT_EQ(moving.telemetry.outcome, core::FilterOutcome::kFree);
+  EXPECT_EQ(moving.telemetry.clearance_passes, 2);
+  // The safe state runs the monitor alone.
+  EXPECT_EQ(h.Cycle(Cmd(500, 0, 0, 0), /*joints_valid=*/false).telemetry.clearance_passes, 1);
+}
+
+TEST(Controller, ContactCyclesCountTheirReChecks) {
+  Harness h(CornerTables());
+  int slides = 0;
+  for (int i = 0; i < 3000; ++i) {
+    const auto out = h.Cycle(Cmd(700, 0, -700, 0));
+    const auto& t = out.telemetry;
+    ASSERT_LE(t.clearance_passes, 6);  // monitor, X_m, candidate, at most three re-checks
+    if (core::IsSlide(t.outcome)) {
+      ++slides;
+      ASSERT_GE(t.clearance_passes, 3);  // monitor, candidate and the slide's re-check at least
+    }
+    if (t.outcome == core::FilterOutcome::kFree) {
+      ASSERT_LE(t.clearance_passes, 3);
+    }
+  }
+  EXPECT_GT(slides, 10);
+}
+
 TEST(Controller, VoxelReadsStayWithinTheDocumentedBound) {
   Harness h(CornerTables());
   const std::uint32_t bound = core::MaxVoxelReadsPerCycle(h.state.model);

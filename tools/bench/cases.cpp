@@ -113,15 +113,6 @@ double MaxBucketClearanceM(const Scene& scene, const core::JointAngles& q) {
 
 }  // namespace
 
-std::uint32_t ChecksFor(core::FilterOutcome outcome) {
-  switch (outcome) {
-    case core::FilterOutcome::kSlid:
-    case core::FilterOutcome::kRecheckFailed: return 4;  // 5 if the tangent slide was tried as well
-    case core::FilterOutcome::kSlidTangent: return 5;    // Λ's re-check failed, the tangent's passed
-    default: return 3;
-  }
-}
-
 core::CycleOutput RunFresh(const Scene& scene, const CycleCase& c) {
   core::ControllerState state = FreshState(scene, c.config);
   core::CycleOutput o{};
@@ -200,7 +191,7 @@ Cases FindCases(const Scene& scene) {
                   "driven out, left and down until Λ and the re-check run",
                   k_worst, bucket_spheres);
     cases.worst.note = note;
-    for (CycleCase* c : {&cases.nominal, &cases.sticky, &cases.worst}) c->checks = ChecksFor(c->output.telemetry.outcome);
+    for (CycleCase* c : {&cases.nominal, &cases.sticky, &cases.worst}) c->checks = c->output.telemetry.clearance_passes;
     return cases;
   }
   throw ToolError(scene.name, "cases", "could not construct the sticky and worst-case cycles from " +

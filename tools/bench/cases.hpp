@@ -39,9 +39,6 @@ Cases FindCases(const Scene& scene);
 // One Step from a freshly initialised controller state.
 core::CycleOutput RunFresh(const Scene& scene, const CycleCase& c);
 
-// Whole-model clearance evaluations a step performs for an outcome: the
-// monitor at X_m, the filter's X_m and candidate, and the re-check after Λ.
-std::uint32_t ChecksFor(core::FilterOutcome outcome);
 
 std::string DescribeJoints(const core::JointAngles& q);
 

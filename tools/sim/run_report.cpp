@@ -59,6 +59,7 @@ RunReport ReportRun(const RunResult& result, const ReportOptions& options) {
     if (t.fault != core::FaultCode::kNone) continue;
     for (std::size_t l = 0; l < link_min.size(); ++l) link_min[l] = std::min(link_min[l], t.link_clearance_um[l] * 1e-6);
     r.max_voxel_reads = std::max(r.max_voxel_reads, t.voxel_reads);
+    r.max_clearance_passes = std::max<std::uint32_t>(r.max_clearance_passes, t.clearance_passes);
     reads += t.voxel_reads;
     if (core::IsSlide(t.outcome) || t.contact_spheres > 0) ++contact_cycles;
   }
@@ -118,7 +119,8 @@ RunReport ReportRun(const RunResult& result, const ReportOptions& options) {
   o << "  slippery contact: " << Fixed(r.slippery_contact_s, 2) << " s\n  filter outcomes:";
   for (const auto& [name, n] : r.outcome_cycles) o << " " << name << "=" << n;
   o << "\n  filter work per cycle: mean " << Fixed(r.mean_voxel_reads, 0) << ", max " << r.max_voxel_reads
-    << " voxel reads (documented bound " << r.voxel_read_bound << ")\n";
+    << " voxel reads (documented bound " << r.voxel_read_bound << "), at most " << r.max_clearance_passes
+    << " clearance passes\n";
   for (const auto& f : r.files) o << "  wrote " << f << "\n";
   r.text = o.str();
 
@@ -133,7 +135,8 @@ RunReport ReportRun(const RunResult& result, const ReportOptions& options) {
   j["sticky_min_clearance_m"] = std::isfinite(r.sticky_min_clearance_m) ? r.sticky_min_clearance_m : -1.0;
   j["slippery_contact_s"] = r.slippery_contact_s;
   j["outcome_cycles"] = r.outcome_cycles;
-  j["voxel_reads"] = {{"max", r.max_voxel_reads}, {"mean", r.mean_voxel_reads}, {"bound", r.voxel_read_bound}};
+  j["voxel_reads"] = {{"max", r.max_voxel_reads}, {"mean", r.mean_voxel_reads}, {"bound", r.voxel_read_bound},
+                      {"max_clearance_passes", r.max_clearance_passes}};
   if (r.have_dig) {
     j["dig"] = {{"beyond_stencil_m3", r.dug_beyond_m3},
                 {"beyond_tolerance_m3", r.dug_beyond_tolerance_m3},

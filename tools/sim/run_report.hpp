@@ -34,6 +34,7 @@ struct RunReport {
   double slippery_contact_s = 0;
   std::map<std::string, std::size_t> outcome_cycles;
   std::uint32_t max_voxel_reads = 0;
+  std::uint32_t max_clearance_passes = 0;  // whole-manipulator passes in one cycle
   double mean_voxel_reads = 0;
   std::uint32_t voxel_read_bound = 0;
   bool have_dig = false;

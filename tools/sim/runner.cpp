@@ -128,7 +128,7 @@ void WriteCycleCsv(const RunTrace& trace, const std::string& path) {
   o << ",cmd_reach,cmd_swing,cmd_lift,cmd_curl";
   o << ",commanded_x_mm,commanded_y_mm,commanded_z_mm,filtered_x_mm,filtered_y_mm,filtered_z_mm";
   for (const auto& name : trace.link_names) o << ",clearance_" << name << "_mm";
-  o << ",clearance_min_mm,mode,lambda_x,lambda_y,lambda_z,status,fault,voxel_reads,contact_spheres";
+  o << ",clearance_min_mm,mode,lambda_x,lambda_y,lambda_z,status,fault,voxel_reads,contact_spheres,clearance_passes";
   o << ",teeth_x_m,teeth_y_m,teeth_z_m\n";
   for (const TraceSample& s : trace.samples) {
     const core::TelemetryRecord& t = s.telemetry;
@@ -145,7 +145,8 @@ void WriteCycleCsv(const RunTrace& trace, const std::string& path) {
     for (std::size_t l = 0; l < trace.link_names.size(); ++l) o << ',' << t.link_clearance_um[l] * 1e-3;
     o << ',' << t.manipulator_clearance_um * 1e-3 << ',' << core::FilterOutcomeName(t.outcome) << ','
       << t.lambda.x << ',' << t.lambda.y << ',' << t.lambda.z << ',' << core::CycleStatusName(t.status) << ','
-      << core::FaultCodeName(t.fault) << ',' << t.voxel_reads << ',' << t.contact_spheres;
+      << core::FaultCodeName(t.fault) << ',' << t.voxel_reads << ',' << t.contact_spheres
+      << ',' << unsigned{t.clearance_passes};
     o.precision(4);
     o << ',' << s.teeth_m.x << ',' << s.teeth_m.y << ',' << s.teeth_m.z << '\n';
   }

@@ -9,7 +9,7 @@
 //   53 commanded 3 x i32 | 65 filtered 3 x i32 | 77 link clearances 8 x i32 |
 //   109 manipulator clearance i32 | 113 outcome u8 | 114 lambda bits u8
 //   (x 1, y 2, z 4) | 115 status u8 | 116 fault u8 | 117 voxel_reads u32 |
-//   121 contact_spheres u32 | 125 end.
+//   121 contact_spheres u32 | 125 clearance_passes u8 | 126 end.
 #include "core/cycle/telemetry_codec.hpp"
 
 #include <gtest/gtest.h>
@@ -21,7 +21,7 @@ namespace {
 
 constexpr std::uint8_t kCanary = 0xA5;
 
-static_assert(core::kTelemetryBytes == 125);
+static_assert(core::kTelemetryBytes == 126);
 
 core::TelemetryRecord Sample() {
   core::TelemetryRecord r{};
@@ -43,6 +43,7 @@ core::TelemetryRecord Sample() {
   r.fault = core::FaultCode::kWatchdog;
   r.voxel_reads = 0xDEADBEEFu;
   r.contact_spheres = 2048;
+  r.clearance_passes = 6;
   return r;
 }
 
@@ -105,6 +106,7 @@ TEST(TelemetryCodec, EveryFieldAtItsOffsetLittleEndian) {
   EXPECT_EQ(b[116], static_cast<std::uint8_t>(core::FaultCode::kWatchdog));
   EXPECT_EQ(U32(b + 117), 0xDEADBEEFu);
   EXPECT_EQ(U32(b + 121), 2048u);
+  EXPECT_EQ(b[125], 6);
 }
 
 TEST(TelemetryCodec, LambdaBitsAndAcknowledge) {
