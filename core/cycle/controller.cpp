@@ -229,6 +229,25 @@ Status InitController(const TablesView& tables, const ControllerConfig& config, 
   return Status::kOk;
 }
 
+namespace {
+
+// The monitor without a pass: no sphere at the measured joints is further
+// than SphereStepBoundUm from where it was at the last setpoint, whose
+// clearance the last cycle computed (a lower bound on the true distance
+// there), and the true distance is 1-Lipschitz. So
+//   true(measured) >= f_r(last setpoint) - SphereStepBoundUm(last setpoint, measured),
+// and when that is at least the fault threshold, the clearance-lost check
+// passes. While the machine tracks its setpoints (the usual case, contact
+// included) this saves the monitor's whole pass; otherwise it runs.
+bool MonitorProvenByLastSetpoint(const ControllerState& state, const ControllerConfig& config,
+                                 const JointAngles& measured) {
+  if (!state.have_setpoint) return false;
+  const std::int64_t moved_um = SphereStepBoundUm(state, state.last_setpoint, measured);
+  return std::int64_t{state.last_setpoint_clearance.manipulator_um} - moved_um >= config.clearance_fault_um;
+}
+
+}  // namespace
+
 void LatchFault(ControllerState& state, FaultCode code) {
   if (state.latched_fault == FaultCode::kNone) state.latched_fault = code;
   state.status = CycleStatus::kSafeState;
@@ -256,7 +275,10 @@ void Step(const TablesView& tables, const ControllerConfig& config, ControllerSt
 
   ClearanceReport measured{};
   std::uint32_t monitor_passes = 0;
-  if (state.latched_fault != FaultCode::kTablesInvalid) {
+  if (state.latched_fault == FaultCode::kNone && MonitorProvenByLastSetpoint(state, config, in.measured)) {
+    // Nothing to read: the measured configuration is proven clear of the
+    // fault threshold, and `measured` is not used on this path.
+  } else if (state.latched_fault != FaultCode::kTablesInvalid) {
     const ExcavatorPoses now = ForwardKinematics(p, in.measured);
     monitor_passes = 1;
     // Culled: exact below the fault threshold and k (telemetry), lower bounds above.

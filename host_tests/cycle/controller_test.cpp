@@ -216,12 +216,13 @@ TEST(Controller, TelemetryCountsTheClearancePassesOfEachCycle) {
   Harness h(FreeTables());
   // First cycle at rest: the monitor and the filter's X_m (no setpoint yet).
   EXPECT_EQ(h.Cycle(Cmd(0, 0, 0, 0)).telemetry.clearance_passes, 2);
-  // At rest on the last setpoint: its clearance is reused, only the monitor runs.
-  EXPECT_EQ(h.Cycle(Cmd(0, 0, 0, 0)).telemetry.clearance_passes, 1);
-  // Free motion while tracking: the monitor and the candidate.
+  // At rest on the last setpoint: its clearance is reused, and it proves the
+  // measured configuration clear (the monitor needs no pass).
+  EXPECT_EQ(h.Cycle(Cmd(0, 0, 0, 0)).telemetry.clearance_passes, 0);
+  // Free motion while tracking: the candidate alone.
   const auto moving = h.Cycle(Cmd(500, 0, 0, 0));
   ASSERT_EQ(moving.telemetry.outcome, core::FilterOutcome::kFree);
-  EXPECT_EQ(moving.telemetry.clearance_passes, 2);
+  EXPECT_EQ(moving.telemetry.clearance_passes, 1);
   // The safe state runs the monitor alone.
   EXPECT_EQ(h.Cycle(Cmd(500, 0, 0, 0), /*joints_valid=*/false).telemetry.clearance_passes, 1);
 }
@@ -235,13 +236,36 @@ TEST(Controller, ContactCyclesCountTheirReChecks) {
     ASSERT_LE(t.clearance_passes, 6);  // monitor, X_m, candidate, at most three re-checks
     if (core::IsSlide(t.outcome)) {
       ++slides;
-      ASSERT_GE(t.clearance_passes, 3);  // monitor, candidate and the slide's re-check at least
+      ASSERT_GE(t.clearance_passes, 2);  // the candidate and the slide's re-check at least
     }
     if (t.outcome == core::FilterOutcome::kFree) {
       ASSERT_LE(t.clearance_passes, 3);
     }
   }
   EXPECT_GT(slides, 10);
+}
+
+TEST(Controller, MonitorLatchesClearanceLostWhenTheMeasuredMachineIsInCollision) {
+  Harness h(CornerTables());
+  h.config.clearance_fault_um = 0;
+  for (int i = 0; i < 20; ++i) h.Cycle(Cmd(0, 0, 0, 0));
+  // Near the setpoint, in the clear: proven without a pass, no fault.
+  auto out = h.Cycle(Cmd(0, 0, 0, 0));
+  EXPECT_EQ(out.telemetry.fault, core::FaultCode::kNone);
+  EXPECT_EQ(out.telemetry.clearance_passes, 0);
+  // The sensors report the boom far down, the bucket deep in the floor (a
+  // plant that did not follow, or a machine pushed): the bound from the last
+  // setpoint proves nothing, the monitor evaluates and latches.
+  core::JointAngles sunk = h.joints;
+  sunk.q[core::kBoom] = h.tables.view.kinematics.joint_min[core::kBoom];
+  sunk.q[core::kStick] = h.tables.view.kinematics.joint_max[core::kStick];
+  core::CycleInput in{sunk, true, Cmd(0, 0, 0, 0), true, h.time_us};
+  core::CycleOutput o{};
+  core::Step(h.tables.view, h.config, h.state, in, o);
+  EXPECT_EQ(o.telemetry.fault, core::FaultCode::kClearanceLost);
+  EXPECT_FALSE(o.motion_enabled);
+  EXPECT_EQ(o.telemetry.clearance_passes, 1);
+  EXPECT_LT(o.telemetry.manipulator_clearance_um, 0);
 }
 
 TEST(Controller, VoxelReadsStayWithinTheDocumentedBound) {
