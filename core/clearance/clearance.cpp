@@ -1,5 +1,7 @@
 #include "core/clearance/clearance.hpp"
 
+#include <bit>
+
 #include "core/fixed/fixed_math.hpp"
 
 namespace core {
@@ -7,19 +9,21 @@ namespace {
 
 // The per-sphere work of EvaluateClearance is the inner loop of every check
 // of the cycle, so it has a fast path that gives bit-identical results to
-// SphereClearanceUm(map, Apply(pose, c), r) with fewer operations (issue 6,
-// docs/performance.md):
+// SphereClearanceUm(map, Apply(pose, c), r) with fewer operations (issues 5,
+// 6, docs/performance.md). It is written for a 32-bit core: three 32x32->64
+// multiply-accumulates per axis, one 32x32->64 multiply per index, 32-bit
+// compares, no 64x64 product and no libgcc helper.
 //
 //   s_a = row_a(R) . c                              (int64, exact)
 //   q_a = round_half_away(s_a / 2^30)               = (s_a + 2^29 + (s_a >> 63)) >> 30
-//   d_a = q_a + (t_a - o_a)                         (int64, no saturation)
+//   d_a = q_a + (t_a - o_a)                         (no saturation)
 //   inside <=> 0 <= d_a < n_a * rho on every axis;  voxel i_a = d_a / rho
 //
 // Apply() instead saturates q_a to int32 (Rotate) and then q_a + t_a to
 // int32 (Add), and Locate() subtracts the origin o_a. Both agree when, per
 // axis, with L = o_a and U = o_a + n_a * rho (|L|, |U| < 2^31 by the view's
 // ±2000 m bound):
-//   (1) every |R_ij| <= 1.25 * 2^30 (then |s_a| < 3.75 * 2^61: no overflow
+//   (1) every |R_ij| <= 1.25 * 2^30 (then |s_a| <= 3.75 * 2^61: no overflow
 //       here nor in Rotate; composed rotations may exceed 2^30 by a few LSB),
 //       and
 //   (2) L - t_a >= INT32_MIN + 1 and U - 1 - t_a <= INT32_MAX - 1.
@@ -30,9 +34,22 @@ namespace {
 // p_a = Sat(INT32_MAX + t_a) >= U by (2), while q_a + t_a > INT32_MAX + t_a
 // >= U too: both outside. Symmetrically for q_a < INT32_MIN with L.
 // Links whose pose breaks (1) or (2) take the plain path.
+//
+// How d_a is formed on a 32-bit core. With K_a = (t_a - o_a) * 2^30 + 2^29
+// per link pose (|t_a - o_a| < 2^31 by (2), so |K_a| < 2^61 + 2^29),
+//   V_a = K_a + s_a - [s_a < 0],   d_a = floor(V_a / 2^30)   (= q_a + t_a - o_a).
+// |V_a| < 2^61 + 2^29 + 3.75 * 2^61 + 1 < 1.5 * 2^63 can exceed int64, so
+// K_a + s_a is summed modulo 2^64 (three 32x32->64 multiply-accumulates into
+// K_a, SMLAL). A V_a outside [0, 2^62) could only wrap into [0, 2^62) from
+// |V_a| >= 2^64 - 2^62 = 1.5 * 2^63, so
+//   0 <= d_a < 2^32  <=>  0 <= V_a < 2^62  <=>  (V_a mod 2^64) < 2^62,
+// a test of the high word alone; then d_a is the low 32 bits of V_a >> 30.
+// The sign term only matters in a tie (s_a = 2^29 mod 2^30: the low 30 bits
+// of K_a + s_a are all zero), and only then is s_a worked out, so the common
+// case pays one test for the rounding.
 struct FastLink {
-  std::int64_t r[3][3];
-  std::int64_t offset[3];  // t_a - o_a
+  std::int32_t r[3][3];
+  std::uint64_t k[3];  // K_a modulo 2^64
   bool usable;
 };
 
@@ -52,88 +69,155 @@ FastLink PrepareLink(const VoxelMapView& map, const PoseUm& pose) {
     const std::int64_t hi = lo + std::int64_t{n[a]} * g.voxel_um;  // U, exclusive
     f.usable = f.usable && lo - translation[a] >= std::int64_t{fx::kInt32Min} + 1 &&
                hi - 1 - translation[a] <= std::int64_t{fx::kInt32Max} - 1;
-    f.offset[a] = std::int64_t{translation[a]} - lo;
+    // |offset| < 2^32 always (two int32): no overflow here, usable or not.
+    const std::int64_t offset = std::int64_t{translation[a]} - lo;
+    f.k[a] = static_cast<std::uint64_t>(offset * (std::int64_t{1} << kQ30Bits) + (std::int64_t{1} << (kQ30Bits - 1)));
   }
   return f;
 }
 
-inline std::int64_t RoundQ30(std::int64_t s) { return (s + (std::int64_t{1} << 29) + (s >> 63)) >> kQ30Bits; }
+// V_a of one axis (above), modulo 2^64. Each product is exact (|R_ij| <=
+// 1.25 * 2^30, so |s_a| <= 3.75 * 2^61 < 2^63 too).
+inline std::uint64_t AxisSum(const std::int32_t (&row)[3], std::uint64_t k, std::int32_t cx, std::int32_t cy,
+                             std::int32_t cz) {
+  const std::uint64_t p0 = static_cast<std::uint64_t>(std::int64_t{row[0]} * cx);
+  const std::uint64_t p1 = static_cast<std::uint64_t>(std::int64_t{row[1]} * cy);
+  const std::uint64_t p2 = static_cast<std::uint64_t>(std::int64_t{row[2]} * cz);
+  const std::uint64_t v = k + p0 + p1 + p2;
+  if ((static_cast<std::uint32_t>(v) << 2) != 0) [[likely]] return v;
+  // A tie: half away from zero.
+  const std::int64_t s = std::int64_t{row[0]} * cx + std::int64_t{row[1]} * cy + std::int64_t{row[2]} * cz;
+  return s < 0 ? v - 1 : v;
+}
 
-// floor(d / rho) as (d * m) >> shift, with 2^shift >= extent * rho and
-// m = ceil(2^shift / rho), extent = max(nx, ny, nz) * rho: d * m / 2^shift
-// exceeds d / rho by less than d / 2^shift, so the floor is exact for
-// d < extent, and it is never below floor(d / rho), so an index computed
-// for any d >= extent is >= the dimension and reads as outside. Usable when
-// (2^32 - 1) * m fits 64 bits: a multiply instead of three divisions.
+// 0 <= V_a < 2^62 on every axis (the high words' top two bits).
+inline bool OffsetsFit32(std::uint64_t vx, std::uint64_t vy, std::uint64_t vz) {
+  return (static_cast<std::uint32_t>((vx | vy | vz) >> 32) >> 30) == 0;
+}
+
+// d_a = V_a >> 30 for 0 <= V_a < 2^62.
+inline std::uint32_t Offset32(std::uint64_t v) { return static_cast<std::uint32_t>(v >> kQ30Bits); }
+
+// floor(d / rho) as (d * m) >> (32 + shift_hi), with 2^(32 + shift_hi) >=
+// extent * rho and m = ceil(2^(32 + shift_hi) / rho), extent = max(nx, ny,
+// nz) * rho: d * m / 2^shift exceeds d / rho by less than d / 2^shift, so the
+// floor is exact for d < extent, and it is never below floor(d / rho), so an
+// index computed for any d >= extent is >= the dimension and reads as
+// outside. Usable when m < 2^32 (maps up to about 2147 m across; larger ones
+// take the plain path): then d < 2^32 makes d * m one 32x32->64 multiply, and
+// the index is its high word shifted right by shift_hi.
+// `culls` keeps the culled path's rule of before (m <= 2^32, with the least
+// shift; the same m whenever that shift is >= 32, and below 2^32 otherwise),
+// so that culling happens on exactly the same maps: m == 2^32 (rho a power
+// of two on a map over 2147 m) culls, with members by the plain path.
 struct Reciprocal {
-  std::uint64_t m;
-  unsigned shift;
-  bool usable;
+  std::uint32_t m;
+  std::uint32_t shift_hi;
+  std::uint32_t shift;  // 32 + shift_hi
+  bool usable;          // m < 2^32
+  bool culls;           // m <= 2^32
 };
 
+// floor(d / rho) for d < extent (>= the dimension for larger d). A 64-bit
+// host shifts the product once; a 32-bit core takes the high word (UMULL)
+// and shifts that: the same value.
+inline std::uint32_t VoxelIndex32(const Reciprocal& inv, std::uint32_t d) {
+  if constexpr (sizeof(void*) >= 8) {
+    return static_cast<std::uint32_t>((std::uint64_t{d} * inv.m) >> inv.shift);
+  } else {
+    return static_cast<std::uint32_t>((std::uint64_t{d} * inv.m) >> 32) >> inv.shift_hi;
+  }
+}
+
+// Once per link pose, so without a loop over the shift or a 64-bit division:
+// shift = max(32, ceil(log2(n * rho^2))), and m - 1 = floor((2^shift - 1) /
+// rho) by long division in 8-bit digits (remainders below rho < 2^24).
 Reciprocal MakeReciprocal(const VoxelGridGeometry& g) {
   std::uint32_t n = g.nx;
   if (g.ny > n) n = g.ny;
   if (g.nz > n) n = g.nz;
-  const std::uint64_t rho = static_cast<std::uint32_t>(g.voxel_um);
-  const std::uint64_t product = std::uint64_t{n} * rho * rho;  // <= 4e9 * 1e7 < 2^56 by the view's bounds
-  unsigned shift = 0;
-  while (shift < 63 && (std::uint64_t{1} << shift) < product) ++shift;  // bounded: 63 steps
-  const std::uint64_t m = ((std::uint64_t{1} << shift) + rho - 1) / rho;
-  return {m, shift, m <= (std::uint64_t{1} << 32)};
+  const std::uint32_t rho = static_cast<std::uint32_t>(g.voxel_um);
+  if (rho == 0 || n == 0) return {0, 0, 32, false, false};  // a default view: no voxels, the plain path
+  const std::uint64_t product = std::uint64_t{n} * rho * rho;  // in [1, 2^56) by the view's bounds
+  const unsigned width = static_cast<unsigned>(std::bit_width(product - 1));  // 2^width >= product
+  const std::uint32_t shift_hi = width > 32 ? width - 32 : 0;                 // <= 24
+  const std::uint32_t shift = 32 + shift_hi;
+  if constexpr (sizeof(void*) >= 8) {  // a 64-bit host divides in one instruction
+    const std::uint64_t m = (((std::uint64_t{1} << shift) - 1) / rho) + 1;
+    constexpr std::uint64_t k2To32 = std::uint64_t{1} << 32;
+    return {static_cast<std::uint32_t>(m), shift_hi, shift, m < k2To32, m <= k2To32};
+  }
+  // 2^shift - 1 = high * 2^32 + (2^32 - 1); m < 2^32 needs high < rho.
+  const std::uint32_t high = (std::uint32_t{1} << shift_hi) - 1;
+  if (high >= rho) return {0, shift_hi, shift, false, false};  // m > 2^32
+  std::uint32_t rem = high;
+  std::uint32_t q = 0;
+  for (int digit = 0; digit < 4; ++digit) {  // four 8-bit digits of the low word, all ones
+    rem = (rem << 8) | 0xFFu;                 // rem < rho < 2^24 before the shift
+    q = (q << 8) | (rem / rho);
+    rem %= rho;
+  }
+  if (q == 0xFFFFFFFFu) return {0, shift_hi, shift, false, true};  // m == 2^32
+  return {q + 1, shift_hi, shift, true, true};
 }
 
-// What the per-sphere fast path needs, once per link pose. (LinkClearance
-// keeps its own copy of the loop: sharing FastSpheres cost it 7 instructions
-// per sphere on x86-64, register allocation.)
+// a - b saturated to int32, without a 64-bit subtraction.
+inline std::int32_t SubSat32(std::int32_t a, std::int32_t b) {
+  std::int32_t out;
+  if (__builtin_sub_overflow(a, b, &out)) out = b < 0 ? fx::kInt32Max : fx::kInt32Min;
+  return out;
+}
+
+// What the per-sphere fast path needs, once per link pose.
 struct FastContext {
   FastLink f;
   Reciprocal inv;
-  std::size_t nx, ny, nz;
+  std::uint32_t nx, ny, nz;
+  std::uint32_t stride_z;  // nx * ny
   const std::uint8_t* codes;
-  std::int64_t step;
-  std::int64_t hd;
+  std::int32_t step;
+  std::int32_t minus_hd;
 };
 
-// Offsets of a posed link-frame point from the map origin (d_a above).
-struct Offsets {
-  std::int64_t x, y, z;
-};
-
-inline Offsets PoseOffsets(const FastLink& f, const Vec3Um& c_um) {
-  const std::int64_t cx = c_um.x, cy = c_um.y, cz = c_um.z;
-  return {RoundQ30(f.r[0][0] * cx + f.r[0][1] * cy + f.r[0][2] * cz) + f.offset[0],
-          RoundQ30(f.r[1][0] * cx + f.r[1][1] * cy + f.r[1][2] * cz) + f.offset[1],
-          RoundQ30(f.r[2][0] * cx + f.r[2][1] * cy + f.r[2][2] * cz) + f.offset[2]};
+FastContext MakeContext(const VoxelMapView& map, const FastLink& f, const Reciprocal& inv) {
+  const VoxelGridGeometry& g = map.geometry();
+  return {f, inv, g.nx, g.ny, g.nz, std::uint32_t{g.nx} * g.ny, map.codes(), g.code_step_um, -map.half_diagonal_um()};
 }
 
 // Spheres [begin, end) of a table by the fast path: calls sink(s, c) and
 // folds the minimum into link_min; returns how many were outside the map
-// (not read). The per-sphere value is computed in 64 bits and saturated only
-// where it is used: saturation is monotone, so the minimum of saturated
-// values is the saturated minimum.
-// The minimum is kept in a local: stores through the reference could alias
-// the context and force reloads in the loop.
+// (not read). code * step - hd lies in (-2^24, 2^28) (step <= 1 m, rho <=
+// 10 m), so only the radius needs a saturating subtraction, and the value is
+// SphereClearanceUm's exactly. The minimum is kept in a local: stores through
+// the reference could alias the context and force reloads in the loop.
 template <typename Sink>
 inline std::uint32_t FastSpheres(const FastContext& x, const SphereUm* spheres, std::uint32_t begin,
-                                 std::uint32_t end, std::int64_t& link_min_out, Sink& sink) {
-  std::int64_t link_min = link_min_out;
+                                 std::uint32_t end, std::int32_t& link_min_out, Sink& sink) {
+  std::int32_t link_min = link_min_out;
+  Sink local_sink = sink;     // a local the loop can keep in registers
   std::uint32_t outside = 0;  // reads = spheres - outside: no counter on the common path
   for (std::uint32_t s = begin; s < end; ++s) {  // bounded by the table, checked at load
     const SphereUm& sphere = spheres[s];
-    const Offsets d = PoseOffsets(x.f, sphere.centre_um);
-    std::int64_t c = kOutsideMapClearanceUm;
-    // Negative or >= 2^32 offsets are outside (the map spans < 2^32 µm).
-    const std::size_t i = static_cast<std::size_t>((static_cast<std::uint64_t>(d.x) * x.inv.m) >> x.inv.shift);
-    const std::size_t j = static_cast<std::size_t>((static_cast<std::uint64_t>(d.y) * x.inv.m) >> x.inv.shift);
-    const std::size_t k = static_cast<std::size_t>((static_cast<std::uint64_t>(d.z) * x.inv.m) >> x.inv.shift);
-    if (((d.x | d.y | d.z) >> 32) == 0 && i < x.nx && j < x.ny && k < x.nz) {
-      // PointClearanceUm, then SphereClearanceUm's radius (saturated later).
-      c = std::int64_t{x.codes[(k * x.ny + j) * x.nx + i]} * x.step - x.hd - sphere.radius_um;
-    } else {
-      ++outside;
+    const std::int32_t cx = sphere.centre_um.x, cy = sphere.centre_um.y, cz = sphere.centre_um.z;
+    const std::uint64_t vx = AxisSum(x.f.r[0], x.f.k[0], cx, cy, cz);
+    const std::uint64_t vy = AxisSum(x.f.r[1], x.f.k[1], cx, cy, cz);
+    const std::uint64_t vz = AxisSum(x.f.r[2], x.f.k[2], cx, cy, cz);
+    std::int32_t c = kOutsideMapClearanceUm;
+    bool read = false;
+    // The high words: all three offsets in [0, 2^32) (proof above).
+    if (OffsetsFit32(vx, vy, vz)) {
+      const std::uint32_t i = VoxelIndex32(x.inv, Offset32(vx));
+      const std::uint32_t j = VoxelIndex32(x.inv, Offset32(vy));
+      const std::uint32_t k = VoxelIndex32(x.inv, Offset32(vz));
+      if (i < x.nx && j < x.ny && k < x.nz) {
+        // PointClearanceUm, then SphereClearanceUm's radius.
+        const std::int32_t point = std::int32_t{x.codes[k * x.stride_z + j * x.nx + i]} * x.step + x.minus_hd;
+        c = SubSat32(point, sphere.radius_um);
+        read = true;
+      }
     }
-    sink(s, c);
+    outside += read ? 0u : 1u;
+    local_sink(s, c);
     link_min = c < link_min ? c : link_min;
   }
   link_min_out = link_min;
@@ -145,41 +229,22 @@ template <typename Sink>
 std::int32_t LinkClearance(const VoxelMapView& map, const LinkModel& link, const PoseUm& pose, WorkCounter& work,
                            Sink sink) {
   const FastLink f = PrepareLink(map, pose);
-  const VoxelGridGeometry& g = map.geometry();
-  const Reciprocal inv = MakeReciprocal(g);
+  const Reciprocal inv = MakeReciprocal(map.geometry());
   if (!f.usable || !inv.usable) {
     std::int32_t link_min = fx::kInt32Max;
     for (std::uint32_t s = 0; s < link.sphere_count; ++s) {  // bounded by the table, checked at load
       const SphereUm& sphere = link.spheres[s];
       const std::int32_t c = SphereClearanceUm(map, Apply(pose, sphere.centre_um), sphere.radius_um, work);
-      sink(s, std::int64_t{c});
+      sink(s, c);
       link_min = fx::Min(link_min, c);
     }
     return link_min;
   }
-  const std::size_t nx = g.nx, ny = g.ny, nz = g.nz;
-  const std::uint8_t* codes = map.codes();
-  const std::int64_t step = g.code_step_um;
-  const std::int64_t hd = map.half_diagonal_um();
-  std::int64_t link_min = fx::kInt32Max;
-  std::uint32_t outside = 0;
-  for (std::uint32_t s = 0; s < link.sphere_count; ++s) {  // bounded by the table, checked at load
-    const SphereUm& sphere = link.spheres[s];
-    const Offsets d = PoseOffsets(f, sphere.centre_um);
-    std::int64_t c = kOutsideMapClearanceUm;
-    const std::size_t i = static_cast<std::size_t>((static_cast<std::uint64_t>(d.x) * inv.m) >> inv.shift);
-    const std::size_t j = static_cast<std::size_t>((static_cast<std::uint64_t>(d.y) * inv.m) >> inv.shift);
-    const std::size_t k = static_cast<std::size_t>((static_cast<std::uint64_t>(d.z) * inv.m) >> inv.shift);
-    if (((d.x | d.y | d.z) >> 32) == 0 && i < nx && j < ny && k < nz) {
-      c = std::int64_t{codes[(k * ny + j) * nx + i]} * step - hd - sphere.radius_um;
-    } else {
-      ++outside;
-    }
-    sink(s, c);
-    link_min = c < link_min ? c : link_min;
-  }
+  const FastContext x = MakeContext(map, f, inv);
+  std::int32_t link_min = fx::kInt32Max;
+  const std::uint32_t outside = FastSpheres(x, link.spheres, 0, link.sphere_count, link_min, sink);
   work.voxel_reads += link.sphere_count - outside;
-  return fx::SaturateToInt32(link_min);
+  return link_min;
 }
 
 // ||R^T R||_inf <= 1 + 2^-20 (Q60), so the spectral norm of R is at most
@@ -191,7 +256,8 @@ bool NormWithinClusterSlack(const FastLink& f) {
   for (int i = 0; i < 3; ++i) {
     std::int64_t row = 0;
     for (int j = 0; j < 3; ++j) {
-      const std::int64_t g = f.r[0][i] * f.r[0][j] + f.r[1][i] * f.r[1][j] + f.r[2][i] * f.r[2][j];
+      const std::int64_t g = std::int64_t{f.r[0][i]} * f.r[0][j] + std::int64_t{f.r[1][i]} * f.r[1][j] +
+                             std::int64_t{f.r[2][i]} * f.r[2][j];
       row += fx::Abs64(g);
       if (row > kLimit) return false;
     }
@@ -204,41 +270,64 @@ bool NormWithinClusterSlack(const FastLink& f) {
 // holds ceil(sphere_count / kClusterSize) clusters.
 template <typename Sink>
 std::int32_t CulledLinkClearance(const VoxelMapView& map, const LinkModel& link, const SphereUm* bounds,
-                                 std::uint32_t cluster_count, const PoseUm& pose, std::int64_t exact_below_um,
+                                 std::uint32_t cluster_count, const PoseUm& pose, std::int32_t exact_below_um,
                                  WorkCounter& work, Sink sink) {
   const FastLink f = PrepareLink(map, pose);
   const VoxelGridGeometry& g = map.geometry();
   const Reciprocal inv = MakeReciprocal(g);
-  if (!f.usable || !inv.usable || !NormWithinClusterSlack(f)) return LinkClearance(map, link, pose, work, sink);
-  const FastContext x{f, inv, g.nx, g.ny, g.nz, map.codes(), g.code_step_um, map.half_diagonal_um()};
+  if (!f.usable || !inv.culls || !NormWithinClusterSlack(f)) return LinkClearance(map, link, pose, work, sink);
+  const FastContext x = MakeContext(map, f, inv);
   const std::int64_t extent_x = std::int64_t{g.nx} * g.voxel_um;
   const std::int64_t extent_y = std::int64_t{g.ny} * g.voxel_um;
   const std::int64_t extent_z = std::int64_t{g.nz} * g.voxel_um;
-  const std::int64_t cull_at = exact_below_um + 2 * x.hd + x.step + kCullSlackUm;
-  std::int64_t link_min = fx::kInt32Max;
+  // T + 2 hd + δ + slack, clamped to int32: f(B) < 2^28 never reaches a
+  // larger threshold, so clamping keeps every decision.
+  const std::int64_t hd = map.half_diagonal_um();
+  const std::int32_t cull_at = fx::SaturateToInt32(std::int64_t{exact_below_um} + 2 * hd + x.step + kCullSlackUm);
+  std::int32_t link_min = fx::kInt32Max;
   std::uint32_t reads = 0;
   for (std::uint32_t b = 0; b < cluster_count; ++b) {  // bounded by kMaxClusters, checked at build
     const std::uint32_t begin = b * kClusterSize;
     const std::uint32_t end = begin + kClusterSize < link.sphere_count ? begin + kClusterSize : link.sphere_count;
-    const Offsets d = PoseOffsets(f, bounds[b].centre_um);
-    const std::int64_t rb = bounds[b].radius_um;
+    const SphereUm& bound = bounds[b];
+    const std::int32_t cx = bound.centre_um.x, cy = bound.centre_um.y, cz = bound.centre_um.z;
+    const std::uint64_t vx = AxisSum(f.r[0], f.k[0], cx, cy, cz);
+    const std::uint64_t vy = AxisSum(f.r[1], f.k[1], cx, cy, cz);
+    const std::uint64_t vz = AxisSum(f.r[2], f.k[2], cx, cy, cz);
+    const std::int32_t rb = bound.radius_um;  // in [0, 2^30) as built; any rb >= 0 is handled alike
     // B inside the map on every axis: then so is every member's centre, and
-    // the offsets are below 2^32, so the reciprocal index is exact.
-    if (d.x >= rb && d.y >= rb && d.z >= rb && d.x + rb < extent_x && d.y + rb < extent_y && d.z + rb < extent_z) {
-      const std::size_t i = static_cast<std::size_t>((static_cast<std::uint64_t>(d.x) * inv.m) >> inv.shift);
-      const std::size_t j = static_cast<std::size_t>((static_cast<std::uint64_t>(d.y) * inv.m) >> inv.shift);
-      const std::size_t k = static_cast<std::size_t>((static_cast<std::uint64_t>(d.z) * inv.m) >> inv.shift);
-      ++reads;
-      const std::int64_t fb = std::int64_t{x.codes[(k * x.ny + j) * x.nx + i]} * x.step - x.hd - rb;
-      if (fb >= cull_at) {
-        link_min = fb < link_min ? fb : link_min;
-        continue;
+    // the offsets are in [0, 2^32), so the reciprocal index is exact.
+    if (OffsetsFit32(vx, vy, vz)) {
+      const std::uint32_t dx = Offset32(vx), dy = Offset32(vy), dz = Offset32(vz);
+      if (std::int64_t{dx} >= rb && std::int64_t{dy} >= rb && std::int64_t{dz} >= rb &&
+          std::int64_t{dx} + rb < extent_x && std::int64_t{dy} + rb < extent_y && std::int64_t{dz} + rb < extent_z) {
+        // 32-bit divisions, exact (and one per cluster): no reciprocal needed.
+        const std::uint32_t rho = static_cast<std::uint32_t>(g.voxel_um);
+        const std::uint32_t i = dx / rho, j = dy / rho, k = dz / rho;
+        ++reads;
+        // Saturated like the sphere values: the minimum and the comparison
+        // (cull_at > INT32_MIN) are those of the unsaturated value.
+        const std::int32_t point = std::int32_t{x.codes[k * x.stride_z + j * x.nx + i]} * x.step + x.minus_hd;
+        const std::int32_t fb = SubSat32(point, rb);
+        if (fb >= cull_at) {
+          link_min = fb < link_min ? fb : link_min;
+          continue;
+        }
       }
     }
-    reads += (end - begin) - FastSpheres(x, link.spheres, begin, end, link_min, sink);
+    if (inv.usable) {
+      reads += (end - begin) - FastSpheres(x, link.spheres, begin, end, link_min, sink);
+      continue;
+    }
+    for (std::uint32_t s = begin; s < end; ++s) {  // m == 2^32: the plain path, same values
+      const SphereUm& sphere = link.spheres[s];
+      const std::int32_t c = SphereClearanceUm(map, Apply(pose, sphere.centre_um), sphere.radius_um, work);
+      sink(s, c);
+      link_min = fx::Min(link_min, c);
+    }
   }
   work.voxel_reads += reads;
-  return fx::SaturateToInt32(link_min);
+  return link_min;
 }
 
 // The clusters of link l if they were built for exactly this link.
@@ -289,19 +378,26 @@ bool BoundCluster(const SphereUm* members, std::uint32_t count, SphereUm& out) {
   return true;
 }
 
+// The sink that marks spheres below a mark: the mark and the bit array by
+// value, so that the loop keeps them in registers (stores through the bits
+// could otherwise alias them and force reloads).
+inline auto MarkBelow(std::int32_t mark_um, std::uint32_t* bits, std::uint32_t& count) {
+  return [mark_um, bits, counter = &count](std::uint32_t s, std::int32_t c) {
+    if (c < mark_um) {
+      bits[s / 32] |= std::uint32_t{1} << (s % 32);
+      ++*counter;
+    }
+  };
+}
+
 }  // namespace
 
 std::int32_t EvaluateLinkClearance(const VoxelMapView& map, const LinkModel& link, const PoseUm& pose,
                                    WorkCounter& work, std::int32_t mark_below_um, std::uint32_t* below_bits,
                                    std::uint32_t* below_count) {
-  if (below_bits == nullptr) return LinkClearance(map, link, pose, work, [](std::uint32_t, std::int64_t) {});
+  if (below_bits == nullptr) return LinkClearance(map, link, pose, work, [](std::uint32_t, std::int32_t) {});
   std::uint32_t count = 0;
-  const std::int32_t m = LinkClearance(map, link, pose, work, [&](std::uint32_t s, std::int64_t c) {
-    if (fx::SaturateToInt32(c) < mark_below_um) {
-      below_bits[s / 32] |= std::uint32_t{1} << (s % 32);
-      ++count;
-    }
-  });
+  const std::int32_t m = LinkClearance(map, link, pose, work, MarkBelow(mark_below_um, below_bits, count));
   if (below_count != nullptr) *below_count += count;
   return m;
 }
@@ -313,7 +409,7 @@ void EvaluateClearance(const VoxelMapView& map, const ManipulatorModel& model, c
   const std::uint32_t links = model.link_count < kMaxLinks ? model.link_count : kMaxLinks;
   for (std::uint32_t l = 0; l < links; ++l) {
     const std::int32_t link_min =
-        LinkClearance(map, model.links[l], poses[l], work, [](std::uint32_t, std::int64_t) {});
+        LinkClearance(map, model.links[l], poses[l], work, [](std::uint32_t, std::int32_t) {});
     out.link_um[l] = link_min;
     out.manipulator_um = fx::Min(out.manipulator_um, link_min);
   }
@@ -328,7 +424,7 @@ void EvaluateSphereClearances(const VoxelMapView& map, const ManipulatorModel& m
     // Only as many spheres as fit: the rest are neither evaluated nor read.
     if (link.sphere_count > out_capacity - n) link.sphere_count = out_capacity - n;
     LinkClearance(map, link, poses[l], work,
-                  [&](std::uint32_t s, std::int64_t c) { out_um[n + s] = fx::SaturateToInt32(c); });
+                  [&](std::uint32_t s, std::int32_t c) { out_um[n + s] = c; });
     n += link.sphere_count;
   }
 }
@@ -371,18 +467,13 @@ std::int32_t EvaluateLinkClearanceCulled(const VoxelMapView& map, const LinkMode
   const SphereUm* bounds = clusters.bound + clusters.first[link_index];
   const std::uint32_t n = clusters.count[link_index];
   if (below_bits == nullptr) {
-    return CulledLinkClearance(map, link, bounds, n, pose, exact_below_um, work, [](std::uint32_t, std::int64_t) {});
+    return CulledLinkClearance(map, link, bounds, n, pose, exact_below_um, work, [](std::uint32_t, std::int32_t) {});
   }
   // Marking stays exact only below the threshold: raise it to the mark.
   const std::int32_t threshold = exact_below_um > mark_below_um ? exact_below_um : mark_below_um;
   std::uint32_t count = 0;
   const std::int32_t m =
-      CulledLinkClearance(map, link, bounds, n, pose, threshold, work, [&](std::uint32_t s, std::int64_t c) {
-        if (fx::SaturateToInt32(c) < mark_below_um) {
-          below_bits[s / 32] |= std::uint32_t{1} << (s % 32);
-          ++count;
-        }
-      });
+      CulledLinkClearance(map, link, bounds, n, pose, threshold, work, MarkBelow(mark_below_um, below_bits, count));
   if (below_count != nullptr) *below_count += count;
   return m;
 }

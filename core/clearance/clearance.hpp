@@ -56,7 +56,12 @@ struct ClearanceReport {
 
 // f_m of one link posed by `pose`: the minimum over its spheres of exactly
 // SphereClearanceUm(map, Apply(pose, centre), radius), INT32_MAX without
-// spheres. With below_bits, also sets bit s of below_bits[s / 32] for every
+// spheres. Computed by a 32-bit fast path (clearance.cpp has the proof of
+// bit-identity): 32x32->64 multiply-accumulates, one 32x32->64 multiply per
+// voxel index, no libgcc helper on a Cortex-M. Its range assumptions are
+// checked per link pose, with the plain path as fallback: rotation entries
+// within 1.25 * 2^30, the map inside int32 as seen from the translation, and
+// a reciprocal of ρ below 2^32 (maps up to about 2147 m across). With below_bits, also sets bit s of below_bits[s / 32] for every
 // sphere s whose clearance is below mark_below_um (the caller clears the bits
 // and sizes them for the link) and adds their number to *below_count.
 std::int32_t EvaluateLinkClearance(const VoxelMapView& map, const LinkModel& link, const PoseUm& pose,
