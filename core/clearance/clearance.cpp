@@ -1,6 +1,7 @@
 #include "core/clearance/clearance.hpp"
 
 #include <bit>
+#include <type_traits>
 
 #include "core/fixed/fixed_math.hpp"
 
@@ -84,6 +85,9 @@ inline std::uint64_t AxisSum(const std::int32_t (&row)[3], std::uint64_t k, std:
   const std::uint64_t p1 = static_cast<std::uint64_t>(std::int64_t{row[1]} * cy);
   const std::uint64_t p2 = static_cast<std::uint64_t>(std::int64_t{row[2]} * cz);
   const std::uint64_t v = k + p0 + p1 + p2;
+  if constexpr (sizeof(void*) >= 8) {  // a 64-bit host adds the sign: two instructions, no branch
+    return v + static_cast<std::uint64_t>(static_cast<std::int64_t>(p0 + p1 + p2) >> 63);
+  }
   if ((static_cast<std::uint32_t>(v) << 2) != 0) [[likely]] return v;
   // A tie: half away from zero.
   const std::int64_t s = std::int64_t{row[0]} * cx + std::int64_t{row[1]} * cy + std::int64_t{row[2]} * cz;
@@ -95,8 +99,10 @@ inline bool OffsetsFit32(std::uint64_t vx, std::uint64_t vy, std::uint64_t vz) {
   return (static_cast<std::uint32_t>((vx | vy | vz) >> 32) >> 30) == 0;
 }
 
-// d_a = V_a >> 30 for 0 <= V_a < 2^62.
-inline std::uint32_t Offset32(std::uint64_t v) { return static_cast<std::uint32_t>(v >> kQ30Bits); }
+// d_a = V_a >> 30 for 0 <= V_a < 2^62: a 32-bit word on a 32-bit core, a
+// 64-bit one on a 64-bit host (no zero-extension before the multiply).
+using Offset = std::conditional_t<(sizeof(void*) >= 8), std::uint64_t, std::uint32_t>;
+inline Offset Offset32(std::uint64_t v) { return static_cast<Offset>(v >> kQ30Bits); }
 
 // floor(d / rho) as (d * m) >> (32 + shift_hi), with 2^(32 + shift_hi) >=
 // extent * rho and m = ceil(2^(32 + shift_hi) / rho), extent = max(nx, ny,
@@ -121,9 +127,9 @@ struct Reciprocal {
 // floor(d / rho) for d < extent (>= the dimension for larger d). A 64-bit
 // host shifts the product once; a 32-bit core takes the high word (UMULL)
 // and shifts that: the same value.
-inline std::uint32_t VoxelIndex32(const Reciprocal& inv, std::uint32_t d) {
+inline std::uint32_t VoxelIndex32(const Reciprocal& inv, Offset d) {
   if constexpr (sizeof(void*) >= 8) {
-    return static_cast<std::uint32_t>((std::uint64_t{d} * inv.m) >> inv.shift);
+    return static_cast<std::uint32_t>((d * inv.m) >> inv.shift);  // d < 2^32
   } else {
     return static_cast<std::uint32_t>((std::uint64_t{d} * inv.m) >> 32) >> inv.shift_hi;
   }
@@ -191,7 +197,7 @@ FastContext MakeContext(const VoxelMapView& map, const FastLink& f, const Recipr
 // SphereClearanceUm's exactly. The minimum is kept in a local: stores through
 // the reference could alias the context and force reloads in the loop.
 template <typename Sink>
-inline std::uint32_t FastSpheres(const FastContext& x, const SphereUm* spheres, std::uint32_t begin,
+[[gnu::always_inline]] inline std::uint32_t FastSpheres(const FastContext& x, const SphereUm* spheres, std::uint32_t begin,
                                  std::uint32_t end, std::int32_t& link_min_out, Sink& sink) {
   std::int32_t link_min = link_min_out;
   Sink local_sink = sink;     // a local the loop can keep in registers
@@ -298,7 +304,9 @@ std::int32_t CulledLinkClearance(const VoxelMapView& map, const LinkModel& link,
     // B inside the map on every axis: then so is every member's centre, and
     // the offsets are in [0, 2^32), so the reciprocal index is exact.
     if (OffsetsFit32(vx, vy, vz)) {
-      const std::uint32_t dx = Offset32(vx), dy = Offset32(vy), dz = Offset32(vz);
+      const std::uint32_t dx = static_cast<std::uint32_t>(Offset32(vx));
+      const std::uint32_t dy = static_cast<std::uint32_t>(Offset32(vy));
+      const std::uint32_t dz = static_cast<std::uint32_t>(Offset32(vz));
       if (std::int64_t{dx} >= rb && std::int64_t{dy} >= rb && std::int64_t{dz} >= rb &&
           std::int64_t{dx} + rb < extent_x && std::int64_t{dy} + rb < extent_y && std::int64_t{dz} + rb < extent_z) {
         // 32-bit divisions, exact (and one per cluster): no reciprocal needed.
