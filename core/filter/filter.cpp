@@ -108,6 +108,70 @@ FilterOutcome Recheck(const VoxelMapView& map, const ManipulatorModel& model, co
   return FilterOutcome::kSlid;
 }
 
+struct Candidate {
+  Vec3Um command_um;
+  FilterOutcome outcome;
+};
+
+// Re-checks candidates[0 .. count) in order, skipping zero commands and
+// repeats of an earlier one. On the first that passes, fills r and returns
+// true; otherwise `failure` is the last re-check's outcome.
+bool TryCandidates(const VoxelMapView& map, const ManipulatorModel& model, const Candidate* candidates,
+                   std::uint32_t count, FilterResult& r, const FilterSettings& settings, const PoseProvider& poses_for,
+                   FilterWorkspace& ws, WorkCounter& work, std::uint32_t& passes, FilterOutcome& failure) {
+  for (std::uint32_t c = 0; c < count && c < 3; ++c) {
+    const Vec3Um& next = candidates[c].command_um;
+    bool repeat = false;
+    for (std::uint32_t e = 0; e < c; ++e) repeat = repeat || candidates[e].command_um == next;
+    if (IsZero(next) || repeat) continue;
+    failure = Recheck(map, model, next, r.current, settings, poses_for, ws, r.accepted, work);
+    ++passes;
+    if (failure == FilterOutcome::kSlid) {
+      r = Slid(r, next, candidates[c].outcome);
+      return true;
+    }
+  }
+  return false;
+}
+
+// How many commanded (non-zero) components the mask removed.
+std::uint32_t RemovedComponents(const Vec3Um& command, const Vec3Um& masked) {
+  return std::uint32_t{command.x != 0 && masked.x == 0} + std::uint32_t{command.y != 0 && masked.y == 0} +
+         std::uint32_t{command.z != 0 && masked.z == 0};
+}
+
+// Λ over the commanded link's spheres in contact (method §3.2: the minimum
+// of each λ). False, with Λ all zero, when one lies outside the map: no safe
+// direction.
+bool ContactLambda(const VoxelMapView& map, const LinkModel& moving, const PoseUm& pose_now,
+                   const FilterWorkspace& ws, const Vec3Um& command_um, LambdaMask& lambda, WorkCounter& work) {
+  lambda = LambdaMask{};
+  for (std::uint32_t s = 0; s < moving.sphere_count; ++s) {
+    if (!InContact(ws, s)) continue;
+    VoxelIndex v_a{};
+    if (!map.Locate(Apply(pose_now, moving.spheres[s].centre_um), v_a)) {
+      lambda = {false, false, false};
+      return false;
+    }
+    lambda = And(lambda, SlipperyMask(map, v_a, command_um, work));
+  }
+  return true;
+}
+
+// The outward surface normal for the tangent rule: the normalised sum of the
+// code gradients at the contact spheres' voxels (all inside the map: Λ
+// located them). False when they are flat or cancel.
+bool ContactNormal(const VoxelMapView& map, const LinkModel& moving, const PoseUm& pose_now,
+                   const FilterWorkspace& ws, DirectionQ14& normal, WorkCounter& work) {
+  GradientSum sum;
+  for (std::uint32_t s = 0; s < moving.sphere_count; ++s) {
+    if (!InContact(ws, s)) continue;
+    VoxelIndex v_a{};
+    if (map.Locate(Apply(pose_now, moving.spheres[s].centre_um), v_a)) sum.Add(CodeGradient(map, v_a, work));
+  }
+  return sum.Direction(normal);
+}
+
 // Both public forms: `known` is f_r at `current` when the caller has it.
 FilterResult Filter(const VoxelMapView& map, const ManipulatorModel& model, const PoseUm* current,
                     const ClearanceReport* known, const Vec3Um& command_um, const FilterSettings& settings,
@@ -161,66 +225,50 @@ FilterResult Filter(const VoxelMapView& map, const ManipulatorModel& model, cons
   }
 
   // Slippery (method §3.2): Λ is the minimum over the spheres in contact,
-  // each judged from the voxel at its centre at X_m. The tangent rule also
-  // takes the mean surface normal over the same voxels.
-  const bool tangent_rule = settings.slide == SlideRule::kMaskThenTangent;
-  LambdaMask lambda{};
-  NormalSum normals;
-  bool outside = false;
+  // each judged from the voxel at its centre at X_m.
   const PoseUm& pose_now = current[settings.commanded_link];
-  for (std::uint32_t s = 0; s < moving.sphere_count; ++s) {
-    if (!InContact(ws, s)) continue;
-    VoxelIndex v_a{};
-    if (!map.Locate(Apply(pose_now, moving.spheres[s].centre_um), v_a)) {
-      lambda = {false, false, false};  // no map, no safe direction
-      outside = true;
-      break;
-    }
-    lambda = And(lambda, SlipperyMask(map, v_a, command_um, work));
-    DirectionQ14 n{};
-    if (tangent_rule && SurfaceNormal(map, v_a, n, work)) normals.Add(n);
-  }
+  LambdaMask lambda{};
+  const bool inside = ContactLambda(map, moving, pose_now, ws, command_um, lambda, work);
   r.lambda = lambda;
   const Vec3Um masked = ApplyMask(lambda, command_um);
-  DirectionQ14 normal{};
-  const bool have_normal = tangent_rule && !outside && normals.Mean(normal);
 
   // The candidates, each re-checked over the whole manipulator in turn; the
-  // first that passes is taken. Where Λ keeps at least as much of the command
-  // as the tangent (axis-aligned faces, corners), the paper's order: Λ, then
-  // the tangent, then a step straight out. Where the tangent keeps more (a
-  // slope, or Λ keeps only a stray component), the tangent, then the step
-  // out, then Λ: a tangent that fails on a slope has met the map's voxel
-  // steps, and stepping out crosses them, where Λ's stray component would
-  // only wander along the slope.
-  struct Candidate {
-    Vec3Um command_um;
-    FilterOutcome outcome;
-  };
+  // first that passes is taken (at most 3 re-checks). The paper's rule has Λ
+  // alone. The tangent rule (docs/slides.md) tries Λ first where it removed
+  // at most one commanded component, as on a floor or a wall, and reads no
+  // normals unless Λ fails there. Otherwise it compares what Λ and the
+  // tangent keep of the command: the larger first, and after a failed
+  // tangent the step out before Λ, since a tangent that fails on a slope has
+  // met the map's voxel steps, which stepping out crosses.
   Candidate candidates[3] = {{masked, FilterOutcome::kSlid}, {}, {}};
   std::uint32_t count = 1;
-  if (have_normal) {
-    std::uint64_t kept_um2 = 0;
-    const Candidate slide{TangentSlide(command_um, normal, &kept_um2), FilterOutcome::kSlidTangent};
-    const Candidate climb{Climb(command_um, normal), FilterOutcome::kClimbed};
-    if (kept_um2 > NormSquaredUm2(masked)) {
-      candidates[0] = slide;
-      candidates[1] = climb;
-      candidates[2] = {masked, FilterOutcome::kSlid};
-    } else {
-      candidates[1] = slide;
-      candidates[2] = climb;
-    }
+  FilterOutcome failure = FilterOutcome::kSlipBlocked;
+  const bool tangent_rule = settings.slide == SlideRule::kMaskThenTangent && inside;
+  const bool mask_first = !IsZero(masked) && RemovedComponents(command_um, masked) <= 1;
+  if (!tangent_rule || mask_first) {
+    if (TryCandidates(map, model, candidates, 1, r, settings, poses_for, ws, work, passes, failure)) return finish(r);
+    if (!tangent_rule) return finish(Zero(r, failure));
+  }
+  DirectionQ14 normal{};
+  if (!ContactNormal(map, moving, pose_now, ws, normal, work)) return finish(Zero(r, failure));
+  std::uint64_t kept_um2 = 0;
+  const Candidate slide{TangentSlide(command_um, normal, &kept_um2), FilterOutcome::kSlidTangent};
+  const Candidate climb{Climb(command_um, normal), FilterOutcome::kClimbed};
+  if (mask_first) {  // Λ was tried
+    candidates[0] = slide;
+    candidates[1] = climb;
+    count = 2;
+  } else if (kept_um2 > NormSquaredUm2(masked)) {
+    candidates[0] = slide;
+    candidates[1] = climb;
+    candidates[2] = {masked, FilterOutcome::kSlid};
+    count = 3;
+  } else {
+    candidates[1] = slide;
+    candidates[2] = climb;
     count = 3;
   }
-  FilterOutcome failure = FilterOutcome::kSlipBlocked;
-  for (std::uint32_t c = 0; c < count; ++c) {  // at most 3 re-checks
-    const Candidate& next = candidates[c];
-    if (IsZero(next.command_um) || (c > 0 && next.command_um == candidates[0].command_um)) continue;
-    failure = Recheck(map, model, next.command_um, r.current, settings, poses_for, ws, r.accepted, work);
-    ++passes;
-    if (failure == FilterOutcome::kSlid) return finish(Slid(r, next.command_um, next.outcome));
-  }
+  if (TryCandidates(map, model, candidates, count, r, settings, poses_for, ws, work, passes, failure)) return finish(r);
   return finish(Zero(r, failure));
 }
 

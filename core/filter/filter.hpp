@@ -100,7 +100,7 @@ constexpr std::uint32_t MaxVoxelReadsPerFilter(std::uint32_t total_spheres, std:
                                                SlideRule slide = SlideRule::kPaperMask) {
   const std::uint32_t paper = 3 * total_spheres + kMaxReadsPerSlipperyMask * commanded_link_spheres;
   if (slide == SlideRule::kPaperMask) return paper;
-  return paper + 2 * total_spheres + kMaxReadsPerSurfaceNormal * commanded_link_spheres;
+  return paper + 2 * total_spheres + kMaxReadsPerCodeGradient * commanded_link_spheres;
 }
 
 // Scratch memory for one call, owned by the caller (statically, on the target).

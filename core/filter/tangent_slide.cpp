@@ -20,20 +20,16 @@ bool Normalise(std::int64_t vx, std::int64_t vy, std::int64_t vz, DirectionQ14& 
 
 }  // namespace
 
-bool SurfaceNormal(const VoxelMapView& map, const VoxelIndex& v, DirectionQ14& out, WorkCounter& work) {
+CodeGradientSteps CodeGradient(const VoxelMapView& map, const VoxelIndex& v, WorkCounter& work) {
   auto code = [&](int di, int dj, int dk) {
     ++work.voxel_reads;
-    return std::int64_t{map.CodeAt(v, di, dj, dk)};
+    return std::int32_t{map.CodeAt(v, di, dj, dk)};
   };
-  const std::int64_t gx = code(1, 0, 0) - code(-1, 0, 0);
-  const std::int64_t gy = code(0, 1, 0) - code(0, -1, 0);
-  const std::int64_t gz = code(0, 0, 1) - code(0, 0, -1);
-  return Normalise(gx, gy, gz, out);
+  return {code(1, 0, 0) - code(-1, 0, 0), code(0, 1, 0) - code(0, -1, 0), code(0, 0, 1) - code(0, 0, -1)};
 }
 
-bool NormalSum::Mean(DirectionQ14& out) const {
-  if (count == 0) return false;
-  // Each term is at most 2^14 + 1 in magnitude and count <= kMaxSpheres.
+bool GradientSum::Direction(DirectionQ14& out) const {
+  // Each term is at most 255 in magnitude and there are at most kMaxSpheres.
   return Normalise(x, y, z, out);
 }
 

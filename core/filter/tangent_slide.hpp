@@ -30,30 +30,35 @@ struct DirectionQ14 {
 
 inline constexpr std::int32_t kQ14One = 1 << 14;
 
-// Voxel reads of one SurfaceNormal call: the six face neighbours.
-inline constexpr std::uint32_t kMaxReadsPerSurfaceNormal = 6;
+// Voxel reads of one CodeGradient call: the six face neighbours.
+inline constexpr std::uint32_t kMaxReadsPerCodeGradient = 6;
 
-// The outward unit normal of the obstacle surface near voxel v: the central
-// difference gradient of the codes, which rises away from obstacles. Returns
-// false, with no direction, where the codes are flat (saturated, or a ridge
-// equidistant from two faces): there is no surface to slide along.
-bool SurfaceNormal(const VoxelMapView& map, const VoxelIndex& v, DirectionQ14& out, WorkCounter& work);
+// The central difference gradient of the codes at voxel v, in code steps
+// over two voxels: (V(i+1) - V(i-1), V(j+1) - V(j-1), V(k+1) - V(k-1)).
+// Codes grow away from obstacles, so it points out of them; it is zero where
+// the codes are flat (saturated, or a ridge equidistant from two faces).
+struct CodeGradientSteps {
+  std::int32_t x;
+  std::int32_t y;
+  std::int32_t z;
+};
+CodeGradientSteps CodeGradient(const VoxelMapView& map, const VoxelIndex& v, WorkCounter& work);
 
-// Accumulates unit normals of the spheres in contact; Mean() normalises.
-struct NormalSum {
+// Sums the gradients at the spheres in contact; Direction() normalises once,
+// so the contact spheres cost no square root each.
+struct GradientSum {
   std::int64_t x = 0;
   std::int64_t y = 0;
   std::int64_t z = 0;
-  std::uint32_t count = 0;
 
-  void Add(const DirectionQ14& n) {
-    x += n.x;
-    y += n.y;
-    z += n.z;
-    ++count;
+  void Add(const CodeGradientSteps& g) {
+    x += g.x;
+    y += g.y;
+    z += g.z;
   }
-  // The unit mean direction; false when empty or the normals cancel.
-  bool Mean(DirectionQ14& out) const;
+  // The outward unit normal; false when the sum is zero (flat, or opposed
+  // gradients that cancel: no surface to slide along).
+  bool Direction(DirectionQ14& out) const;
 };
 
 // The lift, as a fraction of the slid step, added along the normal: with it

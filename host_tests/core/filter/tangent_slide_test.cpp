@@ -86,15 +86,15 @@ TEST(TangentSlide, ClimbStepsStraightOutByTheCommandsLength) {
   EXPECT_NEAR(Dot(c, normal), 50000.0, 3.0);
 }
 
-TEST(TangentSlide, TheMeanOfOpposedNormalsIsUndefined) {
-  core::NormalSum sum;
+TEST(TangentSlide, OpposedGradientsGiveNoDirection) {
+  core::GradientSum sum;
   DirectionQ14 out{};
-  EXPECT_FALSE(sum.Mean(out));  // empty
-  sum.Add(Unit(1, 0, 0));
-  sum.Add(Unit(-1, 0, 0));
-  EXPECT_FALSE(sum.Mean(out));  // they cancel
-  sum.Add(Unit(0, 0, 1));
-  ASSERT_TRUE(sum.Mean(out));
+  EXPECT_FALSE(sum.Direction(out));  // empty
+  sum.Add({12, 0, 0});
+  sum.Add({-12, 0, 0});
+  EXPECT_FALSE(sum.Direction(out));  // they cancel
+  sum.Add({0, 0, 7});
+  ASSERT_TRUE(sum.Direction(out));
   EXPECT_EQ(out.x, 0);
   EXPECT_EQ(out.z, core::kQ14One);
 }
@@ -108,7 +108,7 @@ ref::Scene Slope(double slope_deg) {
   return scene;
 }
 
-TEST(SurfaceNormal, FollowsATiltedPlaneToAFewDegrees) {
+TEST(CodeGradient, FollowsATiltedPlaneToAFewDegrees) {
   for (double slope : {0.0, 15.0, 30.0, 45.0, 60.0}) {
     Rig rig(ref::BuildMap(Slope(slope), filter_test::StandardGrid()));
     const double a = slope * M_PI / 180.0;
@@ -121,9 +121,11 @@ TEST(SurfaceNormal, FollowsATiltedPlaneToAFewDegrees) {
         const double height = (-std::sin(a) * (c.x - 2.0e6) + std::cos(a) * (c.z - 1.5e6));
         if (height < 150000 || height > 450000) continue;
         core::WorkCounter work;
+        core::GradientSum one;
+        one.Add(core::CodeGradient(rig.map(), v, work));
+        EXPECT_EQ(work.voxel_reads, core::kMaxReadsPerCodeGradient);
         DirectionQ14 n{};
-        ASSERT_TRUE(core::SurfaceNormal(rig.map(), v, n, work));
-        EXPECT_EQ(work.voxel_reads, core::kMaxReadsPerSurfaceNormal);
+        ASSERT_TRUE(one.Direction(n));
         const double cosine = (-std::sin(a) * n.x + std::cos(a) * n.z) / core::kQ14One;
         worst_deg = std::max(worst_deg, std::acos(std::min(1.0, cosine)) * 180.0 / M_PI);
       }
@@ -132,12 +134,18 @@ TEST(SurfaceNormal, FollowsATiltedPlaneToAFewDegrees) {
   }
 }
 
-TEST(SurfaceNormal, FlatCodesGiveNoDirection) {
+TEST(CodeGradient, FlatCodesGiveNoDirection) {
   ref::OwnedMap m = filter_test::HandBuiltMap(filter_test::StandardGrid(), 255);
   Rig rig(m);
   core::WorkCounter work;
+  const core::CodeGradientSteps g = core::CodeGradient(rig.map(), {20, 20, 20}, work);
+  EXPECT_EQ(g.x, 0);
+  EXPECT_EQ(g.y, 0);
+  EXPECT_EQ(g.z, 0);
+  core::GradientSum sum;
+  sum.Add(g);
   DirectionQ14 n{};
-  EXPECT_FALSE(core::SurfaceNormal(rig.map(), {20, 20, 20}, n, work));
+  EXPECT_FALSE(sum.Direction(n));
 }
 
 struct ClimbRun {
