@@ -8,6 +8,10 @@
 namespace core {
 namespace {
 
+// A 64-bit host takes the wide form of a few steps (clearance below): same
+// values, fewer instructions there.
+constexpr bool kWideHost = sizeof(void*) >= 8;
+
 // The per-sphere work of EvaluateClearance is the inner loop of every check
 // of the cycle, so it has a fast path that gives bit-identical results to
 // SphereClearanceUm(map, Apply(pose, c), r) with fewer operations (issues 5,
@@ -47,7 +51,8 @@ namespace {
 // a test of the high word alone; then d_a is the low 32 bits of V_a >> 30.
 // The sign term only matters in a tie (s_a = 2^29 mod 2^30: the low 30 bits
 // of K_a + s_a are all zero), and only then is s_a worked out, so the common
-// case pays one test for the rounding.
+// case pays one test for the rounding. A 64-bit host adds [s_a < 0] always
+// (two instructions, no branch): the same V_a.
 struct FastLink {
   std::int32_t r[3][3];
   std::uint64_t k[3];  // K_a modulo 2^64
@@ -79,19 +84,22 @@ FastLink PrepareLink(const VoxelMapView& map, const PoseUm& pose) {
 
 // V_a of one axis (above), modulo 2^64. Each product is exact (|R_ij| <=
 // 1.25 * 2^30, so |s_a| <= 3.75 * 2^61 < 2^63 too).
+// kWide: the 64-bit host's form (kWideHost below); the 32-bit core's form
+// otherwise. Both give the same values; tests run both on the host.
+template <bool kWide>
 inline std::uint64_t AxisSum(const std::int32_t (&row)[3], std::uint64_t k, std::int32_t cx, std::int32_t cy,
                              std::int32_t cz) {
   const std::uint64_t p0 = static_cast<std::uint64_t>(std::int64_t{row[0]} * cx);
   const std::uint64_t p1 = static_cast<std::uint64_t>(std::int64_t{row[1]} * cy);
   const std::uint64_t p2 = static_cast<std::uint64_t>(std::int64_t{row[2]} * cz);
   const std::uint64_t v = k + p0 + p1 + p2;
-  if constexpr (sizeof(void*) >= 8) {  // a 64-bit host adds the sign: two instructions, no branch
+  if constexpr (kWide) {  // a 64-bit host adds the sign: two instructions, no branch
     return v + static_cast<std::uint64_t>(static_cast<std::int64_t>(p0 + p1 + p2) >> 63);
   }
   if ((static_cast<std::uint32_t>(v) << 2) != 0) [[likely]] return v;
-  // A tie: half away from zero.
-  const std::int64_t s = std::int64_t{row[0]} * cx + std::int64_t{row[1]} * cy + std::int64_t{row[2]} * cz;
-  return s < 0 ? v - 1 : v;
+  // A tie: half away from zero. s_a = V_a - K_a (|s_a| < 2^63: exact), not
+  // the products again, so the common path stays one SMLAL chain.
+  return static_cast<std::int64_t>(v - k) < 0 ? v - 1 : v;
 }
 
 // 0 <= V_a < 2^62 on every axis (the high words' top two bits).
@@ -101,8 +109,12 @@ inline bool OffsetsFit32(std::uint64_t vx, std::uint64_t vy, std::uint64_t vz) {
 
 // d_a = V_a >> 30 for 0 <= V_a < 2^62: a 32-bit word on a 32-bit core, a
 // 64-bit one on a 64-bit host (no zero-extension before the multiply).
-using Offset = std::conditional_t<(sizeof(void*) >= 8), std::uint64_t, std::uint32_t>;
-inline Offset Offset32(std::uint64_t v) { return static_cast<Offset>(v >> kQ30Bits); }
+template <bool kWide>
+using Offset = std::conditional_t<kWide, std::uint64_t, std::uint32_t>;
+template <bool kWide>
+inline Offset<kWide> Offset32(std::uint64_t v) {
+  return static_cast<Offset<kWide>>(v >> kQ30Bits);
+}
 
 // floor(d / rho) as (d * m) >> (32 + shift_hi), with 2^(32 + shift_hi) >=
 // extent * rho and m = ceil(2^(32 + shift_hi) / rho), extent = max(nx, ny,
@@ -127,8 +139,9 @@ struct Reciprocal {
 // floor(d / rho) for d < extent (>= the dimension for larger d). A 64-bit
 // host shifts the product once; a 32-bit core takes the high word (UMULL)
 // and shifts that: the same value.
-inline std::uint32_t VoxelIndex32(const Reciprocal& inv, Offset d) {
-  if constexpr (sizeof(void*) >= 8) {
+template <bool kWide>
+inline std::uint32_t VoxelIndex32(const Reciprocal& inv, Offset<kWide> d) {
+  if constexpr (kWide) {
     return static_cast<std::uint32_t>((d * inv.m) >> inv.shift);  // d < 2^32
   } else {
     return static_cast<std::uint32_t>((std::uint64_t{d} * inv.m) >> 32) >> inv.shift_hi;
@@ -138,6 +151,7 @@ inline std::uint32_t VoxelIndex32(const Reciprocal& inv, Offset d) {
 // Once per link pose, so without a loop over the shift or a 64-bit division:
 // shift = max(32, ceil(log2(n * rho^2))), and m - 1 = floor((2^shift - 1) /
 // rho) by long division in 8-bit digits (remainders below rho < 2^24).
+template <bool kWide>
 Reciprocal MakeReciprocal(const VoxelGridGeometry& g) {
   std::uint32_t n = g.nx;
   if (g.ny > n) n = g.ny;
@@ -148,7 +162,7 @@ Reciprocal MakeReciprocal(const VoxelGridGeometry& g) {
   const unsigned width = static_cast<unsigned>(std::bit_width(product - 1));  // 2^width >= product
   const std::uint32_t shift_hi = width > 32 ? width - 32 : 0;                 // <= 24
   const std::uint32_t shift = 32 + shift_hi;
-  if constexpr (sizeof(void*) >= 8) {  // a 64-bit host divides in one instruction
+  if constexpr (kWide) {  // a 64-bit host divides in one instruction
     const std::uint64_t m = (((std::uint64_t{1} << shift) - 1) / rho) + 1;
     constexpr std::uint64_t k2To32 = std::uint64_t{1} << 32;
     return {static_cast<std::uint32_t>(m), shift_hi, shift, m < k2To32, m <= k2To32};
@@ -196,7 +210,7 @@ FastContext MakeContext(const VoxelMapView& map, const FastLink& f, const Recipr
 // 10 m), so only the radius needs a saturating subtraction, and the value is
 // SphereClearanceUm's exactly. The minimum is kept in a local: stores through
 // the reference could alias the context and force reloads in the loop.
-template <typename Sink>
+template <bool kWide, typename Sink>
 [[gnu::always_inline]] inline std::uint32_t FastSpheres(const FastContext& x, const SphereUm* spheres, std::uint32_t begin,
                                  std::uint32_t end, std::int32_t& link_min_out, Sink& sink) {
   std::int32_t link_min = link_min_out;
@@ -205,16 +219,16 @@ template <typename Sink>
   for (std::uint32_t s = begin; s < end; ++s) {  // bounded by the table, checked at load
     const SphereUm& sphere = spheres[s];
     const std::int32_t cx = sphere.centre_um.x, cy = sphere.centre_um.y, cz = sphere.centre_um.z;
-    const std::uint64_t vx = AxisSum(x.f.r[0], x.f.k[0], cx, cy, cz);
-    const std::uint64_t vy = AxisSum(x.f.r[1], x.f.k[1], cx, cy, cz);
-    const std::uint64_t vz = AxisSum(x.f.r[2], x.f.k[2], cx, cy, cz);
+    const std::uint64_t vx = AxisSum<kWide>(x.f.r[0], x.f.k[0], cx, cy, cz);
+    const std::uint64_t vy = AxisSum<kWide>(x.f.r[1], x.f.k[1], cx, cy, cz);
+    const std::uint64_t vz = AxisSum<kWide>(x.f.r[2], x.f.k[2], cx, cy, cz);
     std::int32_t c = kOutsideMapClearanceUm;
     bool read = false;
     // The high words: all three offsets in [0, 2^32) (proof above).
     if (OffsetsFit32(vx, vy, vz)) {
-      const std::uint32_t i = VoxelIndex32(x.inv, Offset32(vx));
-      const std::uint32_t j = VoxelIndex32(x.inv, Offset32(vy));
-      const std::uint32_t k = VoxelIndex32(x.inv, Offset32(vz));
+      const std::uint32_t i = VoxelIndex32<kWide>(x.inv, Offset32<kWide>(vx));
+      const std::uint32_t j = VoxelIndex32<kWide>(x.inv, Offset32<kWide>(vy));
+      const std::uint32_t k = VoxelIndex32<kWide>(x.inv, Offset32<kWide>(vz));
       if (i < x.nx && j < x.ny && k < x.nz) {
         // PointClearanceUm, then SphereClearanceUm's radius.
         const std::int32_t point = std::int32_t{x.codes[k * x.stride_z + j * x.nx + i]} * x.step + x.minus_hd;
@@ -231,11 +245,11 @@ template <typename Sink>
 }
 
 // Calls sink(s, clearance_um) for every sphere of the link and returns f_m.
-template <typename Sink>
+template <bool kWide, typename Sink>
 std::int32_t LinkClearance(const VoxelMapView& map, const LinkModel& link, const PoseUm& pose, WorkCounter& work,
                            Sink sink) {
   const FastLink f = PrepareLink(map, pose);
-  const Reciprocal inv = MakeReciprocal(map.geometry());
+  const Reciprocal inv = MakeReciprocal<kWide>(map.geometry());
   if (!f.usable || !inv.usable) {
     std::int32_t link_min = fx::kInt32Max;
     for (std::uint32_t s = 0; s < link.sphere_count; ++s) {  // bounded by the table, checked at load
@@ -248,7 +262,7 @@ std::int32_t LinkClearance(const VoxelMapView& map, const LinkModel& link, const
   }
   const FastContext x = MakeContext(map, f, inv);
   std::int32_t link_min = fx::kInt32Max;
-  const std::uint32_t outside = FastSpheres(x, link.spheres, 0, link.sphere_count, link_min, sink);
+  const std::uint32_t outside = FastSpheres<kWide>(x, link.spheres, 0, link.sphere_count, link_min, sink);
   work.voxel_reads += link.sphere_count - outside;
   return link_min;
 }
@@ -274,14 +288,14 @@ bool NormWithinClusterSlack(const FastLink& f) {
 // The culled form of LinkClearance (clearance.hpp, "Cluster culling"): sink
 // is called only for the members of clusters that are not culled. `bounds`
 // holds ceil(sphere_count / kClusterSize) clusters.
-template <typename Sink>
+template <bool kWide, typename Sink>
 std::int32_t CulledLinkClearance(const VoxelMapView& map, const LinkModel& link, const SphereUm* bounds,
                                  std::uint32_t cluster_count, const PoseUm& pose, std::int32_t exact_below_um,
                                  WorkCounter& work, Sink sink) {
   const FastLink f = PrepareLink(map, pose);
   const VoxelGridGeometry& g = map.geometry();
-  const Reciprocal inv = MakeReciprocal(g);
-  if (!f.usable || !inv.culls || !NormWithinClusterSlack(f)) return LinkClearance(map, link, pose, work, sink);
+  const Reciprocal inv = MakeReciprocal<kWide>(g);
+  if (!f.usable || !inv.culls || !NormWithinClusterSlack(f)) return LinkClearance<kWide>(map, link, pose, work, sink);
   const FastContext x = MakeContext(map, f, inv);
   const std::int64_t extent_x = std::int64_t{g.nx} * g.voxel_um;
   const std::int64_t extent_y = std::int64_t{g.ny} * g.voxel_um;
@@ -297,16 +311,16 @@ std::int32_t CulledLinkClearance(const VoxelMapView& map, const LinkModel& link,
     const std::uint32_t end = begin + kClusterSize < link.sphere_count ? begin + kClusterSize : link.sphere_count;
     const SphereUm& bound = bounds[b];
     const std::int32_t cx = bound.centre_um.x, cy = bound.centre_um.y, cz = bound.centre_um.z;
-    const std::uint64_t vx = AxisSum(f.r[0], f.k[0], cx, cy, cz);
-    const std::uint64_t vy = AxisSum(f.r[1], f.k[1], cx, cy, cz);
-    const std::uint64_t vz = AxisSum(f.r[2], f.k[2], cx, cy, cz);
+    const std::uint64_t vx = AxisSum<kWide>(f.r[0], f.k[0], cx, cy, cz);
+    const std::uint64_t vy = AxisSum<kWide>(f.r[1], f.k[1], cx, cy, cz);
+    const std::uint64_t vz = AxisSum<kWide>(f.r[2], f.k[2], cx, cy, cz);
     const std::int32_t rb = bound.radius_um;  // in [0, 2^30) as built; any rb >= 0 is handled alike
     // B inside the map on every axis: then so is every member's centre, and
     // the offsets are in [0, 2^32), so the reciprocal index is exact.
     if (OffsetsFit32(vx, vy, vz)) {
-      const std::uint32_t dx = static_cast<std::uint32_t>(Offset32(vx));
-      const std::uint32_t dy = static_cast<std::uint32_t>(Offset32(vy));
-      const std::uint32_t dz = static_cast<std::uint32_t>(Offset32(vz));
+      const std::uint32_t dx = static_cast<std::uint32_t>(Offset32<kWide>(vx));
+      const std::uint32_t dy = static_cast<std::uint32_t>(Offset32<kWide>(vy));
+      const std::uint32_t dz = static_cast<std::uint32_t>(Offset32<kWide>(vz));
       if (std::int64_t{dx} >= rb && std::int64_t{dy} >= rb && std::int64_t{dz} >= rb &&
           std::int64_t{dx} + rb < extent_x && std::int64_t{dy} + rb < extent_y && std::int64_t{dz} + rb < extent_z) {
         // 32-bit divisions, exact (and one per cluster): no reciprocal needed.
@@ -324,7 +338,7 @@ std::int32_t CulledLinkClearance(const VoxelMapView& map, const LinkModel& link,
       }
     }
     if (inv.usable) {
-      reads += (end - begin) - FastSpheres(x, link.spheres, begin, end, link_min, sink);
+      reads += (end - begin) - FastSpheres<kWide>(x, link.spheres, begin, end, link_min, sink);
       continue;
     }
     for (std::uint32_t s = begin; s < end; ++s) {  // m == 2^32: the plain path, same values
@@ -398,16 +412,46 @@ inline auto MarkBelow(std::int32_t mark_um, std::uint32_t* bits, std::uint32_t& 
   };
 }
 
+// The bodies of EvaluateLinkClearance and EvaluateLinkClearanceCulled, for
+// either form of the fast path.
+template <bool kWide>
+std::int32_t LinkEntry(const VoxelMapView& map, const LinkModel& link, const PoseUm& pose, WorkCounter& work,
+                       std::int32_t mark_below_um, std::uint32_t* below_bits, std::uint32_t* below_count) {
+  if (below_bits == nullptr) return LinkClearance<kWide>(map, link, pose, work, [](std::uint32_t, std::int32_t) {});
+  std::uint32_t count = 0;
+  const std::int32_t m = LinkClearance<kWide>(map, link, pose, work, MarkBelow(mark_below_um, below_bits, count));
+  if (below_count != nullptr) *below_count += count;
+  return m;
+}
+
+template <bool kWide>
+std::int32_t CulledEntry(const VoxelMapView& map, const LinkModel& link, const ClusterBounds& clusters,
+                         std::uint32_t link_index, const PoseUm& pose, std::int32_t exact_below_um, WorkCounter& work,
+                         std::int32_t mark_below_um, std::uint32_t* below_bits, std::uint32_t* below_count) {
+  if (!ClustersFor(clusters, link_index, link)) {
+    return LinkEntry<kWide>(map, link, pose, work, mark_below_um, below_bits, below_count);
+  }
+  const SphereUm* bounds = clusters.bound + clusters.first[link_index];
+  const std::uint32_t n = clusters.count[link_index];
+  if (below_bits == nullptr) {
+    return CulledLinkClearance<kWide>(map, link, bounds, n, pose, exact_below_um, work,
+                                      [](std::uint32_t, std::int32_t) {});
+  }
+  // Marking stays exact only below the threshold: raise it to the mark.
+  const std::int32_t threshold = exact_below_um > mark_below_um ? exact_below_um : mark_below_um;
+  std::uint32_t count = 0;
+  const std::int32_t m = CulledLinkClearance<kWide>(map, link, bounds, n, pose, threshold, work,
+                                                    MarkBelow(mark_below_um, below_bits, count));
+  if (below_count != nullptr) *below_count += count;
+  return m;
+}
+
 }  // namespace
 
 std::int32_t EvaluateLinkClearance(const VoxelMapView& map, const LinkModel& link, const PoseUm& pose,
                                    WorkCounter& work, std::int32_t mark_below_um, std::uint32_t* below_bits,
                                    std::uint32_t* below_count) {
-  if (below_bits == nullptr) return LinkClearance(map, link, pose, work, [](std::uint32_t, std::int32_t) {});
-  std::uint32_t count = 0;
-  const std::int32_t m = LinkClearance(map, link, pose, work, MarkBelow(mark_below_um, below_bits, count));
-  if (below_count != nullptr) *below_count += count;
-  return m;
+  return LinkEntry<kWideHost>(map, link, pose, work, mark_below_um, below_bits, below_count);
 }
 
 void EvaluateClearance(const VoxelMapView& map, const ManipulatorModel& model, const PoseUm* poses,
@@ -417,7 +461,7 @@ void EvaluateClearance(const VoxelMapView& map, const ManipulatorModel& model, c
   const std::uint32_t links = model.link_count < kMaxLinks ? model.link_count : kMaxLinks;
   for (std::uint32_t l = 0; l < links; ++l) {
     const std::int32_t link_min =
-        LinkClearance(map, model.links[l], poses[l], work, [](std::uint32_t, std::int32_t) {});
+        LinkClearance<kWideHost>(map, model.links[l], poses[l], work, [](std::uint32_t, std::int32_t) {});
     out.link_um[l] = link_min;
     out.manipulator_um = fx::Min(out.manipulator_um, link_min);
   }
@@ -431,8 +475,7 @@ void EvaluateSphereClearances(const VoxelMapView& map, const ManipulatorModel& m
     LinkModel link = model.links[l];
     // Only as many spheres as fit: the rest are neither evaluated nor read.
     if (link.sphere_count > out_capacity - n) link.sphere_count = out_capacity - n;
-    LinkClearance(map, link, poses[l], work,
-                  [&](std::uint32_t s, std::int32_t c) { out_um[n + s] = c; });
+    LinkClearance<kWideHost>(map, link, poses[l], work, [&](std::uint32_t s, std::int32_t c) { out_um[n + s] = c; });
     n += link.sphere_count;
   }
 }
@@ -469,22 +512,33 @@ std::int32_t EvaluateLinkClearanceCulled(const VoxelMapView& map, const LinkMode
                                          const PoseUm& pose, std::int32_t exact_below_um, WorkCounter& work,
                                          std::int32_t mark_below_um, std::uint32_t* below_bits,
                                          std::uint32_t* below_count) {
-  if (!ClustersFor(clusters, link_index, link)) {
-    return EvaluateLinkClearance(map, link, pose, work, mark_below_um, below_bits, below_count);
-  }
-  const SphereUm* bounds = clusters.bound + clusters.first[link_index];
-  const std::uint32_t n = clusters.count[link_index];
-  if (below_bits == nullptr) {
-    return CulledLinkClearance(map, link, bounds, n, pose, exact_below_um, work, [](std::uint32_t, std::int32_t) {});
-  }
-  // Marking stays exact only below the threshold: raise it to the mark.
-  const std::int32_t threshold = exact_below_um > mark_below_um ? exact_below_um : mark_below_um;
-  std::uint32_t count = 0;
-  const std::int32_t m =
-      CulledLinkClearance(map, link, bounds, n, pose, threshold, work, MarkBelow(mark_below_um, below_bits, count));
-  if (below_count != nullptr) *below_count += count;
-  return m;
+  return CulledEntry<kWideHost>(map, link, clusters, link_index, pose, exact_below_um, work, mark_below_um, below_bits,
+                                below_count);
 }
+
+namespace detail {
+
+std::int32_t EvaluateLinkClearanceNarrow(const VoxelMapView& map, const LinkModel& link, const PoseUm& pose,
+                                         WorkCounter& work, std::int32_t mark_below_um, std::uint32_t* below_bits,
+                                         std::uint32_t* below_count) {
+  if constexpr (!kWideHost) return EvaluateLinkClearance(map, link, pose, work, mark_below_um, below_bits, below_count);
+  return LinkEntry<false>(map, link, pose, work, mark_below_um, below_bits, below_count);
+}
+
+std::int32_t EvaluateLinkClearanceCulledNarrow(const VoxelMapView& map, const LinkModel& link,
+                                               const ClusterBounds& clusters, std::uint32_t link_index,
+                                               const PoseUm& pose, std::int32_t exact_below_um, WorkCounter& work,
+                                               std::int32_t mark_below_um, std::uint32_t* below_bits,
+                                               std::uint32_t* below_count) {
+  if constexpr (!kWideHost) {
+    return EvaluateLinkClearanceCulled(map, link, clusters, link_index, pose, exact_below_um, work, mark_below_um,
+                                       below_bits, below_count);
+  }
+  return CulledEntry<false>(map, link, clusters, link_index, pose, exact_below_um, work, mark_below_um, below_bits,
+                            below_count);
+}
+
+}  // namespace detail
 
 void EvaluateClearanceCulled(const VoxelMapView& map, const ManipulatorModel& model, const ClusterBounds& clusters,
                              const PoseUm* poses, std::int32_t exact_below_um, ClearanceReport& out,

@@ -176,4 +176,20 @@ void EvaluateClearanceCulled(const VoxelMapView& map, const ManipulatorModel& mo
                              const PoseUm* poses, std::int32_t exact_below_um, ClearanceReport& out,
                              WorkCounter& work);
 
+namespace detail {
+// The 32-bit core's form of the fast path, run on any host (on a 32-bit core
+// these are the functions above): for tests of the Cortex-M arithmetic under
+// the host's sanitizers. Same contracts as EvaluateLinkClearance and
+// EvaluateLinkClearanceCulled.
+std::int32_t EvaluateLinkClearanceNarrow(const VoxelMapView& map, const LinkModel& link, const PoseUm& pose,
+                                         WorkCounter& work, std::int32_t mark_below_um = fx::kInt32Min,
+                                         std::uint32_t* below_bits = nullptr, std::uint32_t* below_count = nullptr);
+std::int32_t EvaluateLinkClearanceCulledNarrow(const VoxelMapView& map, const LinkModel& link,
+                                               const ClusterBounds& clusters, std::uint32_t link_index,
+                                               const PoseUm& pose, std::int32_t exact_below_um, WorkCounter& work,
+                                               std::int32_t mark_below_um = fx::kInt32Min,
+                                               std::uint32_t* below_bits = nullptr,
+                                               std::uint32_t* below_count = nullptr);
+}  // namespace detail
+
 }  // namespace core

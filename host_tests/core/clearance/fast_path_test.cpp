@@ -1,5 +1,6 @@
-// The 32-bit fast path of core/clearance (issue 5: the cycle's cost on a
-// Cortex-M) against two references, bit for bit, on random maps, poses and
+// The fast path of core/clearance (issue 5: the cycle's cost on a Cortex-M),
+// in both its forms (the 64-bit host's and the 32-bit core's, the latter
+// through core::detail::*Narrow) against two references, bit for bit, on random maps, poses and
 // spheres near and beyond the map's borders and the int32 extremes:
 //   - SphereClearanceUm(map, Apply(pose, c), r) per sphere (the definition);
 //   - the implementation it replaced (kept below, verbatim but for the
@@ -454,6 +455,19 @@ TEST(ClearanceFastPath, EverySphereAsApplyThenSphereClearance) {
     WorkCounter w3;
     EXPECT_EQ(core::EvaluateLinkClearance(map.view, link, pose, w3), expected_min) << "trial " << trial;
 
+    // The 32-bit core's form of the same path, run here under the sanitizers.
+    WorkCounter w5, w6;
+    Marks narrow_marks(spheres.size());
+    EXPECT_EQ(core::detail::EvaluateLinkClearanceNarrow(map.view, link, pose, w5, mark, narrow_marks.bits.data(),
+                                                        &narrow_marks.count),
+              expected_min)
+        << "trial " << trial;
+    EXPECT_EQ(narrow_marks.bits, expected_marks.bits) << "trial " << trial;
+    EXPECT_EQ(narrow_marks.count, expected_marks.count) << "trial " << trial;
+    EXPECT_EQ(w5.voxel_reads, exact_work.voxel_reads) << "trial " << trial;
+    EXPECT_EQ(core::detail::EvaluateLinkClearanceNarrow(map.view, link, pose, w6), expected_min) << "trial " << trial;
+    if (testing::Test::HasFailure()) return;
+
     // The previous implementation agreed too (the references agree).
     WorkCounter w4;
     Marks old_marks(spheres.size());
@@ -515,6 +529,17 @@ bool CompareCulled(const core::VoxelMapView& map, const core::ManipulatorModel& 
   EXPECT_EQ(w_new.voxel_reads, w_old.voxel_reads) << "trial " << trial;
   EXPECT_EQ(m_new.bits, m_old.bits) << "trial " << trial;
   EXPECT_EQ(m_new.count, m_old.count) << "trial " << trial;
+  // The 32-bit core's form.
+  WorkCounter w_narrow;
+  Marks m_narrow(link.sphere_count);
+  EXPECT_EQ(core::detail::EvaluateLinkClearanceCulledNarrow(map, link, clusters, l, pose, t, w_narrow, mark,
+                                                            with_marks ? m_narrow.bits.data() : nullptr,
+                                                            &m_narrow.count),
+            v_old)
+      << "trial " << trial;
+  EXPECT_EQ(w_narrow.voxel_reads, w_old.voxel_reads) << "trial " << trial;
+  EXPECT_EQ(m_narrow.bits, m_old.bits) << "trial " << trial;
+  EXPECT_EQ(m_narrow.count, m_old.count) << "trial " << trial;
   WorkCounter exact;
   core::EvaluateLinkClearance(map, link, pose, exact);
   return w_new.voxel_reads < exact.voxel_reads;
@@ -644,6 +669,8 @@ TEST(ClearanceFastPath, OffsetsBeyond32BitsDoNotAlias) {
           const std::int32_t expected = core::SphereClearanceUm(map, core::Apply(pose, sphere.centre_um), 1000, e);
           ASSERT_EQ(expected, core::kOutsideMapClearanceUm) << axis << " " << target << " " << dc;
           EXPECT_EQ(core::EvaluateLinkClearance(map, link, pose, w), expected) << axis << " " << target << " " << dc;
+          EXPECT_EQ(core::detail::EvaluateLinkClearanceNarrow(map, link, pose, w), expected)
+              << axis << " " << target << " " << dc;
           EXPECT_EQ(w.voxel_reads, 0u);
           ++checked;
         }
@@ -651,6 +678,52 @@ TEST(ClearanceFastPath, OffsetsBeyond32BitsDoNotAlias) {
     }
   }
   EXPECT_EQ(checked, 2u * 3 * 4 * 7);
+}
+
+// Rounding ties (R_aa c_a = 2^29 mod 2^30) whose posed point falls on a
+// voxel boundary or a map border: round half away from zero decides the
+// voxel, so both forms must break ties exactly as Rotate() does.
+TEST(ClearanceFastPath, TiesOnVoxelBoundaries) {
+  std::vector<std::uint8_t> codes(4 * 4 * 4);
+  for (std::size_t n = 0; n < codes.size(); ++n) codes[n] = static_cast<std::uint8_t>(n + 1);
+  const core::VoxelGridGeometry g{4, 4, 4, {-2000, 1000, 7000}, 1000, 100};
+  const auto r = core::VoxelMapView::Create(g, codes.data(), codes.size());
+  ASSERT_TRUE(r.ok());
+  const core::VoxelMapView map = r.value();
+  const std::int32_t origin[3] = {g.origin_um.x, g.origin_um.y, g.origin_um.z};
+  std::uint32_t ties = 0, inside = 0;
+  for (int axis = 0; axis < 3; ++axis) {
+    for (const std::int32_t entry : {1 << 29, -(1 << 29), 3 << 28, -(3 << 28), 5 << 28}) {
+      for (std::int32_t c = -41; c <= 41; c += 2) {
+        const std::int64_t s = std::int64_t{entry} * c;
+        const std::int64_t q = fx::RoundShiftRight(s, 30);
+        ties += (s & ((1 << 30) - 1)) == (1 << 29) ? 1 : 0;
+        for (const std::int32_t boundary : {0, 1000, 2000, 4000}) {
+          for (const std::int32_t delta : {-1, 0}) {
+            core::PoseUm pose{core::kIdentityQ30, {}};
+            pose.rotation.m[axis][axis] = entry;
+            std::int32_t t[3] = {-1500, 1500, 7500};  // voxel 0's centre on the other axes
+            t[axis] = static_cast<std::int32_t>(origin[axis] + boundary + delta - q);
+            pose.translation_um = {t[0], t[1], t[2]};
+            std::int32_t centre[3] = {0, 0, 0};
+            centre[axis] = c;
+            const SphereUm sphere{{centre[0], centre[1], centre[2]}, 10};
+            const core::LinkModel link{&sphere, 1, core::LinkMode::kSticky};
+            WorkCounter e, w1, w2;
+            const std::int32_t expected = core::SphereClearanceUm(map, core::Apply(pose, sphere.centre_um), 10, e);
+            inside += e.voxel_reads;
+            EXPECT_EQ(core::EvaluateLinkClearance(map, link, pose, w1), expected) << axis << " " << entry << " " << c;
+            EXPECT_EQ(core::detail::EvaluateLinkClearanceNarrow(map, link, pose, w2), expected)
+                << axis << " " << entry << " " << c;
+            EXPECT_EQ(w1.voxel_reads, e.voxel_reads);
+            EXPECT_EQ(w2.voxel_reads, e.voxel_reads);
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(ties, 100u);
+  EXPECT_GT(inside, 1000u);
 }
 
 // A default view (no map) reads every sphere as outside, on every path.
