@@ -50,7 +50,7 @@ awk -v cycles="$ran" '
 
 all=$(awk '$2 == "TOTAL" {print $1}' "$work/profile.txt")
 echo "$board: $ran cycles; $all instructions outside the boot CRC ($(( all / (ran > 0 ? ran : 1) )) per cycle)"
-grep -v ' TOTAL$' "$work/profile.txt" | head -n 15 | while read -r n sym; do
+grep -v ' TOTAL$' "$work/profile.txt" | head -n "${PROFILE_TOP:-15}" | while read -r n sym; do
   printf '%12d  %5s%%  %10d/cycle  %s\n' "$n" "$(awk -v n="$n" -v a="$all" 'BEGIN {printf "%.1f", 100 * n / a}')" \
     "$(( n / (ran > 0 ? ran : 1) ))" "$(echo "$sym" | arm-none-eabi-c++filt | cut -c1-90)"
 done

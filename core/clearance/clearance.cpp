@@ -60,7 +60,7 @@ struct FastLink {
 };
 
 FastLink PrepareLink(const VoxelMapView& map, const PoseUm& pose) {
-  FastLink f{};
+  FastLink f;  // every member written below: no zeroing on the cycle's path
   const VoxelGridGeometry& g = map.geometry();
   const std::int32_t origin[3] = {g.origin_um.x, g.origin_um.y, g.origin_um.z};
   const std::int32_t translation[3] = {pose.translation_um.x, pose.translation_um.y, pose.translation_um.z};
@@ -478,6 +478,36 @@ void EvaluateSphereClearances(const VoxelMapView& map, const ManipulatorModel& m
     LinkClearance<kWideHost>(map, link, poses[l], work, [&](std::uint32_t s, std::int32_t c) { out_um[n + s] = c; });
     n += link.sphere_count;
   }
+}
+
+bool LocateMarkedSpheres(const VoxelMapView& map, const LinkModel& link, const PoseUm& pose,
+                         const std::uint32_t* bits, VoxelIndex* out, std::uint32_t capacity, std::uint32_t* count) {
+  *count = 0;
+  const FastLink f = PrepareLink(map, pose);
+  const Reciprocal inv = MakeReciprocal<kWideHost>(map.geometry());
+  const VoxelGridGeometry& g = map.geometry();
+  for (std::uint32_t s = 0; s < link.sphere_count; ++s) {  // bounded by the table, checked at load
+    if ((bits[s / 32] & (std::uint32_t{1} << (s % 32))) == 0) continue;
+    if (*count >= capacity) return false;
+    const Vec3Um& c = link.spheres[s].centre_um;
+    VoxelIndex v{};
+    bool inside = false;
+    if (f.usable && inv.usable) {
+      const std::uint64_t vx = AxisSum<kWideHost>(f.r[0], f.k[0], c.x, c.y, c.z);
+      const std::uint64_t vy = AxisSum<kWideHost>(f.r[1], f.k[1], c.x, c.y, c.z);
+      const std::uint64_t vz = AxisSum<kWideHost>(f.r[2], f.k[2], c.x, c.y, c.z);
+      if (OffsetsFit32(vx, vy, vz)) {
+        v = {VoxelIndex32<kWideHost>(inv, Offset32<kWideHost>(vx)), VoxelIndex32<kWideHost>(inv, Offset32<kWideHost>(vy)),
+             VoxelIndex32<kWideHost>(inv, Offset32<kWideHost>(vz))};
+        inside = v.i < g.nx && v.j < g.ny && v.k < g.nz;
+      }
+    } else {
+      inside = map.Locate(Apply(pose, c), v);
+    }
+    if (!inside) return false;
+    out[(*count)++] = v;
+  }
+  return true;
 }
 
 std::uint32_t BuildClusterBounds(const ManipulatorModel& model, ClusterBounds& out) {

@@ -73,6 +73,15 @@ std::int32_t EvaluateLinkClearance(const VoxelMapView& map, const LinkModel& lin
 void EvaluateClearance(const VoxelMapView& map, const ManipulatorModel& model, const PoseUm* poses,
                        ClearanceReport& out, WorkCounter& work);
 
+// The voxel of every sphere s of the link whose bit is set in
+// bits[s / 32], posed by `pose`, in sphere order, into out[0 .. count):
+// exactly map.Locate(Apply(pose, centre)) per sphere, by the fast path of
+// the clearance passes (the same proof). Returns false, at the first marked
+// sphere outside the map, with *count the spheres located before it. At most
+// `capacity` are written; the rest are not located (false).
+bool LocateMarkedSpheres(const VoxelMapView& map, const LinkModel& link, const PoseUm& pose,
+                         const std::uint32_t* bits, VoxelIndex* out, std::uint32_t capacity, std::uint32_t* count);
+
 // Per-sphere clearances, in model order (link 0's spheres first), for tools
 // and tests that need more than the minima.
 void EvaluateSphereClearances(const VoxelMapView& map, const ManipulatorModel& model, const PoseUm* poses,

@@ -56,6 +56,7 @@ struct MotionContext {
   // always its last call.
   JointAngles last_q;
   bool last_clipped;
+  ExcavatorPoses last_poses;  // FK(last_q)
 
   // In a slide, a component the filter removed becomes a back-off of
   // kSlideBackOffUm away from the obstacle instead of an exact 0. Why: the
@@ -114,8 +115,8 @@ struct MotionContext {
     // No tunnelling: refuse any step that could carry a sphere further than
     // the configured bound (<= k) in one cycle.
     if (SphereStepBoundUm(*state, reference, q) > config->max_sphere_step_um) return false;
-    const ExcavatorPoses poses = ForwardKinematics(*params, q);
-    for (std::uint32_t l = 0; l < kExcavatorLinkCount; ++l) out[l] = poses.link[l];
+    last_poses = ForwardKinematics(*params, q);
+    for (std::uint32_t l = 0; l < kExcavatorLinkCount; ++l) out[l] = last_poses.link[l];
     last_q = q;
     last_clipped = clipped;
     return true;
@@ -331,7 +332,8 @@ void Step(const TablesView& tables, const ControllerConfig& config, ControllerSt
       from_setpoint = true;
     }
   }
-  const ExcavatorPoses fk = ForwardKinematics(p, reference);
+  // FK at the reference: the last cycle computed it when that is its setpoint.
+  const ExcavatorPoses fk = from_setpoint ? state.last_setpoint_poses : ForwardKinematics(p, reference);
 
   // Operator command (cylindrical, at the teeth) -> Cartesian ΔX_I.
   const OperatorCommand& c = in.command;
@@ -344,7 +346,8 @@ void Step(const TablesView& tables, const ControllerConfig& config, ControllerSt
 
   FilterResult f{};
   bool clipped = false;
-  MotionContext motion{&p, &config, &state, reference, fk.teeth_um, fk.attitude, fk.arm_heading, curl, command, reference, false};
+  bool moved_setpoint = false;
+  MotionContext motion{&p, &config, &state, reference, fk.teeth_um, fk.attitude, fk.arm_heading, curl, command, reference, false, fk};
   if (IsZero(command) && curl.raw == 0) {
     // At rest the setpoint stays exactly where it is: no IK round trip, no drift.
     WorkCounter work;
@@ -367,12 +370,14 @@ void Step(const TablesView& tables, const ControllerConfig& config, ControllerSt
                                       provider, state.workspace)
                       : FilterCommand(tables.map, model, fk.link, command, settings, provider, state.workspace);
     const bool moved = Moves(f.outcome);
+    moved_setpoint = moved;
     out.setpoint = moved ? motion.last_q : reference;
     clipped = moved && motion.last_clipped;
   }
   state.status = clipped ? CycleStatus::kJointLimited : CycleStatus::kRunning;
   state.last_setpoint = out.setpoint;
   state.last_setpoint_clearance = f.accepted;  // computed at exactly FK(out.setpoint)
+  state.last_setpoint_poses = moved_setpoint ? motion.last_poses : fk;
   state.have_setpoint = true;
   out.motion_enabled = true;
   out.status = state.status;

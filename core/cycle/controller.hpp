@@ -8,6 +8,7 @@
 
 #include "core/cycle/cycle_types.hpp"
 #include "core/filter/filter.hpp"
+#include "core/kinematics/excavator_kinematics.hpp"
 #include "core/kinematics/excavator_params.hpp"
 #include "core/tables/tables_view.hpp"
 
@@ -49,6 +50,8 @@ struct ControllerState {
   // f_r at last_setpoint, as the last cycle computed it: exactly what this
   // cycle would compute again when it starts from that setpoint.
   ClearanceReport last_setpoint_clearance;
+  // FK(last_setpoint), as the last cycle computed it: the same reuse.
+  ExcavatorPoses last_setpoint_poses;
   ManipulatorModel model;  // the image's model with the configured modes
   // Bounding spheres of model's clusters: the cycle's clearance passes are
   // culled (core/clearance/clearance.hpp), with decisions exact below k.

@@ -52,10 +52,6 @@ bool ModelFits(const ManipulatorModel& model, std::uint32_t commanded_link) {
   return total <= kMaxSpheres;
 }
 
-bool InContact(const FilterWorkspace& ws, std::uint32_t s) {
-  return (ws.contact_bits[s / 32] & (std::uint32_t{1} << (s % 32))) != 0;
-}
-
 FilterResult Slid(FilterResult r, const Vec3Um& command_um, FilterOutcome outcome) {
   r.command_um = command_um;
   r.rotation_passed = false;
@@ -141,34 +137,21 @@ std::uint32_t RemovedComponents(const Vec3Um& command, const Vec3Um& masked) {
 }
 
 // Λ over the commanded link's spheres in contact (method §3.2: the minimum
-// of each λ). False, with Λ all zero, when one lies outside the map: no safe
-// direction.
-bool ContactLambda(const VoxelMapView& map, const LinkModel& moving, const PoseUm& pose_now,
-                   const FilterWorkspace& ws, const Vec3Um& command_um, LambdaMask& lambda, WorkCounter& work) {
-  lambda = LambdaMask{};
-  for (std::uint32_t s = 0; s < moving.sphere_count; ++s) {
-    if (!InContact(ws, s)) continue;
-    VoxelIndex v_a{};
-    if (!map.Locate(Apply(pose_now, moving.spheres[s].centre_um), v_a)) {
-      lambda = {false, false, false};
-      return false;
-    }
-    lambda = And(lambda, SlipperyMask(map, v_a, command_um, work));
-  }
-  return true;
+// of each λ), from their voxels at X_m.
+LambdaMask ContactLambda(const VoxelMapView& map, const VoxelIndex* voxels, std::uint32_t count,
+                         const Vec3Um& command_um, WorkCounter& work) {
+  LambdaMask lambda{};
+  for (std::uint32_t c = 0; c < count; ++c) lambda = And(lambda, SlipperyMask(map, voxels[c], command_um, work));
+  return lambda;
 }
 
 // The outward surface normal for the tangent rule: the normalised sum of the
-// code gradients at the contact spheres' voxels (all inside the map: Λ
-// located them). False when they are flat or cancel.
-bool ContactNormal(const VoxelMapView& map, const LinkModel& moving, const PoseUm& pose_now,
-                   const FilterWorkspace& ws, DirectionQ14& normal, WorkCounter& work) {
+// code gradients at the contact spheres' voxels. False when they are flat or
+// cancel.
+bool ContactNormal(const VoxelMapView& map, const VoxelIndex* voxels, std::uint32_t count, DirectionQ14& normal,
+                   WorkCounter& work) {
   GradientSum sum;
-  for (std::uint32_t s = 0; s < moving.sphere_count; ++s) {
-    if (!InContact(ws, s)) continue;
-    VoxelIndex v_a{};
-    if (map.Locate(Apply(pose_now, moving.spheres[s].centre_um), v_a)) sum.Add(CodeGradient(map, v_a, work));
-  }
+  for (std::uint32_t c = 0; c < count; ++c) sum.Add(CodeGradient(map, voxels[c], work));
   return sum.Direction(normal);
 }
 
@@ -226,9 +209,11 @@ FilterResult Filter(const VoxelMapView& map, const ManipulatorModel& model, cons
 
   // Slippery (method §3.2): Λ is the minimum over the spheres in contact,
   // each judged from the voxel at its centre at X_m.
-  const PoseUm& pose_now = current[settings.commanded_link];
-  LambdaMask lambda{};
-  const bool inside = ContactLambda(map, moving, pose_now, ws, command_um, lambda, work);
+  std::uint32_t located = 0;
+  const bool inside = LocateMarkedSpheres(map, moving, current[settings.commanded_link], ws.contact_bits,
+                                          ws.contact_voxels, kMaxSpheres, &located);
+  LambdaMask lambda = ContactLambda(map, ws.contact_voxels, located, command_um, work);
+  if (!inside) lambda = {false, false, false};  // a sphere outside the map: no safe direction
   r.lambda = lambda;
   const Vec3Um masked = ApplyMask(lambda, command_um);
 
@@ -250,7 +235,7 @@ FilterResult Filter(const VoxelMapView& map, const ManipulatorModel& model, cons
     if (!tangent_rule) return finish(Zero(r, failure));
   }
   DirectionQ14 normal{};
-  if (!ContactNormal(map, moving, pose_now, ws, normal, work)) return finish(Zero(r, failure));
+  if (!ContactNormal(map, ws.contact_voxels, located, normal, work)) return finish(Zero(r, failure));
   std::uint64_t kept_um2 = 0;
   const Candidate slide{TangentSlide(command_um, normal, &kept_um2), FilterOutcome::kSlidTangent};
   const Candidate climb{Climb(command_um, normal), FilterOutcome::kClimbed};

@@ -107,6 +107,7 @@ constexpr std::uint32_t MaxVoxelReadsPerFilter(std::uint32_t total_spheres, std:
 struct FilterWorkspace {
   PoseUm candidate[kMaxLinks];
   std::uint32_t contact_bits[kMaxSpheres / 32];
+  VoxelIndex contact_voxels[kMaxSpheres];  // at X_m, located once for Λ and the normals
 };
 
 // Filters one translation command. `current` holds the poses at X_m. Every

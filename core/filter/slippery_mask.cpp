@@ -17,13 +17,14 @@ LambdaMask SlipperyMask(const VoxelMapView& map, const VoxelIndex& v_a, const Ve
   const std::uint32_t ay = fx::AbsU32(d.y);
   const std::uint32_t az = fx::AbsU32(d.z);
 
+  const VoxelMapView::Neighbourhood around(map, v_a);
   auto lower = [&](int i, int j, int k, std::uint8_t here) {
     ++work.voxel_reads;
-    return map.CodeAt(v_a, i, j, k) < here;
+    return around.At(i, j, k) < here;
   };
 
   ++work.voxel_reads;
-  const std::uint8_t here = map.CodeAt(v_a);
+  const std::uint8_t here = around.At(0, 0, 0);
   // A zero component is "not commanded": λ stays 1 and it adds nothing.
   LambdaMask m;
   // Faces: one component at a time.

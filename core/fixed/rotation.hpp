@@ -35,7 +35,7 @@ constexpr Vec3Um Rotate(const Mat3Q30& r, const Vec3Um& v) {
 }
 
 constexpr Mat3Q30 Multiply(const Mat3Q30& a, const Mat3Q30& b) {
-  Mat3Q30 out{};
+  Mat3Q30 out;  // every entry written below: no zeroing on the cycle's path
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) {
       const std::int64_t sum = std::int64_t{a.m[i][0]} * b.m[0][j] + std::int64_t{a.m[i][1]} * b.m[1][j] +

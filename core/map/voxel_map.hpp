@@ -94,6 +94,34 @@ class VoxelMapView {
 
   std::uint8_t CodeAt(const VoxelIndex& v) const { return CodeAt(v, 0, 0, 0); }
 
+  // The 3 x 3 x 3 neighbourhood of a voxel, for rules that read several
+  // neighbours (Λ, the code gradient): exactly CodeAt(v, di, dj, dk), with
+  // the bounds checked once when v is not on the map's border.
+  class Neighbourhood {
+   public:
+    Neighbourhood(const VoxelMapView& map, const VoxelIndex& v)
+        : map_(map), v_(v), stride_y_(map.geometry_.nx), stride_z_(std::size_t{map.geometry_.nx} * map.geometry_.ny) {
+      const VoxelGridGeometry& g = map.geometry_;
+      interior_ = map.codes_ != nullptr && v.i >= 1 && v.j >= 1 && v.k >= 1 && v.i + 1 < g.nx && v.j + 1 < g.ny &&
+                  v.k + 1 < g.nz;
+      if (interior_) centre_ = map.codes_ + (v.k * stride_z_ + std::size_t{v.j} * stride_y_ + v.i);
+    }
+    std::uint8_t At(int di, int dj, int dk) const {
+      if (!interior_) return map_.CodeAt(v_, di, dj, dk);
+      const std::ptrdiff_t offset = di + dj * static_cast<std::ptrdiff_t>(stride_y_) +
+                                    dk * static_cast<std::ptrdiff_t>(stride_z_);
+      return centre_[offset];
+    }
+
+   private:
+    const VoxelMapView& map_;
+    VoxelIndex v_;
+    std::size_t stride_y_;
+    std::size_t stride_z_;
+    const std::uint8_t* centre_ = nullptr;
+    bool interior_ = false;
+  };
+
   // V(p) of method §2: the code of the voxel containing p, 0 outside.
   std::uint8_t CodeAtPoint(const Vec3Um& p) const {
     VoxelIndex v{};

@@ -52,7 +52,9 @@ constexpr std::uint32_t kMaxCatchUpPeriods = 1000;
 // Watchdog timeout in periods of the 25 MHz clock. (Under QEMU's -icount
 // this timer was seen to count twice as fast: still 4 periods of slack.)
 constexpr std::uint32_t kWatchdogPeriods = 8;
-constexpr std::uint32_t kMinPeriodUs = 100;
+// 20 µs: 500 SysTick ticks, well above the interrupt's own cost, and short
+// enough that the overrun test can provoke one with an ordinary cycle.
+constexpr std::uint32_t kMinPeriodUs = 20;
 
 struct StepCost {
   std::uint32_t samples;
@@ -189,7 +191,7 @@ core::Status Init() {
     LogSettings(rs);
     const std::uint64_t ticks = std::uint64_t{rs.period_us} * (mps2::kCoreClockHz / 1000000u);
     if (rs.period_us < kMinPeriodUs || ticks - 1 > mps2::systick::kMaxReload) {
-      mps2::ConsoleWriteLine("RUN SCRIPT REJECTED: period outside 100 us .. 671 ms (SysTick range)");
+      mps2::ConsoleWriteLine("RUN SCRIPT REJECTED: period outside 20 us .. 671 ms (SysTick range)");
       b.init_status = core::Status::kOutOfRange;
     } else {
       b.period_us = rs.period_us;

@@ -273,9 +273,10 @@ void WritePaper(const std::filesystem::path& dir) {
   // Worst case: down, out and swinging at once (all three components, so
   // each contact sphere reads its 7 neighbours), sliding on the floor.
   Write(dir / "paper_worst.run", BuildScript({{5, 0, 0, 0, 0, 0}, {60, 400, 300, -1000, 0, 0}}, id, q0, 0));
-  // A 0.1 ms period: even the cheapest cycle at this size needs about twice that, so
-  // the board overruns and the controller must latch kCycleOverrun.
-  Write(dir / "paper_overrun.run", BuildScript({{5, 0, 0, 0, 0, 0}, {20, 500, 400, 600, 0, 0}}, id, q0, 0, 100));
+  // A 20 µs period, the board's shortest: a moving cycle at this size needs
+  // about four times that (QEMU runs one instruction per ns), so the board
+  // overruns and the controller must latch kCycleOverrun.
+  Write(dir / "paper_overrun.run", BuildScript({{5, 0, 0, 0, 0, 0}, {20, 500, 400, 600, 0, 0}}, id, q0, 0, 20));
   std::cout << "paper: machine id 0x" << std::hex << id << std::dec << ", " << image.size() << " bytes, "
             << site.geometry.nx * site.geometry.ny * site.geometry.nz << " voxels, floor at " << site.floor_z_um
             << " um, bucket grid at " << grid_z << " um\n";

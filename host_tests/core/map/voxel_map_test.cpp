@@ -257,3 +257,33 @@ TEST(VoxelMap, HalfDiagonalBoundsEveryPointOfTheVoxel) {
 }
 
 }  // namespace
+
+namespace {
+
+// The neighbourhood reader that Λ and the code gradient use: the same code
+// as CodeAt for every offset, at interior voxels (the unchecked path) and on
+// every face, edge and corner of the map (the checked one).
+TEST(VoxelMapNeighbourhood, ReadsExactlyWhatCodeAtReads) {
+  const core::VoxelGridGeometry g{5, 4, 3, {-1000000, 2000000, 0}, 100000, 10000};
+  std::vector<std::uint8_t> codes(std::size_t{g.nx} * g.ny * g.nz);
+  for (std::size_t n = 0; n < codes.size(); ++n) codes[n] = static_cast<std::uint8_t>((n * 37 + 11) % 251);
+  const auto view = core::VoxelMapView::Create(g, codes.data(), codes.size());
+  ASSERT_TRUE(view.ok());
+  int interior = 0;
+  for (std::uint32_t k = 0; k < g.nz; ++k)
+    for (std::uint32_t j = 0; j < g.ny; ++j)
+      for (std::uint32_t i = 0; i < g.nx; ++i) {
+        const core::VoxelIndex v{i, j, k};
+        const core::VoxelMapView::Neighbourhood around(view.value(), v);
+        interior += (i > 0 && j > 0 && k > 0 && i + 1 < g.nx && j + 1 < g.ny && k + 1 < g.nz) ? 1 : 0;
+        for (int dk = -1; dk <= 1; ++dk)
+          for (int dj = -1; dj <= 1; ++dj)
+            for (int di = -1; di <= 1; ++di) {
+              ASSERT_EQ(around.At(di, dj, dk), view.value().CodeAt(v, di, dj, dk))
+                  << i << " " << j << " " << k << " / " << di << " " << dj << " " << dk;
+            }
+      }
+  EXPECT_EQ(interior, 3 * 2 * 1);  // the unchecked path ran
+}
+
+}  // namespace
