@@ -570,15 +570,29 @@ std::int32_t EvaluateLinkClearanceCulledNarrow(const VoxelMapView& map, const Li
 
 }  // namespace detail
 
+std::int32_t EvaluateLinkClearanceMemo(const VoxelMapView& map, const LinkModel& link, const ClusterBounds& clusters,
+                                       std::uint32_t link_index, const PoseUm& pose, std::int32_t exact_below_um,
+                                       WorkCounter& work, LinkClearanceMemo& memo) {
+  if (link_index >= kMaxLinks) return EvaluateLinkClearanceCulled(map, link, clusters, link_index, pose, exact_below_um, work);
+  LinkClearanceMemo::Entry& e = memo.link[link_index];
+  if (e.valid && e.exact_below_um == exact_below_um && e.pose == pose) return e.value_um;
+  e.value_um = EvaluateLinkClearanceCulled(map, link, clusters, link_index, pose, exact_below_um, work);
+  e.pose = pose;
+  e.exact_below_um = exact_below_um;
+  e.valid = true;
+  return e.value_um;
+}
+
 void EvaluateClearanceCulled(const VoxelMapView& map, const ManipulatorModel& model, const ClusterBounds& clusters,
                              const PoseUm* poses, std::int32_t exact_below_um, ClearanceReport& out,
-                             WorkCounter& work) {
+                             WorkCounter& work, LinkClearanceMemo* memo) {
   out.manipulator_um = fx::kInt32Max;
   for (std::uint32_t l = 0; l < kMaxLinks; ++l) out.link_um[l] = fx::kInt32Max;
   const std::uint32_t links = model.link_count < kMaxLinks ? model.link_count : kMaxLinks;
   for (std::uint32_t l = 0; l < links; ++l) {
     const std::int32_t link_min =
-        EvaluateLinkClearanceCulled(map, model.links[l], clusters, l, poses[l], exact_below_um, work);
+        memo != nullptr ? EvaluateLinkClearanceMemo(map, model.links[l], clusters, l, poses[l], exact_below_um, work, *memo)
+                        : EvaluateLinkClearanceCulled(map, model.links[l], clusters, l, poses[l], exact_below_um, work);
     out.link_um[l] = link_min;
     out.manipulator_um = fx::Min(out.manipulator_um, link_min);
   }

@@ -180,10 +180,36 @@ std::int32_t EvaluateLinkClearanceCulled(const VoxelMapView& map, const LinkMode
                                          std::int32_t mark_below_um = fx::kInt32Min,
                                          std::uint32_t* below_bits = nullptr, std::uint32_t* below_count = nullptr);
 
-// EvaluateClearance, culled per link with threshold exact_below_um.
+// The last culled value of each link, with the pose and threshold it was
+// computed for. A culled link value is a pure function of (map, link, pose,
+// threshold), so a link whose pose has not changed (the tracks, always; the
+// house and the rest when the joints before them hold) costs no reads: the
+// same value, bit for bit. Lives as long as the map and the model (the
+// controller's state); Clear() when either changes.
+struct LinkClearanceMemo {
+  struct Entry {
+    PoseUm pose;
+    std::int32_t exact_below_um;
+    std::int32_t value_um;
+    bool valid;
+  };
+  Entry link[kMaxLinks];
+
+  void Clear() {
+    for (auto& e : link) e.valid = false;
+  }
+};
+
+// EvaluateClearance, culled per link with threshold exact_below_um; with a
+// memo, links at their memorised pose and threshold are not read again.
 void EvaluateClearanceCulled(const VoxelMapView& map, const ManipulatorModel& model, const ClusterBounds& clusters,
                              const PoseUm* poses, std::int32_t exact_below_um, ClearanceReport& out,
-                             WorkCounter& work);
+                             WorkCounter& work, LinkClearanceMemo* memo = nullptr);
+
+// EvaluateLinkClearanceCulled without marks, through the memo.
+std::int32_t EvaluateLinkClearanceMemo(const VoxelMapView& map, const LinkModel& link, const ClusterBounds& clusters,
+                                       std::uint32_t link_index, const PoseUm& pose, std::int32_t exact_below_um,
+                                       WorkCounter& work, LinkClearanceMemo& memo);
 
 namespace detail {
 // The 32-bit core's form of the fast path, run on any host (on a 32-bit core

@@ -284,7 +284,7 @@ void Step(const TablesView& tables, const ControllerConfig& config, ControllerSt
     monitor_passes = 1;
     // Culled: exact below the fault threshold and k (telemetry), lower bounds above.
     EvaluateClearanceCulled(tables.map, model, state.clusters, now.link, fx::Max(config.k_um, config.clearance_fault_um),
-                            measured, monitor);
+                            measured, monitor, &state.clearance_memo);
     if (state.latched_fault == FaultCode::kNone && measured.manipulator_um < config.clearance_fault_um) {
       LatchFault(state, FaultCode::kClearanceLost);
     }
@@ -354,7 +354,8 @@ void Step(const TablesView& tables, const ControllerConfig& config, ControllerSt
     if (from_setpoint) {
       f.current = state.last_setpoint_clearance;
     } else {
-      EvaluateClearanceCulled(tables.map, model, state.clusters, fk.link, config.k_um, f.current, work);
+      EvaluateClearanceCulled(tables.map, model, state.clusters, fk.link, config.k_um, f.current, work,
+                              &state.clearance_memo);
       f.clearance_passes = 1;
     }
     f.accepted = f.current;
@@ -366,6 +367,7 @@ void Step(const TablesView& tables, const ControllerConfig& config, ControllerSt
     const PoseProvider provider(motion);
     FilterSettings settings{config.k_um, kLinkBucket, config.slide};
     settings.clusters = &state.clusters;  // culled with threshold k
+    settings.memo = &state.clearance_memo;
     f = from_setpoint ? FilterCommand(tables.map, model, fk.link, state.last_setpoint_clearance, command, settings,
                                       provider, state.workspace)
                       : FilterCommand(tables.map, model, fk.link, command, settings, provider, state.workspace);

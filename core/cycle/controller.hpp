@@ -56,6 +56,8 @@ struct ControllerState {
   // Bounding spheres of model's clusters: the cycle's clearance passes are
   // culled (core/clearance/clearance.hpp), with decisions exact below k.
   ClusterBounds clusters;
+  // The last culled value per link: unmoved links are not read again.
+  LinkClearanceMemo clearance_memo;
   // Per joint: an upper bound on the distance from the joint's axis to any
   // sphere centre it moves (µm), for the no-tunnelling bound.
   std::int32_t joint_reach_um[kJointCount];

@@ -23,6 +23,9 @@ void EvaluateWithContacts(const VoxelMapView& map, const ManipulatorModel& model
     if (settings.clusters != nullptr) {
       link_min = mark ? EvaluateLinkClearanceCulled(map, model.links[l], *settings.clusters, l, poses[l], settings.k_um,
                                                     work, settings.k_um, ws.contact_bits, &contacts)
+                  : settings.memo != nullptr
+                      ? EvaluateLinkClearanceMemo(map, model.links[l], *settings.clusters, l, poses[l], settings.k_um,
+                                                  work, *settings.memo)
                       : EvaluateLinkClearanceCulled(map, model.links[l], *settings.clusters, l, poses[l], settings.k_um,
                                                     work);
     } else {
@@ -95,7 +98,7 @@ FilterOutcome Recheck(const VoxelMapView& map, const ManipulatorModel& model, co
   if (!poses_for(slid, false, ws.candidate)) return FilterOutcome::kUnreachable;
   ClearanceReport recheck{};
   if (settings.clusters != nullptr) {
-    EvaluateClearanceCulled(map, model, *settings.clusters, ws.candidate, settings.k_um, recheck, work);
+    EvaluateClearanceCulled(map, model, *settings.clusters, ws.candidate, settings.k_um, recheck, work, settings.memo);
   } else {
     EvaluateClearance(map, model, ws.candidate, recheck, work);
   }
@@ -181,7 +184,7 @@ FilterResult Filter(const VoxelMapView& map, const ManipulatorModel& model, cons
     r.current = *known;
   } else if (settings.clusters != nullptr) {
     // Culled with T = k too: the decisions below only compare values < k.
-    EvaluateClearanceCulled(map, model, *settings.clusters, current, settings.k_um, r.current, work);
+    EvaluateClearanceCulled(map, model, *settings.clusters, current, settings.k_um, r.current, work, settings.memo);
     ++passes;
   } else {
     EvaluateClearance(map, model, current, r.current, work);

@@ -77,6 +77,9 @@ struct FilterSettings {
   // refined maps), link values >= k are lower bounds, and each culled pass
   // may read up to ClusterCount(model) voxels more than its spheres.
   const ClusterBounds* clusters = nullptr;
+  // With clusters: the last culled value per link (core/clearance), so links
+  // whose pose did not change are not read again; nullptr: none.
+  LinkClearanceMemo* memo = nullptr;
 };
 
 struct FilterResult {
