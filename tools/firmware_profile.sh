@@ -10,8 +10,8 @@
 # skipped); the two give instructions executed per function. The boot-time
 # CRC of the table image is filtered out (-dfilter) so the cycle dominates.
 # CYCLES (default 20) shortens the run script to keep the log small (about
-# 20 MB a cycle at the paper's size). Prints the top functions with their
-# share and instructions per cycle.
+# 20 MB a cycle at the paper's size). Prints the top functions (PROFILE_TOP,
+# default 15) with their share and instructions per cycle.
 set -euo pipefail
 board="$1" elf="$2" tables="$3" script="$4" cycles="${5:-20}"
 work="$(mktemp -d)"
@@ -50,7 +50,7 @@ awk -v cycles="$ran" '
 
 all=$(awk '$2 == "TOTAL" {print $1}' "$work/profile.txt")
 echo "$board: $ran cycles; $all instructions outside the boot CRC ($(( all / (ran > 0 ? ran : 1) )) per cycle)"
-grep -v ' TOTAL$' "$work/profile.txt" | head -n "${PROFILE_TOP:-15}" | while read -r n sym; do
+grep -v ' TOTAL$' "$work/profile.txt" | sed -n "1,${PROFILE_TOP:-15}p" | while read -r n sym; do
   printf '%12d  %5s%%  %10d/cycle  %s\n' "$n" "$(awk -v n="$n" -v a="$all" 'BEGIN {printf "%.1f", 100 * n / a}')" \
     "$(( n / (ran > 0 ? ran : 1) ))" "$(echo "$sym" | arm-none-eabi-c++filt | cut -c1-90)"
 done
