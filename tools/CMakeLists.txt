@@ -9,6 +9,7 @@ add_library(stickslip_tool_common STATIC
   common/atomic_file.cpp
   common/json_reader.cpp
   common/mesh.cpp
+  common/synthetic_excavator.cpp
   tables/image_writer.cpp
   tables/sphere_order.cpp
 )

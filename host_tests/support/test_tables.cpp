@@ -6,11 +6,10 @@
 #include <stdexcept>
 
 #include "core/fixed/angle.hpp"
+#include "tools/common/synthetic_excavator.hpp"
 
 namespace test_support {
 namespace {
-
-core::BinaryAngle Deg(double d) { return core::AngleFromMillidegrees(static_cast<std::int32_t>(std::lround(d * 1000))); }
 
 std::int32_t Um(double m) { return static_cast<std::int32_t>(std::lround(m * 1e6)); }
 
@@ -23,26 +22,7 @@ void Row(std::vector<core::SphereUm>& out, double x0, double x1, double z, doubl
 
 }  // namespace
 
-core::ExcavatorParams TestExcavatorParams() {
-  core::ExcavatorParams p{};
-  p.base_position_um = {0, 0, 0};
-  p.base_heading = {0};
-  p.swing_height_um = Um(1.2);
-  p.boom_foot_x_um = Um(0.4);
-  p.boom_foot_z_um = Um(0.9);
-  p.boom_length_um = Um(5.7);
-  p.stick_length_um = Um(2.9);
-  p.bucket_length_um = Um(1.5);
-  const double mins[4] = {-180, -40, -160, -170};
-  const double maxs[4] = {179.99, 70, -30, 40};
-  const double rates[4] = {60, 30, 40, 60};
-  for (int j = 0; j < 4; ++j) {
-    p.joint_min[j] = Deg(mins[j]);
-    p.joint_max[j] = Deg(maxs[j]);
-    p.joint_rate_max_per_s[j] = Deg(rates[j]);
-  }
-  return p;
-}
+core::ExcavatorParams TestExcavatorParams() { return tools::SyntheticExcavatorParams(); }
 
 std::vector<std::uint8_t> BuildCodes(const MapSpec& s, const DistanceFn& distance) {
   std::vector<std::uint8_t> codes(static_cast<std::size_t>(s.n[0]) * s.n[1] * s.n[2]);

@@ -7,6 +7,7 @@
 
 #include "core/kinematics/excavator_kinematics.hpp"
 #include "tools/common/atomic_file.hpp"
+#include "tools/common/synthetic_excavator.hpp"
 #include "tools/common/tool_error.hpp"
 #include "tools/tables/compose_image.hpp"
 #include "tools/tables/image_writer.hpp"
@@ -54,25 +55,6 @@ void FillBox(std::vector<core::SphereUm>& out, Vec3 lo, Vec3 hi, const int n[3],
       }
     }
   }
-}
-
-core::ExcavatorParams SyntheticParams() {
-  core::ExcavatorParams p{};
-  p.swing_height_um = Um(1.2);
-  p.boom_foot_x_um = Um(0.4);
-  p.boom_foot_z_um = Um(0.9);
-  p.boom_length_um = Um(5.7);
-  p.stick_length_um = Um(2.9);
-  p.bucket_length_um = Um(1.5);
-  const double mins[4] = {-180, -40, -160, -170};
-  const double maxs[4] = {179.99, 70, -30, 40};
-  const double rates[4] = {60, 30, 40, 60};
-  for (int j = 0; j < 4; ++j) {
-    p.joint_min[j] = AngleDeg(mins[j]);
-    p.joint_max[j] = AngleDeg(maxs[j]);
-    p.joint_rate_max_per_s[j] = AngleDeg(rates[j]);
-  }
-  return p;
 }
 
 std::vector<ImageLink> SyntheticLinks() {
@@ -169,7 +151,7 @@ Scene BuildSyntheticScene(double voxel_m) {
   }
   const auto t1 = std::chrono::steady_clock::now();
   c.links = SyntheticLinks();
-  c.kinematics = SyntheticParams();
+  c.kinematics = tools::SyntheticExcavatorParams();
   c.suggested_k_um = Um(0.1);
   scene.k_m = 0.1;
   ParseInto(scene, BuildTablesImage(c), kSyntheticMachineId);
@@ -270,7 +252,7 @@ Scene BuildReferenceScene(const std::string& site_path, const std::string& machi
   if (machine_path.empty()) {  // the synthetic excavator (quick smoke runs)
     m.name = "synthetic-957";
     m.machine_id = kSyntheticMachineId;
-    m.kinematics = SyntheticParams();
+    m.kinematics = tools::SyntheticExcavatorParams();
     m.links = SyntheticLinks();
     m.suggested_k_m = 0.1;
   } else {
