@@ -16,6 +16,7 @@ add_library(stickslip_tool_common STATIC
 target_include_directories(stickslip_tool_common PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(stickslip_tool_common PUBLIC stickslip_core nlohmann_json::nlohmann_json PRIVATE stickslip_warnings)
 add_subdirectory(sim)
+add_subdirectory(campaign)
 add_subdirectory(site)
 add_subdirectory(tables_cli)
 add_subdirectory(machine)
