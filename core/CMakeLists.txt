@@ -9,6 +9,7 @@ add_library(stickslip_core STATIC
   kinematics/excavator_kinematics.cpp
   cycle/controller.cpp
   map/voxel_map.cpp
+  tables/image_scrub.cpp
   tables/tables_view.cpp
 )
 # Include paths begin with the folder: "core/...".

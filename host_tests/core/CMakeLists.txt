@@ -17,6 +17,6 @@ stickslip_add_gtest(core_filter_test
           filter/reference_comparison_test.cpp filter/cluster_filter_test.cpp filter/tangent_slide_test.cpp
   LIBS stickslip_core stickslip_reference)
 
-stickslip_add_gtest(core_tables_test SOURCES tables/tables_view_test.cpp LIBS stickslip_core stickslip_tool_common)
+stickslip_add_gtest(core_tables_test SOURCES tables/tables_view_test.cpp tables/image_scrub_test.cpp LIBS stickslip_core stickslip_tool_common)
 
 stickslip_add_gtest(core_cycle_test SOURCES cycle/telemetry_codec_test.cpp LIBS stickslip_core)
