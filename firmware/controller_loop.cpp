@@ -1,7 +1,10 @@
 #include "firmware/controller_loop.hpp"
 
 #include "core/cycle/controller.hpp"
+#include "core/tables/image_scrub.hpp"
 #include "core/tables/tables_view.hpp"
+#include "firmware/diagnostics.hpp"
+#include "firmware/program_flow.hpp"
 #include "hal/common/text_line.hpp"
 #include "hal/hal.hpp"
 
@@ -12,6 +15,8 @@ namespace {
 // heap and not on a small stack.
 core::TablesView g_tables;
 core::ControllerState g_state;
+core::ImageScrubState g_rom_test;
+ProgramFlow g_flow;
 
 void LogTables(const core::TablesView& t) {
   const auto& g = t.map.geometry();
@@ -59,6 +64,7 @@ int RunController() {
     hal::Log("TABLES REJECTED: no excavator kinematics or wrong link count; motion disabled");
   } else {
     LogTables(g_tables);
+    StartRomTest(g_rom_test, image, g_tables.info);
   }
 
   bool have_time = false;
@@ -66,6 +72,7 @@ int RunController() {
   core::CycleOutput out{};
   while (hal::KeepRunning()) {  // a controller runs until power-off; a test's script ends it
     const std::uint64_t now_us = hal::WaitForNextCycle();
+    g_flow.Pass(Checkpoint::kCycleStarted);
     // A late cycle means the last one overran: the filter's result may be stale.
     if (have_time && now_us - last_time_us > config.period_us + config.period_us / 2) {
       core::LatchFault(g_state, core::FaultCode::kCycleOverrun);
@@ -76,15 +83,24 @@ int RunController() {
     core::CycleInput in{};
     in.time_us = now_us;
     in.measured_valid = hal::ReadJoints(in.measured);
+    g_flow.Pass(Checkpoint::kJointsRead);
     in.command_valid = hal::ReadOperator(in.command);
+    g_flow.Pass(Checkpoint::kOperatorRead);
+    // Inside the step's measured cost on the boards (ReadOperator to the write).
+    RunRomTestSlice(g_rom_test, g_state);
+    g_flow.Pass(Checkpoint::kRomSliceChecked);
+    HoldAfterFlowError(g_flow, g_state);
     core::Step(g_tables, config, g_state, in, out);
+    g_flow.Pass(Checkpoint::kStepped);
     if (out.motion_enabled) {
       hal::WriteSetpoints(out.setpoint);
     } else {
       hal::CommandSafeState();
     }
-    hal::KickWatchdog();
+    g_flow.Pass(Checkpoint::kOutputWritten);
     hal::SendTelemetry(out.telemetry);
+    g_flow.Pass(Checkpoint::kTelemetrySent);
+    EndCycleAndKickWatchdog(g_flow, g_state);  // only after every checkpoint, in order
   }
   return g_state.latched_fault == core::FaultCode::kNone ? 0 : 1;
 }

@@ -140,6 +140,7 @@ const char* FaultCodeName(FaultCode code) {
     case FaultCode::kHardFault: return "hard_fault";
     case FaultCode::kClearanceLost: return "clearance_lost";
     case FaultCode::kWatchdog: return "watchdog";
+    case FaultCode::kProgramFlow: return "program_flow";
   }
   return "unknown";
 }

@@ -50,13 +50,14 @@ enum class CycleStatus : std::uint8_t {
 // Fault codes latched into the safe state; reported on telemetry.
 enum class FaultCode : std::uint8_t {
   kNone = 0,
-  kTablesInvalid,    // the table image failed validation at boot
+  kTablesInvalid,    // the table image failed validation at boot, or the run-time ROM test
   kSensorFault,      // joint sensors unreadable or out of range
   kOperatorFault,    // operator link lost or command out of range
   kCycleOverrun,     // the cycle missed its period
   kHardFault,        // a CPU fault handler ran
   kClearanceLost,    // measured configuration far below k (beyond noise)
   kWatchdog,
+  kProgramFlow,      // the cycle missed, repeated or reordered a checkpoint (firmware/program_flow.hpp)
 };
 
 const char* FaultCodeName(FaultCode code);

@@ -3,6 +3,9 @@
 #   stickslip-fw.elf              the controller (firmware/controller_loop.cpp)
 #   stickslip-fault-probe.elf     test: a CPU fault ends in the safe state
 #   stickslip-watchdog-probe.elf  test: a missed kick ends in the safe state
+#   stickslip-skip-checkpoint-probe.elf, stickslip-early-kick-probe.elf,
+#   stickslip-rom-flip-probe.elf  tests: the controller itself, with one
+#                                 fault injected at link time (--wrap)
 #   stickslip-heap-probe.elf      test, never built by default: must not link
 # plus stickslip-fw-code.bin (the code flash from 0x00000000, without the
 # slots) and a link map per image.
@@ -61,4 +64,16 @@ add_custom_command(TARGET stickslip-fw POST_BUILD
 stickslip_board_image(stickslip-fault-probe fault_probe_main.cpp)
 stickslip_board_image(stickslip-watchdog-probe watchdog_probe_main.cpp)
 stickslip_board_image(stickslip-heap-probe heap_probe_main.cpp)
+
+# The run-time diagnostics' probes: the real main and loop, with one call
+# intercepted by the linker (-Wl,--wrap=SYMBOL routes the loop's calls to
+# __wrap_SYMBOL, the probe's, which may call the original as __real_SYMBOL).
+set(wrap_pass _ZN8firmware11ProgramFlow4PassENS_10CheckpointE)
+set(wrap_telemetry _ZN3hal13SendTelemetryERKN4core15TelemetryRecordE)
+stickslip_board_image(stickslip-skip-checkpoint-probe board_main.cpp skip_checkpoint_probe.cpp)
+target_link_options(stickslip-skip-checkpoint-probe PRIVATE -Wl,--wrap=${wrap_pass})
+stickslip_board_image(stickslip-early-kick-probe board_main.cpp early_kick_probe.cpp)
+target_link_options(stickslip-early-kick-probe PRIVATE -Wl,--wrap=${wrap_telemetry})
+stickslip_board_image(stickslip-rom-flip-probe board_main.cpp rom_flip_probe.cpp)
+target_link_options(stickslip-rom-flip-probe PRIVATE -Wl,--wrap=${wrap_telemetry})
 set_target_properties(stickslip-heap-probe PROPERTIES EXCLUDE_FROM_ALL ON)

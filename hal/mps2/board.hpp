@@ -26,6 +26,10 @@ void ConsoleWriteLine(const char* text);
 core::FaultCode LatchCpuFault(core::FaultCode code, std::uint32_t exception_number, std::uint32_t faulting_pc);
 core::FaultCode LatchedCpuFault();
 
+// A watchdog kick before its window opened: latched as kWatchdog, safe state
+// commanded, reported, and the run ends as on the watchdog's expiry.
+[[noreturn]] void EarlyKickFault(std::uint32_t boundaries);
+
 // End the run: under QEMU with semihosting, exit with `code`; without
 // semihosting (STICKSLIP_SEMIHOSTING off), hold the safe state for ever.
 [[noreturn]] void Exit(int code);

@@ -15,7 +15,10 @@
 //   many of its 2 MiB are valid.
 // - Console and telemetry: CMSDK UART0, one "TLM <hex>" line per cycle,
 //   then one "CST <ticks>" line: SysTick ticks spent in core::Step.
-// - Watchdog: CMSDK APB watchdog, 8 periods, NMI on expiry (a fault).
+// - Watchdog: CMSDK APB watchdog, 8 periods, NMI on expiry (a fault);
+//   windowed in software: the window opens when the loop has taken the
+//   cycle's period boundary (WaitForNextCycle), so a second kick within one
+//   cycle comes too early and is a fault as well.
 #include <cstddef>
 #include <cstdint>
 
@@ -86,6 +89,9 @@ struct Board {
   std::uint32_t overruns;
   bool summary_printed;
   core::FaultCode cpu_fault;
+  // The window: the boundaries WaitForNextCycle had consumed at the last kick.
+  bool kicked;
+  std::uint32_t kick_boundaries;
 };
 
 Board g_board;
@@ -274,7 +280,11 @@ std::uint64_t WaitForNextCycle() {
 }
 
 void KickWatchdog() {
-  if (!g_board.timer_started) return;
+  Board& b = g_board;
+  if (!b.timer_started) return;
+  if (b.kicked && b.consumed_boundaries == b.kick_boundaries) mps2::EarlyKickFault(b.consumed_boundaries);
+  b.kicked = true;
+  b.kick_boundaries = b.consumed_boundaries;
   // The watchdog ignores every write while locked.
   Reg(mps2::watchdog::kLock) = mps2::watchdog::kUnlockKey;
   Reg(mps2::watchdog::kIntClr) = 1;  // clears and reloads the count
@@ -340,12 +350,34 @@ void PrintRunSummary() {
                        .c_str());
 }
 
-core::FaultCode LatchCpuFault(core::FaultCode code, std::uint32_t exception_number, std::uint32_t faulting_pc) {
+namespace {
+
+void LatchAndHold(core::FaultCode code) {
   Board& b = g_board;
   if (b.cpu_fault == core::FaultCode::kNone) b.cpu_fault = code;
   b.machine.CommandSafeState();  // valves centred before anything else
   ++b.safe_state_holds;
   ConsoleInit();
+}
+
+}  // namespace
+
+void EarlyKickFault(std::uint32_t boundaries) {
+  // A windowed watchdog resets on a kick before its window: the same end as
+  // its expiry (kExitWatchdog), with the reason on the console.
+  LatchAndHold(core::FaultCode::kWatchdog);
+  ConsoleWriteLine(TextLine()
+                       .Text("FAULT watchdog: early kick, a second one before period boundary ")
+                       .Dec(boundaries + 1)
+                       .Text(" (the window opens at each boundary)")
+                       .c_str());
+  ConsoleWriteLine("FAULT: safe state commanded and latched; motion disabled");
+  Exit(kExitWatchdog);
+}
+
+core::FaultCode LatchCpuFault(core::FaultCode code, std::uint32_t exception_number, std::uint32_t faulting_pc) {
+  Board& b = g_board;
+  LatchAndHold(code);
   ConsoleWriteLine(TextLine()
                        .Text("FAULT ")
                        .Text(core::FaultCodeName(code))

@@ -20,6 +20,14 @@ add_custom_command(OUTPUT ${fw_data}/demo.img ${fw_data}/demo.run ${fw_data}/pap
   COMMENT "Firmware test data: tables and run scripts")
 add_custom_target(stickslip_fw_test_data ALL DEPENDS ${fw_data}/demo.img ${fw_data}/demo.run ${fw_data}/paper.img)
 
+# The run-time diagnostics on the host: the program-flow signature, and the
+# periodic ROM test in the firmware's own loop on the host HAL.
+stickslip_add_gtest(firmware_program_flow_test SOURCES program_flow_test.cpp LIBS stickslip_firmware_loop)
+stickslip_add_gtest(firmware_loop_rom_test SOURCES loop_rom_test.cpp
+                    LIBS stickslip_hal_host stickslip_firmware_loop stickslip_tool_common)
+target_compile_definitions(firmware_loop_rom_test PRIVATE STICKSLIP_FW_DATA_DIR="${fw_data}")
+add_dependencies(firmware_loop_rom_test stickslip_fw_test_data)
+
 find_program(STICKSLIP_ARM_GXX arm-none-eabi-g++)
 find_program(STICKSLIP_QEMU_ARM qemu-system-arm)
 if(NOT STICKSLIP_ARM_GXX OR NOT STICKSLIP_QEMU_ARM)
@@ -45,13 +53,17 @@ foreach(board mps2-an385 mps2-an500)
     INSTALL_COMMAND ""
     BUILD_ALWAYS ON
     BUILD_BYPRODUCTS ${fw} ${dir}/firmware/board/stickslip-fault-probe.elf
-                     ${dir}/firmware/board/stickslip-watchdog-probe.elf)
+                     ${dir}/firmware/board/stickslip-watchdog-probe.elf
+                     ${dir}/firmware/board/stickslip-skip-checkpoint-probe.elf
+                     ${dir}/firmware/board/stickslip-early-kick-probe.elf
+                     ${dir}/firmware/board/stickslip-rom-flip-probe.elf)
 
   set(demo --tables ${fw_data}/demo.img --script ${fw_data}/demo.run)
   add_test(NAME fw_${board}_runs_demo
            COMMAND ${qemu_run} --board ${board} --elf ${fw} ${demo} --exit 0
                    --expect "stickslip firmware on ${board}: boot" --expect "tables ok: machine fw-test-demo"
-                   --expect "RUN END cycles=343 " --reject "REJECTED" --reject "FAULT" --expect "overruns=0 ")
+                   --expect "RUN END cycles=343 " --reject "REJECTED" --reject "FAULT" --expect "overruns=0 "
+                   --expect "rom test: 169120 bytes in slices of 2048" --reject "CORRUPTED")
   add_test(NAME fw_${board}_telemetry_bit_identical_to_host
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_tlm.sh ${board} ${fw} ${fw_data}/demo.img
                    ${fw_data}/demo.run ${CMAKE_CURRENT_BINARY_DIR}/compare-${board}
@@ -105,6 +117,24 @@ foreach(board mps2-an385 mps2-an500)
                    --script ${fw_data}/demo.run --exit 4 --expect "FAULT watchdog: exception 2"
                    --expect "safe state commanded" --reject "never fired")
 
+  # Run-time diagnostics: the controller with one fault injected at link
+  # time (firmware/board/*_probe.cpp). A skipped checkpoint withholds the
+  # kick, so the watchdog ends the run; a second kick in one cycle is early.
+  set(probes ${dir}/firmware/board)
+  add_test(NAME fw_${board}_program_flow_skipped_checkpoint
+           COMMAND ${qemu_run} --board ${board} --elf ${probes}/stickslip-skip-checkpoint-probe.elf ${demo} --exit 4
+                   --expect "flow probe: checkpoint stepped skipped in cycle 30"
+                   --expect "FAULT program_flow: cycle 30 passed 6 of 7 checkpoints"
+                   --expect "FAULT watchdog: exception 2" --expect "safe state commanded" --reject "RUN END")
+  add_test(NAME fw_${board}_watchdog_early_kick
+           COMMAND ${qemu_run} --board ${board} --elf ${probes}/stickslip-early-kick-probe.elf ${demo} --exit 4
+                   --expect "kick probe: an extra watchdog kick in cycle 30"
+                   --expect "FAULT watchdog: early kick, a second one before period boundary 31"
+                   --expect "safe state commanded" --reject "program_flow" --reject "RUN END")
+  add_test(NAME fw_${board}_rom_test_detects_flipped_bit
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_rom_flip.sh ${board} ${probes}/stickslip-rom-flip-probe.elf
+                   ${fw_data}/demo.img ${fw_data}/demo.run)
+
   add_test(NAME fw_${board}_heap_is_a_link_error
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_no_heap_link.sh ${dir})
   add_test(NAME fw_${board}_links_no_heap_routine
@@ -116,6 +146,8 @@ foreach(board mps2-an385 mps2-an500)
       fw_${board}_refuses_bad_version fw_${board}_refuses_oversize_image fw_${board}_refuses_crc_mismatch
       fw_${board}_refuses_other_machine fw_${board}_refuses_when_nothing_flashed fw_${board}_overrun_latches_fault
       fw_${board}_cpu_fault_commands_safe_state fw_${board}_watchdog_commands_safe_state
+      fw_${board}_program_flow_skipped_checkpoint fw_${board}_watchdog_early_kick
+      fw_${board}_rom_test_detects_flipped_bit
       fw_${board}_heap_is_a_link_error fw_${board}_links_no_heap_routine fw_${board}_slots_at_documented_addresses)
   set_tests_properties(${board_tests} PROPERTIES LABELS target TIMEOUT 180)
 endforeach()

@@ -42,6 +42,11 @@ void CommandSafeState();
 // Block until the next period boundary; returns that boundary's time in µs.
 std::uint64_t WaitForNextCycle();
 
+// Serve the watchdog, once per cycle. Windowed on the boards: the window
+// opens when WaitForNextCycle has returned the cycle's boundary, so a second
+// kick in one cycle is a fault (the run ends as on the watchdog's expiry).
+// The controller loop kicks only after the cycle's program flow checked out
+// (firmware/program_flow.hpp).
 void KickWatchdog();
 
 void SendTelemetry(const core::TelemetryRecord& record);
