@@ -96,7 +96,8 @@ if [ -s "$todo" ]; then
   [ -z "$sshloginfile" ] || engine+=(--sshloginfile "$sshloginfile" --workdir "$root")
   # The line goes to the dig's own file (stdout via --results), so a dig run
   # on another host comes back the same way; a failed dig leaves SEED.dig.err.
-  parallel "${engine[@]}" --colsep ' ' --halt never \
+  # The job log (appended) holds each dig's host and wall time.
+  parallel "${engine[@]}" --colsep ' ' --halt never --joblog "+$out/joblog.$shard_index-of-$shard_count" \
     --results "$out/digs/{1}/{2}.dig" \
     "$bin/stickslip-campaign" dig --stencil {1} --seed {2} --tables "$tables/paper-{1}.img" \
       --scenario "$ref/scenarios/paper-{1}.json" --site "$ref/sites/paper-{1}.json" --machine "$machine" \
