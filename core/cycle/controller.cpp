@@ -170,6 +170,7 @@ ControllerConfig DefaultControllerConfig() {
   c.tracking_window = AngleFromMillidegrees(1000);
   c.clearance_fault_um = 0;
   c.slide = SlideRule::kMaskThenTangent;
+  c.sensor = DefaultSensorPlausibilityConfig();
   return c;
 }
 
@@ -272,6 +273,11 @@ void Step(const TablesView& tables, const ControllerConfig& config, ControllerSt
 
   if (state.latched_fault != FaultCode::kTablesInvalid) {
     if (!in.measured_valid || !JointsPlausible(p, in.measured)) LatchFault(state, FaultCode::kSensorFault);
+    // Rate, stuck, tracking: against the setpoint the plant was driven to (none after a hold).
+    if (CheckSensorPlausibility(p, config.sensor, config.period_us, state.have_setpoint ? &state.last_setpoint : nullptr,
+                                in.measured_valid ? &in.measured : nullptr, state.sensor) != SensorVerdict::kPlausible) {
+      LatchFault(state, FaultCode::kSensorFault);
+    }
     if (!in.command_valid || !CommandPlausible(in.command)) LatchFault(state, FaultCode::kOperatorFault);
   }
 

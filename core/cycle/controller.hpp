@@ -7,6 +7,7 @@
 #include <cstdint>
 
 #include "core/cycle/cycle_types.hpp"
+#include "core/cycle/sensor_plausibility.hpp"
 #include "core/filter/filter.hpp"
 #include "core/kinematics/excavator_kinematics.hpp"
 #include "core/kinematics/excavator_params.hpp"
@@ -35,6 +36,8 @@ struct ControllerConfig {
   // How the slippery bucket slides (core/filter/filter.hpp): the paper's Λ,
   // or Λ then the tangent slide for sloped stencils (the default).
   SlideRule slide;
+  // Rate, stuck and tracking checks on the joint readings (kSensorFault).
+  SensorPlausibilityConfig sensor;
 };
 
 ControllerConfig DefaultControllerConfig();
@@ -61,6 +64,7 @@ struct ControllerState {
   // Per joint: an upper bound on the distance from the joint's axis to any
   // sphere centre it moves (µm), for the no-tunnelling bound.
   std::int32_t joint_reach_um[kJointCount];
+  SensorPlausibilityState sensor;
   FilterWorkspace workspace;
 };
 

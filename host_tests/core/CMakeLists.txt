@@ -19,4 +19,5 @@ stickslip_add_gtest(core_filter_test
 
 stickslip_add_gtest(core_tables_test SOURCES tables/tables_view_test.cpp tables/image_scrub_test.cpp LIBS stickslip_core stickslip_tool_common)
 
-stickslip_add_gtest(core_cycle_test SOURCES cycle/telemetry_codec_test.cpp LIBS stickslip_core)
+stickslip_add_gtest(core_cycle_test SOURCES cycle/telemetry_codec_test.cpp cycle/sensor_plausibility_test.cpp
+                    LIBS stickslip_core)

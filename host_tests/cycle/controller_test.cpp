@@ -248,6 +248,7 @@ TEST(Controller, ContactCyclesCountTheirReChecks) {
 TEST(Controller, MonitorLatchesClearanceLostWhenTheMeasuredMachineIsInCollision) {
   Harness h(CornerTables());
   h.config.clearance_fault_um = 0;
+  h.config.sensor.enabled = false;  // the jump below would latch kSensorFault (rate) first
   for (int i = 0; i < 20; ++i) h.Cycle(Cmd(0, 0, 0, 0));
   // Near the setpoint, in the clear: proven without a pass, no fault.
   auto out = h.Cycle(Cmd(0, 0, 0, 0));
