@@ -7,6 +7,11 @@ namespace {
 
 constexpr std::int64_t kUsPerS = 1000000;
 
+// Two's-complement wrap of a count to a binary angle (angles are modulo a turn).
+core::BinaryAngle WrapCounts(std::int64_t counts) {
+  return {static_cast<std::int32_t>(static_cast<std::uint32_t>(static_cast<std::uint64_t>(counts)))};
+}
+
 }  // namespace
 
 void PlantModel::Init(const core::ExcavatorParams& params, const PlantConfig& config,
@@ -14,12 +19,16 @@ void PlantModel::Init(const core::ExcavatorParams& params, const PlantConfig& co
   params_ = params;
   config_ = config;
   actual_ = initial;
+  last_reading_ = initial;
+  encoder_offset_ = 0;
   rng_ = config.noise_seed == 0 ? 0x9E3779B9u : config.noise_seed;
 }
 
-void PlantModel::Step(const core::JointAngles& setpoint, bool moving, std::uint32_t period_us) {
+void PlantModel::Step(const core::JointAngles& setpoint, bool moving, std::uint32_t period_us,
+                      std::uint32_t next_cycle) {
   if (!moving) return;  // valves centred: the cylinders hold
   for (std::uint32_t j = 0; j < core::kJointCount; ++j) {
+    if (j == config_.fault.joint && FaultActive(PlantFaultKind::kJointSeized, next_cycle)) continue;
     const std::int64_t error = core::SubWrap(setpoint.q[j], actual_.q[j]).raw;
     // First-order lag: move error * dt / τ this period (all of it if τ <= dt).
     std::int64_t step = error;
@@ -33,7 +42,7 @@ void PlantModel::Step(const core::JointAngles& setpoint, bool moving, std::uint3
   }
 }
 
-core::JointAngles PlantModel::Measure() {
+core::JointAngles PlantModel::Measure(std::uint32_t cycle) {
   core::JointAngles m = actual_;
   for (std::uint32_t j = 0; j < core::kJointCount; ++j) {
     std::int64_t v = m.q[j].raw;
@@ -52,6 +61,20 @@ core::JointAngles PlantModel::Measure() {
     }
     m.q[j] = {core::fx::SaturateToInt32(v)};
   }
+  // The injected encoder fault, after the noise so that the noise sequence
+  // (and every other joint's reading) is that of the healthy plant.
+  const std::uint32_t j = config_.fault.joint;
+  if (FaultActive(PlantFaultKind::kEncoderJump, cycle)) {
+    encoder_offset_ = config_.fault.magnitude;
+  } else if (FaultActive(PlantFaultKind::kEncoderDrift, cycle)) {
+    // Kept modulo a turn, so a long drift never overflows.
+    encoder_offset_ = WrapCounts(encoder_offset_ + config_.fault.magnitude).raw;
+  }
+  if (j < core::kJointCount) {
+    m.q[j] = core::AddWrap(m.q[j], WrapCounts(encoder_offset_));
+    if (FaultActive(PlantFaultKind::kEncoderStuck, cycle)) m.q[j] = last_reading_.q[j];
+  }
+  last_reading_ = m;
   return m;
 }
 

@@ -8,6 +8,30 @@ using core::image::ReadI32;
 using core::image::ReadU16;
 using core::image::ReadU32;
 
+namespace {
+
+// Bytes 57..63: one injected plant fault (kind, joint, first cycle, magnitude).
+bool LoadPlantFault(const std::uint8_t* data, PlantFault& fault, const char*& error) {
+  const std::uint8_t kind = data[57] & 0x0F;
+  fault.kind = static_cast<PlantFaultKind>(kind);
+  fault.joint = static_cast<std::uint8_t>((data[57] >> 4) & 0x03);
+  fault.from_cycle = std::uint32_t{data[58]} | std::uint32_t{data[59]} << 8 | std::uint32_t{data[60]} << 16;
+  // Sign-extend the 24-bit magnitude, then scale by 256: exactly the i32 range.
+  const std::uint32_t raw = std::uint32_t{data[61]} | std::uint32_t{data[62]} << 8 | std::uint32_t{data[63]} << 16;
+  fault.magnitude = static_cast<std::int32_t>(raw << 8);
+  if (kind > kPlantFaultKindMax || (data[57] & 0xC0) != 0) {
+    error = "run script plant fault (byte 57) out of range: expected kind 0..4 in bits 0-3, bits 6-7 zero";
+    return false;
+  }
+  if (fault.kind == PlantFaultKind::kNone && (data[57] != 0 || fault.from_cycle != 0 || fault.magnitude != 0)) {
+    error = "run script bytes 57..63 must be 0 when no plant fault is injected";
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
 bool RunScript::Load(const std::uint8_t* data, std::size_t size, const char*& error) {
   error = nullptr;
   if (data == nullptr || size < kRunScriptHeaderBytes) {
@@ -33,6 +57,7 @@ bool RunScript::Load(const std::uint8_t* data, std::size_t size, const char*& er
   s.k_um = ReadI32(data + 48);
   s.machine_id = ReadU32(data + 52);
   s.slide_rule = data[56];
+  if (!LoadPlantFault(data, s.plant.fault, error)) return false;
   if (s.period_us == 0 || s.plant.encoder_lsb < 0 || s.plant.noise_amplitude < 0 || s.k_um < 0 ||
       s.slide_rule > static_cast<std::uint8_t>(RunSlideRule::kMaskThenTangent)) {
     error = "run script settings out of range";
@@ -53,6 +78,19 @@ void ApplyRunSettings(const RunSettings& rs, core::ControllerConfig& config) {
   if (rs.slide_rule == static_cast<std::uint8_t>(RunSlideRule::kPaperMask)) config.slide = core::SlideRule::kPaperMask;
   if (rs.slide_rule == static_cast<std::uint8_t>(RunSlideRule::kMaskThenTangent)) {
     config.slide = core::SlideRule::kMaskThenTangent;
+  }
+  // The sensor checks take the simulated plant's encoder and lag as the
+  // machine's data sheet: a noisier encoder or a slower plant than the
+  // defaults assume widens their bounds (never narrows them).
+  const std::int64_t noise = std::int64_t{rs.plant.noise_amplitude > 0 ? rs.plant.noise_amplitude : 0} +
+                             (rs.plant.encoder_lsb > 1 ? rs.plant.encoder_lsb : 1);
+  if (noise > config.sensor.sensor_noise.raw) {
+    config.sensor.sensor_noise = {static_cast<std::int32_t>(noise < core::kMaxSensorNoise ? noise : core::kMaxSensorNoise)};
+  }
+  if (rs.plant.lag_time_constant_us > config.sensor.plant_lag_bound_us) {
+    config.sensor.plant_lag_bound_us = rs.plant.lag_time_constant_us < core::kMaxPlantLagBoundUs
+                                           ? rs.plant.lag_time_constant_us
+                                           : core::kMaxPlantLagBoundUs;
   }
   if (config.max_sphere_step_um > config.k_um) config.max_sphere_step_um = config.k_um / 2;
 }

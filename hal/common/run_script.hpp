@@ -15,7 +15,12 @@
 //   44  4  noise seed
 //   48  4  k µm (0: use the table image's suggestion)
 //   52  4  expected machine id (0: any)
-//   56  8  reserved 0
+//   56  1  slide rule (RunSlideRule)
+//   57  1  injected plant fault: bits 0-3 kind (PlantFaultKind, 0: none), bits 4-5
+//          joint (swing, boom, stick, bucket), bits 6-7 zero
+//   58  3  the fault's first cycle (u24)
+//   61  3  the fault's magnitude (i24, units of 256 binary-angle counts): the jump,
+//          or the drift per cycle; 0 for the other kinds
 //   64  N * 9 commands: reach, swing, lift, curl (i16), flags (u8: bit0 acknowledge,
 //        bit1 operator link lost)
 #pragma once

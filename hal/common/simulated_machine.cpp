@@ -16,7 +16,7 @@ bool SimulatedMachine::Init(const std::uint8_t* script, std::size_t script_bytes
 
 std::uint64_t SimulatedMachine::AdvanceCycle() {
   if (started_) {
-    plant_.Step(setpoint_, moving_, script_.settings().period_us);
+    plant_.Step(setpoint_, moving_, script_.settings().period_us, cycle_ + 1);
     ++cycle_;
     time_us_ += script_.settings().period_us;
   }
@@ -25,7 +25,7 @@ std::uint64_t SimulatedMachine::AdvanceCycle() {
 }
 
 bool SimulatedMachine::ReadJoints(core::JointAngles& out) {
-  out = plant_.Measure();
+  out = plant_.Measure(cycle_);
   return true;
 }
 

@@ -1,6 +1,8 @@
 stickslip_add_gtest(kinematics_test SOURCES kinematics_test.cpp LIBS stickslip_core stickslip_test_support)
 stickslip_add_gtest(closed_loop_test SOURCES closed_loop_test.cpp LIBS stickslip_sim stickslip_test_support)
 target_compile_definitions(closed_loop_test PRIVATE STICKSLIP_CYCLE_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+stickslip_add_gtest(sensor_fault_test SOURCES sensor_fault_test.cpp LIBS stickslip_sim stickslip_test_support)
+target_compile_definitions(sensor_fault_test PRIVATE STICKSLIP_CYCLE_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 stickslip_add_gtest(controller_test SOURCES controller_test.cpp LIBS stickslip_core stickslip_test_support)
 stickslip_add_gtest(sim_cli_test SOURCES sim_cli_test.cpp LIBS stickslip_test_support)
 target_compile_definitions(sim_cli_test PRIVATE STICKSLIP_SIM_BIN="$<TARGET_FILE:stickslip-sim>")

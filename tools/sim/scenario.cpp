@@ -31,6 +31,37 @@ Vec3 RotateAbout(const Vec3& v, const Vec3& axis, double angle) {
   return v * c + Cross(axis, v) * s + axis * (Dot(axis, v) * (1 - c));
 }
 
+// "plant": {"fault": {"kind", "joint", "from_s", "jump_deg" | "drift_deg_per_s"}}.
+void LoadPlantFault(const JsonReader& f, PlantSettings& plant) {
+  f.RequireKeys({"kind", "joint", "from_s", "jump_deg", "drift_deg_per_s"});
+  const std::string kind = f.String("kind");
+  const std::string joint = f.String("joint");
+  const char* const joints[] = {"swing", "boom", "stick", "bucket"};
+  plant.fault_joint = -1;
+  for (int j = 0; j < 4; ++j) {
+    if (joint == joints[j]) plant.fault_joint = j;
+  }
+  if (plant.fault_joint < 0) {
+    f.Fail("joint", "expected \"swing\", \"boom\", \"stick\" or \"bucket\", found \"" + joint + "\"");
+  }
+  plant.fault_from_s = f.Number("from_s", 0, 3600);
+  const bool jump = kind == "encoder_jump", drift = kind == "encoder_drift";
+  if (jump) plant.fault = hal::PlantFaultKind::kEncoderJump;
+  else if (drift) plant.fault = hal::PlantFaultKind::kEncoderDrift;
+  else if (kind == "encoder_stuck") plant.fault = hal::PlantFaultKind::kEncoderStuck;
+  else if (kind == "joint_seized") plant.fault = hal::PlantFaultKind::kJointSeized;
+  else {
+    f.Fail("kind", "expected \"encoder_jump\", \"encoder_stuck\", \"encoder_drift\" or \"joint_seized\", found \"" +
+           kind + "\"");
+  }
+  if (jump != f.Has("jump_deg")) f.Fail("jump_deg", jump ? "required for an encoder_jump" : "only for an encoder_jump");
+  if (drift != f.Has("drift_deg_per_s")) {
+    f.Fail("drift_deg_per_s", drift ? "required for an encoder_drift" : "only for an encoder_drift");
+  }
+  if (jump) plant.fault_magnitude_deg = f.Number("jump_deg", -90, 90);
+  if (drift) plant.fault_magnitude_deg = f.Number("drift_deg_per_s", -90, 90);
+}
+
 }  // namespace
 
 hal::RunSlideRule ParseSlideRule(const std::string& name, const std::string& where, const std::string& key) {
@@ -62,11 +93,12 @@ Scenario LoadScenario(const std::string& path) {
   }
   if (r.Has("plant")) {
     const JsonReader p = r.Object("plant");
-    p.RequireKeys({"lag_ms", "encoder_bits", "noise_deg", "noise_seed"});
+    p.RequireKeys({"lag_ms", "encoder_bits", "noise_deg", "noise_seed", "fault"});
     s.plant.lag_s = p.NumberOr("lag_ms", 50, 0, 2000) / 1000.0;
     s.plant.encoder_bits = static_cast<int>(p.IntegerOr("encoder_bits", 20, 8, 32));
     s.plant.noise_deg = p.NumberOr("noise_deg", 0, 0, 5);
     s.plant.noise_seed = static_cast<std::uint32_t>(p.IntegerOr("noise_seed", 1, 0, 0xFFFFFFFFll));
+    if (p.Has("fault")) LoadPlantFault(p.Object("fault"), s.plant);
   }
   if (r.Has("operator_error")) {
     const JsonReader e = r.Object("operator_error");
@@ -94,6 +126,28 @@ Scenario LoadScenario(const std::string& path) {
   }
   return s;
 }
+
+namespace {
+
+// Header bytes 57..63 (hal/common/run_script.hpp): kind and joint, first
+// cycle (u24), magnitude (i24, 256 counts per unit: the jump, or the drift
+// per cycle).
+void WritePlantFault(const Scenario& s, std::uint8_t* h) {
+  const PlantSettings& p = s.plant;
+  if (p.fault == hal::PlantFaultKind::kNone) return;
+  const auto from = static_cast<std::uint32_t>(std::llround(p.fault_from_s / s.period_s));  // <= 3.6e6
+  const double per_cycle_deg =
+      p.fault == hal::PlantFaultKind::kEncoderDrift ? p.fault_magnitude_deg * s.period_s : p.fault_magnitude_deg;
+  const auto units = static_cast<std::int32_t>(std::llround(per_cycle_deg / 360.0 * kTurn / 256.0));  // |.| <= 2^22
+  const auto u = static_cast<std::uint32_t>(units);
+  h[57] = static_cast<std::uint8_t>(static_cast<unsigned>(p.fault) | static_cast<unsigned>(p.fault_joint) << 4);
+  for (int b = 0; b < 3; ++b) {
+    h[58 + b] = static_cast<std::uint8_t>(from >> (8 * b));
+    h[61 + b] = static_cast<std::uint8_t>(u >> (8 * b));
+  }
+}
+
+}  // namespace
 
 CompiledScript CompileRunScript(const Scenario& s, std::uint32_t machine_id, std::int32_t k_um,
                                 std::uint64_t seed_override) {
@@ -125,6 +179,7 @@ CompiledScript CompileRunScript(const Scenario& s, std::uint32_t machine_id, std
   WriteI32(h + 48, k_um);
   WriteU32(h + 52, machine_id);
   h[56] = static_cast<std::uint8_t>(s.slide);
+  WritePlantFault(s, h);
 
   // The operator's error: a fresh direction and magnitude error every hold_s.
   std::mt19937_64 rng(seed_override != 0 ? seed_override : s.error.seed);

@@ -38,6 +38,11 @@ struct PlantSettings {
   int encoder_bits = 20;      // encoder resolution: 2^bits steps per turn
   double noise_deg = 0;       // ± uniform sensor noise
   std::uint32_t noise_seed = 1;
+  // "fault": one injected sensor or joint fault (docs/scenario-format.md).
+  hal::PlantFaultKind fault = hal::PlantFaultKind::kNone;
+  int fault_joint = 0;            // swing, boom, stick, bucket
+  double fault_from_s = 0;        // when it starts
+  double fault_magnitude_deg = 0; // the jump (deg), or the drift (deg/s)
 };
 
 struct Scenario {
