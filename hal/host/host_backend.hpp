@@ -19,7 +19,7 @@ struct HostRun {
   std::vector<std::uint8_t> table_image;  // the image bytes (copied into aligned storage)
   std::vector<std::uint8_t> run_script;   // a compiled scenario
   std::uint32_t expected_machine_id = 0;  // 0: the run script's, else this
-  std::int32_t k_override_um = 0;         // > 0: overrides script and defaults
+  std::int32_t k_override_um = 0;         // > 0: requested instead of the script's k
   // Called once per cycle after the controller's telemetry, with the plant's
   // true joints, so the simulator can log, cut soil and draw.
   std::function<void(const core::TelemetryRecord&, const core::JointAngles& actual)> on_cycle;
@@ -31,6 +31,9 @@ struct HostRun {
 std::string Configure(HostRun& run);
 
 const SimulatedMachine& Machine();
+// The configuration the controller runs with (k resolved as the firmware
+// loop resolves it), and where its k came from.
 const core::ControllerConfig& EffectiveConfig();
+core::KSource EffectiveKSource();
 
 }  // namespace hal::host

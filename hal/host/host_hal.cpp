@@ -17,6 +17,7 @@ struct HostState {
   std::unique_ptr<std::uint32_t[]> aligned_image;  // the parser wants 4-byte alignment
   std::size_t image_bytes = 0;
   core::ControllerConfig config{};
+  core::KSource k_source = core::KSource::kDefault;
   core::TelemetryRecord last{};
 };
 
@@ -53,6 +54,7 @@ std::string Configure(HostRun& run) {
 
 const SimulatedMachine& Machine() { return State().machine; }
 const core::ControllerConfig& EffectiveConfig() { return State().config; }
+core::KSource EffectiveKSource() { return State().k_source; }
 
 }  // namespace host
 
@@ -74,8 +76,14 @@ void AdjustControllerConfig(core::ControllerConfig& config) {
   const RunSettings& rs = s.machine.script().settings();
   ApplyRunSettings(rs, config);
   if (s.run != nullptr && s.run->k_override_um > 0) config.k_um = s.run->k_override_um;
-  if (config.max_sphere_step_um > config.k_um) config.max_sphere_step_um = config.k_um / 2;
+  // What the firmware loop will run with: it resolves k from this request
+  // and the image it accepts, by the same rule (core::ApplyClearanceK).
   s.config = config;
+  core::TablesView view{};
+  core::ImageFault fault{};
+  const bool image_ok = core::ParseTablesImage(reinterpret_cast<const std::uint8_t*>(s.aligned_image.get()),
+                                               s.image_bytes, ExpectedMachineId(), view, fault) == core::Status::kOk;
+  s.k_source = core::ApplyClearanceK(s.config, config.k_um, image_ok ? view.info.suggested_k_um : 0);
 }
 
 bool ReadJoints(core::JointAngles& out) { return State().machine.ReadJoints(out); }

@@ -1,1 +1,2 @@
 stickslip_add_gtest(hal_common_test SOURCES run_script_test.cpp LIBS stickslip_hal_common)
+stickslip_add_gtest(k_precedence_test SOURCES k_precedence_test.cpp LIBS stickslip_sim stickslip_test_support)
