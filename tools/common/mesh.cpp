@@ -216,8 +216,7 @@ Mesh ParseAscii(const std::vector<std::uint8_t>& bytes, const std::string& sourc
   return m;
 }
 
-// Exact-coordinate vertex welding, shared by the closedness check and the
-// pseudo-normals.
+// Exact-coordinate vertex welding for the closedness check.
 struct Welded {
   std::vector<Vec3> vertices;
   std::vector<std::array<std::uint32_t, 3>> tris;
@@ -252,7 +251,7 @@ Vec3 ClosestOnSegment(const Vec3& p, const Vec3& a, const Vec3& b, double& t_out
 }
 
 // Ericson, Real-Time Collision Detection §5.1.5, with the Voronoi region of
-// the answer (needed for the pseudo-normal sign).
+// the answer.
 Vec3 ClosestWithFeature(const Vec3& p, const Triangle& tri, int& feature) {
   const Vec3 a = tri.a, b = tri.b, c = tri.c;
   const Vec3 ab = b - a, ac = c - a;
@@ -458,10 +457,10 @@ Vec3 ClosestPointOnTriangle(const Vec3& p, const Triangle& t) {
 
 double PointTriangleDistance(const Vec3& p, const Triangle& t) { return Norm(p - ClosestPointOnTriangle(p, t)); }
 
-double WindingNumber(const Mesh& mesh, const Vec3& p) {
+double WindingNumber(const std::vector<Triangle>& triangles, const Vec3& p) {
   // Van Oosterom & Strackee: the solid angle of each triangle seen from p.
   double total = 0;
-  for (const Triangle& t : mesh.triangles) {
+  for (const Triangle& t : triangles) {
     const Vec3 a = t.a - p, b = t.b - p, c = t.c - p;
     const double la = Norm(a), lb = Norm(b), lc = Norm(c);
     const double num = Dot(a, Cross(b, c));
@@ -471,7 +470,9 @@ double WindingNumber(const Mesh& mesh, const Vec3& p) {
   return total / (4.0 * std::numbers::pi);
 }
 
-bool PointInsideClosedMesh(const Mesh& mesh, const Vec3& p) { return WindingNumber(mesh, p) > 0.5; }
+double WindingNumber(const Mesh& mesh, const Vec3& p) { return WindingNumber(mesh.triangles, p); }
+
+bool PointInsideClosedMesh(const Mesh& mesh, const Vec3& p) { return std::fabs(WindingNumber(mesh, p)) >= 0.5; }
 
 Vec3 RotateRpy(const Vec3& v, const Vec3& rpy) {
   const double cr = std::cos(rpy.x), sr = std::sin(rpy.x);
@@ -493,42 +494,147 @@ Mesh Transformed(const Mesh& mesh, const Vec3& rpy_rad, const Vec3& translation_
   return out;
 }
 
+// ---- WindingQuery ----
+
+namespace {
+
+double MaxAbs(const Vec3& v) { return std::max({std::fabs(v.x), std::fabs(v.y), std::fabs(v.z)}); }
+
+// +1 or -1 when x's sign is certain given |rounding error| <= bound, else 0.
+int CertainSign(double x, double bound) { return x > bound ? 1 : (x < -bound ? -1 : 0); }
+
+// A rounding-error bound for d . (a x b) with |d_i| <= 1, every product
+// and sum rounded once (18 eps |a|max |b|max, doubled for margin); the same
+// for the triple product a . (b x c).
+constexpr double kTripleErr = 32 * std::numeric_limits<double>::epsilon();
+
+// Generic ray directions: every component well away from 0 (for the slab
+// test) and no simple ratios, so rays from grid points do not run along
+// faces or through vertices of grid-aligned meshes.
+constexpr Vec3 kRayDirs[] = {{0.5377, 0.8343, -0.1219}, {-0.6611, 0.2513, 0.7069}, {0.3149, -0.5839, 0.7483},
+                             {-0.2297, -0.7341, -0.6389}, {0.7933, -0.1701, 0.5845}, {-0.4457, 0.6217, -0.6443},
+                             {0.1361, 0.9173, 0.3742}, {-0.8707, -0.3567, 0.3383}};
+
+}  // namespace
+
+WindingQuery::WindingQuery(std::vector<Triangle> triangles) : triangles_(std::move(triangles)) {
+  if (triangles_.empty()) return;
+  std::vector<Vec3> centroids(triangles_.size());
+  for (std::size_t i = 0; i < triangles_.size(); ++i) {
+    const Triangle& t = triangles_[i];
+    centroids[i] = (t.a + t.b + t.c) * (1.0 / 3.0);
+  }
+  nodes_.reserve(triangles_.size());
+  Build(0, static_cast<std::uint32_t>(triangles_.size()), centroids);
+}
+
+std::uint32_t WindingQuery::Build(std::uint32_t begin, std::uint32_t end, std::vector<Vec3>& centroids) {
+  const auto index = static_cast<std::uint32_t>(nodes_.size());
+  nodes_.push_back({});
+  Aabb box = EmptyBox(), cbox = EmptyBox();
+  for (std::uint32_t i = begin; i < end; ++i) {
+    Grow(box, triangles_[i].a);
+    Grow(box, triangles_[i].b);
+    Grow(box, triangles_[i].c);
+    Grow(cbox, centroids[i]);
+  }
+  // Far above the slab test's rounding, far below any geometry that matters.
+  const double margin = 1e-9 * (1 + std::max(MaxAbs(box.min), MaxAbs(box.max)));
+  nodes_[index].box = {box.min - Vec3{margin, margin, margin}, box.max + Vec3{margin, margin, margin}};
+  constexpr std::uint32_t kLeafSize = 4;
+  if (end - begin <= kLeafSize) {
+    nodes_[index].first = begin;
+    nodes_[index].count = end - begin;
+    return index;
+  }
+  const Vec3 ext = cbox.max - cbox.min;
+  const int axis = ext.x >= ext.y && ext.x >= ext.z ? 0 : ext.y >= ext.z ? 1 : 2;
+  const std::uint32_t mid = begin + (end - begin) / 2;
+  std::vector<std::uint32_t> order(end - begin);
+  for (std::uint32_t i = 0; i < order.size(); ++i) order[i] = begin + i;
+  std::nth_element(order.begin(), order.begin() + (mid - begin), order.end(),
+                   [&](std::uint32_t l, std::uint32_t r) { return Axis(centroids[l], axis) < Axis(centroids[r], axis); });
+  std::vector<Triangle> tris(order.size());
+  std::vector<Vec3> cents(order.size());
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    tris[i] = triangles_[order[i]];
+    cents[i] = centroids[order[i]];
+  }
+  std::copy(tris.begin(), tris.end(), triangles_.begin() + begin);
+  std::copy(cents.begin(), cents.end(), centroids.begin() + begin);
+  Build(begin, mid, centroids);
+  nodes_[index].first = Build(mid, end, centroids);
+  nodes_[index].count = 0;
+  return index;
+}
+
+bool WindingQuery::CastRay(const Vec3& p, const Vec3& dir, int& winding) const {
+  // The line p + s dir crosses triangle abc iff the three edge functions
+  // dir . (A x B) (A = a - p, ...) share one sign sigma; the crossing is on
+  // the ray (s > 0) iff the tetrahedron volume A . (B x C) has that sign
+  // too, and it leaves an outward face (+1) or enters one (-1) as sigma
+  // says. For a closed mesh the sum is the winding number at p.
+  winding = 0;
+  const double inv[3] = {1 / dir.x, 1 / dir.y, 1 / dir.z};
+  const double pc[3] = {p.x, p.y, p.z};
+  const double slack = 1e-9 * (1 + MaxAbs(p));
+  std::uint32_t stack[128];
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const Node& node = nodes_[stack[--top]];
+    const double lo[3] = {node.box.min.x, node.box.min.y, node.box.min.z};
+    const double hi[3] = {node.box.max.x, node.box.max.y, node.box.max.z};
+    double s0 = 0, s1 = std::numeric_limits<double>::infinity();
+    for (int a = 0; a < 3; ++a) {
+      double ta = (lo[a] - pc[a]) * inv[a], tb = (hi[a] - pc[a]) * inv[a];
+      if (ta > tb) std::swap(ta, tb);
+      s0 = std::max(s0, ta);
+      s1 = std::min(s1, tb);
+    }
+    if (s0 > s1 + slack) continue;
+    if (node.count == 0) {
+      if (top + 2 > 128) return false;  // depth is ~log2(n); never reached
+      stack[top++] = node.first;
+      stack[top++] = static_cast<std::uint32_t>(&node - nodes_.data()) + 1;
+      continue;
+    }
+    for (std::uint32_t i = node.first; i < node.first + node.count; ++i) {
+      const Triangle& t = triangles_[i];
+      const Vec3 a = t.a - p, b = t.b - p, c = t.c - p;
+      const double ma = MaxAbs(a), mb = MaxAbs(b), mc = MaxAbs(c);
+      const int s_ab = CertainSign(Dot(dir, Cross(a, b)), kTripleErr * ma * mb);
+      const int s_bc = CertainSign(Dot(dir, Cross(b, c)), kTripleErr * mb * mc);
+      const int s_ca = CertainSign(Dot(dir, Cross(c, a)), kTripleErr * mc * ma);
+      // Two certain, opposite signs: the line misses, whatever the third.
+      if (s_ab * s_bc < 0 || s_bc * s_ca < 0 || s_ca * s_ab < 0) continue;
+      if (s_ab == 0 || s_bc == 0 || s_ca == 0) return false;  // too near an edge or vertex
+      const int side = CertainSign(Dot(a, Cross(b, c)), kTripleErr * ma * mb * mc);
+      if (side == 0) return false;  // p (nearly) on this triangle
+      if (side == s_ab) winding += s_ab;
+    }
+  }
+  return true;
+}
+
+double WindingQuery::Winding(const Vec3& p) const {
+  if (triangles_.empty()) return 0;
+  for (const Vec3& dir : kRayDirs) {
+    int w = 0;
+    if (CastRay(p, dir, w)) return w;
+  }
+  // Every ray grazed an edge or p lies on the surface: sum solid angles.
+  return WindingNumber(triangles_, p);
+}
+
+bool WindingQuery::Inside(const Vec3& p) const { return std::fabs(Winding(p)) >= 0.5; }
+
 // ---- MeshQuery ----
 
-MeshQuery::MeshQuery(const Mesh& mesh) : triangles_(mesh.triangles) {
+MeshQuery::MeshQuery(const Mesh& mesh) : triangles_(mesh.triangles), winding_(mesh.triangles) {
   const std::size_t n = triangles_.size();
   bounds_ = Bounds(mesh);
-  face_normal_.resize(n);
-  vertex_normal_.assign(3 * n, Vec3{});
-  edge_normal_.assign(3 * n, Vec3{});
   if (n == 0) return;
-
-  // Pseudo-normals: edges sum their two faces' normals, vertices the
-  // incident faces' normals weighted by the angle at the vertex.
-  const Welded w = Weld(triangles_);
-  std::vector<Vec3> per_vertex(w.vertices.size());
-  std::map<std::pair<std::uint32_t, std::uint32_t>, Vec3> per_edge;
-  for (std::size_t t = 0; t < n; ++t) {
-    const Triangle& tri = triangles_[t];
-    face_normal_[t] = Normalized(Cross(tri.b - tri.a, tri.c - tri.a));
-    const Vec3 pts[3] = {tri.a, tri.b, tri.c};
-    for (int k = 0; k < 3; ++k) {
-      const Vec3 e1 = Normalized(pts[(k + 1) % 3] - pts[k]);
-      const Vec3 e2 = Normalized(pts[(k + 2) % 3] - pts[k]);
-      const double angle = std::acos(std::clamp(Dot(e1, e2), -1.0, 1.0));
-      per_vertex[w.tris[t][k]] = per_vertex[w.tris[t][k]] + face_normal_[t] * angle;
-      const std::uint32_t u = w.tris[t][k], v = w.tris[t][(k + 1) % 3];
-      auto& en = per_edge[{std::min(u, v), std::max(u, v)}];
-      en = en + face_normal_[t];
-    }
-  }
-  for (std::size_t t = 0; t < n; ++t) {
-    for (int k = 0; k < 3; ++k) {
-      vertex_normal_[3 * t + k] = per_vertex[w.tris[t][k]];
-      const std::uint32_t u = w.tris[t][k], v = w.tris[t][(k + 1) % 3];
-      edge_normal_[3 * t + k] = per_edge[{std::min(u, v), std::max(u, v)}];
-    }
-  }
 
   order_.resize(n);
   std::vector<Vec3> centroids(n);
@@ -612,15 +718,7 @@ double MeshQuery::SignedDistance(const Vec3& p) const {
   if (!std::isfinite(h.d2)) return std::numeric_limits<double>::infinity();
   const double d = std::sqrt(h.d2);
   if (d == 0) return 0;
-  Vec3 normal;
-  if (h.feature == kFace) {
-    normal = face_normal_[h.tri];
-  } else if (h.feature <= kVertC) {
-    normal = vertex_normal_[3 * h.tri + static_cast<std::size_t>(h.feature)];
-  } else {
-    normal = edge_normal_[3 * h.tri + static_cast<std::size_t>(h.feature - kEdgeAb)];
-  }
-  return Dot(p - h.point, normal) < 0 ? -d : d;
+  return winding_.Inside(p) ? -d : d;
 }
 
 double MeshQuery::SolidDistance(const Vec3& p) const { return std::max(0.0, SignedDistance(p)); }

@@ -56,12 +56,50 @@ double PointTriangleDistance(const Vec3& p, const Triangle& t);
 // Closest point of the triangle to p.
 Vec3 ClosestPointOnTriangle(const Vec3& p, const Triangle& t);
 
-// Inside test for a closed mesh (generalised winding number, robust to
-// points near edges). O(triangles) per call; use MeshQuery for many points.
+// Inside test for a closed mesh: |generalised winding number| >= 0.5 (the
+// solid-angle sum below). O(triangles) per call; use WindingQuery or
+// MeshQuery for many points.
 bool PointInsideClosedMesh(const Mesh& mesh, const Vec3& p);
 
-// Generalised winding number: 1 inside a closed outward mesh, 0 outside.
+// Generalised winding number (Jacobson et al. 2013): the sum of the
+// triangles' signed solid angles seen from p over 4π (van Oosterom &
+// Strackee). For a closed mesh it is the number of times the surface wraps
+// around p: 1 inside a simple outward shell, 2 where two shells overlap, 0
+// outside, whatever the mesh's self-intersections and folds.
+double WindingNumber(const std::vector<Triangle>& triangles, const Vec3& p);
 double WindingNumber(const Mesh& mesh, const Vec3& p);
+
+// The same winding number, fast, for a closed mesh (every edge shared by two
+// oppositely oriented triangles; RequireClosed): the signed count of surface
+// crossings along a ray from p. Every crossing decision is certified against
+// a floating-point error bound; a ray that passes too near an edge, a vertex
+// or p itself is discarded for another direction, and after all directions
+// the solid-angle sum decides. Safe to query from several threads.
+class WindingQuery {
+ public:
+  WindingQuery() = default;
+  explicit WindingQuery(std::vector<Triangle> triangles);
+
+  // Integer-valued for a closed mesh.
+  double Winding(const Vec3& p) const;
+  // The solid is where |winding| >= 0.5: the union of overlapping shells,
+  // and inverted (folded) parts count as solid too.
+  bool Inside(const Vec3& p) const;
+  const std::vector<Triangle>& triangles() const { return triangles_; }
+
+ private:
+  struct Node {
+    Aabb box;                 // inflated slightly: the ray test must never miss
+    std::uint32_t first = 0;  // leaf: first triangle; inner: right child (left is this + 1)
+    std::uint32_t count = 0;  // > 0: leaf
+  };
+  std::uint32_t Build(std::uint32_t begin, std::uint32_t end, std::vector<Vec3>& centroids);
+  // False when some crossing could not be certified.
+  bool CastRay(const Vec3& p, const Vec3& dir, int& winding) const;
+
+  std::vector<Triangle> triangles_;
+  std::vector<Node> nodes_;
+};
 
 // Rotation from roll-pitch-yaw (radians): R = Rz(yaw) * Ry(pitch) * Rx(roll),
 // applied to v. The same convention for every posed thing in the tools.
@@ -72,8 +110,8 @@ Vec3 RotateRpy(const Vec3& v, const Vec3& rpy_rad);
 Mesh Transformed(const Mesh& mesh, const Vec3& rpy_rad, const Vec3& translation_m);
 
 // Fast exact queries on one mesh: a bounding-volume hierarchy for distances,
-// and the angle-weighted pseudo-normal sign test (Baerentzen & Aanaes 2005)
-// for inside/outside, which is exact for closed meshes. Build once, query
+// and the winding number (WindingQuery) for inside/outside, right for closed
+// meshes even when they intersect or fold onto themselves. Build once, query
 // many points; safe to query from several threads.
 class MeshQuery {
  public:
@@ -81,7 +119,8 @@ class MeshQuery {
 
   // Unsigned distance from p to the surface.
   double SurfaceDistance(const Vec3& p) const;
-  // Negative inside, positive outside (closed meshes only).
+  // Negative inside, positive outside (closed meshes only): the magnitude is
+  // the distance to the nearest triangle.
   double SignedDistance(const Vec3& p) const;
   // Distance to the solid: 0 inside (closed meshes only).
   double SolidDistance(const Vec3& p) const;
@@ -108,10 +147,7 @@ class MeshQuery {
   std::vector<Triangle> triangles_;
   std::vector<std::uint32_t> order_;
   std::vector<Node> nodes_;
-  // Per triangle: face normal, and pseudo-normals of its 3 vertices and 3 edges.
-  std::vector<Vec3> face_normal_;
-  std::vector<Vec3> vertex_normal_;  // 3 per triangle
-  std::vector<Vec3> edge_normal_;    // 3 per triangle
+  WindingQuery winding_;
   Aabb bounds_{};
 };
 

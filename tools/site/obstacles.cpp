@@ -1,12 +1,9 @@
 #include "tools/site/obstacles.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
-#include <cstring>
 #include <limits>
 #include <sstream>
-#include <unordered_map>
 
 #include "tools/common/tool_error.hpp"
 
@@ -149,63 +146,15 @@ class CylinderObstacle final : public Obstacle {
 
 // ----------------------------------------------------------------- mesh
 
-struct VertexKey {
-  std::uint64_t x, y, z;
-  bool operator==(const VertexKey&) const = default;
-};
-struct VertexKeyHash {
-  std::size_t operator()(const VertexKey& k) const {
-    return std::hash<std::uint64_t>()(k.x * 0x9E3779B97F4A7C15ull ^ (k.y + 0x632BE59BD9B4E019ull) * 31 ^ k.z);
-  }
-};
-VertexKey KeyOf(const Vec3& v) {
-  VertexKey k{};
-  // +0.0 and -0.0 weld together.
-  const double x = v.x == 0 ? 0.0 : v.x, y = v.y == 0 ? 0.0 : v.y, z = v.z == 0 ? 0.0 : v.z;
-  std::memcpy(&k.x, &x, 8);
-  std::memcpy(&k.y, &y, 8);
-  std::memcpy(&k.z, &z, 8);
-  return k;
-}
-
-// A closed triangle mesh: distance from the BVH, inside/outside from the
-// angle-weighted pseudonormal at the closest feature (Bærentzen & Aanæs,
-// "Signed distance computation using the angle weighted pseudonormal",
-// 2005), which is exact for a closed, consistently oriented mesh.
+// A closed triangle mesh: distance from the BVH (the nearest triangle),
+// inside/outside from the winding number (mesh::WindingQuery), which is
+// right for overlapping shells and folds too. Every triangle lies in the
+// solid {|w| >= 0.5} or on its boundary, and that boundary is made of
+// triangles, so the nearest-triangle distance is exact outside and a lower
+// bound on the depth inside.
 class MeshObstacle final : public Obstacle {
  public:
-  explicit MeshObstacle(const mesh::Mesh& m) : source_(m.source), bvh_(m.triangles) {
-    const auto& tris = bvh_.triangles();
-    std::unordered_map<VertexKey, std::uint32_t, VertexKeyHash> ids;
-    tri_vertices_.resize(tris.size());
-    face_normals_.resize(tris.size());
-    for (std::size_t t = 0; t < tris.size(); ++t) {
-      const Vec3 v[3] = {tris[t].a, tris[t].b, tris[t].c};
-      for (int i = 0; i < 3; ++i) {
-        const auto it = ids.emplace(KeyOf(v[i]), static_cast<std::uint32_t>(ids.size())).first;
-        tri_vertices_[t][i] = it->second;
-      }
-      face_normals_[t] = Normalized(Cross(v[1] - v[0], v[2] - v[0]));
-    }
-    vertex_normals_.assign(ids.size(), Vec3{});
-    std::unordered_map<std::uint64_t, Vec3> edge_sum;
-    for (std::size_t t = 0; t < tris.size(); ++t) {
-      const Vec3 v[3] = {tris[t].a, tris[t].b, tris[t].c};
-      for (int i = 0; i < 3; ++i) {
-        const Vec3 e1 = Normalized(v[(i + 1) % 3] - v[i]), e2 = Normalized(v[(i + 2) % 3] - v[i]);
-        const double angle = std::acos(std::clamp(Dot(e1, e2), -1.0, 1.0));
-        Vec3& vn = vertex_normals_[tri_vertices_[t][i]];
-        vn = vn + face_normals_[t] * angle;
-        edge_sum[EdgeKey(tri_vertices_[t][i], tri_vertices_[t][(i + 1) % 3])] =
-            edge_sum[EdgeKey(tri_vertices_[t][i], tri_vertices_[t][(i + 1) % 3])] + face_normals_[t];
-      }
-    }
-    edge_normals_.resize(tris.size());
-    for (std::size_t t = 0; t < tris.size(); ++t) {
-      for (int i = 0; i < 3; ++i) {
-        edge_normals_[t][i] = edge_sum[EdgeKey(tri_vertices_[t][i], tri_vertices_[t][(i + 1) % 3])];
-      }
-    }
+  explicit MeshObstacle(const mesh::Mesh& m) : source_(m.source), bvh_(m.triangles), winding_(m.triangles) {
     bounds_ = bvh_.bounds();
   }
 
@@ -215,43 +164,26 @@ class MeshObstacle final : public Obstacle {
   }
   Probe Query(const Vec3& p, double cap) const override {
     if (geo::AabbDistanceSq(bounds_, p) >= cap * cap) return {cap, 0};  // outside the box: outside the solid
-    // A capped search is much cheaper; only when no surface lies within
-    // the cap does the sign need the nearest triangle, however far.
-    auto n = bvh_.Query(p, cap);
-    if (!n.found) n = bvh_.Query(p, kInf);
-    if (!n.found) return {cap, 0};
-    const double d = std::sqrt(n.distance_sq);
-    if (Dot(p - n.closest.point, Pseudonormal(n.triangle, n.closest.feature)) < 0) return {0, d};
+    const auto n = bvh_.Query(p, cap);
+    // No triangle nearer than cap: the distance (outside) or the depth
+    // (inside) is at least cap.
+    const double d = n.found ? std::sqrt(n.distance_sq) : cap;
+    if (d == 0 || winding_.Inside(p)) return {0, d};
     return {std::min(d, cap), 0};
   }
-  bool Inside(const Vec3& p) const override { return Query(p, kInf).distance_m == 0; }
+  bool Inside(const Vec3& p) const override { return geo::AabbDistanceSq(bounds_, p) == 0 && winding_.Inside(p); }
+  bool InsideIndependent(const Vec3& p) const override {
+    return geo::AabbDistanceSq(bounds_, p) == 0 && std::fabs(mesh::WindingNumber(bvh_.triangles(), p)) >= 0.5;
+  }
+  std::size_t InsideIndependentCost() const override { return bvh_.triangles().size(); }
   mesh::Aabb Bounds() const override { return bounds_; }
   std::vector<mesh::Triangle> Triangulate() const override { return bvh_.triangles(); }
 
  private:
-  static std::uint64_t EdgeKey(std::uint32_t a, std::uint32_t b) {
-    return a < b ? (std::uint64_t{a} << 32 | b) : (std::uint64_t{b} << 32 | a);
-  }
-  Vec3 Pseudonormal(std::size_t t, geo::Feature f) const {
-    switch (f) {
-      case geo::Feature::kFace: return face_normals_[t];
-      case geo::Feature::kVertexA: return vertex_normals_[tri_vertices_[t][0]];
-      case geo::Feature::kVertexB: return vertex_normals_[tri_vertices_[t][1]];
-      case geo::Feature::kVertexC: return vertex_normals_[tri_vertices_[t][2]];
-      case geo::Feature::kEdgeAB: return edge_normals_[t][0];
-      case geo::Feature::kEdgeBC: return edge_normals_[t][1];
-      case geo::Feature::kEdgeCA: return edge_normals_[t][2];
-    }
-    return face_normals_[t];
-  }
-
   std::string source_;
   geo::TriangleBvh bvh_;
+  mesh::WindingQuery winding_;
   mesh::Aabb bounds_;
-  std::vector<std::array<std::uint32_t, 3>> tri_vertices_;
-  std::vector<Vec3> face_normals_;
-  std::vector<Vec3> vertex_normals_;
-  std::vector<std::array<Vec3, 3>> edge_normals_;
 };
 
 // ---------------------------------------------------------- heightfield

@@ -85,6 +85,11 @@ class Obstacle {
   // Exact Euclidean distance from p to the obstacle's solid (0 inside).
   double Distance(const Vec3& p) const { return Query(p, std::numeric_limits<double>::infinity()).distance_m; }
   virtual bool Inside(const Vec3& p) const = 0;
+  // The same answer by a method that shares nothing with Query's sign, for
+  // the generator's re-check (a mesh sums solid angles instead of casting
+  // rays), and its cost in triangle visits a call.
+  virtual bool InsideIndependent(const Vec3& p) const { return Inside(p); }
+  virtual std::size_t InsideIndependentCost() const { return 1; }
   virtual mesh::Aabb Bounds() const = 0;
   // A triangulation of the surface (for pictures and for the FCL benchmark
   // peer). Closed for every kind but the point cloud (small octahedra).

@@ -75,8 +75,8 @@ struct Loader {
       const Pose pose = ReadPose(r, false);
       mesh::Mesh m = mesh::LoadStl(file, scale);
       mesh::RequireClosed(m, r.path() + ".file");
-      // Closed and consistently oriented, but possibly inside out: the
-      // pseudonormal sign test needs outward faces, so turn it around.
+      // Closed and consistently oriented, but possibly inside out: turn it
+      // around so its faces point outwards, as written STL expects.
       const double volume = mesh::SignedVolume(m);
       if (!(std::fabs(volume) > 0)) r.Fail("file", "the mesh in \"" + file + "\" encloses no volume");
       if (volume < 0) {

@@ -14,8 +14,10 @@
 // 3. Refinement: voxels with L below the band get the exact distance to
 //    the obstacles' primitives; the rest keep L (never an overestimate).
 // 4. Quantisation with floor, minus 1 µm for rounding: code * δ <= d.
-// 5. A random sample of voxels is re-checked against Site::Distance; a
-//    violation is an internal error, never a table.
+// 5. A random sample of voxels is re-checked against Site::Distance, and
+//    against each obstacle's independent inside test (a mesh: the
+//    solid-angle sum, not the ray count its queries use); a violation names
+//    the obstacle and is never a table.
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -231,7 +233,29 @@ struct alignas(64) WorkerStats {
   double worst_slack = 0;
   double worst_violation = 0;
   Vec3 violation_at;
+  double violation_distance = 0;
+  std::size_t violation_obstacle = 0;
 };
+
+std::string ObstacleLabel(std::size_t o) { return "obstacles[" + std::to_string(o) + "]"; }
+
+// The obstacle's queries contradict each other or the geometry: a mesh
+// that is not one valid closed solid is the likely cause, so say what to do.
+[[noreturn]] void RefuseObstacle(const Site& site, std::size_t o, const std::string& what) {
+  const Obstacle& ob = *site.obstacles[o];
+  std::string advice = ob.Kind() == ObstacleKind::kMesh
+                           ? "check that the STL is one closed, consistently oriented solid without degenerate or "
+                             "duplicated triangles (repair it in a mesh tool), or replace it by boxes and cylinders"
+                           : "please report this site file: it is a bug in the generator";
+  throw ToolError(site.path, ObstacleLabel(o),
+                  ob.Describe() + ": " + what + "; no table written. What to do: " + advice);
+}
+
+std::string At(const Vec3& c) {
+  char s[96];
+  std::snprintf(s, sizeof s, "(%.4f, %.4f, %.4f)", c.x, c.y, c.z);
+  return s;
+}
 
 }  // namespace
 
@@ -307,16 +331,23 @@ SiteMap GenerateSiteMap(const Site& site, const MapOptions& options) {
       }
       const Vec3 c = VoxelCentre(l.g, static_cast<std::int64_t>(i), j, k);
       double best = l.saturate_m;
+      std::size_t nearest = 0;
       for (std::size_t o = 0; o < boxes.size(); ++o) {
         if (geo::AabbDistanceSq(boxes[o], c) >= best * best) continue;
-        best = std::min(best, site.obstacles[o]->Query(c, best).distance_m);
+        const double d = site.obstacles[o]->Query(c, best).distance_m;
+        if (d < best) {
+          best = d;
+          nearest = o;
+        }
       }
       ++s.refined;
-      if (best < lower - 1e-6) {  // the EDT bound said farther: a bug, never a table
+      if (best < lower - 1e-6) {  // the EDT bound said farther: never a table
         ++s.violations;
         if (lower - best > s.worst_violation) {
           s.worst_violation = lower - best;
           s.violation_at = c;
+          s.violation_distance = best;
+          s.violation_obstacle = nearest;
         }
       }
       codes[i] = l.Quantise(best);
@@ -335,10 +366,10 @@ SiteMap GenerateSiteMap(const Site& site, const MapOptions& options) {
     if (s.violations > 0) {
       char msg[256];
       std::snprintf(msg, sizeof msg,
-                    "internal error: EDT bound exceeds the exact distance by %.6f m at (%.3f, %.3f, %.3f); "
-                    "no table written",
-                    s.worst_violation, s.violation_at.x, s.violation_at.y, s.violation_at.z);
-      throw ToolError(site.path, "", msg);
+                    "its distance at %s is %.6f m, %.6f m less than the rasterisation bound (its inside/outside "
+                    "test disagrees with its surface)",
+                    At(s.violation_at).c_str(), s.violation_distance, s.worst_violation);
+      RefuseObstacle(site, s.violation_obstacle, msg);
     }
   }
   out.slack_checked = out.refined_voxels;
@@ -347,6 +378,9 @@ SiteMap GenerateSiteMap(const Site& site, const MapOptions& options) {
   // saturated voxels).
   std::mt19937_64 rng(options.seed);
   const std::size_t samples = std::min(options.slack_samples, l.MapVoxels());
+  // Independent inside tests can cost O(triangles): a budget per obstacle.
+  constexpr double kInsideCheckWork = 3e7;
+  std::vector<double> inside_work(site.obstacles.size(), 0.0);
   for (std::size_t s = 0; s < samples; ++s) {
     const std::size_t idx = static_cast<std::size_t>(rng() % l.MapVoxels());
     const std::int64_t i = static_cast<std::int64_t>(idx % nx), j = static_cast<std::int64_t>((idx / nx) % ny),
@@ -357,10 +391,26 @@ SiteMap GenerateSiteMap(const Site& site, const MapOptions& options) {
     if (stored > exact) {
       char msg[256];
       std::snprintf(msg, sizeof msg,
-                    "internal error: code %u (%.4f m) exceeds the exact distance %.4f m at (%.3f, %.3f, %.3f); "
-                    "no table written",
-                    out.codes[idx], stored, exact, c.x, c.y, c.z);
+                    "internal error: code %u (%.4f m) exceeds the exact distance %.4f m at %s; no table written",
+                    out.codes[idx], stored, exact, At(c).c_str());
       throw ToolError(site.path, "", msg);
+    }
+    if (out.codes[idx] > 0) {
+      for (std::size_t o = 0; o < site.obstacles.size(); ++o) {
+        const Obstacle& ob = *site.obstacles[o];
+        if (geo::AabbDistanceSq(boxes[o], c) > 0) continue;
+        const double cost = static_cast<double>(ob.InsideIndependentCost());
+        if (inside_work[o] + cost > kInsideCheckWork) continue;
+        inside_work[o] += cost;
+        if (ob.InsideIndependent(c)) {
+          char msg[256];
+          std::snprintf(msg, sizeof msg,
+                        "the voxel centre %s is inside it by an independent test, but the map gives it a "
+                        "clearance of %.4f m",
+                        At(c).c_str(), stored);
+          RefuseObstacle(site, o, msg);
+        }
+      }
     }
     out.worst_slack_m = std::max(out.worst_slack_m, std::min(exact, 255 * delta) - stored);
   }

@@ -369,6 +369,74 @@ TEST(MeshInsideTest, PointsNearEdgesAndVerticesAreClassified) {
   }
 }
 
+// Overlapping shells in one mesh (a body, a limb through its side, a
+// second limb inside the body): the winding number counts the shells around
+// a point; inside is |w| >= 0.5. The truth is the boxes themselves.
+TEST(MeshInsideTest, OverlappingShellsAreTheirUnion) {
+  const Aabb boxes[] = {{{0, 0, 0}, {2, 1, 1}}, {{1.5, 0.25, 0.25}, {3, 0.75, 0.75}}, {{0.2, 0.2, 0.2}, {0.6, 0.6, 0.6}}};
+  Mesh m;
+  for (const Aabb& b : boxes) {
+    for (const Triangle& t : BoxMesh(b.min, b.max).triangles) m.triangles.push_back(t);
+  }
+  ASSERT_NO_THROW(RequireClosed(m, "limbs"));
+  const MeshQuery q(m);
+  const WindingQuery w(m.triangles);
+  auto in = [](const Aabb& b, const Vec3& p) {
+    return p.x >= b.min.x && p.x <= b.max.x && p.y >= b.min.y && p.y <= b.max.y && p.z >= b.min.z && p.z <= b.max.z;
+  };
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> x(-0.5, 3.5), yz(-0.5, 1.5);
+  int overlap = 0;
+  for (int i = 0; i < 4000; ++i) {
+    // Half the points on the boxes' grid planes, where rays meet edges.
+    Vec3 p{x(rng), yz(rng), yz(rng)};
+    if (i % 2 == 0) p = {std::round(p.x * 8) / 8, std::round(p.y * 8) / 8 + 1.0 / 16, std::round(p.z * 4) / 4};
+    double brute = 1e9;
+    for (const Triangle& t : m.triangles) brute = std::min(brute, PointTriangleDistance(p, t));
+    if (brute < 1e-9) continue;
+    int shells = 0;
+    for (const Aabb& b : boxes) shells += in(b, p) ? 1 : 0;
+    overlap += shells >= 2;
+    EXPECT_EQ(w.Winding(p), shells) << p.x << " " << p.y << " " << p.z;
+    EXPECT_NEAR(WindingNumber(m, p), shells, 1e-9) << p.x << " " << p.y << " " << p.z;
+    EXPECT_EQ(q.Inside(p), shells > 0) << p.x << " " << p.y << " " << p.z;
+    EXPECT_NEAR(q.SignedDistance(p), shells > 0 ? -brute : brute, 1e-12) << p.x << " " << p.y << " " << p.z;
+  }
+  EXPECT_GT(overlap, 30);
+}
+
+// Rays from points exactly on the planes, edges' lines and vertices'
+// axes of a grid-aligned mesh still count right (or fall back to the
+// solid-angle sum), and a point on the surface never crashes.
+TEST(MeshInsideTest, WindingQueryOnGridAlignedPoints) {
+  const Mesh m = BoxMesh({0, 0, 0}, {1, 1, 1});
+  const WindingQuery w(m.triangles);
+  for (int i = -2; i <= 6; ++i)
+    for (int j = -2; j <= 6; ++j)
+      for (int k = -2; k <= 6; ++k) {
+        const Vec3 p{i * 0.25, j * 0.25, k * 0.25};
+        const bool on_surface = i >= 0 && i <= 4 && j >= 0 && j <= 4 && k >= 0 && k <= 4 &&
+                                (i == 0 || i == 4 || j == 0 || j == 4 || k == 0 || k == 4);
+        if (on_surface) {
+          (void)w.Winding(p);
+          continue;
+        }
+        const bool inside = i > 0 && i < 4 && j > 0 && j < 4 && k > 0 && k < 4;
+        EXPECT_EQ(w.Winding(p), inside ? 1.0 : 0.0) << p.x << " " << p.y << " " << p.z;
+      }
+}
+
+// Inside out, a shell winds -1 around its inside: still solid.
+TEST(MeshInsideTest, InvertedShellIsSolid) {
+  Mesh m = BoxMesh({0, 0, 0}, {1, 1, 1});
+  for (Triangle& t : m.triangles) std::swap(t.b, t.c);
+  const WindingQuery w(m.triangles);
+  EXPECT_EQ(w.Winding({0.5, 0.5, 0.5}), -1.0);
+  EXPECT_TRUE(w.Inside({0.5, 0.5, 0.5}));
+  EXPECT_FALSE(w.Inside({1.5, 0.5, 0.5}));
+  EXPECT_TRUE(PointInsideClosedMesh(m, {0.5, 0.5, 0.5}));
+}
+
 TEST(MeshTransformTest, RpyConventionAndTransformedMesh) {
   const double h = std::acos(0.0);  // 90 degrees
   auto near = [](Vec3 a, Vec3 b) { return Norm(a - b) < 1e-12; };
