@@ -49,12 +49,16 @@ void LogTables(const core::TablesView& t) {
 int RunController() {
   if (hal::Init() != core::Status::kOk) hal::Log("hal init failed: motion disabled");
   core::ControllerConfig config = core::DefaultControllerConfig();
+  config.k_um = core::kKNotRequested;  // the HAL may request one (the run script's k)
   hal::AdjustControllerConfig(config);
+  const std::int32_t requested_k_um = config.k_um;
 
   std::size_t image_bytes = 0;
   const std::uint8_t* image = hal::TableImage(image_bytes);
   core::ImageFault fault = core::ImageFault::kNone;
   const core::Status parsed = core::ParseTablesImage(image, image_bytes, hal::ExpectedMachineId(), g_tables, fault);
+  const core::KSource k_source = core::ApplyClearanceK(
+      config, requested_k_um, parsed == core::Status::kOk ? g_tables.info.suggested_k_um : 0);
   if (parsed != core::Status::kOk) {
     hal::Log(hal::TextLine().Text("TABLES REJECTED: ").Text(core::ImageFaultName(fault)).c_str());
     hal::Log("motion disabled: safe state latched until valid tables are flashed");
@@ -65,6 +69,7 @@ int RunController() {
   } else {
     LogTables(g_tables);
     StartRomTest(g_rom_test, image, g_tables.info);
+    hal::Log(hal::TextLine().Text("clearance k ").Dec(config.k_um).Text(" um from the ").Text(core::KSourceName(k_source)).c_str());
   }
 
   bool have_time = false;

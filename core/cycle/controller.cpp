@@ -157,7 +157,7 @@ const char* CycleStatusName(CycleStatus status) {
 
 ControllerConfig DefaultControllerConfig() {
   ControllerConfig c{};
-  c.k_um = 100000;  // 10 cm
+  c.k_um = kDefaultKUm;
   c.period_us = 10000;
   c.reach_speed_um_per_s = 500000;
   c.lift_speed_um_per_s = 500000;
@@ -172,6 +172,29 @@ ControllerConfig DefaultControllerConfig() {
   c.slide = SlideRule::kMaskThenTangent;
   c.sensor = DefaultSensorPlausibilityConfig();
   return c;
+}
+
+const char* KSourceName(KSource source) {
+  switch (source) {
+    case KSource::kRequested: return "run script";
+    case KSource::kImageSuggestion: return "table image's suggestion";
+    case KSource::kDefault: return "controller default";
+  }
+  return "unknown";
+}
+
+KSource ApplyClearanceK(ControllerConfig& config, std::int32_t requested_k_um, std::int32_t image_suggested_k_um) {
+  KSource source = KSource::kDefault;
+  config.k_um = kDefaultKUm;
+  if (requested_k_um > 0) {
+    source = KSource::kRequested;
+    config.k_um = requested_k_um;
+  } else if (image_suggested_k_um > 0) {
+    source = KSource::kImageSuggestion;
+    config.k_um = image_suggested_k_um;
+  }
+  if (config.max_sphere_step_um > config.k_um) config.max_sphere_step_um = config.k_um / 2;
+  return source;
 }
 
 std::uint32_t MaxVoxelReadsPerCycle(const ManipulatorModel& model, SlideRule slide) {

@@ -40,7 +40,23 @@ struct ControllerConfig {
   SensorPlausibilityConfig sensor;
 };
 
+// The controller's own k when neither the run nor the image gives one.
+inline constexpr std::int32_t kDefaultKUm = 100000;  // 10 cm
+// ControllerConfig::k_um before ApplyClearanceK: no k requested yet.
+inline constexpr std::int32_t kKNotRequested = 0;
+
 ControllerConfig DefaultControllerConfig();
+
+// Where a run's k came from.
+enum class KSource : std::uint8_t { kRequested, kImageSuggestion, kDefault };
+const char* KSourceName(KSource source);
+
+// The one precedence rule for the minimum clearance k, used by the firmware
+// loop and the host HAL alike: a requested k (run script, scenario or command
+// line; <= 0: none) wins, else the table image's suggestion (<= 0: none, or
+// no valid image), else kDefaultKUm. Sets config.k_um and tightens the
+// no-tunnelling bound to k/2 when it exceeds k, so the step never passes k.
+KSource ApplyClearanceK(ControllerConfig& config, std::int32_t requested_k_um, std::int32_t image_suggested_k_um);
 
 // Everything the step remembers between cycles. Statically allocated by the
 // caller; no heap.

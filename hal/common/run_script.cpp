@@ -92,7 +92,6 @@ void ApplyRunSettings(const RunSettings& rs, core::ControllerConfig& config) {
                                            ? rs.plant.lag_time_constant_us
                                            : core::kMaxPlantLagBoundUs;
   }
-  if (config.max_sphere_step_um > config.k_um) config.max_sphere_step_um = config.k_um / 2;
 }
 
 bool RunScript::CommandAt(std::uint32_t cycle, core::OperatorCommand& out) const {

@@ -53,7 +53,9 @@ struct RunSettings {
 enum class RunSlideRule : std::uint8_t { kDefault = 0, kPaperMask = 1, kMaskThenTangent = 2 };
 
 // The script's choices applied to a controller configuration: the same on
-// the host and on the boards, so both run one configuration.
+// the host and on the boards, so both run one configuration. A script k > 0
+// becomes the requested k (config.k_um); 0 leaves config.k_um as it was, and
+// core::ApplyClearanceK then decides from the image's suggestion.
 void ApplyRunSettings(const RunSettings& rs, core::ControllerConfig& config);
 
 class RunScript {

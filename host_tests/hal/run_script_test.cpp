@@ -54,9 +54,25 @@ TEST(RunScript, AScriptKBelowTheStepBoundTightensTheStep) {
   const char* error = nullptr;
   ASSERT_TRUE(script.Load(bytes.data(), bytes.size(), error)) << error;
   core::ControllerConfig config = core::DefaultControllerConfig();
+  config.k_um = core::kKNotRequested;  // as the firmware loop asks
   hal::ApplyRunSettings(script.settings(), config);
+  EXPECT_EQ(config.k_um, 40000);  // the script's request
+  EXPECT_EQ(core::ApplyClearanceK(config, config.k_um, 150000), core::KSource::kRequested);
   EXPECT_EQ(config.k_um, 40000);
   EXPECT_LE(config.max_sphere_step_um, config.k_um);  // no tunnelling: the step never exceeds k
+}
+
+TEST(RunScript, AScriptKOfZeroRequestsNothing) {
+  const std::vector<std::uint8_t> bytes = Script(0, 0);
+  hal::RunScript script;
+  const char* error = nullptr;
+  ASSERT_TRUE(script.Load(bytes.data(), bytes.size(), error)) << error;
+  core::ControllerConfig config = core::DefaultControllerConfig();
+  config.k_um = core::kKNotRequested;
+  hal::ApplyRunSettings(script.settings(), config);
+  EXPECT_EQ(config.k_um, core::kKNotRequested);
+  EXPECT_EQ(core::ApplyClearanceK(config, config.k_um, 150000), core::KSource::kImageSuggestion);
+  EXPECT_EQ(config.k_um, 150000);
 }
 
 }  // namespace

@@ -176,7 +176,8 @@ CompiledScript CompileRunScript(const Scenario& s, std::uint32_t machine_id, std
   WriteI32(h + 36, s.plant.encoder_bits >= 32 ? 1 : static_cast<std::int32_t>(1u << (32 - s.plant.encoder_bits)));
   WriteI32(h + 40, static_cast<std::int32_t>(std::llround(s.plant.noise_deg / 360.0 * kTurn)));
   WriteU32(h + 44, s.plant.noise_seed);
-  WriteI32(h + 48, k_um);
+  // k: the command line's, else the scenario's (0: the image's suggestion).
+  WriteI32(h + 48, k_um > 0 ? k_um : static_cast<std::int32_t>(std::llround(s.k_m * 1e6)));
   WriteU32(h + 52, machine_id);
   h[56] = static_cast<std::uint8_t>(s.slide);
   WritePlantFault(s, h);

@@ -50,7 +50,7 @@ struct Scenario {
   std::string path;
   std::string description;
   double period_s = 0.01;
-  double k_m = 0;  // 0: the table image's suggestion, else the controller default
+  double k_m = 0;  // 0: the table image's suggestion, else the controller's default
   hal::RunSlideRule slide = hal::RunSlideRule::kDefault;  // "slide": "paper" or "tangent"
   double min_target_fraction = 0;  // "min_target_removed": what the strategy must dig, 0..1
   double initial_joints_deg[4] = {0, 20, -100, -60};  // swing, boom, stick, bucket
@@ -71,7 +71,8 @@ struct CompiledScript {
   std::uint32_t cycle_count = 0;
 };
 
-// seed_override > 0 replaces the scenario's error seed (for sweeps).
+// k_um > 0 replaces the scenario's k_m (--k); seed_override > 0 replaces the
+// scenario's error seed (for sweeps).
 CompiledScript CompileRunScript(const Scenario& scenario, std::uint32_t machine_id, std::int32_t k_um,
                                 std::uint64_t seed_override = 0);
 
