@@ -52,6 +52,16 @@ std::string Fmt(double v) {
 
 std::string FormatPoint(const Vec3& v) { return "(" + Fmt(v.x) + ", " + Fmt(v.y) + ", " + Fmt(v.z) + ")"; }
 
+bool InRange(const Vec3& v) {
+  return std::fabs(v.x) <= kMaxVertexCoordM && std::fabs(v.y) <= kMaxVertexCoordM &&
+         std::fabs(v.z) <= kMaxVertexCoordM;
+}
+
+std::string OutOfRange(double scale) {
+  return (scale == 1.0 ? std::string() : " (times scale " + Fmt(scale) + ")") + " is out of range: expected every " +
+         "coordinate within ±" + Fmt(kMaxVertexCoordM) + " m";
+}
+
 bool StartsWithSolid(const std::vector<std::uint8_t>& bytes) {
   std::size_t i = 0;
   while (i < bytes.size() && std::isspace(bytes[i])) ++i;
@@ -102,6 +112,10 @@ Mesh ParseBinary(const std::vector<std::uint8_t>& bytes, const std::string& sour
                         "non-finite vertex coordinate");
       }
       v[k] = Vec3{x * scale, y * scale, z * scale};
+      if (!InRange(v[k])) {
+        throw ToolError(source, "triangle " + std::to_string(t) + " (byte offset " + std::to_string(off) + ")",
+                        "vertex " + FormatPoint(Vec3{x, y, z}) + OutOfRange(scale));
+      }
     }
     m.triangles.push_back({v[0], v[1], v[2]});
   }
@@ -206,6 +220,7 @@ Mesh ParseAscii(const std::vector<std::uint8_t>& bytes, const std::string& sourc
         const double y = tok.Number("a vertex coordinate");
         const double z = tok.Number("a vertex coordinate");
         v[k] = Vec3{x * scale, y * scale, z * scale};
+        if (!InRange(v[k])) tok.Fail("vertex " + FormatPoint(Vec3{x, y, z}) + OutOfRange(scale));
       }
       tok.Expect("endloop");
       tok.Expect("endfacet");

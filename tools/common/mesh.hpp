@@ -23,10 +23,16 @@ struct Aabb {
   Vec3 min, max;
 };
 
+// Vertex coordinates, once scaled to metres, lie within ±kMaxVertexCoordM:
+// bounded like the description files' numbers, so later arithmetic stays
+// finite and exact enough.
+inline constexpr double kMaxVertexCoordM = 10000;
+
 // Binary or ASCII STL, told apart by content, not by the "solid" prefix
 // alone. Throws ToolError naming the file, and the line (ASCII) or the
 // triangle index / byte offset (binary), for a missing, empty, malformed or
-// truncated file, or non-finite coordinates. `scale` converts file units to
+// truncated file (a binary triangle count that disagrees with the size), or
+// non-finite or out-of-range coordinates. `scale` converts file units to
 // metres.
 Mesh LoadStl(const std::string& path, double scale = 1.0);
 

@@ -4,6 +4,7 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <string_view>
 
 #include "tools/common/atomic_file.hpp"
@@ -59,6 +60,13 @@ std::vector<std::string_view> Split(std::string_view line, bool commas) {
   return out;
 }
 
+
+std::string Num(double v) {
+  char s[32];
+  std::snprintf(s, sizeof s, "%.10g", v);
+  return s;
+}
+
 std::string Lower(std::string_view s) {
   std::string r(s);
   for (char& c : r) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
@@ -67,22 +75,41 @@ std::string Lower(std::string_view s) {
 
 }  // namespace
 
-HeightGrid ParseAscGrid(const std::string& text, const std::string& path) {
+std::string FormatBytes(double bytes) {
+  char s[32];
+  if (bytes >= 1e9) {
+    std::snprintf(s, sizeof s, "%.2f GB", bytes / 1e9);
+  } else {
+    std::snprintf(s, sizeof s, "%.1f MB", bytes / 1e6);
+  }
+  return s;
+}
+
+HeightGrid ParseAscGrid(const std::string& text, const std::string& path, double max_bytes) {
   Tokenizer tok{text};
   std::string_view line;
+  std::size_t size_line = 0;  // the later of the ncols / nrows lines
+  std::size_t x_line = 0, y_line = 0, cell_line = 0;
+  std::size_t data_start = text.size();  // byte offset of the first data line
   double ncols = -1, nrows = -1, xll = NAN, yll = NAN, cell = -1, nodata = NAN;
   bool x_corner = true, y_corner = true, have_nodata = false;
   bool have_x = false, have_y = false;
   std::vector<std::string_view> pending;  // first data line's tokens
   std::size_t pending_line = 0;
+  std::size_t line_start = tok.pos;
   while (tok.NextLine(line)) {
     const auto parts = Split(line, false);
-    if (parts.empty()) continue;
+    if (parts.empty()) {
+      line_start = tok.pos;
+      continue;
+    }
     if (!std::isalpha(static_cast<unsigned char>(parts[0][0]))) {
       pending = parts;
       pending_line = tok.line;
+      data_start = line_start;
       break;
     }
+    line_start = tok.pos;
     const std::string key = Lower(parts[0]);
     if (parts.size() != 2) {
       throw ToolError(path, Line(tok.line), "expected \"" + key + " <number>\", found " + Shown(line));
@@ -93,18 +120,23 @@ HeightGrid ParseAscGrid(const std::string& text, const std::string& path) {
     }
     if (key == "ncols") {
       ncols = v;
+      size_line = tok.line;
     } else if (key == "nrows") {
       nrows = v;
+      size_line = tok.line;
     } else if (key == "xllcorner" || key == "xllcenter") {
       xll = v;
       have_x = true;
       x_corner = key == "xllcorner";
+      x_line = tok.line;
     } else if (key == "yllcorner" || key == "yllcenter") {
       yll = v;
       have_y = true;
       y_corner = key == "yllcorner";
+      y_line = tok.line;
     } else if (key == "cellsize") {
       cell = v;
+      cell_line = tok.line;
     } else if (key == "nodata_value") {
       nodata = v;
       have_nodata = true;
@@ -130,6 +162,36 @@ HeightGrid ParseAscGrid(const std::string& text, const std::string& path) {
   g.x0 = x_corner ? xll + cell / 2 : xll;
   g.y0 = y_corner ? yll + cell / 2 : yll;
   const std::size_t expected = g.cols * g.rows;
+  // Check what the header asks for against what the file can hold and
+  // against the memory budget before reserving anything: every value
+  // takes at least a digit and a separator.
+  const std::size_t have_bytes = text.size() - data_start;
+  const std::size_t can_hold = (have_bytes + 1) / 2;
+  if (can_hold < expected) {
+    throw ToolError(path, Line(size_line),
+                    "truncated grid: expected ncols x nrows = " + std::to_string(g.cols) + " x " +
+                        std::to_string(g.rows) + " = " + std::to_string(expected) + " values, but the " +
+                        std::to_string(have_bytes) + " bytes after the header hold at most " +
+                        std::to_string(can_hold) + "; check ncols and nrows");
+  }
+  // The grid's footprint, in metres, must lie within the data bound.
+  auto footprint = [&](double lo, std::size_t n, std::size_t at, const char* axis) {
+    const double hi = lo + static_cast<double>(n - 1) * cell;
+    if (!(std::fabs(lo) <= kMaxDataCoordM && std::fabs(hi) <= kMaxDataCoordM)) {
+      throw ToolError(path, Line(at),
+                      std::string("the grid's samples span ") + axis + " = " + Num(lo) + " to " + Num(hi) +
+                          " m; expected within ±" + Num(kMaxDataCoordM) + " m of the world origin");
+    }
+  };
+  footprint(g.x0, g.cols, std::max(x_line, cell_line), "x");
+  footprint(g.y0, g.rows, std::max(y_line, cell_line), "y");
+  const double memory = kAscBytesPerSample * static_cast<double>(expected);
+  if (memory > max_bytes) {
+    throw ToolError(path, Line(size_line),
+                    "ncols x nrows = " + std::to_string(expected) + " samples need about " + FormatBytes(memory) +
+                        " of working memory, over what is left of the memory budget (" + FormatBytes(max_bytes) +
+                        "); resample the grid to a coarser cellsize or crop it, or raise --memory-budget");
+  }
   g.heights.reserve(expected);
   auto take = [&](const std::vector<std::string_view>& parts, std::size_t line_no) {
     for (const auto& t : parts) {
@@ -142,6 +204,11 @@ HeightGrid ParseAscGrid(const std::string& text, const std::string& path) {
       }
       if (g.heights.size() == expected) {
         throw ToolError(path, Line(line_no), "more than ncols x nrows = " + std::to_string(expected) + " values");
+      }
+      if (!(std::fabs(v) <= kMaxDataCoordM)) {
+        throw ToolError(path, Line(line_no),
+                        "height " + Shown(t) + " at sample " + std::to_string(g.heights.size()) +
+                            " is out of range: expected within ±" + Num(kMaxDataCoordM) + " m");
       }
       g.heights.push_back(v);
     }
@@ -156,9 +223,11 @@ HeightGrid ParseAscGrid(const std::string& text, const std::string& path) {
   return g;
 }
 
-HeightGrid LoadAscGrid(const std::string& path) { return ParseAscGrid(ReadTextFile(path), path); }
+HeightGrid LoadAscGrid(const std::string& path, double max_bytes) {
+  return ParseAscGrid(ReadTextFile(path), path, max_bytes);
+}
 
-std::vector<Vec3> ParseXyzPoints(const std::string& text, const std::string& path) {
+std::vector<Vec3> ParseXyzPoints(const std::string& text, const std::string& path, double scale, double max_bytes) {
   Tokenizer tok{text};
   std::string_view line;
   std::vector<Vec3> points;
@@ -176,12 +245,29 @@ std::vector<Vec3> ParseXyzPoints(const std::string& text, const std::string& pat
                             Shown(parts[static_cast<std::size_t>(i)]));
       }
     }
+    for (int i = 0; i < 3; ++i) {
+      v[i] *= scale;
+      if (!(std::fabs(v[i]) <= kMaxDataCoordM)) {
+        throw ToolError(path, Line(tok.line),
+                        std::string("coordinate ") + "xyz"[i] + " = " + Shown(parts[static_cast<std::size_t>(i)]) +
+                            (scale == 1.0 ? std::string() : " (times scale " + Num(scale) + ")") +
+                            " is out of range: expected within ±" + Num(kMaxDataCoordM) + " m");
+      }
+    }
+    if (kXyzBytesPerPoint * static_cast<double>(points.size() + 1) > max_bytes) {
+      throw ToolError(path, Line(tok.line),
+                      "more than " + std::to_string(points.size()) + " points: they need more working memory than " +
+                          "is left of the memory budget (" + FormatBytes(max_bytes) +
+                          "); thin the cloud (e.g. to one point a voxel) or raise --memory-budget");
+    }
     points.push_back({v[0], v[1], v[2]});
   }
   if (points.empty()) throw ToolError(path, "", "no points: expected lines of \"x y z\"");
   return points;
 }
 
-std::vector<Vec3> LoadXyzPoints(const std::string& path) { return ParseXyzPoints(ReadTextFile(path), path); }
+std::vector<Vec3> LoadXyzPoints(const std::string& path, double scale, double max_bytes) {
+  return ParseXyzPoints(ReadTextFile(path), path, scale, max_bytes);
+}
 
 }  // namespace tools::site

@@ -3,6 +3,7 @@
 // the file and line, what was expected and what was found.
 #pragma once
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -11,17 +12,41 @@
 
 namespace tools::site {
 
+// Data-file contents are bounded like the site JSON's numbers: every
+// coordinate and height, in metres, within ±kMaxDataCoordM of the world
+// origin (the map itself lies within ±2000 m), so all later arithmetic is
+// finite and exact enough.
+inline constexpr double kMaxDataCoordM = 10000;
+
+// Working memory one sample, point or triangle costs once loaded (the values,
+// the obstacle's triangles and search tree); data files count against the
+// tool's memory budget with these.
+inline constexpr double kAscBytesPerSample = 200;
+inline constexpr double kXyzBytesPerPoint = 100;
+inline constexpr double kStlBytesPerTriangle = 300;
+
+inline constexpr double kUnlimitedBytes = std::numeric_limits<double>::infinity();
+
+// "2.0 MB", "3.41 GB": for memory messages.
+std::string FormatBytes(double bytes);
+
 // Header: ncols, nrows, xllcorner|xllcenter, yllcorner|yllcenter, cellsize,
 // optional NODATA_value (any order, keys case-insensitive); then nrows rows
 // of ncols heights, north row first. NODATA cells are rejected. Samples sit
-// at cell centres: a corner origin is shifted by half a cell.
-HeightGrid LoadAscGrid(const std::string& path);
-HeightGrid ParseAscGrid(const std::string& text, const std::string& path_for_errors);
+// at cell centres: a corner origin is shifted by half a cell. Before any
+// memory is reserved, ncols x nrows is checked against the bytes the file
+// holds and, at kAscBytesPerSample, against max_bytes.
+HeightGrid LoadAscGrid(const std::string& path, double max_bytes = kUnlimitedBytes);
+HeightGrid ParseAscGrid(const std::string& text, const std::string& path_for_errors,
+                        double max_bytes = kUnlimitedBytes);
 
 // One point a line: "x y z" (spaces, tabs or commas); further columns
 // (intensity, colour) are ignored; blank lines and lines starting with '#'
-// or '//' are skipped.
-std::vector<Vec3> LoadXyzPoints(const std::string& path);
-std::vector<Vec3> ParseXyzPoints(const std::string& text, const std::string& path_for_errors);
+// or '//' are skipped. Coordinates are multiplied by `scale` (file units to
+// metres) and must then lie within ±kMaxDataCoordM; the points may take at
+// most max_bytes at kXyzBytesPerPoint.
+std::vector<Vec3> LoadXyzPoints(const std::string& path, double scale = 1.0, double max_bytes = kUnlimitedBytes);
+std::vector<Vec3> ParseXyzPoints(const std::string& text, const std::string& path_for_errors, double scale = 1.0,
+                                 double max_bytes = kUnlimitedBytes);
 
 }  // namespace tools::site

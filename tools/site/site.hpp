@@ -133,6 +133,9 @@ struct Site {
   bool has_suggested_k = false;  // false: the machine's default applies
   Soil soil;
   std::vector<std::unique_ptr<Obstacle>> obstacles;
+  // Working memory the data files' contents hold once loaded (grid_files.hpp
+  // costs); it counts against the map's memory budget.
+  double data_bytes = 0;
 
   double Distance(const Vec3& p) const;   // min over obstacles; +inf without any
   bool InsideAnyObstacle(const Vec3& p) const;
@@ -141,13 +144,17 @@ struct Site {
   mesh::Aabb DigBounds() const;           // union of the stencils' dig boxes
 };
 
-// Throws ToolError naming file and key on bad input.
-Site LoadSite(const std::string& path);
+inline constexpr double kDefaultMemoryBudgetBytes = 2.0e9;
+
+// Throws ToolError naming file and key on bad input. The data files may take
+// at most memory_budget_bytes (the same budget the map then shares).
+Site LoadSite(const std::string& path, double memory_budget_bytes = kDefaultMemoryBudgetBytes);
 // The same from text; relative file names resolve against base_dir.
-Site ParseSite(const std::string& json_text, const std::string& path_for_errors, const std::string& base_dir);
+Site ParseSite(const std::string& json_text, const std::string& path_for_errors, const std::string& base_dir,
+               double memory_budget_bytes = kDefaultMemoryBudgetBytes);
 
 struct MapOptions {
-  double memory_budget_bytes = 2.0e9;  // refuse grids that would not fit
+  double memory_budget_bytes = kDefaultMemoryBudgetBytes;  // map and data files; refuse what would not fit
   bool progress = false;               // progress lines on stderr for steps > 1 s
   // Voxels whose EDT lower bound is below this get exact distances to the
   // primitives; < 0: every voxel that is not saturated (the default).
@@ -173,7 +180,8 @@ struct SiteMap {
   std::size_t peak_bytes = 0;       // working memory the generation used
 };
 
-// Working memory GenerateSiteMap would need for this site at voxel_m.
+// Working memory GenerateSiteMap would need for this site at voxel_m, its
+// data files included.
 double EstimateMapBytes(const Site& site, double voxel_m);
 
 // Voxelises conservatively, runs the exact EDT, refines near surfaces with

@@ -43,6 +43,10 @@ struct Loader {
   std::string base_dir;
   std::string hashed;  // canonical content for the site id
   const Grid* grid = nullptr;
+  double budget_bytes = kDefaultMemoryBudgetBytes;
+  double data_bytes = 0;
+
+  double RemainingBytes() const { return std::max(0.0, budget_bytes - data_bytes); }
 
   std::string ResolveFile(const JsonReader& r, const char* key) {
     const std::string name = r.String(key);
@@ -74,6 +78,14 @@ struct Loader {
       const double scale = r.NumberOr("scale", 1.0, 1e-6, 1e6);
       const Pose pose = ReadPose(r, false);
       mesh::Mesh m = mesh::LoadStl(file, scale);
+      const double memory = kStlBytesPerTriangle * static_cast<double>(m.triangles.size());
+      if (memory > RemainingBytes()) {
+        throw ToolError(file, "",
+                        std::to_string(m.triangles.size()) + " triangles need about " + FormatBytes(memory) +
+                            " of working memory, over what is left of the memory budget (" +
+                            FormatBytes(RemainingBytes()) + "); simplify the mesh or raise --memory-budget");
+      }
+      data_bytes += memory;
       mesh::RequireClosed(m, r.path() + ".file");
       // Closed and consistently oriented, but possibly inside out: turn it
       // around so its faces point outwards, as written STL expects.
@@ -92,7 +104,8 @@ struct Loader {
       r.RequireKeys({"type", "name", "file", "position", "bottom_z"});
       const std::string file = ResolveFile(r, "file");
       const Vec3 shift = r.Has("position") ? ReadVec(r, "position", -kMaxCoordM, kMaxCoordM) : Vec3{};
-      HeightGrid g = LoadAscGrid(file);
+      HeightGrid g = LoadAscGrid(file, RemainingBytes());
+      data_bytes += kAscBytesPerSample * static_cast<double>(g.heights.size());
       g.x0 += shift.x;
       g.y0 += shift.y;
       for (double& h : g.heights) h += shift.z;
@@ -109,8 +122,9 @@ struct Loader {
       const double radius = r.NumberOr("radius", 0.0, 0.0, 10.0);
       const double scale = r.NumberOr("scale", 1.0, 1e-6, 1e6);
       const Pose pose = ReadPose(r, false);
-      std::vector<Vec3> pts = LoadXyzPoints(file);
-      for (auto& p : pts) p = pose.ToWorld(p * scale);
+      std::vector<Vec3> pts = LoadXyzPoints(file, scale, RemainingBytes());
+      data_bytes += kXyzBytesPerPoint * static_cast<double>(pts.size());
+      for (auto& p : pts) p = pose.ToWorld(p);
       o = MakePointCloud(std::move(pts), radius);
     } else if (type == "corner") {
       r.RequireKeys({"type", "name", "position", "rpy_deg", "heading_deg", "length", "width", "depth", "height",
@@ -231,7 +245,8 @@ mesh::Aabb Site::DigBounds() const {
   return b;
 }
 
-Site ParseSite(const std::string& text, const std::string& path, const std::string& base_dir) {
+Site ParseSite(const std::string& text, const std::string& path, const std::string& base_dir,
+               double memory_budget_bytes) {
   const nlohmann::json doc = JsonReader::ParseText(text, path);
   const JsonReader top(doc, path, "");
   top.RequireKeys({"format", "name", "description", "grid", "machine", "suggested_k", "soil", "obstacles"});
@@ -262,7 +277,7 @@ Site ParseSite(const std::string& text, const std::string& path, const std::stri
     site.has_suggested_k = true;
   }
 
-  Loader loader{path, base_dir, "", &site.grid};
+  Loader loader{path, base_dir, "", &site.grid, memory_budget_bytes};
   if (top.Has("soil")) {
     const JsonReader s = top.Object("soil");
     s.RequireKeys({"surface_z", "heightfield"});
@@ -270,7 +285,8 @@ Site ParseSite(const std::string& text, const std::string& path, const std::stri
     if (s.Has("surface_z")) {
       site.soil.surface_z_m = s.Number("surface_z", -kMaxCoordM, kMaxCoordM);
     } else {
-      const HeightGrid hg = LoadAscGrid(loader.ResolveFile(s, "heightfield"));
+      const HeightGrid hg = LoadAscGrid(loader.ResolveFile(s, "heightfield"), loader.RemainingBytes());
+      loader.data_bytes += kAscBytesPerSample * static_cast<double>(hg.heights.size());
       site.soil.heights_m = hg.heights;
       site.soil.cols = hg.cols;
       site.soil.rows = hg.rows;
@@ -286,12 +302,13 @@ Site ParseSite(const std::string& text, const std::string& path, const std::stri
     for (std::size_t i = 0; i < list.Size(); ++i) site.obstacles.push_back(loader.ReadObstacle(list.At(i)));
   }
   site.site_id = Fnv1a32(doc.dump() + loader.hashed);
+  site.data_bytes = loader.data_bytes;
   return site;
 }
 
-Site LoadSite(const std::string& path) {
+Site LoadSite(const std::string& path, double memory_budget_bytes) {
   const std::string base = std::filesystem::path(path).parent_path().string();
-  return ParseSite(ReadTextFile(path), path, base);
+  return ParseSite(ReadTextFile(path), path, base, memory_budget_bytes);
 }
 
 }  // namespace tools::site

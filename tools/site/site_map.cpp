@@ -91,11 +91,15 @@ Layout MakeLayout(const Site& site, double voxel_m) {
   for (int a = 0; a < 3; ++a) {
     const double hi = lo[a] + static_cast<double>(dims[a]) * l.rho_m;
     if (!geo::IsEmpty(ob)) {
+      // Clamped in double first: an obstacle far away must not overflow
+      // the conversion.
       if (omin[a] < lo[a]) {
-        l.pad_lo[a] = std::min<std::int64_t>(full_pad, static_cast<std::int64_t>(std::ceil((lo[a] - omin[a]) / l.rho_m)) + 1);
+        l.pad_lo[a] = static_cast<std::int64_t>(
+            std::min(static_cast<double>(full_pad), std::ceil((lo[a] - omin[a]) / l.rho_m) + 1));
       }
       if (omax[a] > hi) {
-        l.pad_hi[a] = std::min<std::int64_t>(full_pad, static_cast<std::int64_t>(std::ceil((omax[a] - hi) / l.rho_m)) + 1);
+        l.pad_hi[a] = static_cast<std::int64_t>(
+            std::min(static_cast<double>(full_pad), std::ceil((omax[a] - hi) / l.rho_m) + 1));
       }
     }
     l.n[a] = dims[a] + static_cast<std::size_t>(l.pad_lo[a] + l.pad_hi[a]);
@@ -213,8 +217,14 @@ std::string Gb(double bytes) {
 }
 
 void CheckBudget(const Site& site, const Layout& l, double voxel_m, double budget) {
-  const double need = LayoutBytes(l);
+  const double need = LayoutBytes(l) + site.data_bytes;
   if (need <= budget) return;
+  if (site.data_bytes >= budget) {
+    throw ToolError(site.path, "",
+                    "the site's data files alone hold about " + Gb(site.data_bytes) +
+                        " of working memory, over the memory budget of " + Gb(budget) +
+                        "; simplify them or raise --memory-budget");
+  }
   // The coarsest... the finest ρ that fits: grow ρ until the estimate fits.
   double fit = voxel_m;
   for (int i = 0; i < 2000 && EstimateMapBytes(site, fit) > budget; ++i) fit *= 1.01;
@@ -259,7 +269,9 @@ std::string At(const Vec3& c) {
 
 }  // namespace
 
-double EstimateMapBytes(const Site& site, double voxel_m) { return LayoutBytes(MakeLayout(site, voxel_m)); }
+double EstimateMapBytes(const Site& site, double voxel_m) {
+  return LayoutBytes(MakeLayout(site, voxel_m)) + site.data_bytes;
+}
 
 SiteMap GenerateSiteMap(const Site& site, const MapOptions& options) {
   const auto t_start = Clock::now();
@@ -271,7 +283,7 @@ SiteMap GenerateSiteMap(const Site& site, const MapOptions& options) {
   SiteMap out;
   out.geometry = l.g;
   out.padded_voxels = l.PaddedVoxels();
-  out.peak_bytes = static_cast<std::size_t>(LayoutBytes(l));
+  out.peak_bytes = static_cast<std::size_t>(LayoutBytes(l) + site.data_bytes);
 
   // 1. Conservative rasterisation.
   auto t = Clock::now();

@@ -44,10 +44,11 @@ int RunBenchSite(int argc, char** argv) {
   if (!args.positional().empty()) {
     throw ToolError("command line", args.positional()[0], "unexpected argument (see --help)");
   }
-  const site::Site site = site::LoadSite(args.Value("--site"));
+  const double memory_budget_bytes = args.Number("--memory-budget", 2.0, 1e-6, 1024) * 1e9;
+  const site::Site site = site::LoadSite(args.Value("--site"), memory_budget_bytes);  // data files count too
   site::MapOptions options;
   options.voxel_override_m = args.Number("--voxel", 0, 0.001, 10);
-  options.memory_budget_bytes = args.Number("--memory-budget", 2.0, 1e-6, 1024) * 1e9;
+  options.memory_budget_bytes = memory_budget_bytes;
   options.refine_band_m = args.Number("--refine-band", -1, -1, 1000);
   options.threads = static_cast<unsigned>(args.Number("--threads", 0, 0, 64));
   options.progress = !args.Flag("--quiet");

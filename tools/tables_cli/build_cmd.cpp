@@ -62,9 +62,10 @@ int RunBuild(int argc, char** argv) {
   const bool progress = !args.Flag("--quiet");
 
   const auto t0 = Clock::now();
-  const site::Site site = site::LoadSite(site_path);
+  const double memory_budget_bytes = args.Number("--memory-budget", 2.0, 1e-6, 1024) * 1e9;
+  const site::Site site = site::LoadSite(site_path, memory_budget_bytes);  // data files count too
   site::MapOptions options;
-  options.memory_budget_bytes = args.Number("--memory-budget", 2.0, 1e-6, 1024) * 1e9;
+  options.memory_budget_bytes = memory_budget_bytes;
   options.refine_band_m = args.Number("--refine-band", -1, -1, 1000);
   options.threads = static_cast<unsigned>(args.Number("--threads", 0, 0, 64));
   options.progress = progress;

@@ -169,7 +169,8 @@ TEST(AscGrid, ParsesHeaderVariantsAndRejectsBadFilesWithLines) {
   };
   const std::string hdr = "ncols 3\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize 1\n";
   EXPECT_HAS(err(hdr + "1 2 3\n4 x 6\n"), "g.asc: line 7: expected a height, found \"x\"");
-  EXPECT_HAS(err(hdr + "1 2 3\n4 5\n"), "truncated grid: expected ncols x nrows = 6 values, found 5");
+  EXPECT_HAS(err(hdr + "1 2 3\n4 5\n"), "g.asc: line 2: truncated grid: expected ncols x nrows = 3 x 2 = 6 values");
+  EXPECT_HAS(err(hdr + "1 2 3\n4 5 \n"), "truncated grid: expected ncols x nrows = 6 values, found 5");
   EXPECT_HAS(err(hdr + "1 2 3\n4 5 6 7\n"), "line 7: more than");
   EXPECT_HAS(err(hdr + "NODATA_value -9999\n1 2 3\n4 -9999 6\n"), "line 8: NODATA");
   EXPECT_HAS(err("ncols 3\nrows 2\n"), "line 2: unknown ESRI ASCII grid header key \"rows\"");
