@@ -1,4 +1,5 @@
 # Host tool tests, mirroring tools/.
+add_subdirectory(common)
 add_subdirectory(mesh)
 add_subdirectory(machine)
 add_subdirectory(sim)

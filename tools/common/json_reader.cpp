@@ -1,7 +1,12 @@
 #include "tools/common/json_reader.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
+#include <iterator>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include "tools/common/atomic_file.hpp"
 #include "tools/common/tool_error.hpp"
@@ -14,6 +19,175 @@ std::string FormatNumber(double v) {
   s << v;
   return s.str();
 }
+
+// "line 3, column 7" of the character before byte offset `consumed` (the
+// last one the lexer read), as an editor shows it.
+std::string LineColumn(const std::string& text, std::size_t consumed) {
+  std::size_t line = 1, column = 1;
+  const std::size_t end = consumed == 0 ? 0 : std::min<std::size_t>(consumed - 1, text.size());
+  for (std::size_t i = 0; i < end; ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;
+    }
+  }
+  return "line " + std::to_string(line) + ", column " + std::to_string(column);
+}
+
+// Counts the characters nlohmann's lexer has read, so that the SAX events
+// below can say where they are: the lexer reads a container's opening
+// bracket and a key's closing quote last before it reports them.
+class CountingIterator {
+ public:
+  using iterator_category = std::input_iterator_tag;
+  using value_type = char;
+  using difference_type = std::ptrdiff_t;
+  using pointer = const char*;
+  using reference = const char&;
+
+  CountingIterator(const char* p, std::size_t* consumed) : p_(p), consumed_(consumed) {}
+  reference operator*() const { return *p_; }
+  CountingIterator& operator++() {
+    ++p_;
+    ++*consumed_;
+    return *this;
+  }
+  CountingIterator operator++(int) {
+    CountingIterator before = *this;
+    ++*this;
+    return before;
+  }
+  bool operator==(const CountingIterator& other) const { return p_ == other.p_; }
+  bool operator!=(const CountingIterator& other) const { return p_ != other.p_; }
+
+ private:
+  const char* p_;
+  std::size_t* consumed_;
+};
+
+// Builds the document like nlohmann's own DOM parser, and refuses what that
+// parser accepts silently or reports without a location: a key twice in one
+// object (the last would win unseen), nesting deep enough to exhaust the
+// stack of the recursive code that later walks the document (dump(), the
+// machine identity hash), and numbers beyond a double.
+class StrictDomBuilder {
+ public:
+  StrictDomBuilder(nlohmann::json& root, const std::string& text, const std::string& file, const std::size_t& consumed)
+      : root_(root), text_(text), file_(file), consumed_(consumed) {}
+
+  bool null() { return Put(nullptr); }
+  bool boolean(bool v) { return Put(v); }
+  bool number_integer(nlohmann::json::number_integer_t v) { return Put(v); }
+  bool number_unsigned(nlohmann::json::number_unsigned_t v) { return Put(v); }
+  bool number_float(nlohmann::json::number_float_t v, const nlohmann::json::string_t&) { return Put(v); }
+  bool string(nlohmann::json::string_t& v) { return Put(std::move(v)); }
+  bool binary(nlohmann::json::binary_t& v) { return Put(nlohmann::json::binary(std::move(v))); }
+
+  bool start_object(std::size_t) { return Open(nlohmann::json::object()); }
+  bool start_array(std::size_t) { return Open(nlohmann::json::array()); }
+  bool end_object() { return Close(); }
+  bool end_array() { return Close(); }
+
+  bool key(nlohmann::json::string_t& k) {
+    nlohmann::json& object = *open_.back();
+    if (object.contains(k)) {
+      const std::string in = paths_.back().empty() ? std::string("at the top level") : "in " + paths_.back();
+      throw ToolError(file_, LineColumn(text_, OpeningQuote(consumed_)),
+                      "duplicate key \"" + k + "\" " + in + "; each key may appear only once in an object");
+    }
+    key_ = k;
+    slot_ = &object[k];  // std::map nodes stay put while siblings are added
+    return true;
+  }
+
+  bool parse_error(std::size_t position, const std::string& last_token, const nlohmann::json::exception& e) {
+    constexpr int kNumberOverflow = 406;  // nlohmann's out_of_range.406
+    if (e.id == kNumberOverflow) {
+      // Point at the number's first character (position is past its last).
+      const std::size_t start = position >= last_token.size() ? position - last_token.size() + 1 : position;
+      throw ToolError(file_, LineColumn(text_, start),
+                      "number out of range: " + last_token +
+                          " does not fit a double (magnitude at most 1.8e308); no input field accepts it");
+    }
+    std::string what = e.what();
+    const auto pos = what.find("syntax error");
+    if (pos != std::string::npos) what = what.substr(pos);
+    throw ToolError(file_, LineColumn(text_, position), "invalid JSON: " + what);
+  }
+
+ private:
+  // Where the next value goes: the root, the end of the open array, or the
+  // slot of the last key.
+  nlohmann::json* Place(nlohmann::json v) {
+    if (open_.empty()) {
+      root_ = std::move(v);
+      return &root_;
+    }
+    nlohmann::json& parent = *open_.back();
+    if (parent.is_array()) {
+      parent.push_back(std::move(v));
+      return &parent.back();
+    }
+    *slot_ = std::move(v);
+    return slot_;
+  }
+
+  // The offset (one past, as `consumed`) of the opening quote of the string
+  // whose closing quote the lexer read last: the nearest quote before it
+  // that no backslash escapes.
+  std::size_t OpeningQuote(std::size_t consumed) const {
+    std::size_t i = std::min(consumed, text_.size());
+    if (i < 2) return consumed;
+    for (i -= 2; i > 0; --i) {
+      if (text_[i] != '"') continue;
+      std::size_t backslashes = 0;
+      while (backslashes < i && text_[i - 1 - backslashes] == '\\') ++backslashes;
+      if (backslashes % 2 == 0) break;
+    }
+    return i + 1;
+  }
+
+  std::string ChildPath() const {
+    if (open_.empty()) return "";
+    const std::string& parent = paths_.back();
+    if (open_.back()->is_array()) return parent + "[" + std::to_string(open_.back()->size()) + "]";
+    return parent.empty() ? key_ : parent + "." + key_;
+  }
+
+  bool Put(nlohmann::json v) {
+    Place(std::move(v));
+    return true;
+  }
+
+  bool Open(nlohmann::json container) {
+    if (open_.size() >= kMaxJsonDepth) {
+      throw ToolError(file_, LineColumn(text_, consumed_),
+                      "objects and arrays nested more than " + std::to_string(kMaxJsonDepth) +
+                          " deep; the description formats need a handful of levels");
+    }
+    std::string path = ChildPath();
+    open_.push_back(Place(std::move(container)));
+    paths_.push_back(std::move(path));
+    return true;
+  }
+
+  bool Close() {
+    open_.pop_back();
+    paths_.pop_back();
+    return true;
+  }
+
+  nlohmann::json& root_;
+  const std::string& text_;
+  const std::string& file_;
+  const std::size_t& consumed_;
+  std::vector<nlohmann::json*> open_;  // the open containers, outermost first
+  std::vector<std::string> paths_;     // their key paths, for messages
+  std::string key_;
+  nlohmann::json* slot_ = nullptr;
+};
 
 }  // namespace
 
@@ -36,26 +210,12 @@ std::string DescribeJson(const nlohmann::json& v) {
 }
 
 nlohmann::json JsonReader::ParseText(const std::string& text, const std::string& file) {
-  try {
-    return nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    // Turn the byte offset into line:column, which is what an editor shows.
-    std::size_t line = 1, column = 1;
-    const std::size_t end = e.byte == 0 ? 0 : std::min<std::size_t>(e.byte - 1, text.size());
-    for (std::size_t i = 0; i < end; ++i) {
-      if (text[i] == '\n') {
-        ++line;
-        column = 1;
-      } else {
-        ++column;
-      }
-    }
-    std::string what = e.what();
-    const auto pos = what.find("syntax error");
-    if (pos != std::string::npos) what = what.substr(pos);
-    throw ToolError(file, "line " + std::to_string(line) + ", column " + std::to_string(column),
-                    "invalid JSON: " + what);
-  }
+  nlohmann::json root;
+  std::size_t consumed = 0;
+  StrictDomBuilder builder(root, text, file, consumed);
+  nlohmann::json::sax_parse(CountingIterator(text.data(), &consumed), CountingIterator(text.data() + text.size(), nullptr),
+                            &builder, nlohmann::json::input_format_t::json, /*strict=*/true, /*ignore_comments=*/false);
+  return root;
 }
 
 nlohmann::json JsonReader::ParseFile(const std::string& path) { return ParseText(ReadTextFile(path), path); }

@@ -1,9 +1,11 @@
 // Strict reading of JSON description files (site, machine, scenario):
 // unknown keys, wrong types and out-of-range numbers are errors that name
 // the file and the key path ("obstacles[2].size[1]"), what was expected and
-// what was found. Syntax errors name the line and column.
+// what was found. Syntax errors, duplicate keys, numbers beyond a double
+// and nesting deeper than kMaxJsonDepth name the line and column.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <initializer_list>
 #include <string>
@@ -12,9 +14,15 @@
 
 namespace tools {
 
+// Deepest nesting of objects and arrays a description may have (the formats
+// need about five levels). It bounds the recursion of everything that walks a
+// parsed document, such as dump() for the machine identity.
+inline constexpr std::size_t kMaxJsonDepth = 64;
+
 class JsonReader {
  public:
-  // Parses a whole file; throws ToolError with line and column on bad syntax.
+  // Parses a whole file; throws ToolError with line and column on bad syntax,
+  // a duplicate key, a number out of a double's range or too deep nesting.
   static nlohmann::json ParseFile(const std::string& path);
   static nlohmann::json ParseText(const std::string& text, const std::string& file_for_errors);
 
