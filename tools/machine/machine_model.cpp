@@ -175,6 +175,11 @@ MachineDescription ParseMachineDescription(const std::string& text, const std::s
     const std::string mode = link.ChoiceOr("mode", l == core::kLinkBucket ? "slippery" : "sticky", {"sticky", "slippery"});
     ld.mode = mode == "slippery" ? core::LinkMode::kSlippery : core::LinkMode::kSticky;
     const JsonReader geometry = link.Array("geometry");
+    // The controller checks every link; one without parts would have no
+    // spheres, and nothing would keep it off the obstacles.
+    if (geometry.Size() == 0) {
+      geometry.Fail("is empty; every link is checked for collisions and needs at least one part (docs/machine-format.md)");
+    }
     for (std::size_t i = 0; i < geometry.Size(); ++i) ld.geometry.Add(ReadPart(geometry.At(i), base_dir));
     d.links.push_back(std::move(ld));
   }
@@ -186,7 +191,11 @@ MachineDescription LoadMachineDescription(const std::string& path) {
 }
 
 GeneratedMachine GenerateMachine(const std::string& path, double accuracy_m, bool progress) {
-  const MachineDescription d = LoadMachineDescription(path);
+  return GenerateMachine(LoadMachineDescription(path), accuracy_m, progress);
+}
+
+GeneratedMachine GenerateMachine(const MachineDescription& d, double accuracy_m, bool progress) {
+  const std::string& path = d.path;
   GeneratedMachine g;
   g.name = d.name;
   g.machine_id = d.machine_id;
@@ -211,6 +220,11 @@ GeneratedMachine GenerateMachine(const std::string& path, double accuracy_m, boo
     o.label = "links." + link.name;
     o.file = path;
     const CoverResult c = CoverLink(link.geometry, o);
+    if (c.spheres.empty()) {
+      throw ToolError(path, "links." + link.name + ".geometry",
+                      "yields no spheres; every link is checked for collisions and needs a solid with a volume; "
+                      "no image written");
+    }
     if (c.uncovered_cells != 0) {
       throw ToolError(path, "links." + link.name,
                       "internal error: the sphere model leaves " + std::to_string(c.uncovered_cells) +

@@ -41,7 +41,8 @@ struct GeneratedMachine {
 };
 
 // Loads, validates and generates. Throws ToolError with file and key for any
-// bad input (unknown keys, wrong types, out-of-range values, missing STL).
+// bad input (unknown keys, wrong types, out-of-range values, missing STL, a
+// link with no parts or whose parts yield no spheres).
 // `accuracy_m` overrides the file's target accuracy when > 0.
 GeneratedMachine GenerateMachine(const std::string& path, double accuracy_m = 0, bool progress = false);
 
@@ -72,6 +73,8 @@ struct MachineDescription {
 
 MachineDescription LoadMachineDescription(const std::string& path);
 MachineDescription ParseMachineDescription(const std::string& json_text, const std::string& path_for_errors);
+// The generation step of GenerateMachine(path) for a parsed description.
+GeneratedMachine GenerateMachine(const MachineDescription& description, double accuracy_m = 0, bool progress = false);
 
 // Degrees to a binary angle; ±180 map to the extreme representable angles
 // (so [-180, 180] means "no limit").

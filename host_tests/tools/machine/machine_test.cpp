@@ -328,13 +328,49 @@ TEST(MachineAngleTest, DegreesToBinaryAngles) {
   EXPECT_EQ(AngleFromDegrees(60).raw, core::AngleFromMillidegrees(60000).raw);
 }
 
-TEST(MachineEmptyLinkTest, ALinkWithoutGeometryHasNoSpheres) {
-  // Allowed (a machine without modelled tracks, say); the link just has no
-  // spheres.
+// Every link is checked by the controller: one without spheres would run
+// with no collision avoidance at all, so it is refused.
+TEST(MachineEmptyLinkTest, ALinkWithoutGeometryIsRefused) {
   const std::string text = Edited("\"stick\": {\n      \"mode\": \"sticky\",\n      \"geometry\": [\n        {\"type\": \"box\", \"centre_m\": [1.2, 0, 0.05], \"size_m\": [3.5, 0.42, 0.5]}\n      ]",
                                   "\"stick\": {\n      \"mode\": \"sticky\",\n      \"geometry\": [\n      ]");
-  const MachineDescription d = ParseMachineDescription(text, kDir + "/e.json");
-  EXPECT_TRUE(d.links[core::kLinkStick].geometry.empty());
+  const std::string msg = ErrorOf(text);
+  EXPECT_CONTAINS(msg, "edited.json: links.stick.geometry: is empty");
+  EXPECT_CONTAINS(msg, "needs at least one part");
+}
+
+TEST(MachineEmptyLinkTest, GenerationRefusesALinkWithoutSpheres) {
+  // A description whose parser was bypassed: the generator still refuses.
+  MachineDescription d = LoadMachineDescription(kReference);
+  d.links[core::kLinkTracks].geometry = LinkGeometry{};
+  try {
+    (void)GenerateMachine(d, 0.5);
+    FAIL() << "expected a ToolError";
+  } catch (const ToolError& e) {
+    EXPECT_CONTAINS(e.what(), "excavator-20t.json: links.tracks.geometry: yields no spheres");
+  }
+}
+
+// ---- hostile JSON (the machine id hashes the parsed document) ----
+
+TEST(HostileMachineJsonTest, DeepNestingIsRefusedBeforeTheIdentityHash) {
+  // 100 000 levels overflowed the stack of json.dump() in the id hash, which
+  // runs before "name" is checked.
+  const std::string msg = ErrorOf(Edited("\"name\": \"excavator-20t\"",
+                                         "\"name\": " + std::string(100000, '[') + std::string(100000, ']')));
+  EXPECT_CONTAINS(msg, "edited.json: line ");
+  EXPECT_CONTAINS(msg, "nested more than 64 deep");
+}
+
+TEST(HostileMachineJsonTest, HugeNumberIsLocated) {
+  const std::string msg = ErrorOf(Edited("\"boom_length_m\": 5.7", "\"boom_length_m\": 1e400"));
+  EXPECT_CONTAINS(msg, "edited.json: line ");
+  EXPECT_CONTAINS(msg, "number out of range: 1e400");
+}
+
+TEST(HostileMachineJsonTest, DuplicateKeyIsRefused) {
+  const std::string msg = ErrorOf(Edited("\"boom_length_m\": 5.7", "\"boom_length_m\": 5.7, \"boom_length_m\": 57"));
+  EXPECT_CONTAINS(msg, "edited.json: line ");
+  EXPECT_CONTAINS(msg, "duplicate key \"boom_length_m\" in kinematics");
 }
 
 }  // namespace
