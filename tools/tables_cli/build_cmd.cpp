@@ -86,8 +86,12 @@ int RunBuild(int argc, char** argv) {
   std::memcpy(aligned.data(), image.data(), image.size());
   if (core::ParseTablesImage(reinterpret_cast<const std::uint8_t*>(aligned.data()), image.size(), m.machine_id, view,
                              fault) != core::Status::kOk) {
-    throw ToolError(out_path, "", std::string("internal error: the built image does not parse: ") +
-                                      core::ImageFaultName(fault) + "; nothing written");
+    // The inputs passed the tools' checks, but the controller's boot check
+    // has the last word: name its reason rather than write a dead image.
+    throw ToolError(out_path, "", std::string("the controller's boot check refuses the built image: ") +
+                                      core::ImageFaultName(fault) +
+                                      "; nothing written (check the value it names against "
+                                      "docs/machine-format.md and docs/site-format.md)");
   }
   WriteFileAtomically(out_path, image.data(), image.size());
   const double total = Since(t0);

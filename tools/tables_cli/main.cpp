@@ -50,6 +50,8 @@ int main(int argc, char** argv) {
                  cmd.c_str());
     return 1;
   } catch (const std::exception& e) {
+    // Only a defect of the tool gets here: bad input is a ToolError (the
+    // JSON reader and the file functions turn library errors into one).
     std::fprintf(stderr, "stickslip-tables %s: internal error: %s\n", cmd.c_str(), e.what());
     return 1;
   }

@@ -2,9 +2,9 @@
 # stickslip-tables from the outside: exit codes, messages that name the
 # file and key, outputs that appear whole or not at all, images the core's
 # parser accepts, and embedding that assembles.
-#   cli_test.sh CASE TABLES_BINARY SOURCE_DIR WORK_DIR
+#   cli_test.sh CASE TABLES_BINARY SOURCE_DIR WORK_DIR [SIM_BINARY]
 set -uo pipefail
-case_name="$1"; tables="$2"; src="$3"; work="$4/$1"
+case_name="$1"; tables="$2"; src="$3"; work="$4/$1"; sim="${5:-}"
 data="$src/host_tests/tools/tables_cli/data"
 rm -rf "$work"; mkdir -p "$work"; cd "$work" || exit 1
 
@@ -16,6 +16,7 @@ run() {
   [ "$got" -eq "$want" ] || fail "exit $got (wanted $want) from: $*"$'\n'"$out"
 }
 has() { grep -qF -- "$1" <<<"$out" || fail "output lacks \"$1\":"$'\n'"$out"; }
+lacks() { ! grep -qF -- "$1" <<<"$out" || fail "output has \"$1\":"$'\n'"$out"; }
 no_temp_files() { ! ls "$1" 2>/dev/null | grep -q '\.tmp\.' || fail "temporary file left in $1: $(ls "$1")"; }
 
 build_tiny() {  # OUT
@@ -148,6 +149,91 @@ EOF
     done
     run 0 "$tables" bench-site --site "$data/tiny-site.json" --voxel 0.1 --quiet
     has "60 x 60 x 40 = 144000 voxels"; has "EDT"; has "peak RSS"
+    ;;
+  hostile_json)
+    # Every JSON input goes through the one reader: located messages, never
+    # a crash or an "internal error".
+    # In "name", which is read after the identity hash that overflowed the stack.
+    { sed -n '1,2p' "$data/tiny-machine.json"; printf '  "name": '
+      printf '%*s' 100000 '' | tr ' ' '['; printf '%*s' 100000 '' | tr ' ' ']'; printf ',\n'
+      sed -n '4,$p' "$data/tiny-machine.json"; } > deep-machine.json
+    run 1 "$tables" build --site "$data/tiny-site.json" --machine deep-machine.json -o out.img --quiet
+    has "deep-machine.json: line 3, column"; has "nested more than 64 deep"; lacks "internal error"
+    sed 's/"voxel": 0.2/"voxel": 1e400/' "$data/tiny-site.json" > huge-site.json
+    run 1 "$tables" build --site huge-site.json --machine "$data/tiny-machine.json" -o out.img --quiet
+    has "huge-site.json: line 5, column"; has "number out of range: 1e400"; lacks "internal error"; lacks "json.exception"
+    run 1 "$tables" bench-site --site huge-site.json --quiet
+    has "number out of range: 1e400"; lacks "internal error"
+    sed 's/"boom_length_m": 2.0,/"boom_length_m": 2.0, "boom_length_m": 20.0,/' "$data/tiny-machine.json" > dup-machine.json
+    run 1 "$tables" build --site "$data/tiny-site.json" --machine dup-machine.json -o out.img --quiet
+    has "dup-machine.json: line 11, column"; has "duplicate key \"boom_length_m\" in kinematics"
+    sed 's/"name": "shed",/"name": "shed", "name": "barn",/' "$data/tiny-site.json" > dup-site.json
+    run 1 "$tables" build --site dup-site.json --machine "$data/tiny-machine.json" -o out.img --quiet
+    has "duplicate key \"name\" in obstacles[1]"
+    [ ! -e out.img ] || fail "a refused input left out.img"
+    no_temp_files .
+    if [ -n "$sim" ]; then
+      # The simulator hashes the machine file for its identity: the same reader.
+      run 2 "$sim" compile --scenario "$src/tools/reference/scenarios/paper-corner.json" --machine deep-machine.json \
+        -o run.bin
+      has "deep-machine.json: line 3, column"; has "nested more than 64 deep"
+      run 2 "$sim" compile --scenario "$src/tools/reference/scenarios/paper-corner.json" --machine dup-machine.json \
+        -o run.bin
+      has "duplicate key"
+    fi
+    ;;
+  directory_for_a_file)
+    mkdir -p adir
+    run 1 "$tables" build --site adir --machine "$data/tiny-machine.json" -o out.img --quiet
+    has "adir: is a directory; expected a file"; lacks "internal error"
+    run 1 "$tables" build --site "$data/tiny-site.json" --machine adir -o out.img --quiet
+    has "adir: is a directory; expected a file"; lacks "internal error"
+    run 1 "$tables" inspect adir; has "adir: is a directory; expected a file"; lacks "internal error"
+    run 1 "$tables" embed adir -o x.S; has "adir: is a directory; expected a file"
+    run 1 "$tables" inspect /dev/zero; has "/dev/zero: is not a regular file"
+    run 1 "$tables" build --site "$data/tiny-site.json" --machine "$data/tiny-machine.json" -o adir --quiet
+    has "adir: is a directory; expected the name of the file to write"
+    [ -z "$(ls adir)" ] || fail "something was written into adir: $(ls adir)"
+    no_temp_files .
+    ;;
+  empty_link)
+    # A link without spheres would run with no collision avoidance at all.
+    sed 's/^\( *"stick": {"mode": "sticky", "geometry": \).*$/\1[]},/' "$data/tiny-machine.json" > empty-stick.json
+    grep -q '"geometry": \[\]' empty-stick.json || fail "the edit did not empty the stick"
+    run 1 "$tables" build --site "$data/tiny-site.json" --machine empty-stick.json -o out.img --quiet
+    has "empty-stick.json: links.stick.geometry: is empty"
+    [ ! -e out.img ] || fail "a machine with an empty link left out.img"
+    no_temp_files .
+    ;;
+  file_size_limit)
+    # Past `ulimit -f` a write raises SIGXFSZ, which used to kill the tool and
+    # leave OUT.tmp.<pid> behind. Now: a message, exit 1, nothing left.
+    out="$( (ulimit -f 4; "$tables" build --site "$data/tiny-site.json" --machine "$data/tiny-machine.json" \
+      -o limited.img --quiet) 2>&1)"; got=$?
+    [ "$got" -eq 1 ] || fail "exit $got (wanted 1) under ulimit -f 4:"$'\n'"$out"
+    has "limited.img: write failed: file too large"
+    [ ! -e limited.img ] || fail "a write over the size limit left limited.img"
+    no_temp_files .
+    build_tiny tables.img
+    out="$( (ulimit -f 4; "$tables" embed tables.img -o limited.cpp) 2>&1)"; got=$?
+    [ "$got" -eq 1 ] || fail "embed exit $got (wanted 1) under ulimit -f 4:"$'\n'"$out"
+    has "limited.cpp: write failed: file too large"
+    [ ! -e limited.cpp ] || fail "embed over the size limit left limited.cpp"
+    no_temp_files .
+    ;;
+  symlink_output)
+    # -o through a symbolic link writes the link's target, as cp does; the
+    # link itself stays.
+    mkdir -p images
+    echo old > images/target.img
+    ln -s images/target.img link.img
+    build_tiny link.img
+    [ -L link.img ] || fail "the link was replaced by a file"
+    run 0 "$tables" inspect images/target.img; has "tiny-test-excavator"
+    ln -s images/new.img dangling.img
+    build_tiny dangling.img
+    [ -L dangling.img ] && [ -s images/new.img ] || fail "a dangling link's target was not created"
+    no_temp_files .; no_temp_files images
     ;;
   *) fail "unknown case" ;;
 esac
