@@ -427,7 +427,7 @@ void RequireClosed(const Mesh& mesh, const std::string& what) {
                           FormatPoint(w.vertices[v[0] == v[1] || v[0] == v[2] ? v[0] : v[1]]) +
                           "; a closed solid needs proper triangles");
     }
-    for (int k = 0; k < 3; ++k) {
+    for (std::size_t k = 0; k < 3; ++k) {
       const auto e = std::make_pair(v[k], v[(k + 1) % 3]);
       const auto [it, fresh] = edges.emplace(e, t);
       if (!fresh) {
