@@ -56,11 +56,13 @@ int RunController() {
   std::size_t image_bytes = 0;
   const std::uint8_t* image = hal::TableImage(image_bytes);
   core::ImageFault fault = core::ImageFault::kNone;
-  const core::Status parsed = core::ParseTablesImage(image, image_bytes, hal::ExpectedMachineId(), g_tables, fault);
+  std::uint32_t fault_at = 0;
+  const core::Status parsed =
+      core::ParseTablesImage(image, image_bytes, hal::ExpectedMachineId(), g_tables, fault, fault_at);
   const core::KSource k_source = core::ApplyClearanceK(
       config, requested_k_um, parsed == core::Status::kOk ? g_tables.info.suggested_k_um : 0);
   if (parsed != core::Status::kOk) {
-    hal::Log(hal::TextLine().Text("TABLES REJECTED: ").Text(core::ImageFaultName(fault)).c_str());
+    hal::Log(hal::TextLine().Text("TABLES REJECTED: ").Text(core::ImageFaultName(fault)).Text(" (byte ").Dec(fault_at).Text(")").c_str());
     hal::Log("motion disabled: safe state latched until valid tables are flashed");
     g_state = core::ControllerState{};
     core::LatchFault(g_state, core::FaultCode::kTablesInvalid);

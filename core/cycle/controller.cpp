@@ -214,7 +214,9 @@ std::int64_t SphereStepBoundUm(const ControllerState& state, const JointAngles& 
   for (std::uint32_t j = 0; j < kJointCount; ++j) {
     const std::uint64_t d = fx::AbsU32(SubWrap(to.q[j], from.q[j]).raw);
     const std::uint64_t reach = static_cast<std::uint64_t>(state.joint_reach_um[j]);
-    const std::uint64_t arc = ((d * reach + 0xFFFF) >> 16) * 6434;  // d < 2^31, reach < 2^25
+    // d <= 2^31 and reach < 2^28 (InitController, from the image's ranges):
+    // d * reach < 2^59 and the arc < 2^56, far inside 64 bits.
+    const std::uint64_t arc = ((d * reach + 0xFFFF) >> 16) * 6434;
     total += static_cast<std::int64_t>((arc + (std::uint64_t{1} << 26) - 1) >> 26);
   }
   return total;
@@ -246,7 +248,12 @@ Status InitController(const TablesView& tables, const ControllerConfig& config, 
   const std::int32_t bucket = MaxSphereNormUm(tables.model.links[kLinkBucket]);
   const std::int32_t foot = static_cast<std::int32_t>(NormCeilUm({p.boom_foot_x_um, 0, p.boom_foot_z_um}));
   const std::int32_t l1 = p.boom_length_um, l2 = p.stick_length_um;
-  // Triangle inequality along the chain from each joint's axis.
+  // Triangle inequality along the chain from each joint's axis. No sum can
+  // overflow for an image the parser accepts (core/tables/tables_view.hpp):
+  // a sphere centre's norm is at most sqrt(3) * 50 m < 87 m, the boom foot's
+  // sqrt(2) * 10 m < 15 m, l1 and l2 at most 30 m, so the largest, the
+  // swing's foot + l1 + l2 + bucket, is below 161 m < 2^28 um, and int32
+  // holds 2147 m.
   state.joint_reach_um[kBucket] = bucket;
   state.joint_reach_um[kStick] = fx::Max(stick, l2 + bucket);
   state.joint_reach_um[kBoom] = fx::Max(fx::Max(boom, l1 + stick), l1 + l2 + bucket);

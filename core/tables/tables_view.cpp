@@ -38,9 +38,38 @@ bool Overlap(const Section& a, const Section& b) {
          std::uint64_t{b.offset} < std::uint64_t{a.offset} + a.size;
 }
 
-Status Fail(ImageFault& fault, ImageFault why) {
-  fault = why;
+// Where a refusal is reported: the reason and the offending field's offset.
+struct Refusal {
+  ImageFault& fault;
+  std::uint32_t& at;
+};
+
+Status Fail(const Refusal& r, ImageFault why, std::size_t at = 0) {
+  r.fault = why;
+  r.at = static_cast<std::uint32_t>(at);
   return ImageFaultStatus(why);
+}
+
+bool InRange(std::int32_t v, std::int32_t lo, std::int32_t hi) { return v >= lo && v <= hi; }
+bool WithinMagnitude(std::int32_t v, std::int32_t limit) { return InRange(v, -limit, limit); }
+
+// NUL-padded text: no control character before the first NUL, only NULs after.
+bool NameValid(const std::uint8_t* src, std::uint32_t n) {
+  std::uint32_t i = 0;
+  for (; i < n && src[i] != 0; ++i) {
+    if (src[i] < 0x20 || src[i] == 0x7F) return false;
+  }
+  for (; i < n; ++i) {
+    if (src[i] != 0) return false;
+  }
+  return true;
+}
+
+bool AllZero(const std::uint8_t* p, std::uint32_t n) {
+  for (std::uint32_t i = 0; i < n; ++i) {
+    if (p[i] != 0) return false;
+  }
+  return true;
 }
 
 void CopyName(const std::uint8_t* src, std::uint32_t n, char* dst) {
@@ -67,6 +96,23 @@ const char* ImageFaultName(ImageFault fault) {
     case ImageFault::kCapacity: return "more links or spheres than this build can hold";
     case ImageFault::kBadSphere: return "a sphere radius is not positive or exceeds the limit";
     case ImageFault::kBadKinematics: return "kinematics section invalid";
+    case ImageFault::kFlagsNonzero: return "flags_nonzero: the header's flags must be 0 (version 1 defines none)";
+    case ImageFault::kReservedNonzero: return "reserved_nonzero: a reserved header or link-record field is not 0";
+    case ImageFault::kBadName:
+      return "name_invalid: a machine or link name holds a control character or bytes after its NUL padding";
+    case ImageFault::kSuggestedKOutOfRange:
+      return "suggested_k_out_of_range: expected 0 (none) or 1 mm .. 5 m";
+    case ImageFault::kMapSlackOutOfRange:
+      return "map_slack_out_of_range: expected 0 .. 255 code steps";
+    case ImageFault::kSphereBetaOutOfRange: return "sphere_beta_out_of_range: expected 0 .. 10 m";
+    case ImageFault::kLinkWithoutSpheres:
+      return "link_without_spheres: every link needs at least one sphere, or it is never checked";
+    case ImageFault::kSphereCentreOutOfRange:
+      return "sphere_centre_out_of_range: expected |x|, |y|, |z| <= 50 m in the link frame";
+    case ImageFault::kKinematicsOutOfRange:
+      return "kinematics_out_of_range: expected lengths 0 < L <= 30 m, offsets |v| <= 10 m, base |v| <= 1000 m";
+    case ImageFault::kJointLimitsInverted: return "joint_limits_inverted: a joint's minimum lies above its maximum";
+    case ImageFault::kJointRateOutOfRange: return "joint_rate_out_of_range: expected 0 < rate < 180 deg/s";
   }
   return "unknown";
 }
@@ -79,6 +125,12 @@ Status ImageFaultStatus(ImageFault fault) {
     case ImageFault::kBadVersion: return Status::kUnimplemented;
     case ImageFault::kWrongMachine: return Status::kPermissionDenied;
     case ImageFault::kCapacity: return Status::kResourceExhausted;
+    case ImageFault::kSuggestedKOutOfRange:
+    case ImageFault::kMapSlackOutOfRange:
+    case ImageFault::kSphereBetaOutOfRange:
+    case ImageFault::kSphereCentreOutOfRange:
+    case ImageFault::kKinematicsOutOfRange:
+    case ImageFault::kJointRateOutOfRange: return Status::kOutOfRange;
     case ImageFault::kMisaligned:
     case ImageFault::kBadMagic:
     case ImageFault::kBadHeaderSize:
@@ -86,32 +138,110 @@ Status ImageFaultStatus(ImageFault fault) {
     case ImageFault::kBadMapGeometry:
     case ImageFault::kBadLinks:
     case ImageFault::kBadSphere:
-    case ImageFault::kBadKinematics: return Status::kInvalidArgument;
+    case ImageFault::kBadKinematics:
+    case ImageFault::kFlagsNonzero:
+    case ImageFault::kReservedNonzero:
+    case ImageFault::kBadName:
+    case ImageFault::kLinkWithoutSpheres:
+    case ImageFault::kJointLimitsInverted: return Status::kInvalidArgument;
   }
   return Status::kInvalidArgument;
 }
 
 namespace {
 
+// Flags, reserved bytes and names: the header fields that carry no number.
+Status CheckHeaderText(const std::uint8_t* img, const Refusal& r) {
+  if (ReadU32(img + image::offset::kFlags) != 0) return Fail(r, ImageFault::kFlagsNonzero, image::offset::kFlags);
+  if (ReadU16(img + image::offset::kReserved54) != 0) {
+    return Fail(r, ImageFault::kReservedNonzero, image::offset::kReserved54);
+  }
+  if (ReadU32(img + image::offset::kReserved124) != 0) {
+    return Fail(r, ImageFault::kReservedNonzero, image::offset::kReserved124);
+  }
+  if (!NameValid(img + image::offset::kMachineName, image::kMachineNameBytes)) {
+    return Fail(r, ImageFault::kBadName, image::offset::kMachineName);
+  }
+  return Status::kOk;
+}
+
+// What the generator measured: ranges that keep them meaningful.
+Status CheckMeasured(const TablesInfo& info, const VoxelGridGeometry& g, const Refusal& r) {
+  if (info.suggested_k_um != 0 &&
+      !InRange(info.suggested_k_um, image::kMinSuggestedKUm, image::kMaxSuggestedKUm)) {
+    return Fail(r, ImageFault::kSuggestedKOutOfRange, image::offset::kSuggestedKUm);
+  }
+  // No code can lie further below the (saturated) distance than all its
+  // steps: kCodeMax * δ <= 255 m, so the product fits.
+  if (!InRange(info.map_slack_um, 0, kCodeMax * g.code_step_um)) {
+    return Fail(r, ImageFault::kMapSlackOutOfRange, image::offset::kMapSlackUm);
+  }
+  if (!InRange(info.sphere_beta_um, 0, image::kMaxSphereBetaUm)) {
+    return Fail(r, ImageFault::kSphereBetaOutOfRange, image::offset::kSphereBetaUm);
+  }
+  return Status::kOk;
+}
+
+// The kinematics record, field by field (offsets: ExcavatorParams order).
+Status ParseKinematics(const std::uint8_t* k, std::uint32_t at, ExcavatorParams& p, const Refusal& r) {
+  std::int32_t f[image::kKinematicsBytes / 4];
+  for (std::uint32_t i = 0; i < image::kKinematicsBytes / 4; ++i) f[i] = ReadI32(k + 4 * i);
+  auto field_at = [at](std::uint32_t index) { return std::size_t{at} + 4 * index; };
+  for (std::uint32_t i = 0; i < 3; ++i) {
+    if (!WithinMagnitude(f[i], image::kMaxBasePositionUm)) return Fail(r, ImageFault::kKinematicsOutOfRange, field_at(i));
+  }
+  // f[3], the base heading: every binary angle is a heading.
+  for (std::uint32_t i = 4; i < 7; ++i) {
+    if (!WithinMagnitude(f[i], image::kMaxBoomOffsetUm)) return Fail(r, ImageFault::kKinematicsOutOfRange, field_at(i));
+  }
+  for (std::uint32_t i = 7; i < 10; ++i) {
+    if (!InRange(f[i], 1, image::kMaxLinkLengthUm)) return Fail(r, ImageFault::kKinematicsOutOfRange, field_at(i));
+  }
+  for (std::uint32_t j = 0; j < kJointCount; ++j) {
+    if (f[10 + j] > f[14 + j]) return Fail(r, ImageFault::kJointLimitsInverted, field_at(10 + j));
+    if (!InRange(f[18 + j], 1, image::kMaxJointRatePerS)) {
+      return Fail(r, ImageFault::kJointRateOutOfRange, field_at(18 + j));
+    }
+  }
+  p.base_position_um = {f[0], f[1], f[2]};
+  p.base_heading = {f[3]};
+  p.swing_height_um = f[4];
+  p.boom_foot_x_um = f[5];
+  p.boom_foot_z_um = f[6];
+  p.boom_length_um = f[7];
+  p.stick_length_um = f[8];
+  p.bucket_length_um = f[9];
+  for (std::uint32_t j = 0; j < kJointCount; ++j) {
+    p.joint_min[j] = {f[10 + j]};
+    p.joint_max[j] = {f[14 + j]};
+    p.joint_rate_max_per_s[j] = {f[18 + j]};
+  }
+  return Status::kOk;
+}
+
 Status ParseInto(const std::uint8_t* img, std::size_t available, std::uint32_t expected_machine_id, TablesView& out,
-                 ImageFault& fault) {
-  fault = ImageFault::kNone;
+                 const Refusal& r) {
+  r.fault = ImageFault::kNone;
+  r.at = 0;
   out = TablesView{};
-  if (img == nullptr || available < image::kHeaderBytes) return Fail(fault, ImageFault::kTruncated);
-  if (ReadU32(img + image::offset::kMagic) != image::kMagic) return Fail(fault, ImageFault::kBadMagic);
-  if (ReadU16(img + image::offset::kVersion) != image::kFormatVersion) return Fail(fault, ImageFault::kBadVersion);
+  if (img == nullptr || available < image::kHeaderBytes) return Fail(r, ImageFault::kTruncated);
+  if (ReadU32(img + image::offset::kMagic) != image::kMagic) return Fail(r, ImageFault::kBadMagic, image::offset::kMagic);
+  if (ReadU16(img + image::offset::kVersion) != image::kFormatVersion) {
+    return Fail(r, ImageFault::kBadVersion, image::offset::kVersion);
+  }
   if (ReadU16(img + image::offset::kHeaderSize) != image::kHeaderBytes) {
-    return Fail(fault, ImageFault::kBadHeaderSize);
+    return Fail(r, ImageFault::kBadHeaderSize, image::offset::kHeaderSize);
   }
   const std::uint32_t size = ReadU32(img + image::offset::kImageSize);
-  if (size < image::kHeaderBytes || size > available) return Fail(fault, ImageFault::kTruncated);
+  if (size < image::kHeaderBytes || size > available) return Fail(r, ImageFault::kTruncated, image::offset::kImageSize);
   const std::uint32_t crc = ReadU32(img + image::offset::kCrc);
-  if (image::ComputeImageCrc(img, size) != crc) return Fail(fault, ImageFault::kBadCrc);
+  if (image::ComputeImageCrc(img, size) != crc) return Fail(r, ImageFault::kBadCrc);
   const std::uint32_t machine_id = ReadU32(img + image::offset::kMachineId);
   if (expected_machine_id != kAnyMachine && machine_id != expected_machine_id) {
-    return Fail(fault, ImageFault::kWrongMachine);
+    return Fail(r, ImageFault::kWrongMachine, image::offset::kMachineId);
   }
-  if (reinterpret_cast<std::uintptr_t>(img) % 4 != 0) return Fail(fault, ImageFault::kMisaligned);
+  if (reinterpret_cast<std::uintptr_t>(img) % 4 != 0) return Fail(r, ImageFault::kMisaligned);
+  if (const Status st = CheckHeaderText(img, r); st != Status::kOk) return st;
 
   TablesInfo& info = out.info;
   info.format_version = image::kFormatVersion;
@@ -127,15 +257,20 @@ Status ParseInto(const std::uint8_t* img, std::size_t available, std::uint32_t e
   const Section codes{ReadU32(img + image::offset::kCodesOffset), ReadU32(img + image::offset::kCodesSize)};
   const std::uint32_t link_count = ReadU32(img + image::offset::kLinkCount);
   const std::uint32_t sphere_count = ReadU32(img + image::offset::kSphereCount);
-  if (link_count > kMaxLinks || sphere_count > kMaxSpheres) return Fail(fault, ImageFault::kCapacity);
+  if (link_count > kMaxLinks) return Fail(r, ImageFault::kCapacity, image::offset::kLinkCount);
+  if (sphere_count > kMaxSpheres) return Fail(r, ImageFault::kCapacity, image::offset::kSphereCount);
   const Section links{ReadU32(img + image::offset::kLinksOffset), link_count * image::kLinkRecordBytes};
   const Section spheres{ReadU32(img + image::offset::kSpheresOffset), sphere_count * image::kSphereRecordBytes};
   const Section kin{ReadU32(img + image::offset::kKinematicsOffset), ReadU32(img + image::offset::kKinematicsSize)};
   const Section all[4] = {codes, links, spheres, kin};
+  constexpr std::size_t kOffsetField[4] = {image::offset::kCodesOffset, image::offset::kLinksOffset,
+                                           image::offset::kSpheresOffset, image::offset::kKinematicsOffset};
   for (int a = 0; a < 4; ++a) {
-    if (all[a].size != 0 && !SectionFits(all[a], size)) return Fail(fault, ImageFault::kBadSection);
+    // An empty section's offset is 0 or a place inside the image.
+    const bool placed = all[a].size != 0 || all[a].offset != 0;
+    if (placed && !SectionFits(all[a], size)) return Fail(r, ImageFault::kBadSection, kOffsetField[a]);
     for (int b = a + 1; b < 4; ++b) {
-      if (Overlap(all[a], all[b])) return Fail(fault, ImageFault::kBadSection);
+      if (Overlap(all[a], all[b])) return Fail(r, ImageFault::kBadSection, kOffsetField[b]);
     }
   }
 
@@ -147,10 +282,11 @@ Status ParseInto(const std::uint8_t* img, std::size_t available, std::uint32_t e
                  ReadI32(img + image::offset::kOriginZ)};
   g.voxel_um = ReadI32(img + image::offset::kVoxelUm);
   g.code_step_um = ReadI32(img + image::offset::kCodeStepUm);
-  if (codes.size == 0) return Fail(fault, ImageFault::kBadMapGeometry);
+  if (codes.size == 0) return Fail(r, ImageFault::kBadMapGeometry, image::offset::kCodesSize);
   const Result<VoxelMapView> map = VoxelMapView::Create(g, img + codes.offset, codes.size);
-  if (!map.ok()) return Fail(fault, ImageFault::kBadMapGeometry);
+  if (!map.ok()) return Fail(r, ImageFault::kBadMapGeometry, image::offset::kNx);
   out.map = map.value();
+  if (const Status st = CheckMeasured(info, g, r); st != Status::kOk) return st;
 
   // Sphere records are four LE int32, exactly SphereUm's layout on the
   // little-endian targets we build for, so the model points into the image.
@@ -159,48 +295,44 @@ Status ParseInto(const std::uint8_t* img, std::size_t available, std::uint32_t e
   std::uint32_t next_sphere = 0;
   out.model.link_count = link_count;
   for (std::uint32_t l = 0; l < link_count; ++l) {
-    const std::uint8_t* rec = img + links.offset + l * image::kLinkRecordBytes;
+    const std::uint32_t rec_at = links.offset + l * image::kLinkRecordBytes;
+    const std::uint8_t* rec = img + rec_at;
     const std::uint32_t first = ReadU32(rec + image::link_offset::kFirstSphere);
     const std::uint32_t count = ReadU32(rec + image::link_offset::kSphereCount);
     const std::uint8_t mode = rec[image::link_offset::kMode];
+    if (!NameValid(rec + image::link_offset::kName, image::kLinkNameBytes)) {
+      return Fail(r, ImageFault::kBadName, rec_at + image::link_offset::kName);
+    }
+    // Bytes 25..31: three pad bytes after the mode and a reserved u32.
+    if (!AllZero(rec + image::link_offset::kMode + 1, image::kLinkRecordBytes - image::link_offset::kMode - 1)) {
+      return Fail(r, ImageFault::kReservedNonzero, rec_at + image::link_offset::kMode + 1);
+    }
+    if (count == 0) return Fail(r, ImageFault::kLinkWithoutSpheres, rec_at + image::link_offset::kSphereCount);
     // Links must tile the sphere table in order, so each sphere has one owner.
     if (first != next_sphere || count > sphere_count - next_sphere || mode > 1) {
-      return Fail(fault, ImageFault::kBadLinks);
+      return Fail(r, ImageFault::kBadLinks, rec_at + image::link_offset::kFirstSphere);
     }
     next_sphere += count;
     out.model.links[l] = {sphere_table + first, count, mode == 1 ? LinkMode::kSlippery : LinkMode::kSticky};
     CopyName(rec + image::link_offset::kName, image::kLinkNameBytes, out.link_names[l]);
   }
-  if (next_sphere != sphere_count) return Fail(fault, ImageFault::kBadLinks);
+  if (next_sphere != sphere_count) return Fail(r, ImageFault::kBadLinks, image::offset::kSphereCount);
   for (std::uint32_t s = 0; s < sphere_count; ++s) {
-    const std::int32_t r = ReadI32(img + spheres.offset + s * image::kSphereRecordBytes + 12);
-    if (r <= 0 || r > kMaxSphereRadiusUm) return Fail(fault, ImageFault::kBadSphere);
+    const std::uint32_t at = spheres.offset + s * image::kSphereRecordBytes;
+    for (std::uint32_t c = 0; c < 3; ++c) {
+      if (!WithinMagnitude(ReadI32(img + at + 4 * c), image::kMaxSphereCentreUm)) {
+        return Fail(r, ImageFault::kSphereCentreOutOfRange, at + 4 * c);
+      }
+    }
+    const std::int32_t radius = ReadI32(img + at + 12);
+    if (radius <= 0 || radius > kMaxSphereRadiusUm) return Fail(r, ImageFault::kBadSphere, at + 12);
   }
 
   if (kin.size != 0) {
-    if (kin.size != image::kKinematicsBytes) return Fail(fault, ImageFault::kBadKinematics);
-    const std::uint8_t* k = img + kin.offset;
-    ExcavatorParams& p = out.kinematics;
-    std::int32_t f[image::kKinematicsBytes / 4];
-    for (std::uint32_t i = 0; i < image::kKinematicsBytes / 4; ++i) f[i] = ReadI32(k + 4 * i);
-    p.base_position_um = {f[0], f[1], f[2]};
-    p.base_heading = {f[3]};
-    p.swing_height_um = f[4];
-    p.boom_foot_x_um = f[5];
-    p.boom_foot_z_um = f[6];
-    p.boom_length_um = f[7];
-    p.stick_length_um = f[8];
-    p.bucket_length_um = f[9];
-    for (std::uint32_t j = 0; j < kJointCount; ++j) {
-      p.joint_min[j] = {f[10 + j]};
-      p.joint_max[j] = {f[14 + j]};
-      p.joint_rate_max_per_s[j] = {f[18 + j]};
-      if (p.joint_min[j].raw > p.joint_max[j].raw || p.joint_rate_max_per_s[j].raw <= 0) {
-        return Fail(fault, ImageFault::kBadKinematics);
-      }
-    }
-    if (p.boom_length_um <= 0 || p.stick_length_um <= 0 || p.bucket_length_um <= 0 || link_count != kExcavatorLinkCount) {
-      return Fail(fault, ImageFault::kBadKinematics);
+    if (kin.size != image::kKinematicsBytes) return Fail(r, ImageFault::kBadKinematics, image::offset::kKinematicsSize);
+    if (link_count != kExcavatorLinkCount) return Fail(r, ImageFault::kBadKinematics, image::offset::kLinkCount);
+    if (const Status st = ParseKinematics(img + kin.offset, kin.offset, out.kinematics, r); st != Status::kOk) {
+      return st;
     }
     out.has_kinematics = true;
   }
@@ -210,12 +342,18 @@ Status ParseInto(const std::uint8_t* img, std::size_t available, std::uint32_t e
 }  // namespace
 
 Status ParseTablesImage(const std::uint8_t* img, std::size_t available, std::uint32_t expected_machine_id,
-                        TablesView& out, ImageFault& fault) {
-  const Status status = ParseInto(img, available, expected_machine_id, out, fault);
+                        TablesView& out, ImageFault& fault, std::uint32_t& fault_at) {
+  const Status status = ParseInto(img, available, expected_machine_id, out, Refusal{fault, fault_at});
   // A refused image leaves no half-filled view behind (links, map or
   // kinematics that were read before the fault): `out` is empty.
   if (status != Status::kOk) out = TablesView{};
   return status;
+}
+
+Status ParseTablesImage(const std::uint8_t* img, std::size_t available, std::uint32_t expected_machine_id,
+                        TablesView& out, ImageFault& fault) {
+  std::uint32_t fault_at = 0;
+  return ParseTablesImage(img, available, expected_machine_id, out, fault, fault_at);
 }
 
 }  // namespace core

@@ -29,11 +29,42 @@ enum class ImageFault : std::uint8_t {
   kBadLinks,         // link table inconsistent with the sphere table
   kCapacity,         // more links or spheres than this build holds
   kBadSphere,        // a radius <= 0 or above the limit
-  kBadKinematics,
+  kBadKinematics,    // the section's size, or kinematics without the excavator's 5 links
+  // The meaning of a CRC-valid image: every field against its documented
+  // range (docs/table-tools.md, "Field ranges").
+  kFlagsNonzero,            // no flag is defined in version 1
+  kReservedNonzero,         // a reserved header or link-record byte is not 0
+  kBadName,                 // a name holds a control character, or bytes after its NUL padding
+  kSuggestedKOutOfRange,
+  kMapSlackOutOfRange,
+  kSphereBetaOutOfRange,
+  kLinkWithoutSpheres,      // such a link would never be checked
+  kSphereCentreOutOfRange,
+  kKinematicsOutOfRange,    // a length, an offset or the base position
+  kJointLimitsInverted,     // a joint's minimum above its maximum
+  kJointRateOutOfRange,
 };
+inline constexpr ImageFault kLastImageFault = ImageFault::kJointRateOutOfRange;
 
 const char* ImageFaultName(ImageFault fault);
 Status ImageFaultStatus(ImageFault fault);
+
+// The documented ranges of an image's fields, beyond what the map view
+// checks (core/map/voxel_map.hpp). Chosen so that nothing the controller
+// computes from an accepted image can overflow: with them every joint's
+// reach (InitController) is below 161 m, and a sphere's world position
+// below 1180 m per axis, both far inside int32 µm (2147 m); the machine
+// format's own ranges (docs/machine-format.md) lie within these.
+namespace image {
+inline constexpr std::int32_t kMinSuggestedKUm = 1000;         // 1 mm; 0 means "no suggestion"
+inline constexpr std::int32_t kMaxSuggestedKUm = 5000000;      // 5 m (the machine format's limit)
+inline constexpr std::int32_t kMaxSphereBetaUm = 2 * kMaxSphereRadiusUm;
+inline constexpr std::int32_t kMaxSphereCentreUm = 50000000;   // |x|, |y|, |z| in the link frame: 50 m
+inline constexpr std::int32_t kMaxLinkLengthUm = 30000000;     // boom, stick, bucket: 0 < L <= 30 m
+inline constexpr std::int32_t kMaxBoomOffsetUm = 10000000;     // swing height, boom foot x, z: |v| <= 10 m
+inline constexpr std::int32_t kMaxBasePositionUm = 1000000000; // base position: |v| <= 1000 m per axis
+inline constexpr std::int32_t kMaxJointRatePerS = INT32_MAX;   // just under 180°/s as a binary angle, > 0
+}  // namespace image
 
 // Pass as expected_machine_id to accept any machine (inspection tools only).
 inline constexpr std::uint32_t kAnyMachine = 0;
@@ -60,10 +91,16 @@ struct TablesView {
 };
 
 // Checks, in order: size, magic, version, header size, declared size, CRC,
-// machine identity, alignment, sections, map geometry, links, spheres,
-// kinematics. The view points into `image`, which must outlive it. On any
-// fault `out` is left default-constructed (no links, an empty map).
+// machine identity, alignment, flags, reserved fields, names, sections, map
+// geometry, measured values (k, slack, β), links, spheres, kinematics. The
+// view points into `image`, which must outlive it. On any fault `out` is
+// left default-constructed (no links, an empty map), and `fault_at` is the
+// byte offset in the image of the field that was refused (0 for a fault of
+// the whole image: truncation, CRC, alignment).
 // Cost: one CRC pass over the image plus O(links + spheres).
+Status ParseTablesImage(const std::uint8_t* image, std::size_t available_bytes, std::uint32_t expected_machine_id,
+                        TablesView& out, ImageFault& fault, std::uint32_t& fault_at);
+// The same, without the offset.
 Status ParseTablesImage(const std::uint8_t* image, std::size_t available_bytes, std::uint32_t expected_machine_id,
                         TablesView& out, ImageFault& fault);
 

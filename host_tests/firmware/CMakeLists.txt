@@ -28,6 +28,20 @@ stickslip_add_gtest(firmware_loop_rom_test SOURCES loop_rom_test.cpp
 target_compile_definitions(firmware_loop_rom_test PRIVATE STICKSLIP_FW_DATA_DIR="${fw_data}")
 add_dependencies(firmware_loop_rom_test stickslip_fw_test_data)
 
+# stickslip-tables inspect gives the firmware's verdict on the same images
+# (the QEMU tests below expect these words on the UART).
+if(TARGET stickslip-tables)
+  foreach(bad huge_boom:kinematics_out_of_range empty_link:link_without_spheres)
+    string(REPLACE ":" ";" bad ${bad})
+    list(GET bad 0 image)
+    list(GET bad 1 reason)
+    add_test(NAME tables_inspect_refuses_${image} COMMAND stickslip-tables inspect ${fw_data}/${image}.img)
+    # The exit code (1) is not checked here: the verdict and the field's byte are.
+    set_tests_properties(tables_inspect_refuses_${image} PROPERTIES
+                         PASS_REGULAR_EXPRESSION "image refused \\([a-z_]+\\): ${reason}: .* \\(the field at byte [0-9]+\\)")
+  endforeach()
+endif()
+
 find_program(STICKSLIP_ARM_GXX arm-none-eabi-g++)
 find_program(STICKSLIP_QEMU_ARM qemu-system-arm)
 if(NOT STICKSLIP_ARM_GXX OR NOT STICKSLIP_QEMU_ARM)
@@ -99,6 +113,12 @@ foreach(board mps2-an385 mps2-an500)
   add_test(NAME fw_${board}_refuses_crc_mismatch
            COMMAND ${qemu_run} --board ${board} --elf ${fw} --tables ${fw_data}/bad_crc.img
                    --script ${fw_data}/demo.run ${refuse} --expect "TABLES REJECTED: CRC-32 mismatch")
+  add_test(NAME fw_${board}_refuses_a_2147_m_boom
+           COMMAND ${qemu_run} --board ${board} --elf ${fw} --tables ${fw_data}/huge_boom.img
+                   --script ${fw_data}/demo.run ${refuse} --expect "TABLES REJECTED: kinematics_out_of_range")
+  add_test(NAME fw_${board}_refuses_a_link_without_spheres
+           COMMAND ${qemu_run} --board ${board} --elf ${fw} --tables ${fw_data}/empty_link.img
+                   --script ${fw_data}/demo.run ${refuse} --expect "TABLES REJECTED: link_without_spheres")
   add_test(NAME fw_${board}_refuses_other_machine
            COMMAND ${qemu_run} --board ${board} --elf ${fw} --tables ${fw_data}/demo.img
                    --script ${fw_data}/other_machine.run ${refuse}
@@ -150,6 +170,7 @@ foreach(board mps2-an385 mps2-an500)
 
   set(board_tests fw_${board}_runs_demo fw_${board}_telemetry_bit_identical_to_host fw_${board}_refuses_bad_magic
       fw_${board}_refuses_bad_version fw_${board}_refuses_oversize_image fw_${board}_refuses_crc_mismatch
+      fw_${board}_refuses_a_2147_m_boom fw_${board}_refuses_a_link_without_spheres
       fw_${board}_refuses_other_machine fw_${board}_refuses_when_nothing_flashed fw_${board}_overrun_latches_fault
       fw_${board}_cpu_fault_commands_safe_state fw_${board}_watchdog_commands_safe_state
       fw_${board}_program_flow_skipped_checkpoint fw_${board}_watchdog_early_kick

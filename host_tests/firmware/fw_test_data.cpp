@@ -250,6 +250,22 @@ void WriteDemo(const std::filesystem::path& dir) {
   std::vector<std::uint8_t> flipped = image;
   flipped[ReadU32(&image[offset::kCodesOffset]) + 1000] ^= 0x10;  // one bit of one voxel code
   Write(dir / "bad_crc.img", flipped);
+  // CRC-valid images whose meaning is wrong: a 2147 m boom (its field is the
+  // kinematics' eighth int32), and a boom link that gave its spheres to the
+  // house, so that it would never be checked.
+  const std::uint32_t kin = ReadU32(&image[offset::kKinematicsOffset]);
+  Write(dir / "huge_boom.img", WithField(image, kin + 4 * 7, 0x7FFFFFFFu, false));
+  const std::size_t house = ReadU32(&image[offset::kLinksOffset]) + core::kLinkHouse * kLinkRecordBytes;
+  const std::size_t boom = house + kLinkRecordBytes;
+  std::vector<std::uint8_t> no_boom = WithField(image, house + link_offset::kSphereCount,
+                                                ReadU32(&image[house + link_offset::kSphereCount]) +
+                                                    ReadU32(&image[boom + link_offset::kSphereCount]),
+                                                false);
+  no_boom = WithField(no_boom, boom + link_offset::kFirstSphere,
+                      ReadU32(&image[boom + link_offset::kFirstSphere]) +
+                          ReadU32(&image[boom + link_offset::kSphereCount]),
+                      false);
+  Write(dir / "empty_link.img", WithField(no_boom, boom + link_offset::kSphereCount, 0, false));
 
   std::cout << "demo: machine id 0x" << std::hex << id << std::dec << ", " << image.size() << " bytes, floor at "
             << site.floor_z_um << " um\n";

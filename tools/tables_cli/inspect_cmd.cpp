@@ -108,10 +108,13 @@ int RunInspect(int argc, char** argv) {
   const auto* img = reinterpret_cast<const std::uint8_t*>(aligned.data());
   core::TablesView view{};
   core::ImageFault fault = core::ImageFault::kNone;
-  const core::Status st = core::ParseTablesImage(img, bytes.size(), expected, view, fault);
+  std::uint32_t fault_at = 0;
+  const core::Status st = core::ParseTablesImage(img, bytes.size(), expected, view, fault, fault_at);
   if (st != core::Status::kOk) {
+    // The firmware's verdict, word for word, and where the refused field lies.
+    const std::string where = fault_at != 0 ? " (the field at byte " + std::to_string(fault_at) + ")" : "";
     throw ToolError(path, "", std::string("image refused (") + core::StatusName(st) + "): " +
-                                  core::ImageFaultName(fault));
+                                  core::ImageFaultName(fault) + where);
   }
   const core::TablesInfo& info = view.info;
   const core::VoxelGridGeometry& g = view.map.geometry();

@@ -376,28 +376,6 @@ TEST(TablesImage, BadSphereRadius) {
 
 TEST(TablesImage, BadKinematics) {
   const std::vector<std::uint8_t> good = tools::BuildTablesImage(Contents());
-  const std::uint32_t kin = U32(good, off::kKinematicsOffset);
-  auto field = [&](int index) { return static_cast<std::size_t>(kin + 4 * index); };
-  struct Case {
-    const char* what;
-    std::size_t at;
-    std::int32_t value;
-  };
-  const Case cases[] = {
-      {"boom length 0", field(7), 0},
-      {"stick length negative", field(8), -1},
-      {"bucket length 0", field(9), 0},
-      {"swing min above max", field(10), core::AngleFromMillidegrees(90000).raw},
-      {"bucket max below min", field(17), core::AngleFromMillidegrees(-90000).raw},
-      {"boom rate 0", field(19), 0},
-      {"stick rate negative", field(20), -5},
-  };
-  for (const Case& c : cases) {
-    std::vector<std::uint8_t> img = good;
-    core::image::WriteI32(img.data() + c.at, c.value);
-    FixCrc(img);
-    ExpectFault(img, ImageFault::kBadKinematics, c.what);
-  }
   std::vector<std::uint8_t> img = good;
   SetU32(img, off::kKinematicsSize, core::image::kKinematicsBytes - 4);
   FixCrc(img);
@@ -408,16 +386,186 @@ TEST(TablesImage, BadKinematics) {
   ExpectFault(tools::BuildTablesImage(c), ImageFault::kBadKinematics, "4 links with kinematics");
 }
 
+// One field of a valid image changed, the CRC made valid again: the parser
+// must refuse exactly that field, with its own reason and offset.
+struct FieldCase {
+  std::string what;
+  std::size_t at;
+  std::int64_t value;  // written as 4 bytes, or 1 / 2 with width
+  ImageFault fault;
+  int width = 4;
+  std::size_t field = SIZE_MAX;  // where the refused field starts, if not at `at`
+};
+
+void ExpectFieldRefused(const std::vector<std::uint8_t>& good, const FieldCase& c) {
+  std::vector<std::uint8_t> img = good;
+  if (c.width == 1) {
+    img[c.at] = static_cast<std::uint8_t>(c.value);
+  } else if (c.width == 2) {
+    SetU16(img, c.at, static_cast<std::uint16_t>(c.value));
+  } else {
+    SetU32(img, c.at, static_cast<std::uint32_t>(c.value));
+  }
+  FixCrc(img);
+  ExpectFault(img, c.fault, c.what.c_str());
+  core::TablesView view{};
+  ImageFault fault{};
+  std::uint32_t at = 0;
+  core::ParseTablesImage(img.data(), img.size(), kMachineId, view, fault, at);
+  EXPECT_EQ(at, c.field != SIZE_MAX ? c.field : c.at) << c.what << ": refused at the wrong field";
+}
+
+void ExpectFieldAccepted(const std::vector<std::uint8_t>& good, std::size_t at, std::int64_t value, const std::string& what) {
+  std::vector<std::uint8_t> img = good;
+  SetU32(img, at, static_cast<std::uint32_t>(value));
+  FixCrc(img);
+  const Parsed p = Parse(img);
+  EXPECT_EQ(p.status, Status::kOk) << what << ": " << core::ImageFaultName(p.fault);
+}
+
+constexpr std::int64_t kM = 1000000;  // µm per metre
+
+TEST(TablesImageFields, HeaderFlagsReservedAndNames) {
+  const std::vector<std::uint8_t> good = tools::BuildTablesImage(Contents());
+  const std::size_t link1 = LinkRecord(good, 1);
+  const FieldCase cases[] = {
+      {"flags 1", off::kFlags, 1, ImageFault::kFlagsNonzero},
+      {"flags high bit", off::kFlags, 0x80000000ll, ImageFault::kFlagsNonzero},
+      {"reserved bytes 54..55", off::kReserved54, 0x0100, ImageFault::kReservedNonzero, 2},
+      {"reserved bytes 124..127", off::kReserved124, 7, ImageFault::kReservedNonzero},
+      {"machine name: a control character", off::kMachineName + 3, '\n', ImageFault::kBadName, 1, off::kMachineName},
+      {"machine name: a byte after its NUL padding", off::kMachineName + 22, 'x', ImageFault::kBadName, 1,
+       off::kMachineName},
+      {"link name: DEL", link1 + 1, 0x7F, ImageFault::kBadName, 1, link1},
+      {"link name: a byte after its NUL padding", link1 + 15, 'y', ImageFault::kBadName, 1, link1},
+      {"link pad byte 25", link1 + 25, 1, ImageFault::kReservedNonzero, 1},
+      {"link pad byte 27", link1 + 27, 0x80, ImageFault::kReservedNonzero, 1, link1 + 25},
+      {"link reserved u32", link1 + 28, 0x01000000, ImageFault::kReservedNonzero, 4, link1 + 25},
+  };
+  for (const FieldCase& c : cases) ExpectFieldRefused(good, c);
+}
+
+TEST(TablesImageFields, EmptySectionOffsets) {
+  const std::vector<std::uint8_t> good = tools::BuildTablesImage(Contents(false));
+  ASSERT_EQ(U32(good, off::kKinematicsSize), 0u);
+  ExpectFieldRefused(good, {"no kinematics, offset beyond the image", off::kKinematicsOffset,
+                            U32(good, off::kImageSize) + 16, ImageFault::kBadSection});
+  ExpectFieldRefused(good, {"no kinematics, unaligned offset", off::kKinematicsOffset, 132, ImageFault::kBadSection});
+}
+
+TEST(TablesImageFields, MeasuredValues) {
+  const std::vector<std::uint8_t> good = tools::BuildTablesImage(Contents());
+  const std::int64_t delta = 10000;  // Contents()' code step
+  const FieldCase cases[] = {
+      {"suggested k negative", off::kSuggestedKUm, -100000, ImageFault::kSuggestedKOutOfRange},
+      {"suggested k -1", off::kSuggestedKUm, -1, ImageFault::kSuggestedKOutOfRange},
+      {"suggested k below 1 mm", off::kSuggestedKUm, 999, ImageFault::kSuggestedKOutOfRange},
+      {"suggested k above 5 m", off::kSuggestedKUm, 5 * kM + 1, ImageFault::kSuggestedKOutOfRange},
+      {"map slack negative", off::kMapSlackUm, -1, ImageFault::kMapSlackOutOfRange},
+      {"map slack above 255 code steps", off::kMapSlackUm, 255 * delta + 1, ImageFault::kMapSlackOutOfRange},
+      {"beta negative", off::kSphereBetaUm, -1, ImageFault::kSphereBetaOutOfRange},
+      {"beta above 10 m", off::kSphereBetaUm, 10 * kM + 1, ImageFault::kSphereBetaOutOfRange},
+  };
+  for (const FieldCase& c : cases) ExpectFieldRefused(good, c);
+  // The limits themselves are accepted.
+  ExpectFieldAccepted(good, off::kSuggestedKUm, 0, "no suggested k");
+  ExpectFieldAccepted(good, off::kSuggestedKUm, 1000, "suggested k 1 mm");
+  ExpectFieldAccepted(good, off::kSuggestedKUm, 5 * kM, "suggested k 5 m");
+  ExpectFieldAccepted(good, off::kMapSlackUm, 0, "slack 0");
+  ExpectFieldAccepted(good, off::kMapSlackUm, 255 * delta, "slack 255 steps");
+  ExpectFieldAccepted(good, off::kSphereBetaUm, 10 * kM, "beta 10 m");
+}
+
+TEST(TablesImageFields, ALinkWithoutSpheresIsRefused) {
+  // Link 1 gives its one sphere to link 0: the table still tiles, but link 1
+  // would never be checked.
+  const std::vector<std::uint8_t> good = tools::BuildTablesImage(Contents());
+  std::vector<std::uint8_t> img = good;
+  const std::size_t link0 = LinkRecord(img, 0), link1 = LinkRecord(img, 1);
+  SetU32(img, link0 + core::image::link_offset::kSphereCount, U32(img, link0 + core::image::link_offset::kSphereCount) + 1);
+  SetU32(img, link1 + core::image::link_offset::kFirstSphere, U32(img, link1 + core::image::link_offset::kFirstSphere) + 1);
+  FixCrc(img);
+  ExpectFieldRefused(img, {"link 1 with 0 spheres", link1 + core::image::link_offset::kSphereCount, 0,
+                           ImageFault::kLinkWithoutSpheres});
+  // Also when the writer is handed an empty link, and without kinematics.
+  tools::ImageContents c = Contents(false);
+  c.links[2].spheres.clear();
+  try {
+    ExpectFault(tools::BuildTablesImage(c), ImageFault::kLinkWithoutSpheres, "writer: empty link 2");
+  } catch (const std::exception&) {
+    SUCCEED() << "the writer refuses it in the first place";
+  }
+}
+
+TEST(TablesImageFields, SphereCentres) {
+  const std::vector<std::uint8_t> good = tools::BuildTablesImage(Contents());
+  const std::size_t s4 = SphereRecord(good, 4);
+  const FieldCase cases[] = {
+      {"x above 50 m", SphereRecord(good, 0), 50 * kM + 1, ImageFault::kSphereCentreOutOfRange},
+      {"y below -50 m", s4 + 4, -50 * kM - 1, ImageFault::kSphereCentreOutOfRange},
+      {"z at INT32_MIN", s4 + 8, INT32_MIN, ImageFault::kSphereCentreOutOfRange},
+      {"z at INT32_MAX", SphereRecord(good, 8) + 8, INT32_MAX, ImageFault::kSphereCentreOutOfRange},
+  };
+  for (const FieldCase& c : cases) ExpectFieldRefused(good, c);
+  ExpectFieldAccepted(good, s4 + 4, -50 * kM, "y at -50 m");
+  ExpectFieldAccepted(good, s4, 50 * kM, "x at 50 m");
+}
+
+TEST(TablesImageFields, EveryKinematicsField) {
+  const std::vector<std::uint8_t> good = tools::BuildTablesImage(Contents());
+  const std::uint32_t kin = U32(good, off::kKinematicsOffset);
+  auto field = [&](int index) { return static_cast<std::size_t>(kin + 4 * index); };
+  const ImageFault range = ImageFault::kKinematicsOutOfRange;
+  std::vector<FieldCase> cases = {
+      {"base x above 1000 m", field(0), 1000 * kM + 1, range},
+      {"base y below -1000 m", field(1), -1000 * kM - 1, range},
+      {"base z at INT32_MIN", field(2), INT32_MIN, range},
+      {"swing height above 10 m", field(4), 10 * kM + 1, range},
+      {"swing height below -10 m", field(4), -10 * kM - 1, range},
+      {"boom foot x above 10 m", field(5), 10 * kM + 1, range},
+      {"boom foot z below -10 m", field(6), -10 * kM - 1, range},
+      {"a 2147 m boom", field(7), INT32_MAX, range},
+      {"boom length 0", field(7), 0, range},
+      {"boom above 30 m", field(7), 30 * kM + 1, range},
+      {"stick length negative", field(8), -1, range},
+      {"stick above 30 m", field(8), 30 * kM + 1, range},
+      {"bucket length 0", field(9), 0, range},
+      {"bucket above 30 m", field(9), 30 * kM + 1, range},
+  };
+  const char* joints[4] = {"swing", "boom", "stick", "bucket"};
+  for (int j = 0; j < 4; ++j) {
+    const std::string name = joints[j];
+    cases.push_back({name + " min above max", field(10 + j), core::AngleFromMillidegrees(90000).raw,
+                     ImageFault::kJointLimitsInverted});
+    cases.push_back({name + " rate 0", field(18 + j), 0, ImageFault::kJointRateOutOfRange});
+    cases.push_back({name + " rate negative", field(18 + j), -5, ImageFault::kJointRateOutOfRange});
+    cases.push_back({name + " rate INT32_MIN", field(18 + j), INT32_MIN, ImageFault::kJointRateOutOfRange});
+  }
+  // A maximum below the minimum is reported at the minimum's field.
+  std::vector<std::uint8_t> img = good;
+  core::image::WriteI32(img.data() + field(17), core::AngleFromMillidegrees(-90000).raw);
+  FixCrc(img);
+  ExpectFault(img, ImageFault::kJointLimitsInverted, "bucket max below min");
+  for (const FieldCase& c : cases) ExpectFieldRefused(good, c);
+  // The limits themselves are accepted, and so is any heading.
+  ExpectFieldAccepted(good, field(0), -1000 * kM, "base x at -1000 m");
+  ExpectFieldAccepted(good, field(3), INT32_MIN, "heading -180 deg");
+  ExpectFieldAccepted(good, field(4), 10 * kM, "swing height 10 m");
+  ExpectFieldAccepted(good, field(7), 30 * kM, "boom 30 m");
+  ExpectFieldAccepted(good, field(9), 1, "bucket 1 um");
+  ExpectFieldAccepted(good, field(18), INT32_MAX, "swing rate just under 180 deg/s");
+}
+
 TEST(TablesImage, FaultNamesAndStatuses) {
   std::set<std::string> names;
-  for (int f = 0; f <= static_cast<int>(ImageFault::kBadKinematics); ++f) {
+  for (int f = 0; f <= static_cast<int>(core::kLastImageFault); ++f) {
     const auto fault = static_cast<ImageFault>(f);
     const std::string name = core::ImageFaultName(fault);
     EXPECT_NE(name, "unknown") << f;
     names.insert(name);
     EXPECT_EQ(core::ImageFaultStatus(fault) == Status::kOk, fault == ImageFault::kNone) << f;
   }
-  EXPECT_EQ(names.size(), static_cast<std::size_t>(ImageFault::kBadKinematics) + 1);  // all distinct
+  EXPECT_EQ(names.size(), static_cast<std::size_t>(core::kLastImageFault) + 1);  // all distinct
   EXPECT_EQ(core::ImageFaultStatus(ImageFault::kTruncated), Status::kDataLoss);
   EXPECT_EQ(core::ImageFaultStatus(ImageFault::kBadCrc), Status::kDataLoss);
   EXPECT_EQ(core::ImageFaultStatus(ImageFault::kBadVersion), Status::kUnimplemented);
