@@ -25,7 +25,8 @@ void Row(std::vector<core::SphereUm>& out, double x0, double x1, double z, doubl
 core::ExcavatorParams TestExcavatorParams() { return tools::SyntheticExcavatorParams(); }
 
 std::vector<std::uint8_t> BuildCodes(const MapSpec& s, const DistanceFn& distance) {
-  std::vector<std::uint8_t> codes(static_cast<std::size_t>(s.n[0]) * s.n[1] * s.n[2]);
+  std::vector<std::uint8_t> codes(static_cast<std::size_t>(s.n[0]) * static_cast<std::size_t>(s.n[1]) *
+                                  static_cast<std::size_t>(s.n[2]));
   const std::int64_t rho = Um(s.voxel_m);
   const std::int64_t half = rho / 2;
   std::size_t idx = 0;

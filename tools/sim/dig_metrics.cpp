@@ -281,8 +281,12 @@ std::string FormatDigSummary(const DigMetrics& d) {
   std::string s;
   char buf[256];
   const auto line = [&](const char* fmt, auto... args) {
-    std::snprintf(buf, sizeof buf, fmt, args...);
-    s += buf;
+    if constexpr (sizeof...(args) == 0) {
+      s += fmt;  // plain text: clang's -Wformat-security refuses a non-literal format without arguments
+    } else {
+      std::snprintf(buf, sizeof buf, fmt, args...);
+      s += buf;
+    }
     s += '\n';
   };
   const SoilVolumes& v = d.soil;

@@ -27,8 +27,8 @@ void PutName(std::uint8_t* dst, const std::string& name, std::size_t capacity, c
 
 std::uint32_t Fnv1a32(const std::string& text) {
   std::uint32_t h = 2166136261u;
-  for (unsigned char c : text) {
-    h ^= c;
+  for (const char c : text) {
+    h ^= static_cast<unsigned char>(c);
     h *= 16777619u;
   }
   return h == 0 ? 1u : h;

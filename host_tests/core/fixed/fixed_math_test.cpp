@@ -218,7 +218,7 @@ TEST(FixedMath, IsqrtExhaustiveSmallRange) {
 TEST(FixedMath, IsqrtPerfectSquaresPlusMinusOne) {
   std::mt19937_64 rng(0x6u);
   for (int n = 0; n < 100000; ++n) {
-    const std::uint64_t r = (n < 64) ? (std::uint64_t{1} << (n / 2)) - (n % 2) : (rng() >> (rng() % 32 + 32));
+    const std::uint64_t r = (n < 64) ? (std::uint64_t{1} << (n / 2)) - static_cast<std::uint64_t>(n % 2) : (rng() >> (rng() % 32 + 32));
     if (r > 0xFFFFFFFFull) continue;
     const std::uint64_t sq = r * r;
     ASSERT_EQ(Isqrt64(sq), r);
