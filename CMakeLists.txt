@@ -8,6 +8,7 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(STICKSLIP_SANITIZE "Build host code with ASan and UBSan" OFF)
+option(STICKSLIP_FUZZ "Build the libFuzzer harnesses (clang only; instruments all host code)" OFF)
 
 # The same warnings on every project target, host and board.
 add_library(stickslip_warnings INTERFACE)
@@ -20,6 +21,19 @@ target_compile_options(stickslip_embedded_rules INTERFACE
 
 if(STICKSLIP_SANITIZE AND NOT CMAKE_CROSSCOMPILING)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# libFuzzer needs coverage instrumentation in the code under test, not only
+# in the harness: the whole host tree is built for it, as OSS-Fuzz does.
+set(stickslip_fuzz_enabled OFF)
+if(STICKSLIP_FUZZ AND NOT CMAKE_CROSSCOMPILING)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "STICKSLIP_FUZZ needs clang (libFuzzer); configure with the host-clang preset")
+  endif()
+  set(stickslip_fuzz_enabled ON)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+                      -fsanitize-coverage-ignorelist=${PROJECT_SOURCE_DIR}/host_tests/fuzz/coverage_ignorelist.txt)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -43,4 +57,7 @@ else()
   add_subdirectory(firmware)
   add_subdirectory(tools)
   add_subdirectory(host_tests)
+  if(stickslip_fuzz_enabled)
+    add_subdirectory(host_tests/fuzz)  # label "fuzz"
+  endif()
 endif()

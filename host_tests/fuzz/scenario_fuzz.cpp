@@ -1,0 +1,66 @@
+// The scenario file (tools::sim::LoadScenario, which reads a path: the input
+// goes through a per-process temporary file), then the compiler to a run
+// script, whose output the run-script loader must accept.
+#include <unistd.h>
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "fuzz_support.hpp"
+#include "hal/common/run_script.hpp"
+#include "tools/sim/scenario.hpp"
+
+namespace {
+
+// Compiling costs 9 bytes and a little arithmetic per cycle: a longer
+// scenario is compiled with its phases shortened in proportion, so one input
+// stays within a millisecond (the loader sees every duration).
+constexpr double kMaxCompiledCycles = 200;
+
+struct ScratchFile {
+  std::string path =
+      (std::filesystem::temp_directory_path() / ("stickslip-fuzz-scenario-" + std::to_string(getpid()) + ".json"))
+          .string();
+  ~ScratchFile() {
+    std::error_code ignored;
+    std::filesystem::remove(path, ignored);
+  }
+};
+
+const std::string& ScratchPath() {
+  static const ScratchFile file;
+  return file.path;
+}
+
+void Compile(tools::sim::Scenario s) {
+  double seconds = 0;
+  for (const tools::sim::Phase& p : s.phases) seconds += p.duration_s;
+  if (!(s.period_s > 0) || !std::isfinite(seconds)) return;
+  if (seconds / s.period_s > kMaxCompiledCycles) {
+    const double shorten = kMaxCompiledCycles * s.period_s / seconds;
+    for (tools::sim::Phase& p : s.phases) p.duration_s *= shorten;
+    s.error.hold_s *= shorten;
+  }
+  const tools::sim::CompiledScript compiled = tools::sim::CompileRunScript(s, 0, 0);
+  hal::RunScript script;
+  const char* error = nullptr;
+  fuzz::Require(script.Load(compiled.bytes.data(), compiled.bytes.size(), error),
+                "a compiled scenario is a valid run script");
+  fuzz::Require(script.settings().cycle_count == compiled.cycle_count, "the script holds every compiled cycle");
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  {
+    std::ofstream out(ScratchPath(), std::ios::binary | std::ios::trunc);
+    out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
+    if (!out) return 0;
+  }
+  fuzz::AcceptsOrRefuses([&] { Compile(tools::sim::LoadScenario(ScratchPath())); });
+  return 0;
+}
