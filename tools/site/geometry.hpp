@@ -1,6 +1,6 @@
 // Exact geometric queries behind the site obstacles: axis-aligned boxes,
-// closest points on triangles (with the feature they lie on, for the
-// pseudonormal sign test), a triangle BVH and a point kd-tree.
+// closest points on triangles (with the feature they lie on), a triangle
+// BVH and a point kd-tree.
 #pragma once
 
 #include <cstddef>
