@@ -67,7 +67,15 @@ int RunController() {
     g_state = core::ControllerState{};
     core::LatchFault(g_state, core::FaultCode::kTablesInvalid);
   } else if (core::InitController(g_tables, config, g_state) != core::Status::kOk) {
-    hal::Log("TABLES REJECTED: no excavator kinematics or wrong link count; motion disabled");
+    if (g_state.latched_fault == core::FaultCode::kConfigInvalid) {
+      hal::Log(hal::TextLine()
+                   .Text("CONFIG REJECTED: ")
+                   .Text(core::ConfigFaultName(core::ValidateControllerConfig(config)))
+                   .Text("; motion disabled")
+                   .c_str());
+    } else {
+      hal::Log("TABLES REJECTED: no excavator kinematics or wrong link count; motion disabled");
+    }
   } else {
     LogTables(g_tables);
     StartRomTest(g_rom_test, image, g_tables.info);

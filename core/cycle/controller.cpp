@@ -17,6 +17,10 @@ std::int64_t Increment(std::int64_t rate_per_s, std::int16_t deflection, std::ui
 
 bool InRange(std::int16_t axis) { return axis >= -kStickFull && axis <= kStickFull; }
 
+// Faults found at boot: no acknowledgement clears them, and the cycle reads
+// nothing with tables or a configuration it cannot trust.
+bool IsBootFault(FaultCode code) { return code == FaultCode::kTablesInvalid || code == FaultCode::kConfigInvalid; }
+
 bool CommandPlausible(const OperatorCommand& c) {
   return InRange(c.reach) && InRange(c.swing) && InRange(c.lift) && InRange(c.curl);
 }
@@ -140,6 +144,7 @@ const char* FaultCodeName(FaultCode code) {
     case FaultCode::kHardFault: return "hard_fault";
     case FaultCode::kClearanceLost: return "clearance_lost";
     case FaultCode::kWatchdog: return "watchdog";
+    case FaultCode::kConfigInvalid: return "config_invalid";
     case FaultCode::kProgramFlow: return "program_flow";
   }
   return "unknown";
@@ -222,6 +227,41 @@ std::int64_t SphereStepBoundUm(const ControllerState& state, const JointAngles& 
   return total;
 }
 
+const char* ConfigFaultName(ConfigFault fault) {
+  switch (fault) {
+    case ConfigFault::kNone: return "none";
+    case ConfigFault::kKOutOfRange: return "k_out_of_range: expected 1 mm .. 5 m";
+    case ConfigFault::kPeriodOutOfRange: return "period_out_of_range: expected 20 us .. 1 s";
+    case ConfigFault::kSpeedOutOfRange: return "speed_out_of_range: reach, lift and swing speeds 0 .. 10 m/s";
+    case ConfigFault::kCurlRateOutOfRange: return "curl_rate_out_of_range: expected 0 .. 90 deg/s";
+    case ConfigFault::kSphereStepOutOfRange: return "sphere_step_out_of_range: expected 1 um .. k (no tunnelling)";
+    case ConfigFault::kTrackingWindowOutOfRange: return "tracking_window_out_of_range: expected 0 .. 90 deg";
+    case ConfigFault::kClearanceFaultOutOfRange: return "clearance_fault_out_of_range: expected 0 .. k";
+    case ConfigFault::kBadLinkMode: return "link_mode_invalid: expected sticky or slippery";
+    case ConfigFault::kBadSlideRule: return "slide_rule_invalid: expected paper or tangent";
+  }
+  return "unknown";
+}
+
+ConfigFault ValidateControllerConfig(const ControllerConfig& c) {
+  auto in = [](std::int64_t v, std::int64_t lo, std::int64_t hi) { return v >= lo && v <= hi; };
+  if (!in(c.k_um, kMinKUm, kMaxKUm)) return ConfigFault::kKOutOfRange;
+  if (!in(c.period_us, kMinPeriodUs, kMaxPeriodUs)) return ConfigFault::kPeriodOutOfRange;
+  const std::int32_t speeds[3] = {c.reach_speed_um_per_s, c.lift_speed_um_per_s, c.swing_speed_um_per_s};
+  for (const std::int32_t speed : speeds) {
+    if (!in(speed, 0, kMaxSpeedUmPerS)) return ConfigFault::kSpeedOutOfRange;
+  }
+  if (!in(c.curl_rate_per_s.raw, 0, kMaxCurlRatePerS)) return ConfigFault::kCurlRateOutOfRange;
+  if (!in(c.max_sphere_step_um, 1, c.k_um)) return ConfigFault::kSphereStepOutOfRange;
+  if (!in(c.tracking_window.raw, 0, kMaxTrackingWindow)) return ConfigFault::kTrackingWindowOutOfRange;
+  if (!in(c.clearance_fault_um, 0, c.k_um)) return ConfigFault::kClearanceFaultOutOfRange;
+  for (const LinkMode mode : c.link_mode) {
+    if (mode != LinkMode::kSticky && mode != LinkMode::kSlippery) return ConfigFault::kBadLinkMode;
+  }
+  if (c.slide != SlideRule::kPaperMask && c.slide != SlideRule::kMaskThenTangent) return ConfigFault::kBadSlideRule;
+  return ConfigFault::kNone;
+}
+
 Status InitController(const TablesView& tables, const ControllerConfig& config, ControllerState& state) {
   state = ControllerState{};
   state.status = CycleStatus::kRunning;
@@ -230,9 +270,8 @@ Status InitController(const TablesView& tables, const ControllerConfig& config, 
     state.status = CycleStatus::kSafeState;
     return Status::kFailedPrecondition;
   }
-  if (config.period_us == 0 || config.k_um <= 0 || config.max_sphere_step_um <= 0 ||
-      config.max_sphere_step_um > config.k_um) {
-    state.latched_fault = FaultCode::kTablesInvalid;
+  if (ValidateControllerConfig(config) != ConfigFault::kNone) {
+    state.latched_fault = FaultCode::kConfigInvalid;
     state.status = CycleStatus::kSafeState;
     return Status::kInvalidArgument;
   }
@@ -301,7 +340,7 @@ void Step(const TablesView& tables, const ControllerConfig& config, ControllerSt
   const ManipulatorModel& model = state.model;
   WorkCounter monitor;
 
-  if (state.latched_fault != FaultCode::kTablesInvalid) {
+  if (!IsBootFault(state.latched_fault)) {
     if (!in.measured_valid || !JointsPlausible(p, in.measured)) LatchFault(state, FaultCode::kSensorFault);
     // Rate, stuck, tracking: against the setpoint the plant was driven to (none after a hold).
     if (CheckSensorPlausibility(p, config.sensor, config.period_us, state.have_setpoint ? &state.last_setpoint : nullptr,
@@ -316,7 +355,7 @@ void Step(const TablesView& tables, const ControllerConfig& config, ControllerSt
   if (state.latched_fault == FaultCode::kNone && MonitorProvenByLastSetpoint(state, config, in.measured)) {
     // Nothing to read: the measured configuration is proven clear of the
     // fault threshold, and `measured` is not used on this path.
-  } else if (state.latched_fault != FaultCode::kTablesInvalid) {
+  } else if (!IsBootFault(state.latched_fault)) {
     const ExcavatorPoses now = ForwardKinematics(p, in.measured);
     monitor_passes = 1;
     // Culled: exact below the fault threshold and k (telemetry), lower bounds above.
@@ -332,7 +371,7 @@ void Step(const TablesView& tables, const ControllerConfig& config, ControllerSt
     out.setpoint = in.measured;
     out.motion_enabled = false;
     state.status = CycleStatus::kSafeState;
-    const bool clearable = state.latched_fault != FaultCode::kTablesInvalid && in.measured_valid &&
+    const bool clearable = !IsBootFault(state.latched_fault) && in.measured_valid &&
                            in.command_valid && CommandPlausible(in.command) && JointsPlausible(p, in.measured) &&
                            measured.manipulator_um >= config.clearance_fault_um;
     if (clearable && in.command.acknowledge) {

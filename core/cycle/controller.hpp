@@ -93,9 +93,42 @@ std::uint32_t MaxVoxelReadsPerCycle(const ManipulatorModel& model, SlideRule sli
 // from `from` to `to`: sum over joints of |Δθ| (rad) * joint_reach_um.
 std::int64_t SphereStepBoundUm(const ControllerState& state, const JointAngles& from, const JointAngles& to);
 
-// Validates the tables for control (kinematics present, links match) and
-// clears the state. Returns kFailedPrecondition when the tables cannot drive
-// an excavator; the caller then latches kTablesInvalid.
+// The documented ranges of a ControllerConfig. With them the cycle's
+// arithmetic cannot overflow: Increment's rate (an image's joint rate
+// < 2^31, the curl rate <= 2^30, a speed <= 10^7) * 1000 * period stays below
+// 2^31 * 1000 * 10^6 < 2^61, and a per-cycle step fits int32.
+inline constexpr std::int32_t kMinKUm = image::kMinSuggestedKUm;  // any k an image may suggest
+inline constexpr std::int32_t kMaxKUm = image::kMaxSuggestedKUm;
+inline constexpr std::uint32_t kMinPeriodUs = 20;       // the boards' shortest period
+inline constexpr std::uint32_t kMaxPeriodUs = 1000000;  // 1 s
+inline constexpr std::int32_t kMaxSpeedUmPerS = 10000000;  // 10 m/s at full stick
+inline constexpr std::int32_t kMaxCurlRatePerS = 1 << 30;  // 90°/s
+inline constexpr std::int32_t kMaxTrackingWindow = 1 << 30;  // 90°
+
+// Why a configuration was refused.
+enum class ConfigFault : std::uint8_t {
+  kNone = 0,
+  kKOutOfRange,
+  kPeriodOutOfRange,
+  kSpeedOutOfRange,         // reach, lift or swing speed
+  kCurlRateOutOfRange,
+  kSphereStepOutOfRange,    // the no-tunnelling bound: 1 um .. k
+  kTrackingWindowOutOfRange,
+  kClearanceFaultOutOfRange,
+  kBadLinkMode,
+  kBadSlideRule,
+};
+inline constexpr ConfigFault kLastConfigFault = ConfigFault::kBadSlideRule;
+const char* ConfigFaultName(ConfigFault fault);
+
+// Every field of `config` against its range; the first one out of range.
+ConfigFault ValidateControllerConfig(const ControllerConfig& config);
+
+// Validates the tables for control (kinematics present, links match) and the
+// configuration (ValidateControllerConfig), and clears the state. Tables
+// that cannot drive an excavator latch kTablesInvalid and return
+// kFailedPrecondition; a configuration out of range latches kConfigInvalid
+// and returns kInvalidArgument. Both hold the machine for good.
 Status InitController(const TablesView& tables, const ControllerConfig& config, ControllerState& state);
 
 struct CycleInput {

@@ -58,6 +58,7 @@ enum class FaultCode : std::uint8_t {
   kClearanceLost,    // measured configuration far below k (beyond noise)
   kWatchdog,
   kProgramFlow,      // the cycle missed, repeated or reordered a checkpoint (firmware/program_flow.hpp)
+  kConfigInvalid,    // the controller's configuration failed validation at boot (ValidateControllerConfig)
 };
 
 const char* FaultCodeName(FaultCode code);

@@ -32,6 +32,45 @@ bool LoadPlantFault(const std::uint8_t* data, PlantFault& fault, const char*& er
 
 }  // namespace
 
+namespace {
+
+constexpr std::uint32_t kMaxRunCycles = 10000000;   // what the scenario compiler writes at most
+constexpr std::uint32_t kMaxPlantLagUs = 10000000;  // 10 s
+constexpr std::int32_t kMaxEncoderLsb = 1 << 24;    // an 8-bit encoder
+constexpr std::int32_t kMaxNoiseCounts = 59652324;  // 5° as a binary angle, rounded up
+constexpr unsigned kUnknownFlagBits = 0xFCu;       // all but acknowledge (bit 0) and link lost (bit 1)
+
+bool PowerOfTwo(std::int32_t v) { return v > 0 && (v & (v - 1)) == 0; }
+
+// The header's numbers against their documented ranges (null: all in range).
+const char* SettingsError(const std::uint8_t* data, const RunSettings& s) {
+  if (ReadU16(data + 6) != 0) return "run script bytes 6..7 (reserved) are not 0";
+  if (s.cycle_count == 0 || s.cycle_count > kMaxRunCycles) {
+    return "run script cycle count (byte 8) out of range: expected 1 .. 10000000";
+  }
+  if (s.period_us < core::kMinPeriodUs || s.period_us > core::kMaxPeriodUs) {
+    return "run script period (byte 12) out of range: expected 20 us .. 1 s";
+  }
+  if (s.plant.lag_time_constant_us > kMaxPlantLagUs) {
+    return "run script plant lag (byte 32) out of range: expected 0 .. 10 s";
+  }
+  if (s.plant.encoder_lsb != 0 && !(PowerOfTwo(s.plant.encoder_lsb) && s.plant.encoder_lsb <= kMaxEncoderLsb)) {
+    return "run script encoder LSB (byte 36) out of range: expected 0 (ideal) or a power of two 1 .. 2^24";
+  }
+  if (s.plant.noise_amplitude < 0 || s.plant.noise_amplitude > kMaxNoiseCounts) {
+    return "run script sensor noise (byte 40) out of range: expected 0 .. 59652324 counts (5 deg)";
+  }
+  if (s.k_um != 0 && (s.k_um < core::kMinKUm || s.k_um > core::kMaxKUm)) {
+    return "run script k (byte 48) out of range: expected 0 (the image's suggestion) or 1 mm .. 5 m";
+  }
+  if (s.slide_rule > static_cast<std::uint8_t>(RunSlideRule::kMaskThenTangent)) {
+    return "run script slide rule (byte 56) out of range: expected 0 (default), 1 (paper) or 2 (tangent)";
+  }
+  return nullptr;
+}
+
+}  // namespace
+
 bool RunScript::Load(const std::uint8_t* data, std::size_t size, const char*& error) {
   error = nullptr;
   if (data == nullptr || size < kRunScriptHeaderBytes) {
@@ -58,14 +97,29 @@ bool RunScript::Load(const std::uint8_t* data, std::size_t size, const char*& er
   s.machine_id = ReadU32(data + 52);
   s.slide_rule = data[56];
   if (!LoadPlantFault(data, s.plant.fault, error)) return false;
-  if (s.period_us == 0 || s.plant.encoder_lsb < 0 || s.plant.noise_amplitude < 0 || s.k_um < 0 ||
-      s.slide_rule > static_cast<std::uint8_t>(RunSlideRule::kMaskThenTangent)) {
-    error = "run script settings out of range";
-    return false;
-  }
+  if ((error = SettingsError(data, s)) != nullptr) return false;
   if ((size - kRunScriptHeaderBytes) / kRunScriptCommandBytes < s.cycle_count) {
     error = "run script truncated: fewer commands than its cycle count";
     return false;
+  }
+  // Every command: the controller never sees a deflection beyond full stick
+  // or a flag it does not know from a script (bounded by the cycle count).
+  static constexpr const char* kAxes[4] = {"reach", "swing", "lift", "curl"};
+  for (std::uint32_t i = 0; i < s.cycle_count; ++i) {
+    const std::size_t at = kRunScriptHeaderBytes + std::size_t{i} * kRunScriptCommandBytes;
+    for (std::uint32_t a = 0; a < 4; ++a) {
+      const auto v = static_cast<std::int16_t>(ReadU16(data + at + 2 * a));
+      if (v < -core::kStickFull || v > core::kStickFull) {
+        error_line_ = TextLine().Text("run script command of cycle ").Dec(i).Text(" (byte ").Dec(at + 2 * a).Text("): ");
+        error = error_line_.Text(kAxes[a]).Text(" ").Dec(v).Text(" outside -1000 .. 1000").c_str();
+        return false;
+      }
+    }
+    if ((data[at + 8] & kUnknownFlagBits) != 0u) {
+      error_line_ = TextLine().Text("run script command of cycle ").Dec(i).Text(" (byte ").Dec(at + 8).Text("): ");
+      error = error_line_.Text("flags use bits other than 0 (acknowledge) and 1 (link lost)").c_str();
+      return false;
+    }
   }
   settings_ = s;
   commands_ = data + kRunScriptHeaderBytes;

@@ -31,6 +31,7 @@
 #include "core/cycle/controller.hpp"
 #include "core/cycle/cycle_types.hpp"
 #include "hal/common/plant_model.hpp"
+#include "hal/common/text_line.hpp"
 
 namespace hal {
 
@@ -60,7 +61,9 @@ void ApplyRunSettings(const RunSettings& rs, core::ControllerConfig& config);
 
 class RunScript {
  public:
-  // False (and a reason) when the bytes are not a valid script.
+  // False (and a reason naming the field, its byte and the expected range)
+  // when the bytes are not a valid script: every header field and every
+  // command is bounded (docs/scenario-format.md, "The run script").
   bool Load(const std::uint8_t* data, std::size_t size, const char*& error);
   const RunSettings& settings() const { return settings_; }
   // The command of cycle i (i < cycle_count); returns false if the operator
@@ -70,6 +73,7 @@ class RunScript {
  private:
   RunSettings settings_{};
   const std::uint8_t* commands_ = nullptr;
+  TextLine error_line_;  // a refusal that names its cycle and byte
 };
 
 }  // namespace hal

@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <random>
+#include <set>
+#include <string>
 
 #include "core/cycle/controller.hpp"
 #include "core/kinematics/excavator_kinematics.hpp"
@@ -281,6 +283,125 @@ TEST(Controller, VoxelReadsStayWithinTheDocumentedBound) {
     ASSERT_LE(out.telemetry.voxel_reads, bound);
   }
   EXPECT_GT(worst, 2 * h.state.model.TotalSpheres());  // contact cycles do more than the nominal 2N
+}
+
+TEST(ControllerConfig, EveryFieldIsBounded) {
+  using core::ConfigFault;
+  const core::ControllerConfig good = core::DefaultControllerConfig();
+  ASSERT_EQ(core::ValidateControllerConfig(good), ConfigFault::kNone);
+  struct Case {
+    const char* what;
+    void (*edit)(core::ControllerConfig&);
+    ConfigFault fault;
+  };
+  const Case cases[] = {
+      {"k 0", [](core::ControllerConfig& c) { c.k_um = 0; }, ConfigFault::kKOutOfRange},
+      {"k negative", [](core::ControllerConfig& c) { c.k_um = -100000; }, ConfigFault::kKOutOfRange},
+      {"k above 5 m", [](core::ControllerConfig& c) { c.k_um = 5000001; }, ConfigFault::kKOutOfRange},
+      {"period 0", [](core::ControllerConfig& c) { c.period_us = 0; }, ConfigFault::kPeriodOutOfRange},
+      {"period 19 us", [](core::ControllerConfig& c) { c.period_us = 19; }, ConfigFault::kPeriodOutOfRange},
+      // 14 s: rate * 1000 * period overflowed int64 in Increment.
+      {"period 14 s", [](core::ControllerConfig& c) { c.period_us = 14000000; }, ConfigFault::kPeriodOutOfRange},
+      {"reach speed negative", [](core::ControllerConfig& c) { c.reach_speed_um_per_s = -1; }, ConfigFault::kSpeedOutOfRange},
+      {"lift speed above 10 m/s", [](core::ControllerConfig& c) { c.lift_speed_um_per_s = 10000001; },
+       ConfigFault::kSpeedOutOfRange},
+      {"swing speed INT32_MAX", [](core::ControllerConfig& c) { c.swing_speed_um_per_s = INT32_MAX; },
+       ConfigFault::kSpeedOutOfRange},
+      {"curl rate negative", [](core::ControllerConfig& c) { c.curl_rate_per_s = {-1}; }, ConfigFault::kCurlRateOutOfRange},
+      {"curl rate above 90 deg/s", [](core::ControllerConfig& c) { c.curl_rate_per_s = {(1 << 30) + 1}; },
+       ConfigFault::kCurlRateOutOfRange},
+      {"sphere step 0", [](core::ControllerConfig& c) { c.max_sphere_step_um = 0; }, ConfigFault::kSphereStepOutOfRange},
+      {"sphere step above k", [](core::ControllerConfig& c) { c.max_sphere_step_um = c.k_um + 1; },
+       ConfigFault::kSphereStepOutOfRange},
+      {"tracking window negative", [](core::ControllerConfig& c) { c.tracking_window = {-1}; },
+       ConfigFault::kTrackingWindowOutOfRange},
+      {"tracking window above 90 deg", [](core::ControllerConfig& c) { c.tracking_window = {(1 << 30) + 1}; },
+       ConfigFault::kTrackingWindowOutOfRange},
+      {"clearance fault negative", [](core::ControllerConfig& c) { c.clearance_fault_um = -1; },
+       ConfigFault::kClearanceFaultOutOfRange},
+      {"clearance fault above k", [](core::ControllerConfig& c) { c.clearance_fault_um = c.k_um + 1; },
+       ConfigFault::kClearanceFaultOutOfRange},
+      {"link mode 2", [](core::ControllerConfig& c) { c.link_mode[2] = static_cast<core::LinkMode>(2); },
+       ConfigFault::kBadLinkMode},
+      {"slide rule 7", [](core::ControllerConfig& c) { c.slide = static_cast<core::SlideRule>(7); },
+       ConfigFault::kBadSlideRule},
+  };
+  for (const Case& c : cases) {
+    core::ControllerConfig config = good;
+    c.edit(config);
+    EXPECT_EQ(core::ValidateControllerConfig(config), c.fault) << c.what;
+  }
+  // The limits themselves are accepted.
+  core::ControllerConfig edge = good;
+  edge.k_um = core::kMaxKUm;
+  edge.period_us = core::kMaxPeriodUs;
+  edge.reach_speed_um_per_s = core::kMaxSpeedUmPerS;
+  edge.curl_rate_per_s = {core::kMaxCurlRatePerS};
+  edge.max_sphere_step_um = edge.k_um;
+  edge.clearance_fault_um = edge.k_um;
+  edge.tracking_window = {core::kMaxTrackingWindow};
+  EXPECT_EQ(core::ValidateControllerConfig(edge), ConfigFault::kNone);
+  edge = good;
+  edge.k_um = core::kMinKUm;
+  edge.max_sphere_step_um = 1;
+  edge.period_us = core::kMinPeriodUs;
+  EXPECT_EQ(core::ValidateControllerConfig(edge), ConfigFault::kNone);
+  // Every reason has its own name.
+  std::set<std::string> names;
+  for (int f = 0; f <= static_cast<int>(core::kLastConfigFault); ++f) {
+    const std::string name = core::ConfigFaultName(static_cast<ConfigFault>(f));
+    EXPECT_NE(name, "unknown") << f;
+    names.insert(name);
+  }
+  EXPECT_EQ(names.size(), static_cast<std::size_t>(core::kLastConfigFault) + 1);
+}
+
+TEST(ControllerConfig, ABadConfigurationLatchesItsOwnForeverFault) {
+  core::ControllerConfig config = core::DefaultControllerConfig();
+  config.period_us = 14000000;  // 14 s
+  core::ControllerState state{};
+  EXPECT_EQ(core::InitController(FreeTables().view, config, state), core::Status::kInvalidArgument);
+  EXPECT_EQ(state.latched_fault, core::FaultCode::kConfigInvalid);  // not kTablesInvalid: the tables are fine
+  EXPECT_STREQ(core::FaultCodeName(core::FaultCode::kConfigInvalid), "config_invalid");
+  core::CycleOutput out{};
+  for (int i = 0; i < 3; ++i) {
+    // Full stick and an acknowledgement at neutral: neither moves nor clears.
+    core::Step(FreeTables().view, config, state, {Start(), true, Cmd(i == 2 ? 0 : 1000, 0, 0, 0, true), true, 0}, out);
+    EXPECT_FALSE(out.motion_enabled);
+    EXPECT_EQ(out.telemetry.fault, core::FaultCode::kConfigInvalid);
+    EXPECT_EQ(out.status, core::CycleStatus::kSafeState);
+  }
+}
+
+TEST(ControllerConfig, TheExtremesOfAnAcceptedImageCannotOverflowTheReachBound) {
+  // Every length, offset and sphere centre at the limit the image parser
+  // accepts (core/tables/tables_view.hpp): InitController's sums stay exact
+  // (UBSan watches) and below 2^28 um, as SphereStepBoundUm assumes.
+  tools::ImageContents c = test_support::TestContents({}, [](double, double, double z) { return z + 4.9; });
+  core::ExcavatorParams& p = *c.kinematics;
+  p.boom_foot_x_um = p.boom_foot_z_um = core::image::kMaxBoomOffsetUm;
+  p.swing_height_um = -core::image::kMaxBoomOffsetUm;
+  p.boom_length_um = p.stick_length_um = p.bucket_length_um = core::image::kMaxLinkLengthUm;
+  p.base_position_um = {core::image::kMaxBasePositionUm, -core::image::kMaxBasePositionUm, core::image::kMaxBasePositionUm};
+  const std::int32_t m = core::image::kMaxSphereCentreUm;
+  for (auto& link : c.links) {
+    for (auto& s : link.spheres) s = {{m, -m, m}, core::kMaxSphereRadiusUm};
+  }
+  const test_support::TestTables t = test_support::MakeTables(c);
+  ASSERT_TRUE(t.view.has_kinematics);
+  core::ControllerState state{};
+  ASSERT_EQ(core::InitController(t.view, core::DefaultControllerConfig(), state), core::Status::kOk);
+  const std::int64_t norm = 86602541;  // ceil(sqrt(3) * 50 m)
+  const std::int64_t foot = 14142136;  // ceil(sqrt(2) * 10 m)
+  EXPECT_GE(state.joint_reach_um[core::kSwing], foot + 2 * core::image::kMaxLinkLengthUm + norm - 2);
+  for (const std::int32_t reach : state.joint_reach_um) {
+    EXPECT_GT(reach, 0);
+    EXPECT_LT(reach, 1 << 28);
+  }
+  // The bound itself, for the largest joint step there is.
+  core::JointAngles from{}, to{};
+  for (auto& q : to.q) q = {INT32_MIN};
+  EXPECT_GT(core::SphereStepBoundUm(state, from, to), 0);
 }
 
 }  // namespace

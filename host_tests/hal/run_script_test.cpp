@@ -3,6 +3,7 @@
 // same on the host and on the boards.
 #include <gtest/gtest.h>
 
+#include <string>
 #include <vector>
 
 #include "core/tables/image_format.hpp"
@@ -45,7 +46,98 @@ TEST(RunScript, RefusesAnUnknownSlideRule) {
   const char* error = nullptr;
   EXPECT_FALSE(script.Load(bytes.data(), bytes.size(), error));
   ASSERT_NE(error, nullptr);
-  EXPECT_STREQ(error, "run script settings out of range");
+  EXPECT_NE(std::string(error).find("slide rule (byte 56) out of range"), std::string::npos) << error;
+}
+
+// Loads `bytes`; "" when accepted, else the reason.
+std::string LoadError(const std::vector<std::uint8_t>& bytes) {
+  hal::RunScript script;
+  const char* error = nullptr;
+  if (script.Load(bytes.data(), bytes.size(), error)) return "";
+  return error != nullptr ? error : "(no reason)";
+}
+
+TEST(RunScript, EveryHeaderFieldIsBounded) {
+  struct Case {
+    std::size_t at;
+    std::int64_t value;
+    int width;
+    const char* reason;  // "" : accepted
+  };
+  const Case cases[] = {
+      {6, 1, 2, "bytes 6..7 (reserved) are not 0"},
+      {8, 0, 4, "cycle count (byte 8) out of range"},
+      {8, 10000001, 4, "cycle count (byte 8) out of range"},
+      {12, 0, 4, "period (byte 12) out of range"},
+      {12, 19, 4, "period (byte 12) out of range"},
+      {12, 20, 4, ""},
+      {12, 1000000, 4, ""},
+      {12, 1000001, 4, "period (byte 12) out of range"},
+      {12, 14000000, 4, "period (byte 12) out of range"},  // overflowed int64 in the controller's Increment
+      {32, 10000000, 4, ""},
+      {32, 10000001, 4, "plant lag (byte 32) out of range"},
+      {36, 1, 4, ""},
+      {36, 1 << 24, 4, ""},
+      {36, -1, 4, "encoder LSB (byte 36) out of range"},
+      {36, 3, 4, "encoder LSB (byte 36) out of range"},
+      {36, 1 << 25, 4, "encoder LSB (byte 36) out of range"},
+      {40, 59652324, 4, ""},
+      {40, -1, 4, "sensor noise (byte 40) out of range"},
+      {40, 59652325, 4, "sensor noise (byte 40) out of range"},
+      {48, 1000, 4, ""},
+      {48, 5000000, 4, ""},
+      {48, -1, 4, "k (byte 48) out of range"},
+      {48, 999, 4, "k (byte 48) out of range"},
+      {48, 5000001, 4, "k (byte 48) out of range"},
+      {56, 3, 1, "slide rule (byte 56) out of range"},
+  };
+  for (const Case& c : cases) {
+    std::vector<std::uint8_t> bytes = Script(0, 0);
+    if (c.width == 1) bytes[c.at] = static_cast<std::uint8_t>(c.value);
+    if (c.width == 2) core::image::WriteU16(&bytes[c.at], static_cast<std::uint16_t>(c.value));
+    if (c.width == 4) core::image::WriteU32(&bytes[c.at], static_cast<std::uint32_t>(c.value));
+    const std::string error = LoadError(bytes);
+    if (std::string(c.reason).empty()) {
+      EXPECT_EQ(error, "") << "byte " << c.at << " = " << c.value;
+    } else {
+      EXPECT_NE(error.find(c.reason), std::string::npos) << "byte " << c.at << " = " << c.value << ": " << error;
+    }
+  }
+}
+
+TEST(RunScript, EveryCommandIsBounded) {
+  struct Case {
+    std::size_t at;  // in the script
+    std::int16_t value;
+    const char* reason;
+  };
+  // Cycle 0's command starts at byte 64, cycle 1's at 73.
+  const Case cases[] = {
+      {64, 1000, ""},
+      {70, -1000, ""},
+      {73, 1001, "command of cycle 1 (byte 73): reach 1001 outside -1000 .. 1000"},
+      {70, -1001, "command of cycle 0 (byte 70): curl -1001 outside -1000 .. 1000"},
+      {77, INT16_MIN, "command of cycle 1 (byte 77): lift -32768 outside"},
+  };
+  for (const Case& c : cases) {
+    std::vector<std::uint8_t> bytes = Script(0, 0);
+    core::image::WriteU16(&bytes[c.at], static_cast<std::uint16_t>(c.value));
+    const std::string error = LoadError(bytes);
+    if (std::string(c.reason).empty()) {
+      EXPECT_EQ(error, "") << c.at;
+    } else {
+      EXPECT_NE(error.find(c.reason), std::string::npos) << c.at << ": " << error;
+    }
+  }
+  for (const std::uint8_t flags : {std::uint8_t{4}, std::uint8_t{0x80}}) {
+    std::vector<std::uint8_t> bytes = Script(0, 0);
+    bytes[81] = flags;  // cycle 1's flags
+    EXPECT_NE(LoadError(bytes).find("command of cycle 1 (byte 81): flags use bits other than"), std::string::npos)
+        << int{flags};
+  }
+  std::vector<std::uint8_t> bytes = Script(0, 0);
+  bytes[81] = 3;  // acknowledge and link lost: both known
+  EXPECT_EQ(LoadError(bytes), "");
 }
 
 TEST(RunScript, AScriptKBelowTheStepBoundTightensTheStep) {
