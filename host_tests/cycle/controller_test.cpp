@@ -13,8 +13,6 @@
 
 namespace {
 
-constexpr double kTurn = 4294967296.0;
-
 core::BinaryAngle Deg(double d) { return core::AngleFromMillidegrees(static_cast<std::int32_t>(std::lround(d * 1000))); }
 
 const test_support::TestTables& FreeTables() {

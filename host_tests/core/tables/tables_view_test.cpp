@@ -514,7 +514,7 @@ TEST(TablesImageFields, SphereCentres) {
 TEST(TablesImageFields, EveryKinematicsField) {
   const std::vector<std::uint8_t> good = tools::BuildTablesImage(Contents());
   const std::uint32_t kin = U32(good, off::kKinematicsOffset);
-  auto field = [&](int index) { return static_cast<std::size_t>(kin + 4 * index); };
+  auto field = [&](int index) { return std::size_t{kin} + 4 * static_cast<std::size_t>(index); };
   const ImageFault range = ImageFault::kKinematicsOutOfRange;
   std::vector<FieldCase> cases = {
       {"base x above 1000 m", field(0), 1000 * kM + 1, range},
