@@ -6,9 +6,14 @@
 // without a fault never do.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <optional>
+#include <string>
 
+#include "hal/common/run_script.hpp"
 #include "test_tables.hpp"
+#include "tools/common/tool_error.hpp"
 #include "tools/sim/runner.hpp"
 #include "tools/sim/scenario.hpp"
 
@@ -168,6 +173,66 @@ TEST(SensorFaultClosedLoop, ANoisierSlowerPlantWidensTheBoundsInsteadOfTripping)
   ASSERT_TRUE(r.tables_valid) << r.tables_error;
   const auto first = FindFirstFault(r);
   EXPECT_FALSE(first.has_value()) << core::FaultCodeName(first->fault) << " at cycle " << first->cycle;
+}
+
+// The scenario's "plant": {"fault": ...} reaches the run script's bytes 57..63.
+std::string WriteScenario(const std::string& name, const std::string& fault_json) {
+  std::string text;
+  std::ifstream in(STICKSLIP_CYCLE_DATA "/corner_test.json");
+  text.assign(std::istreambuf_iterator<char>(in), {});
+  const std::string key = "\"noise_seed\": 3";
+  const auto at = text.find(key);
+  EXPECT_NE(at, std::string::npos);
+  text.insert(at + key.size(), ", \"fault\": " + fault_json);
+  const auto path = std::filesystem::temp_directory_path() / ("stickslip-sensor-" + name + ".json");
+  std::ofstream(path) << text;
+  return path.string();
+}
+
+TEST(SensorFaultScenario, TheFaultTravelsInTheRunScript) {
+  const auto path =
+      WriteScenario("drift", R"({"kind": "encoder_drift", "joint": "stick", "from_s": 2.5, "drift_deg_per_s": -4.5})");
+  const tools::sim::Scenario s = tools::sim::LoadScenario(path);
+  EXPECT_EQ(s.plant.fault, hal::PlantFaultKind::kEncoderDrift);
+  const auto script = tools::sim::CompileRunScript(s, test_support::kTestMachineId, 0);
+  hal::RunScript rs;
+  const char* error = nullptr;
+  ASSERT_TRUE(rs.Load(script.bytes.data(), script.bytes.size(), error)) << error;
+  const hal::PlantFault& f = rs.settings().plant.fault;
+  EXPECT_EQ(f.kind, hal::PlantFaultKind::kEncoderDrift);
+  EXPECT_EQ(f.joint, core::kStick);
+  EXPECT_EQ(f.from_cycle, 250u);
+  // -4.5°/s x 10 ms = -0.045° per cycle, to 256 counts.
+  EXPECT_NEAR(f.magnitude, -0.045 / 360.0 * 4294967296.0, 128);
+  EXPECT_EQ(f.magnitude % 256, 0);
+  std::filesystem::remove(path);
+}
+
+TEST(SensorFaultScenario, BadFaultsSayWhatAndWhere) {
+  const std::pair<const char*, const char*> cases[] = {
+      {R"({"kind": "encoder_melted", "joint": "boom", "from_s": 1})", "plant.fault.kind"},
+      {R"({"kind": "encoder_stuck", "joint": "elbow", "from_s": 1})", "plant.fault.joint"},
+      {R"({"kind": "encoder_jump", "joint": "boom", "from_s": 1})", "plant.fault.jump_deg"},
+      {R"({"kind": "encoder_stuck", "joint": "boom", "from_s": 1, "jump_deg": 1})", "plant.fault.jump_deg"},
+      {R"({"kind": "encoder_drift", "joint": "boom", "from_s": 1})", "plant.fault.drift_deg_per_s"},
+      {R"({"kind": "encoder_jump", "joint": "boom", "from_s": 1, "jump_deg": 400})", "plant.fault.jump_deg"},
+      {R"({"kind": "joint_seized", "joint": "boom", "from_s": -1})", "plant.fault.from_s"},
+      {R"({"kind": "joint_seized", "joint": "boom"})", "plant.fault.from_s"},
+      {R"({"kind": "joint_seized", "joint": "boom", "from_s": 1, "when": 2})", "when"},
+  };
+  int i = 0;
+  for (const auto& [json, where] : cases) {
+    const auto path = WriteScenario("bad" + std::to_string(i++), json);
+    try {
+      tools::sim::LoadScenario(path);
+      ADD_FAILURE() << json << " was accepted";
+    } catch (const tools::ToolError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find(path), std::string::npos) << what;
+      EXPECT_NE(what.find(where), std::string::npos) << json << " -> " << what;
+    }
+    std::filesystem::remove(path);
+  }
 }
 
 }  // namespace
