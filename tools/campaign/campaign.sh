@@ -3,7 +3,8 @@
 # stencils on all cores (GNU parallel), resumable, then a report.
 #
 #   tools/campaign/campaign.sh [--build DIR] [--out DIR] [--digs N] [--jobs J]
-#                              [--shard I/N] [--sshloginfile FILE] [--tables DIR] [--no-report]
+#                              [--shard I/N] [--sshloginfile FILE] [--tables DIR] [--commit REV]
+#                              [--no-report]
 #
 # Dig i (0 <= i < N) is stencil i mod 3 (corner, trench, wave) with seed
 # i div 3 + 1; its result is one line in OUT/digs/STENCIL/SEED.dig. A dig whose
@@ -13,6 +14,8 @@
 # the digs to GNU parallel's ssh engine: every host needs this checkout, built,
 # at the same path (docs/reliability.md). The tables are built into
 # OUT/tables once, unless --tables names a folder holding paper-STENCIL.img.
+# OUT/runs.log records each run's commit: this checkout's HEAD, or --commit
+# when the build comes from another source tree.
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
@@ -23,6 +26,7 @@ jobs="$(nproc 2>/dev/null || echo 2)"
 shard="0/1"
 sshloginfile=""
 tables=""
+commit=""
 report=1
 
 die() { echo "campaign.sh: $*" >&2; exit 2; }
@@ -35,8 +39,9 @@ while [ $# -gt 0 ]; do
     --shard) shard="${2:?--shard needs I/N}"; shift 2 ;;
     --sshloginfile) sshloginfile="${2:?--sshloginfile needs a file}"; shift 2 ;;
     --tables) tables="${2:?--tables needs a directory}"; shift 2 ;;
+    --commit) commit="${2:?--commit needs a revision}"; shift 2 ;;
     --no-report) report=0; shift ;;
-    -h|--help) sed -n '2,17p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,18p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) die "unknown option \"$1\" (see --help)" ;;
   esac
 done
@@ -85,8 +90,12 @@ for ((i = shard_index; i < digs; i += shard_count)); do
   if done_line "$out/digs/$s/$seed.dig"; then skipped=$((skipped + 1)); continue; fi
   echo "$s $seed"
 done > "$todo"
-commit="$(git -C "$root" rev-parse --short HEAD 2>/dev/null || echo unknown)"
-dirty="$(git -C "$root" status --porcelain --untracked-files=no 2>/dev/null | grep -q . && echo "-with-local-changes" || true)"
+dirty=""
+if [ -z "$commit" ]; then
+  commit="$(git -C "$root" rev-parse --short HEAD 2>/dev/null || echo unknown)"
+  dirty="$(git -C "$root" status --porcelain --untracked-files=no 2>/dev/null | grep -q . && echo "-with-local-changes" || true)"
+fi
+commit="${commit//[[:space:]]/_}"
 echo "$(date -u +%FT%TZ) shard $shard digs $digs: $((total - skipped)) to run, $skipped done; commit $commit$dirty" \
   | tee -a "$out/runs.log"
 

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "tools/campaign/dig.hpp"
+#include "tools/common/atomic_file.hpp"
 #include "tools/common/cli_args.hpp"
 #include "tools/common/tool_error.hpp"
 
@@ -15,10 +16,11 @@ constexpr const char* kUsage = R"(stickslip-campaign: seeded, noisy closed-loop 
 usage:
   stickslip-campaign dig --stencil NAME --tables T.img --scenario S.json --machine M.json --site SITE.json
                          --seed N [--direction-deg D] [--magnitude M] [--noise-deg X] [--lag-min-s A]
-                         [--lag-max-s B] [--duration-spread F]
+                         [--lag-max-s B] [--duration-spread F] [--scenario-out FILE]
       Runs the scenario once with operator error up to ±D° (30) in direction and ±M (0.5) in magnitude,
       encoder noise drawn in [0, X]° (0.02), plant lag drawn in [A, B] s (0.03 .. 0.10) and every phase's
       duration scaled by 1 ± F (0.2), all from seed N; prints one line (columns: see "header").
+      --scenario-out writes the noisy scenario: stickslip-sim run --scenario FILE replays the dig.
   stickslip-campaign header
       Prints the names of the columns.
 
@@ -46,6 +48,10 @@ int Dig(const tools::CliArgs& args) {
   if (in.stencil.empty() || in.stencil.find_first_of("\t\n/") != std::string::npos) {
     throw tools::ToolError("command line", "--stencil", "expected a name without tabs, line breaks or '/'");
   }
+  if (args.Has("--scenario-out")) {
+    const auto noisy = tools::campaign::Randomise(tools::sim::LoadScenario(in.scenario), in.seed, in.noise);
+    tools::WriteFileAtomically(args.Value("--scenario-out"), tools::campaign::NoisyScenarioJson(in.scenario, noisy));
+  }
   std::cout << tools::campaign::TsvLine(tools::campaign::RunDig(in)) << "\n";
   return 0;
 }
@@ -66,7 +72,8 @@ int main(int argc, char** argv) {
     if (cmd == "dig") {
       return Dig(tools::CliArgs(argc, argv, 2,
                                 {"--stencil", "--tables", "--scenario", "--machine", "--site", "--seed", "--direction-deg",
-                                 "--magnitude", "--noise-deg", "--lag-min-s", "--lag-max-s", "--duration-spread"},
+                                 "--magnitude", "--noise-deg", "--lag-min-s", "--lag-max-s", "--duration-spread",
+                                 "--scenario-out"},
                                 {}));
     }
     throw tools::ToolError("command line", cmd, "unknown command; expected dig or header (see --help)");

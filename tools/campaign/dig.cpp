@@ -5,6 +5,8 @@
 #include <random>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "tools/common/atomic_file.hpp"
 #include "tools/common/json_reader.hpp"
 #include "tools/sim/run_report.hpp"
@@ -50,6 +52,21 @@ sim::Scenario Randomise(const sim::Scenario& reference, std::uint64_t seed, cons
   s.plant.lag_s = Uniform(rng, noise.lag_min_s, noise.lag_max_s);
   for (sim::Phase& p : s.phases) p.duration_s *= Uniform(rng, 1 - noise.duration_spread, 1 + noise.duration_spread);
   return s;
+}
+
+std::string NoisyScenarioJson(const std::string& reference_path, const sim::Scenario& noisy) {
+  nlohmann::json j = JsonReader::ParseFile(reference_path);
+  j["name"] = noisy.name;
+  j["plant"]["lag_ms"] = noisy.plant.lag_s * 1000;
+  j["plant"]["noise_deg"] = noisy.plant.noise_deg;
+  j["plant"]["noise_seed"] = noisy.plant.noise_seed;
+  j["operator_error"]["direction_deg"] = noisy.error.direction_deg;
+  j["operator_error"]["magnitude"] = noisy.error.magnitude;
+  j["operator_error"]["seed"] = noisy.error.seed;
+  for (std::size_t i = 0; i < noisy.phases.size() && i < j["phases"].size(); ++i) {
+    j["phases"][i]["duration_s"] = noisy.phases[i].duration_s;
+  }
+  return j.dump(2) + "\n";
 }
 
 bool DigResult::StencilViolated() const {

@@ -26,6 +26,10 @@ struct Noise {
 // dig on every host.
 sim::Scenario Randomise(const sim::Scenario& reference, std::uint64_t seed, const Noise& noise);
 
+// The reference scenario file with the noisy dig's draws written in, so that
+// `stickslip-sim run --scenario` on it replays the dig (with its pictures).
+std::string NoisyScenarioJson(const std::string& reference_path, const sim::Scenario& noisy);
+
 struct DigResult {
   std::string stencil;
   std::uint64_t seed = 0;

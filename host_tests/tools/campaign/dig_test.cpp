@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -62,6 +64,18 @@ TEST(CampaignRandomise, DrawsStayWithinTheStatedSpread) {
   }
   EXPECT_TRUE(some_longer);
   EXPECT_TRUE(some_shorter);
+}
+
+TEST(CampaignRandomise, TheWrittenScenarioReplaysTheSameDig) {
+  const std::string reference = std::string(STICKSLIP_REFERENCE_DIR) + "/scenarios/paper-corner.json";
+  const sim::Scenario noisy = Randomise(sim::LoadScenario(reference), 93, Noise{});
+  const std::string path = (std::filesystem::temp_directory_path() / "campaign_dig_test_noisy.json").string();
+  std::ofstream(path) << NoisyScenarioJson(reference, noisy);
+  const sim::Scenario back = sim::LoadScenario(path);
+  std::filesystem::remove(path);
+  EXPECT_EQ(sim::CompileRunScript(back, 0x1234, 0).bytes, sim::CompileRunScript(noisy, 0x1234, 0).bytes);
+  EXPECT_NE(sim::CompileRunScript(back, 0x1234, 0).bytes,
+            sim::CompileRunScript(sim::LoadScenario(reference), 0x1234, 0).bytes);
 }
 
 TEST(CampaignVerdicts, StencilIncursionAndStall) {
