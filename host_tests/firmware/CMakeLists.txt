@@ -91,6 +91,13 @@ foreach(board mps2-an385 mps2-an500)
                      ${CMAKE_CURRENT_SOURCE_DIR}/data/fw_demo_scenario.json ${fw_data}/demo.machine_id
                      $<TARGET_FILE:stickslip-sim> ${CMAKE_CURRENT_BINARY_DIR}/sim-compare-${board})
     set_tests_properties(fw_${board}_telemetry_bit_identical_to_simulator PROPERTIES LABELS target TIMEOUT 180)
+    # An injected stuck boom encoder (from cycle 50) latches sensor_fault on
+    # the board, bit-identically to the simulator (docs/reliability.md).
+    add_test(NAME fw_${board}_sensor_fault_latches_bit_identical_to_simulator
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_sensor_fault.sh 50 30 --
+                     ${board} ${fw} ${fw_data}/demo.img ${CMAKE_CURRENT_SOURCE_DIR}/data/fw_sensor_fault_scenario.json
+                     ${fw_data}/demo.machine_id $<TARGET_FILE:stickslip-sim> ${CMAKE_CURRENT_BINARY_DIR}/sensor-fault-${board})
+    set_tests_properties(fw_${board}_sensor_fault_latches_bit_identical_to_simulator PROPERTIES LABELS target TIMEOUT 180)
     # The run script's k takes effect on the board: 0.5 m stops where 0.1 m does not.
     add_test(NAME fw_${board}_run_script_k_takes_effect
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_k_on_board.sh ${board} ${fw} ${fw_data}/demo.img
