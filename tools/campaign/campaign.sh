@@ -22,7 +22,7 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 build="$root/build/host-release"
 out="$root/out/campaign"
 digs=10000
-jobs="$(nproc 2>/dev/null || echo 2)"
+jobs=""
 shard="0/1"
 sshloginfile=""
 tables=""
@@ -47,7 +47,7 @@ while [ $# -gt 0 ]; do
 done
 [[ "$digs" =~ ^[0-9]+$ ]] && [ "$digs" -ge 1 ] && [ "$digs" -le 10000000 ] \
   || die "--digs: expected a whole number in [1, 10^7], found \"$digs\""
-[[ "$jobs" =~ ^[0-9]+$ ]] && [ "$jobs" -ge 1 ] && [ "$jobs" -le 4096 ] \
+[ -z "$jobs" ] || { [[ "$jobs" =~ ^[0-9]+$ ]] && [ "$jobs" -ge 1 ] && [ "$jobs" -le 4096 ]; } \
   || die "--jobs: expected a whole number in [1, 4096], found \"$jobs\""
 [[ "$shard" =~ ^([0-9]+)/([0-9]+)$ ]] && [ "${BASH_REMATCH[2]}" -ge 1 ] && [ "${BASH_REMATCH[1]}" -lt "${BASH_REMATCH[2]}" ] \
   || die "--shard: expected I/N with 0 <= I < N, found \"$shard\""
@@ -100,7 +100,9 @@ echo "$(date -u +%FT%TZ) shard $shard digs $digs: $((total - skipped)) to run, $
   | tee -a "$out/runs.log"
 
 if [ -s "$todo" ]; then
-  engine=(-j "$jobs")
+  # One job per core of each host (over ssh: as counted there, or ncpus/ in
+  # the login file) unless --jobs says otherwise.
+  engine=(-j "${jobs:-100%}")
   [ -t 2 ] && engine+=(--bar)
   [ -z "$sshloginfile" ] || engine+=(--sshloginfile "$sshloginfile" --workdir "$root")
   # The line goes to the dig's own file (stdout via --results), so a dig run
