@@ -151,9 +151,9 @@ TEST(Tightness, RandomSpheresAreConservativeAndWithinTheBudget) {
     core::WorkCounter work;
     for (int n = 0; n < kSamplesPerScene; ++n) {
       const core::Vec3Um c_um{
-          g.origin_um.x + static_cast<std::int32_t>(rng() % (std::uint64_t{g.nx} * g.voxel_um)),
-          g.origin_um.y + static_cast<std::int32_t>(rng() % (std::uint64_t{g.ny} * g.voxel_um)),
-          g.origin_um.z + static_cast<std::int32_t>(rng() % (std::uint64_t{g.nz} * g.voxel_um))};
+          g.origin_um.x + static_cast<std::int32_t>(rng() % (std::uint64_t{g.nx} * static_cast<std::uint64_t>(g.voxel_um))),
+          g.origin_um.y + static_cast<std::int32_t>(rng() % (std::uint64_t{g.ny} * static_cast<std::uint64_t>(g.voxel_um))),
+          g.origin_um.z + static_cast<std::int32_t>(rng() % (std::uint64_t{g.nz} * static_cast<std::uint64_t>(g.voxel_um)))};
       const auto r_um = static_cast<std::int32_t>(rng() % (kMaxRadiusUm + 1));
       const double exact = c.scene.DistanceUm(ref::ToRef(c_um)) - r_um;
       const std::uint32_t reads_before = work.voxel_reads;

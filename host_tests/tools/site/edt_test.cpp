@@ -49,6 +49,11 @@ TEST(LowerEnvelope, TiesAndEqualParabolas) {
 std::vector<std::uint32_t> BruteForce(const std::vector<std::uint8_t>& occ, int nx, int ny, int nz,
                                       std::uint32_t cap) {
   std::vector<std::uint32_t> out(occ.size(), cap);
+  const auto at = [nx, ny](int i, int j, int k) {
+    return (static_cast<std::size_t>(k) * static_cast<std::size_t>(ny) + static_cast<std::size_t>(j)) *
+               static_cast<std::size_t>(nx) +
+           static_cast<std::size_t>(i);
+  };
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j < ny; ++j)
       for (int i = 0; i < nx; ++i) {
@@ -56,12 +61,12 @@ std::vector<std::uint32_t> BruteForce(const std::vector<std::uint8_t>& occ, int 
         for (int c = 0; c < nz; ++c)
           for (int b = 0; b < ny; ++b)
             for (int a = 0; a < nx; ++a) {
-              if (!occ[(static_cast<std::size_t>(c) * ny + b) * nx + a]) continue;
+              if (!occ[at(a, b, c)]) continue;
               const std::int64_t d = std::int64_t{i - a} * (i - a) + std::int64_t{j - b} * (j - b) +
                                      std::int64_t{k - c} * (k - c);
               best = std::min(best, d);
             }
-        out[(static_cast<std::size_t>(k) * ny + j) * nx + i] = static_cast<std::uint32_t>(best);
+        out[at(i, j, k)] = static_cast<std::uint32_t>(best);
       }
   return out;
 }
@@ -71,13 +76,15 @@ TEST(SquaredEdt, EqualsBruteForceOnRandomGrids) {
   for (int trial = 0; trial < 120; ++trial) {
     const int nx = 1 + static_cast<int>(rng() % 13), ny = 1 + static_cast<int>(rng() % 11),
               nz = 1 + static_cast<int>(rng() % 9);
-    const double density = std::vector<double>{0.0, 0.002, 0.02, 0.1, 0.5, 0.95}[trial % 6];
+    const double density = std::vector<double>{0.0, 0.002, 0.02, 0.1, 0.5, 0.95}[static_cast<std::size_t>(trial % 6)];
     const std::uint32_t cap = trial % 3 == 0 ? 1000000u : 1 + static_cast<std::uint32_t>(rng() % 60);
-    std::vector<std::uint8_t> occ(static_cast<std::size_t>(nx) * ny * nz);
+    std::vector<std::uint8_t> occ(static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny) *
+                                  static_cast<std::size_t>(nz));
     std::bernoulli_distribution bit(density);
     for (auto& o : occ) o = bit(rng) ? 1 : 0;
     std::vector<std::uint32_t> got(occ.size());
-    SquaredEdt(occ.data(), nx, ny, nz, cap, got.data(), 1 + trial % 3);
+    SquaredEdt(occ.data(), static_cast<std::size_t>(nx), static_cast<std::size_t>(ny), static_cast<std::size_t>(nz), cap,
+               got.data(), static_cast<unsigned>(1 + trial % 3));
     const auto want = BruteForce(occ, nx, ny, nz, cap);
     ASSERT_EQ(got, want) << "trial " << trial << " grid " << nx << "x" << ny << "x" << nz << " cap " << cap;
   }
@@ -86,7 +93,10 @@ TEST(SquaredEdt, EqualsBruteForceOnRandomGrids) {
 TEST(SquaredEdt, SinglePointGivesExactEuclideanDistances) {
   const int n = 31, c = 15;
   std::vector<std::uint8_t> occ(n * n * n, 0);
-  auto at = [n](int i, int j, int k) { return (static_cast<std::size_t>(k) * n + j) * n + i; };
+  const auto un = static_cast<std::size_t>(n);
+  auto at = [=](int i, int j, int k) {
+    return (static_cast<std::size_t>(k) * un + static_cast<std::size_t>(j)) * un + static_cast<std::size_t>(i);
+  };
   occ[at(c, c, c)] = 1;
   std::vector<std::uint32_t> got(occ.size());
   SquaredEdt(occ.data(), n, n, n, 1u << 30, got.data(), 2);

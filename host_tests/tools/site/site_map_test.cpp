@@ -110,8 +110,9 @@ std::vector<KindCase> Cases(const TempDir& dir) {
     std::string text = "ncols 8\nnrows 7\nxllcorner -2.5\nyllcorner -2.2\ncellsize 0.7\nNODATA_value -9999\n";
     for (int r = 0; r < rows; ++r) {
       for (int c = 0; c < cols; ++c) {
-        heights[r * cols + c] = h(rng);
-        text += std::to_string(heights[r * cols + c]) + (c + 1 < cols ? " " : "\n");
+        const auto at = static_cast<std::size_t>(r * cols + c);
+        heights[at] = h(rng);
+        text += std::to_string(heights[at]) + (c + 1 < cols ? " " : "\n");
       }
     }
     dir.Write("terrain.asc", text);
@@ -119,7 +120,7 @@ std::vector<KindCase> Cases(const TempDir& dir) {
     for (double& v : heights) v = std::stod(std::to_string(v));
     const double x0 = -2.5 + 0.35, y0 = -2.2 + 0.35, cell = 0.7, bottom = -1.6;
     auto sample = [=](int c, int r_south) {
-      return Vec3{x0 + c * cell, y0 + r_south * cell, heights[(rows - 1 - r_south) * cols + c]};
+      return Vec3{x0 + c * cell, y0 + r_south * cell, heights[static_cast<std::size_t>((rows - 1 - r_south) * cols + c)]};
     };
     std::vector<Triangle> boundary;
     for (int r = 0; r + 1 < rows; ++r)
