@@ -8,7 +8,9 @@
 #include <memory>
 
 #include "core/cycle/controller.hpp"
+#include "core/tables/crc32.hpp"
 #include "core/tables/image_format.hpp"
+#include "core/tables/image_scrub.hpp"
 #include "core/tables/tables_view.hpp"
 #include "fuzz_support.hpp"
 
@@ -39,6 +41,18 @@ void RunCycles(const core::TablesView& view) {
   }
 }
 
+// The repair's CRC, table-driven (the ROM test's, the same CRC-32): the
+// parser's own bitwise pass still checks it, and that pass is the cost.
+std::uint32_t RepairCrc(const std::uint8_t* image, std::size_t size) {
+  constexpr std::uint8_t kZeros[4] = {0, 0, 0, 0};
+  constexpr std::size_t kCrcAt = core::image::offset::kCrc;
+  std::uint32_t crc = core::kCrc32Init;
+  crc = core::Crc32UpdateFast(crc, image, kCrcAt);
+  crc = core::Crc32UpdateFast(crc, kZeros, 4);
+  crc = core::Crc32UpdateFast(crc, image + kCrcAt + 4, size - (kCrcAt + 4));
+  return core::Crc32Finish(crc);
+}
+
 bool Parse(const std::uint8_t* image, std::size_t size, core::ImageFault& fault) {
   g_view = core::TablesView{};
   fault = core::ImageFault::kNone;
@@ -58,7 +72,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (size >= image::kHeaderBytes) {
     const std::uint32_t declared = image::ReadU32(bytes + image::offset::kImageSize);
     if (declared >= image::kHeaderBytes && declared <= size) {
-      const std::uint32_t crc = image::ComputeImageCrc(bytes, declared);
+      const std::uint32_t crc = RepairCrc(bytes, declared);
       if (crc != image::ReadU32(bytes + image::offset::kCrc)) {
         // The CRC check itself, on one input in 16 (each CRC pass costs as
         // much as the rest of the parse): never accepted as it came.

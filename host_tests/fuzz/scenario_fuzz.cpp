@@ -21,10 +21,15 @@ namespace {
 // stays within a millisecond (the loader sees every duration).
 constexpr double kMaxCompiledCycles = 200;
 
+// In memory (/dev/shm) where there is one: ext4 flushes a truncated file on close.
+std::filesystem::path ScratchFolder() {
+  std::error_code ec;
+  if (std::filesystem::is_directory("/dev/shm", ec) && access("/dev/shm", W_OK) == 0) return "/dev/shm";
+  return std::filesystem::temp_directory_path();
+}
+
 struct ScratchFile {
-  std::string path =
-      (std::filesystem::temp_directory_path() / ("stickslip-fuzz-scenario-" + std::to_string(getpid()) + ".json"))
-          .string();
+  std::string path = (ScratchFolder() / ("stickslip-fuzz-scenario-" + std::to_string(getpid()) + ".json")).string();
   ~ScratchFile() {
     std::error_code ignored;
     std::filesystem::remove(path, ignored);
