@@ -161,6 +161,10 @@ MachineDescription ParseMachineDescription(const std::string& text, const std::s
   }
   d.target_accuracy_m = root.NumberOr("target_accuracy_m", 0.10, kMinAccuracyM, kMaxAccuracyM);
   d.suggested_k_m = root.NumberOr("suggested_k_m", 0.10, 0.0, 5.0);
+  // The controller's boot check takes 0 (none) or 1 mm .. 5 m (core/tables).
+  if (d.suggested_k_m > 0 && d.suggested_k_m < 1e-3) {
+    root.Fail("suggested_k_m", "expected 0 (none) or 0.001 m to 5 m, found " + std::to_string(d.suggested_k_m));
+  }
   d.kinematics = ReadKinematics(root.Object("kinematics"));
 
   const std::string base_dir = std::filesystem::path(path).parent_path().string();

@@ -273,7 +273,11 @@ Site ParseSite(const std::string& text, const std::string& path, const std::stri
   site.machine_heading_rad = m.NumberOr("heading_deg", 0.0, -360, 360) * kDeg;
 
   if (top.Has("suggested_k")) {
-    site.suggested_k_m = top.Number("suggested_k", 0.0, 10.0);
+    // The controller's boot check takes 0 (none) or 1 mm .. 5 m (core/tables).
+    site.suggested_k_m = top.Number("suggested_k", 0.0, 5.0);
+    if (site.suggested_k_m > 0 && site.suggested_k_m < 1e-3) {
+      top.Fail("suggested_k", "expected 0 (none) or 0.001 m to 5 m, found " + std::to_string(site.suggested_k_m));
+    }
     site.has_suggested_k = true;
   }
 

@@ -290,6 +290,13 @@ TEST(BadMachineTest, DegenerateCylinderAndNegativeSize) {
                   "links.stick.geometry[0].size_m[1]: out of range");
 }
 
+TEST(BadMachineTest, SuggestedKTheControllerWouldRefuse) {
+  // The boot check takes 0 (none) or 1 mm .. 5 m: the tool says so first.
+  const std::string msg = ErrorOf(Edited("\"suggested_k_m\": 0.10", "\"suggested_k_m\": 0.0005"));
+  EXPECT_CONTAINS(msg, "suggested_k_m: expected 0 (none) or 0.001 m to 5 m");
+  EXPECT_EQ(ErrorOf(Edited("\"suggested_k_m\": 0.10", "\"suggested_k_m\": 0")), "");
+}
+
 TEST(BadMachineTest, NameTooLongForTheImage) {
   const std::string msg = ErrorOf(Edited("\"name\": \"excavator-20t\"", "\"name\": \"an-excavator-with-a-very-long-name\""));
   EXPECT_CONTAINS(msg, "name: expected 1 to 24 bytes");

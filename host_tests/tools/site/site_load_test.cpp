@@ -89,6 +89,10 @@ TEST(SiteLoad, WrongTypesAndRangesSayExpectedAndFound) {
   EXPECT_HAS(e, "grid: expected an object");
   e = Error("{\"format\": \"stickslip-site/1\",\n  \"grid\": {,}}", dir);
   EXPECT_HAS(e, "line 2");
+  e = Error(With(R"("suggested_k": 0.0005)"), dir);
+  EXPECT_HAS(e, "suggested_k: expected 0 (none) or 0.001 m to 5 m");
+  e = Error(With(R"("suggested_k": 6)"), dir);
+  EXPECT_HAS(e, "suggested_k: out of range");
   e = Error(With(R"("soil": {"surface_z": 0, "heightfield": "a.asc"})"), dir);
   EXPECT_HAS(e, "exactly one of surface_z or heightfield");
 }
