@@ -131,7 +131,8 @@ class CellTree {
       }
     }
     // Bin triangles into root cells by bounding box.
-    std::vector<std::vector<std::uint32_t>> bins(static_cast<std::size_t>(nx_) * ny_ * nz_);
+    std::vector<std::vector<std::uint32_t>> bins(static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_) *
+                                                 static_cast<std::size_t>(nz_));
     for (std::uint32_t i = 0; i < tris_.size(); ++i) {
       int r0[3], r1[3];
       RootRange(tris_[i].box.min, tris_[i].box.max, r0, r1);
@@ -269,7 +270,7 @@ class CellTree {
   }
 
  private:
-  int RootIndex(int x, int y, int z) const { return (z * ny_ + y) * nx_ + x; }
+  std::size_t RootIndex(int x, int y, int z) const { return static_cast<std::size_t>((z * ny_ + y) * nx_ + x); }
 
   void RootRange(const Vec3& lo, const Vec3& hi, int* r0, int* r1) const {
     const int n[3] = {nx_, ny_, nz_};
@@ -669,7 +670,7 @@ CoverResult CoverLink(const LinkGeometry& g, const CoverOptions& o) {
     const int nx = static_cast<int>((b.max.x - b.min.x) / spacing) + 1;
     const int ny = static_cast<int>((b.max.y - b.min.y) / spacing) + 1;
     const int nz = static_cast<int>((b.max.z - b.min.z) / spacing) + 1;
-    std::vector<char> has(static_cast<std::size_t>(nx) * ny * nz, 0);
+    std::vector<char> has(static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny) * static_cast<std::size_t>(nz), 0);
     auto lattice = [&](const Vec3& p) -> long {
       const int x = static_cast<int>(std::floor((p.x - b.min.x) / spacing));
       const int y = static_cast<int>(std::floor((p.y - b.min.y) / spacing));
@@ -678,7 +679,11 @@ CoverResult CoverLink(const LinkGeometry& g, const CoverOptions& o) {
       return (static_cast<long>(z) * ny + y) * nx + x;
     };
     std::vector<double> rad(has.size(), -1.0);
-    auto at = [&](int x, int y, int z) { return (static_cast<std::size_t>(z) * ny + y) * nx + x; };
+    auto at = [&](int x, int y, int z) {
+      return (static_cast<std::size_t>(z) * static_cast<std::size_t>(ny) + static_cast<std::size_t>(y)) *
+                 static_cast<std::size_t>(nx) +
+             static_cast<std::size_t>(x);
+    };
     auto point = [&](int x, int y, int z) {
       return b.min + Vec3{(x + 0.5) * spacing, (y + 0.5) * spacing, (z + 0.5) * spacing};
     };
