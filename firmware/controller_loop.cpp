@@ -47,6 +47,10 @@ void LogTables(const core::TablesView& t) {
 }  // namespace
 
 int RunController() {
+  // A board boots once, but the host runs the loop again and again (sweeps,
+  // tests): nothing of a previous run's image or flow may carry over.
+  g_rom_test = core::ImageScrubState{};
+  g_flow = ProgramFlow{};
   if (hal::Init() != core::Status::kOk) hal::Log("hal init failed: motion disabled");
   core::ControllerConfig config = core::DefaultControllerConfig();
   config.k_um = core::kKNotRequested;  // the HAL may request one (the run script's k)

@@ -125,3 +125,30 @@ TEST(LoopRomTest, CorruptionOverridesAFaultTheOperatorCouldAcknowledge) {
 }
 
 }  // namespace
+
+namespace {
+
+// The host runs the loop many times in one process (sweeps, tests). A run
+// whose tables are refused must not scrub the previous run's image, which the
+// host HAL has freed by then (ASan: heap-use-after-free before the fix).
+TEST(LoopRomTest, ARunWithRefusedTablesDoesNotScrubThePreviousImage) {
+  const LoopRun good = RunDemo(kNoFlip, 0);
+  ASSERT_EQ(good.exit_code, 0);
+
+  LoopRun bad;
+  hal::host::HostRun run;
+  run.table_image = tools::ReadBinaryFile(STICKSLIP_FW_DATA_DIR "/demo.img");
+  run.table_image.resize(run.table_image.size() / 2);  // truncated: refused at boot
+  run.run_script = tools::ReadBinaryFile(STICKSLIP_FW_DATA_DIR "/demo.run");
+  run.on_cycle = [&bad](const core::TelemetryRecord& record, const core::JointAngles&) { bad.tlm.push_back(record); };
+  run.on_log = [&bad](const std::string& line) { bad.log.push_back(line); };
+  ASSERT_EQ(hal::host::Configure(run), "");
+  bad.exit_code = firmware::RunController();
+  EXPECT_TRUE(Logged(bad, "TABLES REJECTED"));
+  EXPECT_FALSE(Logged(bad, "CORRUPTED"));  // no scrub of a stale image
+  ASSERT_FALSE(bad.tlm.empty());
+  for (const core::TelemetryRecord& t : bad.tlm) EXPECT_EQ(t.fault, core::FaultCode::kTablesInvalid);
+  EXPECT_EQ(bad.exit_code, 1);
+}
+
+}  // namespace
