@@ -50,7 +50,18 @@ std::string Fmt(double v) {
   return buf;
 }
 
-std::string FormatPoint(const Vec3& v) { return "(" + Fmt(v.x) + ", " + Fmt(v.y) + ", " + Fmt(v.z) + ")"; }
+std::string FormatPoint(const Vec3& v) {
+  // Appended, not chained operator+: gcc 12's -Wrestrict misfires on the
+  // inlined temporaries of the chained form in optimised builds.
+  std::string s = "(";
+  s += Fmt(v.x);
+  s += ", ";
+  s += Fmt(v.y);
+  s += ", ";
+  s += Fmt(v.z);
+  s += ")";
+  return s;
+}
 
 bool InRange(const Vec3& v) {
   return std::fabs(v.x) <= kMaxVertexCoordM && std::fabs(v.y) <= kMaxVertexCoordM &&
