@@ -8,6 +8,7 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(STICKSLIP_SANITIZE "Build host code with ASan and UBSan" OFF)
+option(STICKSLIP_BOARD_TESTS "Host trees: build both board images and register their QEMU tests" ON)
 option(STICKSLIP_FUZZ "Build the libFuzzer harnesses (clang only; instruments all host code)" OFF)
 
 # The same warnings on every project target, host and board.

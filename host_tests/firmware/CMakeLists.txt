@@ -42,6 +42,11 @@ if(TARGET stickslip-tables)
   endforeach()
 endif()
 
+# A second host tree (the clang one) need not build and run the boards again.
+if(NOT STICKSLIP_BOARD_TESTS)
+  return()
+endif()
+
 find_program(STICKSLIP_ARM_GXX arm-none-eabi-g++)
 find_program(STICKSLIP_QEMU_ARM qemu-system-arm)
 if(NOT STICKSLIP_ARM_GXX OR NOT STICKSLIP_QEMU_ARM)
