@@ -401,11 +401,20 @@ SiteMap GenerateSiteMap(const Site& site, const MapOptions& options) {
     const double exact = site.Distance(c);
     const double stored = out.codes[idx] * delta;
     if (stored > exact) {
+      // Name the obstacle that is nearest there: its geometry disagrees with the map.
+      std::size_t nearest = 0;
+      double nearest_m = std::numeric_limits<double>::infinity();
+      for (std::size_t o = 0; o < site.obstacles.size(); ++o) {
+        const double d = site.obstacles[o]->Distance(c);
+        if (d < nearest_m) {
+          nearest_m = d;
+          nearest = o;
+        }
+      }
       char msg[256];
-      std::snprintf(msg, sizeof msg,
-                    "internal error: code %u (%.4f m) exceeds the exact distance %.4f m at %s; no table written",
+      std::snprintf(msg, sizeof msg, "the map's code %u (%.4f m) exceeds the exact distance %.4f m at %s",
                     out.codes[idx], stored, exact, At(c).c_str());
-      throw ToolError(site.path, "", msg);
+      RefuseObstacle(site, nearest, msg);
     }
     if (out.codes[idx] > 0) {
       for (std::size_t o = 0; o < site.obstacles.size(); ++o) {
