@@ -144,9 +144,9 @@ high_water() { grep -h '^STACK' "$out/$1-paper_worst.log" | sed -n 's/.*max_used
   done
   echo
   if [ "${m7_worst:-0}" -le 200000 ]; then
-    echo "Target (issue 5): worst case <= 200,000 Cortex-M7 instructions: **met** (${m7_worst})."
+    echo "Target: worst case <= 200,000 Cortex-M7 instructions: **met** (${m7_worst})."
   else
-    echo "Target (issue 5): worst case <= 200,000 Cortex-M7 instructions: **not met** (${m7_worst}, about"
+    echo "Target: worst case <= 200,000 Cortex-M7 instructions: **not met** (${m7_worst}, about"
     echo "$(awk -v w="$m7_worst" 'BEGIN {printf "%.1f", w / 200000}')x the target). Almost all of it is per voxel read (about $(( m7_worst / ${reads:-1} ))"
     echo "instructions per read: the Q30 pose transform of the sphere centre with rounding and saturation, the"
     echo "voxel location and the code lookup); see docs/firmware.md for where it goes."

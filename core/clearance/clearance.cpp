@@ -14,8 +14,8 @@ constexpr bool kWideHost = sizeof(void*) >= 8;
 
 // The per-sphere work of EvaluateClearance is the inner loop of every check
 // of the cycle, so it has a fast path that gives bit-identical results to
-// SphereClearanceUm(map, Apply(pose, c), r) with fewer operations (issues 5,
-// 6, docs/performance.md). It is written for a 32-bit core: three 32x32->64
+// SphereClearanceUm(map, Apply(pose, c), r) with fewer operations, because the cycle's
+// cost on a Cortex-M is dominated by it (docs/performance.md). It is written for a 32-bit core: three 32x32->64
 // multiply-accumulates per axis, one 32x32->64 multiply per index, 32-bit
 // compares, no 64x64 product and no libgcc helper.
 //

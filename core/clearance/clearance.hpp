@@ -88,7 +88,7 @@ void EvaluateSphereClearances(const VoxelMapView& map, const ManipulatorModel& m
                               std::int32_t* out_um, std::uint32_t out_capacity, WorkCounter& work);
 
 // ---------------------------------------------------------------------------
-// Cluster culling (issues 5, 6: the cycle's cost). Most spheres are metres
+// Cluster culling, because lookups are the cycle's cost. Most spheres are metres
 // from any obstacle; one lookup on a bounding sphere B of 16 of them can show
 // that none of them is near the threshold T, and then their 16 lookups are
 // skipped.

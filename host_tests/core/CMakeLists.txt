@@ -1,4 +1,4 @@
-# Core engine tests (issue 2), mirroring core/. Each binary stays fast under
+# Core engine tests, mirroring core/. Each binary stays fast under
 # the debug ASan/UBSan build: the whole set runs in well under a minute.
 stickslip_add_gtest(core_smoke_test SOURCES smoke_test.cpp LIBS stickslip_core)
 

@@ -8,7 +8,7 @@ stickslip_add_gtest(sim_cli_test SOURCES sim_cli_test.cpp LIBS stickslip_test_su
 target_compile_definitions(sim_cli_test PRIVATE STICKSLIP_SIM_BIN="$<TARGET_FILE:stickslip-sim>")
 add_dependencies(sim_cli_test stickslip-sim)
 
-# The paper's experiment on the shipped reference tables, measured (issue 4).
+# The paper's experiment on the shipped reference tables, measured (docs/simulation.md).
 # Registered in optimised builds only: generating the 20-t machine's sphere
 # model under the sanitizers takes minutes. tools/dev test runs them from the
 # host-release tree (label closed_loop; the seed sweeps also carry "long").

@@ -1,4 +1,4 @@
-# Benchmarks against FCL (issue 6, docs/performance.md).
+# Benchmarks against FCL (docs/performance.md).
 #
 # Google Benchmark and FCL are benchmark-only dependencies: found here and
 # linked into these two programs only, never into core, hal or firmware.

@@ -1,5 +1,5 @@
 // stickslip-bench: the method's cost against FCL's, side by side, on one
-// scene (issue 6). Google Benchmark times each piece; one run prints our
+// scene (docs/performance.md). Google Benchmark times each piece; one run prints our
 // time, FCL's and the ratio, and checks that every sphere's clearance is at
 // most FCL's exact distance (a second, independent conservativeness check).
 //
@@ -520,7 +520,7 @@ int Run(int argc, char** argv) {
   auto verdict = [](double peer_s, double ours_s, double target) {
     return peer_s > 0 && ours_s > 0 && peer_s / ours_s >= target ? "yes" : "no";
   };
-  mt << "\n## Time targets (issue 6)\n\n"
+  mt << "\n## Time targets\n\n"
      << "| target | FCL (P) | met | FCL (M) | met | FCL (F) | met |\n|---|---|---|---|---|---|---|\n"
      << "| worst-case cycle ≥ 300× faster than FCL's boolean check | " << Ratio(fp.check, worst) << " | "
      << verdict(fp.check, worst, 300) << " | " << Ratio(fm.check, worst) << " | " << verdict(fm.check, worst, 300)

@@ -1,4 +1,4 @@
-// The three controller cycles the benchmarks time (issue 6), found on any
+// The three controller cycles the benchmarks time (docs/performance.md), found on any
 // scene by driving the machine with the controller itself:
 //   nominal      free motion, no contact: kFree;
 //   sticky stop  the bucket configured sticky, commanded down into the

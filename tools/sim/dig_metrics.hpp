@@ -1,5 +1,4 @@
-// What a dig achieved, measured (issue 4, "Reproducing the paper's
-// experiment, measured"; docs/simulation.md, "Metrics"): soil volumes against
+// What a dig achieved, measured (docs/simulation.md, "Metrics"): soil volumes against
 // the stencil from the initial and final heightfields, and per-run figures
 // from the trace: clearance minima per link (the controller's voxel estimate
 // and the exact geometry), time in slippery contact, outcomes, filter work,
@@ -93,7 +92,7 @@ struct DigMetrics {
   RunMetrics run;
 
   bool BeyondWithinTolerance() const { return soil.beyond_m3 <= soil.beyond_tolerance_m3; }
-  // Every sticky link's exact minimum clearance >= k (issue 4).
+  // Every sticky link's exact minimum clearance >= k: the sticky guarantee.
   bool StickyClearOfK() const { return run.sticky_min_true_m >= run.k_m; }
 };
 

@@ -1,4 +1,4 @@
-// SVG pictures of a run (issue 4, "The simulator program"; docs/simulation.md,
+// SVG pictures of a run (docs/simulation.md,
 // "Pictures"), viewable in a browser, self-contained, each with a title,
 // axes in metres and a legend:
 //  - side_view.svg: a vertical section in the arm plane at the start of the

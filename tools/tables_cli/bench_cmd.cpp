@@ -1,4 +1,4 @@
-// stickslip-tables bench-site: the map-generation benchmark of issue 3
+// stickslip-tables bench-site: the map-generation benchmark
 // (time, EDT time, peak memory). One site and resolution per process, so
 // the peak RSS belongs to that case alone.
 #include <cstdio>

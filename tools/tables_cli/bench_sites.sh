@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The map-generation benchmark of issue 3 (a report, not a timed test):
+# The map-generation benchmark (a report, not a timed test):
 #   - the paper's site, 20 x 20 x 14 m at 15 cm (1.7e6 voxels): <= 1 s, EDT alone reported;
 #   - the same site at 5 cm (4.5e7 voxels): completes in < 2 GB.
 # Each case runs in its own process so its peak RSS is its own.

@@ -1,4 +1,4 @@
-// The fast path of core/clearance (issue 5: the cycle's cost on a Cortex-M),
+// The fast path of core/clearance (what the cycle costs on a Cortex-M),
 // in both its forms (the 64-bit host's and the 32-bit core's, the latter
 // through core::detail::*Narrow) against two references, bit for bit, on random maps, poses and
 // spheres near and beyond the map's borders and the int32 extremes:
