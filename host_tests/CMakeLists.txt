@@ -15,14 +15,14 @@ function(stickslip_add_gtest name)
 endfunction()
 
 add_subdirectory(reference)
-add_subdirectory(core)
 
 # Synthetic tables shared by the kinematics, cycle and simulation tests.
 add_library(stickslip_test_support STATIC support/test_tables.cpp)
 target_include_directories(stickslip_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support ${PROJECT_SOURCE_DIR})
 target_link_libraries(stickslip_test_support PUBLIC stickslip_tool_common PRIVATE stickslip_warnings)
 
+add_subdirectory(core)
+
 add_subdirectory(hal)
-add_subdirectory(cycle)
 add_subdirectory(tools)
 add_subdirectory(firmware)  # the firmware on the QEMU boards (label "target")

@@ -21,3 +21,6 @@ stickslip_add_gtest(core_tables_test SOURCES tables/tables_view_test.cpp tables/
 
 stickslip_add_gtest(core_cycle_test SOURCES cycle/telemetry_codec_test.cpp cycle/sensor_plausibility_test.cpp
                     LIBS stickslip_core)
+
+stickslip_add_gtest(kinematics_test SOURCES kinematics/kinematics_test.cpp LIBS stickslip_core stickslip_test_support)
+stickslip_add_gtest(controller_test SOURCES cycle/controller_test.cpp LIBS stickslip_core stickslip_test_support)

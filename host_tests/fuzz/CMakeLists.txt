@@ -20,7 +20,7 @@ add_custom_command(OUTPUT ${fuzz_seeds}/stamp
   COMMAND ${CMAKE_COMMAND} -E touch ${fuzz_seeds}/stamp
   DEPENDS stickslip-fuzz-seeds ${fuzz_seed_sources}
           ${PROJECT_SOURCE_DIR}/host_tests/firmware/data/fw_demo_scenario.json
-          ${PROJECT_SOURCE_DIR}/host_tests/cycle/data/corner_test.json
+          ${PROJECT_SOURCE_DIR}/host_tests/tools/sim/data/corner_test.json
   COMMENT "Fuzz seeds: small table images and run scripts")
 add_custom_target(stickslip_fuzz_seeds ALL DEPENDS ${fuzz_seeds}/stamp)
 add_custom_target(stickslip_fuzzers)  # every harness: what tools/dev fuzz builds
@@ -62,4 +62,4 @@ stickslip_add_fuzzer(machine SOURCE machine_fuzz.cpp LIBS stickslip_machine MAX_
                      SEEDS ${reference}/machines)
 stickslip_add_fuzzer(scenario SOURCE scenario_fuzz.cpp LIBS stickslip_sim MAX_LEN 4096 RUNS 3000
                      SEEDS ${reference}/scenarios ${PROJECT_SOURCE_DIR}/host_tests/firmware/data
-                           ${PROJECT_SOURCE_DIR}/host_tests/cycle/data)
+                           ${PROJECT_SOURCE_DIR}/host_tests/tools/sim/data)

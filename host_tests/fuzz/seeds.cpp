@@ -55,7 +55,7 @@ void WriteImages(const fs::path& dir) {
 void WriteRunScripts(const fs::path& dir, const fs::path& source) {
   fs::create_directories(dir);
   std::vector<fs::path> scenarios = {source / "host_tests/firmware/data/fw_demo_scenario.json",
-                                     source / "host_tests/cycle/data/corner_test.json"};
+                                     source / "host_tests/tools/sim/data/corner_test.json"};
   for (const auto& e : fs::directory_iterator(source / "tools/reference/scenarios")) scenarios.push_back(e.path());
   for (const fs::path& p : scenarios) {
     std::vector<std::uint8_t> bytes = tools::sim::CompileRunScript(tools::sim::LoadScenario(p.string()), 0, 0).bytes;

@@ -2,7 +2,7 @@ stickslip_add_gtest(campaign_dig_test SOURCES dig_test.cpp LIBS stickslip_campai
 target_compile_definitions(campaign_dig_test PRIVATE STICKSLIP_REFERENCE_DIR="${PROJECT_SOURCE_DIR}/tools/reference")
 
 # The campaign on the reference tables (label campaign), optimised builds only,
-# like the closed-loop digs whose tables it shares (host_tests/cycle).
+# like the closed-loop digs whose tables it shares (host_tests/tools/sim).
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
   set(tables ${CMAKE_BINARY_DIR}/reference)
   set(campaign ${PROJECT_SOURCE_DIR}/tools/campaign/campaign.sh)

@@ -6,3 +6,51 @@ endif()
 stickslip_add_gtest(sim_output_test
   SOURCES soil_test.cpp dig_metrics_test.cpp pictures_test.cpp
   LIBS stickslip_sim_output)
+
+# The closed loop: the firmware's loop against the simulated plant, the
+# simulator's command line, and the paper's digs on the reference tables.
+stickslip_add_gtest(closed_loop_test SOURCES closed_loop_test.cpp LIBS stickslip_sim stickslip_test_support)
+target_compile_definitions(closed_loop_test PRIVATE STICKSLIP_SIM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+stickslip_add_gtest(sensor_fault_test SOURCES sensor_fault_test.cpp LIBS stickslip_sim stickslip_test_support)
+target_compile_definitions(sensor_fault_test PRIVATE STICKSLIP_SIM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+stickslip_add_gtest(sim_cli_test SOURCES sim_cli_test.cpp LIBS stickslip_test_support)
+target_compile_definitions(sim_cli_test PRIVATE STICKSLIP_SIM_BIN="$<TARGET_FILE:stickslip-sim>")
+add_dependencies(sim_cli_test stickslip-sim)
+
+# The paper's experiment on the shipped reference tables, measured (docs/simulation.md).
+# Registered in optimised builds only: generating the 20-t machine's sphere
+# model under the sanitizers takes minutes. tools/dev test runs them from the
+# host-release tree (label closed_loop; the seed sweeps also carry "long").
+if(CMAKE_BUILD_TYPE STREQUAL "Release")
+  set(ref ${PROJECT_SOURCE_DIR}/tools/reference)
+  set(machine ${ref}/machines/excavator-20t.json)
+  set(out ${CMAKE_BINARY_DIR}/reference)
+  file(MAKE_DIRECTORY ${out})
+  foreach(stencil corner trench wave)
+    set(site ${ref}/sites/paper-${stencil}.json)
+    set(scenario ${ref}/scenarios/paper-${stencil}.json)
+    set(image ${out}/paper-${stencil}.img)
+    add_test(NAME reference_tables_${stencil}
+             COMMAND $<TARGET_FILE:stickslip-tables> build --site ${site} --machine ${machine} -o ${image})
+    set_tests_properties(reference_tables_${stencil} PROPERTIES FIXTURES_SETUP tables_${stencil} LABELS closed_loop)
+    set(check --check)
+    add_test(NAME closed_loop_${stencil}
+             COMMAND $<TARGET_FILE:stickslip-sim> run --tables ${image} --scenario ${scenario} --machine ${machine}
+                     --site ${site} --out ${out}/run-${stencil} ${check})
+    set_tests_properties(closed_loop_${stencil} PROPERTIES FIXTURES_REQUIRED tables_${stencil} LABELS closed_loop)
+    add_test(NAME sweep_${stencil}
+             COMMAND $<TARGET_FILE:stickslip-sim> sweep --tables ${image} --scenario ${scenario} --machine ${machine}
+                     --site ${site} --seeds 12 --direction-deg 30 --magnitude 0.5 --out ${out}/sweep-${stencil} ${check})
+    set_tests_properties(sweep_${stencil} PROPERTIES FIXTURES_REQUIRED tables_${stencil} LABELS "closed_loop;long")
+  endforeach()
+  # Why the tangent slide exists: with the paper's axis-aligned Λ alone the
+  # wave's rising flanks stall the bucket (both "in" and "down" point into the
+  # slope) and the dig stalls short of the scenario's minimum, while nothing
+  # unsafe happens. (The pass expression decides; the exit code is 1.)
+  add_test(NAME closed_loop_wave_paper_rule_stalls
+           COMMAND $<TARGET_FILE:stickslip-sim> run --tables ${out}/paper-wave.img
+                   --scenario ${ref}/scenarios/paper-wave.json --machine ${machine}
+                   --site ${ref}/sites/paper-wave.json --out ${out}/run-wave-paper --slide paper --check)
+  set_tests_properties(closed_loop_wave_paper_rule_stalls PROPERTIES FIXTURES_REQUIRED tables_wave LABELS closed_loop
+                       PASS_REGULAR_EXPRESSION "sticky links >= k: yes.*dug beyond the stencil: 0.00 L.*NO, the dig stalled")
+endif()

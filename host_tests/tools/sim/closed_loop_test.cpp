@@ -21,7 +21,7 @@ struct Fixture {
 const Fixture& Corner() {
   static const Fixture f{test_support::MakeTables(test_support::TestContents(
                              {}, test_support::CornerStencil(kWallX, kFloorZ, kStartX))),
-                         tools::sim::LoadScenario(STICKSLIP_CYCLE_DATA "/corner_test.json")};
+                         tools::sim::LoadScenario(STICKSLIP_SIM_TEST_DATA "/corner_test.json")};
   return f;
 }
 

@@ -28,7 +28,7 @@ const test_support::TestTables& CornerTables() {
   return t;
 }
 
-tools::sim::Scenario CornerScenario() { return tools::sim::LoadScenario(STICKSLIP_CYCLE_DATA "/corner_test.json"); }
+tools::sim::Scenario CornerScenario() { return tools::sim::LoadScenario(STICKSLIP_SIM_TEST_DATA "/corner_test.json"); }
 
 tools::sim::RunResult RunDig(const tools::sim::Scenario& s, std::uint64_t seed = 1) {
   tools::sim::RunInputs in;
@@ -178,7 +178,7 @@ TEST(SensorFaultClosedLoop, ANoisierSlowerPlantWidensTheBoundsInsteadOfTripping)
 // The scenario's "plant": {"fault": ...} reaches the run script's bytes 57..63.
 std::string WriteScenario(const std::string& name, const std::string& fault_json) {
   std::string text;
-  std::ifstream in(STICKSLIP_CYCLE_DATA "/corner_test.json");
+  std::ifstream in(STICKSLIP_SIM_TEST_DATA "/corner_test.json");
   text.assign(std::istreambuf_iterator<char>(in), {});
   const std::string key = "\"noise_seed\": 3";
   const auto at = text.find(key);
