@@ -8,13 +8,13 @@ namespace core {
 
 enum class Status : std::uint8_t {
   kOk = 0,
-  kInvalidArgument,    // a parameter is outside its documented domain
-  kOutOfRange,         // a value or index lies outside a table or a limit
-  kDataLoss,           // a table image failed its integrity check (CRC, size)
-  kFailedPrecondition, // the call is not valid in the current state
-  kResourceExhausted,  // a compile-time capacity would be exceeded
-  kUnimplemented,      // a format version or feature this build does not know
-  kPermissionDenied,   // a table image built for another machine
+  kInvalidArgument,     // a parameter is outside its documented domain
+  kOutOfRange,          // a value or index lies outside a table or a limit
+  kDataLoss,            // a table image failed its integrity check (CRC, size)
+  kFailedPrecondition,  // the call is not valid in the current state
+  kResourceExhausted,   // a compile-time capacity would be exceeded
+  kUnimplemented,       // a format version or feature this build does not know
+  kPermissionDenied,    // a table image built for another machine
 };
 
 // Short stable names, for telemetry and error messages.

@@ -63,10 +63,16 @@ int RunController() {
   std::uint32_t fault_at = 0;
   const core::Status parsed =
       core::ParseTablesImage(image, image_bytes, hal::ExpectedMachineId(), g_tables, fault, fault_at);
-  const core::KSource k_source = core::ApplyClearanceK(
-      config, requested_k_um, parsed == core::Status::kOk ? g_tables.info.suggested_k_um : 0);
+  const core::KSource k_source =
+      core::ApplyClearanceK(config, requested_k_um, parsed == core::Status::kOk ? g_tables.info.suggested_k_um : 0);
   if (parsed != core::Status::kOk) {
-    hal::Log(hal::TextLine().Text("TABLES REJECTED: ").Text(core::ImageFaultName(fault)).Text(" (byte ").Dec(fault_at).Text(")").c_str());
+    hal::Log(hal::TextLine()
+                 .Text("TABLES REJECTED: ")
+                 .Text(core::ImageFaultName(fault))
+                 .Text(" (byte ")
+                 .Dec(fault_at)
+                 .Text(")")
+                 .c_str());
     hal::Log("motion disabled: safe state latched until valid tables are flashed");
     g_state = core::ControllerState{};
     core::LatchFault(g_state, core::FaultCode::kTablesInvalid);
@@ -83,7 +89,12 @@ int RunController() {
   } else {
     LogTables(g_tables);
     StartRomTest(g_rom_test, image, g_tables.info);
-    hal::Log(hal::TextLine().Text("clearance k ").Dec(config.k_um).Text(" um from the ").Text(core::KSourceName(k_source)).c_str());
+    hal::Log(hal::TextLine()
+                 .Text("clearance k ")
+                 .Dec(config.k_um)
+                 .Text(" um from the ")
+                 .Text(core::KSourceName(k_source))
+                 .c_str());
   }
 
   bool have_time = false;

@@ -18,9 +18,9 @@ enum class Checkpoint : std::uint8_t {
   kCycleStarted = 0,  // the period boundary was waited for
   kJointsRead,
   kOperatorRead,
-  kRomSliceChecked,   // one slice of the periodic ROM test
-  kStepped,           // core::Step ran
-  kOutputWritten,     // setpoints or the safe state went out
+  kRomSliceChecked,  // one slice of the periodic ROM test
+  kStepped,          // core::Step ran
+  kOutputWritten,    // setpoints or the safe state went out
   kTelemetrySent,
 };
 inline constexpr std::uint32_t kCheckpointCount = 7;
@@ -61,9 +61,9 @@ constexpr std::uint32_t ExpectedSignature() {
 inline constexpr std::uint32_t kExpectedFlowSignature = detail::ExpectedSignature();
 
 struct FlowVerdict {
-  bool in_order;                // every checkpoint passed exactly once, in order
-  std::uint32_t signature;      // what this cycle accumulated
-  std::uint32_t checkpoints;    // how many checkpoints it passed (saturates)
+  bool in_order;              // every checkpoint passed exactly once, in order
+  std::uint32_t signature;    // what this cycle accumulated
+  std::uint32_t checkpoints;  // how many checkpoints it passed (saturates)
 };
 
 class ProgramFlow {

@@ -96,7 +96,8 @@ inline std::uint64_t AxisSum(const std::int32_t (&row)[3], std::uint64_t k, std:
   if constexpr (kWide) {  // a 64-bit host adds the sign: two instructions, no branch
     return v + static_cast<std::uint64_t>(static_cast<std::int64_t>(p0 + p1 + p2) >> 63);
   }
-  if ((static_cast<std::uint32_t>(v) << 2) != 0) [[likely]] return v;
+  if ((static_cast<std::uint32_t>(v) << 2) != 0) [[likely]]
+    return v;
   // A tie: half away from zero. s_a = V_a - K_a (|s_a| < 2^63: exact), not
   // the products again, so the common path stays one SMLAL chain.
   return static_cast<std::int64_t>(v - k) < 0 ? v - 1 : v;
@@ -157,7 +158,7 @@ Reciprocal MakeReciprocal(const VoxelGridGeometry& g) {
   if (g.ny > n) n = g.ny;
   if (g.nz > n) n = g.nz;
   const std::uint32_t rho = static_cast<std::uint32_t>(g.voxel_um);
-  if (rho == 0 || n == 0) return {0, 0, 32, false, false};  // a default view: no voxels, the plain path
+  if (rho == 0 || n == 0) return {0, 0, 32, false, false};     // a default view: no voxels, the plain path
   const std::uint64_t product = std::uint64_t{n} * rho * rho;  // in [1, 2^56) by the view's bounds
   const unsigned width = static_cast<unsigned>(std::bit_width(product - 1));  // 2^width >= product
   const std::uint32_t shift_hi = width > 32 ? width - 32 : 0;                 // <= 24
@@ -173,7 +174,7 @@ Reciprocal MakeReciprocal(const VoxelGridGeometry& g) {
   std::uint32_t rem = high;
   std::uint32_t q = 0;
   for (int digit = 0; digit < 4; ++digit) {  // four 8-bit digits of the low word, all ones
-    rem = (rem << 8) | 0xFFu;                 // rem < rho < 2^24 before the shift
+    rem = (rem << 8) | 0xFFu;                // rem < rho < 2^24 before the shift
     q = (q << 8) | (rem / rho);
     rem %= rho;
   }
@@ -211,11 +212,12 @@ FastContext MakeContext(const VoxelMapView& map, const FastLink& f, const Recipr
 // SphereClearanceUm's exactly. The minimum is kept in a local: stores through
 // the reference could alias the context and force reloads in the loop.
 template <bool kWide, typename Sink>
-[[gnu::always_inline]] inline std::uint32_t FastSpheres(const FastContext& x, const SphereUm* spheres, std::uint32_t begin,
-                                 std::uint32_t end, std::int32_t& link_min_out, Sink& sink) {
+[[gnu::always_inline]] inline std::uint32_t FastSpheres(const FastContext& x, const SphereUm* spheres,
+                                                        std::uint32_t begin, std::uint32_t end,
+                                                        std::int32_t& link_min_out, Sink& sink) {
   std::int32_t link_min = link_min_out;
-  Sink local_sink = sink;     // a local the loop can keep in registers
-  std::uint32_t outside = 0;  // reads = spheres - outside: no counter on the common path
+  Sink local_sink = sink;                        // a local the loop can keep in registers
+  std::uint32_t outside = 0;                     // reads = spheres - outside: no counter on the common path
   for (std::uint32_t s = begin; s < end; ++s) {  // bounded by the table, checked at load
     const SphereUm& sphere = spheres[s];
     const std::int32_t cx = sphere.centre_um.x, cy = sphere.centre_um.y, cz = sphere.centre_um.z;
@@ -391,7 +393,8 @@ bool BoundCluster(const SphereUm* members, std::uint32_t count, SphereUm& out) {
     const std::int64_t dy = std::int64_t{members[s].centre_um.y} - centre[1];
     const std::int64_t dz = std::int64_t{members[s].centre_um.z} - centre[2];
     const std::uint64_t sq = static_cast<std::uint64_t>(dx * dx + dy * dy + dz * dz);
-    const std::int64_t reach = std::int64_t{fx::IsqrtCeil64(sq)} + (members[s].radius_um > 0 ? members[s].radius_um : 0);
+    const std::int64_t reach =
+        std::int64_t{fx::IsqrtCeil64(sq)} + (members[s].radius_um > 0 ? members[s].radius_um : 0);
     radius = reach > radius ? reach : radius;
   }
   radius += (radius >> 20) + 3;  // the pose slack
@@ -480,8 +483,8 @@ void EvaluateSphereClearances(const VoxelMapView& map, const ManipulatorModel& m
   }
 }
 
-bool LocateMarkedSpheres(const VoxelMapView& map, const LinkModel& link, const PoseUm& pose,
-                         const std::uint32_t* bits, VoxelIndex* out, std::uint32_t capacity, std::uint32_t* count) {
+bool LocateMarkedSpheres(const VoxelMapView& map, const LinkModel& link, const PoseUm& pose, const std::uint32_t* bits,
+                         VoxelIndex* out, std::uint32_t capacity, std::uint32_t* count) {
   *count = 0;
   const FastLink f = PrepareLink(map, pose);
   const Reciprocal inv = MakeReciprocal<kWideHost>(map.geometry());
@@ -497,7 +500,8 @@ bool LocateMarkedSpheres(const VoxelMapView& map, const LinkModel& link, const P
       const std::uint64_t vy = AxisSum<kWideHost>(f.r[1], f.k[1], c.x, c.y, c.z);
       const std::uint64_t vz = AxisSum<kWideHost>(f.r[2], f.k[2], c.x, c.y, c.z);
       if (OffsetsFit32(vx, vy, vz)) {
-        v = {VoxelIndex32<kWideHost>(inv, Offset32<kWideHost>(vx)), VoxelIndex32<kWideHost>(inv, Offset32<kWideHost>(vy)),
+        v = {VoxelIndex32<kWideHost>(inv, Offset32<kWideHost>(vx)),
+             VoxelIndex32<kWideHost>(inv, Offset32<kWideHost>(vy)),
              VoxelIndex32<kWideHost>(inv, Offset32<kWideHost>(vz))};
         inside = v.i < g.nx && v.j < g.ny && v.k < g.nz;
       }
@@ -537,10 +541,9 @@ std::uint32_t BuildClusterBounds(const ManipulatorModel& model, ClusterBounds& o
   return used;
 }
 
-std::int32_t EvaluateLinkClearanceCulled(const VoxelMapView& map, const LinkModel& link,
-                                         const ClusterBounds& clusters, std::uint32_t link_index,
-                                         const PoseUm& pose, std::int32_t exact_below_um, WorkCounter& work,
-                                         std::int32_t mark_below_um, std::uint32_t* below_bits,
+std::int32_t EvaluateLinkClearanceCulled(const VoxelMapView& map, const LinkModel& link, const ClusterBounds& clusters,
+                                         std::uint32_t link_index, const PoseUm& pose, std::int32_t exact_below_um,
+                                         WorkCounter& work, std::int32_t mark_below_um, std::uint32_t* below_bits,
                                          std::uint32_t* below_count) {
   return CulledEntry<kWideHost>(map, link, clusters, link_index, pose, exact_below_um, work, mark_below_um, below_bits,
                                 below_count);
@@ -573,7 +576,8 @@ std::int32_t EvaluateLinkClearanceCulledNarrow(const VoxelMapView& map, const Li
 std::int32_t EvaluateLinkClearanceMemo(const VoxelMapView& map, const LinkModel& link, const ClusterBounds& clusters,
                                        std::uint32_t link_index, const PoseUm& pose, std::int32_t exact_below_um,
                                        WorkCounter& work, LinkClearanceMemo& memo) {
-  if (link_index >= kMaxLinks) return EvaluateLinkClearanceCulled(map, link, clusters, link_index, pose, exact_below_um, work);
+  if (link_index >= kMaxLinks)
+    return EvaluateLinkClearanceCulled(map, link, clusters, link_index, pose, exact_below_um, work);
   LinkClearanceMemo::Entry& e = memo.link[link_index];
   if (e.valid && e.exact_below_um == exact_below_um && e.pose == pose) return e.value_um;
   e.value_um = EvaluateLinkClearanceCulled(map, link, clusters, link_index, pose, exact_below_um, work);
@@ -584,15 +588,16 @@ std::int32_t EvaluateLinkClearanceMemo(const VoxelMapView& map, const LinkModel&
 }
 
 void EvaluateClearanceCulled(const VoxelMapView& map, const ManipulatorModel& model, const ClusterBounds& clusters,
-                             const PoseUm* poses, std::int32_t exact_below_um, ClearanceReport& out,
-                             WorkCounter& work, LinkClearanceMemo* memo) {
+                             const PoseUm* poses, std::int32_t exact_below_um, ClearanceReport& out, WorkCounter& work,
+                             LinkClearanceMemo* memo) {
   out.manipulator_um = fx::kInt32Max;
   for (std::uint32_t l = 0; l < kMaxLinks; ++l) out.link_um[l] = fx::kInt32Max;
   const std::uint32_t links = model.link_count < kMaxLinks ? model.link_count : kMaxLinks;
   for (std::uint32_t l = 0; l < links; ++l) {
     const std::int32_t link_min =
-        memo != nullptr ? EvaluateLinkClearanceMemo(map, model.links[l], clusters, l, poses[l], exact_below_um, work, *memo)
-                        : EvaluateLinkClearanceCulled(map, model.links[l], clusters, l, poses[l], exact_below_um, work);
+        memo != nullptr
+            ? EvaluateLinkClearanceMemo(map, model.links[l], clusters, l, poses[l], exact_below_um, work, *memo)
+            : EvaluateLinkClearanceCulled(map, model.links[l], clusters, l, poses[l], exact_below_um, work);
     out.link_um[l] = link_min;
     out.manipulator_um = fx::Min(out.manipulator_um, link_min);
   }

@@ -40,8 +40,8 @@ inline std::int32_t PointClearanceUm(const VoxelMapView& map, const Vec3Um& p, W
   return std::int32_t{map.CodeAt(v)} * map.geometry().code_step_um - map.half_diagonal_um();
 }
 
-inline std::int32_t SphereClearanceUm(const VoxelMapView& map, const Vec3Um& centre_world_um,
-                                      std::int32_t radius_um, WorkCounter& work) {
+inline std::int32_t SphereClearanceUm(const VoxelMapView& map, const Vec3Um& centre_world_um, std::int32_t radius_um,
+                                      WorkCounter& work) {
   const std::int32_t point = PointClearanceUm(map, centre_world_um, work);
   if (point == kOutsideMapClearanceUm) return kOutsideMapClearanceUm;
   // Saturating: the radius is any int32 here (tables cap it at 5 m, callers
@@ -50,8 +50,8 @@ inline std::int32_t SphereClearanceUm(const VoxelMapView& map, const Vec3Um& cen
 }
 
 struct ClearanceReport {
-  std::int32_t manipulator_um;       // f_r
-  std::int32_t link_um[kMaxLinks];   // f_m per link
+  std::int32_t manipulator_um;      // f_r
+  std::int32_t link_um[kMaxLinks];  // f_m per link
 };
 
 // f_m of one link posed by `pose`: the minimum over its spheres of exactly
@@ -79,8 +79,8 @@ void EvaluateClearance(const VoxelMapView& map, const ManipulatorModel& model, c
 // the clearance passes (the same proof). Returns false, at the first marked
 // sphere outside the map, with *count the spheres located before it. At most
 // `capacity` are written; the rest are not located (false).
-bool LocateMarkedSpheres(const VoxelMapView& map, const LinkModel& link, const PoseUm& pose,
-                         const std::uint32_t* bits, VoxelIndex* out, std::uint32_t capacity, std::uint32_t* count);
+bool LocateMarkedSpheres(const VoxelMapView& map, const LinkModel& link, const PoseUm& pose, const std::uint32_t* bits,
+                         VoxelIndex* out, std::uint32_t capacity, std::uint32_t* count);
 
 // Per-sphere clearances, in model order (link 0's spheres first), for tools
 // and tests that need more than the minima.
@@ -148,10 +148,10 @@ inline constexpr std::int32_t kCullSlackUm = 4;
 inline constexpr std::uint32_t kMaxClusters = kMaxSpheres / kClusterSize + kMaxLinks;
 
 struct ClusterBounds {
-  SphereUm bound[kMaxClusters];            // B per cluster, link frame
-  std::uint32_t first[kMaxLinks];          // link l's clusters: bound[first[l] .. first[l] + count[l])
-  std::uint32_t count[kMaxLinks];          // 0: the link is evaluated exactly
-  const SphereUm* spheres[kMaxLinks];      // the sphere table they were built for
+  SphereUm bound[kMaxClusters];        // B per cluster, link frame
+  std::uint32_t first[kMaxLinks];      // link l's clusters: bound[first[l] .. first[l] + count[l])
+  std::uint32_t count[kMaxLinks];      // 0: the link is evaluated exactly
+  const SphereUm* spheres[kMaxLinks];  // the sphere table they were built for
   std::uint32_t sphere_count[kMaxLinks];
   std::uint32_t link_count;
 };
@@ -174,10 +174,9 @@ std::uint32_t BuildClusterBounds(const ManipulatorModel& model, ClusterBounds& o
 
 // f_m of link `link_index` of the model the bounds were built for, culled
 // with threshold exact_below_um (see above), marking like EvaluateLinkClearance.
-std::int32_t EvaluateLinkClearanceCulled(const VoxelMapView& map, const LinkModel& link,
-                                         const ClusterBounds& clusters, std::uint32_t link_index,
-                                         const PoseUm& pose, std::int32_t exact_below_um, WorkCounter& work,
-                                         std::int32_t mark_below_um = fx::kInt32Min,
+std::int32_t EvaluateLinkClearanceCulled(const VoxelMapView& map, const LinkModel& link, const ClusterBounds& clusters,
+                                         std::uint32_t link_index, const PoseUm& pose, std::int32_t exact_below_um,
+                                         WorkCounter& work, std::int32_t mark_below_um = fx::kInt32Min,
                                          std::uint32_t* below_bits = nullptr, std::uint32_t* below_count = nullptr);
 
 // The last culled value of each link, with the pose and threshold it was
@@ -203,8 +202,8 @@ struct LinkClearanceMemo {
 // EvaluateClearance, culled per link with threshold exact_below_um; with a
 // memo, links at their memorised pose and threshold are not read again.
 void EvaluateClearanceCulled(const VoxelMapView& map, const ManipulatorModel& model, const ClusterBounds& clusters,
-                             const PoseUm* poses, std::int32_t exact_below_um, ClearanceReport& out,
-                             WorkCounter& work, LinkClearanceMemo* memo = nullptr);
+                             const PoseUm* poses, std::int32_t exact_below_um, ClearanceReport& out, WorkCounter& work,
+                             LinkClearanceMemo* memo = nullptr);
 
 // EvaluateLinkClearanceCulled without marks, through the memo.
 std::int32_t EvaluateLinkClearanceMemo(const VoxelMapView& map, const LinkModel& link, const ClusterBounds& clusters,

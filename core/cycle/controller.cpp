@@ -88,9 +88,9 @@ struct MotionContext {
       const SinCosQ30 now = SinCos(attitude);
       const SinCosQ30 next = SinCos(att);
       const std::int32_t l3 = params->bucket_length_um;
-      const Vec3Um swing_of_teeth = CylindricalToCartesian(
-          heading, fx::SubSat(MulQ30(l3, next.cos_q30), MulQ30(l3, now.cos_q30)), 0,
-          fx::SubSat(MulQ30(l3, next.sin_q30), MulQ30(l3, now.sin_q30)));
+      const Vec3Um swing_of_teeth =
+          CylindricalToCartesian(heading, fx::SubSat(MulQ30(l3, next.cos_q30), MulQ30(l3, now.cos_q30)), 0,
+                                 fx::SubSat(MulQ30(l3, next.sin_q30), MulQ30(l3, now.sin_q30)));
       target = Add(target, swing_of_teeth);
     }
     const IkResult ik = InverseKinematics(*params, target, att, reference);
@@ -343,8 +343,9 @@ void Step(const TablesView& tables, const ControllerConfig& config, ControllerSt
   if (!IsBootFault(state.latched_fault)) {
     if (!in.measured_valid || !JointsPlausible(p, in.measured)) LatchFault(state, FaultCode::kSensorFault);
     // Rate, stuck, tracking: against the setpoint the plant was driven to (none after a hold).
-    if (CheckSensorPlausibility(p, config.sensor, config.period_us, state.have_setpoint ? &state.last_setpoint : nullptr,
-                                in.measured_valid ? &in.measured : nullptr, state.sensor) != SensorVerdict::kPlausible) {
+    if (CheckSensorPlausibility(
+            p, config.sensor, config.period_us, state.have_setpoint ? &state.last_setpoint : nullptr,
+            in.measured_valid ? &in.measured : nullptr, state.sensor) != SensorVerdict::kPlausible) {
       LatchFault(state, FaultCode::kSensorFault);
     }
     if (!in.command_valid || !CommandPlausible(in.command)) LatchFault(state, FaultCode::kOperatorFault);
@@ -359,8 +360,8 @@ void Step(const TablesView& tables, const ControllerConfig& config, ControllerSt
     const ExcavatorPoses now = ForwardKinematics(p, in.measured);
     monitor_passes = 1;
     // Culled: exact below the fault threshold and k (telemetry), lower bounds above.
-    EvaluateClearanceCulled(tables.map, model, state.clusters, now.link, fx::Max(config.k_um, config.clearance_fault_um),
-                            measured, monitor, &state.clearance_memo);
+    EvaluateClearanceCulled(tables.map, model, state.clusters, now.link,
+                            fx::Max(config.k_um, config.clearance_fault_um), measured, monitor, &state.clearance_memo);
     if (state.latched_fault == FaultCode::kNone && measured.manipulator_um < config.clearance_fault_um) {
       LatchFault(state, FaultCode::kClearanceLost);
     }
@@ -371,8 +372,8 @@ void Step(const TablesView& tables, const ControllerConfig& config, ControllerSt
     out.setpoint = in.measured;
     out.motion_enabled = false;
     state.status = CycleStatus::kSafeState;
-    const bool clearable = !IsBootFault(state.latched_fault) && in.measured_valid &&
-                           in.command_valid && CommandPlausible(in.command) && JointsPlausible(p, in.measured) &&
+    const bool clearable = !IsBootFault(state.latched_fault) && in.measured_valid && in.command_valid &&
+                           CommandPlausible(in.command) && JointsPlausible(p, in.measured) &&
                            measured.manipulator_um >= config.clearance_fault_um;
     if (clearable && in.command.acknowledge) {
       if (AtNeutral(in.command)) {
@@ -423,7 +424,8 @@ void Step(const TablesView& tables, const ControllerConfig& config, ControllerSt
   FilterResult f{};
   bool clipped = false;
   bool moved_setpoint = false;
-  MotionContext motion{&p, &config, &state, reference, fk.teeth_um, fk.attitude, fk.arm_heading, curl, command, reference, false, fk};
+  MotionContext motion{&p,   &config, &state,    reference, fk.teeth_um, fk.attitude, fk.arm_heading,
+                       curl, command, reference, false,     fk};
   if (IsZero(command) && curl.raw == 0) {
     // At rest the setpoint stays exactly where it is: no IK round trip, no drift.
     WorkCounter work;

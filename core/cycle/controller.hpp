@@ -16,14 +16,14 @@
 namespace core {
 
 struct ControllerConfig {
-  std::int32_t k_um;                 // minimum allowable clearance
-  std::uint32_t period_us;           // cycle period t_c (10 ms default)
-  std::int32_t reach_speed_um_per_s; // full stick: radial bucket speed
-  std::int32_t lift_speed_um_per_s;  // full stick: vertical bucket speed
-  std::int32_t swing_speed_um_per_s; // full stick: tangential bucket speed at the bucket
-  BinaryAngle curl_rate_per_s;       // full stick: bucket curl rate
+  std::int32_t k_um;                        // minimum allowable clearance
+  std::uint32_t period_us;                  // cycle period t_c (10 ms default)
+  std::int32_t reach_speed_um_per_s;        // full stick: radial bucket speed
+  std::int32_t lift_speed_um_per_s;         // full stick: vertical bucket speed
+  std::int32_t swing_speed_um_per_s;        // full stick: tangential bucket speed at the bucket
+  BinaryAngle curl_rate_per_s;              // full stick: bucket curl rate
   LinkMode link_mode[kExcavatorLinkCount];  // default: bucket slippery, the rest sticky
-  bool use_image_modes;              // true: take modes from the table image instead
+  bool use_image_modes;                     // true: take modes from the table image instead
   // No tunnelling: the most any sphere centre may move in one cycle. Must be
   // <= k, so the discrete check cannot step over an obstacle thinner than k.
   std::int32_t max_sphere_step_um;
@@ -99,10 +99,10 @@ std::int64_t SphereStepBoundUm(const ControllerState& state, const JointAngles& 
 // 2^31 * 1000 * 10^6 < 2^61, and a per-cycle step fits int32.
 inline constexpr std::int32_t kMinKUm = image::kMinSuggestedKUm;  // any k an image may suggest
 inline constexpr std::int32_t kMaxKUm = image::kMaxSuggestedKUm;
-inline constexpr std::uint32_t kMinPeriodUs = 20;       // the boards' shortest period
-inline constexpr std::uint32_t kMaxPeriodUs = 1000000;  // 1 s
-inline constexpr std::int32_t kMaxSpeedUmPerS = 10000000;  // 10 m/s at full stick
-inline constexpr std::int32_t kMaxCurlRatePerS = 1 << 30;  // 90°/s
+inline constexpr std::uint32_t kMinPeriodUs = 20;            // the boards' shortest period
+inline constexpr std::uint32_t kMaxPeriodUs = 1000000;       // 1 s
+inline constexpr std::int32_t kMaxSpeedUmPerS = 10000000;    // 10 m/s at full stick
+inline constexpr std::int32_t kMaxCurlRatePerS = 1 << 30;    // 90°/s
 inline constexpr std::int32_t kMaxTrackingWindow = 1 << 30;  // 90°
 
 // Why a configuration was refused.
@@ -110,9 +110,9 @@ enum class ConfigFault : std::uint8_t {
   kNone = 0,
   kKOutOfRange,
   kPeriodOutOfRange,
-  kSpeedOutOfRange,         // reach, lift or swing speed
+  kSpeedOutOfRange,  // reach, lift or swing speed
   kCurlRateOutOfRange,
-  kSphereStepOutOfRange,    // the no-tunnelling bound: 1 um .. k
+  kSphereStepOutOfRange,  // the no-tunnelling bound: 1 um .. k
   kTrackingWindowOutOfRange,
   kClearanceFaultOutOfRange,
   kBadLinkMode,
@@ -141,7 +141,7 @@ struct CycleInput {
 
 struct CycleOutput {
   JointAngles setpoint;
-  bool motion_enabled;   // false: hold (safe state)
+  bool motion_enabled;  // false: hold (safe state)
   CycleStatus status;
   TelemetryRecord telemetry;
 };

@@ -50,15 +50,15 @@ enum class CycleStatus : std::uint8_t {
 // Fault codes latched into the safe state; reported on telemetry.
 enum class FaultCode : std::uint8_t {
   kNone = 0,
-  kTablesInvalid,    // the table image failed validation at boot, or the run-time ROM test
-  kSensorFault,      // joint sensors unreadable or out of range
-  kOperatorFault,    // operator link lost or command out of range
-  kCycleOverrun,     // the cycle missed its period
-  kHardFault,        // a CPU fault handler ran
-  kClearanceLost,    // measured configuration far below k (beyond noise)
+  kTablesInvalid,  // the table image failed validation at boot, or the run-time ROM test
+  kSensorFault,    // joint sensors unreadable or out of range
+  kOperatorFault,  // operator link lost or command out of range
+  kCycleOverrun,   // the cycle missed its period
+  kHardFault,      // a CPU fault handler ran
+  kClearanceLost,  // measured configuration far below k (beyond noise)
   kWatchdog,
-  kProgramFlow,      // the cycle missed, repeated or reordered a checkpoint (firmware/program_flow.hpp)
-  kConfigInvalid,    // the controller's configuration failed validation at boot (ValidateControllerConfig)
+  kProgramFlow,    // the cycle missed, repeated or reordered a checkpoint (firmware/program_flow.hpp)
+  kConfigInvalid,  // the controller's configuration failed validation at boot (ValidateControllerConfig)
 };
 
 const char* FaultCodeName(FaultCode code);
@@ -72,8 +72,8 @@ struct TelemetryRecord {
   JointAngles measured;
   JointAngles setpoint;
   OperatorCommand command;
-  Vec3Um commanded_um;   // ΔX_I: operator command as a Cartesian bucket translation
-  Vec3Um filtered_um;    // ΔX after the filter
+  Vec3Um commanded_um;  // ΔX_I: operator command as a Cartesian bucket translation
+  Vec3Um filtered_um;   // ΔX after the filter
   std::int32_t link_clearance_um[kMaxLinks];
   std::int32_t manipulator_clearance_um;
   FilterOutcome outcome;

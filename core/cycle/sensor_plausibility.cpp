@@ -12,9 +12,9 @@ std::int64_t Clamp64(std::int64_t v, std::int64_t lo, std::int64_t hi) { return 
 
 // The per-cycle limits, every input bounded first.
 struct Limits {
-  std::int64_t noise;        // N: |reading - true| <= N
-  std::int64_t period_us;    // dt
-  std::int64_t lag_us;       // τ_max >= dt
+  std::int64_t noise;      // N: |reading - true| <= N
+  std::int64_t period_us;  // dt
+  std::int64_t lag_us;     // τ_max >= dt
   std::int64_t margin_pct;
   std::int64_t tracking_margin;
   std::uint16_t stuck_cycles;
@@ -27,7 +27,8 @@ Limits Bounded(const SensorPlausibilityConfig& c, std::uint32_t period_us) {
   l.lag_us = Clamp64(c.plant_lag_bound_us, l.period_us, kMaxPlantLagBoundUs);
   l.margin_pct = Clamp64(c.rate_margin_pct, 0, kMaxRateMarginPct);
   l.tracking_margin = Clamp64(c.tracking_margin.raw, 0, kMaxSensorNoise);
-  l.stuck_cycles = c.stuck_cycles < 1 ? std::uint16_t{1} : (c.stuck_cycles > kMaxStuckCycles ? kMaxStuckCycles : c.stuck_cycles);
+  l.stuck_cycles =
+      c.stuck_cycles < 1 ? std::uint16_t{1} : (c.stuck_cycles > kMaxStuckCycles ? kMaxStuckCycles : c.stuck_cycles);
   return l;
 }
 
@@ -102,8 +103,7 @@ SensorVerdict CheckSensorPlausibility(const ExcavatorParams& params, const Senso
       const std::int64_t after = SubWrap(issued->q[j], measured->q[j]).raw;        // error now
       // Tracking: a first-order lag (any τ, a seized joint too) never ends a
       // period further from its setpoint than it started.
-      if (joint == SensorVerdict::kPlausible &&
-          fx::Abs64(after) > fx::Abs64(before) + two_noise + l.tracking_margin) {
+      if (joint == SensorVerdict::kPlausible && fx::Abs64(after) > fx::Abs64(before) + two_noise + l.tracking_margin) {
         joint = SensorVerdict::kTrackingError;
       }
       // Stuck: judged only when the least healthy progress exceeds what two

@@ -61,7 +61,7 @@ const char* SensorVerdictName(SensorVerdict verdict);
 
 // What the checks remember between cycles: fixed size.
 struct SensorPlausibilityState {
-  JointAngles previous;                  // the last valid reading
+  JointAngles previous;                    // the last valid reading
   std::uint16_t stuck_count[kJointCount];  // consecutive judged cycles without progress
   bool have_previous;
 };

@@ -9,14 +9,27 @@ class Writer {
  public:
   explicit Writer(std::uint8_t* out) : p_(out) {}
   void U8(std::uint8_t v) { *p_++ = v; }
-  void U16(std::uint16_t v) { image::WriteU16(p_, v); p_ += 2; }
-  void U32(std::uint32_t v) { image::WriteU32(p_, v); p_ += 4; }
-  void I32(std::int32_t v) { image::WriteI32(p_, v); p_ += 4; }
+  void U16(std::uint16_t v) {
+    image::WriteU16(p_, v);
+    p_ += 2;
+  }
+  void U32(std::uint32_t v) {
+    image::WriteU32(p_, v);
+    p_ += 4;
+  }
+  void I32(std::int32_t v) {
+    image::WriteI32(p_, v);
+    p_ += 4;
+  }
   void U64(std::uint64_t v) {
     U32(static_cast<std::uint32_t>(v));
     U32(static_cast<std::uint32_t>(v >> 32));
   }
-  void Vec(const Vec3Um& v) { I32(v.x); I32(v.y); I32(v.z); }
+  void Vec(const Vec3Um& v) {
+    I32(v.x);
+    I32(v.y);
+    I32(v.z);
+  }
   std::uint8_t* position() const { return p_; }
 
  private:

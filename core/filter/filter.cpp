@@ -23,15 +23,14 @@ void EvaluateWithContacts(const VoxelMapView& map, const ManipulatorModel& model
     if (settings.clusters != nullptr) {
       link_min = mark ? EvaluateLinkClearanceCulled(map, model.links[l], *settings.clusters, l, poses[l], settings.k_um,
                                                     work, settings.k_um, ws.contact_bits, &contacts)
-                  : settings.memo != nullptr
-                      ? EvaluateLinkClearanceMemo(map, model.links[l], *settings.clusters, l, poses[l], settings.k_um,
-                                                  work, *settings.memo)
-                      : EvaluateLinkClearanceCulled(map, model.links[l], *settings.clusters, l, poses[l], settings.k_um,
-                                                    work);
+                 : settings.memo != nullptr ? EvaluateLinkClearanceMemo(map, model.links[l], *settings.clusters, l,
+                                                                        poses[l], settings.k_um, work, *settings.memo)
+                                            : EvaluateLinkClearanceCulled(map, model.links[l], *settings.clusters, l,
+                                                                          poses[l], settings.k_um, work);
     } else {
-      link_min = mark ? EvaluateLinkClearance(map, model.links[l], poses[l], work, settings.k_um, ws.contact_bits,
-                                              &contacts)
-                      : EvaluateLinkClearance(map, model.links[l], poses[l], work);
+      link_min =
+          mark ? EvaluateLinkClearance(map, model.links[l], poses[l], work, settings.k_um, ws.contact_bits, &contacts)
+               : EvaluateLinkClearance(map, model.links[l], poses[l], work);
     }
     out.link_um[l] = link_min;
     out.manipulator_um = fx::Min(out.manipulator_um, link_min);
@@ -263,8 +262,8 @@ FilterResult Filter(const VoxelMapView& map, const ManipulatorModel& model, cons
 }  // namespace
 
 FilterResult FilterCommand(const VoxelMapView& map, const ManipulatorModel& model, const PoseUm* current,
-                           const Vec3Um& command_um, const FilterSettings& settings,
-                           const PoseProvider& poses_for, FilterWorkspace& workspace) {
+                           const Vec3Um& command_um, const FilterSettings& settings, const PoseProvider& poses_for,
+                           FilterWorkspace& workspace) {
   return Filter(map, model, current, nullptr, command_um, settings, poses_for, workspace);
 }
 

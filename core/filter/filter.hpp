@@ -15,15 +15,15 @@
 namespace core {
 
 enum class FilterOutcome : std::uint8_t {
-  kFree = 0,          // no impending collision: passed unaltered
-  kBackOut,           // already below k, and the command does not reduce f_r: passed
-  kStuck,             // sticky: zero motion
-  kSlid,              // slippery: some components removed, re-check passed
-  kSlipBlocked,       // slippery: every commanded component points into the obstacle
-  kRecheckFailed,     // slippery: Λ·ΔX still collides somewhere; zero motion
-  kUnreachable,       // the motion model could not realise the command; zero motion
-  kSlidTangent,       // slippery, our extension: slid along the surface normal's tangent plane
-  kClimbed,           // slippery, our extension: no slide passed; stepped out along the normal
+  kFree = 0,       // no impending collision: passed unaltered
+  kBackOut,        // already below k, and the command does not reduce f_r: passed
+  kStuck,          // sticky: zero motion
+  kSlid,           // slippery: some components removed, re-check passed
+  kSlipBlocked,    // slippery: every commanded component points into the obstacle
+  kRecheckFailed,  // slippery: Λ·ΔX still collides somewhere; zero motion
+  kUnreachable,    // the motion model could not realise the command; zero motion
+  kSlidTangent,    // slippery, our extension: slid along the surface normal's tangent plane
+  kClimbed,        // slippery, our extension: no slide passed; stepped out along the normal
 };
 
 const char* FilterOutcomeName(FilterOutcome outcome);
@@ -47,9 +47,8 @@ class PoseProvider {
  public:
   template <typename F>
   explicit PoseProvider(F& f)
-      : context_(&f), call_([](void* c, const Vec3Um& t, bool r, PoseUm* out) {
-          return (*static_cast<F*>(c))(t, r, out);
-        }) {}
+      : context_(&f),
+        call_([](void* c, const Vec3Um& t, bool r, PoseUm* out) { return (*static_cast<F*>(c))(t, r, out); }) {}
 
   bool operator()(const Vec3Um& translation_um, bool with_rotation, PoseUm* out_poses) const {
     return call_(context_, translation_um, with_rotation, out_poses);
@@ -83,12 +82,12 @@ struct FilterSettings {
 };
 
 struct FilterResult {
-  Vec3Um command_um;          // ΔX: the filtered translation
-  bool rotation_passed;       // false when the command's rotation was removed or zeroed
+  Vec3Um command_um;     // ΔX: the filtered translation
+  bool rotation_passed;  // false when the command's rotation was removed or zeroed
   FilterOutcome outcome;
-  LambdaMask lambda;          // Λ of the slippery step (all ones otherwise)
-  ClearanceReport current;    // at X_m
-  ClearanceReport accepted;   // at X_m + ΔX (equals current when ΔX = 0)
+  LambdaMask lambda;              // Λ of the slippery step (all ones otherwise)
+  ClearanceReport current;        // at X_m
+  ClearanceReport accepted;       // at X_m + ΔX (equals current when ΔX = 0)
   std::uint32_t contact_spheres;  // commanded-link spheres below k at X_m + ΔX_I
   std::uint32_t voxel_reads;
   std::uint32_t clearance_passes;  // whole-manipulator passes run: X_m (unless known), the candidate, re-checks
@@ -116,8 +115,8 @@ struct FilterWorkspace {
 // Filters one translation command. `current` holds the poses at X_m. Every
 // loop is bounded by the model's sphere counts (<= kMaxSpheres) and links.
 FilterResult FilterCommand(const VoxelMapView& map, const ManipulatorModel& model, const PoseUm* current,
-                           const Vec3Um& command_um, const FilterSettings& settings,
-                           const PoseProvider& poses_for, FilterWorkspace& workspace);
+                           const Vec3Um& command_um, const FilterSettings& settings, const PoseProvider& poses_for,
+                           FilterWorkspace& workspace);
 
 // The same, with f_r at `current` already known (for example the previous
 // cycle's accepted report, computed at exactly these poses): one voxel read

@@ -37,13 +37,22 @@ LambdaMask SlipperyMask(const VoxelMapView& map, const VoxelIndex& v_a, const Ve
   // Edges: two surviving components whose combination collides.
   bool ex = cx, ey = cy, ez = cz;  // still commanded and surviving
   if (ex && ey && lower(sx, sy, 0, here)) {
-    if (ax >= ay) ey = false; else ex = false;
+    if (ax >= ay)
+      ey = false;
+    else
+      ex = false;
   }
   if (ex && ez && lower(sx, 0, sz, here)) {
-    if (ax >= az) ez = false; else ex = false;
+    if (ax >= az)
+      ez = false;
+    else
+      ex = false;
   }
   if (ey && ez && lower(0, sy, sz, here)) {
-    if (ay >= az) ez = false; else ey = false;
+    if (ay >= az)
+      ez = false;
+    else
+      ey = false;
   }
   // The three-component corner.
   if (ex && ey && ez && lower(sx, sy, sz, here)) {

@@ -8,8 +8,8 @@ namespace {
 // v scaled to length 2^14; false for the zero vector. |components| < 2^40 so
 // the squares' sum fits 64 bits.
 bool Normalise(std::int64_t vx, std::int64_t vy, std::int64_t vz, DirectionQ14& out) {
-  const std::uint64_t norm2 = static_cast<std::uint64_t>(vx * vx) + static_cast<std::uint64_t>(vy * vy) +
-                              static_cast<std::uint64_t>(vz * vz);
+  const std::uint64_t norm2 =
+      static_cast<std::uint64_t>(vx * vx) + static_cast<std::uint64_t>(vy * vy) + static_cast<std::uint64_t>(vz * vz);
   const std::int64_t norm = fx::Isqrt64(norm2);
   if (norm == 0) return false;
   out = {static_cast<std::int32_t>(fx::DivRound(vx * kQ14One, norm)),
@@ -45,7 +45,8 @@ Vec3Um TangentSlide(const Vec3Um& d_um, const DirectionQ14& n, std::uint64_t* ke
   const std::int64_t tx = d_um.x - fx::DivRound(n.x * dot, one2);
   const std::int64_t ty = d_um.y - fx::DivRound(n.y * dot, one2);
   const std::int64_t tz = d_um.z - fx::DivRound(n.z * dot, one2);
-  *kept_um2 = static_cast<std::uint64_t>(tx * tx) + static_cast<std::uint64_t>(ty * ty) + static_cast<std::uint64_t>(tz * tz);
+  *kept_um2 =
+      static_cast<std::uint64_t>(tx * tx) + static_cast<std::uint64_t>(ty * ty) + static_cast<std::uint64_t>(tz * tz);
   const std::int64_t slid = fx::Isqrt64(*kept_um2);
   // The lift, rounded up so a slide of a few µm still rises.
   const std::int64_t lift = (slid + kLiftDivisor - 1) / kLiftDivisor;
@@ -58,7 +59,8 @@ Vec3Um Climb(const Vec3Um& d_um, const DirectionQ14& n) {
   const std::int64_t size = fx::Isqrt64(static_cast<std::uint64_t>(std::int64_t{d_um.x} * d_um.x) +
                                         static_cast<std::uint64_t>(std::int64_t{d_um.y} * d_um.y) +
                                         static_cast<std::uint64_t>(std::int64_t{d_um.z} * d_um.z));
-  return {fx::SaturateToInt32(fx::DivRound(n.x * size, kQ14One)), fx::SaturateToInt32(fx::DivRound(n.y * size, kQ14One)),
+  return {fx::SaturateToInt32(fx::DivRound(n.x * size, kQ14One)),
+          fx::SaturateToInt32(fx::DivRound(n.y * size, kQ14One)),
           fx::SaturateToInt32(fx::DivRound(n.z * size, kQ14One))};
 }
 

@@ -34,12 +34,8 @@ constexpr std::int32_t MulShiftRound(std::int32_t a, std::int32_t b, unsigned fr
 }
 
 // Saturating int32 addition and subtraction.
-constexpr std::int32_t AddSat(std::int32_t a, std::int32_t b) {
-  return SaturateToInt32(std::int64_t{a} + b);
-}
-constexpr std::int32_t SubSat(std::int32_t a, std::int32_t b) {
-  return SaturateToInt32(std::int64_t{a} - b);
-}
+constexpr std::int32_t AddSat(std::int32_t a, std::int32_t b) { return SaturateToInt32(std::int64_t{a} + b); }
+constexpr std::int32_t SubSat(std::int32_t a, std::int32_t b) { return SaturateToInt32(std::int64_t{a} - b); }
 
 constexpr std::int32_t Min(std::int32_t a, std::int32_t b) { return a < b ? a : b; }
 constexpr std::int32_t Max(std::int32_t a, std::int32_t b) { return a > b ? a : b; }

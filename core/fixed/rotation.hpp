@@ -27,8 +27,8 @@ constexpr Vec3Um Rotate(const Mat3Q30& r, const Vec3Um& v) {
   Vec3Um out{};
   std::int32_t* dst[3] = {&out.x, &out.y, &out.z};
   for (int i = 0; i < 3; ++i) {
-    const std::int64_t sum = std::int64_t{r.m[i][0]} * v.x + std::int64_t{r.m[i][1]} * v.y +
-                             std::int64_t{r.m[i][2]} * v.z;
+    const std::int64_t sum =
+        std::int64_t{r.m[i][0]} * v.x + std::int64_t{r.m[i][1]} * v.y + std::int64_t{r.m[i][2]} * v.z;
     *dst[i] = fx::SaturateToInt32(fx::RoundShiftRight(sum, kQ30Bits));
   }
   return out;

@@ -30,8 +30,8 @@ BinaryAngle Clamp(BinaryAngle v, BinaryAngle lo, BinaryAngle hi, bool& clipped) 
 
 ExcavatorPoses ForwardKinematics(const ExcavatorParams& p, const JointAngles& q) {
   ExcavatorPoses out{};
-  const PoseUm base = Compose(Translation(p.base_position_um.x, p.base_position_um.y, p.base_position_um.z),
-                              Yaw(p.base_heading));
+  const PoseUm base =
+      Compose(Translation(p.base_position_um.x, p.base_position_um.y, p.base_position_um.z), Yaw(p.base_heading));
   const PoseUm house = Compose(Compose(base, Translation(0, 0, p.swing_height_um)), Yaw(q.q[kSwing]));
   const PoseUm boom = Compose(Compose(house, Translation(p.boom_foot_x_um, 0, p.boom_foot_z_um)), Pitch(q.q[kBoom]));
   const PoseUm stick = Compose(Compose(boom, Translation(p.boom_length_um, 0, 0)), Pitch(q.q[kStick]));

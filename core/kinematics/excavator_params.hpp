@@ -35,8 +35,8 @@ enum LinkId : std::uint32_t {
 };
 
 struct ExcavatorParams {
-  Vec3Um base_position_um;    // world position of the base frame
-  BinaryAngle base_heading;   // world yaw of the base frame
+  Vec3Um base_position_um;   // world position of the base frame
+  BinaryAngle base_heading;  // world yaw of the base frame
   std::int32_t swing_height_um;
   std::int32_t boom_foot_x_um;
   std::int32_t boom_foot_z_um;

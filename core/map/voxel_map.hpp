@@ -54,9 +54,7 @@ class VoxelMapView {
                                      std::size_t code_count);
 
   const VoxelGridGeometry& geometry() const { return geometry_; }
-  std::size_t voxel_count() const {
-    return std::size_t{geometry_.nx} * geometry_.ny * geometry_.nz;
-  }
+  std::size_t voxel_count() const { return std::size_t{geometry_.nx} * geometry_.ny * geometry_.nz; }
   const std::uint8_t* codes() const { return codes_; }
 
   // ceil(ρ√3/2): the farthest a point can be from its voxel's centre.
@@ -108,8 +106,8 @@ class VoxelMapView {
     }
     std::uint8_t At(int di, int dj, int dk) const {
       if (!interior_) return map_.CodeAt(v_, di, dj, dk);
-      const std::ptrdiff_t offset = di + dj * static_cast<std::ptrdiff_t>(stride_y_) +
-                                    dk * static_cast<std::ptrdiff_t>(stride_z_);
+      const std::ptrdiff_t offset =
+          di + dj * static_cast<std::ptrdiff_t>(stride_y_) + dk * static_cast<std::ptrdiff_t>(stride_z_);
       return centre_[offset];
     }
 

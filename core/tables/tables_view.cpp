@@ -100,10 +100,8 @@ const char* ImageFaultName(ImageFault fault) {
     case ImageFault::kReservedNonzero: return "reserved_nonzero: a reserved header or link-record field is not 0";
     case ImageFault::kBadName:
       return "name_invalid: a machine or link name holds a control character or bytes after its NUL padding";
-    case ImageFault::kSuggestedKOutOfRange:
-      return "suggested_k_out_of_range: expected 0 (none) or 1 mm .. 5 m";
-    case ImageFault::kMapSlackOutOfRange:
-      return "map_slack_out_of_range: expected 0 .. 255 code steps";
+    case ImageFault::kSuggestedKOutOfRange: return "suggested_k_out_of_range: expected 0 (none) or 1 mm .. 5 m";
+    case ImageFault::kMapSlackOutOfRange: return "map_slack_out_of_range: expected 0 .. 255 code steps";
     case ImageFault::kSphereBetaOutOfRange: return "sphere_beta_out_of_range: expected 0 .. 10 m";
     case ImageFault::kLinkWithoutSpheres:
       return "link_without_spheres: every link needs at least one sphere, or it is never checked";
@@ -167,8 +165,7 @@ Status CheckHeaderText(const std::uint8_t* img, const Refusal& r) {
 
 // What the generator measured: ranges that keep them meaningful.
 Status CheckMeasured(const TablesInfo& info, const VoxelGridGeometry& g, const Refusal& r) {
-  if (info.suggested_k_um != 0 &&
-      !InRange(info.suggested_k_um, image::kMinSuggestedKUm, image::kMaxSuggestedKUm)) {
+  if (info.suggested_k_um != 0 && !InRange(info.suggested_k_um, image::kMinSuggestedKUm, image::kMaxSuggestedKUm)) {
     return Fail(r, ImageFault::kSuggestedKOutOfRange, image::offset::kSuggestedKUm);
   }
   // No code can lie further below the (saturated) distance than all its
@@ -188,7 +185,8 @@ Status ParseKinematics(const std::uint8_t* k, std::uint32_t at, ExcavatorParams&
   for (std::uint32_t i = 0; i < image::kKinematicsBytes / 4; ++i) f[i] = ReadI32(k + 4 * i);
   auto field_at = [at](std::uint32_t index) { return std::size_t{at} + 4 * index; };
   for (std::uint32_t i = 0; i < 3; ++i) {
-    if (!WithinMagnitude(f[i], image::kMaxBasePositionUm)) return Fail(r, ImageFault::kKinematicsOutOfRange, field_at(i));
+    if (!WithinMagnitude(f[i], image::kMaxBasePositionUm))
+      return Fail(r, ImageFault::kKinematicsOutOfRange, field_at(i));
   }
   // f[3], the base heading: every binary angle is a heading.
   for (std::uint32_t i = 4; i < 7; ++i) {
@@ -225,7 +223,8 @@ Status ParseInto(const std::uint8_t* img, std::size_t available, std::uint32_t e
   r.at = 0;
   out = TablesView{};
   if (img == nullptr || available < image::kHeaderBytes) return Fail(r, ImageFault::kTruncated);
-  if (ReadU32(img + image::offset::kMagic) != image::kMagic) return Fail(r, ImageFault::kBadMagic, image::offset::kMagic);
+  if (ReadU32(img + image::offset::kMagic) != image::kMagic)
+    return Fail(r, ImageFault::kBadMagic, image::offset::kMagic);
   if (ReadU16(img + image::offset::kVersion) != image::kFormatVersion) {
     return Fail(r, ImageFault::kBadVersion, image::offset::kVersion);
   }

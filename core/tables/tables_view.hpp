@@ -17,31 +17,31 @@ namespace core {
 // Why an image was refused, precise enough for an operator's message.
 enum class ImageFault : std::uint8_t {
   kNone = 0,
-  kTruncated,        // fewer bytes than the header or the declared size
+  kTruncated,  // fewer bytes than the header or the declared size
   kBadMagic,
   kBadVersion,
   kBadHeaderSize,
   kBadCrc,
   kWrongMachine,
-  kMisaligned,       // image base not 4-byte aligned
-  kBadSection,       // a section outside the image, overlapping, or unaligned
-  kBadMapGeometry,   // dims, ρ, δ or origin rejected by VoxelMapView
-  kBadLinks,         // link table inconsistent with the sphere table
-  kCapacity,         // more links or spheres than this build holds
-  kBadSphere,        // a radius <= 0 or above the limit
-  kBadKinematics,    // the section's size, or kinematics without the excavator's 5 links
+  kMisaligned,      // image base not 4-byte aligned
+  kBadSection,      // a section outside the image, overlapping, or unaligned
+  kBadMapGeometry,  // dims, ρ, δ or origin rejected by VoxelMapView
+  kBadLinks,        // link table inconsistent with the sphere table
+  kCapacity,        // more links or spheres than this build holds
+  kBadSphere,       // a radius <= 0 or above the limit
+  kBadKinematics,   // the section's size, or kinematics without the excavator's 5 links
   // The meaning of a CRC-valid image: every field against its documented
   // range (docs/table-tools.md, "Field ranges").
-  kFlagsNonzero,            // no flag is defined in version 1
-  kReservedNonzero,         // a reserved header or link-record byte is not 0
-  kBadName,                 // a name holds a control character, or bytes after its NUL padding
+  kFlagsNonzero,     // no flag is defined in version 1
+  kReservedNonzero,  // a reserved header or link-record byte is not 0
+  kBadName,          // a name holds a control character, or bytes after its NUL padding
   kSuggestedKOutOfRange,
   kMapSlackOutOfRange,
   kSphereBetaOutOfRange,
-  kLinkWithoutSpheres,      // such a link would never be checked
+  kLinkWithoutSpheres,  // such a link would never be checked
   kSphereCentreOutOfRange,
-  kKinematicsOutOfRange,    // a length, an offset or the base position
-  kJointLimitsInverted,     // a joint's minimum above its maximum
+  kKinematicsOutOfRange,  // a length, an offset or the base position
+  kJointLimitsInverted,   // a joint's minimum above its maximum
   kJointRateOutOfRange,
 };
 inline constexpr ImageFault kLastImageFault = ImageFault::kJointRateOutOfRange;
@@ -56,14 +56,14 @@ Status ImageFaultStatus(ImageFault fault);
 // below 1180 m per axis, both far inside int32 µm (2147 m); the machine
 // format's own ranges (docs/machine-format.md) lie within these.
 namespace image {
-inline constexpr std::int32_t kMinSuggestedKUm = 1000;         // 1 mm; 0 means "no suggestion"
-inline constexpr std::int32_t kMaxSuggestedKUm = 5000000;      // 5 m (the machine format's limit)
+inline constexpr std::int32_t kMinSuggestedKUm = 1000;     // 1 mm; 0 means "no suggestion"
+inline constexpr std::int32_t kMaxSuggestedKUm = 5000000;  // 5 m (the machine format's limit)
 inline constexpr std::int32_t kMaxSphereBetaUm = 2 * kMaxSphereRadiusUm;
-inline constexpr std::int32_t kMaxSphereCentreUm = 50000000;   // |x|, |y|, |z| in the link frame: 50 m
-inline constexpr std::int32_t kMaxLinkLengthUm = 30000000;     // boom, stick, bucket: 0 < L <= 30 m
-inline constexpr std::int32_t kMaxBoomOffsetUm = 10000000;     // swing height, boom foot x, z: |v| <= 10 m
-inline constexpr std::int32_t kMaxBasePositionUm = 1000000000; // base position: |v| <= 1000 m per axis
-inline constexpr std::int32_t kMaxJointRatePerS = INT32_MAX;   // just under 180°/s as a binary angle, > 0
+inline constexpr std::int32_t kMaxSphereCentreUm = 50000000;    // |x|, |y|, |z| in the link frame: 50 m
+inline constexpr std::int32_t kMaxLinkLengthUm = 30000000;      // boom, stick, bucket: 0 < L <= 30 m
+inline constexpr std::int32_t kMaxBoomOffsetUm = 10000000;      // swing height, boom foot x, z: |v| <= 10 m
+inline constexpr std::int32_t kMaxBasePositionUm = 1000000000;  // base position: |v| <= 1000 m per axis
+inline constexpr std::int32_t kMaxJointRatePerS = INT32_MAX;    // just under 180°/s as a binary angle, > 0
 }  // namespace image
 
 // Pass as expected_machine_id to accept any machine (inspection tools only).

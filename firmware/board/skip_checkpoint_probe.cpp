@@ -9,10 +9,10 @@
 #include "hal/common/text_line.hpp"
 #include "hal/hal.hpp"
 
-void RealPass(firmware::ProgramFlow* flow, firmware::Checkpoint checkpoint) asm(
-    "__real__ZN8firmware11ProgramFlow4PassENS_10CheckpointE");
-void WrappedPass(firmware::ProgramFlow* flow, firmware::Checkpoint checkpoint) asm(
-    "__wrap__ZN8firmware11ProgramFlow4PassENS_10CheckpointE");
+void RealPass(firmware::ProgramFlow* flow,
+              firmware::Checkpoint checkpoint) asm("__real__ZN8firmware11ProgramFlow4PassENS_10CheckpointE");
+void WrappedPass(firmware::ProgramFlow* flow,
+                 firmware::Checkpoint checkpoint) asm("__wrap__ZN8firmware11ProgramFlow4PassENS_10CheckpointE");
 
 namespace {
 constexpr std::uint32_t kSkipInCycle = 30;

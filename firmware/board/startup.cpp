@@ -87,8 +87,8 @@ std::uint32_t StackHighWaterBytes() {
   const std::uint32_t* top = __stack_top;
   std::uint32_t untouched = 0;
   for (; p < top && *p == kStackPaint; ++p) ++untouched;
-  const auto painted =
-      static_cast<std::uint32_t>(reinterpret_cast<std::uintptr_t>(top) - reinterpret_cast<std::uintptr_t>(PaintBottom()));
+  const auto painted = static_cast<std::uint32_t>(reinterpret_cast<std::uintptr_t>(top) -
+                                                  reinterpret_cast<std::uintptr_t>(PaintBottom()));
   return painted - 4 * untouched;
 }
 
@@ -144,8 +144,8 @@ extern "C" [[noreturn]] void FaultReport(const std::uint32_t* frame, std::uint32
   const core::FaultCode code = exception == 2 ? core::FaultCode::kWatchdog : core::FaultCode::kHardFault;
   // The frame is only trusted if it lies in RAM (a stack overflow may not).
   const auto f = reinterpret_cast<std::uintptr_t>(frame);
-  const bool frame_ok = f >= reinterpret_cast<std::uintptr_t>(__stack_limit) &&
-                        f + 32 <= reinterpret_cast<std::uintptr_t>(__stack_top);
+  const bool frame_ok =
+      f >= reinterpret_cast<std::uintptr_t>(__stack_limit) && f + 32 <= reinterpret_cast<std::uintptr_t>(__stack_top);
   hal::mps2::LatchCpuFault(code, exception, frame_ok ? frame[6] : 0u);
   hal::mps2::Exit(code == core::FaultCode::kWatchdog ? hal::mps2::kExitWatchdog : hal::mps2::kExitCpuFault);
 }

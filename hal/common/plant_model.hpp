@@ -25,9 +25,9 @@ inline constexpr std::uint8_t kPlantFaultKindMax = 4;
 
 struct PlantFault {
   PlantFaultKind kind;
-  std::uint8_t joint;       // core::Joint, < kJointCount
+  std::uint8_t joint;        // core::Joint, < kJointCount
   std::uint32_t from_cycle;  // the first cycle whose reading (or motion into it) is faulty
-  std::int32_t magnitude;   // binary-angle counts: the jump, or the drift per cycle
+  std::int32_t magnitude;    // binary-angle counts: the jump, or the drift per cycle
 };
 
 struct PlantConfig {
@@ -35,7 +35,7 @@ struct PlantConfig {
   std::int32_t encoder_lsb;            // binary-angle counts per encoder step (power of two)
   std::int32_t noise_amplitude;        // ± uniform sensor noise, binary-angle counts (0: off)
   std::uint32_t noise_seed;
-  PlantFault fault;                    // kNone: a healthy plant
+  PlantFault fault;  // kNone: a healthy plant
 };
 
 class PlantModel {

@@ -38,7 +38,7 @@ constexpr std::uint32_t kMaxRunCycles = 10000000;   // what the scenario compile
 constexpr std::uint32_t kMaxPlantLagUs = 10000000;  // 10 s
 constexpr std::int32_t kMaxEncoderLsb = 1 << 24;    // an 8-bit encoder
 constexpr std::int32_t kMaxNoiseCounts = 59652324;  // 5° as a binary angle, rounded up
-constexpr unsigned kUnknownFlagBits = 0xFCu;       // all but acknowledge (bit 0) and link lost (bit 1)
+constexpr unsigned kUnknownFlagBits = 0xFCu;        // all but acknowledge (bit 0) and link lost (bit 1)
 
 bool PowerOfTwo(std::int32_t v) { return v > 0 && (v & (v - 1)) == 0; }
 
@@ -110,7 +110,8 @@ bool RunScript::Load(const std::uint8_t* data, std::size_t size, const char*& er
     for (std::uint32_t a = 0; a < 4; ++a) {
       const auto v = static_cast<std::int16_t>(ReadU16(data + at + 2 * a));
       if (v < -core::kStickFull || v > core::kStickFull) {
-        error_line_ = TextLine().Text("run script command of cycle ").Dec(i).Text(" (byte ").Dec(at + 2 * a).Text("): ");
+        error_line_ =
+            TextLine().Text("run script command of cycle ").Dec(i).Text(" (byte ").Dec(at + 2 * a).Text("): ");
         error = error_line_.Text(kAxes[a]).Text(" ").Dec(v).Text(" outside -1000 .. 1000").c_str();
         return false;
       }
@@ -139,7 +140,8 @@ void ApplyRunSettings(const RunSettings& rs, core::ControllerConfig& config) {
   const std::int64_t noise = std::int64_t{rs.plant.noise_amplitude > 0 ? rs.plant.noise_amplitude : 0} +
                              (rs.plant.encoder_lsb > 1 ? rs.plant.encoder_lsb : 1);
   if (noise > config.sensor.sensor_noise.raw) {
-    config.sensor.sensor_noise = {static_cast<std::int32_t>(noise < core::kMaxSensorNoise ? noise : core::kMaxSensorNoise)};
+    config.sensor.sensor_noise = {
+        static_cast<std::int32_t>(noise < core::kMaxSensorNoise ? noise : core::kMaxSensorNoise)};
   }
   if (rs.plant.lag_time_constant_us > config.sensor.plant_lag_bound_us) {
     config.sensor.plant_lag_bound_us = rs.plant.lag_time_constant_us < core::kMaxPlantLagBoundUs

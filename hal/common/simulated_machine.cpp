@@ -2,8 +2,8 @@
 
 namespace hal {
 
-bool SimulatedMachine::Init(const std::uint8_t* script, std::size_t script_bytes,
-                            const core::ExcavatorParams& params, const char*& error) {
+bool SimulatedMachine::Init(const std::uint8_t* script, std::size_t script_bytes, const core::ExcavatorParams& params,
+                            const char*& error) {
   if (!script_.Load(script, script_bytes, error)) return false;
   plant_.Init(params, script_.settings().plant, script_.settings().initial_joints);
   setpoint_ = script_.settings().initial_joints;

@@ -19,8 +19,7 @@ class TextLine {
   // Any integer type: one template, since the fixed-width types are
   // different fundamental types on the host and on arm-none-eabi.
   template <typename T>
-    requires std::is_integral_v<T>
-  TextLine& Dec(T v) {
+  requires std::is_integral_v<T> TextLine& Dec(T v) {
     if constexpr (std::is_signed_v<T>) {
       const auto wide = static_cast<std::int64_t>(v);
       // Magnitude without overflowing at INT64_MIN.

@@ -19,9 +19,9 @@ inline constexpr std::uint32_t kCoreClockHz = 25000000;
 namespace uart0 {
 inline constexpr std::uintptr_t kBase = 0x40004000;
 inline constexpr std::uintptr_t kData = kBase + 0x00;
-inline constexpr std::uintptr_t kState = kBase + 0x04;   // bit 0: TX buffer full
-inline constexpr std::uintptr_t kCtrl = kBase + 0x08;    // bit 0: TX enable
-inline constexpr std::uintptr_t kBaudDiv = kBase + 0x10; // >= 16
+inline constexpr std::uintptr_t kState = kBase + 0x04;    // bit 0: TX buffer full
+inline constexpr std::uintptr_t kCtrl = kBase + 0x08;     // bit 0: TX enable
+inline constexpr std::uintptr_t kBaudDiv = kBase + 0x10;  // >= 16
 inline constexpr std::uint32_t kStateTxFull = 1u << 0;
 inline constexpr std::uint32_t kCtrlTxEnable = 1u << 0;
 }  // namespace uart0
@@ -56,7 +56,7 @@ inline constexpr std::uintptr_t kCfsr = 0xE000ED28;
 inline constexpr std::uintptr_t kHfsr = 0xE000ED2C;
 inline constexpr std::uintptr_t kMmfar = 0xE000ED34;
 inline constexpr std::uintptr_t kBfar = 0xE000ED38;
-inline constexpr std::uintptr_t kCcr = 0xE000ED14;    // bit 4: trap divide by zero
+inline constexpr std::uintptr_t kCcr = 0xE000ED14;  // bit 4: trap divide by zero
 }  // namespace scb
 
 }  // namespace hal::mps2

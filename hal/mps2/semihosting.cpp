@@ -13,7 +13,9 @@ namespace hal::mps2 {
   constexpr std::uint32_t kSysExitExtended = 0x20;
   constexpr std::uint32_t kAdpStoppedApplicationExit = 0x20026;
   const std::uint32_t block[2] = {kAdpStoppedApplicationExit, static_cast<std::uint32_t>(code)};
-  __asm__ volatile("mov r0, %0\n\tmov r1, %1\n\tbkpt 0xab" : : "r"(kSysExitExtended), "r"(block)
+  __asm__ volatile("mov r0, %0\n\tmov r1, %1\n\tbkpt 0xab"
+                   :
+                   : "r"(kSysExitExtended), "r"(block)
                    : "r0", "r1", "memory");
 #else
   (void)code;

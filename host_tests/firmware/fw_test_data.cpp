@@ -80,7 +80,8 @@ core::JointAngles LevelBucketJoints() {
 void Row(std::vector<core::SphereUm>& out, int count, std::int32_t x0, std::int32_t x1, std::int32_t z,
          std::int32_t radius, int rows = 1, std::int32_t y_span = 0) {
   for (int r = 0; r < rows; ++r) {
-    const std::int32_t y = rows == 1 ? 0 : -y_span / 2 + static_cast<std::int32_t>(std::int64_t{y_span} * r / (rows - 1));
+    const std::int32_t y =
+        rows == 1 ? 0 : -y_span / 2 + static_cast<std::int32_t>(std::int64_t{y_span} * r / (rows - 1));
     for (int i = 0; i < count; ++i) {
       const std::int32_t x = count == 1 ? x0 : x0 + static_cast<std::int32_t>(std::int64_t{x1 - x0} * i / (count - 1));
       out.push_back({{x, y, z}, radius});
@@ -178,8 +179,8 @@ std::vector<std::uint8_t> BuildScript(const std::vector<Phase>& phases, std::uin
   WriteU32(&s[8], cycles);
   WriteU32(&s[12], period_us);
   for (std::uint32_t j = 0; j < core::kJointCount; ++j) WriteI32(&s[16 + 4 * j], initial.q[j].raw);
-  WriteU32(&s[32], 50000);   // 50 ms hydraulic lag
-  WriteI32(&s[36], 1 << 12); // encoder: 2^20 steps per turn
+  WriteU32(&s[32], 50000);    // 50 ms hydraulic lag
+  WriteI32(&s[36], 1 << 12);  // encoder: 2^20 steps per turn
   WriteI32(&s[40], noise);
   WriteU32(&s[44], 12345);
   WriteI32(&s[48], 100000);  // k = 10 cm
@@ -228,15 +229,15 @@ void WriteDemo(const std::filesystem::path& dir) {
   tools::WriteFileAtomically((dir / "demo.machine_id").string(), id_text);
 
   const std::vector<Phase> phases = {
-      {20, 0, 0, 0, 0, 0},          // at rest
-      {110, 0, 0, -800, 0, 0},      // down onto the floor: slippery stop on z
-      {90, 600, 300, -600, 0, 0},   // out, swing and down: slides along the floor
-      {60, -800, 0, -300, 0, 0},    // in and down: slides back
-      {30, 0, 0, 1000, 0, 0},       // up, free
-      {3, 0, 0, 0, 0, 2},           // operator link lost: safe state
-      {5, 300, 0, 0, 0, 1},         // acknowledge off neutral: still held
-      {5, 0, 0, 0, 0, 1},           // acknowledge at neutral: released
-      {20, 500, -400, 0, 200, 0},   // free motion with curl
+      {20, 0, 0, 0, 0, 0},         // at rest
+      {110, 0, 0, -800, 0, 0},     // down onto the floor: slippery stop on z
+      {90, 600, 300, -600, 0, 0},  // out, swing and down: slides along the floor
+      {60, -800, 0, -300, 0, 0},   // in and down: slides back
+      {30, 0, 0, 1000, 0, 0},      // up, free
+      {3, 0, 0, 0, 0, 2},          // operator link lost: safe state
+      {5, 300, 0, 0, 0, 1},        // acknowledge off neutral: still held
+      {5, 0, 0, 0, 0, 1},          // acknowledge at neutral: released
+      {20, 500, -400, 0, 200, 0},  // free motion with curl
   };
   Write(dir / "demo.run", BuildScript(phases, id, q0, 2048));
   Write(dir / "other_machine.run", BuildScript(phases, id ^ 0x00010000u, q0, 2048));
@@ -257,14 +258,12 @@ void WriteDemo(const std::filesystem::path& dir) {
   Write(dir / "huge_boom.img", WithField(image, kin + 4 * 7, 0x7FFFFFFFu, false));
   const std::size_t house = ReadU32(&image[offset::kLinksOffset]) + core::kLinkHouse * kLinkRecordBytes;
   const std::size_t boom = house + kLinkRecordBytes;
-  std::vector<std::uint8_t> no_boom = WithField(image, house + link_offset::kSphereCount,
-                                                ReadU32(&image[house + link_offset::kSphereCount]) +
-                                                    ReadU32(&image[boom + link_offset::kSphereCount]),
-                                                false);
-  no_boom = WithField(no_boom, boom + link_offset::kFirstSphere,
-                      ReadU32(&image[boom + link_offset::kFirstSphere]) +
-                          ReadU32(&image[boom + link_offset::kSphereCount]),
-                      false);
+  std::vector<std::uint8_t> no_boom = WithField(
+      image, house + link_offset::kSphereCount,
+      ReadU32(&image[house + link_offset::kSphereCount]) + ReadU32(&image[boom + link_offset::kSphereCount]), false);
+  no_boom = WithField(
+      no_boom, boom + link_offset::kFirstSphere,
+      ReadU32(&image[boom + link_offset::kFirstSphere]) + ReadU32(&image[boom + link_offset::kSphereCount]), false);
   Write(dir / "empty_link.img", WithField(no_boom, boom + link_offset::kSphereCount, 0, false));
 
   std::cout << "demo: machine id 0x" << std::hex << id << std::dec << ", " << image.size() << " bytes, floor at "

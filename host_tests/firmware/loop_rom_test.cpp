@@ -68,8 +68,9 @@ std::uint32_t FirstTablesFault(const LoopRun& r) {
 TEST(LoopRomTest, UntouchedImageRunsClean) {
   const LoopRun r = RunDemo(kNoFlip, 0);
   ASSERT_EQ(r.tlm.size(), 343u);
-  EXPECT_TRUE(Logged(r, "rom test: 169120 bytes in slices of 2048, a pass every 83 cycles; "
-                        "a flipped bit is reported within 166 cycles"));
+  EXPECT_TRUE(Logged(r,
+                     "rom test: 169120 bytes in slices of 2048, a pass every 83 cycles; "
+                     "a flipped bit is reported within 166 cycles"));
   EXPECT_FALSE(Logged(r, "CORRUPTED"));
   EXPECT_EQ(FirstTablesFault(r), kNoFlip);
   EXPECT_EQ(r.exit_code, 0);

@@ -20,7 +20,8 @@ inline test_support::MapSpec SmallMapSpec() {
 }
 
 inline test_support::TestTables SmallTables() {
-  return test_support::MakeTables(test_support::TestContents(SmallMapSpec(), test_support::CornerStencil(8.0, -1.8, 4.0)));
+  return test_support::MakeTables(
+      test_support::TestContents(SmallMapSpec(), test_support::CornerStencil(8.0, -1.8, 4.0)));
 }
 
 }  // namespace fuzz

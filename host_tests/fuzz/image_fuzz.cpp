@@ -16,7 +16,7 @@
 
 namespace {
 
-core::TablesView g_view;        // static like the firmware's: too large for a stack frame
+core::TablesView g_view;  // static like the firmware's: too large for a stack frame
 core::ControllerState g_state;
 
 void RunCycles(const core::TablesView& view) {

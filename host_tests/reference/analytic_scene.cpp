@@ -63,7 +63,8 @@ std::vector<std::uint8_t> BuildCodes(const Scene& scene, const core::VoxelGridGe
   std::size_t n = 0;
   for (int k = 0; k < g.nz; ++k)
     for (int j = 0; j < g.ny; ++j)
-      for (int i = 0; i < g.nx; ++i) codes[n++] = QuantiseCode(scene.DistanceUm(VoxelCentreUm(g, i, j, k)), g.code_step_um);
+      for (int i = 0; i < g.nx; ++i)
+        codes[n++] = QuantiseCode(scene.DistanceUm(VoxelCentreUm(g, i, j, k)), g.code_step_um);
   return codes;
 }
 

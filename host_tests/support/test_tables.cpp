@@ -52,9 +52,12 @@ tools::ImageContents TestContents(const MapSpec& s, const DistanceFn& distance) 
   c.machine_id = kTestMachineId;
   c.machine_name = "test-excavator";
   c.site_id = 7;
-  c.geometry = {static_cast<std::uint16_t>(s.n[0]), static_cast<std::uint16_t>(s.n[1]),
-                static_cast<std::uint16_t>(s.n[2]), {Um(s.origin_m[0]), Um(s.origin_m[1]), Um(s.origin_m[2])},
-                Um(s.voxel_m), Um(s.step_m)};
+  c.geometry = {static_cast<std::uint16_t>(s.n[0]),
+                static_cast<std::uint16_t>(s.n[1]),
+                static_cast<std::uint16_t>(s.n[2]),
+                {Um(s.origin_m[0]), Um(s.origin_m[1]), Um(s.origin_m[2])},
+                Um(s.voxel_m),
+                Um(s.step_m)};
   c.codes = BuildCodes(s, distance);
   c.kinematics = TestExcavatorParams();
   c.suggested_k_um = Um(0.1);

@@ -93,7 +93,8 @@ Options ParseOptions(int& argc, char** argv) {
     }
   }
   if (!o.site.empty() && o.machine.empty() == !o.synthetic_machine) {
-    throw tools::ToolError("command line", "--site", "--site takes exactly one of --machine FILE and --synthetic-machine");
+    throw tools::ToolError("command line", "--site",
+                           "--site takes exactly one of --machine FILE and --synthetic-machine");
   }
   if (o.site.empty() && (!o.machine.empty() || o.synthetic_machine)) {
     throw tools::ToolError("command line", "--machine", "a machine needs a --site");
@@ -129,9 +130,9 @@ class CapturingReporter : public benchmark::ConsoleReporter {
 struct World {
   Scene scene;
   Cases cases;
-  std::unique_ptr<FclPeer> peer;       // primitives where the site has them
-  std::unique_ptr<FclPeer> mesh_peer;  // every obstacle as a BVH mesh
-  std::unique_ptr<FclPeer> fine_peer;  // the meshes refined to ρ-sized triangles
+  std::unique_ptr<FclPeer> peer;             // primitives where the site has them
+  std::unique_ptr<FclPeer> mesh_peer;        // every obstacle as a BVH mesh
+  std::unique_ptr<FclPeer> fine_peer;        // the meshes refined to ρ-sized triangles
   std::vector<WorldSphere> worst_spheres;    // at the worst case's measured joints
   std::vector<WorldSphere> nominal_spheres;  // at the nominal case's
 };
@@ -175,8 +176,8 @@ struct ConservativenessResult {
   std::size_t spheres_checked = 0;
   std::size_t violations = 0;
   std::size_t boolean_disagreements = 0;
-  double smallest_margin_m = 1e30;   // min over spheres of (FCL - ours)
-  double largest_gap_m = 0;          // max of (FCL - ours) over unsaturated, in-map spheres
+  double smallest_margin_m = 1e30;  // min over spheres of (FCL - ours)
+  double largest_gap_m = 0;         // max of (FCL - ours) over unsaturated, in-map spheres
   std::string largest_gap_where;
   std::string first_violation;
 };
@@ -215,8 +216,8 @@ ConservativenessResult CheckConservative(const World& w, FclPeer& peer,
       // touching the surface can come out a hair above 0), and the code is
       // neither 0 (inside) nor saturated.
       const double code_m = our_m + t.map.half_diagonal_um() * 1e-6 + spheres[s].radius_m;
-      const bool meaningful = ours[s] != core::kOutsideMapClearanceUm && fcl[s] > 1e-3 && code_m > 1e-9 &&
-                              code_m < saturated_m - 1e-9;
+      const bool meaningful =
+          ours[s] != core::kOutsideMapClearanceUm && fcl[s] > 1e-3 && code_m > 1e-9 && code_m < saturated_m - 1e-9;
       if (meaningful && gap > r.largest_gap_m) {
         r.largest_gap_m = gap;
         r.largest_gap_where = "configuration " + std::to_string(c) + ", link " + std::to_string(spheres[s].link) +
@@ -268,7 +269,7 @@ void RegisterBenchmarks(World& w, bool smoke) {
   }));
 
   for (const CycleCase* c : {&w.cases.nominal, &w.cases.sticky, &w.cases.worst}) {
-    const std::string name = c->name == "nominal" ? "ours/cycle_nominal"
+    const std::string name = c->name == "nominal"       ? "ours/cycle_nominal"
                              : c->name == "sticky stop" ? "ours/cycle_sticky_stop"
                                                         : "ours/cycle_worst_case_slippery";
     once(benchmark::RegisterBenchmark(name.c_str(), [&w, c](benchmark::State& st) {
@@ -350,8 +351,8 @@ std::string SceneSummary(const World& w) {
     << w.fine_peer->triangle_count() << " triangles of edge <= ρ, like a surveyed or CAD model of the site. "
     << w.scene.sphere_count()
     << " sphere objects; the boolean check: two DynamicAABBTree managers, spheres inflated by k\n";
-  s << "- worst-case bound on voxel reads per cycle (MaxVoxelReadsPerCycle): "
-    << core::MaxVoxelReadsPerCycle(t.model) << "\n";
+  s << "- worst-case bound on voxel reads per cycle (MaxVoxelReadsPerCycle): " << core::MaxVoxelReadsPerCycle(t.model)
+    << "\n";
   return s.str();
 }
 
@@ -380,10 +381,11 @@ int Run(int argc, char** argv) {
   w.peer = std::make_unique<FclPeer>(w.scene, w.scene.solids, w.scene.k_m);
   w.mesh_peer = std::make_unique<FclPeer>(w.scene, w.scene.mesh_solids, w.scene.k_m);
   // Smoke runs (debug, sanitizers) refine to 4 ρ so they stay quick.
-  w.fine_peer = std::make_unique<FclPeer>(
-      w.scene,
-      tools::bench::RefineMeshes(w.scene.mesh_solids, w.scene.tables.map.geometry().voxel_um * 1e-6 * (opt.smoke ? 4 : 1)),
-      w.scene.k_m);
+  w.fine_peer =
+      std::make_unique<FclPeer>(w.scene,
+                                tools::bench::RefineMeshes(w.scene.mesh_solids, w.scene.tables.map.geometry().voxel_um *
+                                                                                    1e-6 * (opt.smoke ? 4 : 1)),
+                                w.scene.k_m);
   w.worst_spheres = tools::bench::PlaceSpheres(w.scene.tables, w.cases.worst.input.measured);
   w.nominal_spheres = tools::bench::PlaceSpheres(w.scene.tables, w.cases.nominal.input.measured);
   if (!opt.write_image.empty()) {
@@ -394,8 +396,9 @@ int Run(int argc, char** argv) {
   auto secs = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };
 
   std::ostringstream md;
-  md << "## Scene\n\n" << SceneSummary(w) << "- setup, wall clock: scene " << Time(secs(t0, t1)) << ", finding the cycles " << Time(secs(t1, t2))
-     << ", FCL objects " << Time(secs(t2, t3)) << "\n\n";
+  md << "## Scene\n\n"
+     << SceneSummary(w) << "- setup, wall clock: scene " << Time(secs(t0, t1)) << ", finding the cycles "
+     << Time(secs(t1, t2)) << ", FCL objects " << Time(secs(t2, t3)) << "\n\n";
   md << "## Cycles\n\n";
   for (const CycleCase* c : {&w.cases.nominal, &w.cases.sticky, &w.cases.worst}) {
     md << "- " << CaseLine(*c) << "\n  (" << c->note << ")\n";
@@ -426,8 +429,8 @@ int Run(int argc, char** argv) {
   }
   const tools::bench::FastPathCheck fast =
       tools::bench::CheckClearanceFastPath(w.scene, configurations, opt.smoke ? 3000 : 20000, 11);
-  std::cout << "clearance fast path vs the plain formula: " << fast.spheres_compared << " spheres, "
-            << fast.mismatches << " mismatches (" << fast.in_map << " of them in the map)\n";
+  std::cout << "clearance fast path vs the plain formula: " << fast.spheres_compared << " spheres, " << fast.mismatches
+            << " mismatches (" << fast.in_map << " of them in the map)\n";
   require(fast.mismatches == 0, "core/clearance's fast path equals the plain formula (" + fast.first_mismatch + ")");
 
   std::ostringstream mc;
@@ -438,14 +441,15 @@ int Run(int argc, char** argv) {
     // The fine meshes cost FCL about a second per configuration: the cases only.
     const bool fine = peer == w.fine_peer.get();
     const ConservativenessResult cons = CheckConservative(
-        w, *peer, fine ? std::vector<core::JointAngles>(configurations.begin(), configurations.begin() + 4) : configurations);
+        w, *peer,
+        fine ? std::vector<core::JointAngles>(configurations.begin(), configurations.begin() + 4) : configurations);
     mc << "- FCL " << label << ": " << cons.spheres_checked << " sphere clearances at " << cons.configurations
        << (fine ? " configurations (the cases)" : " configurations (the cases and seeded random ones)")
-       << ": violations (ours > FCL) " << cons.violations
-       << "; smallest margin FCL − ours " << Fmt("%.4f", cons.smallest_margin_m)
-       << " m; largest gap (FCL > 1 mm, code neither 0 nor saturated) " << Fmt("%.4f", cons.largest_gap_m) << " m at "
-       << cons.largest_gap_where << "; configurations where FCL's inflated check collides but ours says f_r >= k: "
-       << cons.boolean_disagreements << "\n";
+       << ": violations (ours > FCL) " << cons.violations << "; smallest margin FCL − ours "
+       << Fmt("%.4f", cons.smallest_margin_m) << " m; largest gap (FCL > 1 mm, code neither 0 nor saturated) "
+       << Fmt("%.4f", cons.largest_gap_m) << " m at " << cons.largest_gap_where
+       << "; configurations where FCL's inflated check collides but ours says f_r >= k: " << cons.boolean_disagreements
+       << "\n";
     require(cons.violations == 0,
             "FCL " + label + ": our clearance <= FCL's exact distance for every sphere (" + cons.first_violation + ")");
     require(cons.boolean_disagreements == 0, "FCL " + label + ": its inflated check never finds a contact ours misses");
@@ -490,22 +494,21 @@ int Run(int argc, char** argv) {
   mt << "\n## Side by side (one run, mean CPU time per call)\n\n"
      << "| what | ours | FCL (P) | (P) / ours | FCL (M) | (M) / ours | FCL (F) | (F) / ours |\n"
      << "|---|---|---|---|---|---|---|---|\n";
-  row("clearance of all " + std::to_string(n) + " spheres vs per-sphere `fcl::distance` (worst-case joints)",
-      clearance, fp.distance, fm.distance, ff.distance);
-  row("**full cycle, worst-case slippery** vs one inflated broadphase check (same joints)", worst, fp.check,
-      fm.check, ff.check);
+  row("clearance of all " + std::to_string(n) + " spheres vs per-sphere `fcl::distance` (worst-case joints)", clearance,
+      fp.distance, fm.distance, ff.distance);
+  row("**full cycle, worst-case slippery** vs one inflated broadphase check (same joints)", worst, fp.check, fm.check,
+      ff.check);
   row("**full cycle, worst-case slippery** vs per-sphere distances (same joints)", worst, fp.distance, fm.distance,
       ff.distance);
   row("full cycle, nominal vs one inflated broadphase check (nominal joints)", nominal, fp.check_nominal,
       fm.check_nominal, ff.check_nominal);
   row("full cycle, sticky stop vs one inflated broadphase check (worst-case joints)", sticky, fp.check, fm.check,
       ff.check);
-  mt << "| forward kinematics: 5 link frames and all " << n << " sphere centres | " << Time(fk)
-     << " | | | | | | |\n"
+  mt << "| forward kinematics: 5 link frames and all " << n << " sphere centres | " << Time(fk) << " | | | | | | |\n"
      << "\nFCL's check includes moving its " << n << " sphere objects and updating the broadphase tree, as one "
-     << "check per cycle must; ours includes forward and inverse kinematics. Worst-case cycle over "
-     << spread_samples << " separately timed steps (wall clock): median " << Time(spread.p50_s) << ", p99 "
-     << Time(spread.p99_s) << ", max " << Time(spread.max_s) << ".\n";
+     << "check per cycle must; ours includes forward and inverse kinematics. Worst-case cycle over " << spread_samples
+     << " separately timed steps (wall clock): median " << Time(spread.p50_s) << ", p99 " << Time(spread.p99_s)
+     << ", max " << Time(spread.max_s) << ".\n";
   const tools::bench::MapTiming& mtm = w.scene.map_timing;
   mt << "\n## Table generation\n\n";
   if (mtm.measured) {

@@ -19,9 +19,7 @@ struct Start {
   double score;  // lower is better
 };
 
-bool Moved(core::FilterOutcome o) {
-  return core::Moves(o);
-}
+bool Moved(core::FilterOutcome o) { return core::Moves(o); }
 
 core::ControllerState FreshState(const Scene& scene, const core::ControllerConfig& config) {
   core::ControllerState state{};
@@ -87,7 +85,8 @@ std::vector<Start> ApproachStarts(const Scene& scene) {
           }
           const double bucket_min = r.link_um[core::kLinkBucket] * 1e-6;
           if (others < k + 0.5 || bucket_min < k + 0.25 || bucket_min > k + 0.9) continue;
-          starts.push_back({q, std::abs(swing) / 15.0 + std::abs(bucket_min - (k + 0.5)) + std::abs(attitude + 90) / 40});
+          starts.push_back(
+              {q, std::abs(swing) / 15.0 + std::abs(bucket_min - (k + 0.5)) + std::abs(attitude + 90) / 40});
         }
       }
     }
@@ -141,8 +140,8 @@ Cases FindCases(const Scene& scene) {
   base.k_um = static_cast<std::int32_t>(std::lround(scene.k_m * 1e6));
   base.max_sphere_step_um = std::min(base.max_sphere_step_um, base.k_um);
 
-  const core::OperatorCommand away{600, 300, 500, 0, false};    // out, left, up
-  const core::OperatorCommand dig{500, 300, -1000, 0, false};   // out, left, down
+  const core::OperatorCommand away{600, 300, 500, 0, false};   // out, left, up
+  const core::OperatorCommand dig{500, 300, -1000, 0, false};  // out, left, down
   const core::OperatorCommand push{1000, 300, -1000, 0, false};
 
   const std::size_t tries = std::min<std::size_t>(starts.size(), 40);
@@ -162,9 +161,10 @@ Cases FindCases(const Scene& scene) {
     core::ControllerConfig sticky = base;
     sticky.link_mode[core::kLinkBucket] = core::LinkMode::kSticky;
     cases.sticky.name = "sticky stop";
-    if (!Drive(scene, sticky, starts[t].q, dig,
-               [](const core::CycleOutput& o) { return o.telemetry.outcome == core::FilterOutcome::kStuck; },
-               cases.sticky)) {
+    if (!Drive(
+            scene, sticky, starts[t].q, dig,
+            [](const core::CycleOutput& o) { return o.telemetry.outcome == core::FilterOutcome::kStuck; },
+            cases.sticky)) {
       continue;
     }
     cases.sticky.note = "bucket configured sticky, driven down and out until the filter stops it";
@@ -176,13 +176,14 @@ Cases FindCases(const Scene& scene) {
     const double k_worst = MaxBucketClearanceM(scene, starts[t].q) + 0.05;
     worst.k_um = static_cast<std::int32_t>(std::lround(k_worst * 1e6));
     cases.worst.name = "worst-case slippery";
-    if (!Drive(scene, worst, starts[t].q, push,
-               [&](const core::CycleOutput& o) {
-                 const auto out = o.telemetry.outcome;
-                 return (core::IsSlide(out) || out == core::FilterOutcome::kRecheckFailed) &&
-                        o.telemetry.contact_spheres == bucket_spheres;
-               },
-               cases.worst)) {
+    if (!Drive(
+            scene, worst, starts[t].q, push,
+            [&](const core::CycleOutput& o) {
+              const auto out = o.telemetry.outcome;
+              return (core::IsSlide(out) || out == core::FilterOutcome::kRecheckFailed) &&
+                     o.telemetry.contact_spheres == bucket_spheres;
+            },
+            cases.worst)) {
       continue;
     }
     char note[200];
@@ -194,8 +195,9 @@ Cases FindCases(const Scene& scene) {
     for (CycleCase* c : {&cases.nominal, &cases.sticky, &cases.worst}) c->checks = c->output.telemetry.clearance_passes;
     return cases;
   }
-  throw ToolError(scene.name, "cases", "could not construct the sticky and worst-case cycles from " +
-                                           std::to_string(tries) + " start configurations");
+  throw ToolError(
+      scene.name, "cases",
+      "could not construct the sticky and worst-case cycles from " + std::to_string(tries) + " start configurations");
 }
 
 std::vector<core::JointAngles> RandomConfigurations(const core::ExcavatorParams& p, std::size_t count,

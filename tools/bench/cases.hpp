@@ -39,7 +39,6 @@ Cases FindCases(const Scene& scene);
 // One Step from a freshly initialised controller state.
 core::CycleOutput RunFresh(const Scene& scene, const CycleCase& c);
 
-
 std::string DescribeJoints(const core::JointAngles& q);
 
 // Pseudo-random configurations inside the joint limits (seeded), for the

@@ -63,7 +63,8 @@ int Run(int argc, char** argv) {
   }
   const std::string which = args.Value("--case");
   if (which != "nominal" && which != "sticky" && which != "worst" && which != "clearance") {
-    throw tools::ToolError("command line", "--case", "expected nominal, sticky, worst or clearance, found \"" + which + "\"");
+    throw tools::ToolError("command line", "--case",
+                           "expected nominal, sticky, worst or clearance, found \"" + which + "\"");
   }
   if (args.Has("--image") == args.Flag("--synthetic")) {
     throw tools::ToolError("command line", "--image", "give exactly one of --image FILE and --synthetic");
@@ -84,8 +85,9 @@ int Run(int argc, char** argv) {
     core::WorkCounter warm, work;
     core::EvaluateClearance(scene.tables.map, scene.tables.model, fk.link, r, warm);  // warm-up
     MeasuredClearance(scene.tables, fk.link, r, work);
-    std::printf("case=clearance spheres=%u checks=1 voxel_reads=%u bucket_spheres=%u min_clearance_um=%d callgrind=%d\n",
-                spheres, work.voxel_reads, bucket, r.manipulator_um, STICKSLIP_HAVE_CALLGRIND);
+    std::printf(
+        "case=clearance spheres=%u checks=1 voxel_reads=%u bucket_spheres=%u min_clearance_um=%d callgrind=%d\n",
+        spheres, work.voxel_reads, bucket, r.manipulator_um, STICKSLIP_HAVE_CALLGRIND);
     return 0;
   }
 

@@ -24,8 +24,8 @@ void Compare(const core::VoxelMapView& map, const core::ManipulatorModel& model,
   for (std::uint32_t l = 0; l < model.link_count; ++l) {
     for (std::uint32_t s = 0; s < model.links[l].sphere_count; ++s, ++idx) {
       const core::SphereUm& sphere = model.links[l].spheres[s];
-      expected[idx] = core::SphereClearanceUm(map, core::Apply(poses[l], sphere.centre_um), sphere.radius_um,
-                                              plain_work);
+      expected[idx] =
+          core::SphereClearanceUm(map, core::Apply(poses[l], sphere.centre_um), sphere.radius_um, plain_work);
       expected_report.link_um[l] = std::min(expected_report.link_um[l], expected[idx]);
     }
     expected_report.manipulator_um = std::min(expected_report.manipulator_um, expected_report.link_um[l]);
@@ -40,7 +40,8 @@ void Compare(const core::VoxelMapView& map, const core::ManipulatorModel& model,
   for (std::uint32_t i = 0; i < n; ++i) {
     ++out.spheres_compared;
     if (fast[i] != expected[i]) {
-      fail("sphere " + std::to_string(i) + " fast " + std::to_string(fast[i]) + " plain " + std::to_string(expected[i]));
+      fail("sphere " + std::to_string(i) + " fast " + std::to_string(fast[i]) + " plain " +
+           std::to_string(expected[i]));
     }
   }
   if (fast_work.voxel_reads != plain_work.voxel_reads || report_work.voxel_reads != plain_work.voxel_reads) {
@@ -95,7 +96,8 @@ FastPathCheck CheckClearanceFastPath(const Scene& scene, const std::vector<core:
     g.nx = static_cast<std::uint16_t>(pick(1, 6));
     g.ny = static_cast<std::uint16_t>(pick(1, 6));
     g.nz = static_cast<std::uint16_t>(pick(1, 6));
-    g.voxel_um = static_cast<std::int32_t>(r % 3 == 0 ? pick(core::kMinVoxelUm, core::kMinVoxelUm + 5) : pick(core::kMinVoxelUm, core::kMaxVoxelUm));
+    g.voxel_um = static_cast<std::int32_t>(r % 3 == 0 ? pick(core::kMinVoxelUm, core::kMinVoxelUm + 5)
+                                                      : pick(core::kMinVoxelUm, core::kMaxVoxelUm));
     g.code_step_um = static_cast<std::int32_t>(pick(core::kMinCodeStepUm, core::kMaxCodeStepUm));
     const std::int64_t span = std::int64_t{6} * g.voxel_um;
     auto origin = [&] { return static_cast<std::int32_t>(pick(-core::kMaxMapExtentUm, core::kMaxMapExtentUm - span)); };
@@ -109,7 +111,9 @@ FastPathCheck CheckClearanceFastPath(const Scene& scene, const std::vector<core:
     const std::int64_t o[3] = {g.origin_um.x, g.origin_um.y, g.origin_um.z};
     const std::int64_t ext[3] = {g.nx * std::int64_t{g.voxel_um}, g.ny * std::int64_t{g.voxel_um},
                                  g.nz * std::int64_t{g.voxel_um}};
-    auto i32 = [](std::int64_t v) { return static_cast<std::int32_t>(std::clamp<std::int64_t>(v, INT32_MIN, INT32_MAX)); };
+    auto i32 = [](std::int64_t v) {
+      return static_cast<std::int32_t>(std::clamp<std::int64_t>(v, INT32_MIN, INT32_MAX));
+    };
     // Modes: 0-3 aim at the map (general rotations, the identity with
     // centres on the map's faces, halves of Q30 whose products land on the
     // rounding ties); 4-5 spread everything over int32; 6-7 set the

@@ -40,10 +40,8 @@ fcl::Transform3d ToTransform(const PeerSolid& s) {
 
 std::shared_ptr<fcl::CollisionGeometryd> Geometry(const PeerSolid& s, std::size_t& triangles) {
   switch (s.shape) {
-    case PeerSolid::Shape::kBox:
-      return std::make_shared<fcl::Boxd>(s.size_m.x, s.size_m.y, s.size_m.z);
-    case PeerSolid::Shape::kCylinder:
-      return std::make_shared<fcl::Cylinderd>(s.size_m.x, s.size_m.z);
+    case PeerSolid::Shape::kBox: return std::make_shared<fcl::Boxd>(s.size_m.x, s.size_m.y, s.size_m.z);
+    case PeerSolid::Shape::kCylinder: return std::make_shared<fcl::Cylinderd>(s.size_m.x, s.size_m.z);
     case PeerSolid::Shape::kMesh: {
       auto bvh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
       std::vector<fcl::Vector3d> points;

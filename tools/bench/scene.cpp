@@ -47,7 +47,9 @@ double BoxDistance(const AxisBox& b, const Vec3& p) {
 
 // Spheres on an n0 x n1 x n2 lattice filling [lo, hi] (link frame).
 void FillBox(std::vector<core::SphereUm>& out, Vec3 lo, Vec3 hi, const int n[3], double r) {
-  auto at = [](double a, double b, int i, int count) { return count == 1 ? 0.5 * (a + b) : a + (b - a) * i / (count - 1); };
+  auto at = [](double a, double b, int i, int count) {
+    return count == 1 ? 0.5 * (a + b) : a + (b - a) * i / (count - 1);
+  };
   for (int i = 0; i < n[0]; ++i) {
     for (int j = 0; j < n[1]; ++j) {
       for (int k = 0; k < n[2]; ++k) {
@@ -98,8 +100,8 @@ void ParseInto(Scene& scene, const std::vector<std::uint8_t>& bytes, std::uint32
   core::ImageFault fault{};
   const auto* data = reinterpret_cast<const std::uint8_t*>(scene.storage.data());
   if (core::ParseTablesImage(data, scene.image_bytes, machine_id, scene.tables, fault) != core::Status::kOk) {
-    throw ToolError(scene.name, "image", std::string("the benchmark's table image was refused: ") +
-                                             core::ImageFaultName(fault));
+    throw ToolError(scene.name, "image",
+                    std::string("the benchmark's table image was refused: ") + core::ImageFaultName(fault));
   }
 }
 

@@ -51,7 +51,7 @@ struct Scene {
   core::TablesView tables{};
   std::vector<PeerSolid> solids;       // boxes/cylinders where the site has them, meshes otherwise
   std::vector<PeerSolid> mesh_solids;  // every obstacle as its triangulation
-  double k_m = 0.1;  // the site's minimum clearance
+  double k_m = 0.1;                    // the site's minimum clearance
   MapTiming map_timing;
   // Reference scenes only: how to rebuild the map (table-generation benchmark).
   std::string site_path;
@@ -76,8 +76,7 @@ bool HaveReferenceTools();
 // image built as the tables tool builds it. voxel_override_m > 0 coarsens the
 // map (smoke runs); an empty machine_path takes the synthetic excavator. Throws
 // ToolError (also when !HaveReferenceTools()).
-Scene BuildReferenceScene(const std::string& site_path, const std::string& machine_path,
-                          double voxel_override_m = 0);
+Scene BuildReferenceScene(const std::string& site_path, const std::string& machine_path, double voxel_override_m = 0);
 
 // A scene from a table image file alone (no peer solids): what the
 // instruction-count driver runs on. machine id is not checked.

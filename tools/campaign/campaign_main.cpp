@@ -70,11 +70,11 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (cmd == "dig") {
-      return Dig(tools::CliArgs(argc, argv, 2,
-                                {"--stencil", "--tables", "--scenario", "--machine", "--site", "--seed", "--direction-deg",
-                                 "--magnitude", "--noise-deg", "--lag-min-s", "--lag-max-s", "--duration-spread",
-                                 "--scenario-out"},
-                                {}));
+      return Dig(tools::CliArgs(
+          argc, argv, 2,
+          {"--stencil", "--tables", "--scenario", "--machine", "--site", "--seed", "--direction-deg", "--magnitude",
+           "--noise-deg", "--lag-min-s", "--lag-max-s", "--duration-spread", "--scenario-out"},
+          {}));
     }
     throw tools::ToolError("command line", cmd, "unknown command; expected dig or header (see --help)");
   } catch (const tools::ToolError& e) {

@@ -133,7 +133,8 @@ std::string TsvLine(const DigResult& r) {
     << r.beyond_stencil_m3 << '\t' << r.beyond_tolerance_m3 << '\t' << r.teeth_penetration_m << '\t'
     << r.sticky_min_estimate_m << '\t' << r.sticky_min_true_m << '\t' << r.target_fraction << '\t'
     << r.min_target_fraction << '\t' << r.longest_stop_s << '\t' << (r.shape_within_tolerance ? 1 : 0) << '\t'
-    << (r.StencilViolated() ? 1 : 0) << '\t' << (r.IncursionBelowK() ? 1 : 0) << '\t' << (Stalled(r) ? 1 : 0)
+    << (r.StencilViolated() ? 1 : 0) << '\t' << (r.IncursionBelowK() ? 1 : 0) << '\t'
+    << (Stalled(r) ? 1 : 0)
     // The last column marks a complete line: a dig killed mid-write is redone.
     << "\tok";
   return o.str();

@@ -12,12 +12,12 @@ namespace tools::campaign {
 
 // How far a dig strays from the reference scenario; every draw is uniform.
 struct Noise {
-  double direction_deg = 30;      // operator error: direction turned by up to ±30°
-  double magnitude = 0.5;         // ... and magnitude scaled by 1 ± 0.5
-  double noise_deg_max = 0.02;    // plant: ± uniform encoder noise, drawn in [0, max]
-  double lag_min_s = 0.03;        // plant: first-order hydraulic lag, drawn in [min, max]
+  double direction_deg = 30;    // operator error: direction turned by up to ±30°
+  double magnitude = 0.5;       // ... and magnitude scaled by 1 ± 0.5
+  double noise_deg_max = 0.02;  // plant: ± uniform encoder noise, drawn in [0, max]
+  double lag_min_s = 0.03;      // plant: first-order hydraulic lag, drawn in [min, max]
   double lag_max_s = 0.10;
-  double duration_spread = 0.2;   // each phase's duration scaled by 1 ± spread
+  double duration_spread = 0.2;  // each phase's duration scaled by 1 ± spread
 };
 
 // The reference scenario made noisy for `seed` (>= 1). The operator error
@@ -37,15 +37,15 @@ struct DigResult {
   double k_m = 0;
   double lag_s = 0, noise_deg = 0, duration_s = 0;  // what the seed drew
   std::size_t cycles = 0;
-  std::size_t safe_state_cycles = 0;     // cycles with a latched fault
-  double beyond_stencil_m3 = 0;          // soil dug beyond the stencil
+  std::size_t safe_state_cycles = 0;  // cycles with a latched fault
+  double beyond_stencil_m3 = 0;       // soil dug beyond the stencil
   double beyond_tolerance_m3 = 0;
-  double teeth_penetration_m = 0;        // > 0: the teeth entered the stencil
-  double sticky_min_estimate_m = 0;      // the controller's clearance estimate
-  double sticky_min_true_m = 0;          // exact geometry
+  double teeth_penetration_m = 0;    // > 0: the teeth entered the stencil
+  double sticky_min_estimate_m = 0;  // the controller's clearance estimate
+  double sticky_min_true_m = 0;      // exact geometry
   double target_fraction = 0;
   double min_target_fraction = 0;
-  double longest_stop_s = 0;             // commanded to move, bucket still
+  double longest_stop_s = 0;  // commanded to move, bucket still
   bool shape_within_tolerance = false;
   // A violation: soil dug beyond the stencil's tolerance, or the teeth inside it.
   bool StencilViolated() const;

@@ -56,8 +56,9 @@ class CliArgs {
       used = 0;
     }
     if (used != v.size() || !(d >= min && d <= max)) {
-      throw ToolError("command line", name,
-                      "expected a number in [" + std::to_string(min) + ", " + std::to_string(max) + "], found \"" + v + "\"");
+      throw ToolError(
+          "command line", name,
+          "expected a number in [" + std::to_string(min) + ", " + std::to_string(max) + "], found \"" + v + "\"");
     }
     return d;
   }

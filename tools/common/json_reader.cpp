@@ -213,8 +213,9 @@ nlohmann::json JsonReader::ParseText(const std::string& text, const std::string&
   nlohmann::json root;
   std::size_t consumed = 0;
   StrictDomBuilder builder(root, text, file, consumed);
-  nlohmann::json::sax_parse(CountingIterator(text.data(), &consumed), CountingIterator(text.data() + text.size(), nullptr),
-                            &builder, nlohmann::json::input_format_t::json, /*strict=*/true, /*ignore_comments=*/false);
+  nlohmann::json::sax_parse(CountingIterator(text.data(), &consumed),
+                            CountingIterator(text.data() + text.size(), nullptr), &builder,
+                            nlohmann::json::input_format_t::json, /*strict=*/true, /*ignore_comments=*/false);
   return root;
 }
 
@@ -223,9 +224,7 @@ nlohmann::json JsonReader::ParseFile(const std::string& path) { return ParseText
 JsonReader::JsonReader(const nlohmann::json& node, std::string file, std::string path)
     : node_(node), file_(std::move(file)), path_(std::move(path)) {}
 
-std::string JsonReader::KeyPath(const char* key) const {
-  return path_.empty() ? std::string(key) : path_ + "." + key;
-}
+std::string JsonReader::KeyPath(const char* key) const { return path_.empty() ? std::string(key) : path_ + "." + key; }
 
 void JsonReader::Fail(const std::string& message) const {
   throw ToolError(file_, path_.empty() ? std::string("top level") : path_, message);
@@ -259,13 +258,15 @@ const nlohmann::json& JsonReader::Get(const char* key) const {
 
 double JsonReader::CheckNumber(const nlohmann::json& v, const std::string& where, double min, double max) const {
   if (!v.is_number()) {
-    throw ToolError(file_, where, "expected a number in [" + FormatNumber(min) + ", " + FormatNumber(max) +
-                                      "], found " + DescribeJson(v));
+    throw ToolError(
+        file_, where,
+        "expected a number in [" + FormatNumber(min) + ", " + FormatNumber(max) + "], found " + DescribeJson(v));
   }
   const double d = v.get<double>();
   if (!std::isfinite(d) || d < min || d > max) {
-    throw ToolError(file_, where, "out of range: expected a number in [" + FormatNumber(min) + ", " +
-                                      FormatNumber(max) + "], found " + FormatNumber(d));
+    throw ToolError(file_, where,
+                    "out of range: expected a number in [" + FormatNumber(min) + ", " + FormatNumber(max) +
+                        "], found " + FormatNumber(d));
   }
   return d;
 }
@@ -281,8 +282,8 @@ double JsonReader::NumberOr(const char* key, double fallback, double min, double
 std::int64_t JsonReader::Integer(const char* key, std::int64_t min, std::int64_t max) const {
   const nlohmann::json& v = Get(key);
   if (!v.is_number_integer()) {
-    Fail(key, "expected an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "], found " +
-                  DescribeJson(v));
+    Fail(key,
+         "expected an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "], found " + DescribeJson(v));
   }
   const std::int64_t i = v.get<std::int64_t>();
   if (i < min || i > max) {

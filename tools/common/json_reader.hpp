@@ -51,7 +51,7 @@ class JsonReader {
 
   JsonReader Object(const char* key) const;
   JsonReader Array(const char* key) const;
-  std::size_t Size() const;            // this node must be an array
+  std::size_t Size() const;                // this node must be an array
   JsonReader At(std::size_t index) const;  // element of this array
   double NumberAt(std::size_t index, double min, double max) const;
 

@@ -64,8 +64,7 @@ std::string FormatPoint(const Vec3& v) {
 }
 
 bool InRange(const Vec3& v) {
-  return std::fabs(v.x) <= kMaxVertexCoordM && std::fabs(v.y) <= kMaxVertexCoordM &&
-         std::fabs(v.z) <= kMaxVertexCoordM;
+  return std::fabs(v.x) <= kMaxVertexCoordM && std::fabs(v.y) <= kMaxVertexCoordM && std::fabs(v.z) <= kMaxVertexCoordM;
 }
 
 std::string OutOfRange(double scale) {
@@ -96,8 +95,9 @@ Mesh ParseBinary(const std::vector<std::uint8_t>& bytes, const std::string& sour
   const std::uint64_t expected = kBinaryHeaderBytes + std::uint64_t{n} * kBinaryTriangleBytes;
   if (bytes.size() < expected) {
     const std::uint64_t complete = (bytes.size() - kBinaryHeaderBytes) / kBinaryTriangleBytes;
-    throw ToolError(source, "triangle " + std::to_string(complete) + " (byte offset " +
-                                std::to_string(kBinaryHeaderBytes + complete * kBinaryTriangleBytes) + ")",
+    throw ToolError(source,
+                    "triangle " + std::to_string(complete) + " (byte offset " +
+                        std::to_string(kBinaryHeaderBytes + complete * kBinaryTriangleBytes) + ")",
                     "truncated binary STL: the header declares " + std::to_string(n) + " triangles (" +
                         std::to_string(expected) + " bytes) but the file has " + std::to_string(bytes.size()) +
                         " bytes");
@@ -362,7 +362,8 @@ double Axis(const Vec3& v, int axis) { return axis == 0 ? v.x : axis == 1 ? v.y 
 }  // namespace
 
 Mesh ParseStl(const std::vector<std::uint8_t>& bytes, const std::string& source, double scale) {
-  if (!(scale > 0) || !std::isfinite(scale)) throw ToolError(source, "", "STL scale must be positive, found " + Fmt(scale));
+  if (!(scale > 0) || !std::isfinite(scale))
+    throw ToolError(source, "", "STL scale must be positive, found " + Fmt(scale));
   if (bytes.empty()) throw ToolError(source, "", "empty file: expected a binary or ASCII STL");
   if (bytes.size() >= kBinaryHeaderBytes) {
     const std::uint64_t n = ReadU32Le(bytes.data() + 80);
@@ -378,9 +379,9 @@ Mesh ParseStl(const std::vector<std::uint8_t>& bytes, const std::string& source,
                       "malformed ASCII STL: expected \"solid\" at the start (and the file is too short, " +
                           std::to_string(bytes.size()) + " bytes, to be a binary STL with its 84-byte header)");
     }
-    throw ToolError(source, "byte offset " + std::to_string(bytes.size()),
-                    "truncated binary STL: " + std::to_string(bytes.size()) +
-                        " bytes, shorter than the 84-byte header");
+    throw ToolError(
+        source, "byte offset " + std::to_string(bytes.size()),
+        "truncated binary STL: " + std::to_string(bytes.size()) + " bytes, shorter than the 84-byte header");
   }
   if (text) {
     throw ToolError(source, "line 1", "malformed ASCII STL: expected \"solid\" at the start of the file");
@@ -417,7 +418,8 @@ std::string AsciiStl(const Mesh& mesh, const std::string& name) {
   for (const Triangle& t : mesh.triangles) {
     const Vec3 n = Normalized(Cross(t.b - t.a, t.c - t.a));
     s << "  facet normal " << Fmt(n.x) << " " << Fmt(n.y) << " " << Fmt(n.z) << "\n    outer loop\n";
-    for (const Vec3& v : {t.a, t.b, t.c}) s << "      vertex " << Fmt(v.x) << " " << Fmt(v.y) << " " << Fmt(v.z) << "\n";
+    for (const Vec3& v : {t.a, t.b, t.c})
+      s << "      vertex " << Fmt(v.x) << " " << Fmt(v.y) << " " << Fmt(v.z) << "\n";
     s << "    endloop\n  endfacet\n";
   }
   s << "endsolid " << name << "\n";
@@ -504,7 +506,7 @@ Vec3 RotateRpy(const Vec3& v, const Vec3& rpy) {
   const double cr = std::cos(rpy.x), sr = std::sin(rpy.x);
   const double cp = std::cos(rpy.y), sp = std::sin(rpy.y);
   const double cy = std::cos(rpy.z), sy = std::sin(rpy.z);
-  const Vec3 a{v.x, cr * v.y - sr * v.z, sr * v.y + cr * v.z};  // roll about x
+  const Vec3 a{v.x, cr * v.y - sr * v.z, sr * v.y + cr * v.z};   // roll about x
   const Vec3 b{cp * a.x + sp * a.z, a.y, -sp * a.x + cp * a.z};  // pitch about y
   return {cy * b.x - sy * b.y, sy * b.x + cy * b.y, b.z};        // yaw about z
 }
@@ -537,9 +539,9 @@ constexpr double kTripleErr = 32 * std::numeric_limits<double>::epsilon();
 // Generic ray directions: every component well away from 0 (for the slab
 // test) and no simple ratios, so rays from grid points do not run along
 // faces or through vertices of grid-aligned meshes.
-constexpr Vec3 kRayDirs[] = {{0.5377, 0.8343, -0.1219}, {-0.6611, 0.2513, 0.7069}, {0.3149, -0.5839, 0.7483},
+constexpr Vec3 kRayDirs[] = {{0.5377, 0.8343, -0.1219},   {-0.6611, 0.2513, 0.7069}, {0.3149, -0.5839, 0.7483},
                              {-0.2297, -0.7341, -0.6389}, {0.7933, -0.1701, 0.5845}, {-0.4457, 0.6217, -0.6443},
-                             {0.1361, 0.9173, 0.3742}, {-0.8707, -0.3567, 0.3383}};
+                             {0.1361, 0.9173, 0.3742},    {-0.8707, -0.3567, 0.3383}};
 
 }  // namespace
 
@@ -578,8 +580,9 @@ std::uint32_t WindingQuery::Build(std::uint32_t begin, std::uint32_t end, std::v
   const std::uint32_t mid = begin + (end - begin) / 2;
   std::vector<std::uint32_t> order(end - begin);
   for (std::uint32_t i = 0; i < order.size(); ++i) order[i] = begin + i;
-  std::nth_element(order.begin(), order.begin() + (mid - begin), order.end(),
-                   [&](std::uint32_t l, std::uint32_t r) { return Axis(centroids[l], axis) < Axis(centroids[r], axis); });
+  std::nth_element(order.begin(), order.begin() + (mid - begin), order.end(), [&](std::uint32_t l, std::uint32_t r) {
+    return Axis(centroids[l], axis) < Axis(centroids[r], axis);
+  });
   std::vector<Triangle> tris(order.size());
   std::vector<Vec3> cents(order.size());
   for (std::size_t i = 0; i < order.size(); ++i) {
@@ -695,8 +698,9 @@ std::uint32_t MeshQuery::Build(std::uint32_t first, std::uint32_t count, std::ve
   const Vec3 ext = cbox.max - cbox.min;
   const int axis = ext.x >= ext.y && ext.x >= ext.z ? 0 : ext.y >= ext.z ? 1 : 2;
   const std::uint32_t half = count / 2;
-  std::nth_element(order_.begin() + first, order_.begin() + first + half, order_.begin() + first + count,
-                   [&](std::uint32_t a, std::uint32_t b) { return Axis(centroids[a], axis) < Axis(centroids[b], axis); });
+  std::nth_element(
+      order_.begin() + first, order_.begin() + first + half, order_.begin() + first + count,
+      [&](std::uint32_t a, std::uint32_t b) { return Axis(centroids[a], axis) < Axis(centroids[b], axis); });
   const std::uint32_t left = Build(first, half, centroids);
   const std::uint32_t right = Build(first + half, count - half, centroids);
   nodes_[index].left = left;

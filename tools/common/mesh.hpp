@@ -137,8 +137,8 @@ class MeshQuery {
  private:
   struct Node {
     Aabb box;
-    std::uint32_t first = 0;  // leaf: first index into order_
-    std::uint32_t count = 0;  // leaf: triangle count; 0 for an inner node
+    std::uint32_t first = 0;            // leaf: first index into order_
+    std::uint32_t count = 0;            // leaf: triangle count; 0 for an inner node
     std::uint32_t left = 0, right = 0;  // inner: children
   };
   struct Hit {

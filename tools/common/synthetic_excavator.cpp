@@ -9,7 +9,9 @@ namespace tools {
 namespace {
 
 std::int32_t Um(double m) { return static_cast<std::int32_t>(std::lround(m * 1e6)); }
-core::BinaryAngle Deg(double d) { return core::AngleFromMillidegrees(static_cast<std::int32_t>(std::lround(d * 1000))); }
+core::BinaryAngle Deg(double d) {
+  return core::AngleFromMillidegrees(static_cast<std::int32_t>(std::lround(d * 1000)));
+}
 
 }  // namespace
 

@@ -72,13 +72,13 @@ std::vector<Triangle> PrismTriangles(const Rot3& rot, const Vec3& centre, double
 // centre: a convex polyhedron containing the ball.
 std::vector<Triangle> BallTriangles(const Vec3& centre, double r, double& scale) {
   const double t = (1 + std::sqrt(5.0)) / 2;
-  std::vector<Vec3> v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-                         {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+  std::vector<Vec3> v = {{-1, t, 0},  {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t},  {0, 1, t},
+                         {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
   for (Vec3& p : v) p = Normalized(p);
   std::vector<std::array<Vec3, 3>> f;
-  const std::size_t idx[20][3] = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
-                          {11, 10, 2}, {10, 7, 6}, {7, 1, 8},   {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
-                          {3, 8, 9},  {4, 9, 5},  {2, 4, 11},  {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
+  const std::size_t idx[20][3] = {{0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+                                  {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
+                                  {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
   for (const auto& q : idx) f.push_back({v[q[0]], v[q[1]], v[q[2]]});
   auto min_plane = [&]() {
     double m = 1;
@@ -98,7 +98,8 @@ std::vector<Triangle> BallTriangles(const Vec3& centre, double r, double& scale)
   }
   scale = 1.0 / min_plane();
   std::vector<Triangle> out;
-  for (const auto& tri : f) out.push_back({tri[0] * (r * scale) + centre, tri[1] * (r * scale) + centre, tri[2] * (r * scale) + centre});
+  for (const auto& tri : f)
+    out.push_back({tri[0] * (r * scale) + centre, tri[1] * (r * scale) + centre, tri[2] * (r * scale) + centre});
   return out;
 }
 
@@ -157,7 +158,8 @@ Vec3 Rot3::Inverse(const Vec3& v) const {
 
 Rot3 Rot3::FromRpy(const Vec3& rpy) {
   Rot3 r;
-  const Vec3 cols[3] = {mesh::RotateRpy({1, 0, 0}, rpy), mesh::RotateRpy({0, 1, 0}, rpy), mesh::RotateRpy({0, 0, 1}, rpy)};
+  const Vec3 cols[3] = {mesh::RotateRpy({1, 0, 0}, rpy), mesh::RotateRpy({0, 1, 0}, rpy),
+                        mesh::RotateRpy({0, 0, 1}, rpy)};
   for (int c = 0; c < 3; ++c) {
     r.m[0][c] = cols[c].x;
     r.m[1][c] = cols[c].y;
@@ -303,7 +305,9 @@ void LinkGeometry::Add(Part part) {
   std::vector<Triangle> outer;
   switch (part.kind) {
     case PartKind::kBox: outer = BoxTriangles(part); break;
-    case PartKind::kCylinder: outer = PrismTriangles(part.rot, part.centre, part.radius, part.half_length, scale); break;
+    case PartKind::kCylinder:
+      outer = PrismTriangles(part.rot, part.centre, part.radius, part.half_length, scale);
+      break;
     case PartKind::kSphere: outer = BallTriangles(part.centre, part.radius, scale); break;
     case PartKind::kCapsule: {
       double s1 = 1, s2 = 1;

@@ -18,8 +18,8 @@ namespace tools::machine {
 // A rotation matrix; columns are the part's local axes in the link frame.
 struct Rot3 {
   double m[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
-  Vec3 Apply(const Vec3& v) const;     // local -> link
-  Vec3 Inverse(const Vec3& v) const;   // link -> local
+  Vec3 Apply(const Vec3& v) const;           // local -> link
+  Vec3 Inverse(const Vec3& v) const;         // link -> local
   static Rot3 FromRpy(const Vec3& rpy_rad);  // same convention as mesh::RotateRpy
   static Rot3 FromZAxis(const Vec3& axis);   // some rotation taking local z onto `axis`
 };
@@ -30,12 +30,12 @@ const char* PartKindName(PartKind kind);
 
 struct Part {
   PartKind kind = PartKind::kBox;
-  std::string what;  // where it was described, e.g. "links.boom.geometry[1]"
-  Rot3 rot;          // box, cylinder, capsule: local axes (cylinder/capsule along local z)
-  Vec3 centre;       // box, cylinder, capsule, sphere: centre in the link frame
-  Vec3 half;         // box: half extents
-  double radius = 0;       // cylinder, sphere, capsule
-  double half_length = 0;  // cylinder, capsule: half the axis segment
+  std::string what;                             // where it was described, e.g. "links.boom.geometry[1]"
+  Rot3 rot;                                     // box, cylinder, capsule: local axes (cylinder/capsule along local z)
+  Vec3 centre;                                  // box, cylinder, capsule, sphere: centre in the link frame
+  Vec3 half;                                    // box: half extents
+  double radius = 0;                            // cylinder, sphere, capsule
+  double half_length = 0;                       // cylinder, capsule: half the axis segment
   std::shared_ptr<const mesh::MeshQuery> mesh;  // kMesh: triangles already in the link frame
 
   static Part Box(const Vec3& centre, const Vec3& size, const Vec3& rpy_rad = {});

@@ -16,7 +16,7 @@ namespace tools::machine {
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
-constexpr double kMaxCoordM = 50.0;   // any part of an excavator link is within 50 m of its frame
+constexpr double kMaxCoordM = 50.0;  // any part of an excavator link is within 50 m of its frame
 constexpr double kMaxSizeM = 50.0;
 constexpr double kMaxRadiusM = 5.0;
 
@@ -51,8 +51,8 @@ Part ReadPart(const JsonReader& item, const std::string& base_dir) {
     const Vec3 to = ReadVec(item, "to_m", -kMaxCoordM, kMaxCoordM);
     const double radius = item.Number("radius_m", 1e-3, kMaxRadiusM);
     if (Norm(to - from) < 1e-3) {
-      item.Fail("to_m", "must be at least 1 mm from from_m (the " + type + "'s axis); found " +
-                            Fmt(Norm(to - from)) + " m" + (type == "capsule" ? "; use a sphere" : ""));
+      item.Fail("to_m", "must be at least 1 mm from from_m (the " + type + "'s axis); found " + Fmt(Norm(to - from)) +
+                            " m" + (type == "capsule" ? "; use a sphere" : ""));
     }
     part = type == "cylinder" ? Part::Cylinder(from, to, radius) : Part::Capsule(from, to, radius);
   } else if (type == "sphere") {
@@ -103,7 +103,8 @@ void ReadJointLimits(const JsonReader& k, core::ExcavatorParams& p) {
     double v[2];
     limits.NumberArray(joints[j], v, 2, -180, 180);
     if (!(v[0] < v[1])) {
-      limits.Fail(joints[j], "out of range: the minimum (" + Fmt(v[0]) + ") must be below the maximum (" + Fmt(v[1]) + ")");
+      limits.Fail(joints[j],
+                  "out of range: the minimum (" + Fmt(v[0]) + ") must be below the maximum (" + Fmt(v[1]) + ")");
     }
     p.joint_min[j] = AngleFromDegrees(v[0]);
     p.joint_max[j] = AngleFromDegrees(v[1]);
@@ -148,7 +149,8 @@ std::size_t GeneratedMachine::TotalSpheres() const {
 MachineDescription ParseMachineDescription(const std::string& text, const std::string& path) {
   const nlohmann::json json = JsonReader::ParseText(text, path);
   const JsonReader root(json, path, "");
-  root.RequireKeys({"format_version", "name", "description", "target_accuracy_m", "suggested_k_m", "kinematics", "links"});
+  root.RequireKeys(
+      {"format_version", "name", "description", "target_accuracy_m", "suggested_k_m", "kinematics", "links"});
   (void)root.IntegerOr("format_version", 1, 1, 1);
   (void)root.StringOr("description", "");
   MachineDescription d;
@@ -176,13 +178,15 @@ MachineDescription ParseMachineDescription(const std::string& text, const std::s
     LinkDescription ld;
     ld.name = kLinkNames[l];
     // Method §4: only the bucket moves earth, so only it slides by default.
-    const std::string mode = link.ChoiceOr("mode", l == core::kLinkBucket ? "slippery" : "sticky", {"sticky", "slippery"});
+    const std::string mode =
+        link.ChoiceOr("mode", l == core::kLinkBucket ? "slippery" : "sticky", {"sticky", "slippery"});
     ld.mode = mode == "slippery" ? core::LinkMode::kSlippery : core::LinkMode::kSticky;
     const JsonReader geometry = link.Array("geometry");
     // The controller checks every link; one without parts would have no
     // spheres, and nothing would keep it off the obstacles.
     if (geometry.Size() == 0) {
-      geometry.Fail("is empty; every link is checked for collisions and needs at least one part (docs/machine-format.md)");
+      geometry.Fail(
+          "is empty; every link is checked for collisions and needs at least one part (docs/machine-format.md)");
     }
     for (std::size_t i = 0; i < geometry.Size(); ++i) ld.geometry.Add(ReadPart(geometry.At(i), base_dir));
     d.links.push_back(std::move(ld));
@@ -208,8 +212,9 @@ GeneratedMachine GenerateMachine(const MachineDescription& d, double accuracy_m,
   g.target_accuracy_m = d.target_accuracy_m;
   if (accuracy_m > 0) {
     if (accuracy_m < kMinAccuracyM || accuracy_m > kMaxAccuracyM) {
-      throw ToolError(path, "accuracy", "out of range: expected a sphere accuracy in [" + Fmt(kMinAccuracyM) + ", " +
-                                            Fmt(kMaxAccuracyM) + "] m, found " + Fmt(accuracy_m));
+      throw ToolError(path, "accuracy",
+                      "out of range: expected a sphere accuracy in [" + Fmt(kMinAccuracyM) + ", " + Fmt(kMaxAccuracyM) +
+                          "] m, found " + Fmt(accuracy_m));
     }
     g.target_accuracy_m = accuracy_m;
   }

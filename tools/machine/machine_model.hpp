@@ -18,10 +18,10 @@ namespace tools::machine {
 struct LinkReport {
   std::string name;
   std::size_t sphere_count = 0;
-  double beta_m = 0;            // farthest sphere surface point beyond the geometry: rigorous upper bound
-  double beta_sampled_m = 0;    // the same, measured on 256 sampled points per sphere (a lower estimate)
-  double coverage_gap_m = 0;    // largest distance of a sampled geometry point outside the union (0 = covered)
-  std::size_t samples = 0;      // surface and interior points checked for coverage
+  double beta_m = 0;                  // farthest sphere surface point beyond the geometry: rigorous upper bound
+  double beta_sampled_m = 0;          // the same, measured on 256 sampled points per sphere (a lower estimate)
+  double coverage_gap_m = 0;          // largest distance of a sampled geometry point outside the union (0 = covered)
+  std::size_t samples = 0;            // surface and interior points checked for coverage
   std::size_t certificate_cells = 0;  // cells of the exact coverage certificate
   std::size_t uncovered_cells = 0;    // certificate cells no sphere contains (0 = coverage proven)
   std::size_t fallback_spheres = 0;   // spheres added for cells no candidate reached
@@ -29,13 +29,13 @@ struct LinkReport {
 };
 
 struct GeneratedMachine {
-  std::string name;                // machine name (<= 24 bytes)
-  std::uint32_t machine_id = 0;    // Fnv1a32 of the file's canonical JSON dump
+  std::string name;                    // machine name (<= 24 bytes)
+  std::uint32_t machine_id = 0;        // Fnv1a32 of the file's canonical JSON dump
   core::ExcavatorParams kinematics{};  // base pose zero: the site places the machine
-  std::vector<ImageLink> links;    // in core::LinkId order: tracks, house, boom, stick, bucket
-  double target_accuracy_m = 0.1;  // β the generator aimed for
-  double beta_max_m = 0;           // worst β over all links
-  double suggested_k_m = 0;        // the description's default minimum clearance k
+  std::vector<ImageLink> links;        // in core::LinkId order: tracks, house, boom, stick, bucket
+  double target_accuracy_m = 0.1;      // β the generator aimed for
+  double beta_max_m = 0;               // worst β over all links
+  double suggested_k_m = 0;            // the description's default minimum clearance k
   std::vector<LinkReport> reports;
   std::size_t TotalSpheres() const;
 };

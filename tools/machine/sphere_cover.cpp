@@ -125,8 +125,10 @@ class CellTree {
       for (const Triangle& t : poly) {
         Tri tri{t.a, t.b, t.c, Cross(t.b - t.a, t.c - t.a), {}};
         if (Dot(tri.n, tri.n) == 0) continue;  // no area: its edges belong to neighbours
-        tri.box.min = {std::min({t.a.x, t.b.x, t.c.x}), std::min({t.a.y, t.b.y, t.c.y}), std::min({t.a.z, t.b.z, t.c.z})};
-        tri.box.max = {std::max({t.a.x, t.b.x, t.c.x}), std::max({t.a.y, t.b.y, t.c.y}), std::max({t.a.z, t.b.z, t.c.z})};
+        tri.box.min = {std::min({t.a.x, t.b.x, t.c.x}), std::min({t.a.y, t.b.y, t.c.y}),
+                       std::min({t.a.z, t.b.z, t.c.z})};
+        tri.box.max = {std::max({t.a.x, t.b.x, t.c.x}), std::max({t.a.y, t.b.y, t.c.y}),
+                       std::max({t.a.z, t.b.z, t.c.z})};
         tris_.push_back(tri);
       }
     }
@@ -198,12 +200,14 @@ class CellTree {
     for (Node& n : nodes_) n.weight = 0;
     for (std::uint32_t i = 0; i < leaves_.size(); ++i) {
       std::uint32_t count = 0;
-      for (std::int32_t n = static_cast<std::int32_t>(leaves_[i].node); n >= 0; n = nodes_[static_cast<std::size_t>(n)].parent) {
+      for (std::int32_t n = static_cast<std::int32_t>(leaves_[i].node); n >= 0;
+           n = nodes_[static_cast<std::size_t>(n)].parent) {
         count += adds[static_cast<std::size_t>(n)];
       }
       leaf_weight_[i] = power == 0 ? 1.0 : std::pow(double(std::max<std::uint32_t>(count, 1)), -power);
       if (covered_by_[i] < 0) {
-        for (std::int32_t n = static_cast<std::int32_t>(leaves_[i].node); n >= 0; n = nodes_[static_cast<std::size_t>(n)].parent) {
+        for (std::int32_t n = static_cast<std::int32_t>(leaves_[i].node); n >= 0;
+             n = nodes_[static_cast<std::size_t>(n)].parent) {
           nodes_[static_cast<std::size_t>(n)].weight += leaf_weight_[i];
         }
       }
@@ -266,7 +270,8 @@ class CellTree {
       radius = Norm(n.bmax - n.bmin) * 0.5;
       return;
     }
-    for (std::uint32_t k = l.key_first; k < l.key_first + l.key_count; ++k) radius = std::max(radius, Norm(keys_[k] - centre));
+    for (std::uint32_t k = l.key_first; k < l.key_first + l.key_count; ++k)
+      radius = std::max(radius, Norm(keys_[k] - centre));
   }
 
  private:
@@ -379,7 +384,8 @@ class CellTree {
         sum = sum + p;
       }
       leaf.mean = sum * (1.0 / key_count);
-      for (std::uint32_t k = key_first; k < key_first + key_count; ++k) leaf.reach = std::max(leaf.reach, Norm(keys_[k] - leaf.mean));
+      for (std::uint32_t k = key_first; k < key_first + key_count; ++k)
+        leaf.reach = std::max(leaf.reach, Norm(keys_[k] - leaf.mean));
       leaf.reach *= 1 + 1e-12;
     }
     nodes_.push_back(n);
@@ -670,7 +676,8 @@ CoverResult CoverLink(const LinkGeometry& g, const CoverOptions& o) {
     const int nx = static_cast<int>((b.max.x - b.min.x) / spacing) + 1;
     const int ny = static_cast<int>((b.max.y - b.min.y) / spacing) + 1;
     const int nz = static_cast<int>((b.max.z - b.min.z) / spacing) + 1;
-    std::vector<char> has(static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny) * static_cast<std::size_t>(nz), 0);
+    std::vector<char> has(static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny) * static_cast<std::size_t>(nz),
+                          0);
     auto lattice = [&](const Vec3& p) -> long {
       const int x = static_cast<int>(std::floor((p.x - b.min.x) / spacing));
       const int y = static_cast<int>(std::floor((p.y - b.min.y) / spacing));
@@ -744,7 +751,8 @@ CoverResult CoverLink(const LinkGeometry& g, const CoverOptions& o) {
     std::vector<std::thread> pool;
     for (unsigned t = 0; t < threads; ++t) {
       pool.emplace_back([&, t] {
-        for (std::size_t i = t; i < cands.size(); i += threads) lists[i] = tree.CoverList(cands[i].c, cands[i].r - kMarginM);
+        for (std::size_t i = t; i < cands.size(); i += threads)
+          lists[i] = tree.CoverList(cands[i].c, cands[i].r - kMarginM);
       });
     }
     for (auto& th : pool) th.join();

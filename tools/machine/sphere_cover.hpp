@@ -37,26 +37,26 @@
 namespace tools::machine {
 
 struct CoverOptions {
-  double accuracy_m = 0.10;  // target β
-  double cell_m = 0;         // finest certificate cell edge; 0: accuracy / 2
-  double candidate_m = 0;    // spacing of candidate centres; 0: accuracy / 3
+  double accuracy_m = 0.10;           // target β
+  double cell_m = 0;                  // finest certificate cell edge; 0: accuracy / 2
+  double candidate_m = 0;             // spacing of candidate centres; 0: accuracy / 3
   double dominance_tolerance_m = -1;  // candidates nearly inside a neighbour's ball are dropped; < 0: 5% of the spacing
-  double weight_power = 3.0; // cells weigh 1 / (candidates covering them)^power in the greedy step
-  bool progress = false;     // progress lines on stderr
-  std::string label;         // names the link in progress lines and errors ("links.boom")
-  std::string file;          // the description file, for errors
+  double weight_power = 3.0;          // cells weigh 1 / (candidates covering them)^power in the greedy step
+  bool progress = false;              // progress lines on stderr
+  std::string label;                  // names the link in progress lines and errors ("links.boom")
+  std::string file;                   // the description file, for errors
 };
 
 struct CoverResult {
   std::vector<core::SphereUm> spheres;  // link frame, µm, radii rounded up
-  double beta_bound_m = 0;    // rigorous upper bound on β over all spheres
-  double beta_sampled_m = 0;  // β measured on sampled sphere surface points
+  double beta_bound_m = 0;              // rigorous upper bound on β over all spheres
+  double beta_sampled_m = 0;            // β measured on sampled sphere surface points
   std::size_t certificate_cells = 0;
   std::size_t certificate_points = 0;
-  std::size_t uncovered_cells = 0;  // cells no final sphere contains: 0 means the certificate holds
-  std::size_t fallback_spheres = 0; // cells no candidate could cover got a sphere of their own
-  double coverage_gap_m = 0;  // largest distance of a sampled geometry point outside the union
-  std::size_t samples = 0;    // geometry points (surface and interior) checked
+  std::size_t uncovered_cells = 0;   // cells no final sphere contains: 0 means the certificate holds
+  std::size_t fallback_spheres = 0;  // cells no candidate could cover got a sphere of their own
+  double coverage_gap_m = 0;         // largest distance of a sampled geometry point outside the union
+  std::size_t samples = 0;           // geometry points (surface and interior) checked
 };
 
 // Throws ToolError (options.file, options.label) when the geometry is too

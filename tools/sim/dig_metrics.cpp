@@ -143,15 +143,21 @@ SoilVolumes ComputeSoilVolumes(const SoilModel& soil, const site::Site& site, co
       const double x = g.CentreX(ix);
       const double h0 = soil.InitialZ(ix, iy), h1 = soil.Z(ix, iy);
       if (h0 - h1 <= 0 || !any) continue;
-      const double beyond = ColumnMeasureM([&](double z) { return site.InsideStencilSolid({x, y, z}); }, h1, h0,
-                                           options.z_step_m);
+      const double beyond = ColumnMeasureM(
+          [&](double z) {
+            return site.InsideStencilSolid({x, y, z});
+          },
+          h1, h0, options.z_step_m);
       if (beyond > 0) {
         v.beyond_m3 += beyond * area;
         v.beyond_max_depth_m = std::max(v.beyond_max_depth_m, beyond);
         ++v.beyond_cells;
       }
-      v.target_removed_m3 +=
-          area * ColumnMeasureM([&](double z) { return site.InDigVolume({x, y, z}); }, h1, h0, options.z_step_m);
+      v.target_removed_m3 += area * ColumnMeasureM(
+                                        [&](double z) {
+                                          return site.InDigVolume({x, y, z});
+                                        },
+                                        h1, h0, options.z_step_m);
     }
   }
 
@@ -167,8 +173,11 @@ SoilVolumes ComputeSoilVolumes(const SoilModel& soil, const site::Site& site, co
         for (std::size_t ix = 0; ix < g.nx; ++ix) {
           const double x = g.CentreX(ix);
           if (x < box.min.x || x > box.max.x) continue;
-          v.target_m3 += area * ColumnMeasureM([&](double z) { return site.InDigVolume({x, y, z}); }, z_floor,
-                                               soil.InitialZ(ix, iy), options.target_z_step_m);
+          v.target_m3 += area * ColumnMeasureM(
+                                    [&](double z) {
+                                      return site.InDigVolume({x, y, z});
+                                    },
+                                    z_floor, soil.InitialZ(ix, iy), options.target_z_step_m);
         }
       }
     }
@@ -294,15 +303,15 @@ std::string FormatDigSummary(const DigMetrics& d) {
   line("soil: removed %.3f m3 over %.2f m2 (deepest cut %.3f m, cell %.3f m)", v.removed_m3, v.cut_area_m2,
        v.max_cut_depth_m, v.cell_m);
   if (v.has_stencil) {
-    line("dug beyond the stencil: %.4f m3 (tolerance %.4f m3, deepest %.3f m) %s", v.beyond_m3,
-         v.beyond_tolerance_m3, v.beyond_max_depth_m, d.BeyondWithinTolerance() ? "OK" : "FAIL");
+    line("dug beyond the stencil: %.4f m3 (tolerance %.4f m3, deepest %.3f m) %s", v.beyond_m3, v.beyond_tolerance_m3,
+         v.beyond_max_depth_m, d.BeyondWithinTolerance() ? "OK" : "FAIL");
     line("target removed: %.3f of %.3f m3 (%.1f %%)", v.target_removed_m3, v.target_m3, 100.0 * v.target_fraction);
   } else {
     line("no stencil in the site: no volume beyond or target");
   }
   if (r.max_teeth_penetration_m) {
-    line("teeth: max signed distance into the stencil %.3f m (cycle %zu; <= 0 is outside)",
-         *r.max_teeth_penetration_m, r.max_teeth_penetration_sample);
+    line("teeth: max signed distance into the stencil %.3f m (cycle %zu; <= 0 is outside)", *r.max_teeth_penetration_m,
+         r.max_teeth_penetration_sample);
   }
   line("slippery contact: %.2f s (%zu of %zu cycles)", r.slippery_contact_s, r.slippery_contact_cycles, r.cycles);
   line("minimum clearance per link (controller estimate / exact), k = %.3f m:", r.k_m);

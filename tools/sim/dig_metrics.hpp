@@ -40,25 +40,25 @@ struct MetricsOptions {
 
 struct SoilVolumes {
   double cell_m = 0;
-  double removed_m3 = 0;         // all soil removed
-  double cut_area_m2 = 0;        // cells lowered by more than 1 µm
+  double removed_m3 = 0;   // all soil removed
+  double cut_area_m2 = 0;  // cells lowered by more than 1 µm
   double max_cut_depth_m = 0;
   bool has_stencil = false;
-  double beyond_m3 = 0;          // removed soil that was inside the stencil solid
+  double beyond_m3 = 0;  // removed soil that was inside the stencil solid
   double beyond_tolerance_m3 = 0;
-  double beyond_max_depth_m = 0; // deepest cut into the solid of any cell column
-  std::size_t beyond_cells = 0;  // cells with any removal inside the solid
-  double target_m3 = 0;          // soil initially inside the stencils' dig volume
-  double target_removed_m3 = 0;  // of which removed
-  double target_fraction = 0;    // target_removed / target (0 when no target)
+  double beyond_max_depth_m = 0;  // deepest cut into the solid of any cell column
+  std::size_t beyond_cells = 0;   // cells with any removal inside the solid
+  double target_m3 = 0;           // soil initially inside the stencils' dig volume
+  double target_removed_m3 = 0;   // of which removed
+  double target_fraction = 0;     // target_removed / target (0 when no target)
 };
 
 struct LinkClearance {
   std::string name;
   core::LinkMode mode = core::LinkMode::kSticky;
-  double telemetry_min_m = 0;        // min of the controller's voxel estimate f_m
+  double telemetry_min_m = 0;  // min of the controller's voxel estimate f_m
   std::size_t telemetry_min_sample = 0;
-  double true_min_m = 0;             // min over checked samples of exact distance - radius
+  double true_min_m = 0;  // min over checked samples of exact distance - radius
   std::size_t true_min_sample = 0;
   bool has_spheres = false;
 };

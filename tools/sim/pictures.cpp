@@ -71,12 +71,14 @@ struct Snapshot {
 
 // What all three pictures share.
 struct Scene {
-  Vec3 origin_m;  // the swing axis (base position)
+  Vec3 origin_m;           // the swing axis (base position)
   double heading_rad = 0;  // the side view's plane
   std::vector<Snapshot> snaps;
   std::vector<Vec3> teeth_m;
 
-  double S(const Vec3& p) const { return (p.x - origin_m.x) * std::cos(heading_rad) + (p.y - origin_m.y) * std::sin(heading_rad); }
+  double S(const Vec3& p) const {
+    return (p.x - origin_m.x) * std::cos(heading_rad) + (p.y - origin_m.y) * std::sin(heading_rad);
+  }
   Vec3 At(double s, double z) const {
     return {origin_m.x + s * std::cos(heading_rad), origin_m.y + s * std::sin(heading_rad), z};
   }
@@ -242,7 +244,8 @@ std::vector<Points> Profile(const Frame& f, const SoilModel& soil, const XY& xy,
   return lines;
 }
 
-void DrawProfiles(Document& doc, const Frame& f, const std::vector<Points>& initial, const std::vector<Points>& final_) {
+void DrawProfiles(Document& doc, const Frame& f, const std::vector<Points>& initial,
+                  const std::vector<Points>& final_) {
   for (const Points& p : initial) {
     doc.Polyline(p, std::string("fill=\"none\" stroke=\"") + kInitialSoilColour +
                         "\" stroke-width=\"1.6\" stroke-dasharray=\"6,4\"");
@@ -318,8 +321,8 @@ std::vector<PictureMoment> PictureMoments(const RunTrace& trace, std::size_t max
     constexpr std::size_t kMaxPhaseChars = 24;
     if (phase.size() > kMaxPhaseChars) phase = phase.substr(0, kMaxPhaseChars - 2) + "..";
     const bool first = i == 0 || trace.samples[i].phase != trace.samples[i - 1].phase;
-    out.push_back({i, phase + (first ? " start" : " end") + ", t = " +
-                          Fmt("%.2f", static_cast<double>(i) * trace.period_s) + " s"});
+    out.push_back({i, phase + (first ? " start" : " end") +
+                          ", t = " + Fmt("%.2f", static_cast<double>(i) * trace.period_s) + " s"});
   }
   return out;
 }
@@ -385,15 +388,16 @@ std::string SideViewSvg(const RunTrace& trace, const site::Site& site, const Soi
   doc.AddDef(kBeyondPattern);
   doc.ClipToFrame("plot", f);
   doc.BeginGroup("clip-path=\"url(#plot)\"");
-  DrawSectionFill(doc, f, Classifier(site, soil), [&](double s, double z) { return sc.At(s, z); },
-                  options.section_step_m);
+  DrawSectionFill(
+      doc, f, Classifier(site, soil), [&](double s, double z) { return sc.At(s, z); }, options.section_step_m);
   const auto xy = [&](double s) {
     const Vec3 p = sc.At(s, 0);
     return std::make_pair(p.x, p.y);
   };
   DrawProfiles(doc, f, Profile(f, soil, xy, false), Profile(f, soil, xy, true));
   // Swing axis.
-  doc.Line(f.X(0), f.TopPx(), f.X(0), f.TopPx() + f.HeightPx(), R"(stroke="#999" stroke-width="0.8" stroke-dasharray="1,3")");
+  doc.Line(f.X(0), f.TopPx(), f.X(0), f.TopPx() + f.HeightPx(),
+           R"(stroke="#999" stroke-width="0.8" stroke-dasharray="1,3")");
   Points path;
   for (const Vec3& t : sc.teeth_m) AddPoint(path, f.X(sc.S(t)), f.Y(t.z));
   doc.Polyline(path, std::string("fill=\"none\" stroke=\"") + kTeethColour + "\" stroke-width=\"1.2\"");
@@ -417,7 +421,8 @@ std::string SideViewSvg(const RunTrace& trace, const site::Site& site, const Soi
     doc.EndGroup();
     const double u = (s.teeth_m.x - sc.origin_m.x) * std::cos(s.heading_rad) +
                      (s.teeth_m.y - sc.origin_m.y) * std::sin(s.heading_rad);
-    doc.Text(f.X(u) + 4, f.Y(s.teeth_m.z) - 4, std::to_string(m + 1), 11, "start", "fill=\"#000\" font-weight=\"bold\"");
+    doc.Text(f.X(u) + 4, f.Y(s.teeth_m.z) - 4, std::to_string(m + 1), 11, "start",
+             "fill=\"#000\" font-weight=\"bold\"");
   }
   doc.EndGroup();
   svg::DrawAxes(doc, f, "distance from the swing axis along the arm heading (m)", "height z (m)");
@@ -481,14 +486,17 @@ std::string PlanViewSvg(const RunTrace& trace, const site::Site& site, const Soi
     const bool stencil = o->IsStencil();
     // One path per obstacle, filled once (nonzero rule over consistently
     // oriented triangles), so overlapping faces do not darken or cancel.
-    const std::string style = stencil ? std::string("fill=\"") + kStencilColour + "\" fill-opacity=\"0.5\" stroke=\"none\""
-                                      : std::string("fill=\"") + kOtherColour + "\" fill-opacity=\"0.8\" stroke=\"none\"";
+    const std::string style = stencil
+                                  ? std::string("fill=\"") + kStencilColour + "\" fill-opacity=\"0.5\" stroke=\"none\""
+                                  : std::string("fill=\"") + kOtherColour + "\" fill-opacity=\"0.8\" stroke=\"none\"";
     const std::vector<mesh::Triangle> tris = o->Triangulate();
     svg::PathBuilder pb;
     if (tris.size() > kMaxTrianglesDrawn || tris.empty()) {
       const mesh::Aabb a = o->Bounds();
-      const double x0 = std::clamp(a.min.x, xr.lo - 1e3, xr.hi + 1e3), x1 = std::clamp(a.max.x, xr.lo - 1e3, xr.hi + 1e3);
-      const double y0 = std::clamp(a.min.y, yr.lo - 1e3, yr.hi + 1e3), y1 = std::clamp(a.max.y, yr.lo - 1e3, yr.hi + 1e3);
+      const double x0 = std::clamp(a.min.x, xr.lo - 1e3, xr.hi + 1e3),
+                   x1 = std::clamp(a.max.x, xr.lo - 1e3, xr.hi + 1e3);
+      const double y0 = std::clamp(a.min.y, yr.lo - 1e3, yr.hi + 1e3),
+                   y1 = std::clamp(a.max.y, yr.lo - 1e3, yr.hi + 1e3);
       if (std::isfinite(x0) && std::isfinite(x1) && std::isfinite(y0) && std::isfinite(y1)) {
         doc.Rect(f.X(x0), f.Y(y1), f.Length(x1 - x0), f.Length(y1 - y0), style);
       }
@@ -519,7 +527,8 @@ std::string PlanViewSvg(const RunTrace& trace, const site::Site& site, const Soi
   // The stencils' dig area (its bounding box), for orientation.
   if (dig.min.x <= dig.max.x && dig.min.y <= dig.max.y) {
     doc.Rect(f.X(dig.min.x), f.Y(dig.max.y), f.Length(dig.max.x - dig.min.x), f.Length(dig.max.y - dig.min.y),
-             std::string("fill=\"none\" stroke=\"") + kDigOutlineColour + "\" stroke-width=\"1.2\" stroke-dasharray=\"5,3\"");
+             std::string("fill=\"none\" stroke=\"") + kDigOutlineColour +
+                 "\" stroke-width=\"1.2\" stroke-dasharray=\"5,3\"");
   }
 
   // Spheres under the cut map, thin: the whole machine at the first moment,
@@ -552,7 +561,8 @@ std::string PlanViewSvg(const RunTrace& trace, const site::Site& site, const Soi
       const int lv = ix < g.nx ? level(soil.InitialZ(ix, iy) - soil.Z(ix, iy)) : -1;
       if (lv == run) continue;
       if (run >= 0) {
-        const double x0 = g.x0_m + static_cast<double>(start) * g.cell_m, x1 = g.x0_m + static_cast<double>(ix) * g.cell_m;
+        const double x0 = g.x0_m + static_cast<double>(start) * g.cell_m,
+                     x1 = g.x0_m + static_cast<double>(ix) * g.cell_m;
         const double y0 = g.y0_m + static_cast<double>(iy) * g.cell_m;
         doc.Rect(f.X(x0), f.Y(y0 + g.cell_m), f.Length(x1 - x0) + 0.2, f.Length(g.cell_m) + 0.2,
                  "fill=\"" + svg::RampColour((run + 0.5) / kLevels) + "\"");
@@ -568,8 +578,10 @@ std::string PlanViewSvg(const RunTrace& trace, const site::Site& site, const Soi
   doc.Line(f.X(sc.origin_m.x), f.Y(sc.origin_m.y), f.X(sc.origin_m.x + reach * std::cos(sc.heading_rad)),
            f.Y(sc.origin_m.y + reach * std::sin(sc.heading_rad)),
            R"(stroke="#555555" stroke-width="1" stroke-dasharray="6,4")");
-  doc.Line(f.X(sc.origin_m.x) - 6, f.Y(sc.origin_m.y), f.X(sc.origin_m.x) + 6, f.Y(sc.origin_m.y), R"(stroke="#000" stroke-width="1.2")");
-  doc.Line(f.X(sc.origin_m.x), f.Y(sc.origin_m.y) - 6, f.X(sc.origin_m.x), f.Y(sc.origin_m.y) + 6, R"(stroke="#000" stroke-width="1.2")");
+  doc.Line(f.X(sc.origin_m.x) - 6, f.Y(sc.origin_m.y), f.X(sc.origin_m.x) + 6, f.Y(sc.origin_m.y),
+           R"(stroke="#000" stroke-width="1.2")");
+  doc.Line(f.X(sc.origin_m.x), f.Y(sc.origin_m.y) - 6, f.X(sc.origin_m.x), f.Y(sc.origin_m.y) + 6,
+           R"(stroke="#000" stroke-width="1.2")");
   doc.Text(f.X(sc.origin_m.x) + 8, f.Y(sc.origin_m.y) + 14, "swing axis", 10);
 
   Points path;
@@ -589,7 +601,8 @@ std::string PlanViewSvg(const RunTrace& trace, const site::Site& site, const Soi
   if (max_depth > 1e-3) {
     for (int k = 0; k < kLevels; ++k) {
       const double yy = y + 6 + 15 * k;
-      doc.Rect(kLegendX, yy, 24, 13, "fill=\"" + svg::RampColour((k + 0.5) / kLevels) + "\" stroke=\"#444\" stroke-width=\"0.4\"");
+      doc.Rect(kLegendX, yy, 24, 13,
+               "fill=\"" + svg::RampColour((k + 0.5) / kLevels) + "\" stroke=\"#444\" stroke-width=\"0.4\"");
       doc.Text(kLegendX + 30, yy + 10,
                Fmt("%.3f", max_depth * k / kLevels) + " - " + Fmt("%.3f", max_depth * (k + 1) / kLevels), 10);
     }
@@ -632,7 +645,7 @@ std::string SoilProfilesSvg(const RunTrace& trace, const site::Site& site, const
   struct Panel {
     std::string title;
     std::string x_label;
-    Vec3 start;   // u = 0
+    Vec3 start;  // u = 0
     double dir_x, dir_y;
     Range u;
   };
@@ -666,9 +679,13 @@ std::string SoilProfilesSvg(const RunTrace& trace, const site::Site& site, const
   const std::vector<Panel> panels = {
       {"along the arm plane (heading " + Fmt("%.1f", sc.heading_rad * 180.0 / 3.14159265358979323846) + " deg)",
        "distance from the swing axis (m)", centre_line, ch, sh, ul},
-      {std::string("across the arm plane, through the deepest cut") + (best_in_dig ? " in the dig area" : "") + " at x = " + Fmt("%.2f", deepest.x) + ", y = " +
-           Fmt("%.2f", deepest.y),
-       "lateral offset, positive to the left of the arm (m)", {deepest.x, deepest.y, 0}, -sh, ch, {-width, width}},
+      {std::string("across the arm plane, through the deepest cut") + (best_in_dig ? " in the dig area" : "") +
+           " at x = " + Fmt("%.2f", deepest.x) + ", y = " + Fmt("%.2f", deepest.y),
+       "lateral offset, positive to the left of the arm (m)",
+       {deepest.x, deepest.y, 0},
+       -sh,
+       ch,
+       {-width, width}},
   };
 
   constexpr double kPanelH = 280, kGap = 90;
@@ -701,9 +718,12 @@ std::string SoilProfilesSvg(const RunTrace& trace, const site::Site& site, const
     const std::string clip = "panel" + std::to_string(k);
     doc.ClipToFrame(clip, f);
     doc.BeginGroup("clip-path=\"url(#" + clip + ")\"");
-    DrawSectionFill(doc, f, cls,
-                    [&](double u, double z) { return Vec3{p.start.x + u * p.dir_x, p.start.y + u * p.dir_y, z}; },
-                    options.section_step_m > 0 ? options.section_step_m : std::max(p.u.Span(), 0.0) / 300.0);
+    DrawSectionFill(
+        doc, f, cls,
+        [&](double u, double z) {
+          return Vec3{p.start.x + u * p.dir_x, p.start.y + u * p.dir_y, z};
+        },
+        options.section_step_m > 0 ? options.section_step_m : std::max(p.u.Span(), 0.0) / 300.0);
     DrawProfiles(doc, f, Profile(f, soil, xy, false), Profile(f, soil, xy, true));
     doc.EndGroup();
     svg::DrawAxes(doc, f, p.x_label, "z (m)");
@@ -726,7 +746,8 @@ std::vector<std::string> WritePictures(const RunTrace& trace, const site::Site& 
   if (ec) throw ToolError(out_dir, "", "cannot create the output directory: " + ec.message());
   std::vector<std::string> written;
   for (const auto& [name, text] : files) {
-    const std::string path = (std::filesystem::path(out_dir.empty() ? "." : out_dir) / (options.file_prefix + name)).string();
+    const std::string path =
+        (std::filesystem::path(out_dir.empty() ? "." : out_dir) / (options.file_prefix + name)).string();
     WriteFileAtomically(path, text);
     written.push_back(path);
   }

@@ -55,9 +55,11 @@ RunReport ReportRun(const RunResult& result, const ReportOptions& options) {
   std::size_t contact_cycles = 0;
   for (const TraceSample& s : trace.samples) {
     const core::TelemetryRecord& t = s.telemetry;
-    r.outcome_cycles[t.fault != core::FaultCode::kNone ? std::string("safe_state") : core::FilterOutcomeName(t.outcome)]++;
+    r.outcome_cycles[t.fault != core::FaultCode::kNone ? std::string("safe_state")
+                                                       : core::FilterOutcomeName(t.outcome)]++;
     if (t.fault != core::FaultCode::kNone) continue;
-    for (std::size_t l = 0; l < link_min.size(); ++l) link_min[l] = std::min(link_min[l], t.link_clearance_um[l] * 1e-6);
+    for (std::size_t l = 0; l < link_min.size(); ++l)
+      link_min[l] = std::min(link_min[l], t.link_clearance_um[l] * 1e-6);
     r.max_voxel_reads = std::max(r.max_voxel_reads, t.voxel_reads);
     r.max_clearance_passes = std::max<std::uint32_t>(r.max_clearance_passes, t.clearance_passes);
     reads += t.voxel_reads;
@@ -65,7 +67,8 @@ RunReport ReportRun(const RunResult& result, const ReportOptions& options) {
   }
   for (std::size_t l = 0; l < link_min.size(); ++l) {
     r.link_min_clearance_m[trace.link_names[l]] = link_min[l];
-    if (trace.link_modes[l] == core::LinkMode::kSticky) r.sticky_min_clearance_m = std::min(r.sticky_min_clearance_m, link_min[l]);
+    if (trace.link_modes[l] == core::LinkMode::kSticky)
+      r.sticky_min_clearance_m = std::min(r.sticky_min_clearance_m, link_min[l]);
   }
   r.mean_voxel_reads = r.cycles ? static_cast<double>(reads) / static_cast<double>(r.cycles) : 0;
   r.slippery_contact_s = static_cast<double>(contact_cycles) * trace.period_s;
@@ -87,34 +90,39 @@ RunReport ReportRun(const RunResult& result, const ReportOptions& options) {
   }
 
   std::ostringstream o;
-  o << "scenario " << trace.scenario_name << ": " << r.cycles << " cycles (" << Fixed(static_cast<double>(r.cycles) * trace.period_s, 2)
-    << " s at " << Fixed(trace.period_s * 1000, 1) << " ms), k = " << Fixed(r.k_m * 100, 1) << " cm\n";
+  o << "scenario " << trace.scenario_name << ": " << r.cycles << " cycles ("
+    << Fixed(static_cast<double>(r.cycles) * trace.period_s, 2) << " s at " << Fixed(trace.period_s * 1000, 1)
+    << " ms), k = " << Fixed(r.k_m * 100, 1) << " cm\n";
   if (!result.tables_valid) o << "  TABLES REFUSED: " << result.tables_error << " (safe state for the whole run)\n";
   o << "  minimum clearance per link (conservative estimate):\n";
   for (std::size_t l = 0; l < link_min.size(); ++l) {
-    o << "    " << trace.link_names[l] << " (" << (trace.link_modes[l] == core::LinkMode::kSlippery ? "slippery" : "sticky")
+    o << "    " << trace.link_names[l] << " ("
+      << (trace.link_modes[l] == core::LinkMode::kSlippery ? "slippery" : "sticky")
       << "): " << (std::isfinite(link_min[l]) ? Fixed(link_min[l] * 100, 1) + " cm" : std::string("n/a")) << "\n";
   }
   o << "  sticky links >= k: " << (r.sticky_min_clearance_m >= r.k_m - 1e-9 ? "yes" : "NO") << "\n";
   if (r.have_dig) {
-    o << "  true min clearance of sticky links (exact geometry): " << Fixed(r.sticky_min_true_clearance_m * 100, 1) << " cm\n";
-    o << "  dug beyond the stencil: " << Fixed(r.dug_beyond_m3 * 1000, 2) << " L (tolerance " << Fixed(r.dug_beyond_tolerance_m3 * 1000, 2)
-      << " L)\n";
+    o << "  true min clearance of sticky links (exact geometry): " << Fixed(r.sticky_min_true_clearance_m * 100, 1)
+      << " cm\n";
+    o << "  dug beyond the stencil: " << Fixed(r.dug_beyond_m3 * 1000, 2) << " L (tolerance "
+      << Fixed(r.dug_beyond_tolerance_m3 * 1000, 2) << " L)\n";
     o << "  target removed: " << Fixed(r.target_fraction * 100, 1) << " % of " << Fixed(r.target_m3, 2) << " m^3";
     if (r.min_target_fraction > 0) {
-      o << " (the scenario expects >= " << Fixed(r.min_target_fraction * 100, 1) << " %: "
-        << (r.target_fraction >= r.min_target_fraction ? "yes" : "NO, the dig stalled") << ")";
+      o << " (the scenario expects >= " << Fixed(r.min_target_fraction * 100, 1)
+        << " %: " << (r.target_fraction >= r.min_target_fraction ? "yes" : "NO, the dig stalled") << ")";
     }
     o << "\n";
     o << "  shape: soil left above the stencil where cut: median " << Fixed(r.shape.residual_median_m * 100, 1)
       << " cm, mean " << Fixed(r.shape.residual_mean_m * 100, 1) << " cm, p90 "
-      << Fixed(r.shape.residual_p90_m * 100, 1) << " cm (tolerance k + rho*sqrt3 + delta + beta = "
-      << Fixed(r.shape.tolerance_m * 100, 1) << " cm) over " << r.shape.cut_cells << " cells\n";
+      << Fixed(r.shape.residual_p90_m * 100, 1)
+      << " cm (tolerance k + rho*sqrt3 + delta + beta = " << Fixed(r.shape.tolerance_m * 100, 1) << " cm) over "
+      << r.shape.cut_cells << " cells\n";
     o << "  teeth offset from the stencil while sliding: " << Fixed(r.shape.contact_offset_min_m * 100, 1) << " .. "
       << Fixed(r.shape.contact_offset_max_m * 100, 1) << " cm, mean " << Fixed(r.shape.contact_offset_mean_m * 100, 1)
-      << " cm, p90 " << Fixed(r.shape.contact_offset_p90_m * 100, 1) << " cm; shape within tolerance: "
-      << (r.shape.WithinTolerance() ? "yes" : "NO") << "\n";
-    o << "  deepest teeth point into the stencil: " << Fixed(r.max_teeth_penetration_m * 100, 2) << " cm (<= 0 means never inside)\n";
+      << " cm, p90 " << Fixed(r.shape.contact_offset_p90_m * 100, 1)
+      << " cm; shape within tolerance: " << (r.shape.WithinTolerance() ? "yes" : "NO") << "\n";
+    o << "  deepest teeth point into the stencil: " << Fixed(r.max_teeth_penetration_m * 100, 2)
+      << " cm (<= 0 means never inside)\n";
   }
   o << "  slippery contact: " << Fixed(r.slippery_contact_s, 2) << " s\n  filter outcomes:";
   for (const auto& [name, n] : r.outcome_cycles) o << " " << name << "=" << n;
@@ -135,7 +143,9 @@ RunReport ReportRun(const RunResult& result, const ReportOptions& options) {
   j["sticky_min_clearance_m"] = std::isfinite(r.sticky_min_clearance_m) ? r.sticky_min_clearance_m : -1.0;
   j["slippery_contact_s"] = r.slippery_contact_s;
   j["outcome_cycles"] = r.outcome_cycles;
-  j["voxel_reads"] = {{"max", r.max_voxel_reads}, {"mean", r.mean_voxel_reads}, {"bound", r.voxel_read_bound},
+  j["voxel_reads"] = {{"max", r.max_voxel_reads},
+                      {"mean", r.mean_voxel_reads},
+                      {"bound", r.voxel_read_bound},
                       {"max_clearance_passes", r.max_clearance_passes}};
   if (r.have_dig) {
     j["dig"] = {{"beyond_stencil_m3", r.dug_beyond_m3},
@@ -145,18 +155,19 @@ RunReport ReportRun(const RunResult& result, const ReportOptions& options) {
                 {"target_fraction", r.target_fraction},
                 {"max_teeth_penetration_m", r.max_teeth_penetration_m},
                 {"sticky_min_true_clearance_m", r.sticky_min_true_clearance_m},
-                {"shape", {{"tolerance_m", r.shape.tolerance_m},
-                           {"cut_cells", r.shape.cut_cells},
-                           {"residual_mean_m", r.shape.residual_mean_m},
-                           {"residual_median_m", r.shape.residual_median_m},
-                           {"contact_offset_p90_m", r.shape.contact_offset_p90_m},
-                           {"within_tolerance", r.shape.WithinTolerance()},
-                           {"residual_p90_m", r.shape.residual_p90_m},
-                           {"residual_max_m", r.shape.residual_max_m},
-                           {"contact_samples", r.shape.contact_samples},
-                           {"contact_offset_min_m", r.shape.contact_offset_min_m},
-                           {"contact_offset_mean_m", r.shape.contact_offset_mean_m},
-                           {"contact_offset_max_m", r.shape.contact_offset_max_m}}}};
+                {"shape",
+                 {{"tolerance_m", r.shape.tolerance_m},
+                  {"cut_cells", r.shape.cut_cells},
+                  {"residual_mean_m", r.shape.residual_mean_m},
+                  {"residual_median_m", r.shape.residual_median_m},
+                  {"contact_offset_p90_m", r.shape.contact_offset_p90_m},
+                  {"within_tolerance", r.shape.WithinTolerance()},
+                  {"residual_p90_m", r.shape.residual_p90_m},
+                  {"residual_max_m", r.shape.residual_max_m},
+                  {"contact_samples", r.shape.contact_samples},
+                  {"contact_offset_min_m", r.shape.contact_offset_min_m},
+                  {"contact_offset_mean_m", r.shape.contact_offset_mean_m},
+                  {"contact_offset_max_m", r.shape.contact_offset_max_m}}}};
   }
   j["passed"] = r.Passed();
   r.json = j.dump(2) + "\n";
@@ -171,8 +182,8 @@ void SweepReport::Add(std::uint64_t seed, const RunReport& run) { runs_.emplace_
 
 bool SweepReport::AllPassed(bool safety_only) const {
   return !runs_.empty() && std::all_of(runs_.begin(), runs_.end(), [&](const auto& r) {
-           return safety_only ? r.second.SafetyPassed() : r.second.Passed();
-         });
+    return safety_only ? r.second.SafetyPassed() : r.second.Passed();
+  });
 }
 
 namespace {

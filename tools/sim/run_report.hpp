@@ -23,13 +23,13 @@ struct ReportOptions {
 };
 
 struct RunReport {
-  std::string text;       // the short summary printed to the terminal
-  std::string json;       // summary.json
+  std::string text;  // the short summary printed to the terminal
+  std::string json;  // summary.json
   std::size_t cycles = 0;
   bool tables_valid = false;
   std::map<std::string, double> link_min_clearance_m;  // from telemetry, per link
-  double sticky_min_clearance_m = 0;  // min over sticky links, telemetry
-  double sticky_min_true_clearance_m = 0;  // exact geometry (needs a site)
+  double sticky_min_clearance_m = 0;                   // min over sticky links, telemetry
+  double sticky_min_true_clearance_m = 0;              // exact geometry (needs a site)
   double k_m = 0;
   double slippery_contact_s = 0;
   std::map<std::string, std::size_t> outcome_cycles;

@@ -36,13 +36,13 @@ struct RunTrace {
   double voxel_m = 0;      // ρ
   double code_step_m = 0;  // δ
   double sphere_beta_m = 0;
-  core::ExcavatorParams params{};                          // from the table image
-  std::vector<std::vector<core::SphereUm>> link_spheres;   // link frames, core::LinkId order
+  core::ExcavatorParams params{};                         // from the table image
+  std::vector<std::vector<core::SphereUm>> link_spheres;  // link frames, core::LinkId order
   std::vector<std::string> link_names;
-  std::vector<core::LinkMode> link_modes;                  // as the controller used them
+  std::vector<core::LinkMode> link_modes;  // as the controller used them
   std::vector<PhaseInfo> phases;
   std::vector<TraceSample> samples;
-  std::vector<std::string> log;                            // the controller's log lines
+  std::vector<std::string> log;  // the controller's log lines
 };
 
 }  // namespace tools::sim

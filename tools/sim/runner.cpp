@@ -27,8 +27,8 @@ void DescribeImage(const std::vector<std::uint8_t>& image, RunTrace& trace, bool
   if (!image.empty()) std::memcpy(aligned.data(), image.data(), image.size());
   core::TablesView view{};
   core::ImageFault fault{};
-  valid = core::ParseTablesImage(reinterpret_cast<const std::uint8_t*>(aligned.data()), image.size(),
-                                 core::kAnyMachine, view, fault) == core::Status::kOk;
+  valid = core::ParseTablesImage(reinterpret_cast<const std::uint8_t*>(aligned.data()), image.size(), core::kAnyMachine,
+                                 view, fault) == core::Status::kOk;
   error = valid ? "" : core::ImageFaultName(fault);
   if (!valid) return;
   trace.params = view.kinematics;
@@ -133,7 +133,8 @@ void WriteCycleCsv(const RunTrace& trace, const std::string& path) {
   for (const TraceSample& s : trace.samples) {
     const core::TelemetryRecord& t = s.telemetry;
     o.precision(3);
-    o << t.cycle << ',' << static_cast<double>(t.time_us) * 1e-6 << ',' << CsvField(s.phase < trace.phases.size() ? trace.phases[s.phase].name : "");
+    o << t.cycle << ',' << static_cast<double>(t.time_us) * 1e-6 << ','
+      << CsvField(s.phase < trace.phases.size() ? trace.phases[s.phase].name : "");
     o.precision(4);
     for (const auto& q : t.measured.q) o << ',' << q.raw * kDegPerBinary;
     for (const auto& q : t.setpoint.q) o << ',' << q.raw * kDegPerBinary;
@@ -143,10 +144,10 @@ void WriteCycleCsv(const RunTrace& trace, const std::string& path) {
       o << ',' << v->x * 1e-3 << ',' << v->y * 1e-3 << ',' << v->z * 1e-3;
     }
     for (std::size_t l = 0; l < trace.link_names.size(); ++l) o << ',' << t.link_clearance_um[l] * 1e-3;
-    o << ',' << t.manipulator_clearance_um * 1e-3 << ',' << core::FilterOutcomeName(t.outcome) << ','
-      << t.lambda.x << ',' << t.lambda.y << ',' << t.lambda.z << ',' << core::CycleStatusName(t.status) << ','
-      << core::FaultCodeName(t.fault) << ',' << t.voxel_reads << ',' << t.contact_spheres
-      << ',' << unsigned{t.clearance_passes};
+    o << ',' << t.manipulator_clearance_um * 1e-3 << ',' << core::FilterOutcomeName(t.outcome) << ',' << t.lambda.x
+      << ',' << t.lambda.y << ',' << t.lambda.z << ',' << core::CycleStatusName(t.status) << ','
+      << core::FaultCodeName(t.fault) << ',' << t.voxel_reads << ',' << t.contact_spheres << ','
+      << unsigned{t.clearance_passes};
     o.precision(4);
     o << ',' << s.teeth_m.x << ',' << s.teeth_m.y << ',' << s.teeth_m.z << '\n';
   }

@@ -12,18 +12,18 @@
 namespace tools::sim {
 
 struct RunInputs {
-  std::vector<std::uint8_t> image;     // table image bytes
+  std::vector<std::uint8_t> image;  // table image bytes
   CompiledScript script;
   std::string scenario_name;
   double period_s = 0.01;
   std::uint32_t expected_machine_id = 0;  // 0: the script's
   std::int32_t k_override_um = 0;
-  bool collect_tlm = false;               // keep the "TLM <hex>" lines
+  bool collect_tlm = false;  // keep the "TLM <hex>" lines
 };
 
 struct RunResult {
   RunTrace trace;
-  int controller_exit = 0;   // RunController's return value
+  int controller_exit = 0;  // RunController's return value
   bool tables_valid = false;
   std::string tables_error;  // why the image was refused, if it was
   std::vector<std::string> tlm_lines;

@@ -46,13 +46,17 @@ void LoadPlantFault(const JsonReader& f, PlantSettings& plant) {
   }
   plant.fault_from_s = f.Number("from_s", 0, 3600);
   const bool jump = kind == "encoder_jump", drift = kind == "encoder_drift";
-  if (jump) plant.fault = hal::PlantFaultKind::kEncoderJump;
-  else if (drift) plant.fault = hal::PlantFaultKind::kEncoderDrift;
-  else if (kind == "encoder_stuck") plant.fault = hal::PlantFaultKind::kEncoderStuck;
-  else if (kind == "joint_seized") plant.fault = hal::PlantFaultKind::kJointSeized;
+  if (jump)
+    plant.fault = hal::PlantFaultKind::kEncoderJump;
+  else if (drift)
+    plant.fault = hal::PlantFaultKind::kEncoderDrift;
+  else if (kind == "encoder_stuck")
+    plant.fault = hal::PlantFaultKind::kEncoderStuck;
+  else if (kind == "joint_seized")
+    plant.fault = hal::PlantFaultKind::kJointSeized;
   else {
     f.Fail("kind", "expected \"encoder_jump\", \"encoder_stuck\", \"encoder_drift\" or \"joint_seized\", found \"" +
-           kind + "\"");
+                       kind + "\"");
   }
   if (jump != f.Has("jump_deg")) f.Fail("jump_deg", jump ? "required for an encoder_jump" : "only for an encoder_jump");
   if (drift != f.Has("drift_deg_per_s")) {
@@ -67,14 +71,16 @@ void LoadPlantFault(const JsonReader& f, PlantSettings& plant) {
 hal::RunSlideRule ParseSlideRule(const std::string& name, const std::string& where, const std::string& key) {
   if (name == "paper") return hal::RunSlideRule::kPaperMask;
   if (name == "tangent") return hal::RunSlideRule::kMaskThenTangent;
-  throw ToolError(where, key, "expected \"paper\" (method §3.2's Λ only) or \"tangent\" (Λ, then the tangent slide), found \"" +
-                                  name + "\"");
+  throw ToolError(
+      where, key,
+      "expected \"paper\" (method §3.2's Λ only) or \"tangent\" (Λ, then the tangent slide), found \"" + name + "\"");
 }
 
 Scenario LoadScenario(const std::string& path) {
   const nlohmann::json doc = JsonReader::ParseFile(path);
   const JsonReader r(doc, path, "");
-  r.RequireKeys({"name", "description", "period_ms", "k_m", "initial_joints_deg", "plant", "operator_error", "phases", "slide", "min_target_removed"});
+  r.RequireKeys({"name", "description", "period_ms", "k_m", "initial_joints_deg", "plant", "operator_error", "phases",
+                 "slide", "min_target_removed"});
   Scenario s;
   s.path = path;
   s.name = r.String("name");

@@ -34,15 +34,15 @@ struct OperatorError {
 };
 
 struct PlantSettings {
-  double lag_s = 0.05;        // first-order hydraulic lag
-  int encoder_bits = 20;      // encoder resolution: 2^bits steps per turn
-  double noise_deg = 0;       // ± uniform sensor noise
+  double lag_s = 0.05;    // first-order hydraulic lag
+  int encoder_bits = 20;  // encoder resolution: 2^bits steps per turn
+  double noise_deg = 0;   // ± uniform sensor noise
   std::uint32_t noise_seed = 1;
   // "fault": one injected sensor or joint fault (docs/scenario-format.md).
   hal::PlantFaultKind fault = hal::PlantFaultKind::kNone;
-  int fault_joint = 0;            // swing, boom, stick, bucket
-  double fault_from_s = 0;        // when it starts
-  double fault_magnitude_deg = 0; // the jump (deg), or the drift (deg/s)
+  int fault_joint = 0;             // swing, boom, stick, bucket
+  double fault_from_s = 0;         // when it starts
+  double fault_magnitude_deg = 0;  // the jump (deg), or the drift (deg/s)
 };
 
 struct Scenario {
@@ -52,8 +52,8 @@ struct Scenario {
   double period_s = 0.01;
   double k_m = 0;  // 0: the table image's suggestion, else the controller's default
   hal::RunSlideRule slide = hal::RunSlideRule::kDefault;  // "slide": "paper" or "tangent"
-  double min_target_fraction = 0;  // "min_target_removed": what the strategy must dig, 0..1
-  double initial_joints_deg[4] = {0, 20, -100, -60};  // swing, boom, stick, bucket
+  double min_target_fraction = 0;                         // "min_target_removed": what the strategy must dig, 0..1
+  double initial_joints_deg[4] = {0, 20, -100, -60};      // swing, boom, stick, bucket
   PlantSettings plant;
   OperatorError error;
   std::vector<Phase> phases;

@@ -15,9 +15,9 @@
 namespace tools::sim {
 
 struct ShapeMetrics {
-  double tolerance_m = 0;           // k + ρ√3 + δ + β
-  std::size_t cut_cells = 0;        // dig-footprint cells lowered by more than 1 cm
-  double residual_mean_m = 0;       // soil left above the stencil in those cells
+  double tolerance_m = 0;      // k + ρ√3 + δ + β
+  std::size_t cut_cells = 0;   // dig-footprint cells lowered by more than 1 cm
+  double residual_mean_m = 0;  // soil left above the stencil in those cells
   double residual_median_m = 0;
   double residual_p90_m = 0;
   double residual_max_m = 0;

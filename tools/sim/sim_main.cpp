@@ -62,7 +62,8 @@ std::uint32_t MachineId(const tools::CliArgs& args) {
     return static_cast<std::uint32_t>(id);
   }
   if (!args.Has("--machine")) {
-    throw tools::ToolError("command line", "--machine", "give the machine description (--machine M.json) or --machine-id");
+    throw tools::ToolError("command line", "--machine",
+                           "give the machine description (--machine M.json) or --machine-id");
   }
   // The identity the table tools stamp into images: FNV-1a of the canonical JSON.
   return tools::Fnv1a32(tools::JsonReader::ParseFile(args.Value("--machine")).dump());
@@ -75,7 +76,8 @@ std::int32_t KUm(const tools::CliArgs& args) {
 // --slide overrides the scenario's "slide".
 tools::sim::Scenario LoadScenarioWithOptions(const tools::CliArgs& args) {
   tools::sim::Scenario scenario = tools::sim::LoadScenario(args.Value("--scenario"));
-  if (args.Has("--slide")) scenario.slide = tools::sim::ParseSlideRule(args.Value("--slide"), "command line", "--slide");
+  if (args.Has("--slide"))
+    scenario.slide = tools::sim::ParseSlideRule(args.Value("--slide"), "command line", "--slide");
   return scenario;
 }
 
@@ -188,15 +190,19 @@ int main(int argc, char** argv) {
       }
     }
     if (cmd == "run") {
-      return Run(tools::CliArgs(argc, argv, 2, {"--tables", "--scenario", "--machine", "--machine-id", "--site", "--out", "--seed", "--k", "--tlm", "--slide"}, {"--quiet", "--check", "--check-safety"}));
+      return Run(tools::CliArgs(argc, argv, 2,
+                                {"--tables", "--scenario", "--machine", "--machine-id", "--site", "--out", "--seed",
+                                 "--k", "--tlm", "--slide"},
+                                {"--quiet", "--check", "--check-safety"}));
     }
     if (cmd == "compile") {
-      return Compile(tools::CliArgs(argc, argv, 2, {"--scenario", "--machine", "--machine-id", "-o", "--seed", "--k", "--slide"}, {}));
+      return Compile(tools::CliArgs(argc, argv, 2,
+                                    {"--scenario", "--machine", "--machine-id", "-o", "--seed", "--k", "--slide"}, {}));
     }
     if (cmd == "sweep") {
       return Sweep(tools::CliArgs(argc, argv, 2,
-                                  {"--tables", "--scenario", "--machine", "--machine-id", "--site", "--seeds", "--first-seed",
-                                   "--direction-deg", "--magnitude", "--out", "--k", "--slide"},
+                                  {"--tables", "--scenario", "--machine", "--machine-id", "--site", "--seeds",
+                                   "--first-seed", "--direction-deg", "--magnitude", "--out", "--k", "--slide"},
                                   {"--check", "--check-safety"}));
     }
     throw tools::ToolError("command line", cmd, "unknown command; expected run, compile or sweep (see --help)");

@@ -39,8 +39,7 @@ void Restrict(double f0, double df, double m, double& lo, double& hi) {
 }
 
 // Index range of cells whose centres may lie in [lo, hi] along one axis.
-bool CellRange(double lo, double hi, double origin, double cell, std::size_t n, std::size_t& first,
-               std::size_t& last) {
+bool CellRange(double lo, double hi, double origin, double cell, std::size_t n, std::size_t& first, std::size_t& last) {
   const double a = std::ceil((lo - origin) / cell - 0.5);
   const double b = std::floor((hi - origin) / cell - 0.5);
   if (b < 0 || a > static_cast<double>(n) - 1 || a > b) return false;
@@ -51,9 +50,7 @@ bool CellRange(double lo, double hi, double origin, double cell, std::size_t n, 
 
 }  // namespace
 
-double AngleToRad(core::BinaryAngle a) {
-  return static_cast<double>(a.raw) * (2.0 * std::numbers::pi / 4294967296.0);
-}
+double AngleToRad(core::BinaryAngle a) { return static_cast<double>(a.raw) * (2.0 * std::numbers::pi / 4294967296.0); }
 
 std::optional<std::size_t> SoilGrid::CellAt(double x_m, double y_m) const {
   if (!std::isfinite(x_m) || !std::isfinite(y_m) || !(cell_m > 0)) return std::nullopt;
@@ -72,8 +69,8 @@ void ValidateTrace(const RunTrace& trace) {
   if (!std::isfinite(trace.k_m)) throw ToolError(name, "k_m", "expected a finite k");
   if (trace.link_spheres.size() > core::kExcavatorLinkCount) {
     throw ToolError(name, "link_spheres",
-                    "expected at most " + std::to_string(core::kExcavatorLinkCount) + " links (the excavator chain), found " +
-                        std::to_string(trace.link_spheres.size()));
+                    "expected at most " + std::to_string(core::kExcavatorLinkCount) +
+                        " links (the excavator chain), found " + std::to_string(trace.link_spheres.size()));
   }
   for (std::size_t l = 0; l < trace.link_spheres.size(); ++l) {
     for (std::size_t s = 0; s < trace.link_spheres[l].size(); ++s) {
@@ -328,9 +325,9 @@ void SoilModel::CutAlong(const RunTrace& trace) {
   ValidateTrace(trace);
   const std::string name = TraceName(trace);
   if (trace.link_spheres.size() <= core::kLinkBucket) {
-    throw ToolError(name, "link_spheres", "the trace has no bucket link (expected " +
-                                              std::to_string(core::kLinkBucket + 1) + " links, found " +
-                                              std::to_string(trace.link_spheres.size()) + ")");
+    throw ToolError(name, "link_spheres",
+                    "the trace has no bucket link (expected " + std::to_string(core::kLinkBucket + 1) +
+                        " links, found " + std::to_string(trace.link_spheres.size()) + ")");
   }
   const std::vector<core::SphereUm>& bucket = trace.link_spheres[core::kLinkBucket];
   if (options_.bucket_width_m > 0) {

@@ -89,10 +89,10 @@ class SoilModel {
   std::optional<double> InitialZAt(double x_m, double y_m) const;
   std::optional<double> ZAt(double x_m, double y_m) const;
 
-  double RemovedVolumeM3() const;                         // Σ (initial - current) × cell area
-  double CutAreaM2(double min_depth_m = 1e-6) const;      // area of cells lowered by more than min_depth_m
+  double RemovedVolumeM3() const;                     // Σ (initial - current) × cell area
+  double CutAreaM2(double min_depth_m = 1e-6) const;  // area of cells lowered by more than min_depth_m
   double MaxCutDepthM() const;
-  double EdgeWidthM() const { return edge_width_m_; }     // the width CutAlong used (0 before)
+  double EdgeWidthM() const { return edge_width_m_; }  // the width CutAlong used (0 before)
   double EdgeThicknessM() const { return edge_thickness_m_; }
   const SoilOptions& Options() const { return options_; }
 

@@ -42,8 +42,7 @@ std::string Escape(const std::string& text) {
   return out;
 }
 
-Frame::Frame(Range x_m, Range y_m, double left_px, double top_px, double width_px, double height_px,
-             bool equal_scale)
+Frame::Frame(Range x_m, Range y_m, double left_px, double top_px, double width_px, double height_px, bool equal_scale)
     : x_(x_m), y_(y_m), left_px_(left_px), top_px_(top_px), width_px_(width_px), height_px_(height_px) {
   if (!(x_.Span() > 0) || !std::isfinite(x_.Span())) x_ = {x_.lo - 0.5, x_.lo + 0.5};
   if (!(y_.Span() > 0) || !std::isfinite(y_.Span())) y_ = {y_.lo - 0.5, y_.lo + 0.5};
@@ -118,9 +117,7 @@ void Document::ClipToFrame(const std::string& id, const Frame& f) {
            "\" width=\"" + Num(f.WidthPx()) + "\" height=\"" + Num(f.HeightPx()) + "\"/></clipPath>\n";
 }
 
-void Document::Title(const std::string& text) {
-  Text(width_px_ / 2, 24, text, 16, "middle", "font-weight=\"bold\"");
-}
+void Document::Title(const std::string& text) { Text(width_px_ / 2, 24, text, 16, "middle", "font-weight=\"bold\""); }
 
 std::string Document::Finish() const {
   if (open_groups_ != 0) throw ToolError("svg", "", "unbalanced groups in a picture");
@@ -131,8 +128,7 @@ std::string Document::Finish() const {
          "\" font-family=\"sans-serif\">\n";
   out += "<title>" + Escape(title_) + "</title>\n";
   if (!defs_.empty()) out += "<defs>\n" + defs_ + "</defs>\n";
-  out += "<rect x=\"0\" y=\"0\" width=\"" + Num(width_px_) + "\" height=\"" + Num(height_px_) +
-         "\" fill=\"white\"/>\n";
+  out += "<rect x=\"0\" y=\"0\" width=\"" + Num(width_px_) + "\" height=\"" + Num(height_px_) + "\" fill=\"white\"/>\n";
   out += body_;
   out += "</svg>\n";
   return out;
@@ -189,8 +185,7 @@ void DrawAxes(Document& doc, const Frame& f, const std::string& x_label, const s
   }
   doc.Text(l + w / 2, t + h + 36, x_label, 12, "middle");
   const double yl_x = l - 48, yl_y = t + h / 2;
-  doc.Text(yl_x, yl_y, y_label, 12, "middle",
-           "transform=\"rotate(-90 " + Num(yl_x) + " " + Num(yl_y) + ")\"");
+  doc.Text(yl_x, yl_y, y_label, 12, "middle", "transform=\"rotate(-90 " + Num(yl_x) + " " + Num(yl_y) + ")\"");
 }
 
 void DrawLegend(Document& doc, double x, double y, const std::vector<LegendEntry>& entries, double width) {
@@ -212,10 +207,12 @@ void DrawLegend(Document& doc, double x, double y, const std::vector<LegendEntry
                  "stroke=\"" + colour + "\" stroke-width=\"2\" stroke-dasharray=\"4,3\" stroke-opacity=\"" + op + "\"");
         break;
       case LegendEntry::Kind::kFill:
-        doc.Rect(x + 6, cy - 5, 24, 10, "fill=\"" + colour + "\" fill-opacity=\"" + op + "\" stroke=\"#444\" stroke-width=\"0.5\"");
+        doc.Rect(x + 6, cy - 5, 24, 10,
+                 "fill=\"" + colour + "\" fill-opacity=\"" + op + "\" stroke=\"#444\" stroke-width=\"0.5\"");
         break;
       case LegendEntry::Kind::kCircle:
-        doc.Circle(x + 18, cy, 5, "fill=\"none\" stroke=\"" + colour + "\" stroke-width=\"1.5\" stroke-opacity=\"" + op + "\"");
+        doc.Circle(x + 18, cy, 5,
+                   "fill=\"none\" stroke=\"" + colour + "\" stroke-width=\"1.5\" stroke-opacity=\"" + op + "\"");
         break;
     }
     doc.Text(x + 36, cy + 4, e.label, 11);

@@ -15,8 +15,8 @@ namespace tools::site::edt {
 
 // Working arrays of one 1-D pass, reused across rows.
 struct Scratch {
-  std::vector<std::int64_t> v;       // parabola apexes
-  std::vector<std::int64_t> z_num;   // breakpoints z[k] = z_num / z_den
+  std::vector<std::int64_t> v;      // parabola apexes
+  std::vector<std::int64_t> z_num;  // breakpoints z[k] = z_num / z_den
   std::vector<std::int64_t> z_den;
   std::vector<std::uint32_t> in, out;
   void Resize(std::size_t n);

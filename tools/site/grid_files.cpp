@@ -60,7 +60,6 @@ std::vector<std::string_view> Split(std::string_view line, bool commas) {
   return out;
 }
 
-
 std::string Num(double v) {
   char s[32];
   std::snprintf(s, sizeof s, "%.10g", v);
@@ -199,8 +198,8 @@ HeightGrid ParseAscGrid(const std::string& text, const std::string& path, double
       if (!ParseDouble(t, v)) throw ToolError(path, Line(line_no), "expected a height, found " + Shown(t));
       if (have_nodata && v == nodata) {
         throw ToolError(path, Line(line_no),
-                        "NODATA value " + std::string(t) + " at sample " + std::to_string(g.heights.size()) +
-                            " (row " + std::to_string(g.heights.size() / g.cols) + " from the north); fill the grid");
+                        "NODATA value " + std::string(t) + " at sample " + std::to_string(g.heights.size()) + " (row " +
+                            std::to_string(g.heights.size() / g.cols) + " from the north); fill the grid");
       }
       if (g.heights.size() == expected) {
         throw ToolError(path, Line(line_no), "more than ncols x nrows = " + std::to_string(expected) + " values");
@@ -240,9 +239,9 @@ std::vector<Vec3> ParseXyzPoints(const std::string& text, const std::string& pat
     double v[3];
     for (int i = 0; i < 3; ++i) {
       if (!ParseDouble(parts[static_cast<std::size_t>(i)], v[i])) {
-        throw ToolError(path, Line(tok.line),
-                        std::string("expected a number for ") + "xyz"[i] + ", found " +
-                            Shown(parts[static_cast<std::size_t>(i)]));
+        throw ToolError(
+            path, Line(tok.line),
+            std::string("expected a number for ") + "xyz"[i] + ", found " + Shown(parts[static_cast<std::size_t>(i)]));
       }
     }
     for (int i = 0; i < 3; ++i) {

@@ -38,8 +38,8 @@ mesh::Aabb PosedBoxBounds(const Pose& pose, const Vec3& lo, const Vec3& hi) {
 // The triangulated surface through grid samples: each cell split along
 // its south-west to north-east diagonal; clamped to the edges outside.
 template <typename SampleFn>
-double InterpolateGrid(SampleFn sample, std::size_t cols, std::size_t rows, double x0, double y0, double cell,
-                       double x, double y) {
+double InterpolateGrid(SampleFn sample, std::size_t cols, std::size_t rows, double x0, double y0, double cell, double x,
+                       double y) {
   if (cols < 2 || rows < 2) return sample(0, 0);
   const double u = std::clamp((x - x0) / cell, 0.0, static_cast<double>(cols - 1));
   const double v = std::clamp((y - y0) / cell, 0.0, static_cast<double>(rows - 1));
@@ -77,12 +77,11 @@ class BoxObstacle final : public Obstacle {
   mesh::Aabb Bounds() const override { return PosedBoxBounds(pose_, half_ * -1.0, half_); }
   std::vector<mesh::Triangle> Triangulate() const override {
     std::vector<mesh::Triangle> t;
-    geo::AppendBoxTriangles(half_ * -1.0, half_, [this](const Vec3& v) { return pose_.ToWorld(v); }, t);
+    geo::AppendBoxTriangles(
+        half_ * -1.0, half_, [this](const Vec3& v) { return pose_.ToWorld(v); }, t);
     return t;
   }
-  std::vector<Primitive> Primitives() const override {
-    return {Primitive{Primitive::Shape::kBox, pose_, half_ * 2.0}};
-  }
+  std::vector<Primitive> Primitives() const override { return {Primitive{Primitive::Shape::kBox, pose_, half_ * 2.0}}; }
 
  private:
   Pose pose_;
@@ -97,8 +96,8 @@ class CylinderObstacle final : public Obstacle {
       : pose_(pose), radius_(radius), half_length_(length / 2) {}
   ObstacleKind Kind() const override { return ObstacleKind::kCylinder; }
   std::string Describe() const override {
-    return "cylinder" + Quoted(name()) + ": radius " + Fmt(radius_) + " m, length " + Fmt(2 * half_length_) +
-           " m at " + FmtVec(pose_.translation_m);
+    return "cylinder" + Quoted(name()) + ": radius " + Fmt(radius_) + " m, length " + Fmt(2 * half_length_) + " m at " +
+           FmtVec(pose_.translation_m);
   }
   Probe Query(const Vec3& p, double cap) const override {
     // The solid is a disc times an interval: the distance is the norm of
@@ -212,9 +211,7 @@ class HeightfieldObstacle final : public Obstacle {
     return p.x >= grid_.x0 && p.x <= grid_.XMax() && p.y >= grid_.y0 && p.y <= grid_.YMax() && p.z >= bottom_ &&
            p.z <= grid_.Height(p.x, p.y);
   }
-  mesh::Aabb Bounds() const override {
-    return {{grid_.x0, grid_.y0, bottom_}, {grid_.XMax(), grid_.YMax(), top_}};
-  }
+  mesh::Aabb Bounds() const override { return {{grid_.x0, grid_.y0, bottom_}, {grid_.XMax(), grid_.YMax(), top_}}; }
   std::vector<mesh::Triangle> Triangulate() const override { return bvh_.triangles(); }
 
  private:
@@ -346,7 +343,8 @@ class SlabStencil final : public Obstacle {
   std::vector<mesh::Triangle> Triangulate() const override {
     std::vector<mesh::Triangle> t;
     for (const auto& b : parts_) {
-      geo::AppendBoxTriangles(b.lo, b.hi, [this](const Vec3& v) { return pose_.ToWorld(v); }, t);
+      geo::AppendBoxTriangles(
+          b.lo, b.hi, [this](const Vec3& v) { return pose_.ToWorld(v); }, t);
     }
     return t;
   }
@@ -434,8 +432,7 @@ class WaveStencil final : public Obstacle {
   }
   bool Inside(const Vec3& p) const override {
     const Vec3 l = pose_.ToLocal(p);
-    return std::fabs(l.y) <= p_.width_m / 2 && l.x >= 0 && l.x <= p_.length_m && l.z >= bottom_ &&
-           l.z <= Floor(l.x);
+    return std::fabs(l.y) <= p_.width_m / 2 && l.x >= 0 && l.x <= p_.length_m && l.z >= bottom_ && l.z <= Floor(l.x);
   }
   mesh::Aabb Bounds() const override {
     return PosedBoxBounds(pose_, {0, -p_.width_m / 2, bottom_},
@@ -595,8 +592,7 @@ const char* ObstacleKindName(ObstacleKind kind) {
 }
 
 double HeightGrid::Height(double x, double y) const {
-  return InterpolateGrid([this](std::size_t c, std::size_t r) { return Sample(c, r); }, cols, rows, x0, y0, cell,
-                         x, y);
+  return InterpolateGrid([this](std::size_t c, std::size_t r) { return Sample(c, r); }, cols, rows, x0, y0, cell, x, y);
 }
 
 double HeightGrid::MinHeight() const { return *std::min_element(heights.begin(), heights.end()); }
@@ -604,8 +600,8 @@ double HeightGrid::MaxHeight() const { return *std::max_element(heights.begin(),
 
 double Soil::SurfaceZ(double x, double y) const {
   if (heights_m.empty()) return surface_z_m;
-  return InterpolateGrid([this](std::size_t c, std::size_t r) { return heights_m[(rows - 1 - r) * cols + c]; },
-                         cols, rows, x0_m, y0_m, cell_m, x, y);
+  return InterpolateGrid([this](std::size_t c, std::size_t r) { return heights_m[(rows - 1 - r) * cols + c]; }, cols,
+                         rows, x0_m, y0_m, cell_m, x, y);
 }
 
 std::unique_ptr<Obstacle> MakeBox(const Pose& pose, const Vec3& size) {
@@ -629,8 +625,8 @@ std::unique_ptr<Obstacle> MakePointCloud(std::vector<Vec3> points, double radius
 std::unique_ptr<Obstacle> MakeCorner(const Pose& pose, const CornerParams& p) {
   const double w = p.width_m / 2, t = p.thickness_m, floor = -p.depth_m;
   std::vector<LocalBox> parts = {
-      {{-p.length_m, -w, floor - t}, {t, w, floor}},    // behind the floor O1
-      {{0, -w, floor - t}, {t, w, p.height_m}},         // behind the wall O2
+      {{-p.length_m, -w, floor - t}, {t, w, floor}},  // behind the floor O1
+      {{0, -w, floor - t}, {t, w, p.height_m}},       // behind the wall O2
   };
   const LocalBox dig{{-p.length_m, -w, floor}, {0, w, floor}};
   return std::make_unique<SlabStencil>(ObstacleKind::kCorner, pose, std::move(parts), dig,
@@ -641,14 +637,14 @@ std::unique_ptr<Obstacle> MakeCorner(const Pose& pose, const CornerParams& p) {
 std::unique_ptr<Obstacle> MakeTrench(const Pose& pose, const TrenchParams& p) {
   const double w = p.width_m / 2, t = p.thickness_m, floor = -p.depth_m;
   std::vector<LocalBox> parts = {
-      {{0, -w - t, floor - t}, {p.length_m, w + t, floor}},   // below the floor
-      {{0, w, floor - t}, {p.length_m, w + t, p.height_m}},   // behind the left wall
-      {{0, -w - t, floor - t}, {p.length_m, -w, p.height_m}}, // behind the right wall
+      {{0, -w - t, floor - t}, {p.length_m, w + t, floor}},    // below the floor
+      {{0, w, floor - t}, {p.length_m, w + t, p.height_m}},    // behind the left wall
+      {{0, -w - t, floor - t}, {p.length_m, -w, p.height_m}},  // behind the right wall
   };
   const LocalBox dig{{0, -w, floor}, {p.length_m, w, floor}};
-  return std::make_unique<SlabStencil>(ObstacleKind::kTrench, pose, std::move(parts), dig,
-                                       "length " + Fmt(p.length_m) + " m, width " + Fmt(p.width_m) + " m, depth " +
-                                           Fmt(p.depth_m) + " m");
+  return std::make_unique<SlabStencil>(
+      ObstacleKind::kTrench, pose, std::move(parts), dig,
+      "length " + Fmt(p.length_m) + " m, width " + Fmt(p.width_m) + " m, depth " + Fmt(p.depth_m) + " m");
 }
 
 std::unique_ptr<Obstacle> MakeWave(const Pose& pose, const WaveParams& p) {

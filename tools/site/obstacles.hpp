@@ -49,16 +49,16 @@ struct CornerParams {
   double thickness_m = 1;  // of the solid beyond each surface
 };
 struct TrenchParams {
-  double length_m = 4;  // along local +x from the origin
-  double width_m = 1.5; // between the walls' inner faces, centred on local y = 0
-  double depth_m = 1.5; // floor at local z = -depth
-  double height_m = 0;  // wall tops at local z = height
+  double length_m = 4;   // along local +x from the origin
+  double width_m = 1.5;  // between the walls' inner faces, centred on local y = 0
+  double depth_m = 1.5;  // floor at local z = -depth
+  double height_m = 0;   // wall tops at local z = height
   double thickness_m = 1;
 };
 struct WaveParams {
-  double length_m = 4;     // along local +x from the origin
-  double width_m = 3;      // along local y, centred
-  double depth_m = 1.5;    // mean floor at local z = -depth
+  double length_m = 4;   // along local +x from the origin
+  double width_m = 3;    // along local y, centred
+  double depth_m = 1.5;  // mean floor at local z = -depth
   double amplitude_m = 0.3;
   double wavelength_m = 2;
   double phase_rad = 0;    // floor z = -depth + amplitude * sin(2 pi x / wavelength + phase)

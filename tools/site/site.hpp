@@ -17,8 +17,8 @@
 namespace tools::site {
 
 struct Grid {
-  Vec3 origin_m;        // min corner of the mapped box
-  Vec3 extent_m;        // size of the mapped box (rounded up to whole voxels)
+  Vec3 origin_m;               // min corner of the mapped box
+  Vec3 extent_m;               // size of the mapped box (rounded up to whole voxels)
   double voxel_m = 0.15;       // ρ
   double code_step_m = 0.016;  // δ: 255 codes saturate at 4.08 m
 };
@@ -127,9 +127,9 @@ struct Site {
   std::string path;
   std::uint32_t site_id = 0;  // Fnv1a32 of the canonical JSON dump and every referenced file
   Grid grid;
-  Vec3 machine_position_m;     // where the excavator's base frame stands
+  Vec3 machine_position_m;  // where the excavator's base frame stands
   double machine_heading_rad = 0;
-  double suggested_k_m = 0.1;  // default minimum clearance for this site
+  double suggested_k_m = 0.1;    // default minimum clearance for this site
   bool has_suggested_k = false;  // false: the machine's default applies
   Soil soil;
   std::vector<std::unique_ptr<Obstacle>> obstacles;
@@ -137,7 +137,7 @@ struct Site {
   // costs); it counts against the map's memory budget.
   double data_bytes = 0;
 
-  double Distance(const Vec3& p) const;   // min over obstacles; +inf without any
+  double Distance(const Vec3& p) const;  // min over obstacles; +inf without any
   bool InsideAnyObstacle(const Vec3& p) const;
   bool InsideStencilSolid(const Vec3& p) const;
   bool InDigVolume(const Vec3& p) const;  // any stencil's dig volume
@@ -155,14 +155,14 @@ Site ParseSite(const std::string& json_text, const std::string& path_for_errors,
 
 struct MapOptions {
   double memory_budget_bytes = kDefaultMemoryBudgetBytes;  // map and data files; refuse what would not fit
-  bool progress = false;               // progress lines on stderr for steps > 1 s
+  bool progress = false;                                   // progress lines on stderr for steps > 1 s
   // Voxels whose EDT lower bound is below this get exact distances to the
   // primitives; < 0: every voxel that is not saturated (the default).
   double refine_band_m = -1;
-  unsigned threads = 0;                // 0: std::thread::hardware_concurrency()
-  std::size_t slack_samples = 4096;    // random voxels re-checked against Site::Distance
+  unsigned threads = 0;              // 0: std::thread::hardware_concurrency()
+  std::size_t slack_samples = 4096;  // random voxels re-checked against Site::Distance
   std::uint32_t seed = 1;
-  double voxel_override_m = 0;         // > 0: use this ρ instead of the file's (benchmarks)
+  double voxel_override_m = 0;  // > 0: use this ρ instead of the file's (benchmarks)
 };
 
 struct SiteMap {
@@ -177,7 +177,7 @@ struct SiteMap {
   double edt_seconds = 0;
   double refine_seconds = 0;
   double total_seconds = 0;
-  std::size_t peak_bytes = 0;       // working memory the generation used
+  std::size_t peak_bytes = 0;  // working memory the generation used
 };
 
 // Working memory GenerateSiteMap would need for this site at voxel_m, its

@@ -127,8 +127,8 @@ struct Loader {
       for (auto& p : pts) p = pose.ToWorld(p);
       o = MakePointCloud(std::move(pts), radius);
     } else if (type == "corner") {
-      r.RequireKeys({"type", "name", "position", "rpy_deg", "heading_deg", "length", "width", "depth", "height",
-                     "thickness"});
+      r.RequireKeys(
+          {"type", "name", "position", "rpy_deg", "heading_deg", "length", "width", "depth", "height", "thickness"});
       CornerParams p;
       const Pose pose = ReadPose(r, true);
       p.length_m = r.Number("length", 0.01, 1000);
@@ -139,8 +139,8 @@ struct Loader {
       if (p.height_m <= -p.depth_m) r.Fail("height", "the wall top must be above the floor at -depth");
       o = MakeCorner(pose, p);
     } else if (type == "trench") {
-      r.RequireKeys({"type", "name", "position", "rpy_deg", "heading_deg", "length", "width", "depth", "height",
-                     "thickness"});
+      r.RequireKeys(
+          {"type", "name", "position", "rpy_deg", "heading_deg", "length", "width", "depth", "height", "thickness"});
       TrenchParams p;
       const Pose pose = ReadPose(r, true);
       p.length_m = r.Number("length", 0.01, 1000);
@@ -176,7 +176,8 @@ core::VoxelGridGeometry GridGeometry(const Grid& grid, const std::string& file) 
   const double rho_um = std::round(grid.voxel_m * 1e6);
   const double delta_um = std::round(grid.code_step_m * 1e6);
   if (!(rho_um >= core::kMinVoxelUm && rho_um <= core::kMaxVoxelUm)) {
-    throw ToolError(file, "grid.voxel", "out of range: expected ρ in [0.001, 10] m, found " + std::to_string(grid.voxel_m));
+    throw ToolError(file, "grid.voxel",
+                    "out of range: expected ρ in [0.001, 10] m, found " + std::to_string(grid.voxel_m));
   }
   if (!(delta_um >= core::kMinCodeStepUm && delta_um <= core::kMaxCodeStepUm)) {
     throw ToolError(file, "grid.code_step",

@@ -47,8 +47,8 @@ struct Layout {
   std::size_t n[3] = {0, 0, 0};  // padded dims
   double rho_m = 0;
   double delta_m = 0;
-  double h_m = 0;          // bound on |point - centre| within a voxel
-  double saturate_m = 0;   // distances >= this quantise to 255
+  double h_m = 0;         // bound on |point - centre| within a voxel
+  double saturate_m = 0;  // distances >= this quantise to 255
   std::uint32_t cap_sq = 0;
 
   std::size_t MapVoxels() const { return std::size_t{g.nx} * g.ny * g.nz; }
@@ -81,8 +81,7 @@ Layout MakeLayout(const Site& site, double voxel_m) {
   l.cap_sq = static_cast<std::uint32_t>(std::min(cap * cap, 2.0e9));
   // Solid farther than P voxels beyond the map is beyond saturation from
   // every voxel centre (which sits >= ρ/2 inside the map).
-  const std::int64_t full_pad =
-      static_cast<std::int64_t>(std::ceil((l.saturate_m - l.rho_m / 2) / l.rho_m)) + 2;
+  const std::int64_t full_pad = static_cast<std::int64_t>(std::ceil((l.saturate_m - l.rho_m / 2) / l.rho_m)) + 2;
   mesh::Aabb ob = geo::EmptyAabb();
   for (const auto& o : site.obstacles) geo::Grow(ob, o->Bounds());
   const double lo[3] = {l.g.origin_um.x * 1e-6, l.g.origin_um.y * 1e-6, l.g.origin_um.z * 1e-6};
@@ -98,8 +97,8 @@ Layout MakeLayout(const Site& site, double voxel_m) {
             std::min(static_cast<double>(full_pad), std::ceil((lo[a] - omin[a]) / l.rho_m) + 1));
       }
       if (omax[a] > hi) {
-        l.pad_hi[a] = static_cast<std::int64_t>(
-            std::min(static_cast<double>(full_pad), std::ceil((omax[a] - hi) / l.rho_m) + 1));
+        l.pad_hi[a] =
+            static_cast<std::int64_t>(std::min(static_cast<double>(full_pad), std::ceil((omax[a] - hi) / l.rho_m) + 1));
       }
     }
     l.n[a] = dims[a] + static_cast<std::size_t>(l.pad_lo[a] + l.pad_hi[a]);
@@ -197,8 +196,7 @@ void Rasterise(const Layout& l, const Obstacle& o, std::uint8_t* occ, unsigned t
     if (lo[a] > hi[a]) return;
   }
   constexpr std::int64_t kBlock = 16;
-  const std::int64_t nb[3] = {(hi[0] - lo[0]) / kBlock + 1, (hi[1] - lo[1]) / kBlock + 1,
-                              (hi[2] - lo[2]) / kBlock + 1};
+  const std::int64_t nb[3] = {(hi[0] - lo[0]) / kBlock + 1, (hi[1] - lo[1]) / kBlock + 1, (hi[2] - lo[2]) / kBlock + 1};
   const Rasteriser r{l, o, occ};
   ParallelFor(static_cast<std::size_t>(nb[0] * nb[1] * nb[2]), threads, [&](std::size_t item, unsigned) {
     const std::int64_t id = static_cast<std::int64_t>(item);
@@ -296,7 +294,8 @@ SiteMap GenerateSiteMap(const Site& site, const MapOptions& options) {
     }
     progress.Done();
   }
-  out.occupied_voxels = static_cast<std::size_t>(occ.size() - static_cast<std::size_t>(std::count(occ.begin(), occ.end(), std::uint8_t{0})));
+  out.occupied_voxels = static_cast<std::size_t>(
+      occ.size() - static_cast<std::size_t>(std::count(occ.begin(), occ.end(), std::uint8_t{0})));
   out.raster_seconds = Seconds(t);
 
   // 2. Exact EDT.

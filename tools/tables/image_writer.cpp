@@ -38,18 +38,20 @@ std::vector<std::uint8_t> BuildTablesImage(const ImageContents& c) {
   const auto& g = c.geometry;
   const std::uint64_t voxels = std::uint64_t{g.nx} * g.ny * g.nz;
   if (c.codes.size() != voxels) {
-    throw ToolError("", "voxel codes", "expected " + std::to_string(voxels) + " codes, have " +
-                                           std::to_string(c.codes.size()));
+    throw ToolError("", "voxel codes",
+                    "expected " + std::to_string(voxels) + " codes, have " + std::to_string(c.codes.size()));
   }
   std::uint64_t sphere_count = 0;
   for (const auto& l : c.links) sphere_count += l.spheres.size();
   if (c.links.size() > core::kMaxLinks) {
-    throw ToolError("", "links", std::to_string(c.links.size()) + " links exceed the controller's capacity of " +
-                                     std::to_string(core::kMaxLinks));
+    throw ToolError("", "links",
+                    std::to_string(c.links.size()) + " links exceed the controller's capacity of " +
+                        std::to_string(core::kMaxLinks));
   }
   if (sphere_count > core::kMaxSpheres) {
-    throw ToolError("", "spheres", std::to_string(sphere_count) + " spheres exceed the controller's capacity of " +
-                                       std::to_string(core::kMaxSpheres) + "; use a coarser sphere accuracy");
+    throw ToolError("", "spheres",
+                    std::to_string(sphere_count) + " spheres exceed the controller's capacity of " +
+                        std::to_string(core::kMaxSpheres) + "; use a coarser sphere accuracy");
   }
 
   const std::uint32_t codes_offset = kHeaderBytes;
@@ -110,10 +112,9 @@ std::vector<std::uint8_t> BuildTablesImage(const ImageContents& c) {
   }
   if (c.kinematics) {
     const core::ExcavatorParams& p = *c.kinematics;
-    std::int32_t f[kKinematicsBytes / 4] = {p.base_position_um.x, p.base_position_um.y, p.base_position_um.z,
-                                            p.base_heading.raw,    p.swing_height_um,    p.boom_foot_x_um,
-                                            p.boom_foot_z_um,      p.boom_length_um,     p.stick_length_um,
-                                            p.bucket_length_um};
+    std::int32_t f[kKinematicsBytes / 4] = {
+        p.base_position_um.x, p.base_position_um.y, p.base_position_um.z, p.base_heading.raw, p.swing_height_um,
+        p.boom_foot_x_um,     p.boom_foot_z_um,     p.boom_length_um,     p.stick_length_um,  p.bucket_length_um};
     for (std::uint32_t j = 0; j < core::kJointCount; ++j) {
       f[10 + j] = p.joint_min[j].raw;
       f[14 + j] = p.joint_max[j].raw;

@@ -91,8 +91,8 @@ int RunBenchSite(int argc, char** argv) {
     std::printf("  EDT         %.3f s\n", map.edt_seconds);
     std::printf("  refine      %.3f s (%zu voxels exact)\n", map.refine_seconds, map.refined_voxels);
     std::printf("worst slack   %.4f m over %zu voxels\n", map.worst_slack_m, map.slack_checked);
-    std::printf("memory        %.1f MB working (estimate), peak RSS %.1f MB\n", static_cast<double>(map.peak_bytes) / 1e6,
-                static_cast<double>(rss) / 1e6);
+    std::printf("memory        %.1f MB working (estimate), peak RSS %.1f MB\n",
+                static_cast<double>(map.peak_bytes) / 1e6, static_cast<double>(rss) / 1e6);
   }
   return 0;
 }

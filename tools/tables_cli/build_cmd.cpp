@@ -40,14 +40,13 @@ constexpr const char* kHelp =
 using Clock = std::chrono::steady_clock;
 double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-
 }  // namespace
 
 int RunBuild(int argc, char** argv) {
-  const CliArgs args(argc, argv, 2,
-                     {"--site", "--machine", "-o", "--output", "--accuracy", "--memory-budget", "--refine-band",
-                      "--threads"},
-                     {"--quiet", "--help", "-h"});
+  const CliArgs args(
+      argc, argv, 2,
+      {"--site", "--machine", "-o", "--output", "--accuracy", "--memory-budget", "--refine-band", "--threads"},
+      {"--quiet", "--help", "-h"});
   if (args.Flag("--help") || args.Flag("-h")) {
     std::fputs(kHelp, stdout);
     return 0;
@@ -88,10 +87,10 @@ int RunBuild(int argc, char** argv) {
                              fault) != core::Status::kOk) {
     // The inputs passed the tools' checks, but the controller's boot check
     // has the last word: name its reason rather than write a dead image.
-    throw ToolError(out_path, "", std::string("the controller's boot check refuses the built image: ") +
-                                      core::ImageFaultName(fault) +
-                                      "; nothing written (check the value it names against "
-                                      "docs/machine-format.md and docs/site-format.md)");
+    throw ToolError(out_path, "",
+                    std::string("the controller's boot check refuses the built image: ") + core::ImageFaultName(fault) +
+                        "; nothing written (check the value it names against "
+                        "docs/machine-format.md and docs/site-format.md)");
   }
   WriteFileAtomically(out_path, image.data(), image.size());
   const double total = Since(t0);
@@ -101,12 +100,12 @@ int RunBuild(int argc, char** argv) {
   std::size_t spheres = 0;
   for (const auto& l : m.links) spheres += l.spheres.size();
   std::printf("site      %s (%s), id %s\n", site.name.c_str(), site.path.c_str(), Hex32(site.site_id).c_str());
-  std::printf("map       %u x %u x %u = %zu voxels, rho %.3f m, delta %.4f m (saturates at %.2f m)\n", g.nx, g.ny,
-              g.nz, voxels, g.voxel_um * 1e-6, g.code_step_um * 1e-6, 255 * g.code_step_um * 1e-6);
+  std::printf("map       %u x %u x %u = %zu voxels, rho %.3f m, delta %.4f m (saturates at %.2f m)\n", g.nx, g.ny, g.nz,
+              voxels, g.voxel_um * 1e-6, g.code_step_um * 1e-6, 255 * g.code_step_um * 1e-6);
   std::printf("          %zu occupied, %zu refined exactly, %zu in the padded EDT grid\n", map.occupied_voxels,
               map.refined_voxels, map.padded_voxels);
-  std::printf("slack     worst %.4f m over %zu voxels checked (code * delta <= exact distance)\n",
-              map.worst_slack_m, map.slack_checked);
+  std::printf("slack     worst %.4f m over %zu voxels checked (code * delta <= exact distance)\n", map.worst_slack_m,
+              map.slack_checked);
   std::printf("machine   %s (%s), id %s, %zu links, %zu spheres, beta %.4f m (target %.3f m)\n", m.name.c_str(),
               machine_path.c_str(), Hex32(m.machine_id).c_str(), m.links.size(), spheres, m.beta_max_m,
               m.target_accuracy_m);

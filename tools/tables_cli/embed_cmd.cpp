@@ -34,8 +34,8 @@ constexpr const char* kHelp =
 bool ValidName(const std::string& s, bool section) {
   if (s.empty()) return false;
   for (char c : s) {
-    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
-                    (section && c == '.');
+    const bool ok =
+        (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || (section && c == '.');
     if (!ok) return false;
   }
   return !(s[0] >= '0' && s[0] <= '9');
@@ -68,9 +68,11 @@ int RunEmbed(int argc, char** argv) {
   const std::string out_path = args.Has("-o") ? args.Value("-o") : args.Value("--output");
   const std::string symbol = args.ValueOr("--symbol", "stickslip_table_image");
   const std::string section = args.ValueOr("--section", ".table_image");
-  if (!ValidName(symbol, false)) throw ToolError("command line", "--symbol", "expected a C identifier, found \"" + symbol + "\"");
+  if (!ValidName(symbol, false))
+    throw ToolError("command line", "--symbol", "expected a C identifier, found \"" + symbol + "\"");
   if (!ValidName(section, true)) {
-    throw ToolError("command line", "--section", "expected a section name like .table_image, found \"" + section + "\"");
+    throw ToolError("command line", "--section",
+                    "expected a section name like .table_image, found \"" + section + "\"");
   }
   const std::string ext = std::filesystem::path(out_path).extension().string();
   const bool asm_out = ext == ".S" || ext == ".s";
@@ -90,8 +92,9 @@ int RunEmbed(int argc, char** argv) {
     throw ToolError(image_path, "", std::string("refusing to embed an invalid image: ") + core::ImageFaultName(fault));
   }
   if (view.info.image_bytes != bytes.size()) {
-    throw ToolError(image_path, "", "file has " + std::to_string(bytes.size() - view.info.image_bytes) +
-                                        " bytes after the image's declared end");
+    throw ToolError(
+        image_path, "",
+        "file has " + std::to_string(bytes.size() - view.info.image_bytes) + " bytes after the image's declared end");
   }
 
   char head[512];
@@ -118,9 +121,8 @@ int RunEmbed(int argc, char** argv) {
     }
     out += "  .size " + symbol + ", . - " + symbol + "\n";
     out += "  .global " + symbol + "_end\n" + symbol + "_end:\n";
-    out += "  .section .rodata\n  .balign 4\n  .global " + symbol + "_size\n  .type " + symbol +
-           "_size, %object\n" + symbol + "_size:\n  .4byte " + std::to_string(bytes.size()) + "\n  .size " + symbol +
-           "_size, 4\n";
+    out += "  .section .rodata\n  .balign 4\n  .global " + symbol + "_size\n  .type " + symbol + "_size, %object\n" +
+           symbol + "_size:\n  .4byte " + std::to_string(bytes.size()) + "\n  .size " + symbol + "_size, 4\n";
   } else {
     out += std::string("// ") + head + "\n#include <cstdint>\n\n";
     out += "extern \"C\" __attribute__((section(\"" + section + "\"), used, aligned(16))) const std::uint8_t " +

@@ -99,7 +99,8 @@ int RunInspect(int argc, char** argv) {
   if (format != "pgm" && format != "svg" && format != "both") {
     throw ToolError("command line", "--format", "expected pgm, svg or both, found \"" + format + "\"");
   }
-  if (args.Has("--at") && args.Has("--at-m")) throw ToolError("command line", "--at-m", "give --at or --at-m, not both");
+  if (args.Has("--at") && args.Has("--at-m"))
+    throw ToolError("command line", "--at-m", "give --at or --at-m, not both");
 
   const std::vector<std::uint8_t> bytes = ReadBinaryFile(path);
   // The parser wants 4-byte alignment, as the firmware's flash section has.
@@ -113,8 +114,8 @@ int RunInspect(int argc, char** argv) {
   if (st != core::Status::kOk) {
     // The firmware's verdict, word for word, and where the refused field lies.
     const std::string where = fault_at != 0 ? " (the field at byte " + std::to_string(fault_at) + ")" : "";
-    throw ToolError(path, "", std::string("image refused (") + core::StatusName(st) + "): " +
-                                  core::ImageFaultName(fault) + where);
+    throw ToolError(
+        path, "", std::string("image refused (") + core::StatusName(st) + "): " + core::ImageFaultName(fault) + where);
   }
   const core::TablesInfo& info = view.info;
   const core::VoxelGridGeometry& g = view.map.geometry();
@@ -172,9 +173,10 @@ int RunInspect(int argc, char** argv) {
     const double turn_deg = 360.0 / 4294967296.0;
     std::printf("kinematics    base (%.3f, %.3f, %.3f) m, heading %.2f deg\n", Um(k.base_position_um.x),
                 Um(k.base_position_um.y), Um(k.base_position_um.z), k.base_heading.raw * turn_deg);
-    std::printf("              swing height %.3f m, boom foot (%.3f, %.3f) m, boom %.3f m, stick %.3f m, bucket %.3f m\n",
-                Um(k.swing_height_um), Um(k.boom_foot_x_um), Um(k.boom_foot_z_um), Um(k.boom_length_um),
-                Um(k.stick_length_um), Um(k.bucket_length_um));
+    std::printf(
+        "              swing height %.3f m, boom foot (%.3f, %.3f) m, boom %.3f m, stick %.3f m, bucket %.3f m\n",
+        Um(k.swing_height_um), Um(k.boom_foot_x_um), Um(k.boom_foot_z_um), Um(k.boom_length_um), Um(k.stick_length_um),
+        Um(k.bucket_length_um));
     static const char* kJoints[4] = {"swing", "boom", "stick", "bucket"};
     for (int j = 0; j < 4; ++j) {
       std::printf("              %-6s [%8.2f, %8.2f] deg, max rate %.2f deg/s\n", kJoints[j],

@@ -67,8 +67,8 @@ std::string SliceToSvg(const Slice& s) {
                 "<rect width=\"100%%\" height=\"100%%\" fill=\"white\"/>\n"
                 "<text x=\"4\" y=\"18\">distance map slice %c = %.3f m (index %zu): grey = distance (white &gt;= "
                 "%.2f m), red = obstacle (code 0)</text>\n<g transform=\"translate(0 %zu)\">\n",
-                w, h + margin_top + margin_bottom, w, h + margin_top + margin_bottom, "xyz"[s.axis], s.coord_m,
-                s.index, 255 * s.delta_m, margin_top);
+                w, h + margin_top + margin_bottom, w, h + margin_top + margin_bottom, "xyz"[s.axis], s.coord_m, s.index,
+                255 * s.delta_m, margin_top);
   out += buf;
   for (std::size_t row = 0; row < s.height; ++row) {
     std::size_t col = 0;

@@ -12,12 +12,12 @@
 namespace tools::tables_cli {
 
 struct Slice {
-  int axis = 2;              // normal: 0 x, 1 y, 2 z
-  std::size_t index = 0;     // voxel index along the normal
-  double coord_m = 0;        // world coordinate of the slice's voxel centres
+  int axis = 2;           // normal: 0 x, 1 y, 2 z
+  std::size_t index = 0;  // voxel index along the normal
+  double coord_m = 0;     // world coordinate of the slice's voxel centres
   std::size_t width = 0, height = 0;
   char h_axis = 'x', v_axis = 'y';
-  double h0_m = 0, v0_m = 0; // world coordinates of the picture's lower-left corner
+  double h0_m = 0, v0_m = 0;  // world coordinates of the picture's lower-left corner
   double rho_m = 0, delta_m = 0;
   std::vector<std::uint8_t> codes;  // row-major, top row (largest v) first
 };

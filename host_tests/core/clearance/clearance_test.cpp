@@ -48,8 +48,14 @@ TEST(Clearance, PointAndSphereFormulas) {
 TEST(Clearance, OutsideTheMapIsDeeplyInCollision) {
   const Fixture f;
   WorkCounter work;
-  const Vec3Um outside[] = {{-1, 0, 0}, {0, -1, 0}, {0, 0, -1}, {kN * kRho, 0, 0}, {0, kN * kRho, 0},
-                            {0, 0, kN * kRho}, {INT32_MIN, INT32_MIN, INT32_MIN}, {INT32_MAX, INT32_MAX, INT32_MAX}};
+  const Vec3Um outside[] = {{-1, 0, 0},
+                            {0, -1, 0},
+                            {0, 0, -1},
+                            {kN * kRho, 0, 0},
+                            {0, kN * kRho, 0},
+                            {0, 0, kN * kRho},
+                            {INT32_MIN, INT32_MIN, INT32_MIN},
+                            {INT32_MAX, INT32_MAX, INT32_MAX}};
   for (const Vec3Um& p : outside) {
     EXPECT_EQ(core::PointClearanceUm(f.map, p, work), kOutsideMapClearanceUm);
     for (const std::int32_t r : {0, 1, 50000, core::kMaxSphereRadiusUm, INT32_MAX}) {

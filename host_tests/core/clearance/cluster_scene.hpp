@@ -36,7 +36,8 @@ inline std::int32_t Uniform(std::mt19937_64& rng, std::int64_t lo, std::int64_t 
 
 // A link of `n` spheres in a blob of `extent_um` around the origin, in
 // compact runs (like the tools' order) or scattered.
-inline std::vector<SphereUm> RandomLink(std::mt19937_64& rng, std::size_t n, std::int32_t extent_um, std::int32_t r_max_um) {
+inline std::vector<SphereUm> RandomLink(std::mt19937_64& rng, std::size_t n, std::int32_t extent_um,
+                                        std::int32_t r_max_um) {
   std::vector<SphereUm> s;
   for (std::size_t i = 0; i < n; ++i) {
     s.push_back({{Uniform(rng, -extent_um, extent_um), Uniform(rng, -extent_um, extent_um),
@@ -53,7 +54,8 @@ inline core::PoseUm RandomPose(std::mt19937_64& rng, const Vec3Um& around_um, st
   const core::BinaryAngle pitch{static_cast<std::int32_t>(rng())};
   core::PoseUm p{};
   p.rotation = core::Multiply(core::RotationZ(core::SinCos(yaw)), core::RotationPitchUp(core::SinCos(pitch)));
-  p.translation_um = {around_um.x + Uniform(rng, -spread_um, spread_um), around_um.y + Uniform(rng, -spread_um, spread_um),
+  p.translation_um = {around_um.x + Uniform(rng, -spread_um, spread_um),
+                      around_um.y + Uniform(rng, -spread_um, spread_um),
                       around_um.z + Uniform(rng, -spread_um, spread_um)};
   return p;
 }
@@ -69,7 +71,7 @@ struct World {
 
 inline World MakeWorld(std::int32_t rho_um = 150000, std::int32_t step_um = 16000) {
   World w;
-  w.scene.Add(ref::HalfSpace{{0, 0, -1}, -1.0e6});                 // z <= 1 m
+  w.scene.Add(ref::HalfSpace{{0, 0, -1}, -1.0e6});                   // z <= 1 m
   w.scene.Add(ref::HalfSpace{ref::Normalised({1, 0.3, 0}), 9.0e6});  // a slanted wall
   w.scene.Add(ref::Ball{{4.0e6, 6.0e6, 3.0e6}, 0.8e6});
   const std::uint16_t n = 80;

@@ -101,10 +101,10 @@ inline Offsets PoseOffsets(const FastLink& f, const Vec3Um& c_um) {
 }
 
 template <typename Sink>
-inline std::uint32_t FastSpheres(const FastContext& x, const SphereUm* spheres, std::uint32_t begin,
-                                 std::uint32_t end, std::int64_t& link_min_out, Sink& sink) {
+inline std::uint32_t FastSpheres(const FastContext& x, const SphereUm* spheres, std::uint32_t begin, std::uint32_t end,
+                                 std::int64_t& link_min_out, Sink& sink) {
   std::int64_t link_min = link_min_out;
-  std::uint32_t outside = 0;  // reads = spheres - outside: no counter on the common path
+  std::uint32_t outside = 0;                     // reads = spheres - outside: no counter on the common path
   for (std::uint32_t s = begin; s < end; ++s) {  // bounded by the table, checked at load
     const SphereUm& sphere = spheres[s];
     const Offsets d = PoseOffsets(x.f, sphere.centre_um);
@@ -219,9 +219,9 @@ std::int32_t CulledLinkClearance(const VoxelMapView& map, const LinkModel& link,
   return fx::SaturateToInt32(link_min);
 }
 
-std::int32_t CulledEntry(const VoxelMapView& map, const LinkModel& link, const ClusterBounds& clusters,
-                         std::uint32_t l, const PoseUm& pose, std::int32_t exact_below_um, WorkCounter& work,
-                         std::int32_t mark_below_um, std::uint32_t* bits, std::uint32_t* count) {
+std::int32_t CulledEntry(const VoxelMapView& map, const LinkModel& link, const ClusterBounds& clusters, std::uint32_t l,
+                         const PoseUm& pose, std::int32_t exact_below_um, WorkCounter& work, std::int32_t mark_below_um,
+                         std::uint32_t* bits, std::uint32_t* count) {
   const bool ok = l < clusters.link_count && clusters.count[l] != 0 && clusters.spheres[l] == link.spheres &&
                   clusters.sphere_count[l] == link.sphere_count;
   std::uint32_t n = 0;
@@ -267,7 +267,8 @@ bool RandomMap(std::mt19937_64& rng, Map& out) {
     case 2: g.voxel_um = Uniform(rng, 1, 8) << Uniform(rng, 10, 20); break;  // powers of two times small
     default: g.voxel_um = Uniform(rng, core::kMinVoxelUm, core::kMaxVoxelUm); break;
   }
-  g.code_step_um = Uniform(rng, 0, 3) == 0 ? core::kMaxCodeStepUm : Uniform(rng, core::kMinCodeStepUm, core::kMaxCodeStepUm);
+  g.code_step_um =
+      Uniform(rng, 0, 3) == 0 ? core::kMaxCodeStepUm : Uniform(rng, core::kMinCodeStepUm, core::kMaxCodeStepUm);
   const std::int64_t span[3] = {std::int64_t{g.nx} * g.voxel_um, std::int64_t{g.ny} * g.voxel_um,
                                 std::int64_t{g.nz} * g.voxel_um};
   std::int32_t* origin[3] = {&g.origin_um.x, &g.origin_um.y, &g.origin_um.z};
@@ -275,8 +276,9 @@ bool RandomMap(std::mt19937_64& rng, Map& out) {
     const std::int64_t lo = -core::kMaxMapExtentUm, hi = core::kMaxMapExtentUm - span[a];
     if (hi < lo) return false;
     const int kind = Uniform(rng, 0, 3);
-    *origin[a] = kind == 0 ? static_cast<std::int32_t>(lo) : kind == 1 ? static_cast<std::int32_t>(hi)
-                                                                      : Uniform(rng, lo, hi);
+    *origin[a] = kind == 0   ? static_cast<std::int32_t>(lo)
+                 : kind == 1 ? static_cast<std::int32_t>(hi)
+                             : Uniform(rng, lo, hi);
   }
   out.codes.resize(std::size_t{g.nx} * g.ny * g.nz);
   for (auto& c : out.codes) {
@@ -316,8 +318,10 @@ core::Mat3Q30 RandomRotation(std::mt19937_64& rng) {
         e = Uniform(rng, -kBound, kBound);
       } else {
         const int pick = Uniform(rng, 0, 3);
-        e = pick == 0 ? Clamp32(kBound) : pick == 1 ? Clamp32(-kBound) : pick == 2 ? Clamp32(kBound + 1)
-                                                                                 : Uniform(rng, -kRotateMax, kRotateMax);
+        e = pick == 0   ? Clamp32(kBound)
+            : pick == 1 ? Clamp32(-kBound)
+            : pick == 2 ? Clamp32(kBound + 1)
+                        : Uniform(rng, -kRotateMax, kRotateMax);
       }
     }
   }
@@ -365,8 +369,9 @@ std::vector<SphereUm> RandomSpheres(std::mt19937_64& rng, const core::VoxelMapVi
     // frame through the transpose (exact enough for a rotation).
     double w[3];
     for (int a = 0; a < 3; ++a) {
-      w[a] = static_cast<double>(o[a] + std::int64_t{Uniform(rng, -1, static_cast<std::int32_t>(n[a]) + 1)} * g.voxel_um +
-                                 Uniform(rng, -2, 2) - t[a]);
+      w[a] =
+          static_cast<double>(o[a] + std::int64_t{Uniform(rng, -1, static_cast<std::int32_t>(n[a]) + 1)} * g.voxel_um +
+                              Uniform(rng, -2, 2) - t[a]);
     }
     std::int64_t local[3];
     for (int b = 0; b < 3; ++b) {
@@ -377,8 +382,9 @@ std::vector<SphereUm> RandomSpheres(std::mt19937_64& rng, const core::VoxelMapVi
     std::int32_t c[3];
     const int kind = Uniform(rng, 0, 3);
     for (int b = 0; b < 3; ++b) {
-      c[b] = kind <= 1 ? Clamp32(local[b]) : kind == 2 ? Clamp32(local[b] + Uniform(rng, -3, 3))
-                                                       : RandomCoordinate(rng, local[b]);
+      c[b] = kind <= 1   ? Clamp32(local[b])
+             : kind == 2 ? Clamp32(local[b] + Uniform(rng, -3, 3))
+                         : RandomCoordinate(rng, local[b]);
     }
     sphere.centre_um = {c[0], c[1], c[2]};
     switch (Uniform(rng, 0, 4)) {
@@ -404,9 +410,11 @@ TEST(ClearanceFastPath, EverySphereAsApplyThenSphereClearance) {
     Map map;
     if (!RandomMap(rng, map)) continue;
     core::PoseUm pose{RandomRotation(rng), RandomTranslation(rng, map.view)};
-    const std::vector<SphereUm> spheres = RandomSpheres(rng, map.view, pose, static_cast<std::size_t>(Uniform(rng, 1, 40)));
+    const std::vector<SphereUm> spheres =
+        RandomSpheres(rng, map.view, pose, static_cast<std::size_t>(Uniform(rng, 1, 40)));
     const core::LinkModel link{spheres.data(), static_cast<std::uint32_t>(spheres.size()), core::LinkMode::kSticky};
-    const std::int32_t mark = Uniform(rng, 0, 3) == 0 ? static_cast<std::int32_t>(rng()) : Uniform(rng, -2'000'000, 300'000'000);
+    const std::int32_t mark =
+        Uniform(rng, 0, 3) == 0 ? static_cast<std::int32_t>(rng()) : Uniform(rng, -2'000'000, 300'000'000);
 
     WorkCounter exact_work;
     std::vector<std::int32_t> expected;
@@ -447,7 +455,8 @@ TEST(ClearanceFastPath, EverySphereAsApplyThenSphereClearance) {
     // Minimum and marks.
     WorkCounter w2;
     Marks marks(spheres.size());
-    EXPECT_EQ(core::EvaluateLinkClearance(map.view, link, pose, w2, mark, marks.bits.data(), &marks.count), expected_min)
+    EXPECT_EQ(core::EvaluateLinkClearance(map.view, link, pose, w2, mark, marks.bits.data(), &marks.count),
+              expected_min)
         << "trial " << trial;
     EXPECT_EQ(marks.bits, expected_marks.bits) << "trial " << trial;
     EXPECT_EQ(marks.count, expected_marks.count) << "trial " << trial;
@@ -506,7 +515,8 @@ std::vector<SphereUm> CompactLink(std::mt19937_64& rng, const core::VoxelMapView
   const std::int32_t spread = Uniform(rng, 1, g.voxel_um);
   for (auto& sphere : s) {
     if (Uniform(rng, 0, 200) == 0) continue;  // a few stay anywhere (the link is then left exact)
-    sphere.centre_um = {Clamp32(anchor[0] + Uniform(rng, -spread, spread)), Clamp32(anchor[1] + Uniform(rng, -spread, spread)),
+    sphere.centre_um = {Clamp32(anchor[0] + Uniform(rng, -spread, spread)),
+                        Clamp32(anchor[1] + Uniform(rng, -spread, spread)),
                         Clamp32(anchor[2] + Uniform(rng, -spread, spread))};
     if (Uniform(rng, 0, 50) != 0) sphere.radius_um = Uniform(rng, -1000, std::min(400'000, g.voxel_um));
   }
@@ -522,9 +532,10 @@ bool CompareCulled(const core::VoxelMapView& map, const core::ManipulatorModel& 
   Marks m_new(link.sphere_count), m_old(link.sphere_count);
   std::uint32_t* bits_new = with_marks ? m_new.bits.data() : nullptr;
   std::uint32_t* bits_old = with_marks ? m_old.bits.data() : nullptr;
-  const std::int32_t v_new = core::EvaluateLinkClearanceCulled(map, link, clusters, l, pose, t, w_new, mark, bits_new,
-                                                               &m_new.count);
-  const std::int32_t v_old = previous::CulledEntry(map, link, clusters, l, pose, t, w_old, mark, bits_old, &m_old.count);
+  const std::int32_t v_new =
+      core::EvaluateLinkClearanceCulled(map, link, clusters, l, pose, t, w_new, mark, bits_new, &m_new.count);
+  const std::int32_t v_old =
+      previous::CulledEntry(map, link, clusters, l, pose, t, w_old, mark, bits_old, &m_old.count);
   EXPECT_EQ(v_new, v_old) << "trial " << trial;
   EXPECT_EQ(w_new.voxel_reads, w_old.voxel_reads) << "trial " << trial;
   EXPECT_EQ(m_new.bits, m_old.bits) << "trial " << trial;
@@ -532,10 +543,10 @@ bool CompareCulled(const core::VoxelMapView& map, const core::ManipulatorModel& 
   // The 32-bit core's form.
   WorkCounter w_narrow;
   Marks m_narrow(link.sphere_count);
-  EXPECT_EQ(core::detail::EvaluateLinkClearanceCulledNarrow(map, link, clusters, l, pose, t, w_narrow, mark,
-                                                            with_marks ? m_narrow.bits.data() : nullptr,
-                                                            &m_narrow.count),
-            v_old)
+  EXPECT_EQ(
+      core::detail::EvaluateLinkClearanceCulledNarrow(map, link, clusters, l, pose, t, w_narrow, mark,
+                                                      with_marks ? m_narrow.bits.data() : nullptr, &m_narrow.count),
+      v_old)
       << "trial " << trial;
   EXPECT_EQ(w_narrow.voxel_reads, w_old.voxel_reads) << "trial " << trial;
   EXPECT_EQ(m_narrow.bits, m_old.bits) << "trial " << trial;
@@ -553,7 +564,8 @@ TEST(ClearanceFastPath, CulledPathAsBefore) {
     if (!RandomMap(rng, map)) continue;
     core::PoseUm pose{RandomRotation(rng), RandomTranslation(rng, map.view)};
     std::vector<std::vector<SphereUm>> links;
-    for (int l = 0; l < 2; ++l) links.push_back(CompactLink(rng, map.view, pose, static_cast<std::size_t>(Uniform(rng, 1, 50))));
+    for (int l = 0; l < 2; ++l)
+      links.push_back(CompactLink(rng, map.view, pose, static_cast<std::size_t>(Uniform(rng, 1, 50))));
     core::ManipulatorModel model{};
     for (std::size_t l = 0; l < links.size(); ++l) {
       model.links[l] = {links[l].data(), static_cast<std::uint32_t>(links[l].size()), core::LinkMode::kSticky};
@@ -564,7 +576,8 @@ TEST(ClearanceFastPath, CulledPathAsBefore) {
     for (int k = 0; k < 4; ++k) {
       const std::int32_t top = 255 * map.view.geometry().code_step_um;  // the largest code's distance
       const std::int32_t t = k == 0 ? fx::kInt32Max : k == 1 ? fx::kInt32Min : Uniform(rng, -1'000'000, top);
-      const std::int32_t mark = Uniform(rng, 0, 2) == 0 ? static_cast<std::int32_t>(rng()) : Uniform(rng, -1'000'000, 100'000'000);
+      const std::int32_t mark =
+          Uniform(rng, 0, 2) == 0 ? static_cast<std::int32_t>(rng()) : Uniform(rng, -1'000'000, 100'000'000);
       for (std::uint32_t l = 0; l < model.link_count; ++l) {
         saved += CompareCulled(map.view, model, clusters, l, pose, t, mark, k % 2 == 0, trial) ? 1 : 0;
         if (testing::Test::HasFailure()) return;
@@ -576,7 +589,8 @@ TEST(ClearanceFastPath, CulledPathAsBefore) {
     const core::PoseUm poses[2] = {pose, pose};
     core::EvaluateClearanceCulled(map.view, model, clusters, poses, 50'000, a, wa);
     for (std::uint32_t l = 0; l < model.link_count; ++l) {
-      b.link_um[l] = previous::CulledEntry(map.view, model.links[l], clusters, l, pose, 50'000, wb, 0, nullptr, nullptr);
+      b.link_um[l] =
+          previous::CulledEntry(map.view, model.links[l], clusters, l, pose, 50'000, wb, 0, nullptr, nullptr);
     }
     for (std::uint32_t l = 0; l < model.link_count; ++l) EXPECT_EQ(a.link_um[l], b.link_um[l]) << "trial " << trial;
     EXPECT_EQ(wa.voxel_reads, wb.voxel_reads) << "trial " << trial;
@@ -621,7 +635,8 @@ TEST(ClearanceFastPath, WideMapsAsBefore) {
       core::EvaluateSphereClearances(map.view, model, &pose, got.data(), static_cast<std::uint32_t>(got.size()), w);
       for (std::size_t s = 0; s < spheres.size(); ++s) {
         WorkCounter e;
-        ASSERT_EQ(got[s], core::SphereClearanceUm(map.view, core::Apply(pose, spheres[s].centre_um), spheres[s].radius_um, e))
+        ASSERT_EQ(got[s],
+                  core::SphereClearanceUm(map.view, core::Apply(pose, spheres[s].centre_um), spheres[s].radius_um, e))
             << wide.nx << " trial " << trial;
       }
     }
@@ -649,7 +664,8 @@ TEST(ClearanceFastPath, OffsetsBeyond32BitsDoNotAlias) {
     // (t - o) fits 1.25 * int32.
     const std::int32_t t = side > 0 ? 1'900'000'000 : -2'000'000'000 + 100'000'000 + 80'000'000;
     for (int axis = 0; axis < 3; ++axis) {
-      for (const std::int64_t target : {std::int64_t{0}, std::int64_t{5}, std::int64_t{35'000'000}, std::int64_t{79'999'999}}) {
+      for (const std::int64_t target :
+           {std::int64_t{0}, std::int64_t{5}, std::int64_t{35'000'000}, std::int64_t{79'999'999}}) {
         const std::int64_t off = std::int64_t{t} - g.origin_um.x;
         const std::int64_t q = side * (std::int64_t{1} << 32) + target - off;
         const std::int64_t c_axis = q * 4 / 5;  // q = 1.25 * c

@@ -24,8 +24,10 @@ TEST(LinkClearanceMemo, SameValuesAndNoReadsForUnmovedLinks) {
   };
   for (int l = 0; l < 4; ++l) {
     std::vector<core::SphereUm> spheres(40);
-    for (auto& s : spheres) s = {{uniform(-300000, 300000), uniform(-300000, 300000), uniform(-300000, 300000)}, uniform(20000, 80000)};
-    rig.AddLink(spheres, core::LinkMode::kSticky, {uniform(800000, 3200000), uniform(800000, 3200000), uniform(1200000, 3000000)});
+    for (auto& s : spheres)
+      s = {{uniform(-300000, 300000), uniform(-300000, 300000), uniform(-300000, 300000)}, uniform(20000, 80000)};
+    rig.AddLink(spheres, core::LinkMode::kSticky,
+                {uniform(800000, 3200000), uniform(800000, 3200000), uniform(1200000, 3000000)});
   }
   const core::ManipulatorModel model = rig.Model();
   core::ClusterBounds clusters{};
@@ -38,7 +40,8 @@ TEST(LinkClearanceMemo, SameValuesAndNoReadsForUnmovedLinks) {
     // Move one random link, or none (every fourth step).
     if (step % 4 != 0) {
       const std::size_t l = rng() % model.link_count;
-      poses[l].translation_um = core::Add(poses[l].translation_um, {uniform(-40000, 40000), uniform(-40000, 40000), uniform(-40000, 40000)});
+      poses[l].translation_um =
+          core::Add(poses[l].translation_um, {uniform(-40000, 40000), uniform(-40000, 40000), uniform(-40000, 40000)});
     }
     const std::int32_t threshold = step % 7 == 0 ? 200000 : 50000;
     core::ClearanceReport plain{}, memoised{};

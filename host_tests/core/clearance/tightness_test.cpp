@@ -144,16 +144,19 @@ TEST(Tightness, RandomSpheresAreConservativeAndWithinTheBudget) {
     const double rho = g.voxel_um;
     const double delta = g.code_step_um;
     const double hd = map.half_diagonal_um();
-    const double budget = 2 * hd + delta + 2;                 // provable, per sample
+    const double budget = 2 * hd + delta + 2;                     // provable, per sample
     const double issue_bound = rho * std::sqrt(3.0) / 2 + delta;  // the issue's figure
     std::vector<double> slack;
     std::size_t within = 0;
     core::WorkCounter work;
     for (int n = 0; n < kSamplesPerScene; ++n) {
       const core::Vec3Um c_um{
-          g.origin_um.x + static_cast<std::int32_t>(rng() % (std::uint64_t{g.nx} * static_cast<std::uint64_t>(g.voxel_um))),
-          g.origin_um.y + static_cast<std::int32_t>(rng() % (std::uint64_t{g.ny} * static_cast<std::uint64_t>(g.voxel_um))),
-          g.origin_um.z + static_cast<std::int32_t>(rng() % (std::uint64_t{g.nz} * static_cast<std::uint64_t>(g.voxel_um)))};
+          g.origin_um.x +
+              static_cast<std::int32_t>(rng() % (std::uint64_t{g.nx} * static_cast<std::uint64_t>(g.voxel_um))),
+          g.origin_um.y +
+              static_cast<std::int32_t>(rng() % (std::uint64_t{g.ny} * static_cast<std::uint64_t>(g.voxel_um))),
+          g.origin_um.z +
+              static_cast<std::int32_t>(rng() % (std::uint64_t{g.nz} * static_cast<std::uint64_t>(g.voxel_um)))};
       const auto r_um = static_cast<std::int32_t>(rng() % (kMaxRadiusUm + 1));
       const double exact = c.scene.DistanceUm(ref::ToRef(c_um)) - r_um;
       const std::uint32_t reads_before = work.voxel_reads;
@@ -173,8 +176,8 @@ TEST(Tightness, RandomSpheresAreConservativeAndWithinTheBudget) {
     for (const double s : slack) mean += s;
     if (!slack.empty()) mean /= static_cast<double>(slack.size());
     std::printf("%-30s %8d %8zu %9.0f %9.0f %9.0f %9.0f %7.1f%%  (rho %d, delta %d, rho*sqrt3/2+delta %.0f)\n",
-                c.name.c_str(), kSamplesPerScene, slack.size(), mean, Percentile(slack, 0.99),
-                Percentile(slack, 1.0), budget, 100 * frac, g.voxel_um, g.code_step_um, issue_bound);
+                c.name.c_str(), kSamplesPerScene, slack.size(), mean, Percentile(slack, 0.99), Percentile(slack, 1.0),
+                budget, 100 * frac, g.voxel_um, g.code_step_um, issue_bound);
     EXPECT_GT(slack.size(), static_cast<std::size_t>(kSamplesPerScene / 4)) << c.name << ": too many saturated";
     EXPECT_GE(frac, kMinFractionWithinHalfDiagonalPlusStep) << c.name;
     total += kSamplesPerScene;
@@ -271,9 +274,10 @@ TEST(Tightness, DiagonalHalfSpaceImplementedSlackExceedsTheIssueBound) {
         ASSERT_GE(slack, rho * std::sqrt(3.0) - 2);
         if (slack > issue_bound) ++exceeded;
       }
-  std::printf("diagonal half-space: %d voxels, slack at the far corner > rho*sqrt3/2+delta (%.0f um) in %d; "
-              "worst %.0f um\n",
-              voxels, issue_bound, exceeded, worst);
+  std::printf(
+      "diagonal half-space: %d voxels, slack at the far corner > rho*sqrt3/2+delta (%.0f um) in %d; "
+      "worst %.0f um\n",
+      voxels, issue_bound, exceeded, worst);
   EXPECT_GT(voxels, 1000);
   EXPECT_EQ(exceeded, voxels);
 }

@@ -13,12 +13,14 @@
 
 namespace {
 
-core::BinaryAngle Deg(double d) { return core::AngleFromMillidegrees(static_cast<std::int32_t>(std::lround(d * 1000))); }
+core::BinaryAngle Deg(double d) {
+  return core::AngleFromMillidegrees(static_cast<std::int32_t>(std::lround(d * 1000)));
+}
 
 const test_support::TestTables& FreeTables() {
   // Nothing nearby: the only obstacle is far below the map's floor region.
-  static const auto t = test_support::MakeTables(
-      test_support::TestContents({}, [](double, double, double z) { return z + 4.9; }));
+  static const auto t =
+      test_support::MakeTables(test_support::TestContents({}, [](double, double, double z) { return z + 4.9; }));
   return t;
 }
 
@@ -132,7 +134,8 @@ TEST(Controller, InvalidTablesLatchAForeverSafeState) {
   EXPECT_EQ(state.latched_fault, core::FaultCode::kTablesInvalid);
   core::CycleOutput out{};
   for (int i = 0; i < 3; ++i) {
-    core::Step(broken.view, core::DefaultControllerConfig(), state, {Start(), true, Cmd(0, 0, 0, 0, true), true, 0}, out);
+    core::Step(broken.view, core::DefaultControllerConfig(), state, {Start(), true, Cmd(0, 0, 0, 0, true), true, 0},
+               out);
     EXPECT_FALSE(out.motion_enabled);
     EXPECT_EQ(out.telemetry.fault, core::FaultCode::kTablesInvalid);  // acknowledging cannot clear it
   }
@@ -207,7 +210,8 @@ TEST(Controller, JointLimitIsReportedInStatus) {
   Harness h(FreeTables());
   // Curl the bucket in until the bucket joint reaches its limit.
   bool limited = false;
-  for (int i = 0; i < 2000 && !limited; ++i) limited = h.Cycle(Cmd(0, 0, 0, 1000)).status == core::CycleStatus::kJointLimited;
+  for (int i = 0; i < 2000 && !limited; ++i)
+    limited = h.Cycle(Cmd(0, 0, 0, 1000)).status == core::CycleStatus::kJointLimited;
   EXPECT_TRUE(limited);
   EXPECT_LE(h.joints.q[core::kBucket].raw, h.tables.view.kinematics.joint_max[core::kBucket].raw);
 }
@@ -300,15 +304,18 @@ TEST(ControllerConfig, EveryFieldIsBounded) {
       {"period 19 us", [](core::ControllerConfig& c) { c.period_us = 19; }, ConfigFault::kPeriodOutOfRange},
       // 14 s: rate * 1000 * period overflowed int64 in Increment.
       {"period 14 s", [](core::ControllerConfig& c) { c.period_us = 14000000; }, ConfigFault::kPeriodOutOfRange},
-      {"reach speed negative", [](core::ControllerConfig& c) { c.reach_speed_um_per_s = -1; }, ConfigFault::kSpeedOutOfRange},
+      {"reach speed negative", [](core::ControllerConfig& c) { c.reach_speed_um_per_s = -1; },
+       ConfigFault::kSpeedOutOfRange},
       {"lift speed above 10 m/s", [](core::ControllerConfig& c) { c.lift_speed_um_per_s = 10000001; },
        ConfigFault::kSpeedOutOfRange},
       {"swing speed INT32_MAX", [](core::ControllerConfig& c) { c.swing_speed_um_per_s = INT32_MAX; },
        ConfigFault::kSpeedOutOfRange},
-      {"curl rate negative", [](core::ControllerConfig& c) { c.curl_rate_per_s = {-1}; }, ConfigFault::kCurlRateOutOfRange},
+      {"curl rate negative", [](core::ControllerConfig& c) { c.curl_rate_per_s = {-1}; },
+       ConfigFault::kCurlRateOutOfRange},
       {"curl rate above 90 deg/s", [](core::ControllerConfig& c) { c.curl_rate_per_s = {(1 << 30) + 1}; },
        ConfigFault::kCurlRateOutOfRange},
-      {"sphere step 0", [](core::ControllerConfig& c) { c.max_sphere_step_um = 0; }, ConfigFault::kSphereStepOutOfRange},
+      {"sphere step 0", [](core::ControllerConfig& c) { c.max_sphere_step_um = 0; },
+       ConfigFault::kSphereStepOutOfRange},
       {"sphere step above k", [](core::ControllerConfig& c) { c.max_sphere_step_um = c.k_um + 1; },
        ConfigFault::kSphereStepOutOfRange},
       {"tracking window negative", [](core::ControllerConfig& c) { c.tracking_window = {-1}; },
@@ -380,7 +387,8 @@ TEST(ControllerConfig, TheExtremesOfAnAcceptedImageCannotOverflowTheReachBound) 
   p.boom_foot_x_um = p.boom_foot_z_um = core::image::kMaxBoomOffsetUm;
   p.swing_height_um = -core::image::kMaxBoomOffsetUm;
   p.boom_length_um = p.stick_length_um = p.bucket_length_um = core::image::kMaxLinkLengthUm;
-  p.base_position_um = {core::image::kMaxBasePositionUm, -core::image::kMaxBasePositionUm, core::image::kMaxBasePositionUm};
+  p.base_position_um = {core::image::kMaxBasePositionUm, -core::image::kMaxBasePositionUm,
+                        core::image::kMaxBasePositionUm};
   const std::int32_t m = core::image::kMaxSphereCentreUm;
   for (auto& link : c.links) {
     for (auto& s : link.spheres) s = {{m, -m, m}, core::kMaxSphereRadiusUm};

@@ -22,7 +22,8 @@ constexpr std::uint32_t kPeriodUs = 10000;
 core::ExcavatorParams Params() {
   core::ExcavatorParams p{};
   const std::int32_t rates_mdeg[] = {60000, 30000, 40000, 60000};
-  for (std::uint32_t j = 0; j < core::kJointCount; ++j) p.joint_rate_max_per_s[j] = core::AngleFromMillidegrees(rates_mdeg[j]);
+  for (std::uint32_t j = 0; j < core::kJointCount; ++j)
+    p.joint_rate_max_per_s[j] = core::AngleFromMillidegrees(rates_mdeg[j]);
   return p;
 }
 
@@ -102,8 +103,8 @@ TEST(SensorPlausibility, OvershootingToTheOtherSideBeyondTheStartIsATrackingErro
   sp.q[core::kStick] = core::AngleFromMillidegrees(100);
   // 0.1° before, and 0.1° + 2N + margin + 1 beyond the setpoint after.
   JointAngles beyond = q;
-  beyond.q[core::kStick] = {static_cast<std::int32_t>(2 * sp.q[core::kStick].raw + 2 * c.N() +
-                                                      c.config.tracking_margin.raw + 1)};
+  beyond.q[core::kStick] = {
+      static_cast<std::int32_t>(2 * sp.q[core::kStick].raw + 2 * c.N() + c.config.tracking_margin.raw + 1)};
   EXPECT_EQ(c.Check(&sp, beyond), SensorVerdict::kTrackingError);
 }
 
@@ -131,7 +132,8 @@ TEST(SensorPlausibility, AFrozenReadingNearItsSetpointIsNotJudged) {
   const JointAngles frozen = Uniform(0);
   ASSERT_EQ(c.Check(nullptr, frozen), SensorVerdict::kPlausible);
   JointAngles sp = frozen;
-  sp.q[core::kBucket] = {static_cast<std::int32_t>(JudgedError(c) - 2 * c.N() * c.config.plant_lag_bound_us / kPeriodUs)};
+  sp.q[core::kBucket] = {
+      static_cast<std::int32_t>(JudgedError(c) - 2 * c.N() * c.config.plant_lag_bound_us / kPeriodUs)};
   for (int i = 0; i < 1000; ++i) ASSERT_EQ(c.Check(&sp, frozen), SensorVerdict::kPlausible) << "cycle " << i;
   EXPECT_EQ(c.state.stuck_count[core::kBucket], 0);
 }
@@ -162,7 +164,8 @@ TEST(SensorPlausibility, AHoldOrAnUnreadableSensorForgetsTheCount) {
   EXPECT_EQ(c.Check(nullptr, frozen), SensorVerdict::kPlausible);  // the plant held
   EXPECT_EQ(c.state.stuck_count[core::kSwing], 0);
   for (std::uint16_t i = 1; i < c.config.stuck_cycles; ++i) ASSERT_EQ(c.Check(&sp, frozen), SensorVerdict::kPlausible);
-  EXPECT_EQ(core::CheckSensorPlausibility(c.params, c.config, kPeriodUs, &sp, nullptr, c.state), SensorVerdict::kPlausible);
+  EXPECT_EQ(core::CheckSensorPlausibility(c.params, c.config, kPeriodUs, &sp, nullptr, c.state),
+            SensorVerdict::kPlausible);
   EXPECT_FALSE(c.state.have_previous);
 }
 
@@ -224,8 +227,8 @@ TEST(SensorPlausibility, AHealthyFirstOrderPlantNeverTrips) {
   for (int run = 0; run < 40; ++run) {
     const std::int64_t lag_us = std::uniform_int_distribution<std::int64_t>(0, defaults.config.plant_lag_bound_us)(rng);
     const std::int64_t noise = std::uniform_int_distribution<std::int64_t>(0, defaults.N() - 4096)(rng);
-    EXPECT_EQ(RunPlant(rng, lag_us, noise, 3000), SensorVerdict::kPlausible) << "run " << run << " lag " << lag_us
-                                                                            << " noise " << noise;
+    EXPECT_EQ(RunPlant(rng, lag_us, noise, 3000), SensorVerdict::kPlausible)
+        << "run " << run << " lag " << lag_us << " noise " << noise;
   }
 }
 

@@ -112,8 +112,8 @@ TEST(TelemetryCodec, EveryFieldAtItsOffsetLittleEndian) {
 TEST(TelemetryCodec, LambdaBitsAndAcknowledge) {
   core::TelemetryRecord r{};
   std::uint8_t b[core::kTelemetryBytes];
-  const core::LambdaMask masks[] = {{false, false, false}, {true, false, false}, {false, true, false},
-                                    {false, false, true}, {true, true, true}};
+  const core::LambdaMask masks[] = {
+      {false, false, false}, {true, false, false}, {false, true, false}, {false, false, true}, {true, true, true}};
   const std::uint8_t bits[] = {0, 1, 2, 4, 7};
   for (int n = 0; n < 5; ++n) {
     r.lambda = masks[n];

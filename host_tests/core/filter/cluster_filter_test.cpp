@@ -51,7 +51,8 @@ TEST(ClusterFilter, DecisionsIdenticalWithAndWithoutClusters) {
       core::FilterSettings culled_settings{k, link, rule};
       culled_settings.clusters = &c;
       core::FilterWorkspace ws_exact{}, ws_culled{};
-      const core::FilterResult e = core::FilterCommand(w.view, model, poses.data(), command, exact_settings, provider, ws_exact);
+      const core::FilterResult e =
+          core::FilterCommand(w.view, model, poses.data(), command, exact_settings, provider, ws_exact);
       const core::FilterResult v =
           core::FilterCommand(w.view, model, poses.data(), command, culled_settings, provider, ws_culled);
       ASSERT_EQ(v.outcome, e.outcome) << "trial " << trial;

@@ -133,7 +133,7 @@ TEST(FilterBadInput, MoreLinksThanTheCapacity) {
   b.model.link_count = core::kMaxLinks + 1;
   const core::FilterResult r = b.Run(0, 0);
   ExpectRefused(r);
-  EXPECT_EQ(r.voxel_reads, 0u);  // refused before any work
+  EXPECT_EQ(r.voxel_reads, 0u);                                       // refused before any work
   EXPECT_EQ(r.current.manipulator_um, core::kOutsideMapClearanceUm);  // no known clearance
   b.model.link_count = 0xFFFFFFFFu;
   ExpectRefused(b.Run(0, 0));

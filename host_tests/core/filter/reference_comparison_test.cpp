@@ -77,9 +77,9 @@ Trial MakeTrial(std::mt19937_64& rng, bool rotate) {
   for (int s = 0; s < 4; ++s) t.spheres[0].push_back({{-250000 * s, 0, 0}, 100000});
   const int bucket_spheres = 1 + static_cast<int>(rng() % 6);
   for (int s = 0; s < bucket_spheres; ++s) {
-    t.spheres[1].push_back({{Uniform(rng, -250000, 250000), Uniform(rng, -250000, 250000),
-                             Uniform(rng, -250000, 250000)},
-                            Uniform(rng, 50000, 200000)});
+    t.spheres[1].push_back(
+        {{Uniform(rng, -250000, 250000), Uniform(rng, -250000, 250000), Uniform(rng, -250000, 250000)},
+         Uniform(rng, 50000, 200000)});
   }
   t.model.links[0] = {t.spheres[0].data(), 4, LinkMode::kSticky};
   t.model.links[1] = {t.spheres[1].data(), static_cast<std::uint32_t>(bucket_spheres), LinkMode::kSlippery};
@@ -90,8 +90,8 @@ Trial MakeTrial(std::mt19937_64& rng, bool rotate) {
     return core::Multiply(yaw, core::RotationPitchUp(core::SinCos({static_cast<std::int32_t>(rng()) >> 3})));
   };
   const Vec3Um bucket{Uniform(rng, 400000, 4600000), Uniform(rng, 400000, 4600000), Uniform(rng, 700000, 2400000)};
-  const Vec3Um stick = core::Add(bucket, {Uniform(rng, -300000, 300000), Uniform(rng, -300000, 300000),
-                                          Uniform(rng, 500000, 900000)});
+  const Vec3Um stick =
+      core::Add(bucket, {Uniform(rng, -300000, 300000), Uniform(rng, -300000, 300000), Uniform(rng, 500000, 900000)});
   // kMaxLinks entries, the unused ones identity: no compiler then sees a
   // pose array shorter than the core's loop bound (-Warray-bounds at -O2).
   t.poses.assign(core::kMaxLinks, core::kIdentityPose);
@@ -148,7 +148,8 @@ TEST(ReferenceComparison, SameDecisionsOutsideTheBand) {
       const ref::RefFilterResult want = ref::RefFilterCommand(rmap, rmodel, rposes, ref::ToRef(t.command), t.k_um,
                                                               t.link, ref::TranslateOneLinkRef(rposes, t.link));
       ++outcomes[got.outcome];
-      ASSERT_LE(got.voxel_reads, core::MaxVoxelReadsPerFilter(t.model.TotalSpheres(), t.model.links[t.link].sphere_count));
+      ASSERT_LE(got.voxel_reads,
+                core::MaxVoxelReadsPerFilter(t.model.TotalSpheres(), t.model.links[t.link].sphere_count));
 
       // Safety, whatever the band: a motion the core accepts as clear of k
       // is clear of k in truth (exact distances at the core's centres).
@@ -168,7 +169,8 @@ TEST(ReferenceComparison, SameDecisionsOutsideTheBand) {
                                 got.command_um.z == want.command_um.z;
       const bool same_lambda =
           got.lambda.x == want.lambda.x && got.lambda.y == want.lambda.y && got.lambda.z == want.lambda.z;
-      const bool same_contacts = got.contact_spheres == want.contact_spheres || got.outcome == FilterOutcome::kUnreachable;
+      const bool same_contacts =
+          got.contact_spheres == want.contact_spheres || got.outcome == FilterOutcome::kUnreachable;
       const double cur = FixedAsRef(got.current.manipulator_um);
       const double acc = FixedAsRef(got.accepted.manipulator_um);
       const bool close_current =
@@ -180,13 +182,13 @@ TEST(ReferenceComparison, SameDecisionsOutsideTheBand) {
       } else {
         ADD_FAILURE() << "trial " << n << " rho " << rho << ": core " << core::FilterOutcomeName(got.outcome) << " ("
                       << got.command_um.x << "," << got.command_um.y << "," << got.command_um.z << ") λ "
-                      << got.lambda.x << got.lambda.y << got.lambda.z << " contacts " << got.contact_spheres
-                      << " f " << got.current.manipulator_um << "->" << got.accepted.manipulator_um << "; reference "
-                      << core::FilterOutcomeName(want.outcome) << " (" << want.command_um.x << ","
-                      << want.command_um.y << "," << want.command_um.z << ") λ " << want.lambda.x << want.lambda.y
-                      << want.lambda.z << " contacts " << want.contact_spheres << " f " << want.current_um << "->"
-                      << want.accepted_um << "; gaps k " << want.margins.k_gap_um << " estimates " << want.margins.estimate_gap_um << " face "
-                      << want.margins.face_gap_um << " k " << t.k_um;
+                      << got.lambda.x << got.lambda.y << got.lambda.z << " contacts " << got.contact_spheres << " f "
+                      << got.current.manipulator_um << "->" << got.accepted.manipulator_um << "; reference "
+                      << core::FilterOutcomeName(want.outcome) << " (" << want.command_um.x << "," << want.command_um.y
+                      << "," << want.command_um.z << ") λ " << want.lambda.x << want.lambda.y << want.lambda.z
+                      << " contacts " << want.contact_spheres << " f " << want.current_um << "->" << want.accepted_um
+                      << "; gaps k " << want.margins.k_gap_um << " estimates " << want.margins.estimate_gap_um
+                      << " face " << want.margins.face_gap_um << " k " << t.k_um;
         if (compared - in_band - agree > 10) return;
       }
     }
@@ -225,9 +227,8 @@ TEST(ReferenceComparison, StickyDecisionsAgainstExactDistances) {
         core::FilterCommand(map, t.model, t.poses.data(), t.command, {t.k_um, t.link}, provider, ws);
     std::vector<ref::RefPose> rposes;
     for (std::size_t l = 0; l < t.spheres.size(); ++l) rposes.push_back(ref::FromCore(t.poses[l]));
-    const ref::RefFilterResult want = ref::RefFilterCommand(exact, ref::FromCore(t.model), rposes,
-                                                            ref::ToRef(t.command), t.k_um, 0,
-                                                            ref::TranslateOneLinkRef(rposes, 0));
+    const ref::RefFilterResult want = ref::RefFilterCommand(
+        exact, ref::FromCore(t.model), rposes, ref::ToRef(t.command), t.k_um, 0, ref::TranslateOneLinkRef(rposes, 0));
     ++compared;
     ++outcomes[got.outcome];
     // The core never reports more than the exact-distance reference.
@@ -252,9 +253,10 @@ TEST(ReferenceComparison, StickyDecisionsAgainstExactDistances) {
     }
   }
   const int decided = compared - back_out_region - in_band;
-  std::printf("exact-distance sticky comparison: %d trials, %d below k + band at X_m (not compared), %d in the band"
-              " of delta + 2 um, %d of %d agree; outcomes:",
-              compared, back_out_region, in_band, agree, decided);
+  std::printf(
+      "exact-distance sticky comparison: %d trials, %d below k + band at X_m (not compared), %d in the band"
+      " of delta + 2 um, %d of %d agree; outcomes:",
+      compared, back_out_region, in_band, agree, decided);
   for (const auto& [o, count] : outcomes) std::printf(" %s %d", core::FilterOutcomeName(o), count);
   std::printf("\n");
   EXPECT_EQ(agree, decided);

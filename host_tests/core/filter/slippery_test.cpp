@@ -49,7 +49,7 @@ TEST_P(WallTest, RemovesTheNormalComponentAndPassesTheOthersUnchanged) {
     Vec3Um cmd{};
     for (int a = 0; a < 3; ++a) {
       Component(cmd, a) = a == axis ? sign * static_cast<std::int32_t>(100000 + rng() % 100001)  // into the wall
-                                    : static_cast<std::int32_t>(rng() % 800001) - 400000;      // along it
+                                    : static_cast<std::int32_t>(rng() % 800001) - 400000;        // along it
     }
     const core::FilterResult r = rig.Filter(cmd, kK, link);
     ASSERT_EQ(r.outcome, FilterOutcome::kSlid) << core::FilterOutcomeName(r.outcome);
@@ -157,12 +157,10 @@ TEST_F(CornerTest, ThreeComponentCornerKeepsOnlyTheLargest) {
     Vec3Um expected;
   };
   const Case cases[] = {
-      {{60000, 70000, 80000}, {0, 0, 80000}},
-      {{80000, 70000, 60000}, {80000, 0, 0}},
-      {{60000, 80000, 70000}, {0, 80000, 0}},
-      {{70000, 70000, 70000}, {70000, 0, 0}},  // all equal: x
-      {{60000, 70000, 70000}, {0, 70000, 0}},  // y and z tie above x: y
-      {{70000, 60000, 70000}, {70000, 0, 0}},  // x and z tie: x
+      {{60000, 70000, 80000}, {0, 0, 80000}}, {{80000, 70000, 60000}, {80000, 0, 0}},
+      {{60000, 80000, 70000}, {0, 80000, 0}}, {{70000, 70000, 70000}, {70000, 0, 0}},  // all equal: x
+      {{60000, 70000, 70000}, {0, 70000, 0}},                                          // y and z tie above x: y
+      {{70000, 60000, 70000}, {70000, 0, 0}},                                          // x and z tie: x
   };
   for (const Case& c : cases) {
     const core::FilterResult r = Run({{1, 1, 1}}, c.cmd);

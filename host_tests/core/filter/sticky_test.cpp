@@ -68,8 +68,8 @@ TEST(Sticky, StopsBeforeK) {
 TEST(Sticky, PassesAFreeCommandBitForBit) {
   const ref::Scene scene = Wall();
   Rig rig(ref::BuildMap(scene, filter_test::StandardGrid()));
-  const std::uint32_t sticky = rig.AddLink({{{0, 0, 0}, kRadius}, {{100000, 0, 0}, 20000}}, LinkMode::kSticky,
-                                           PointM(1.05, 2.05, 2.05));
+  const std::uint32_t sticky =
+      rig.AddLink({{{0, 0, 0}, kRadius}, {{100000, 0, 0}, 20000}}, LinkMode::kSticky, PointM(1.05, 2.05, 2.05));
   const std::uint32_t slippery = rig.AddLink({{{0, 0, 0}, kRadius}}, LinkMode::kSlippery, PointM(1.05, 1.05, 1.05));
   std::mt19937_64 rng(0x51u);
   for (int n = 0; n < 3000; ++n) {
@@ -144,10 +144,10 @@ TEST(Sticky, BackOutIsJudgedOnTheManipulatorMinimum) {
   const core::FilterResult r = rig.Filter({200000, 0, 0}, kK, b);  // B from code 45 to code 25, both >= k
   EXPECT_EQ(r.outcome, FilterOutcome::kBackOut);
   const core::FilterResult r2 = rig.Filter({400000, 0, 0}, kK, b);  // B to code 5: now it sets f_r
-  EXPECT_EQ(r2.outcome, FilterOutcome::kBackOut);                    // equal to A's: not a decrease
+  EXPECT_EQ(r2.outcome, FilterOutcome::kBackOut);                   // equal to A's: not a decrease
   EXPECT_EQ(r2.accepted.link_um[b], r2.current.link_um[a]);
   const core::FilterResult r3 = rig.Filter({450000, 0, 0}, kK, b);  // B into the wall: code 0
-  EXPECT_EQ(r3.outcome, FilterOutcome::kStuck);                      // below A's code 5: decreases f_r
+  EXPECT_EQ(r3.outcome, FilterOutcome::kStuck);                     // below A's code 5: decreases f_r
 }
 
 }  // namespace

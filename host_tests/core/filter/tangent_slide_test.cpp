@@ -172,7 +172,8 @@ ClimbRun PushIntoSlope(SlideRule rule) {
     ++run.outcomes[r.outcome];
     rig.Move(link, r.command_um);
     const Vec3Um p = rig.links()[link].pose.translation_um;
-    run.worst_true_clearance_um = std::min(run.worst_true_clearance_um, scene.DistanceUm({double(p.x), double(p.y), double(p.z)}) - radius);
+    run.worst_true_clearance_um =
+        std::min(run.worst_true_clearance_um, scene.DistanceUm({double(p.x), double(p.y), double(p.z)}) - radius);
   }
   const Vec3Um end = rig.links()[link].pose.translation_um;
   run.progress_m = (std::cos(a) * (end.x - start.x) + std::sin(a) * (end.z - start.z)) * 1e-6;
@@ -187,11 +188,13 @@ TEST(TangentSlide, SlidesUpASlopeThatStopsThePapersRuleAndStaysClearOfK) {
   std::printf("progress up the slope: paper %.3f m, tangent %.3f m\n", paper.progress_m, tangent.progress_m);
   // Λ blocks both components (each points into the slope): the sphere stops.
   EXPECT_LT(paper.progress_m, 0.05);
-  EXPECT_GT(paper.outcomes.count(FilterOutcome::kSlipBlocked) ? paper.outcomes.at(FilterOutcome::kSlipBlocked) : 0, 100);
+  EXPECT_GT(paper.outcomes.count(FilterOutcome::kSlipBlocked) ? paper.outcomes.at(FilterOutcome::kSlipBlocked) : 0,
+            100);
   // The tangent slide carries it up the slope: the command's along-slope
   // part is 0.52 cm per step, 0.62 m over 120 steps without climbs.
   EXPECT_GT(tangent.progress_m, 0.3);
-  EXPECT_GT(tangent.outcomes.count(FilterOutcome::kSlidTangent) ? tangent.outcomes.at(FilterOutcome::kSlidTangent) : 0, 30);
+  EXPECT_GT(tangent.outcomes.count(FilterOutcome::kSlidTangent) ? tangent.outcomes.at(FilterOutcome::kSlidTangent) : 0,
+            30);
   // Safety in exact geometry, for both.
   EXPECT_GE(paper.worst_true_clearance_um, 50000.0);
   EXPECT_GE(tangent.worst_true_clearance_um, 50000.0);
@@ -229,9 +232,8 @@ TEST(TangentSlide, RandomScenesStayWithinTheReadBoundAndTheAcceptanceRule) {
                  static_cast<std::int32_t>(rng() % 60001) - 30000};
       const core::FilterResult r = rig.Filter(cmd, k, link);
       ++outcomes[r.outcome];
-      ASSERT_LE(r.voxel_reads,
-                core::MaxVoxelReadsPerFilter(model.TotalSpheres(), model.links[link].sphere_count,
-                                             SlideRule::kMaskThenTangent));
+      ASSERT_LE(r.voxel_reads, core::MaxVoxelReadsPerFilter(model.TotalSpheres(), model.links[link].sphere_count,
+                                                            SlideRule::kMaskThenTangent));
       if (core::Moves(r.outcome)) {
         const bool clear = r.accepted.manipulator_um >= k;
         const bool not_worse = r.current.manipulator_um < k && r.accepted.manipulator_um >= r.current.manipulator_um;

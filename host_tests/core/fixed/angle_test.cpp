@@ -84,7 +84,16 @@ TEST(Angle, AddWrapWrapsAroundAHalfTurn) {
 
 TEST(Angle, AngleFromMillidegreesRoundsToNearest) {
   std::mt19937_64 rng(0x12u);
-  std::vector<std::int32_t> cases = {0, 1, -1, 179999, -179999, 180000, 359999, -359999, 1000000, -1000000,
+  std::vector<std::int32_t> cases = {0,
+                                     1,
+                                     -1,
+                                     179999,
+                                     -179999,
+                                     180000,
+                                     359999,
+                                     -359999,
+                                     1000000,
+                                     -1000000,
                                      std::numeric_limits<std::int32_t>::max(),
                                      std::numeric_limits<std::int32_t>::min(),
                                      std::numeric_limits<std::int32_t>::min() + 1};
@@ -182,7 +191,8 @@ struct PolarStats {
 void CheckPolar(std::int32_t x, std::int32_t y, PolarStats& stats) {
   const core::PolarResult p = core::ToPolar(x, y);
   // Magnitude: exactly the nearest integer to sqrt(n) (never a tie).
-  const unsigned __int128 n = static_cast<unsigned __int128>(static_cast<__int128>(x) * x + static_cast<__int128>(y) * y);
+  const unsigned __int128 n =
+      static_cast<unsigned __int128>(static_cast<__int128>(x) * x + static_cast<__int128>(y) * y);
   const unsigned __int128 m = p.magnitude;
   ASSERT_LE((2 * m - (m > 0 ? 1 : 0)) * (2 * m - (m > 0 ? 1 : 0)), 4 * n) << x << "," << y;
   ASSERT_GT((2 * m + 1) * (2 * m + 1), 4 * n) << x << "," << y;

@@ -53,13 +53,13 @@ static_assert(RoundShiftRight(3, 1) == 2);    // 1.5 -> 2
 static_assert(RoundShiftRight(-3, 1) == -2);  // -1.5 -> -2: half away from zero
 static_assert(RoundShiftRight(5, 2) == 1);    // 1.25 -> 1
 static_assert(RoundShiftRight(-5, 2) == -1);
-static_assert(RoundShiftRight(6, 2) == 2);    // 1.5 -> 2
+static_assert(RoundShiftRight(6, 2) == 2);  // 1.5 -> 2
 static_assert(RoundShiftRight(-6, 2) == -2);
 static_assert(RoundShiftRight(-1, 1) == -1);  // -0.5 -> -1
 static_assert(RoundShiftRight(1, 1) == 1);
 static_assert(MulShiftRound(kInt32Max, kInt32Max, 1) == kInt32Max);  // saturates
 static_assert(MulShiftRound(kInt32Min, kInt32Max, 1) == kInt32Min);
-static_assert(MulShiftRound(3, 1 << 29, 30) == 2);   // 1.5 -> 2
+static_assert(MulShiftRound(3, 1 << 29, 30) == 2);  // 1.5 -> 2
 static_assert(MulShiftRound(-3, 1 << 29, 30) == -2);
 static_assert(AddSat(kInt32Max, 1) == kInt32Max);
 static_assert(AddSat(kInt32Min, -1) == kInt32Min);
@@ -218,7 +218,8 @@ TEST(FixedMath, IsqrtExhaustiveSmallRange) {
 TEST(FixedMath, IsqrtPerfectSquaresPlusMinusOne) {
   std::mt19937_64 rng(0x6u);
   for (int n = 0; n < 100000; ++n) {
-    const std::uint64_t r = (n < 64) ? (std::uint64_t{1} << (n / 2)) - static_cast<std::uint64_t>(n % 2) : (rng() >> (rng() % 32 + 32));
+    const std::uint64_t r =
+        (n < 64) ? (std::uint64_t{1} << (n / 2)) - static_cast<std::uint64_t>(n % 2) : (rng() >> (rng() % 32 + 32));
     if (r > 0xFFFFFFFFull) continue;
     const std::uint64_t sq = r * r;
     ASSERT_EQ(Isqrt64(sq), r);

@@ -15,7 +15,8 @@ constexpr double kTurn = 4294967296.0;
 
 double Rad(core::BinaryAngle a) { return a.raw / kTurn * 2 * kPi; }
 core::BinaryAngle FromRad(double r) {
-  return {static_cast<std::int32_t>(static_cast<std::int64_t>(std::llround(std::remainder(r, 2 * kPi) / (2 * kPi) * kTurn)))};
+  return {static_cast<std::int32_t>(
+      static_cast<std::int64_t>(std::llround(std::remainder(r, 2 * kPi) / (2 * kPi) * kTurn)))};
 }
 
 struct RefPoint {

@@ -28,8 +28,8 @@ Status CreateStatus(const VoxelGridGeometry& g, const std::uint8_t* codes, std::
 
 TEST(VoxelMap, CreateAcceptsAValidGeometry) {
   std::vector<std::uint8_t> codes(4 * 3 * 2, 7);
-  const auto r = VoxelMapView::Create(Geometry(4, 3, 2, 150000, 20000, {-1000000, 2000000, -300}), codes.data(),
-                                      codes.size());
+  const auto r =
+      VoxelMapView::Create(Geometry(4, 3, 2, 150000, 20000, {-1000000, 2000000, -300}), codes.data(), codes.size());
   ASSERT_TRUE(r.ok()) << core::StatusName(r.status());
   EXPECT_EQ(r.value().voxel_count(), 24u);
   EXPECT_EQ(r.value().codes(), codes.data());
@@ -86,8 +86,7 @@ TEST(VoxelMap, CreateRejectsAnOutOfRangeExtent) {
             Status::kOutOfRange);
   EXPECT_EQ(CreateStatus(Geometry(2, 2, 2, 1000000, 10000, {0, k2000m, 0}), codes.data(), 8), Status::kOutOfRange);
   EXPECT_EQ(CreateStatus(Geometry(2, 2, 2, 1000000, 10000, {0, 0, -k2000m}), codes.data(), 8), Status::kOk);
-  EXPECT_EQ(CreateStatus(Geometry(2, 2, 2, 1000000, 10000, {0, 0, -k2000m - 1}), codes.data(), 8),
-            Status::kOutOfRange);
+  EXPECT_EQ(CreateStatus(Geometry(2, 2, 2, 1000000, 10000, {0, 0, -k2000m - 1}), codes.data(), 8), Status::kOutOfRange);
   EXPECT_EQ(CreateStatus(Geometry(2, 2, 2, 1000000, 10000, {INT32_MAX, 0, 0}), codes.data(), 8), Status::kOutOfRange);
   EXPECT_EQ(CreateStatus(Geometry(2, 2, 2, 1000000, 10000, {0, INT32_MIN, 0}), codes.data(), 8), Status::kOutOfRange);
   // A long thin map: 65535 voxels of 10 m is far beyond 2000 m.

@@ -96,9 +96,15 @@ void ExpectFault(const std::vector<std::uint8_t>& img, ImageFault fault, const c
 }
 
 // Field positions computed from the header of a valid image.
-std::uint32_t U32(const std::vector<std::uint8_t>& img, std::size_t at) { return core::image::ReadU32(img.data() + at); }
-void SetU32(std::vector<std::uint8_t>& img, std::size_t at, std::uint32_t v) { core::image::WriteU32(img.data() + at, v); }
-void SetU16(std::vector<std::uint8_t>& img, std::size_t at, std::uint16_t v) { core::image::WriteU16(img.data() + at, v); }
+std::uint32_t U32(const std::vector<std::uint8_t>& img, std::size_t at) {
+  return core::image::ReadU32(img.data() + at);
+}
+void SetU32(std::vector<std::uint8_t>& img, std::size_t at, std::uint32_t v) {
+  core::image::WriteU32(img.data() + at, v);
+}
+void SetU16(std::vector<std::uint8_t>& img, std::size_t at, std::uint16_t v) {
+  core::image::WriteU16(img.data() + at, v);
+}
 std::size_t LinkRecord(const std::vector<std::uint8_t>& img, std::uint32_t l) {
   return U32(img, off::kLinksOffset) + l * core::image::kLinkRecordBytes;
 }
@@ -415,7 +421,8 @@ void ExpectFieldRefused(const std::vector<std::uint8_t>& good, const FieldCase& 
   EXPECT_EQ(at, c.field != SIZE_MAX ? c.field : c.at) << c.what << ": refused at the wrong field";
 }
 
-void ExpectFieldAccepted(const std::vector<std::uint8_t>& good, std::size_t at, std::int64_t value, const std::string& what) {
+void ExpectFieldAccepted(const std::vector<std::uint8_t>& good, std::size_t at, std::int64_t value,
+                         const std::string& what) {
   std::vector<std::uint8_t> img = good;
   SetU32(img, at, static_cast<std::uint32_t>(value));
   FixCrc(img);
@@ -482,8 +489,10 @@ TEST(TablesImageFields, ALinkWithoutSpheresIsRefused) {
   const std::vector<std::uint8_t> good = tools::BuildTablesImage(Contents());
   std::vector<std::uint8_t> img = good;
   const std::size_t link0 = LinkRecord(img, 0), link1 = LinkRecord(img, 1);
-  SetU32(img, link0 + core::image::link_offset::kSphereCount, U32(img, link0 + core::image::link_offset::kSphereCount) + 1);
-  SetU32(img, link1 + core::image::link_offset::kFirstSphere, U32(img, link1 + core::image::link_offset::kFirstSphere) + 1);
+  SetU32(img, link0 + core::image::link_offset::kSphereCount,
+         U32(img, link0 + core::image::link_offset::kSphereCount) + 1);
+  SetU32(img, link1 + core::image::link_offset::kFirstSphere,
+         U32(img, link1 + core::image::link_offset::kFirstSphere) + 1);
   FixCrc(img);
   ExpectFieldRefused(img, {"link 1 with 0 spheres", link1 + core::image::link_offset::kSphereCount, 0,
                            ImageFault::kLinkWithoutSpheres});

@@ -29,9 +29,8 @@ namespace fs = std::filesystem;
 class AtomicFileTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("stickslip_atomic_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = fs::temp_directory_path() / ("stickslip_atomic_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -67,7 +66,8 @@ std::string ErrorOf(F f) {
 
 TEST_F(AtomicFileTest, ReadingADirectorySaysSo) {
   // Was "internal error: basic_filebuf::underflow ..." or an empty document.
-  EXPECT_CONTAINS(ErrorOf([&] { (void)ReadTextFile(dir_.string()); }), dir_.string() + ": is a directory; expected a file");
+  EXPECT_CONTAINS(ErrorOf([&] { (void)ReadTextFile(dir_.string()); }),
+                  dir_.string() + ": is a directory; expected a file");
   EXPECT_CONTAINS(ErrorOf([&] { (void)ReadBinaryFile(dir_.string()); }), "is a directory; expected a file");
 }
 
@@ -86,7 +86,8 @@ TEST_F(AtomicFileTest, ReadsWholeFilesAndNamesMissingOnes) {
   std::ofstream(P("f"), std::ios::binary) << bytes;
   EXPECT_EQ(ReadTextFile(P("f")), bytes);
   EXPECT_EQ(ReadBinaryFile(P("f")).size(), bytes.size());
-  EXPECT_CONTAINS(ErrorOf([&] { (void)ReadTextFile(P("missing")); }), "missing: cannot open: No such file or directory");
+  EXPECT_CONTAINS(ErrorOf([&] { (void)ReadTextFile(P("missing")); }),
+                  "missing: cannot open: No such file or directory");
 }
 
 TEST_F(AtomicFileTest, WritesAndReplacesWhole) {
@@ -124,7 +125,8 @@ TEST_F(AtomicFileTest, SymbolicLinksAreWrittenThrough) {
   // A loop is an error, not a hang.
   fs::create_symlink("loop_b", P("loop_a"));
   fs::create_symlink("loop_a", P("loop_b"));
-  EXPECT_CONTAINS(ErrorOf([&] { WriteFileAtomically(P("loop_a"), std::string("x")); }), "too many levels of symbolic links");
+  EXPECT_CONTAINS(ErrorOf([&] { WriteFileAtomically(P("loop_a"), std::string("x")); }),
+                  "too many levels of symbolic links");
 }
 
 TEST_F(AtomicFileTest, FileSizeLimitFailsCleanly) {

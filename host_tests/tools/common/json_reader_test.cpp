@@ -26,7 +26,8 @@ std::string ErrorOf(const std::string& text) {
   EXPECT_NE(std::string(haystack).find(needle), std::string::npos) << "message: " << (haystack)
 
 TEST(JsonReaderTest, ParsesWhatNlohmannParses) {
-  const std::string text = R"({"a": [1, -2, 3.5, 18446744073709551615, true, null, "s"], "b": {"c": {"d": []}}, "e": {}})";
+  const std::string text =
+      R"({"a": [1, -2, 3.5, 18446744073709551615, true, null, "s"], "b": {"c": {"d": []}}, "e": {}})";
   EXPECT_EQ(JsonReader::ParseText(text, "in.json"), nlohmann::json::parse(text));
   EXPECT_EQ(JsonReader::ParseText("[[1], [2, [3]]]", "in.json"), nlohmann::json::parse("[[1], [2, [3]]]"));
   EXPECT_EQ(JsonReader::ParseText("  7 ", "in.json"), nlohmann::json(7));

@@ -36,7 +36,9 @@ Vec3 RandomUnit(std::mt19937_64& rng) {
   return Normalized(Vec3{n(rng), n(rng), n(rng)});
 }
 
-Vec3 Sphere(const core::SphereUm& s) { return Vec3{double(s.centre_um.x), double(s.centre_um.y), double(s.centre_um.z)} * 1e-6; }
+Vec3 Sphere(const core::SphereUm& s) {
+  return Vec3{double(s.centre_um.x), double(s.centre_um.y), double(s.centre_um.z)} * 1e-6;
+}
 double Radius(const core::SphereUm& s) { return s.radius_um * 1e-6; }
 
 bool InUnion(const std::vector<core::SphereUm>& spheres, const Vec3& p) {
@@ -119,7 +121,8 @@ Solid BoxSolid(Vec3 centre, Vec3 size, Vec3 rpy) {
   };
   s.distance = [=](const Vec3& p) {
     const Vec3 q = local(p);
-    const Vec3 d{std::max(std::fabs(q.x) - h.x, 0.0), std::max(std::fabs(q.y) - h.y, 0.0), std::max(std::fabs(q.z) - h.z, 0.0)};
+    const Vec3 d{std::max(std::fabs(q.x) - h.x, 0.0), std::max(std::fabs(q.y) - h.y, 0.0),
+                 std::max(std::fabs(q.z) - h.z, 0.0)};
     return Norm(d);
   };
   const double reach = Norm(h);

@@ -206,7 +206,8 @@ TEST(BadMachineTest, UnknownTopLevelKey) {
 }
 
 TEST(BadMachineTest, UnknownGeometryKeyNamesThePath) {
-  const std::string msg = ErrorOf(Edited("\"size_m\": [3.5, 0.42, 0.5]", "\"size_m\": [3.5, 0.42, 0.5], \"mass_kg\": 900"));
+  const std::string msg =
+      ErrorOf(Edited("\"size_m\": [3.5, 0.42, 0.5]", "\"size_m\": [3.5, 0.42, 0.5], \"mass_kg\": 900"));
   EXPECT_CONTAINS(msg, "links.stick.geometry[0].mass_kg: unknown key");
 }
 
@@ -267,13 +268,15 @@ TEST(BadMachineTest, TruncatedStlNamesTheLine) {
 }
 
 TEST(BadMachineTest, MeshInTheWrongUnitsIsCaught) {
-  const std::string msg = ErrorOf(Edited("\"file\": \"excavator-20t-bucket.stl\"", "\"file\": \"excavator-20t-bucket.stl\", \"scale\": 1000"));
+  const std::string msg = ErrorOf(
+      Edited("\"file\": \"excavator-20t-bucket.stl\"", "\"file\": \"excavator-20t-bucket.stl\", \"scale\": 1000"));
   EXPECT_CONTAINS(msg, "links.bucket.geometry[0].file");
   EXPECT_CONTAINS(msg, "scale");
 }
 
 TEST(BadMachineTest, UnknownModeAndType) {
-  EXPECT_CONTAINS(ErrorOf(Edited("\"mode\": \"slippery\"", "\"mode\": \"slidy\"")), "links.bucket.mode: expected one of");
+  EXPECT_CONTAINS(ErrorOf(Edited("\"mode\": \"slippery\"", "\"mode\": \"slidy\"")),
+                  "links.bucket.mode: expected one of");
   EXPECT_CONTAINS(ErrorOf(Edited("{\"type\": \"box\", \"centre_m\": [1.2", "{\"type\": \"cube\", \"centre_m\": [1.2")),
                   "links.stick.geometry[0].type: expected one of \"box\"");
 }
@@ -298,7 +301,8 @@ TEST(BadMachineTest, SuggestedKTheControllerWouldRefuse) {
 }
 
 TEST(BadMachineTest, NameTooLongForTheImage) {
-  const std::string msg = ErrorOf(Edited("\"name\": \"excavator-20t\"", "\"name\": \"an-excavator-with-a-very-long-name\""));
+  const std::string msg =
+      ErrorOf(Edited("\"name\": \"excavator-20t\"", "\"name\": \"an-excavator-with-a-very-long-name\""));
   EXPECT_CONTAINS(msg, "name: expected 1 to 24 bytes");
 }
 
@@ -323,8 +327,9 @@ TEST(MachineIdTest, ChangesWithContentNotWithLayout) {
   std::string spaced = text;
   spaced.insert(spaced.find("\"name\""), "\n\n   ");
   EXPECT_EQ(ParseMachineDescription(spaced, kDir + "/b.json").machine_id, id);
-  EXPECT_NE(ParseMachineDescription(Edited("\"boom_length_m\": 5.7", "\"boom_length_m\": 5.71"), kDir + "/c.json").machine_id,
-            id);
+  EXPECT_NE(
+      ParseMachineDescription(Edited("\"boom_length_m\": 5.7", "\"boom_length_m\": 5.71"), kDir + "/c.json").machine_id,
+      id);
 }
 
 TEST(MachineAngleTest, DegreesToBinaryAngles) {
@@ -338,8 +343,10 @@ TEST(MachineAngleTest, DegreesToBinaryAngles) {
 // Every link is checked by the controller: one without spheres would run
 // with no collision avoidance at all, so it is refused.
 TEST(MachineEmptyLinkTest, ALinkWithoutGeometryIsRefused) {
-  const std::string text = Edited("\"stick\": {\n      \"mode\": \"sticky\",\n      \"geometry\": [\n        {\"type\": \"box\", \"centre_m\": [1.2, 0, 0.05], \"size_m\": [3.5, 0.42, 0.5]}\n      ]",
-                                  "\"stick\": {\n      \"mode\": \"sticky\",\n      \"geometry\": [\n      ]");
+  const std::string text = Edited(
+      "\"stick\": {\n      \"mode\": \"sticky\",\n      \"geometry\": [\n        {\"type\": \"box\", \"centre_m\": "
+      "[1.2, 0, 0.05], \"size_m\": [3.5, 0.42, 0.5]}\n      ]",
+      "\"stick\": {\n      \"mode\": \"sticky\",\n      \"geometry\": [\n      ]");
   const std::string msg = ErrorOf(text);
   EXPECT_CONTAINS(msg, "edited.json: links.stick.geometry: is empty");
   EXPECT_CONTAINS(msg, "needs at least one part");
@@ -362,8 +369,8 @@ TEST(MachineEmptyLinkTest, GenerationRefusesALinkWithoutSpheres) {
 TEST(HostileMachineJsonTest, DeepNestingIsRefusedBeforeTheIdentityHash) {
   // 100 000 levels overflowed the stack of json.dump() in the id hash, which
   // runs before "name" is checked.
-  const std::string msg = ErrorOf(Edited("\"name\": \"excavator-20t\"",
-                                         "\"name\": " + std::string(100000, '[') + std::string(100000, ']')));
+  const std::string msg = ErrorOf(
+      Edited("\"name\": \"excavator-20t\"", "\"name\": " + std::string(100000, '[') + std::string(100000, ']')));
   EXPECT_CONTAINS(msg, "edited.json: line ");
   EXPECT_CONTAINS(msg, "nested more than 64 deep");
 }

@@ -241,8 +241,9 @@ TEST(MeshStlTest, AsciiWithoutTrianglesIsAnError) {
 }
 
 TEST(MeshStlTest, TextThatIsNotStlIsMalformed) {
-  const std::string text = "this is not an STL file but long enough to be mistaken for a binary header, "
-                           "if one were careless about it.\n";
+  const std::string text =
+      "this is not an STL file but long enough to be mistaken for a binary header, "
+      "if one were careless about it.\n";
   const std::string msg = ErrorOf([&] { ParseStl(std::vector<std::uint8_t>(text.begin(), text.end()), "t.stl"); });
   EXPECT_CONTAINS(msg, "line 1");
   EXPECT_CONTAINS(msg, "expected \"solid\"");
@@ -360,8 +361,8 @@ TEST(MeshInsideTest, PointsNearEdgesAndVerticesAreClassified) {
   const Mesh m = LPrism();
   const MeshQuery q(m);
   const double e = 1e-4;
-  const Vec3 probes[] = {{1 + e, 1 + e, 0},      {1 - e, 1 - e, 0},      {1 + e, 1 - e, 0.5 - e},
-                         {2 + e, 1 + e, 0.5 + e}, {-e, -e, -0.5 - e},     {e, e, -0.5 + e},
+  const Vec3 probes[] = {{1 + e, 1 + e, 0},       {1 - e, 1 - e, 0},       {1 + e, 1 - e, 0.5 - e},
+                         {2 + e, 1 + e, 0.5 + e}, {-e, -e, -0.5 - e},      {e, e, -0.5 + e},
                          {1 + e, 1 + e, 0.5 + e}, {1 - e, 1 + 2 * e, 0.3}, {2 - e, 1 - e, 0.5 - e}};
   for (const Vec3& p : probes) {
     EXPECT_EQ(q.Inside(p), InL(p)) << p.x << " " << p.y << " " << p.z;
@@ -373,7 +374,8 @@ TEST(MeshInsideTest, PointsNearEdgesAndVerticesAreClassified) {
 // second limb inside the body): the winding number counts the shells around
 // a point; inside is |w| >= 0.5. The truth is the boxes themselves.
 TEST(MeshInsideTest, OverlappingShellsAreTheirUnion) {
-  const Aabb boxes[] = {{{0, 0, 0}, {2, 1, 1}}, {{1.5, 0.25, 0.25}, {3, 0.75, 0.75}}, {{0.2, 0.2, 0.2}, {0.6, 0.6, 0.6}}};
+  const Aabb boxes[] = {
+      {{0, 0, 0}, {2, 1, 1}}, {{1.5, 0.25, 0.25}, {3, 0.75, 0.75}}, {{0.2, 0.2, 0.2}, {0.6, 0.6, 0.6}}};
   Mesh m;
   for (const Aabb& b : boxes) {
     for (const Triangle& t : BoxMesh(b.min, b.max).triangles) m.triangles.push_back(t);

@@ -19,9 +19,9 @@ struct Fixture {
 };
 
 const Fixture& Corner() {
-  static const Fixture f{test_support::MakeTables(test_support::TestContents(
-                             {}, test_support::CornerStencil(kWallX, kFloorZ, kStartX))),
-                         tools::sim::LoadScenario(STICKSLIP_SIM_TEST_DATA "/corner_test.json")};
+  static const Fixture f{
+      test_support::MakeTables(test_support::TestContents({}, test_support::CornerStencil(kWallX, kFloorZ, kStartX))),
+      tools::sim::LoadScenario(STICKSLIP_SIM_TEST_DATA "/corner_test.json")};
   return f;
 }
 

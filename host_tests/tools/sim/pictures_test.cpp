@@ -28,7 +28,9 @@ std::string CheckXml(const std::string& s, std::map<std::string, int>& counts) {
   std::vector<std::string> stack;
   std::size_t i = 0;
   bool root_seen = false, root_closed = false;
-  const auto is_name = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == ':'; };
+  const auto is_name = [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == ':';
+  };
   const auto check_entities = [](const std::string& text) -> std::string {
     for (std::size_t k = 0; k < text.size(); ++k) {
       if (text[k] != '&') continue;
@@ -195,14 +197,14 @@ TEST(Pictures, WritesThreeWellFormedSvgFilesWithTheirContent) {
     EXPECT_GE(c["text"], 10);  // title, ticks, legend
   }
   const auto& side = counts["corner_side_view.svg"];
-  EXPECT_GE(side.at("rect"), 20);      // stencil, building, target fills, legend
-  EXPECT_GE(side.at("polyline"), 3);   // initial and final soil, teeth path
-  EXPECT_GE(side.at("circle"), 6 * 3); // sphere sections at 6 moments
+  EXPECT_GE(side.at("rect"), 20);       // stencil, building, target fills, legend
+  EXPECT_GE(side.at("polyline"), 3);    // initial and final soil, teeth path
+  EXPECT_GE(side.at("circle"), 6 * 3);  // sphere sections at 6 moments
   const auto& plan = counts["corner_plan_view.svg"];
-  EXPECT_GE(plan.at("path"), 1);       // the stencil's footprint (the building is off the window)
-  EXPECT_GE(plan.at("polyline"), 1);   // teeth path
-  EXPECT_GE(plan.at("circle"), 9 + 5 * 5); // the machine at moment 1, the bucket at 6 moments
-  EXPECT_GE(plan.at("rect"), 20);      // cut depth map
+  EXPECT_GE(plan.at("path"), 1);            // the stencil's footprint (the building is off the window)
+  EXPECT_GE(plan.at("polyline"), 1);        // teeth path
+  EXPECT_GE(plan.at("circle"), 9 + 5 * 5);  // the machine at moment 1, the bucket at 6 moments
+  EXPECT_GE(plan.at("rect"), 20);           // cut depth map
   const auto& soil_svg = counts["corner_soil_profiles.svg"];
   EXPECT_GE(soil_svg.at("polyline"), 4);  // two profiles in two panels
 

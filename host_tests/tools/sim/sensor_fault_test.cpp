@@ -23,8 +23,8 @@ constexpr double kInjectAtS = 3.0;  // in phase b: reach out and down, boom and 
 constexpr std::uint32_t kInjectAtCycle = 300;
 
 const test_support::TestTables& CornerTables() {
-  static const auto t = test_support::MakeTables(
-      test_support::TestContents({}, test_support::CornerStencil(8.0, -1.8, 4.0)));
+  static const auto t =
+      test_support::MakeTables(test_support::TestContents({}, test_support::CornerStencil(8.0, -1.8, 4.0)));
   return t;
 }
 

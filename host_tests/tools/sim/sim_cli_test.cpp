@@ -37,8 +37,8 @@ class SimCli : public ::testing::Test {
   static void SetUpTestSuite() {
     dir_ = fs::temp_directory_path() / ("stickslip_sim_cli_" + std::to_string(::getpid()));
     fs::create_directories(dir_);
-    const auto t = test_support::MakeTables(
-        test_support::TestContents({}, test_support::CornerStencil(8.0, -1.8, 4.0)));
+    const auto t =
+        test_support::MakeTables(test_support::TestContents({}, test_support::CornerStencil(8.0, -1.8, 4.0)));
     const auto bytes = t.Bytes();
     tools::WriteFileAtomically((dir_ / "good.img").string(), bytes.data(), bytes.size());
     tools::WriteFileAtomically((dir_ / "truncated.img").string(), bytes.data(), bytes.size() / 2);
@@ -141,7 +141,8 @@ TEST_F(SimCli, GoodRunWritesLogAndSummary) {
 }
 
 TEST_F(SimCli, CompileWritesARunScript) {
-  const Outcome o = Sim("compile --scenario " + Path("short.json") + " --machine-id " + Id() + " -o " + Path("run.bin"));
+  const Outcome o =
+      Sim("compile --scenario " + Path("short.json") + " --machine-id " + Id() + " -o " + Path("run.bin"));
   ASSERT_EQ(o.exit_code, 0) << o.output;
   EXPECT_EQ(fs::file_size(Path("run.bin")), 64u + 20u * 9u);
 }
@@ -156,7 +157,8 @@ TEST_F(SimCli, SlideRuleIsCheckedAndReachesTheRunScript) {
   EXPECT_EQ(o.exit_code, 2);
   EXPECT_NE(o.output.find("--slide: expected \"paper\""), std::string::npos) << o.output;
   // Byte 56 of the header: 0 the controller's default, 1 paper, 2 tangent.
-  for (const auto& [flag, code] : {std::pair<std::string, int>{"", 0}, {" --slide paper", 1}, {" --slide tangent", 2}}) {
+  for (const auto& [flag, code] :
+       {std::pair<std::string, int>{"", 0}, {" --slide paper", 1}, {" --slide tangent", 2}}) {
     o = Sim("compile --scenario " + Path("short.json") + " --machine-id " + Id() + " -o " + Path("slide.bin") + flag);
     ASSERT_EQ(o.exit_code, 0) << o.output;
     std::ifstream bin(Path("slide.bin"), std::ios::binary);

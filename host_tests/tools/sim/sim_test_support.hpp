@@ -86,7 +86,9 @@ inline tools::site::Site FloorSite(bool with_building = true) {
   return site;
 }
 
-inline core::BinaryAngle Deg(double d) { return core::AngleFromMillidegrees(static_cast<std::int32_t>(std::lround(d * 1000))); }
+inline core::BinaryAngle Deg(double d) {
+  return core::AngleFromMillidegrees(static_cast<std::int32_t>(std::lround(d * 1000)));
+}
 
 inline core::ExcavatorParams TestParams() {
   core::ExcavatorParams p{};
@@ -129,8 +131,11 @@ inline tools::sim::RunTrace EmptyTrace() {
   t.period_s = 0.01;
   t.k_m = 0.1;
   t.params = TestParams();
-  t.link_spheres = {{Sphere(0, 0, 0.5, 0.5)}, {Sphere(0, 0, 0.5, 0.6)}, {Sphere(2.8, 0, 0, 0.3)},
-                    {Sphere(1.4, 0, 0, 0.25)}, BucketSpheres()};
+  t.link_spheres = {{Sphere(0, 0, 0.5, 0.5)},
+                    {Sphere(0, 0, 0.5, 0.6)},
+                    {Sphere(2.8, 0, 0, 0.3)},
+                    {Sphere(1.4, 0, 0, 0.25)},
+                    BucketSpheres()};
   t.link_names = {"tracks", "house", "boom", "stick", "bucket"};
   t.link_modes = {core::LinkMode::kSticky, core::LinkMode::kSticky, core::LinkMode::kSticky, core::LinkMode::kSticky,
                   core::LinkMode::kSlippery};
@@ -163,7 +168,8 @@ inline void AddSample(tools::sim::RunTrace& t, const Vec3& teeth, std::size_t ph
 
 // A straight teeth path from a to b in n steps (n + 1 samples).
 inline void AddLine(tools::sim::RunTrace& t, const Vec3& a, const Vec3& b, std::size_t n, std::size_t phase) {
-  for (std::size_t i = 0; i <= n; ++i) AddSample(t, a + (b - a) * (static_cast<double>(i) / static_cast<double>(n)), phase);
+  for (std::size_t i = 0; i <= n; ++i)
+    AddSample(t, a + (b - a) * (static_cast<double>(i) / static_cast<double>(n)), phase);
 }
 
 }  // namespace sim_test

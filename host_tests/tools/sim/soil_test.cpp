@@ -26,7 +26,8 @@ SoilModel FlatSoil(double cell = 0.05, SoilOptions options = {}) {
   g.y0_m = -9.0077;
   g.cell_m = cell;
   g.nx = g.ny = static_cast<std::size_t>(18.0 / cell);
-  return SoilModel(g, [](double, double) { return 0.0; }, options);
+  return SoilModel(
+      g, [](double, double) { return 0.0; }, options);
 }
 
 TEST(SoilModel, HorizontalPassRemovesTheSweptBandToTheEdgeDepth) {

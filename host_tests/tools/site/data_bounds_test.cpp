@@ -136,8 +136,8 @@ TEST(DataBounds, DataFilesCountAgainstTheMemoryBudget) {
              "cloud.xyz: line");
 
   // The map's budget counts the data files too.
-  const auto site = ParseSite(SiteWith(R"({"type": "heightfield", "file": "terrain.asc"})"), dir.dir() + "/s.json",
-                              dir.dir());
+  const auto site =
+      ParseSite(SiteWith(R"({"type": "heightfield", "file": "terrain.asc"})"), dir.dir() + "/s.json", dir.dir());
   EXPECT_DOUBLE_EQ(site.data_bytes, 2e6);
   const double map_and_data = tools::site::EstimateMapBytes(site, 0.15);
   EXPECT_GT(map_and_data, site.data_bytes);

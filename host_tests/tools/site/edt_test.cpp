@@ -46,8 +46,7 @@ TEST(LowerEnvelope, TiesAndEqualParabolas) {
   EXPECT_EQ(d, expected);
 }
 
-std::vector<std::uint32_t> BruteForce(const std::vector<std::uint8_t>& occ, int nx, int ny, int nz,
-                                      std::uint32_t cap) {
+std::vector<std::uint32_t> BruteForce(const std::vector<std::uint8_t>& occ, int nx, int ny, int nz, std::uint32_t cap) {
   std::vector<std::uint32_t> out(occ.size(), cap);
   const auto at = [nx, ny](int i, int j, int k) {
     return (static_cast<std::size_t>(k) * static_cast<std::size_t>(ny) + static_cast<std::size_t>(j)) *
@@ -62,8 +61,8 @@ std::vector<std::uint32_t> BruteForce(const std::vector<std::uint8_t>& occ, int 
           for (int b = 0; b < ny; ++b)
             for (int a = 0; a < nx; ++a) {
               if (!occ[at(a, b, c)]) continue;
-              const std::int64_t d = std::int64_t{i - a} * (i - a) + std::int64_t{j - b} * (j - b) +
-                                     std::int64_t{k - c} * (k - c);
+              const std::int64_t d =
+                  std::int64_t{i - a} * (i - a) + std::int64_t{j - b} * (j - b) + std::int64_t{k - c} * (k - c);
               best = std::min(best, d);
             }
         out[at(i, j, k)] = static_cast<std::uint32_t>(best);
@@ -83,8 +82,8 @@ TEST(SquaredEdt, EqualsBruteForceOnRandomGrids) {
     std::bernoulli_distribution bit(density);
     for (auto& o : occ) o = bit(rng) ? 1 : 0;
     std::vector<std::uint32_t> got(occ.size());
-    SquaredEdt(occ.data(), static_cast<std::size_t>(nx), static_cast<std::size_t>(ny), static_cast<std::size_t>(nz), cap,
-               got.data(), static_cast<unsigned>(1 + trial % 3));
+    SquaredEdt(occ.data(), static_cast<std::size_t>(nx), static_cast<std::size_t>(ny), static_cast<std::size_t>(nz),
+               cap, got.data(), static_cast<unsigned>(1 + trial % 3));
     const auto want = BruteForce(occ, nx, ny, nz, cap);
     ASSERT_EQ(got, want) << "trial " << trial << " grid " << nx << "x" << ny << "x" << nz << " cap " << cap;
   }

@@ -60,7 +60,8 @@ TEST(Obstacles, BoxIsExact) {
   const Vec3 rpy = Vec3{10, -25, 70} * kDeg, t{1, 2, 3};
   auto box = MakeBox(Pose::FromRpy(rpy, t), {2, 1, 0.5});
   const auto tris = BoxMesh({-1, -0.5, -0.25}, {1, 0.5, 0.25}, {rpy, t});
-  ExpectMatches(*box, [&](const Vec3& p) { return MeshDistance(tris, p); }, 0, 1);
+  ExpectMatches(
+      *box, [&](const Vec3& p) { return MeshDistance(tris, p); }, 0, 1);
   ASSERT_EQ(box->Primitives().size(), 1u);
   EXPECT_EQ(box->Triangulate().size(), 12u);
 }
@@ -68,7 +69,12 @@ TEST(Obstacles, BoxIsExact) {
 TEST(Obstacles, CylinderIsExact) {
   const Vec3 rpy = Vec3{40, 10, -20} * kDeg, t{-1, 0, 2};
   auto cyl = MakeCylinder(Pose::FromRpy(rpy, t), 0.7, 2.0);
-  ExpectMatches(*cyl, [&](const Vec3& p) { return CylinderDistance({rpy, t}, 0.7, 2.0, p); }, 0, 2);
+  ExpectMatches(
+      *cyl,
+      [&](const Vec3& p) {
+        return CylinderDistance({rpy, t}, 0.7, 2.0, p);
+      },
+      0, 2);
   EXPECT_EQ(cyl->Primitives()[0].shape, Primitive::Shape::kCylinder);
 }
 
@@ -80,7 +86,8 @@ TEST(Obstacles, ClosedMeshMatchesBruteForceAndWindingNumber) {
     m.triangles.push_back(t);
   }
   auto mesh = MakeMesh(m);
-  ExpectMatches(*mesh, [&](const Vec3& p) { return MeshDistance(m, p); }, 0, 3);
+  ExpectMatches(
+      *mesh, [&](const Vec3& p) { return MeshDistance(m, p); }, 0, 3);
   // Points exactly on the reflex edge's plane and a vertex's axes.
   for (const Vec3& p : {Vec3{1, 1, 0.5}, Vec3{1.0, 1.5, 0.5}, Vec3{1.5, 1.0, 0.5}, Vec3{0.5, 0.5, 0.5},
                         Vec3{1.2, 1.2, 0.5}, Vec3{-0.1, -0.1, -0.1}}) {
@@ -98,22 +105,24 @@ TEST(Obstacles, PointCloudMatchesBruteForce) {
   std::vector<Vec3> wall;
   for (int i = 0; i < 400; ++i) wall.push_back({0.01 * u(rng), u(rng), u(rng)});
   auto planar = MakePointCloud(wall, 0.0);
-  ExpectMatches(*planar,
-                [&](const Vec3& p) {
-                  double best = 1e300;
-                  for (const auto& q : wall) best = std::min(best, Norm(p - q));
-                  return best;
-                },
-                0, 14);
+  ExpectMatches(
+      *planar,
+      [&](const Vec3& p) {
+        double best = 1e300;
+        for (const auto& q : wall) best = std::min(best, Norm(p - q));
+        return best;
+      },
+      0, 14);
   for (double r : {0.0, 0.15}) {
     auto cloud = MakePointCloud(pts, r);
-    ExpectMatches(*cloud,
-                  [&](const Vec3& p) {
-                    double best = 1e300;
-                    for (const auto& q : pts) best = std::min(best, Norm(p - q));
-                    return std::max(0.0, best - r);
-                  },
-                  0, 4);
+    ExpectMatches(
+        *cloud,
+        [&](const Vec3& p) {
+          double best = 1e300;
+          for (const auto& q : pts) best = std::min(best, Norm(p - q));
+          return std::max(0.0, best - r);
+        },
+        0, 4);
   }
 }
 
@@ -128,8 +137,8 @@ TEST(Obstacles, HeightfieldIsExactAndInterpolatesAsDocumented) {
   g.heights = {0.4, 0.1, 0.0, 0.2,  //
                0.3, 0.6, 0.2, 0.1,  //
                0.0, 0.2, 0.5, 0.3};
-  EXPECT_DOUBLE_EQ(g.Height(1.0, 2.0), 0.0);   // south-west sample
-  EXPECT_DOUBLE_EQ(g.Height(2.5, 3.0), 0.2);   // north-east sample
+  EXPECT_DOUBLE_EQ(g.Height(1.0, 2.0), 0.0);  // south-west sample
+  EXPECT_DOUBLE_EQ(g.Height(2.5, 3.0), 0.2);  // north-east sample
   EXPECT_DOUBLE_EQ(g.Height(1.5, 2.5), 0.6);
   // Cell (0, 0): corners sw 0.0, se 0.2, ne 0.6, nw 0.3, diagonal sw-ne.
   EXPECT_NEAR(g.Height(1.0 + 0.5 * 0.75, 2.0 + 0.5 * 0.25), 0.75 * 0.2 + 0.25 * (0.6 - 0.2), 1e-12);
@@ -137,16 +146,17 @@ TEST(Obstacles, HeightfieldIsExactAndInterpolatesAsDocumented) {
   EXPECT_DOUBLE_EQ(g.Height(-5, 2.0), 0.0);  // clamped
   auto hf = MakeHeightfield(g, -0.5);
   const auto tris = hf->Triangulate();
-  ExpectMatches(*hf,
-                [&](const Vec3& p) {
-                  if (p.x >= 1 && p.x <= 2.5 && p.y >= 2 && p.y <= 3 && p.z >= -0.5 && p.z <= g.Height(p.x, p.y)) {
-                    return 0.0;
-                  }
-                  double best = 1e300;
-                  for (const auto& t : tris) best = std::min(best, tools::mesh::PointTriangleDistance(p, t));
-                  return best;
-                },
-                0, 5);
+  ExpectMatches(
+      *hf,
+      [&](const Vec3& p) {
+        if (p.x >= 1 && p.x <= 2.5 && p.y >= 2 && p.y <= 3 && p.z >= -0.5 && p.z <= g.Height(p.x, p.y)) {
+          return 0.0;
+        }
+        double best = 1e300;
+        for (const auto& t : tris) best = std::min(best, tools::mesh::PointTriangleDistance(p, t));
+        return best;
+      },
+      0, 5);
   // The triangulation is the boundary: top, 4 walls, bottom.
   EXPECT_EQ(tris.size(), 2u * 3 * 2 + 2u * 2 * (3 + 2) + 2u);
 }
@@ -158,8 +168,9 @@ TEST(Obstacles, StencilsAreTheirDocumentedSlabs) {
     CornerParams c{3, 2, 1.5, 0.4, 0.5};
     auto corner = MakeCorner(p, c);
     const std::vector<tools::mesh::Mesh> parts = {BoxMesh({-3, -1, -2.0}, {0.5, 1, -1.5}, pose),
-                                                      BoxMesh({0, -1, -2.0}, {0.5, 1, 0.4}, pose)};
-    ExpectMatches(*corner, [&](const Vec3& q) { return UnionDistance(parts, q); }, 0, 6);
+                                                  BoxMesh({0, -1, -2.0}, {0.5, 1, 0.4}, pose)};
+    ExpectMatches(
+        *corner, [&](const Vec3& q) { return UnionDistance(parts, q); }, 0, 6);
     EXPECT_TRUE(corner->IsStencil());
     EXPECT_EQ(corner->Primitives().size(), 2u);
   }
@@ -167,9 +178,10 @@ TEST(Obstacles, StencilsAreTheirDocumentedSlabs) {
     TrenchParams t{4, 1.2, 1.0, 0.0, 0.3};
     auto trench = MakeTrench(p, t);
     const std::vector<tools::mesh::Mesh> parts = {BoxMesh({0, -0.9, -1.3}, {4, 0.9, -1.0}, pose),
-                                                      BoxMesh({0, 0.6, -1.3}, {4, 0.9, 0.0}, pose),
-                                                      BoxMesh({0, -0.9, -1.3}, {4, -0.6, 0.0}, pose)};
-    ExpectMatches(*trench, [&](const Vec3& q) { return UnionDistance(parts, q); }, 0, 7);
+                                                  BoxMesh({0, 0.6, -1.3}, {4, 0.9, 0.0}, pose),
+                                                  BoxMesh({0, -0.9, -1.3}, {4, -0.6, 0.0}, pose)};
+    ExpectMatches(
+        *trench, [&](const Vec3& q) { return UnionDistance(parts, q); }, 0, 7);
   }
   {
     WaveParams w{5, 2, 1.2, 0.4, 1.7, 20 * kDeg, 0.5};
@@ -178,7 +190,8 @@ TEST(Obstacles, StencilsAreTheirDocumentedSlabs) {
     const double sag = WaveSagBoundM(w);
     EXPECT_LE(sag, 2.5e-4);
     EXPECT_GT(sag, 0);
-    ExpectMatches(*wave, [&](const Vec3& q) { return ref.Distance(q); }, 2 * sag + 1e-7, 8);
+    ExpectMatches(
+        *wave, [&](const Vec3& q) { return ref.Distance(q); }, 2 * sag + 1e-7, 8);
   }
 }
 
@@ -189,11 +202,11 @@ TEST(Obstacles, DigVolumeLiesBetweenStencilAndSoil) {
   site.obstacles.push_back(MakeWave(Pose::FromRpy({}, {-9, 0, 0}), WaveParams{4, 2, 1.5, 0.3, 2, 0, 0.5}));
   EXPECT_TRUE(site.InDigVolume({6, 0, -1}));
   EXPECT_TRUE(site.InDigVolume({7.99, 1.9, 0.29}));
-  EXPECT_FALSE(site.InDigVolume({6, 0, 0.31}));   // above the soil
-  EXPECT_FALSE(site.InDigVolume({6, 0, -1.8}));   // below the floor O1
-  EXPECT_FALSE(site.InDigVolume({8.1, 0, -1}));   // behind the wall O2
-  EXPECT_FALSE(site.InDigVolume({4.4, 0, -1}));   // before the floor starts
-  EXPECT_FALSE(site.InDigVolume({6, 2.1, -1}));   // beside the footprint
+  EXPECT_FALSE(site.InDigVolume({6, 0, 0.31}));  // above the soil
+  EXPECT_FALSE(site.InDigVolume({6, 0, -1.8}));  // below the floor O1
+  EXPECT_FALSE(site.InDigVolume({8.1, 0, -1}));  // behind the wall O2
+  EXPECT_FALSE(site.InDigVolume({4.4, 0, -1}));  // before the floor starts
+  EXPECT_FALSE(site.InDigVolume({6, 2.1, -1}));  // beside the footprint
   EXPECT_TRUE(site.InsideStencilSolid({6, 0, -1.8}));
   EXPECT_TRUE(site.InsideStencilSolid({8.3, 0, -1}));
   EXPECT_FALSE(site.InsideStencilSolid({6, 0, -1}));

@@ -209,8 +209,8 @@ TEST(SelfIntersectingMesh, OverlappingShellsHaveTheUnionsInsideAndExactDistances
   const auto boundary = [&](const Vec3& p) { return NearestTriangle(tris, p); };
   ExpectObstacleRight(*site.obstacles[0], inside, distance, boundary);
   // Points right in the overlaps, near the faces of the shell inside.
-  for (const Vec3& p : {Vec3{0.52, 0, 0}, Vec3{0.6, 0.3, 0}, Vec3{0.9, 0.2, 0.45}, Vec3{-0.5, 0.1, 0.05},
-                        Vec3{1.5, 0, 0.8}}) {
+  for (const Vec3& p :
+       {Vec3{0.52, 0, 0}, Vec3{0.6, 0.3, 0}, Vec3{0.9, 0.2, 0.45}, Vec3{-0.5, 0.1, 0.05}, Vec3{1.5, 0, 0.8}}) {
     EXPECT_TRUE(site.obstacles[0]->Inside(p)) << p.x << " " << p.y << " " << p.z;
     EXPECT_EQ(site.Distance(p), 0.0) << p.x << " " << p.y << " " << p.z;
   }

@@ -17,7 +17,8 @@ using namespace site_test;
 using tools::site::LoadSite;
 using tools::site::ParseSite;
 
-const std::string kHead = R"({"format": "stickslip-site/1", "grid": {"origin": [0, 0, 0], "extent": [4, 4, 3], "voxel": 0.25}, "machine": {"position": [2, 2, 0]}})";
+const std::string kHead =
+    R"({"format": "stickslip-site/1", "grid": {"origin": [0, 0, 0], "extent": [4, 4, 3], "voxel": 0.25}, "machine": {"position": [2, 2, 0]}})";
 
 std::string With(const std::string& extra) { return kHead.substr(0, kHead.size() - 1) + ", " + extra + "}"; }
 
@@ -53,18 +54,23 @@ TEST(SiteLoad, UnknownKeysNameTheirPath) {
   TempDir dir;
   EXPECT_HAS(Error(With(R"("colour": 3)"), dir), "s.json: colour: unknown key");
   EXPECT_HAS(Error(With(R"("obstacles": [{"type": "box", "position": [1, 1, 1], "size": [1, 1, 1]},
-                                         {"type": "box", "position": [1, 1, 1], "sise": [1, 1, 1]}])"), dir),
+                                         {"type": "box", "position": [1, 1, 1], "sise": [1, 1, 1]}])"),
+                   dir),
              "obstacles[1].sise: unknown key");
   EXPECT_HAS(Error(With(R"("soil": {"surface": 0})"), dir), "soil.surface: unknown key");
 }
 
 TEST(SiteLoad, WrongTypesAndRangesSayExpectedAndFound) {
   TempDir dir;
-  std::string e = Error(R"({"format": "stickslip-site/1", "grid": {"origin": [0, 0, 0], "extent": [4, 4, 3], "voxel": "fine"}, "machine": {"position": [0, 0, 0]}})", dir);
+  std::string e = Error(
+      R"({"format": "stickslip-site/1", "grid": {"origin": [0, 0, 0], "extent": [4, 4, 3], "voxel": "fine"}, "machine": {"position": [0, 0, 0]}})",
+      dir);
   EXPECT_HAS(e, "grid.voxel");
   EXPECT_HAS(e, "expected a number");
   EXPECT_HAS(e, "string \"fine\"");
-  e = Error(R"({"format": "stickslip-site/1", "grid": {"origin": [0, 0, 0], "extent": [4, 4, 3], "voxel": 0}, "machine": {"position": [0, 0, 0]}})", dir);
+  e = Error(
+      R"({"format": "stickslip-site/1", "grid": {"origin": [0, 0, 0], "extent": [4, 4, 3], "voxel": 0}, "machine": {"position": [0, 0, 0]}})",
+      dir);
   EXPECT_HAS(e, "grid.voxel: out of range");
   EXPECT_HAS(e, "found 0");
   e = Error(With(R"("obstacles": [{"type": "cylinder", "position": [1, 1, 1], "radius": -1, "length": 1}])"), dir);
@@ -76,16 +82,24 @@ TEST(SiteLoad, WrongTypesAndRangesSayExpectedAndFound) {
   EXPECT_HAS(e, "\"sphere\"");
   e = Error(With(R"("obstacles": [{"type": "box", "size": [1, 1, 1]}])"), dir);
   EXPECT_HAS(e, "obstacles[0].position: missing required key");
-  e = Error(With(R"("obstacles": [{"type": "box", "position": [1, 1, 1], "size": [1, 1, 1], "rpy_deg": [0, 0, 1], "heading_deg": 3}])"), dir);
+  e = Error(
+      With(
+          R"("obstacles": [{"type": "box", "position": [1, 1, 1], "size": [1, 1, 1], "rpy_deg": [0, 0, 1], "heading_deg": 3}])"),
+      dir);
   EXPECT_HAS(e, "either rpy_deg or heading_deg");
-  e = Error(With(R"("obstacles": [{"type": "corner", "position": [1, 1, 1], "length": 1, "width": 1, "depth": 1, "height": -2}])"), dir);
+  e = Error(
+      With(
+          R"("obstacles": [{"type": "corner", "position": [1, 1, 1], "length": 1, "width": 1, "depth": 1, "height": -2}])"),
+      dir);
   EXPECT_HAS(e, "obstacles[0].height");
   e = Error(R"({"format": "stickslip-site/2", "grid": {}, "machine": {}})", dir);
   EXPECT_HAS(e, "format: expected \"stickslip-site/1\"");
-  e = Error(R"({"format": "stickslip-site/1", "grid": {"origin": [0, 0, 0], "extent": [4, 4, 3], "voxel": 0.25}})", dir);
+  e = Error(R"({"format": "stickslip-site/1", "grid": {"origin": [0, 0, 0], "extent": [4, 4, 3], "voxel": 0.25}})",
+            dir);
   EXPECT_HAS(e, "machine: missing required key");
   e = Error(R"({"format": "stickslip-site/1",
-  "grid": [1]})", dir);
+  "grid": [1]})",
+            dir);
   EXPECT_HAS(e, "grid: expected an object");
   e = Error("{\"format\": \"stickslip-site/1\",\n  \"grid\": {,}}", dir);
   EXPECT_HAS(e, "line 2");
@@ -99,7 +113,9 @@ TEST(SiteLoad, WrongTypesAndRangesSayExpectedAndFound) {
 
 TEST(SiteLoad, GridThatTheImageCannotHold) {
   TempDir dir;
-  const std::string e = Error(R"({"format": "stickslip-site/1", "grid": {"origin": [0, 0, 0], "extent": [100, 4, 3], "voxel": 0.001}, "machine": {"position": [0, 0, 0]}})", dir);
+  const std::string e = Error(
+      R"({"format": "stickslip-site/1", "grid": {"origin": [0, 0, 0], "extent": [100, 4, 3], "voxel": 0.001}, "machine": {"position": [0, 0, 0]}})",
+      dir);
   EXPECT_HAS(e, "grid.extent");
   EXPECT_HAS(e, "65535");
 }
@@ -138,8 +154,9 @@ TEST(SiteLoad, MeshesMustBeClosedAndWhole) {
   tools::mesh::Mesh mm;
   mm.triangles = BoxTriangles({0, 0, 0}, {1000, 1000, 1000}, {});
   dir.Write("mm.stl", tools::mesh::AsciiStl(mm));
-  const auto site = ParseSite(With(R"("obstacles": [{"type": "mesh", "file": "mm.stl", "scale": 0.001, "position": [1, 1, 1]}])"),
-                              dir.dir() + "/s.json", dir.dir());
+  const auto site =
+      ParseSite(With(R"("obstacles": [{"type": "mesh", "file": "mm.stl", "scale": 0.001, "position": [1, 1, 1]}])"),
+                dir.dir() + "/s.json", dir.dir());
   EXPECT_TRUE(site.obstacles[0]->Inside({1.5, 1.5, 1.5}));
   EXPECT_NEAR(site.obstacles[0]->Distance({3, 1.5, 1.5}), 1.0, 1e-9);
   // An inside-out (but closed) mesh is turned around, not read as its
@@ -148,8 +165,8 @@ TEST(SiteLoad, MeshesMustBeClosedAndWhole) {
   inverted.triangles = BoxTriangles({0, 0, 0}, {1, 1, 1}, {});
   for (auto& t : inverted.triangles) std::swap(t.b, t.c);
   dir.Write("inv.stl", tools::mesh::AsciiStl(inverted));
-  const auto inv = ParseSite(With(R"("obstacles": [{"type": "mesh", "file": "inv.stl"}])"), dir.dir() + "/s.json",
-                             dir.dir());
+  const auto inv =
+      ParseSite(With(R"("obstacles": [{"type": "mesh", "file": "inv.stl"}])"), dir.dir() + "/s.json", dir.dir());
   EXPECT_TRUE(inv.obstacles[0]->Inside({0.5, 0.5, 0.5}));
   EXPECT_FALSE(inv.obstacles[0]->Inside({1.5, 0.5, 0.5}));
   EXPECT_NEAR(inv.obstacles[0]->Distance({2, 0.5, 0.5}), 1.0, 1e-9);
@@ -221,8 +238,9 @@ TEST(SiteLoad, SiteIdFollowsContentAndReferencedFiles) {
   const auto b = ParseSite(json, dir.dir() + "/s.json", dir.dir()).site_id;
   EXPECT_NE(a, b);
   // Formatting does not matter, content does.
-  const auto c = ParseSite(With(R"("obstacles":[{"file":"pts.xyz","type":"point_cloud"}])"), dir.dir() + "/s.json",
-                           dir.dir()).site_id;
+  const auto c =
+      ParseSite(With(R"("obstacles":[{"file":"pts.xyz","type":"point_cloud"}])"), dir.dir() + "/s.json", dir.dir())
+          .site_id;
   EXPECT_EQ(b, c);
 }
 

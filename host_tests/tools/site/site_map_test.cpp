@@ -80,15 +80,16 @@ std::vector<KindCase> Cases(const TempDir& dir) {
   {
     const RefPose pose{Vec3{10, 20, 30} * kDeg, {0.3, -0.2, 0.1}};
     const auto tris = BoxMesh({-0.75, -0.5, -0.4}, {0.75, 0.5, 0.4}, pose);
-    cases.push_back({"box",
-                     R"({"type": "box", "position": [0.3, -0.2, 0.1], "rpy_deg": [10, 20, 30], "size": [1.5, 1.0, 0.8]})",
-                     [tris](const Vec3& p) { return MeshDistance(tris, p); }, 0});
+    cases.push_back(
+        {"box", R"({"type": "box", "position": [0.3, -0.2, 0.1], "rpy_deg": [10, 20, 30], "size": [1.5, 1.0, 0.8]})",
+         [tris](const Vec3& p) { return MeshDistance(tris, p); }, 0});
   }
   {
     const RefPose pose{Vec3{30, 45, 0} * kDeg, {-0.4, 0.5, 0.2}};
-    cases.push_back({"cylinder",
-                     R"({"type": "cylinder", "position": [-0.4, 0.5, 0.2], "rpy_deg": [30, 45, 0], "radius": 0.6, "length": 1.8})",
-                     [pose](const Vec3& p) { return CylinderDistance(pose, 0.6, 1.8, p); }, 0});
+    cases.push_back(
+        {"cylinder",
+         R"({"type": "cylinder", "position": [-0.4, 0.5, 0.2], "rpy_deg": [30, 45, 0], "radius": 0.6, "length": 1.8})",
+         [pose](const Vec3& p) { return CylinderDistance(pose, 0.6, 1.8, p); }, 0});
   }
   {
     // L-shaped (non-convex) closed mesh from a binary STL, posed.
@@ -97,7 +98,8 @@ std::vector<KindCase> Cases(const TempDir& dir) {
     dir.WriteBytes("l.stl", tools::mesh::BinaryStl(m));
     const RefPose pose{Vec3{0, 0, 15} * kDeg, {0.2, 0.1, 0.3}};
     tools::mesh::Mesh world;
-    for (const auto& t : m.triangles) world.triangles.push_back({pose.ToWorld(t.a), pose.ToWorld(t.b), pose.ToWorld(t.c)});
+    for (const auto& t : m.triangles)
+      world.triangles.push_back({pose.ToWorld(t.a), pose.ToWorld(t.b), pose.ToWorld(t.c)});
     cases.push_back({"mesh", R"({"type": "mesh", "file": "l.stl", "position": [0.2, 0.1, 0.3], "heading_deg": 15})",
                      [world](const Vec3& p) { return MeshDistance(world, p); }, 0});
   }
@@ -120,7 +122,8 @@ std::vector<KindCase> Cases(const TempDir& dir) {
     for (double& v : heights) v = std::stod(std::to_string(v));
     const double x0 = -2.5 + 0.35, y0 = -2.2 + 0.35, cell = 0.7, bottom = -1.6;
     auto sample = [=](int c, int r_south) {
-      return Vec3{x0 + c * cell, y0 + r_south * cell, heights[static_cast<std::size_t>((rows - 1 - r_south) * cols + c)]};
+      return Vec3{x0 + c * cell, y0 + r_south * cell,
+                  heights[static_cast<std::size_t>((rows - 1 - r_south) * cols + c)]};
     };
     std::vector<Triangle> boundary;
     for (int r = 0; r + 1 < rows; ++r)
@@ -154,7 +157,8 @@ std::vector<KindCase> Cases(const TempDir& dir) {
     };
     cases.push_back({"heightfield", R"({"type": "heightfield", "file": "terrain.asc", "bottom_z": -1.6})",
                      [=](const Vec3& p) {
-                       if (p.x >= x0 && p.x <= x1 && p.y >= y0 && p.y <= y1 && p.z >= bottom && p.z <= height(p.x, p.y)) {
+                       if (p.x >= x0 && p.x <= x1 && p.y >= y0 && p.y <= y1 && p.z >= bottom &&
+                           p.z <= height(p.x, p.y)) {
                          return 0.0;
                        }
                        double best = 1e300;
@@ -188,29 +192,30 @@ std::vector<KindCase> Cases(const TempDir& dir) {
   {
     const RefPose pose{Vec3{0, 0, 20} * kDeg, {1.0, 0.2, 0.5}};
     const double L = 2, w = 2.5, d = 1.0, top = 0.3, t = 0.4;
-    const std::vector<tools::mesh::Mesh> parts = {
-        BoxMesh({-L, -w / 2, -d - t}, {t, w / 2, -d}, pose),
-        BoxMesh({0, -w / 2, -d - t}, {t, w / 2, top}, pose)};
-    cases.push_back({"corner",
-                     R"({"type": "corner", "position": [1.0, 0.2, 0.5], "heading_deg": 20, "length": 2, "width": 2.5, "depth": 1.0, "height": 0.3, "thickness": 0.4})",
-                     [parts](const Vec3& p) { return UnionDistance(parts, p); }, 0});
+    const std::vector<tools::mesh::Mesh> parts = {BoxMesh({-L, -w / 2, -d - t}, {t, w / 2, -d}, pose),
+                                                  BoxMesh({0, -w / 2, -d - t}, {t, w / 2, top}, pose)};
+    cases.push_back(
+        {"corner",
+         R"({"type": "corner", "position": [1.0, 0.2, 0.5], "heading_deg": 20, "length": 2, "width": 2.5, "depth": 1.0, "height": 0.3, "thickness": 0.4})",
+         [parts](const Vec3& p) { return UnionDistance(parts, p); }, 0});
   }
   {
     const RefPose pose{Vec3{0, 0, -30} * kDeg, {-2.0, 0.5, 0.6}};
     const double L = 3, w = 1.2, d = 1.0, top = 0.2, t = 0.3;
-    const std::vector<tools::mesh::Mesh> parts = {
-        BoxMesh({0, -w / 2 - t, -d - t}, {L, w / 2 + t, -d}, pose),
-        BoxMesh({0, w / 2, -d - t}, {L, w / 2 + t, top}, pose),
-        BoxMesh({0, -w / 2 - t, -d - t}, {L, -w / 2, top}, pose)};
-    cases.push_back({"trench",
-                     R"({"type": "trench", "position": [-2.0, 0.5, 0.6], "heading_deg": -30, "length": 3, "width": 1.2, "depth": 1.0, "height": 0.2, "thickness": 0.3})",
-                     [parts](const Vec3& p) { return UnionDistance(parts, p); }, 0});
+    const std::vector<tools::mesh::Mesh> parts = {BoxMesh({0, -w / 2 - t, -d - t}, {L, w / 2 + t, -d}, pose),
+                                                  BoxMesh({0, w / 2, -d - t}, {L, w / 2 + t, top}, pose),
+                                                  BoxMesh({0, -w / 2 - t, -d - t}, {L, -w / 2, top}, pose)};
+    cases.push_back(
+        {"trench",
+         R"({"type": "trench", "position": [-2.0, 0.5, 0.6], "heading_deg": -30, "length": 3, "width": 1.2, "depth": 1.0, "height": 0.2, "thickness": 0.3})",
+         [parts](const Vec3& p) { return UnionDistance(parts, p); }, 0});
   }
   {
     const RefWave wave{{Vec3{0, 0, 10} * kDeg, {-2.0, -1.0, 0.5}}, 4.0, 2.0, 1.0, 0.3, 1.5, 30 * kDeg, 0.4};
-    cases.push_back({"wave",
-                     R"({"type": "wave", "position": [-2.0, -1.0, 0.5], "heading_deg": 10, "length": 4, "width": 2, "depth": 1.0, "amplitude": 0.3, "wavelength": 1.5, "phase_deg": 30, "thickness": 0.4})",
-                     [wave](const Vec3& p) { return wave.Distance(p); }, 5e-4});
+    cases.push_back(
+        {"wave",
+         R"({"type": "wave", "position": [-2.0, -1.0, 0.5], "heading_deg": 10, "length": 4, "width": 2, "depth": 1.0, "amplitude": 0.3, "wavelength": 1.5, "phase_deg": 30, "thickness": 0.4})",
+         [wave](const Vec3& p) { return wave.Distance(p); }, 5e-4});
   }
   return cases;
 }
@@ -276,9 +281,8 @@ TEST(SiteMap, ObstaclesBeyondTheMapAreSeen) {
   // The map's x range ends at -3.013 + 25 * 0.2371 = 2.9145 m. One box
   // lies wholly beyond it, one straddles the -y face and sticks out far.
   TempDir dir;
-  const std::string obstacles =
-      R"({"type": "box", "position": [3.3, 0, 0], "size": [0.5, 2, 2]},)"
-      R"({"type": "box", "position": [0, -8, 0], "size": [1, 11, 1]})";
+  const std::string obstacles = R"({"type": "box", "position": [3.3, 0, 0], "size": [0.5, 2, 2]},)"
+                                R"({"type": "box", "position": [0, -8, 0], "size": [1, 11, 1]})";
   const Site site = ParseSite(SiteJson(obstacles), dir.dir() + "/site.json", dir.dir());
   const auto map = GenerateSiteMap(site, MapOptions{});
   const auto t1 = BoxMesh({-0.25, -1, -1}, {0.25, 1, 1}, {{0, 0, 0}, {3.3, 0, 0}});

@@ -33,8 +33,8 @@ class TempDir {
   TempDir() {
     static int counter = 0;
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    std::string name = std::string("stickslip_site_") + (info ? info->name() : "x") + "_" +
-                       std::to_string(::getpid()) + "_" + std::to_string(counter++);
+    std::string name = std::string("stickslip_site_") + (info ? info->name() : "x") + "_" + std::to_string(::getpid()) +
+                       "_" + std::to_string(counter++);
     path_ = std::filesystem::temp_directory_path() / name;
     std::filesystem::remove_all(path_);
     std::filesystem::create_directories(path_);
@@ -51,8 +51,8 @@ class TempDir {
   }
   std::string WriteBytes(const std::string& name, const std::vector<std::uint8_t>& bytes) const {
     const auto p = path_ / name;
-    std::ofstream(p, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()),
-                                              static_cast<std::streamsize>(bytes.size()));
+    std::ofstream(p, std::ios::binary)
+        .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
     return p.string();
   }
 
@@ -75,9 +75,7 @@ struct RefPose {
 // Outward triangles of the box [lo, hi] (local), posed.
 inline tools::mesh::Mesh BoxMesh(const Vec3& lo, const Vec3& hi, const RefPose& pose);
 inline std::vector<Triangle> BoxTriangles(const Vec3& lo, const Vec3& hi, const RefPose& pose) {
-  auto c = [&](int i) {
-    return pose.ToWorld({(i & 1) ? hi.x : lo.x, (i & 2) ? hi.y : lo.y, (i & 4) ? hi.z : lo.z});
-  };
+  auto c = [&](int i) { return pose.ToWorld({(i & 1) ? hi.x : lo.x, (i & 2) ? hi.y : lo.y, (i & 4) ? hi.z : lo.z}); };
   const int faces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
   std::vector<Triangle> t;
   for (const auto& f : faces) {
@@ -145,7 +143,10 @@ struct RefWave {
       const double g = (std::sqrt(5.0) - 1) / 2;
       for (int it = 0; it < 60; ++it) {
         const double m1 = b - g * (b - a), m2 = a + g * (b - a);
-        if (d2(m1) < d2(m2)) b = m2; else a = m1;
+        if (d2(m1) < d2(m2))
+          b = m2;
+        else
+          a = m1;
       }
       best = std::min({best, samples[i], d2(a), d2(b)});
     }

@@ -62,7 +62,8 @@ TEST(SphereOrder, IsAPermutationWithCompactGroups) {
       ASSERT_EQ(a[i].radius_um, b[i].radius_um);
     }
     if (n <= core::kClusterSize) {
-      for (std::size_t i = 0; i < n; ++i) EXPECT_EQ(out[i].centre_um, in[i].centre_um) << "a single group keeps its order";
+      for (std::size_t i = 0; i < n; ++i)
+        EXPECT_EQ(out[i].centre_um, in[i].centre_um) << "a single group keeps its order";
     }
     if (n >= 57) {
       EXPECT_LT(Spread(out, core::kClusterSize), 0.6 * Spread(in, core::kClusterSize)) << n;
