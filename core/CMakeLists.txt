@@ -8,6 +8,7 @@ add_library(stickslip_core STATIC
   fixed/angle.cpp
   kinematics/excavator_kinematics.cpp
   cycle/controller.cpp
+  cycle/controller_config.cpp
   cycle/sensor_plausibility.cpp
   map/voxel_map.cpp
   tables/image_scrub.cpp

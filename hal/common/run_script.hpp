@@ -28,7 +28,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "core/cycle/controller.hpp"
+#include "core/cycle/controller_config.hpp"
 #include "core/cycle/cycle_types.hpp"
 #include "hal/common/plant_model.hpp"
 #include "hal/common/text_line.hpp"

@@ -7,7 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "core/cycle/controller.hpp"
+#include "core/cycle/controller_config.hpp"
 #include "core/cycle/cycle_types.hpp"
 #include "core/status.hpp"
 
