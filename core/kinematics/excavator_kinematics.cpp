@@ -62,51 +62,49 @@ Vec3Um CylindricalToCartesian(BinaryAngle heading, std::int32_t d_radius_um, std
           fx::AddSat(MulQ30(d_radius_um, sc.sin_q30), MulQ30(d_tangential_um, sc.cos_q30)), d_height_um};
 }
 
-IkResult InverseKinematics(const ExcavatorParams& p, const Vec3Um& teeth_um, BinaryAngle attitude,
-                           const JointAngles& hint) {
-  IkResult r{hint, IkStatus::kOk};
+namespace {
+
+// The teeth in the arm plane: the swing that faces them, and their signed
+// radius and height from the swing axis at the boom's base.
+struct ArmPlanePoint {
+  BinaryAngle swing;
+  std::int64_t radius_um;
+  std::int64_t height_um;
+};
+
+bool ToArmPlane(const ExcavatorParams& p, const Vec3Um& teeth_um, BinaryAngle hint_swing, ArmPlanePoint& out) {
   // Into the base frame's horizontal polar coordinates.
   const std::int64_t dx = std::int64_t{teeth_um.x} - p.base_position_um.x;
   const std::int64_t dy = std::int64_t{teeth_um.y} - p.base_position_um.y;
-  if (fx::Abs64(dx) > fx::kInt32Max || fx::Abs64(dy) > fx::kInt32Max) {
-    r.status = IkStatus::kUnreachable;
-    return r;
-  }
+  if (fx::Abs64(dx) > fx::kInt32Max || fx::Abs64(dy) > fx::kInt32Max) return false;
   const PolarResult polar = ToPolar(static_cast<std::int32_t>(dx), static_cast<std::int32_t>(dy));
-  BinaryAngle swing = hint.q[kSwing];
-  if (polar.magnitude > 0) swing = SubWrap(polar.angle, p.base_heading);
+  out.swing = hint_swing;
+  if (polar.magnitude > 0) out.swing = SubWrap(polar.angle, p.base_heading);
   // The radius is signed along the arm plane: a tool point behind the swing
   // axis (possible when the arm is tucked in) keeps the hint's swing.
-  std::int64_t radius = polar.magnitude;
+  out.radius_um = polar.magnitude;
   if (polar.magnitude > 0) {
-    const BinaryAngle off = SubWrap(swing, hint.q[kSwing]);
+    const BinaryAngle off = SubWrap(out.swing, hint_swing);
     if (off.raw > kAngle90.raw || off.raw < kAngleMinus90.raw) {
-      swing = hint.q[kSwing];
-      radius = -radius;
+      out.swing = hint_swing;
+      out.radius_um = -out.radius_um;
     }
   }
-  const std::int64_t height = std::int64_t{teeth_um.z} - p.base_position_um.z - p.swing_height_um;
+  out.height_um = std::int64_t{teeth_um.z} - p.base_position_um.z - p.swing_height_um;
+  return true;
+}
 
-  // Bucket pin = teeth - L3 (cos φ, sin φ) in the arm plane.
-  const SinCosQ30 phi = SinCos(attitude);
-  const std::int64_t pin_r = radius - MulQ30(p.bucket_length_um, phi.cos_q30);
-  const std::int64_t pin_z = height - MulQ30(p.bucket_length_um, phi.sin_q30);
-  // Relative to the boom foot pin.
-  const std::int64_t u = pin_r - p.boom_foot_x_um;
-  const std::int64_t w = pin_z - p.boom_foot_z_um;
-  if (fx::Abs64(u) > fx::kInt32Max / 2 || fx::Abs64(w) > fx::kInt32Max / 2) {
-    r.status = IkStatus::kUnreachable;
-    return r;
-  }
+// Boom and stick angles that put the bucket pin at (u, w) from the boom foot
+// pin, elbow down; false when the pin is out of the arm's reach.
+bool BoomAndStickAngles(const ExcavatorParams& p, std::int64_t u, std::int64_t w, BinaryAngle& theta1,
+                        BinaryAngle& theta2) {
+  if (fx::Abs64(u) > fx::kInt32Max / 2 || fx::Abs64(w) > fx::kInt32Max / 2) return false;
   const std::int64_t l1 = p.boom_length_um;
   const std::int64_t l2 = p.stick_length_um;
   const std::int64_t d2 = u * u + w * w;  // µm², < 2^62
   const std::int64_t reach_max = l1 + l2;
   const std::int64_t reach_min = fx::Abs64(l1 - l2);
-  if (d2 > reach_max * reach_max || d2 < reach_min * reach_min || d2 == 0) {
-    r.status = IkStatus::kUnreachable;
-    return r;
-  }
+  if (d2 > reach_max * reach_max || d2 < reach_min * reach_min || d2 == 0) return false;
   // Law of cosines for the stick: cos θ2 = (d² - l1² - l2²) / (2 l1 l2), in
   // Q30. Both terms are scaled down by 2^16 first so the Q30 shift fits.
   const std::int64_t num = (d2 - l1 * l1 - l2 * l2) >> 16;
@@ -117,17 +115,41 @@ IkResult InverseKinematics(const ExcavatorParams& p, const Vec3Um& teeth_um, Bin
   const std::uint64_t one2 = std::uint64_t{1} << 60;
   const auto sin2_mag = static_cast<std::int32_t>(fx::Isqrt64(one2 - static_cast<std::uint64_t>(cos2 * cos2)));
   // Elbow down: the stick folds under the boom, θ2 = -acos(cos2).
-  const BinaryAngle theta2 = {-ToPolar(static_cast<std::int32_t>(cos2), sin2_mag).angle.raw};
+  theta2 = {-ToPolar(static_cast<std::int32_t>(cos2), sin2_mag).angle.raw};
   const SinCosQ30 t2 = SinCos(theta2);
   // θ1 = atan2(w, u) - atan2(l2 sin θ2, l1 + l2 cos θ2).
   const BinaryAngle to_pin = ToPolar(static_cast<std::int32_t>(u), static_cast<std::int32_t>(w)).angle;
   const std::int32_t k1 = static_cast<std::int32_t>(l1 + MulQ30(static_cast<std::int32_t>(l2), t2.cos_q30));
   const std::int32_t k2 = MulQ30(static_cast<std::int32_t>(l2), t2.sin_q30);
-  const BinaryAngle theta1 = SubWrap(to_pin, ToPolar(k1, k2).angle);
+  theta1 = SubWrap(to_pin, ToPolar(k1, k2).angle);
+  return true;
+}
+
+}  // namespace
+
+IkResult InverseKinematics(const ExcavatorParams& p, const Vec3Um& teeth_um, BinaryAngle attitude,
+                           const JointAngles& hint) {
+  IkResult r{hint, IkStatus::kOk};
+  ArmPlanePoint teeth{};
+  if (!ToArmPlane(p, teeth_um, hint.q[kSwing], teeth)) {
+    r.status = IkStatus::kUnreachable;
+    return r;
+  }
+  // Bucket pin = teeth - L3 (cos φ, sin φ) in the arm plane, relative to the
+  // boom foot pin.
+  const SinCosQ30 phi = SinCos(attitude);
+  const std::int64_t u = teeth.radius_um - MulQ30(p.bucket_length_um, phi.cos_q30) - p.boom_foot_x_um;
+  const std::int64_t w = teeth.height_um - MulQ30(p.bucket_length_um, phi.sin_q30) - p.boom_foot_z_um;
+  BinaryAngle theta1{};
+  BinaryAngle theta2{};
+  if (!BoomAndStickAngles(p, u, w, theta1, theta2)) {
+    r.status = IkStatus::kUnreachable;
+    return r;
+  }
   const BinaryAngle theta3 = SubWrap(SubWrap(attitude, theta1), theta2);
 
   bool clipped = false;
-  r.q.q[kSwing] = Clamp(swing, p.joint_min[kSwing], p.joint_max[kSwing], clipped);
+  r.q.q[kSwing] = Clamp(teeth.swing, p.joint_min[kSwing], p.joint_max[kSwing], clipped);
   r.q.q[kBoom] = Clamp(theta1, p.joint_min[kBoom], p.joint_max[kBoom], clipped);
   r.q.q[kStick] = Clamp(theta2, p.joint_min[kStick], p.joint_max[kStick], clipped);
   r.q.q[kBucket] = Clamp(theta3, p.joint_min[kBucket], p.joint_max[kBucket], clipped);

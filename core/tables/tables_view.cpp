@@ -182,8 +182,8 @@ Status CheckMeasured(const TablesInfo& info, const VoxelGridGeometry& g, const R
 // The kinematics record, field by field (offsets: ExcavatorParams order).
 Status ParseKinematics(const std::uint8_t* k, std::uint32_t at, ExcavatorParams& p, const Refusal& r) {
   std::int32_t f[image::kKinematicsBytes / 4];
-  for (std::uint32_t i = 0; i < image::kKinematicsBytes / 4; ++i) f[i] = ReadI32(k + 4 * i);
-  auto field_at = [at](std::uint32_t index) { return std::size_t{at} + 4 * index; };
+  for (std::size_t i = 0; i < image::kKinematicsBytes / 4; ++i) f[i] = ReadI32(k + 4 * i);
+  auto field_at = [at](std::uint32_t index) { return std::size_t{at} + std::size_t{4} * index; };
   for (std::uint32_t i = 0; i < 3; ++i) {
     if (!WithinMagnitude(f[i], image::kMaxBasePositionUm))
       return Fail(r, ImageFault::kKinematicsOutOfRange, field_at(i));
@@ -217,11 +217,10 @@ Status ParseKinematics(const std::uint8_t* k, std::uint32_t at, ExcavatorParams&
   return Status::kOk;
 }
 
-Status ParseInto(const std::uint8_t* img, std::size_t available, std::uint32_t expected_machine_id, TablesView& out,
-                 const Refusal& r) {
-  r.fault = ImageFault::kNone;
-  r.at = 0;
-  out = TablesView{};
+// The frame around the content: magic, version, sizes, CRC, machine and
+// alignment, then the header's text fields. Sets the image's size.
+Status CheckFrame(const std::uint8_t* img, std::size_t available, std::uint32_t expected_machine_id,
+                  std::uint32_t& size, const Refusal& r) {
   if (img == nullptr || available < image::kHeaderBytes) return Fail(r, ImageFault::kTruncated);
   if (ReadU32(img + image::offset::kMagic) != image::kMagic)
     return Fail(r, ImageFault::kBadMagic, image::offset::kMagic);
@@ -231,37 +230,46 @@ Status ParseInto(const std::uint8_t* img, std::size_t available, std::uint32_t e
   if (ReadU16(img + image::offset::kHeaderSize) != image::kHeaderBytes) {
     return Fail(r, ImageFault::kBadHeaderSize, image::offset::kHeaderSize);
   }
-  const std::uint32_t size = ReadU32(img + image::offset::kImageSize);
+  size = ReadU32(img + image::offset::kImageSize);
   if (size < image::kHeaderBytes || size > available) return Fail(r, ImageFault::kTruncated, image::offset::kImageSize);
-  const std::uint32_t crc = ReadU32(img + image::offset::kCrc);
-  if (image::ComputeImageCrc(img, size) != crc) return Fail(r, ImageFault::kBadCrc);
+  if (image::ComputeImageCrc(img, size) != ReadU32(img + image::offset::kCrc)) return Fail(r, ImageFault::kBadCrc);
   const std::uint32_t machine_id = ReadU32(img + image::offset::kMachineId);
   if (expected_machine_id != kAnyMachine && machine_id != expected_machine_id) {
     return Fail(r, ImageFault::kWrongMachine, image::offset::kMachineId);
   }
   if (reinterpret_cast<std::uintptr_t>(img) % 4 != 0) return Fail(r, ImageFault::kMisaligned);
-  if (const Status st = CheckHeaderText(img, r); st != Status::kOk) return st;
+  return CheckHeaderText(img, r);
+}
 
-  TablesInfo& info = out.info;
+void ReadInfo(const std::uint8_t* img, std::uint32_t size, TablesInfo& info) {
   info.format_version = image::kFormatVersion;
   info.image_bytes = size;
-  info.crc32 = crc;
-  info.machine_id = machine_id;
+  info.crc32 = ReadU32(img + image::offset::kCrc);
+  info.machine_id = ReadU32(img + image::offset::kMachineId);
   CopyName(img + image::offset::kMachineName, image::kMachineNameBytes, info.machine_name);
   info.site_id = ReadU32(img + image::offset::kSiteId);
   info.suggested_k_um = ReadI32(img + image::offset::kSuggestedKUm);
   info.map_slack_um = ReadI32(img + image::offset::kMapSlackUm);
   info.sphere_beta_um = ReadI32(img + image::offset::kSphereBetaUm);
+}
 
-  const Section codes{ReadU32(img + image::offset::kCodesOffset), ReadU32(img + image::offset::kCodesSize)};
-  const std::uint32_t link_count = ReadU32(img + image::offset::kLinkCount);
-  const std::uint32_t sphere_count = ReadU32(img + image::offset::kSphereCount);
-  if (link_count > kMaxLinks) return Fail(r, ImageFault::kCapacity, image::offset::kLinkCount);
-  if (sphere_count > kMaxSpheres) return Fail(r, ImageFault::kCapacity, image::offset::kSphereCount);
-  const Section links{ReadU32(img + image::offset::kLinksOffset), link_count * image::kLinkRecordBytes};
-  const Section spheres{ReadU32(img + image::offset::kSpheresOffset), sphere_count * image::kSphereRecordBytes};
-  const Section kin{ReadU32(img + image::offset::kKinematicsOffset), ReadU32(img + image::offset::kKinematicsSize)};
-  const Section all[4] = {codes, links, spheres, kin};
+// The four sections and their record counts, each inside the image, aligned
+// and disjoint.
+struct Sections {
+  Section codes, links, spheres, kinematics;
+  std::uint32_t link_count, sphere_count;
+};
+
+Status ReadSections(const std::uint8_t* img, std::uint32_t size, Sections& s, const Refusal& r) {
+  s.codes = {ReadU32(img + image::offset::kCodesOffset), ReadU32(img + image::offset::kCodesSize)};
+  s.link_count = ReadU32(img + image::offset::kLinkCount);
+  s.sphere_count = ReadU32(img + image::offset::kSphereCount);
+  if (s.link_count > kMaxLinks) return Fail(r, ImageFault::kCapacity, image::offset::kLinkCount);
+  if (s.sphere_count > kMaxSpheres) return Fail(r, ImageFault::kCapacity, image::offset::kSphereCount);
+  s.links = {ReadU32(img + image::offset::kLinksOffset), s.link_count * image::kLinkRecordBytes};
+  s.spheres = {ReadU32(img + image::offset::kSpheresOffset), s.sphere_count * image::kSphereRecordBytes};
+  s.kinematics = {ReadU32(img + image::offset::kKinematicsOffset), ReadU32(img + image::offset::kKinematicsSize)};
+  const Section all[4] = {s.codes, s.links, s.spheres, s.kinematics};
   constexpr std::size_t kOffsetField[4] = {image::offset::kCodesOffset, image::offset::kLinksOffset,
                                            image::offset::kSpheresOffset, image::offset::kKinematicsOffset};
   for (int a = 0; a < 4; ++a) {
@@ -272,7 +280,11 @@ Status ParseInto(const std::uint8_t* img, std::size_t available, std::uint32_t e
       if (Overlap(all[a], all[b])) return Fail(r, ImageFault::kBadSection, kOffsetField[b]);
     }
   }
+  return Status::kOk;
+}
 
+Status ReadMap(const std::uint8_t* img, const Section& codes, const TablesInfo& info, VoxelMapView& map,
+               const Refusal& r) {
   VoxelGridGeometry g{};
   g.nx = ReadU16(img + image::offset::kNx);
   g.ny = ReadU16(img + image::offset::kNy);
@@ -282,19 +294,23 @@ Status ParseInto(const std::uint8_t* img, std::size_t available, std::uint32_t e
   g.voxel_um = ReadI32(img + image::offset::kVoxelUm);
   g.code_step_um = ReadI32(img + image::offset::kCodeStepUm);
   if (codes.size == 0) return Fail(r, ImageFault::kBadMapGeometry, image::offset::kCodesSize);
-  const Result<VoxelMapView> map = VoxelMapView::Create(g, img + codes.offset, codes.size);
-  if (!map.ok()) return Fail(r, ImageFault::kBadMapGeometry, image::offset::kNx);
-  out.map = map.value();
-  if (const Status st = CheckMeasured(info, g, r); st != Status::kOk) return st;
+  const Result<VoxelMapView> created = VoxelMapView::Create(g, img + codes.offset, codes.size);
+  if (!created.ok()) return Fail(r, ImageFault::kBadMapGeometry, image::offset::kNx);
+  map = created.value();
+  return CheckMeasured(info, g, r);
+}
 
+// The link records: names, reserved bytes, and a tiling of the sphere table
+// in order, so each sphere has exactly one owner.
+Status ReadLinks(const std::uint8_t* img, const Sections& s, TablesView& out, const Refusal& r) {
   // Sphere records are four LE int32, exactly SphereUm's layout on the
   // little-endian targets we build for, so the model points into the image.
   static_assert(sizeof(SphereUm) == image::kSphereRecordBytes, "sphere record layout");
-  const auto* sphere_table = reinterpret_cast<const SphereUm*>(img + spheres.offset);
+  const auto* sphere_table = reinterpret_cast<const SphereUm*>(img + s.spheres.offset);
   std::uint32_t next_sphere = 0;
-  out.model.link_count = link_count;
-  for (std::uint32_t l = 0; l < link_count; ++l) {
-    const std::uint32_t rec_at = links.offset + l * image::kLinkRecordBytes;
+  out.model.link_count = s.link_count;
+  for (std::uint32_t l = 0; l < s.link_count; ++l) {
+    const std::uint32_t rec_at = s.links.offset + l * image::kLinkRecordBytes;
     const std::uint8_t* rec = img + rec_at;
     const std::uint32_t first = ReadU32(rec + image::link_offset::kFirstSphere);
     const std::uint32_t count = ReadU32(rec + image::link_offset::kSphereCount);
@@ -307,18 +323,21 @@ Status ParseInto(const std::uint8_t* img, std::size_t available, std::uint32_t e
       return Fail(r, ImageFault::kReservedNonzero, rec_at + image::link_offset::kMode + 1);
     }
     if (count == 0) return Fail(r, ImageFault::kLinkWithoutSpheres, rec_at + image::link_offset::kSphereCount);
-    // Links must tile the sphere table in order, so each sphere has one owner.
-    if (first != next_sphere || count > sphere_count - next_sphere || mode > 1) {
+    if (first != next_sphere || count > s.sphere_count - next_sphere || mode > 1) {
       return Fail(r, ImageFault::kBadLinks, rec_at + image::link_offset::kFirstSphere);
     }
     next_sphere += count;
     out.model.links[l] = {sphere_table + first, count, mode == 1 ? LinkMode::kSlippery : LinkMode::kSticky};
     CopyName(rec + image::link_offset::kName, image::kLinkNameBytes, out.link_names[l]);
   }
-  if (next_sphere != sphere_count) return Fail(r, ImageFault::kBadLinks, image::offset::kSphereCount);
-  for (std::uint32_t s = 0; s < sphere_count; ++s) {
-    const std::uint32_t at = spheres.offset + s * image::kSphereRecordBytes;
-    for (std::uint32_t c = 0; c < 3; ++c) {
+  if (next_sphere != s.sphere_count) return Fail(r, ImageFault::kBadLinks, image::offset::kSphereCount);
+  return Status::kOk;
+}
+
+Status CheckSpheres(const std::uint8_t* img, const Sections& s, const Refusal& r) {
+  for (std::uint32_t i = 0; i < s.sphere_count; ++i) {
+    const std::size_t at = std::size_t{s.spheres.offset} + std::size_t{i} * image::kSphereRecordBytes;
+    for (std::size_t c = 0; c < 3; ++c) {
       if (!WithinMagnitude(ReadI32(img + at + 4 * c), image::kMaxSphereCentreUm)) {
         return Fail(r, ImageFault::kSphereCentreOutOfRange, at + 4 * c);
       }
@@ -326,16 +345,35 @@ Status ParseInto(const std::uint8_t* img, std::size_t available, std::uint32_t e
     const std::int32_t radius = ReadI32(img + at + 12);
     if (radius <= 0 || radius > kMaxSphereRadiusUm) return Fail(r, ImageFault::kBadSphere, at + 12);
   }
-
-  if (kin.size != 0) {
-    if (kin.size != image::kKinematicsBytes) return Fail(r, ImageFault::kBadKinematics, image::offset::kKinematicsSize);
-    if (link_count != kExcavatorLinkCount) return Fail(r, ImageFault::kBadKinematics, image::offset::kLinkCount);
-    if (const Status st = ParseKinematics(img + kin.offset, kin.offset, out.kinematics, r); st != Status::kOk) {
-      return st;
-    }
-    out.has_kinematics = true;
-  }
   return Status::kOk;
+}
+
+// Optional: an image without kinematics describes spheres only (tools).
+Status ReadKinematics(const std::uint8_t* img, const Sections& s, TablesView& out, const Refusal& r) {
+  if (s.kinematics.size == 0) return Status::kOk;
+  if (s.kinematics.size != image::kKinematicsBytes) {
+    return Fail(r, ImageFault::kBadKinematics, image::offset::kKinematicsSize);
+  }
+  if (s.link_count != kExcavatorLinkCount) return Fail(r, ImageFault::kBadKinematics, image::offset::kLinkCount);
+  const Status st = ParseKinematics(img + s.kinematics.offset, s.kinematics.offset, out.kinematics, r);
+  if (st == Status::kOk) out.has_kinematics = true;
+  return st;
+}
+
+Status ParseInto(const std::uint8_t* img, std::size_t available, std::uint32_t expected_machine_id, TablesView& out,
+                 const Refusal& r) {
+  r.fault = ImageFault::kNone;
+  r.at = 0;
+  out = TablesView{};
+  std::uint32_t size = 0;
+  Sections sections{};
+  if (const Status st = CheckFrame(img, available, expected_machine_id, size, r); st != Status::kOk) return st;
+  ReadInfo(img, size, out.info);
+  if (const Status st = ReadSections(img, size, sections, r); st != Status::kOk) return st;
+  if (const Status st = ReadMap(img, sections.codes, out.info, out.map, r); st != Status::kOk) return st;
+  if (const Status st = ReadLinks(img, sections, out, r); st != Status::kOk) return st;
+  if (const Status st = CheckSpheres(img, sections, r); st != Status::kOk) return st;
+  return ReadKinematics(img, sections, out, r);
 }
 
 }  // namespace
