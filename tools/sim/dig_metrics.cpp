@@ -118,96 +118,85 @@ std::optional<double> StencilPenetrationM(const site::Site& site, const Vec3& p)
   return std::isfinite(best) ? best : 1e3;
 }
 
+namespace {
+
+// Soil removed from every column: where it went below the stencils'
+// surface (beyond), and how much of it lay in their dig volumes.
+void AddRemovedColumns(const SoilModel& soil, const site::Site& site, const MetricsOptions& options, SoilVolumes& v) {
+  const SoilGrid& g = soil.Grid();
+  const double area = g.CellAreaM2();
+  for (std::size_t iy = 0; iy < g.ny; ++iy) {
+    const double y = g.CentreY(iy);
+    for (std::size_t ix = 0; ix < g.nx; ++ix) {
+      const double x = g.CentreX(ix);
+      const double h0 = soil.InitialZ(ix, iy), h1 = soil.Z(ix, iy);
+      if (h0 - h1 <= 0) continue;
+      const auto in_stencil = [&](double z) { return site.InsideStencilSolid({x, y, z}); };
+      const auto in_dig_volume = [&](double z) { return site.InDigVolume({x, y, z}); };
+      const double beyond = ColumnMeasureM(in_stencil, h1, h0, options.z_step_m);
+      if (beyond > 0) {
+        v.beyond_m3 += beyond * area;
+        v.beyond_max_depth_m = std::max(v.beyond_max_depth_m, beyond);
+        ++v.beyond_cells;
+      }
+      v.target_removed_m3 += area * ColumnMeasureM(in_dig_volume, h1, h0, options.z_step_m);
+    }
+  }
+}
+
+// The stencils' whole dig volume: every cell over their dig boxes, from
+// their floor up to the initial ground.
+double TargetVolumeM3(const SoilModel& soil, const site::Site& site, const MetricsOptions& options) {
+  const SoilGrid& g = soil.Grid();
+  const mesh::Aabb box = site.DigBounds();
+  const double z_floor = box.min.z;
+  if (!std::isfinite(z_floor) || box.min.x > box.max.x || box.min.y > box.max.y) return 0;
+  double target_m3 = 0;
+  for (std::size_t iy = 0; iy < g.ny; ++iy) {
+    const double y = g.CentreY(iy);
+    if (y < box.min.y || y > box.max.y) continue;
+    for (std::size_t ix = 0; ix < g.nx; ++ix) {
+      const double x = g.CentreX(ix);
+      if (x < box.min.x || x > box.max.x) continue;
+      const auto in_dig_volume = [&](double z) { return site.InDigVolume({x, y, z}); };
+      target_m3 +=
+          g.CellAreaM2() * ColumnMeasureM(in_dig_volume, z_floor, soil.InitialZ(ix, iy), options.target_z_step_m);
+    }
+  }
+  return target_m3;
+}
+
+}  // namespace
+
 SoilVolumes ComputeSoilVolumes(const SoilModel& soil, const site::Site& site, const MetricsOptions& options) {
   CheckStep(options.z_step_m, "z_step_m");
   CheckStep(options.target_z_step_m, "target_z_step_m");
   if (!std::isfinite(options.beyond_tolerance_depth_m) || options.beyond_tolerance_depth_m < 0) {
     throw ToolError("metrics options", "beyond_tolerance_depth_m", "expected a finite depth >= 0");
   }
-  const SoilGrid& g = soil.Grid();
-  const double area = g.CellAreaM2();
   SoilVolumes v;
-  v.cell_m = g.cell_m;
+  v.cell_m = soil.Grid().cell_m;
   v.removed_m3 = soil.RemovedVolumeM3();
   v.cut_area_m2 = soil.CutAreaM2();
   v.max_cut_depth_m = soil.MaxCutDepthM();
   v.beyond_tolerance_m3 = options.beyond_tolerance_depth_m * v.cut_area_m2;
-
-  bool any = false;
-  for (const auto& o : site.obstacles) any = any || (o && o->IsStencil());
-  v.has_stencil = any;
-
-  for (std::size_t iy = 0; iy < g.ny; ++iy) {
-    const double y = g.CentreY(iy);
-    for (std::size_t ix = 0; ix < g.nx; ++ix) {
-      const double x = g.CentreX(ix);
-      const double h0 = soil.InitialZ(ix, iy), h1 = soil.Z(ix, iy);
-      if (h0 - h1 <= 0 || !any) continue;
-      const double beyond = ColumnMeasureM(
-          [&](double z) {
-            return site.InsideStencilSolid({x, y, z});
-          },
-          h1, h0, options.z_step_m);
-      if (beyond > 0) {
-        v.beyond_m3 += beyond * area;
-        v.beyond_max_depth_m = std::max(v.beyond_max_depth_m, beyond);
-        ++v.beyond_cells;
-      }
-      v.target_removed_m3 += area * ColumnMeasureM(
-                                        [&](double z) {
-                                          return site.InDigVolume({x, y, z});
-                                        },
-                                        h1, h0, options.z_step_m);
-    }
-  }
-
-  if (any) {
-    // Every cell over the stencils' dig boxes, from their floor up to the
-    // initial ground.
-    const mesh::Aabb box = site.DigBounds();
-    const double z_floor = box.min.z;
-    if (std::isfinite(z_floor) && box.min.x <= box.max.x && box.min.y <= box.max.y) {
-      for (std::size_t iy = 0; iy < g.ny; ++iy) {
-        const double y = g.CentreY(iy);
-        if (y < box.min.y || y > box.max.y) continue;
-        for (std::size_t ix = 0; ix < g.nx; ++ix) {
-          const double x = g.CentreX(ix);
-          if (x < box.min.x || x > box.max.x) continue;
-          v.target_m3 += area * ColumnMeasureM(
-                                    [&](double z) {
-                                      return site.InDigVolume({x, y, z});
-                                    },
-                                    z_floor, soil.InitialZ(ix, iy), options.target_z_step_m);
-        }
-      }
-    }
+  for (const auto& o : site.obstacles) v.has_stencil = v.has_stencil || (o && o->IsStencil());
+  if (v.has_stencil) {
+    AddRemovedColumns(soil, site, options, v);
+    v.target_m3 = TargetVolumeM3(soil, site, options);
   }
   v.target_fraction = v.target_m3 > 0 ? std::min(1.0, v.target_removed_m3 / v.target_m3) : 0;
   return v;
 }
 
-RunMetrics ComputeRunMetrics(const RunTrace& trace, const site::Site& site, const MetricsOptions& options) {
-  ValidateTrace(trace);
+namespace {
+
+// Telemetry, one pass over every cycle: the controller's own clearance
+// minima, outcomes, work and the teeth's deepest stencil penetration.
+void ScanTelemetry(const RunTrace& trace, const site::Site& site, const MetricsOptions& options, RunMetrics& m) {
   const std::size_t n = trace.samples.size();
-  const std::size_t links = trace.link_spheres.size();
-  const std::size_t every = std::max<std::size_t>(1, options.clearance_every_cycles);
+  const std::size_t links = m.links.size();
   const std::size_t pen_every = std::max<std::size_t>(1, options.penetration_every_cycles);
-
-  RunMetrics m;
-  m.cycles = n;
-  m.period_s = trace.period_s;
-  m.duration_s = static_cast<double>(n) * trace.period_s;
-  m.k_m = trace.k_m;
-  m.links.resize(links);
-  for (std::size_t l = 0; l < links; ++l) {
-    m.links[l].name = LinkNameOf(trace, l);
-    m.links[l].mode = LinkModeOf(trace, l);
-    m.links[l].has_spheres = !trace.link_spheres[l].empty();
-    m.links[l].telemetry_min_m = kInf;
-    m.links[l].true_min_m = kInf;
-  }
-
-  // Telemetry: one pass over every cycle.
   std::uint64_t reads = 0;
   double best_pen = -kInf;
   for (std::size_t i = 0; i < n; ++i) {
@@ -235,8 +224,14 @@ RunMetrics ComputeRunMetrics(const RunTrace& trace, const site::Site& site, cons
   }
   m.slippery_contact_s = static_cast<double>(m.slippery_contact_cycles) * trace.period_s;
   m.mean_voxel_reads = static_cast<double>(reads) / static_cast<double>(n);
+}
 
-  // Exact clearances on a subset of samples.
+// Exact clearances, sphere against obstacle geometry, on a subset of
+// samples: every `clearance_every_cycles`-th, the last, and each link's
+// telemetry minimum.
+void CheckExactClearances(const RunTrace& trace, const site::Site& site, const MetricsOptions& options, RunMetrics& m) {
+  const std::size_t n = trace.samples.size();
+  const std::size_t every = std::max<std::size_t>(1, options.clearance_every_cycles);
   std::vector<bool> check(n, false);
   for (std::size_t i = 0; i < n; i += every) check[i] = true;
   check[n - 1] = true;
@@ -250,7 +245,7 @@ RunMetrics ComputeRunMetrics(const RunTrace& trace, const site::Site& site, cons
     if (!check[i]) continue;
     ++m.clearance_samples_checked;
     const auto spheres = PoseSpheres(trace, trace.samples[i].actual);
-    for (std::size_t l = 0; l < links; ++l) {
+    for (std::size_t l = 0; l < m.links.size(); ++l) {
       LinkClearance& lc = m.links[l];
       for (const WorldSphere& s : spheres[l]) {
         for (std::size_t o = 0; o < site.obstacles.size(); ++o) {
@@ -267,6 +262,28 @@ RunMetrics ComputeRunMetrics(const RunTrace& trace, const site::Site& site, cons
       }
     }
   }
+}
+
+}  // namespace
+
+RunMetrics ComputeRunMetrics(const RunTrace& trace, const site::Site& site, const MetricsOptions& options) {
+  ValidateTrace(trace);
+  const std::size_t links = trace.link_spheres.size();
+  RunMetrics m;
+  m.cycles = trace.samples.size();
+  m.period_s = trace.period_s;
+  m.duration_s = static_cast<double>(m.cycles) * trace.period_s;
+  m.k_m = trace.k_m;
+  m.links.resize(links);
+  for (std::size_t l = 0; l < links; ++l) {
+    m.links[l].name = LinkNameOf(trace, l);
+    m.links[l].mode = LinkModeOf(trace, l);
+    m.links[l].has_spheres = !trace.link_spheres[l].empty();
+    m.links[l].telemetry_min_m = kInf;
+    m.links[l].true_min_m = kInf;
+  }
+  ScanTelemetry(trace, site, options, m);
+  CheckExactClearances(trace, site, options, m);
   m.sticky_min_telemetry_m = kInf;
   m.sticky_min_true_m = kInf;
   for (const LinkClearance& lc : m.links) {
