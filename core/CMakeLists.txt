@@ -9,7 +9,11 @@ add_library(stickslip_core STATIC
   kinematics/excavator_kinematics.cpp
   cycle/controller.cpp
   cycle/controller_config.cpp
+  cycle/cycle_types.cpp
+  cycle/motion.cpp
+  cycle/safe_state.cpp
   cycle/sensor_plausibility.cpp
+  cycle/step_telemetry.cpp
   map/voxel_map.cpp
   tables/image_scrub.cpp
   tables/tables_view.cpp

@@ -1,41 +1,14 @@
 #include "core/cycle/controller.hpp"
 
 #include "core/clearance/clearance.hpp"
+#include "core/cycle/motion.hpp"
+#include "core/cycle/safe_state.hpp"
+#include "core/cycle/step_telemetry.hpp"
 #include "core/fixed/fixed_math.hpp"
 #include "core/kinematics/excavator_kinematics.hpp"
 
 namespace core {
 namespace {
-
-constexpr std::int64_t kUsPerS = 1000000;
-constexpr std::int32_t kSlideBackOffUm = 4;
-
-// Per-cycle increment of a rate, for a deflection in per-mille.
-std::int64_t Increment(std::int64_t rate_per_s, std::int16_t deflection, std::uint32_t period_us) {
-  return fx::DivRound(rate_per_s * deflection * static_cast<std::int64_t>(period_us), kUsPerS * kStickFull);
-}
-
-bool InRange(std::int16_t axis) { return axis >= -kStickFull && axis <= kStickFull; }
-
-// Faults found at boot: no acknowledgement clears them, and the cycle reads
-// nothing with tables or a configuration it cannot trust.
-bool IsBootFault(FaultCode code) { return code == FaultCode::kTablesInvalid || code == FaultCode::kConfigInvalid; }
-
-bool CommandPlausible(const OperatorCommand& c) {
-  return InRange(c.reach) && InRange(c.swing) && InRange(c.lift) && InRange(c.curl);
-}
-
-// Measured joints must lie inside the limits, with a margin for sensor noise.
-bool JointsPlausible(const ExcavatorParams& p, const JointAngles& q) {
-  constexpr std::int64_t kMargin = std::int64_t{1} << 24;  // 1.4°
-  for (std::uint32_t j = 0; j < kJointCount; ++j) {
-    if (q.q[j].raw < std::int64_t{p.joint_min[j].raw} - kMargin) return false;
-    if (q.q[j].raw > std::int64_t{p.joint_max[j].raw} + kMargin) return false;
-  }
-  return true;
-}
-
-std::int32_t MulQ30(std::int32_t a_um, std::int32_t q30) { return fx::MulShiftRound(a_um, q30, kQ30Bits); }
 
 std::int32_t MaxSphereNormUm(const LinkModel& link) {
   std::int32_t m = 0;
@@ -45,120 +18,7 @@ std::int32_t MaxSphereNormUm(const LinkModel& link) {
   return m;
 }
 
-// What the filter's pose provider needs, and what it leaves behind.
-struct MotionContext {
-  const ExcavatorParams* params;
-  const ControllerConfig* config;
-  const ControllerState* state;
-  JointAngles reference;
-  Vec3Um teeth_um;
-  BinaryAngle attitude;
-  BinaryAngle heading;
-  BinaryAngle curl_step;
-  Vec3Um command;  // ΔX_I, to tell which components a slide removed
-  // Results of the most recent call: the filter's accepted candidate is
-  // always its last call.
-  JointAngles last_q;
-  bool last_clipped;
-  ExcavatorPoses last_poses;  // FK(last_q)
-
-  // In a slide, a component the filter removed becomes a back-off of
-  // kSlideBackOffUm away from the obstacle instead of an exact 0. Why: the
-  // IK/FK round trip moves spheres by a few µm, and a sphere resting exactly
-  // on a voxel face would drop into the next voxel, whose code is ρ/δ steps
-  // lower, and fail the re-check: the bucket would freeze on the stencil.
-  // The back-off is imperceptible, points away from the obstacle, and the
-  // filter's re-check still judges the configuration it produces.
-  Vec3Um SlideBackOff(const Vec3Um& kept) const {
-    auto axis = [](std::int32_t kept_c, std::int32_t commanded_c) {
-      if (kept_c != 0 || commanded_c == 0) return std::int32_t{0};
-      return commanded_c > 0 ? -kSlideBackOffUm : kSlideBackOffUm;
-    };
-    return {axis(kept.x, command.x), axis(kept.y, command.y), axis(kept.z, command.z)};
-  }
-
-  bool operator()(const Vec3Um& translation_um, bool with_rotation, PoseUm* out) {
-    BinaryAngle att = attitude;
-    Vec3Um target = Add(teeth_um, translation_um);
-    if (!with_rotation) target = Add(target, SlideBackOff(translation_um));
-    if (with_rotation && curl_step.raw != 0) {
-      // Curl turns the bucket about its pin: the teeth swing on a circle of
-      // radius L3 in the arm plane while the pin stays.
-      att = AddWrap(attitude, curl_step);
-      const SinCosQ30 now = SinCos(attitude);
-      const SinCosQ30 next = SinCos(att);
-      const std::int32_t l3 = params->bucket_length_um;
-      const Vec3Um swing_of_teeth =
-          CylindricalToCartesian(heading, fx::SubSat(MulQ30(l3, next.cos_q30), MulQ30(l3, now.cos_q30)), 0,
-                                 fx::SubSat(MulQ30(l3, next.sin_q30), MulQ30(l3, now.sin_q30)));
-      target = Add(target, swing_of_teeth);
-    }
-    const IkResult ik = InverseKinematics(*params, target, att, reference);
-    if (ik.status == IkStatus::kUnreachable) return false;
-    JointAngles q = ik.q;
-    bool clipped = ik.status == IkStatus::kClipped;
-    // Joint rate limits: scale the whole joint step, keeping its direction.
-    std::int64_t delta[kJointCount];
-    std::int64_t worst_num = 1, worst_den = 1;  // largest |Δθ| / limit, as a fraction
-    for (std::uint32_t j = 0; j < kJointCount; ++j) {
-      delta[j] = SubWrap(q.q[j], reference.q[j]).raw;
-      const std::int64_t limit = fx::Max(
-          1, static_cast<std::int32_t>(Increment(params->joint_rate_max_per_s[j].raw, kStickFull, config->period_us)));
-      if (fx::Abs64(delta[j]) * worst_den > limit * worst_num) {
-        worst_num = fx::Abs64(delta[j]);
-        worst_den = limit;
-      }
-    }
-    if (worst_num > worst_den) {
-      clipped = true;
-      for (std::uint32_t j = 0; j < kJointCount; ++j) {
-        const std::int64_t scaled = delta[j] * worst_den / worst_num;  // rounds toward zero: stays within
-        q.q[j] = AddWrap(reference.q[j], {static_cast<std::int32_t>(scaled)});
-      }
-    }
-    // No tunnelling: refuse any step that could carry a sphere further than
-    // the configured bound (<= k) in one cycle.
-    if (SphereStepBoundUm(*state, reference, q) > config->max_sphere_step_um) return false;
-    last_poses = ForwardKinematics(*params, q);
-    for (std::uint32_t l = 0; l < kExcavatorLinkCount; ++l) out[l] = last_poses.link[l];
-    last_q = q;
-    last_clipped = clipped;
-    return true;
-  }
-};
-
-void FillClearances(TelemetryRecord& t, const ClearanceReport& c) {
-  for (std::uint32_t l = 0; l < kMaxLinks; ++l) t.link_clearance_um[l] = c.link_um[l];
-  t.manipulator_clearance_um = c.manipulator_um;
-}
-
 }  // namespace
-
-const char* FaultCodeName(FaultCode code) {
-  switch (code) {
-    case FaultCode::kNone: return "none";
-    case FaultCode::kTablesInvalid: return "tables_invalid";
-    case FaultCode::kSensorFault: return "sensor_fault";
-    case FaultCode::kOperatorFault: return "operator_fault";
-    case FaultCode::kCycleOverrun: return "cycle_overrun";
-    case FaultCode::kHardFault: return "hard_fault";
-    case FaultCode::kClearanceLost: return "clearance_lost";
-    case FaultCode::kWatchdog: return "watchdog";
-    case FaultCode::kConfigInvalid: return "config_invalid";
-    case FaultCode::kProgramFlow: return "program_flow";
-  }
-  return "unknown";
-}
-
-const char* CycleStatusName(CycleStatus status) {
-  switch (status) {
-    case CycleStatus::kRunning: return "running";
-    case CycleStatus::kJointLimited: return "joint_limited";
-    case CycleStatus::kSafeState: return "safe_state";
-    case CycleStatus::kAwaitingNeutral: return "awaiting_neutral";
-  }
-  return "unknown";
-}
 
 std::uint32_t MaxVoxelReadsPerCycle(const ManipulatorModel& model, SlideRule slide) {
   const std::uint32_t bucket = model.link_count > kLinkBucket ? model.links[kLinkBucket].sphere_count : 0;
@@ -224,6 +84,12 @@ Status InitController(const TablesView& tables, const ControllerConfig& config, 
   return Status::kOk;
 }
 
+void LatchFault(ControllerState& state, FaultCode code) {
+  if (state.latched_fault == FaultCode::kNone) state.latched_fault = code;
+  state.status = CycleStatus::kSafeState;
+  state.have_setpoint = false;
+}
+
 namespace {
 
 // The monitor without a pass: no sphere at the measured joints is further
@@ -241,160 +107,112 @@ bool MonitorProvenByLastSetpoint(const ControllerState& state, const ControllerC
   return std::int64_t{state.last_setpoint_clearance.manipulator_um} - moved_um >= config.clearance_fault_um;
 }
 
-}  // namespace
-
-void LatchFault(ControllerState& state, FaultCode code) {
-  if (state.latched_fault == FaultCode::kNone) state.latched_fault = code;
-  state.status = CycleStatus::kSafeState;
-  state.have_setpoint = false;
+// The clearance at the measured joints, which latches kClearanceLost below
+// the fault threshold. `measured` is left untouched when no pass runs: when
+// the last setpoint proves it, or after a boot fault. Returns the passes run.
+std::uint32_t MonitorMeasuredClearance(const TablesView& tables, const ControllerConfig& config, const CycleInput& in,
+                                       ControllerState& state, ClearanceReport& measured, WorkCounter& monitor) {
+  const ManipulatorModel& model = state.model;
+  if (state.latched_fault == FaultCode::kNone && MonitorProvenByLastSetpoint(state, config, in.measured)) {
+    // Nothing to read: the measured configuration is proven clear of the
+    // fault threshold, and `measured` is not used on this path.
+    return 0;
+  }
+  if (cycle::IsBootFault(state.latched_fault)) return 0;
+  const ExcavatorPoses now = ForwardKinematics(tables.kinematics, in.measured);
+  // Culled: exact below the fault threshold and k (telemetry), lower bounds above.
+  EvaluateClearanceCulled(tables.map, model, state.clusters, now.link, fx::Max(config.k_um, config.clearance_fault_um),
+                          measured, monitor, &state.clearance_memo);
+  if (state.latched_fault == FaultCode::kNone && measured.manipulator_um < config.clearance_fault_um) {
+    LatchFault(state, FaultCode::kClearanceLost);
+  }
+  return 1;
 }
+
+// At rest the setpoint stays exactly where it is: no IK round trip, no
+// drift. Its clearance is the last cycle's when the reference is its
+// setpoint, else one pass at the reference's poses `fk`.
+void HoldAtRest(const TablesView& tables, const ControllerConfig& config, bool from_setpoint, const ExcavatorPoses& fk,
+                ControllerState& state, FilterResult& f) {
+  const ManipulatorModel& model = state.model;
+  WorkCounter work;
+  if (from_setpoint) {
+    f.current = state.last_setpoint_clearance;
+  } else {
+    EvaluateClearanceCulled(tables.map, model, state.clusters, fk.link, config.k_um, f.current, work,
+                            &state.clearance_memo);
+    f.clearance_passes = 1;
+  }
+  f.accepted = f.current;
+  f.outcome = FilterOutcome::kFree;
+  f.lambda = LambdaMask{};
+  f.voxel_reads = work.voxel_reads;
+}
+
+// The sticky and slippery filter on the command from the reference's poses
+// `fk`, asking `motion` for candidate configurations.
+FilterResult FilterMotion(const TablesView& tables, const ControllerConfig& config, bool from_setpoint,
+                          const ExcavatorPoses& fk, ControllerState& state, cycle::MotionContext& motion) {
+  const ManipulatorModel& model = state.model;
+  const PoseProvider provider(motion);
+  FilterSettings settings{config.k_um, kLinkBucket, config.slide};
+  settings.clusters = &state.clusters;  // culled with threshold k
+  settings.memo = &state.clearance_memo;
+  return from_setpoint ? FilterCommand(tables.map, model, fk.link, state.last_setpoint_clearance, motion.command,
+                                       settings, provider, state.workspace)
+                       : FilterCommand(tables.map, model, fk.link, motion.command, settings, provider, state.workspace);
+}
+
+// Drive to the filter's last candidate when the setpoint `moved`, else stay
+// at the reference; remember the setpoint with its clearance and poses,
+// which the next cycle reuses when it starts from there.
+void CommitSetpoint(const FilterResult& f, bool moved, const cycle::MotionContext& motion, const ExcavatorPoses& fk,
+                    ControllerState& state, CycleOutput& out) {
+  out.setpoint = moved ? motion.last_q : motion.reference;
+  const bool clipped = moved && motion.last_clipped;
+  state.status = clipped ? CycleStatus::kJointLimited : CycleStatus::kRunning;
+  state.last_setpoint = out.setpoint;
+  state.last_setpoint_clearance = f.accepted;  // computed at exactly FK(out.setpoint)
+  state.last_setpoint_poses = moved ? motion.last_poses : fk;
+  state.have_setpoint = true;
+  out.motion_enabled = true;
+  out.status = state.status;
+}
+
+}  // namespace
 
 void Step(const TablesView& tables, const ControllerConfig& config, ControllerState& state, const CycleInput& in,
           CycleOutput& out) {
   out = CycleOutput{};
-  TelemetryRecord& t = out.telemetry;
-  t.cycle = state.cycle++;
-  t.time_us = in.time_us;
-  t.measured = in.measured;
-  t.command = in.command;
-  t.outcome = FilterOutcome::kStuck;
-  t.lambda = LambdaMask{};
+  cycle::StartTelemetry(state.cycle++, in, out.telemetry);
   const ExcavatorParams& p = tables.kinematics;
-  const ManipulatorModel& model = state.model;
-  WorkCounter monitor;
-
-  if (!IsBootFault(state.latched_fault)) {
-    if (!in.measured_valid || !JointsPlausible(p, in.measured)) LatchFault(state, FaultCode::kSensorFault);
-    // Rate, stuck, tracking: against the setpoint the plant was driven to (none after a hold).
-    if (CheckSensorPlausibility(
-            p, config.sensor, config.period_us, state.have_setpoint ? &state.last_setpoint : nullptr,
-            in.measured_valid ? &in.measured : nullptr, state.sensor) != SensorVerdict::kPlausible) {
-      LatchFault(state, FaultCode::kSensorFault);
-    }
-    if (!in.command_valid || !CommandPlausible(in.command)) LatchFault(state, FaultCode::kOperatorFault);
-  }
+  if (!cycle::IsBootFault(state.latched_fault)) cycle::LatchInputFaults(p, config, in, state);
 
   ClearanceReport measured{};
-  std::uint32_t monitor_passes = 0;
-  if (state.latched_fault == FaultCode::kNone && MonitorProvenByLastSetpoint(state, config, in.measured)) {
-    // Nothing to read: the measured configuration is proven clear of the
-    // fault threshold, and `measured` is not used on this path.
-  } else if (!IsBootFault(state.latched_fault)) {
-    const ExcavatorPoses now = ForwardKinematics(p, in.measured);
-    monitor_passes = 1;
-    // Culled: exact below the fault threshold and k (telemetry), lower bounds above.
-    EvaluateClearanceCulled(tables.map, model, state.clusters, now.link,
-                            fx::Max(config.k_um, config.clearance_fault_um), measured, monitor, &state.clearance_memo);
-    if (state.latched_fault == FaultCode::kNone && measured.manipulator_um < config.clearance_fault_um) {
-      LatchFault(state, FaultCode::kClearanceLost);
-    }
-  }
-
+  WorkCounter monitor;
+  const std::uint32_t monitor_passes = MonitorMeasuredClearance(tables, config, in, state, measured, monitor);
   // Safe state: hold, until acknowledged with the joystick at neutral.
   if (state.latched_fault != FaultCode::kNone) {
-    out.setpoint = in.measured;
-    out.motion_enabled = false;
-    state.status = CycleStatus::kSafeState;
-    const bool clearable = !IsBootFault(state.latched_fault) && in.measured_valid && in.command_valid &&
-                           CommandPlausible(in.command) && JointsPlausible(p, in.measured) &&
-                           measured.manipulator_um >= config.clearance_fault_um;
-    if (clearable && in.command.acknowledge) {
-      if (AtNeutral(in.command)) {
-        state.latched_fault = FaultCode::kNone;
-        state.have_setpoint = false;
-        state.status = CycleStatus::kRunning;
-      } else {
-        state.status = CycleStatus::kAwaitingNeutral;
-      }
-    }
-    t.fault = state.latched_fault;
-    t.status = state.status;
-    t.setpoint = out.setpoint;
-    FillClearances(t, measured);
-    t.voxel_reads = monitor.voxel_reads;
-    t.clearance_passes = static_cast<std::uint8_t>(monitor_passes);
-    out.status = state.status;
+    cycle::HoldInSafeState(p, config, in, measured, state, out);
+    cycle::WriteHeldTelemetry(state, out, measured, monitor, monitor_passes, out.telemetry);
     return;
   }
 
-  // The reference configuration: the last setpoint while the machine tracks
-  // it, otherwise what was measured.
-  JointAngles reference = in.measured;
-  bool from_setpoint = false;
-  if (state.have_setpoint) {
-    bool tracking = true;
-    for (std::uint32_t j = 0; j < kJointCount; ++j) {
-      tracking = tracking && fx::AbsU32(SubWrap(state.last_setpoint.q[j], in.measured.q[j]).raw) <=
-                                 static_cast<std::uint32_t>(config.tracking_window.raw);
-    }
-    if (tracking) {
-      reference = state.last_setpoint;
-      from_setpoint = true;
-    }
-  }
+  const cycle::Reference reference = cycle::ChooseReference(config, state, in.measured);
   // FK at the reference: the last cycle computed it when that is its setpoint.
-  const ExcavatorPoses fk = from_setpoint ? state.last_setpoint_poses : ForwardKinematics(p, reference);
-
-  // Operator command (cylindrical, at the teeth) -> Cartesian ΔX_I.
-  const OperatorCommand& c = in.command;
-  const auto d_r = static_cast<std::int32_t>(Increment(config.reach_speed_um_per_s, c.reach, config.period_us));
-  const auto d_t = static_cast<std::int32_t>(Increment(config.swing_speed_um_per_s, c.swing, config.period_us));
-  const auto d_z = static_cast<std::int32_t>(Increment(config.lift_speed_um_per_s, c.lift, config.period_us));
-  const BinaryAngle curl = {static_cast<std::int32_t>(Increment(config.curl_rate_per_s.raw, c.curl, config.period_us))};
-  const Vec3Um command = CylindricalToCartesian(fk.arm_heading, d_r, d_t, d_z);
-  t.commanded_um = command;
-
+  const ExcavatorPoses fk = reference.from_setpoint ? state.last_setpoint_poses : ForwardKinematics(p, reference.q);
+  const cycle::CartesianCommand command = cycle::CommandToCartesian(config, in.command, fk.arm_heading);
+  cycle::MotionContext motion = cycle::StartMotion(p, config, state, reference.q, fk, command);
   FilterResult f{};
-  bool clipped = false;
-  bool moved_setpoint = false;
-  MotionContext motion{&p,   &config, &state,    reference, fk.teeth_um, fk.attitude, fk.arm_heading,
-                       curl, command, reference, false,     fk};
-  if (IsZero(command) && curl.raw == 0) {
-    // At rest the setpoint stays exactly where it is: no IK round trip, no drift.
-    WorkCounter work;
-    if (from_setpoint) {
-      f.current = state.last_setpoint_clearance;
-    } else {
-      EvaluateClearanceCulled(tables.map, model, state.clusters, fk.link, config.k_um, f.current, work,
-                              &state.clearance_memo);
-      f.clearance_passes = 1;
-    }
-    f.accepted = f.current;
-    f.outcome = FilterOutcome::kFree;
-    f.lambda = LambdaMask{};
-    f.voxel_reads = work.voxel_reads;
-    out.setpoint = reference;
+  bool moved = false;
+  if (cycle::AtRest(command)) {
+    HoldAtRest(tables, config, reference.from_setpoint, fk, state, f);
   } else {
-    const PoseProvider provider(motion);
-    FilterSettings settings{config.k_um, kLinkBucket, config.slide};
-    settings.clusters = &state.clusters;  // culled with threshold k
-    settings.memo = &state.clearance_memo;
-    f = from_setpoint ? FilterCommand(tables.map, model, fk.link, state.last_setpoint_clearance, command, settings,
-                                      provider, state.workspace)
-                      : FilterCommand(tables.map, model, fk.link, command, settings, provider, state.workspace);
-    const bool moved = Moves(f.outcome);
-    moved_setpoint = moved;
-    out.setpoint = moved ? motion.last_q : reference;
-    clipped = moved && motion.last_clipped;
+    f = FilterMotion(tables, config, reference.from_setpoint, fk, state, motion);
+    moved = Moves(f.outcome);
   }
-  state.status = clipped ? CycleStatus::kJointLimited : CycleStatus::kRunning;
-  state.last_setpoint = out.setpoint;
-  state.last_setpoint_clearance = f.accepted;  // computed at exactly FK(out.setpoint)
-  state.last_setpoint_poses = moved_setpoint ? motion.last_poses : fk;
-  state.have_setpoint = true;
-  out.motion_enabled = true;
-  out.status = state.status;
-
-  t.setpoint = out.setpoint;
-  t.filtered_um = f.command_um;
-  t.outcome = f.outcome;
-  t.lambda = f.lambda;
-  t.status = out.status;
-  t.fault = FaultCode::kNone;
-  FillClearances(t, f.accepted);
-  t.voxel_reads = f.voxel_reads + monitor.voxel_reads;
-  t.contact_spheres = f.contact_spheres;
-  t.clearance_passes = static_cast<std::uint8_t>(f.clearance_passes + monitor_passes);  // <= 6
+  CommitSetpoint(f, moved, motion, fk, state, out);
+  cycle::WriteFilteredTelemetry(command.translation_um, f, out, monitor, monitor_passes, out.telemetry);
 }
 
 }  // namespace core

@@ -1,0 +1,122 @@
+#include "core/cycle/motion.hpp"
+
+#include "core/fixed/fixed_math.hpp"
+
+namespace core::cycle {
+namespace {
+
+constexpr std::int64_t kUsPerS = 1000000;
+constexpr std::int32_t kSlideBackOffUm = 4;
+
+// Per-cycle increment of a rate, for a deflection in per-mille.
+std::int64_t Increment(std::int64_t rate_per_s, std::int16_t deflection, std::uint32_t period_us) {
+  return fx::DivRound(rate_per_s * deflection * static_cast<std::int64_t>(period_us), kUsPerS * kStickFull);
+}
+
+std::int32_t MulQ30(std::int32_t a_um, std::int32_t q30) { return fx::MulShiftRound(a_um, q30, kQ30Bits); }
+
+}  // namespace
+
+CartesianCommand CommandToCartesian(const ControllerConfig& config, const OperatorCommand& c, BinaryAngle arm_heading) {
+  const auto d_r = static_cast<std::int32_t>(Increment(config.reach_speed_um_per_s, c.reach, config.period_us));
+  const auto d_t = static_cast<std::int32_t>(Increment(config.swing_speed_um_per_s, c.swing, config.period_us));
+  const auto d_z = static_cast<std::int32_t>(Increment(config.lift_speed_um_per_s, c.lift, config.period_us));
+  const BinaryAngle curl = {static_cast<std::int32_t>(Increment(config.curl_rate_per_s.raw, c.curl, config.period_us))};
+  return {CylindricalToCartesian(arm_heading, d_r, d_t, d_z), curl};
+}
+
+Reference ChooseReference(const ControllerConfig& config, const ControllerState& state, const JointAngles& measured) {
+  if (state.have_setpoint) {
+    bool tracking = true;
+    for (std::uint32_t j = 0; j < kJointCount; ++j) {
+      tracking = tracking && fx::AbsU32(SubWrap(state.last_setpoint.q[j], measured.q[j]).raw) <=
+                                 static_cast<std::uint32_t>(config.tracking_window.raw);
+    }
+    if (tracking) return {state.last_setpoint, true};
+  }
+  return {measured, false};
+}
+
+MotionContext StartMotion(const ExcavatorParams& p, const ControllerConfig& config, const ControllerState& state,
+                          const JointAngles& reference, const ExcavatorPoses& fk, const CartesianCommand& command) {
+  return MotionContext{
+      .params = &p,
+      .config = &config,
+      .state = &state,
+      .reference = reference,
+      .teeth_um = fk.teeth_um,
+      .attitude = fk.attitude,
+      .heading = fk.arm_heading,
+      .curl_step = command.curl_step,
+      .command = command.translation_um,
+      .last_q = reference,
+      .last_clipped = false,
+      .last_poses = fk,
+  };
+}
+
+// In a slide, a component the filter removed becomes a back-off of
+// kSlideBackOffUm away from the obstacle instead of an exact 0. Why: the
+// IK/FK round trip moves spheres by a few µm, and a sphere resting exactly
+// on a voxel face would drop into the next voxel, whose code is ρ/δ steps
+// lower, and fail the re-check: the bucket would freeze on the stencil.
+// The back-off is imperceptible, points away from the obstacle, and the
+// filter's re-check still judges the configuration it produces.
+Vec3Um MotionContext::SlideBackOff(const Vec3Um& kept) const {
+  auto axis = [](std::int32_t kept_c, std::int32_t commanded_c) {
+    if (kept_c != 0 || commanded_c == 0) return std::int32_t{0};
+    return commanded_c > 0 ? -kSlideBackOffUm : kSlideBackOffUm;
+  };
+  return {axis(kept.x, command.x), axis(kept.y, command.y), axis(kept.z, command.z)};
+}
+
+bool MotionContext::operator()(const Vec3Um& translation_um, bool with_rotation, PoseUm* out) {
+  BinaryAngle att = attitude;
+  Vec3Um target = Add(teeth_um, translation_um);
+  if (!with_rotation) target = Add(target, SlideBackOff(translation_um));
+  if (with_rotation && curl_step.raw != 0) {
+    // Curl turns the bucket about its pin: the teeth swing on a circle of
+    // radius L3 in the arm plane while the pin stays.
+    att = AddWrap(attitude, curl_step);
+    const SinCosQ30 now = SinCos(attitude);
+    const SinCosQ30 next = SinCos(att);
+    const std::int32_t l3 = params->bucket_length_um;
+    const Vec3Um swing_of_teeth =
+        CylindricalToCartesian(heading, fx::SubSat(MulQ30(l3, next.cos_q30), MulQ30(l3, now.cos_q30)), 0,
+                               fx::SubSat(MulQ30(l3, next.sin_q30), MulQ30(l3, now.sin_q30)));
+    target = Add(target, swing_of_teeth);
+  }
+  const IkResult ik = InverseKinematics(*params, target, att, reference);
+  if (ik.status == IkStatus::kUnreachable) return false;
+  JointAngles q = ik.q;
+  bool clipped = ik.status == IkStatus::kClipped;
+  // Joint rate limits: scale the whole joint step, keeping its direction.
+  std::int64_t delta[kJointCount];
+  std::int64_t worst_num = 1, worst_den = 1;  // largest |Δθ| / limit, as a fraction
+  for (std::uint32_t j = 0; j < kJointCount; ++j) {
+    delta[j] = SubWrap(q.q[j], reference.q[j]).raw;
+    const std::int64_t limit = fx::Max(
+        1, static_cast<std::int32_t>(Increment(params->joint_rate_max_per_s[j].raw, kStickFull, config->period_us)));
+    if (fx::Abs64(delta[j]) * worst_den > limit * worst_num) {
+      worst_num = fx::Abs64(delta[j]);
+      worst_den = limit;
+    }
+  }
+  if (worst_num > worst_den) {
+    clipped = true;
+    for (std::uint32_t j = 0; j < kJointCount; ++j) {
+      const std::int64_t scaled = delta[j] * worst_den / worst_num;  // rounds toward zero: stays within
+      q.q[j] = AddWrap(reference.q[j], {static_cast<std::int32_t>(scaled)});
+    }
+  }
+  // No tunnelling: refuse any step that could carry a sphere further than
+  // the configured bound (<= k) in one cycle.
+  if (SphereStepBoundUm(*state, reference, q) > config->max_sphere_step_um) return false;
+  last_poses = ForwardKinematics(*params, q);
+  for (std::uint32_t l = 0; l < kExcavatorLinkCount; ++l) out[l] = last_poses.link[l];
+  last_q = q;
+  last_clipped = clipped;
+  return true;
+}
+
+}  // namespace core::cycle
