@@ -141,6 +141,41 @@ TEST(Controller, InvalidTablesLatchAForeverSafeState) {
   }
 }
 
+TEST(Controller, TablesWithoutKinematicsAreRefusedForControl) {
+  // The parser accepts a model-only image (for the tools), with any link
+  // count; the controller cannot drive an excavator with it.
+  tools::ImageContents c = test_support::TestContents({}, [](double, double, double z) { return z + 4.9; });
+  c.kinematics.reset();
+  c.links.resize(3);
+  const test_support::TestTables model_only = test_support::MakeTables(c);
+  ASSERT_FALSE(model_only.view.has_kinematics);
+  core::ControllerState state{};
+  EXPECT_EQ(core::InitController(model_only.view, core::DefaultControllerConfig(), state),
+            core::Status::kFailedPrecondition);
+  EXPECT_EQ(state.latched_fault, core::FaultCode::kTablesInvalid);
+  EXPECT_EQ(state.status, core::CycleStatus::kSafeState);
+}
+
+TEST(Controller, AWrongLinkCountIsRefusedForControl) {
+  // Kinematics with other than the excavator's links: the parser refuses
+  // such an image, so a view built otherwise is the only way here.
+  for (const std::uint32_t links : {core::kExcavatorLinkCount - 1, core::kExcavatorLinkCount + 1}) {
+    test_support::TestTables wrong = FreeTables();
+    ASSERT_TRUE(wrong.view.has_kinematics);
+    wrong.view.model.link_count = links;
+    core::ControllerState state{};
+    EXPECT_EQ(core::InitController(wrong.view, core::DefaultControllerConfig(), state),
+              core::Status::kFailedPrecondition)
+        << links;
+    EXPECT_EQ(state.latched_fault, core::FaultCode::kTablesInvalid) << links;
+    core::CycleOutput out{};
+    core::Step(wrong.view, core::DefaultControllerConfig(), state, {Start(), true, Cmd(1000, 0, 0, 0), true, 0}, out);
+    EXPECT_FALSE(out.motion_enabled) << links;
+    EXPECT_EQ(out.telemetry.fault, core::FaultCode::kTablesInvalid) << links;
+    EXPECT_EQ(out.telemetry.voxel_reads, 0u) << links;  // nothing read with tables it cannot trust
+  }
+}
+
 TEST(Controller, StickyLinkStopsBeforeK) {
   Harness h(CornerTables());
   // Make the bucket sticky: approaching the wall then stops instead of sliding.
