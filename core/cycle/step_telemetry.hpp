@@ -15,8 +15,7 @@ namespace core::cycle {
 void StartTelemetry(std::uint32_t cycle, const CycleInput& in, TelemetryRecord& t);
 
 // A held cycle: the latched fault, the hold's setpoint, and the monitor's
-// clearances and work (`monitor_passes` 0 when the last setpoint proved the
-// measured configuration clear, whose report is then not read).
+// clearances and work (zero after a boot fault, which reads nothing).
 void WriteHeldTelemetry(const ControllerState& state, const CycleOutput& out, const ClearanceReport& measured,
                         const WorkCounter& monitor, std::uint32_t monitor_passes, TelemetryRecord& t);
 
