@@ -5,7 +5,17 @@
 namespace core {
 namespace {
 
-constexpr int Sign(std::int32_t v) { return (v > 0) - (v < 0); }
+constexpr int Sign(std::int32_t v) { return static_cast<int>(v > 0) - static_cast<int>(v < 0); }
+
+// Two surviving components whose combination collides: the smaller one
+// gives way; on a tie the first is kept.
+constexpr void KeepLarger(bool& a, bool& b, std::uint32_t abs_a, std::uint32_t abs_b) {
+  if (abs_a >= abs_b) {
+    b = false;
+  } else {
+    a = false;
+  }
+}
 
 }  // namespace
 
@@ -36,24 +46,9 @@ LambdaMask SlipperyMask(const VoxelMapView& map, const VoxelIndex& v_a, const Ve
   const bool cz = sz != 0 && m.z;
   // Edges: two surviving components whose combination collides.
   bool ex = cx, ey = cy, ez = cz;  // still commanded and surviving
-  if (ex && ey && lower(sx, sy, 0, here)) {
-    if (ax >= ay)
-      ey = false;
-    else
-      ex = false;
-  }
-  if (ex && ez && lower(sx, 0, sz, here)) {
-    if (ax >= az)
-      ez = false;
-    else
-      ex = false;
-  }
-  if (ey && ez && lower(0, sy, sz, here)) {
-    if (ay >= az)
-      ez = false;
-    else
-      ey = false;
-  }
+  if (ex && ey && lower(sx, sy, 0, here)) KeepLarger(ex, ey, ax, ay);
+  if (ex && ez && lower(sx, 0, sz, here)) KeepLarger(ex, ez, ax, az);
+  if (ey && ez && lower(0, sy, sz, here)) KeepLarger(ey, ez, ay, az);
   // The three-component corner.
   if (ex && ey && ez && lower(sx, sy, sz, here)) {
     if (ax >= ay && ax >= az) {
