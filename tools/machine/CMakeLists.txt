@@ -1,6 +1,10 @@
 # Machine description -> kinematics and the guaranteed-coverage sphere model.
 add_library(stickslip_machine STATIC
   link_geometry.cpp
+  triangle_clip.cpp
+  cell_tree.cpp
+  coverage_checks.cpp
+  greedy_cover.cpp
   sphere_cover.cpp
   machine_model.cpp
 )

@@ -25,6 +25,10 @@
 // Choice of spheres: greedy set cover over the cells (each step takes the
 // candidate centre that covers the most uncovered cells), then removal of
 // spheres made redundant by later ones.
+//
+// The parts: the certificate's cells (cell_tree, triangle_clip), the checks
+// of a model (coverage_checks), the choice of spheres (greedy_cover), and
+// CoverLink here, which runs them in order.
 #pragma once
 
 #include <cstddef>
@@ -32,6 +36,7 @@
 #include <vector>
 
 #include "core/model/sphere_model.hpp"
+#include "tools/machine/coverage_checks.hpp"
 #include "tools/machine/link_geometry.hpp"
 
 namespace tools::machine {
@@ -63,21 +68,8 @@ struct CoverResult {
 // large for the accuracy (memory guard).
 CoverResult CoverLink(const LinkGeometry& geometry, const CoverOptions& options);
 
-// Re-runs the coverage certificate (cells of edge cell_m) on given spheres:
-// the number of cells no single sphere contains. 0 proves coverage.
-std::size_t CertificateGaps(const LinkGeometry& geometry, const std::vector<core::SphereUm>& spheres, double cell_m);
-
-// Independent checks, also used by the tests.
-// Largest distance by which any point lies outside the union of spheres (0
-// when all are inside).
-double CoverageGap(const std::vector<core::SphereUm>& spheres, const std::vector<Vec3>& points);
-// Points inside the geometry on a lattice of the given spacing.
-std::vector<Vec3> SampleInterior(const LinkGeometry& geometry, double spacing_m);
-// Max over spheres and `directions` sampled surface points of the exact
-// distance to the geometry.
-double SampledBeta(const LinkGeometry& geometry, const std::vector<core::SphereUm>& spheres, int directions);
-// Max over spheres of r - Depth(centre) (or r + Distance(centre) for a
-// centre outside): the rigorous bound.
-double BetaBound(const LinkGeometry& geometry, const std::vector<core::SphereUm>& spheres);
+// The certificate re-run on given spheres and the independent checks
+// (CertificateGaps, CoverageGap, SampleInterior, SampledBeta, BetaBound) are
+// in coverage_checks.hpp.
 
 }  // namespace tools::machine
