@@ -20,17 +20,24 @@ constexpr double kDegPerBinary = 360.0 / 4294967296.0;
 
 Vec3 ToMetres(const core::Vec3Um& v) { return {v.x * 1e-6, v.y * 1e-6, v.z * 1e-6}; }
 
+// The parser's verdict on the image. A refused image is not an error of the
+// tool: the run goes ahead and shows the controller refusing it.
+struct TablesVerdict {
+  bool valid = false;
+  std::string refusal;  // the fault's name when refused
+};
+
 // The sphere model and kinematics of the image, for the trace (drawing,
 // exact clearances). Parsed from an aligned copy, as the HAL does.
-void DescribeImage(const std::vector<std::uint8_t>& image, RunTrace& trace, bool& valid, std::string& error) {
+TablesVerdict DescribeImage(const std::vector<std::uint8_t>& image, RunTrace& trace) {
   std::vector<std::uint32_t> aligned((image.size() + 3) / 4 + 1, 0);
   if (!image.empty()) std::memcpy(aligned.data(), image.data(), image.size());
   core::TablesView view{};
   core::ImageFault fault{};
-  valid = core::ParseTablesImage(reinterpret_cast<const std::uint8_t*>(aligned.data()), image.size(), core::kAnyMachine,
-                                 view, fault) == core::Status::kOk;
-  error = valid ? "" : core::ImageFaultName(fault);
-  if (!valid) return;
+  if (core::ParseTablesImage(reinterpret_cast<const std::uint8_t*>(aligned.data()), image.size(), core::kAnyMachine,
+                             view, fault) != core::Status::kOk) {
+    return {false, core::ImageFaultName(fault)};
+  }
   trace.params = view.kinematics;
   trace.voxel_m = view.map.geometry().voxel_um * 1e-6;
   trace.code_step_m = view.map.geometry().code_step_um * 1e-6;
@@ -42,6 +49,7 @@ void DescribeImage(const std::vector<std::uint8_t>& image, RunTrace& trace, bool
     trace.link_names.emplace_back(view.link_names[l]);
     trace.link_modes.push_back(l < core::kExcavatorLinkCount ? defaults.link_mode[l] : link.mode);
   }
+  return {true, ""};
 }
 
 }  // namespace
@@ -52,7 +60,9 @@ RunResult RunSimulation(const RunInputs& in) {
   trace.scenario_name = in.scenario_name;
   trace.period_s = in.period_s;
   trace.phases = in.script.phases;
-  DescribeImage(in.image, trace, result.tables_valid, result.tables_error);
+  const TablesVerdict verdict = DescribeImage(in.image, trace);
+  result.tables_valid = verdict.valid;
+  result.tables_error = verdict.refusal;
 
   hal::host::HostRun run;
   run.table_image = in.image;
