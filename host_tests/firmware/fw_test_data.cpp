@@ -19,10 +19,11 @@
 //   bucket sphere in slippery contact, each cycle re-checked), and
 //   paper_overrun.run (a 0.1 ms period the cycle cannot keep).
 //
-// The machine is synthetic but excavator-sized (boom 5.7 m, stick 2.9 m,
-// bucket 1.5 m). Its bucket is modelled by a flat grid of spheres under the
-// bucket frame, so that with the bucket level a floor touches every bucket
-// sphere at once: the filter's worst case.
+// The machine is the shared synthetic excavator's chain (boom 5.7 m, stick
+// 2.9 m, bucket 1.5 m) with its own mounting and joint ranges. Its bucket
+// is modelled by a flat grid of spheres under the bucket frame, so that
+// with the bucket level a floor touches every bucket sphere at once: the
+// filter's worst case.
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
@@ -35,6 +36,7 @@
 #include "core/tables/image_format.hpp"
 #include "hal/common/run_script.hpp"
 #include "tools/common/atomic_file.hpp"
+#include "tools/common/synthetic_excavator.hpp"
 #include "tools/common/tool_error.hpp"
 #include "tools/tables/image_writer.hpp"
 
@@ -45,16 +47,16 @@ using core::kUmPerM;
 
 constexpr std::int32_t Mm(double mm) { return static_cast<std::int32_t>(mm * 1000.0); }
 
+// The shared synthetic excavator (tools/common/synthetic_excavator: base,
+// boom 5.7 m, stick 2.9 m, bucket 1.5 m), mounted lower, with its own joint
+// ranges and slower rates: the start pose holds the bucket grid level with
+// the bucket at 70 deg, past the shared machine's 40 deg limit, and the
+// board tests' expectations (the floor contact, the k test) are set on it.
 core::ExcavatorParams MachineParams() {
-  core::ExcavatorParams p{};
-  p.base_position_um = {0, 0, 0};
-  p.base_heading = {0};
+  core::ExcavatorParams p = tools::SyntheticExcavatorParams();
   p.swing_height_um = Mm(1000);
   p.boom_foot_x_um = Mm(200);
   p.boom_foot_z_um = Mm(800);
-  p.boom_length_um = Mm(5700);
-  p.stick_length_um = Mm(2900);
-  p.bucket_length_um = Mm(1500);
   const std::int32_t min_mdeg[4] = {-170000, -60000, -160000, -90000};
   const std::int32_t max_mdeg[4] = {170000, 70000, -20000, 150000};
   const std::int32_t rate_mdeg[4] = {30000, 25000, 30000, 40000};
