@@ -4,11 +4,16 @@ find_package(nlohmann_json 3 REQUIRED)
 # All host programs land in <build>/bin, where tools/dev and scripts find them.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
-# Shared by every host tool: errors, atomic output, strict JSON.
+# Shared by every host tool: errors, atomic output, strict JSON, meshes and
+# the one rotation type.
 add_library(stickslip_tool_common STATIC
   common/atomic_file.cpp
   common/json_reader.cpp
-  common/mesh.cpp
+  common/mesh_geometry.cpp
+  common/mesh_query.cpp
+  common/mesh_stl_io.cpp
+  common/mesh_winding.cpp
+  common/rotation.cpp
   common/synthetic_excavator.cpp
   tables/image_writer.cpp
   tables/sphere_order.cpp

@@ -239,7 +239,7 @@ PeerSolid FromPrimitive(const std::string& name, const site::Primitive& p) {
   PeerSolid s;
   s.name = name;
   s.shape = p.shape == site::Primitive::Shape::kBox ? PeerSolid::Shape::kBox : PeerSolid::Shape::kCylinder;
-  std::memcpy(s.rotation, p.pose.r, sizeof s.rotation);
+  std::memcpy(s.rotation, p.pose.rotation.m, sizeof s.rotation);
   s.translation_m = p.pose.translation_m;
   s.size_m = p.size_m;
   return s;

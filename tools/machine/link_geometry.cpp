@@ -146,43 +146,6 @@ void SampleBall(const Rot3& rot, const Vec3& centre, double r, double spacing, i
 
 }  // namespace
 
-Vec3 Rot3::Apply(const Vec3& v) const {
-  return {m[0][0] * v.x + m[0][1] * v.y + m[0][2] * v.z, m[1][0] * v.x + m[1][1] * v.y + m[1][2] * v.z,
-          m[2][0] * v.x + m[2][1] * v.y + m[2][2] * v.z};
-}
-
-Vec3 Rot3::Inverse(const Vec3& v) const {
-  return {m[0][0] * v.x + m[1][0] * v.y + m[2][0] * v.z, m[0][1] * v.x + m[1][1] * v.y + m[2][1] * v.z,
-          m[0][2] * v.x + m[1][2] * v.y + m[2][2] * v.z};
-}
-
-Rot3 Rot3::FromRpy(const Vec3& rpy) {
-  Rot3 r;
-  const Vec3 cols[3] = {mesh::RotateRpy({1, 0, 0}, rpy), mesh::RotateRpy({0, 1, 0}, rpy),
-                        mesh::RotateRpy({0, 0, 1}, rpy)};
-  for (int c = 0; c < 3; ++c) {
-    r.m[0][c] = cols[c].x;
-    r.m[1][c] = cols[c].y;
-    r.m[2][c] = cols[c].z;
-  }
-  return r;
-}
-
-Rot3 Rot3::FromZAxis(const Vec3& axis) {
-  const Vec3 z = Normalized(axis);
-  const Vec3 helper = std::fabs(z.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
-  const Vec3 x = Normalized(Cross(helper, z));
-  const Vec3 y = Cross(z, x);
-  Rot3 r;
-  const Vec3 cols[3] = {x, y, z};
-  for (int c = 0; c < 3; ++c) {
-    r.m[0][c] = cols[c].x;
-    r.m[1][c] = cols[c].y;
-    r.m[2][c] = cols[c].z;
-  }
-  return r;
-}
-
 const char* PartKindName(PartKind kind) {
   switch (kind) {
     case PartKind::kBox: return "box";
@@ -238,20 +201,20 @@ Part Part::Mesh(const mesh::Mesh& m) {
 double Part::SignedDistance(const Vec3& p) const {
   switch (kind) {
     case PartKind::kBox: {
-      const Vec3 q = rot.Inverse(p - centre);
+      const Vec3 q = rot.ApplyInverse(p - centre);
       const Vec3 d{std::fabs(q.x) - half.x, std::fabs(q.y) - half.y, std::fabs(q.z) - half.z};
       const Vec3 out{std::max(d.x, 0.0), std::max(d.y, 0.0), std::max(d.z, 0.0)};
       return Norm(out) + std::min(std::max({d.x, d.y, d.z}), 0.0);
     }
     case PartKind::kCylinder: {
-      const Vec3 q = rot.Inverse(p - centre);
+      const Vec3 q = rot.ApplyInverse(p - centre);
       const double dr = std::hypot(q.x, q.y) - radius;
       const double dz = std::fabs(q.z) - half_length;
       return std::hypot(std::max(dr, 0.0), std::max(dz, 0.0)) + std::min(std::max(dr, dz), 0.0);
     }
     case PartKind::kSphere: return Norm(p - centre) - radius;
     case PartKind::kCapsule: {
-      const Vec3 q = rot.Inverse(p - centre);
+      const Vec3 q = rot.ApplyInverse(p - centre);
       const double z = std::clamp(q.z, -half_length, half_length);
       return Norm(q - Vec3{0, 0, z}) - radius;
     }
@@ -360,7 +323,7 @@ bool LinkGeometry::MaybeInsideOuter(const Vec3& p) const {
         if (part.SignedDistance(p) <= kEps) return true;
         break;
       case PartKind::kCylinder: {
-        const Vec3 q = part.rot.Inverse(p - part.centre);
+        const Vec3 q = part.rot.ApplyInverse(p - part.centre);
         if (std::hypot(q.x, q.y) <= part.radius * s + kEps && std::fabs(q.z) <= part.half_length + kEps) return true;
         break;
       }
@@ -368,7 +331,7 @@ bool LinkGeometry::MaybeInsideOuter(const Vec3& p) const {
         if (Norm(p - part.centre) <= part.radius * s + kEps) return true;
         break;
       case PartKind::kCapsule: {
-        const Vec3 q = part.rot.Inverse(p - part.centre);
+        const Vec3 q = part.rot.ApplyInverse(p - part.centre);
         const double z = std::clamp(q.z, -part.half_length, part.half_length);
         if (Norm(q - Vec3{0, 0, z}) <= part.radius * s + kEps) return true;
         break;

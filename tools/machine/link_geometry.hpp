@@ -11,18 +11,10 @@
 #include <vector>
 
 #include "tools/common/mesh.hpp"
+#include "tools/common/rotation.hpp"
 #include "tools/common/vec3.hpp"
 
 namespace tools::machine {
-
-// A rotation matrix; columns are the part's local axes in the link frame.
-struct Rot3 {
-  double m[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
-  Vec3 Apply(const Vec3& v) const;           // local -> link
-  Vec3 Inverse(const Vec3& v) const;         // link -> local
-  static Rot3 FromRpy(const Vec3& rpy_rad);  // same convention as mesh::RotateRpy
-  static Rot3 FromZAxis(const Vec3& axis);   // some rotation taking local z onto `axis`
-};
 
 enum class PartKind { kBox, kCylinder, kSphere, kCapsule, kMesh };
 

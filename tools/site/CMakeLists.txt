@@ -1,11 +1,19 @@
 # Site description -> exact obstacle geometry and the voxel distance map.
 find_package(Threads REQUIRED)
 add_library(stickslip_site STATIC
+  box_cylinder_obstacles.cpp
   edt.cpp
   geometry.cpp
   grid_files.cpp
-  obstacles.cpp
+  height_grid.cpp
+  heightfield_obstacle.cpp
+  mesh_obstacle.cpp
+  point_cloud_obstacle.cpp
+  pose.cpp
+  site.cpp
   site_loader.cpp
   site_map.cpp
+  slab_stencils.cpp
+  wave_stencil.cpp
 )
 target_link_libraries(stickslip_site PUBLIC stickslip_tool_common Threads::Threads PRIVATE stickslip_warnings)

@@ -13,6 +13,7 @@
 #include "core/map/voxel_map.hpp"
 #include "tools/common/mesh.hpp"
 #include "tools/common/vec3.hpp"
+#include "tools/site/pose.hpp"
 
 namespace tools::site {
 
@@ -31,18 +32,6 @@ core::VoxelGridGeometry GridGeometry(const Grid& grid, const std::string& file_f
 // Voxel centre in metres, exactly as core::VoxelMapView::CentreOf places it
 // (origin + i * ρ + floor(ρ / 2), in µm).
 Vec3 VoxelCentre(const core::VoxelGridGeometry& g, std::int64_t i, std::int64_t j, std::int64_t k);
-
-// A rigid pose: world = rotation * local + translation. Roll-pitch-yaw means
-// R = Rz(yaw) * Ry(pitch) * Rx(roll).
-struct Pose {
-  double r[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
-  Vec3 translation_m;
-
-  static Pose FromRpy(const Vec3& rpy_rad, const Vec3& translation_m);
-  Vec3 ToWorld(const Vec3& local) const;
-  Vec3 ToLocal(const Vec3& world) const;
-  Vec3 RotateToWorld(const Vec3& v) const;
-};
 
 enum class ObstacleKind { kBox, kCylinder, kMesh, kHeightfield, kPointCloud, kCorner, kTrench, kWave };
 const char* ObstacleKindName(ObstacleKind kind);

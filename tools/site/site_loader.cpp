@@ -2,13 +2,12 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <limits>
+#include <string>
+#include <utility>
 
-#include "core/fixed/length.hpp"
 #include "tools/common/atomic_file.hpp"
 #include "tools/common/json_reader.hpp"
 #include "tools/common/tool_error.hpp"
-#include "tools/site/geometry.hpp"
 #include "tools/site/grid_files.hpp"
 #include "tools/site/obstacles.hpp"
 #include "tools/site/site.hpp"
@@ -36,6 +35,39 @@ Pose ReadPose(const JsonReader& r, bool position_required) {
   if (r.Has("rpy_deg")) rpy = ReadVec(r, "rpy_deg", -360, 360) * kDeg;
   if (r.Has("heading_deg")) rpy.z = r.Number("heading_deg", -360, 360) * kDeg;
   return Pose::FromRpy(rpy, position);
+}
+
+// Corner and trench stencils take the same fields: a floor at -depth, a wall
+// top at height (`wall_tops` names it in the message), slabs `thickness`
+// thick.
+template <typename SlabParams>
+std::pair<Pose, SlabParams> ReadSlabStencil(const JsonReader& r, const char* wall_tops) {
+  r.RequireKeys(
+      {"type", "name", "position", "rpy_deg", "heading_deg", "length", "width", "depth", "height", "thickness"});
+  SlabParams p;
+  const Pose pose = ReadPose(r, true);
+  p.length_m = r.Number("length", 0.01, 1000);
+  p.width_m = r.Number("width", 0.01, 1000);
+  p.depth_m = r.Number("depth", 0.0, 1000);
+  p.height_m = r.NumberOr("height", 0.0, -1000, 1000);
+  p.thickness_m = r.NumberOr("thickness", 1.0, 0.01, 100);
+  if (p.height_m <= -p.depth_m) r.Fail("height", std::string(wall_tops) + " must be above the floor at -depth");
+  return {pose, p};
+}
+
+std::unique_ptr<Obstacle> ReadWave(const JsonReader& r) {
+  r.RequireKeys({"type", "name", "position", "rpy_deg", "heading_deg", "length", "width", "depth", "amplitude",
+                 "wavelength", "phase_deg", "thickness"});
+  WaveParams p;
+  const Pose pose = ReadPose(r, true);
+  p.length_m = r.Number("length", 0.01, 1000);
+  p.width_m = r.Number("width", 0.01, 1000);
+  p.depth_m = r.Number("depth", -1000, 1000);
+  p.amplitude_m = r.Number("amplitude", 0.0, 100);
+  p.wavelength_m = r.Number("wavelength", 0.01, 1000);
+  p.phase_rad = r.NumberOr("phase_deg", 0.0, -360, 360) * kDeg;
+  p.thickness_m = r.NumberOr("thickness", 1.0, 0.01, 100);
+  return MakeWave(pose, p);
 }
 
 struct Loader {
@@ -73,178 +105,86 @@ struct Loader {
       const Pose pose = ReadPose(r, true);
       o = MakeCylinder(pose, r.Number("radius", 0.001, 1000), r.Number("length", 0.001, 4000));
     } else if (type == "mesh") {
-      r.RequireKeys({"type", "name", "file", "scale", "position", "rpy_deg", "heading_deg"});
-      const std::string file = ResolveFile(r, "file");
-      const double scale = r.NumberOr("scale", 1.0, 1e-6, 1e6);
-      const Pose pose = ReadPose(r, false);
-      mesh::Mesh m = mesh::LoadStl(file, scale);
-      const double memory = kStlBytesPerTriangle * static_cast<double>(m.triangles.size());
-      if (memory > RemainingBytes()) {
-        throw ToolError(file, "",
-                        std::to_string(m.triangles.size()) + " triangles need about " + FormatBytes(memory) +
-                            " of working memory, over what is left of the memory budget (" +
-                            FormatBytes(RemainingBytes()) + "); simplify the mesh or raise --memory-budget");
-      }
-      data_bytes += memory;
-      mesh::RequireClosed(m, r.path() + ".file");
-      // Closed and consistently oriented, but possibly inside out: turn it
-      // around so its faces point outwards, as written STL expects.
-      const double volume = mesh::SignedVolume(m);
-      if (!(std::fabs(volume) > 0)) r.Fail("file", "the mesh in \"" + file + "\" encloses no volume");
-      if (volume < 0) {
-        for (auto& t : m.triangles) std::swap(t.b, t.c);
-      }
-      for (auto& t : m.triangles) {
-        t.a = pose.ToWorld(t.a);
-        t.b = pose.ToWorld(t.b);
-        t.c = pose.ToWorld(t.c);
-      }
-      o = MakeMesh(m);
+      o = ReadMesh(r);
     } else if (type == "heightfield") {
-      r.RequireKeys({"type", "name", "file", "position", "bottom_z"});
-      const std::string file = ResolveFile(r, "file");
-      const Vec3 shift = r.Has("position") ? ReadVec(r, "position", -kMaxCoordM, kMaxCoordM) : Vec3{};
-      HeightGrid g = LoadAscGrid(file, RemainingBytes());
-      data_bytes += kAscBytesPerSample * static_cast<double>(g.heights.size());
-      g.x0 += shift.x;
-      g.y0 += shift.y;
-      for (double& h : g.heights) h += shift.z;
-      const double lowest = g.MinHeight();
-      const double bottom = r.NumberOr("bottom_z", grid->origin_m.z - 5.0, -kMaxCoordM, kMaxCoordM);
-      if (!(bottom < lowest)) {
-        r.Fail("bottom_z", "must be below the grid's lowest height " + std::to_string(lowest) + " m, found " +
-                               std::to_string(bottom));
-      }
-      o = MakeHeightfield(std::move(g), bottom);
+      o = ReadHeightfield(r);
     } else if (type == "point_cloud") {
-      r.RequireKeys({"type", "name", "file", "radius", "scale", "position", "rpy_deg", "heading_deg"});
-      const std::string file = ResolveFile(r, "file");
-      const double radius = r.NumberOr("radius", 0.0, 0.0, 10.0);
-      const double scale = r.NumberOr("scale", 1.0, 1e-6, 1e6);
-      const Pose pose = ReadPose(r, false);
-      std::vector<Vec3> pts = LoadXyzPoints(file, scale, RemainingBytes());
-      data_bytes += kXyzBytesPerPoint * static_cast<double>(pts.size());
-      for (auto& p : pts) p = pose.ToWorld(p);
-      o = MakePointCloud(std::move(pts), radius);
+      o = ReadPointCloud(r);
     } else if (type == "corner") {
-      r.RequireKeys(
-          {"type", "name", "position", "rpy_deg", "heading_deg", "length", "width", "depth", "height", "thickness"});
-      CornerParams p;
-      const Pose pose = ReadPose(r, true);
-      p.length_m = r.Number("length", 0.01, 1000);
-      p.width_m = r.Number("width", 0.01, 1000);
-      p.depth_m = r.Number("depth", 0.0, 1000);
-      p.height_m = r.NumberOr("height", 0.0, -1000, 1000);
-      p.thickness_m = r.NumberOr("thickness", 1.0, 0.01, 100);
-      if (p.height_m <= -p.depth_m) r.Fail("height", "the wall top must be above the floor at -depth");
+      const auto [pose, p] = ReadSlabStencil<CornerParams>(r, "the wall top");
       o = MakeCorner(pose, p);
     } else if (type == "trench") {
-      r.RequireKeys(
-          {"type", "name", "position", "rpy_deg", "heading_deg", "length", "width", "depth", "height", "thickness"});
-      TrenchParams p;
-      const Pose pose = ReadPose(r, true);
-      p.length_m = r.Number("length", 0.01, 1000);
-      p.width_m = r.Number("width", 0.01, 1000);
-      p.depth_m = r.Number("depth", 0.0, 1000);
-      p.height_m = r.NumberOr("height", 0.0, -1000, 1000);
-      p.thickness_m = r.NumberOr("thickness", 1.0, 0.01, 100);
-      if (p.height_m <= -p.depth_m) r.Fail("height", "the wall tops must be above the floor at -depth");
+      const auto [pose, p] = ReadSlabStencil<TrenchParams>(r, "the wall tops");
       o = MakeTrench(pose, p);
     } else {
-      r.RequireKeys({"type", "name", "position", "rpy_deg", "heading_deg", "length", "width", "depth", "amplitude",
-                     "wavelength", "phase_deg", "thickness"});
-      WaveParams p;
-      const Pose pose = ReadPose(r, true);
-      p.length_m = r.Number("length", 0.01, 1000);
-      p.width_m = r.Number("width", 0.01, 1000);
-      p.depth_m = r.Number("depth", -1000, 1000);
-      p.amplitude_m = r.Number("amplitude", 0.0, 100);
-      p.wavelength_m = r.Number("wavelength", 0.01, 1000);
-      p.phase_rad = r.NumberOr("phase_deg", 0.0, -360, 360) * kDeg;
-      p.thickness_m = r.NumberOr("thickness", 1.0, 0.01, 100);
-      o = MakeWave(pose, p);
+      o = ReadWave(r);
     }
     o->set_name(r.StringOr("name", ""));
     return o;
   }
+
+  std::unique_ptr<Obstacle> ReadMesh(const JsonReader& r) {
+    r.RequireKeys({"type", "name", "file", "scale", "position", "rpy_deg", "heading_deg"});
+    const std::string file = ResolveFile(r, "file");
+    const double scale = r.NumberOr("scale", 1.0, 1e-6, 1e6);
+    const Pose pose = ReadPose(r, false);
+    mesh::Mesh m = mesh::LoadStl(file, scale);
+    const double memory = kStlBytesPerTriangle * static_cast<double>(m.triangles.size());
+    if (memory > RemainingBytes()) {
+      throw ToolError(file, "",
+                      std::to_string(m.triangles.size()) + " triangles need about " + FormatBytes(memory) +
+                          " of working memory, over what is left of the memory budget (" +
+                          FormatBytes(RemainingBytes()) + "); simplify the mesh or raise --memory-budget");
+    }
+    data_bytes += memory;
+    mesh::RequireClosed(m, r.path() + ".file");
+    // Closed and consistently oriented, but possibly inside out: turn it
+    // around so its faces point outwards, as written STL expects.
+    const double volume = mesh::SignedVolume(m);
+    if (!(std::fabs(volume) > 0)) r.Fail("file", "the mesh in \"" + file + "\" encloses no volume");
+    if (volume < 0) {
+      for (auto& t : m.triangles) std::swap(t.b, t.c);
+    }
+    for (auto& t : m.triangles) {
+      t.a = pose.ToWorld(t.a);
+      t.b = pose.ToWorld(t.b);
+      t.c = pose.ToWorld(t.c);
+    }
+    return MakeMesh(m);
+  }
+
+  std::unique_ptr<Obstacle> ReadHeightfield(const JsonReader& r) {
+    r.RequireKeys({"type", "name", "file", "position", "bottom_z"});
+    const std::string file = ResolveFile(r, "file");
+    const Vec3 shift = r.Has("position") ? ReadVec(r, "position", -kMaxCoordM, kMaxCoordM) : Vec3{};
+    HeightGrid g = LoadAscGrid(file, RemainingBytes());
+    data_bytes += kAscBytesPerSample * static_cast<double>(g.heights.size());
+    g.x0 += shift.x;
+    g.y0 += shift.y;
+    for (double& h : g.heights) h += shift.z;
+    const double lowest = g.MinHeight();
+    const double bottom = r.NumberOr("bottom_z", grid->origin_m.z - 5.0, -kMaxCoordM, kMaxCoordM);
+    if (!(bottom < lowest)) {
+      r.Fail("bottom_z", "must be below the grid's lowest height " + std::to_string(lowest) + " m, found " +
+                             std::to_string(bottom));
+    }
+    return MakeHeightfield(std::move(g), bottom);
+  }
+
+  std::unique_ptr<Obstacle> ReadPointCloud(const JsonReader& r) {
+    r.RequireKeys({"type", "name", "file", "radius", "scale", "position", "rpy_deg", "heading_deg"});
+    const std::string file = ResolveFile(r, "file");
+    const double radius = r.NumberOr("radius", 0.0, 0.0, 10.0);
+    const double scale = r.NumberOr("scale", 1.0, 1e-6, 1e6);
+    const Pose pose = ReadPose(r, false);
+    std::vector<Vec3> pts = LoadXyzPoints(file, scale, RemainingBytes());
+    data_bytes += kXyzBytesPerPoint * static_cast<double>(pts.size());
+    for (auto& p : pts) p = pose.ToWorld(p);
+    return MakePointCloud(std::move(pts), radius);
+  }
 };
 
 }  // namespace
-
-core::VoxelGridGeometry GridGeometry(const Grid& grid, const std::string& file) {
-  core::VoxelGridGeometry g{};
-  const double rho_um = std::round(grid.voxel_m * 1e6);
-  const double delta_um = std::round(grid.code_step_m * 1e6);
-  if (!(rho_um >= core::kMinVoxelUm && rho_um <= core::kMaxVoxelUm)) {
-    throw ToolError(file, "grid.voxel",
-                    "out of range: expected ρ in [0.001, 10] m, found " + std::to_string(grid.voxel_m));
-  }
-  if (!(delta_um >= core::kMinCodeStepUm && delta_um <= core::kMaxCodeStepUm)) {
-    throw ToolError(file, "grid.code_step",
-                    "out of range: expected δ in [0.0001, 1] m, found " + std::to_string(grid.code_step_m));
-  }
-  g.voxel_um = static_cast<std::int32_t>(rho_um);
-  g.code_step_um = static_cast<std::int32_t>(delta_um);
-  const double o[3] = {grid.origin_m.x, grid.origin_m.y, grid.origin_m.z};
-  const double e[3] = {grid.extent_m.x, grid.extent_m.y, grid.extent_m.z};
-  std::int32_t origin_um[3];
-  std::uint16_t n[3];
-  for (int a = 0; a < 3; ++a) {
-    const double cells = std::ceil(e[a] * 1e6 / rho_um - 1e-9);
-    if (!(cells >= 1 && cells <= 65535)) {
-      throw ToolError(file, "grid.extent",
-                      "extent " + std::to_string(e[a]) + " m at ρ = " + std::to_string(rho_um * 1e-6) + " m gives " +
-                          std::to_string(cells) + " voxels along " + "xyz"[a] + "; the image holds 1 to 65535");
-    }
-    n[a] = static_cast<std::uint16_t>(cells);
-    const double lo = std::round(o[a] * 1e6);
-    const double hi = lo + cells * rho_um;
-    if (!(lo >= -static_cast<double>(core::kMaxMapExtentUm) && hi <= static_cast<double>(core::kMaxMapExtentUm))) {
-      throw ToolError(file, "grid.origin", "the map must lie within ±2000 m of the world origin");
-    }
-    origin_um[a] = static_cast<std::int32_t>(lo);
-  }
-  g.nx = n[0];
-  g.ny = n[1];
-  g.nz = n[2];
-  g.origin_um = {origin_um[0], origin_um[1], origin_um[2]};
-  return g;
-}
-
-Vec3 VoxelCentre(const core::VoxelGridGeometry& g, std::int64_t i, std::int64_t j, std::int64_t k) {
-  const std::int64_t half = g.voxel_um / 2;
-  return {static_cast<double>(g.origin_um.x + i * g.voxel_um + half) * 1e-6,
-          static_cast<double>(g.origin_um.y + j * g.voxel_um + half) * 1e-6,
-          static_cast<double>(g.origin_um.z + k * g.voxel_um + half) * 1e-6};
-}
-
-double Site::Distance(const Vec3& p) const {
-  double best = std::numeric_limits<double>::infinity();
-  for (const auto& o : obstacles) best = std::min(best, o->Query(p, best).distance_m);
-  return best;
-}
-
-bool Site::InsideAnyObstacle(const Vec3& p) const {
-  return std::any_of(obstacles.begin(), obstacles.end(), [&p](const auto& o) { return o->Inside(p); });
-}
-
-bool Site::InsideStencilSolid(const Vec3& p) const {
-  return std::any_of(obstacles.begin(), obstacles.end(),
-                     [&p](const auto& o) { return o->IsStencil() && o->Inside(p); });
-}
-
-bool Site::InDigVolume(const Vec3& p) const {
-  return std::any_of(obstacles.begin(), obstacles.end(),
-                     [&](const auto& o) { return o->IsStencil() && o->InDigVolume(p, soil); });
-}
-
-mesh::Aabb Site::DigBounds() const {
-  mesh::Aabb b = geo::EmptyAabb();
-  for (const auto& o : obstacles) {
-    if (o->IsStencil()) geo::Grow(b, o->DigBounds(soil));
-  }
-  return b;
-}
 
 Site ParseSite(const std::string& text, const std::string& path, const std::string& base_dir,
                double memory_budget_bytes) {

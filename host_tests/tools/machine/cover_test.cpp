@@ -14,6 +14,7 @@
 #include <string>
 
 #include "tools/common/mesh.hpp"
+#include "tools/common/rotation.hpp"
 #include "tools/common/tool_error.hpp"
 
 namespace tools::machine {
@@ -140,7 +141,7 @@ Solid BoxSolid(Vec3 centre, Vec3 size, Vec3 rpy) {
     // Edges and corners are where coverage is hardest: push some there.
     if (u(rng) > 0.6) q.y = (q.y > 0 ? 1 : -1) * h.y;
     if (u(rng) > 0.8) q.z = (q.z > 0 ? 1 : -1) * h.z;
-    return mesh::RotateRpy(q, rpy) + centre;
+    return Rot3::FromRpy(rpy).Apply(q) + centre;
   };
   return s;
 }

@@ -1,5 +1,6 @@
 // STL input, closedness, and the exact geometry queries of tools/common/mesh.
 #include "tools/common/mesh.hpp"
+#include "tools/common/rotation.hpp"
 
 #include <gtest/gtest.h>
 
@@ -442,12 +443,12 @@ TEST(MeshInsideTest, InvertedShellIsSolid) {
 TEST(MeshTransformTest, RpyConventionAndTransformedMesh) {
   const double h = std::acos(0.0);  // 90 degrees
   auto near = [](Vec3 a, Vec3 b) { return Norm(a - b) < 1e-12; };
-  EXPECT_TRUE(near(RotateRpy({1, 0, 0}, {0, 0, h}), {0, 1, 0}));   // yaw: x -> y
-  EXPECT_TRUE(near(RotateRpy({1, 0, 0}, {0, h, 0}), {0, 0, -1}));  // pitch: x -> -z
-  EXPECT_TRUE(near(RotateRpy({0, 1, 0}, {h, 0, 0}), {0, 0, 1}));   // roll: y -> z
+  EXPECT_TRUE(near(Rot3::FromRpy({0, 0, h}).Apply({1, 0, 0}), {0, 1, 0}));   // yaw: x -> y
+  EXPECT_TRUE(near(Rot3::FromRpy({0, h, 0}).Apply({1, 0, 0}), {0, 0, -1}));  // pitch: x -> -z
+  EXPECT_TRUE(near(Rot3::FromRpy({h, 0, 0}).Apply({0, 1, 0}), {0, 0, 1}));   // roll: y -> z
   // Roll first, then pitch, then yaw.
-  EXPECT_TRUE(near(RotateRpy({0, 1, 0}, {h, 0, h}), {0, 0, 1}));
-  EXPECT_TRUE(near(RotateRpy({0, 0, 1}, {0, h, h}), {0, 1, 0}));
+  EXPECT_TRUE(near(Rot3::FromRpy({h, 0, h}).Apply({0, 1, 0}), {0, 0, 1}));
+  EXPECT_TRUE(near(Rot3::FromRpy({0, h, h}).Apply({0, 0, 1}), {0, 1, 0}));
 
   const Mesh box = BoxMesh({0, 0, 0}, {2, 1, 1});
   const Mesh moved = Transformed(box, {0, 0, h}, {10, 0, 0});

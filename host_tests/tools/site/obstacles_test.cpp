@@ -221,13 +221,13 @@ TEST(Obstacles, DigVolumeLiesBetweenStencilAndSoil) {
   EXPECT_LE(b.min.z, -1.8);
 }
 
-TEST(Pose, MatchesTheMeshHelpersRollPitchYaw) {
+TEST(Pose, MatchesTheStepByStepRollPitchYaw) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> a(-kPi, kPi);
   for (int i = 0; i < 200; ++i) {
     const Vec3 rpy{a(rng), a(rng) / 2, a(rng)}, t{a(rng), a(rng), a(rng)}, v{a(rng), a(rng), a(rng)};
     const Pose p = Pose::FromRpy(rpy, t);
-    const Vec3 w = p.ToWorld(v), want = tools::mesh::RotateRpy(v, rpy) + t;
+    const Vec3 w = p.ToWorld(v), want = ReferenceRotateRpy(v, rpy) + t;
     EXPECT_NEAR(Norm(w - want), 0, 1e-12);
     EXPECT_NEAR(Norm(p.ToLocal(w) - v), 0, 1e-12);
   }

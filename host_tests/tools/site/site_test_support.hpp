@@ -60,14 +60,26 @@ class TempDir {
   std::filesystem::path path_;
 };
 
-// World = R(rpy) * local + t, through the mesh helper's rotation.
+// The roll-pitch-yaw convention written out step by step (roll about x,
+// then pitch about y, then yaw about z), independent of tools::Rot3, so the
+// tests check the tools' rotation against it.
+inline Vec3 ReferenceRotateRpy(const Vec3& v, const Vec3& rpy) {
+  const double cr = std::cos(rpy.x), sr = std::sin(rpy.x);
+  const double cp = std::cos(rpy.y), sp = std::sin(rpy.y);
+  const double cy = std::cos(rpy.z), sy = std::sin(rpy.z);
+  const Vec3 a{v.x, cr * v.y - sr * v.z, sr * v.y + cr * v.z};   // roll about x
+  const Vec3 b{cp * a.x + sp * a.z, a.y, -sp * a.x + cp * a.z};  // pitch about y
+  return {cy * b.x - sy * b.y, sy * b.x + cy * b.y, b.z};        // yaw about z
+}
+
+// World = R(rpy) * local + t, through the reference rotation.
 struct RefPose {
   Vec3 rpy, t;
-  Vec3 ToWorld(const Vec3& l) const { return tools::mesh::RotateRpy(l, rpy) + t; }
+  Vec3 ToWorld(const Vec3& l) const { return ReferenceRotateRpy(l, rpy) + t; }
   Vec3 ToLocal(const Vec3& w) const {
     const Vec3 d = w - t;
-    const Vec3 ex = tools::mesh::RotateRpy({1, 0, 0}, rpy), ey = tools::mesh::RotateRpy({0, 1, 0}, rpy),
-               ez = tools::mesh::RotateRpy({0, 0, 1}, rpy);
+    const Vec3 ex = ReferenceRotateRpy({1, 0, 0}, rpy), ey = ReferenceRotateRpy({0, 1, 0}, rpy),
+               ez = ReferenceRotateRpy({0, 0, 1}, rpy);
     return {Dot(d, ex), Dot(d, ey), Dot(d, ez)};
   }
 };

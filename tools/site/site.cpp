@@ -1,0 +1,103 @@
+// The Site's own queries over its obstacles, the integer grid geometry the
+// image stores, and the obstacle kinds' names.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "core/fixed/length.hpp"
+#include "tools/common/tool_error.hpp"
+#include "tools/site/geometry.hpp"
+#include "tools/site/site.hpp"
+
+namespace tools::site {
+
+const char* ObstacleKindName(ObstacleKind kind) {
+  switch (kind) {
+    case ObstacleKind::kBox: return "box";
+    case ObstacleKind::kCylinder: return "cylinder";
+    case ObstacleKind::kMesh: return "mesh";
+    case ObstacleKind::kHeightfield: return "heightfield";
+    case ObstacleKind::kPointCloud: return "point_cloud";
+    case ObstacleKind::kCorner: return "corner";
+    case ObstacleKind::kTrench: return "trench";
+    case ObstacleKind::kWave: return "wave";
+  }
+  return "unknown";
+}
+
+core::VoxelGridGeometry GridGeometry(const Grid& grid, const std::string& file) {
+  core::VoxelGridGeometry g{};
+  const double rho_um = std::round(grid.voxel_m * 1e6);
+  const double delta_um = std::round(grid.code_step_m * 1e6);
+  if (!(rho_um >= core::kMinVoxelUm && rho_um <= core::kMaxVoxelUm)) {
+    throw ToolError(file, "grid.voxel",
+                    "out of range: expected ρ in [0.001, 10] m, found " + std::to_string(grid.voxel_m));
+  }
+  if (!(delta_um >= core::kMinCodeStepUm && delta_um <= core::kMaxCodeStepUm)) {
+    throw ToolError(file, "grid.code_step",
+                    "out of range: expected δ in [0.0001, 1] m, found " + std::to_string(grid.code_step_m));
+  }
+  g.voxel_um = static_cast<std::int32_t>(rho_um);
+  g.code_step_um = static_cast<std::int32_t>(delta_um);
+  const double o[3] = {grid.origin_m.x, grid.origin_m.y, grid.origin_m.z};
+  const double e[3] = {grid.extent_m.x, grid.extent_m.y, grid.extent_m.z};
+  std::int32_t origin_um[3];
+  std::uint16_t n[3];
+  for (int a = 0; a < 3; ++a) {
+    const double cells = std::ceil(e[a] * 1e6 / rho_um - 1e-9);
+    if (!(cells >= 1 && cells <= 65535)) {
+      throw ToolError(file, "grid.extent",
+                      "extent " + std::to_string(e[a]) + " m at ρ = " + std::to_string(rho_um * 1e-6) + " m gives " +
+                          std::to_string(cells) + " voxels along " + "xyz"[a] + "; the image holds 1 to 65535");
+    }
+    n[a] = static_cast<std::uint16_t>(cells);
+    const double lo = std::round(o[a] * 1e6);
+    const double hi = lo + cells * rho_um;
+    if (!(lo >= -static_cast<double>(core::kMaxMapExtentUm) && hi <= static_cast<double>(core::kMaxMapExtentUm))) {
+      throw ToolError(file, "grid.origin", "the map must lie within ±2000 m of the world origin");
+    }
+    origin_um[a] = static_cast<std::int32_t>(lo);
+  }
+  g.nx = n[0];
+  g.ny = n[1];
+  g.nz = n[2];
+  g.origin_um = {origin_um[0], origin_um[1], origin_um[2]};
+  return g;
+}
+
+Vec3 VoxelCentre(const core::VoxelGridGeometry& g, std::int64_t i, std::int64_t j, std::int64_t k) {
+  const std::int64_t half = g.voxel_um / 2;
+  return {static_cast<double>(g.origin_um.x + i * g.voxel_um + half) * 1e-6,
+          static_cast<double>(g.origin_um.y + j * g.voxel_um + half) * 1e-6,
+          static_cast<double>(g.origin_um.z + k * g.voxel_um + half) * 1e-6};
+}
+
+double Site::Distance(const Vec3& p) const {
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& o : obstacles) best = std::min(best, o->Query(p, best).distance_m);
+  return best;
+}
+
+bool Site::InsideAnyObstacle(const Vec3& p) const {
+  return std::any_of(obstacles.begin(), obstacles.end(), [&p](const auto& o) { return o->Inside(p); });
+}
+
+bool Site::InsideStencilSolid(const Vec3& p) const {
+  return std::any_of(obstacles.begin(), obstacles.end(),
+                     [&p](const auto& o) { return o->IsStencil() && o->Inside(p); });
+}
+
+bool Site::InDigVolume(const Vec3& p) const {
+  return std::any_of(obstacles.begin(), obstacles.end(),
+                     [&](const auto& o) { return o->IsStencil() && o->InDigVolume(p, soil); });
+}
+
+mesh::Aabb Site::DigBounds() const {
+  mesh::Aabb b = geo::EmptyAabb();
+  for (const auto& o : obstacles) {
+    if (o->IsStencil()) geo::Grow(b, o->DigBounds(soil));
+  }
+  return b;
+}
+
+}  // namespace tools::site
