@@ -37,6 +37,16 @@ Pose ReadPose(const JsonReader& r, bool position_required) {
   return Pose::FromRpy(rpy, position);
 }
 
+Grid ReadGrid(const JsonReader& g) {
+  g.RequireKeys({"origin", "extent", "voxel", "code_step"});
+  Grid grid;
+  grid.origin_m = ReadVec(g, "origin", -kMaxCoordM, kMaxCoordM);
+  grid.extent_m = ReadVec(g, "extent", 0.001, 2 * kMaxCoordM);
+  grid.voxel_m = g.Number("voxel", 0.001, 10);
+  grid.code_step_m = g.NumberOr("code_step", 0.016, 0.0001, 1);
+  return grid;
+}
+
 // Corner and trench stencils take the same fields: a floor at -depth, a wall
 // top at height (`wall_tops` names it in the message), slabs `thickness`
 // thick.
@@ -91,6 +101,27 @@ struct Loader {
     hashed += "\n" + name + "\n";
     hashed.append(bytes.begin(), bytes.end());
     return p.string();
+  }
+
+  // Flat ground at surface_z, or the surface of an .asc grid.
+  Soil ReadSoil(const JsonReader& s) {
+    s.RequireKeys({"surface_z", "heightfield"});
+    if (s.Has("surface_z") == s.Has("heightfield")) s.Fail("give exactly one of surface_z or heightfield");
+    Soil soil;
+    if (s.Has("surface_z")) {
+      soil.surface_z_m = s.Number("surface_z", -kMaxCoordM, kMaxCoordM);
+      return soil;
+    }
+    const HeightGrid hg = LoadAscGrid(ResolveFile(s, "heightfield"), RemainingBytes());
+    data_bytes += kAscBytesPerSample * static_cast<double>(hg.heights.size());
+    soil.heights_m = hg.heights;
+    soil.cols = hg.cols;
+    soil.rows = hg.rows;
+    soil.x0_m = hg.x0;
+    soil.y0_m = hg.y0;
+    soil.cell_m = hg.cell;
+    soil.surface_z_m = hg.MinHeight();
+    return soil;
   }
 
   std::unique_ptr<Obstacle> ReadObstacle(const JsonReader& r) {
@@ -200,12 +231,7 @@ Site ParseSite(const std::string& text, const std::string& path, const std::stri
   site.name = top.StringOr("name", std::filesystem::path(path).stem().string());
   if (top.Has("description")) (void)top.String("description");
 
-  const JsonReader g = top.Object("grid");
-  g.RequireKeys({"origin", "extent", "voxel", "code_step"});
-  site.grid.origin_m = ReadVec(g, "origin", -kMaxCoordM, kMaxCoordM);
-  site.grid.extent_m = ReadVec(g, "extent", 0.001, 2 * kMaxCoordM);
-  site.grid.voxel_m = g.Number("voxel", 0.001, 10);
-  site.grid.code_step_m = g.NumberOr("code_step", 0.016, 0.0001, 1);
+  site.grid = ReadGrid(top.Object("grid"));
   (void)GridGeometry(site.grid, path);
 
   const JsonReader m = top.Object("machine");
@@ -223,24 +249,7 @@ Site ParseSite(const std::string& text, const std::string& path, const std::stri
   }
 
   Loader loader{path, base_dir, "", &site.grid, memory_budget_bytes};
-  if (top.Has("soil")) {
-    const JsonReader s = top.Object("soil");
-    s.RequireKeys({"surface_z", "heightfield"});
-    if (s.Has("surface_z") == s.Has("heightfield")) s.Fail("give exactly one of surface_z or heightfield");
-    if (s.Has("surface_z")) {
-      site.soil.surface_z_m = s.Number("surface_z", -kMaxCoordM, kMaxCoordM);
-    } else {
-      const HeightGrid hg = LoadAscGrid(loader.ResolveFile(s, "heightfield"), loader.RemainingBytes());
-      loader.data_bytes += kAscBytesPerSample * static_cast<double>(hg.heights.size());
-      site.soil.heights_m = hg.heights;
-      site.soil.cols = hg.cols;
-      site.soil.rows = hg.rows;
-      site.soil.x0_m = hg.x0;
-      site.soil.y0_m = hg.y0;
-      site.soil.cell_m = hg.cell;
-      site.soil.surface_z_m = hg.MinHeight();
-    }
-  }
+  if (top.Has("soil")) site.soil = loader.ReadSoil(top.Object("soil"));
 
   if (top.Has("obstacles")) {
     const JsonReader list = top.Array("obstacles");
