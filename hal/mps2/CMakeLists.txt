@@ -4,8 +4,8 @@ add_library(stickslip_hal_mps2 STATIC
   mps2_hal.cpp
   semihosting.cpp
 )
-target_include_directories(stickslip_hal_mps2 PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/hal/include)
-target_link_libraries(stickslip_hal_mps2 PUBLIC stickslip_hal_common stickslip_core
+target_include_directories(stickslip_hal_mps2 PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(stickslip_hal_mps2 PUBLIC stickslip_hal_api stickslip_hal_common stickslip_core
                       PRIVATE stickslip_warnings stickslip_embedded_rules)
 target_compile_definitions(stickslip_hal_mps2 PRIVATE
   STICKSLIP_BOARD_NAME="${STICKSLIP_BOARD}"
