@@ -3,6 +3,7 @@
 #include "core/cycle/controller.hpp"
 #include "core/tables/image_scrub.hpp"
 #include "core/tables/tables_view.hpp"
+#include "firmware/cycle_output.hpp"
 #include "firmware/diagnostics.hpp"
 #include "firmware/program_flow.hpp"
 #include "hal/common/text_line.hpp"
@@ -17,6 +18,7 @@ core::TablesView g_tables;
 core::ControllerState g_state;
 core::ImageScrubState g_rom_test;
 ProgramFlow g_flow;
+OutputFailures g_failures;
 
 void LogTables(const core::TablesView& t) {
   const auto& g = t.map.geometry();
@@ -44,14 +46,11 @@ void LogTables(const core::TablesView& t) {
                .c_str());
 }
 
-}  // namespace
-
-int RunController() {
-  // A board boots once, but the host runs the loop again and again (sweeps,
-  // tests): nothing of a previous run's image or flow may carry over.
-  g_rom_test = core::ImageScrubState{};
-  g_flow = ProgramFlow{};
-  if (hal::Init() != core::Status::kOk) hal::Log("hal init failed: motion disabled");
+// Brings up the HAL, resolves the configuration and validates the tables.
+// Whatever fails here leaves a fault latched that no acknowledgement clears.
+core::ControllerConfig Boot() {
+  const core::Status hal_up = hal::Init();
+  if (hal_up != core::Status::kOk) hal::Log("hal init failed: motion disabled");
   core::ControllerConfig config = core::DefaultControllerConfig();
   config.k_um = core::kKNotRequested;  // the HAL may request one (the run script's k)
   hal::AdjustControllerConfig(config);
@@ -96,6 +95,45 @@ int RunController() {
                  .Text(core::KSourceName(k_source))
                  .c_str());
   }
+  // A HAL not as configured (a rejected run script) runs no configuration
+  // the controller can trust; the first fault latched above stays.
+  if (hal_up != core::Status::kOk) core::LatchFault(g_state, core::FaultCode::kConfigInvalid);
+  return config;
+}
+
+// One period: read the HAL, step the core, write the HAL, send telemetry,
+// kick the watchdog, with the program-flow checkpoints in between.
+void RunCycle(const core::ControllerConfig& config, std::uint64_t now_us, core::CycleOutput& out) {
+  HoldAfterSetpointFailure(g_failures, g_state);
+  core::CycleInput in{};
+  in.time_us = now_us;
+  in.measured_valid = hal::ReadJoints(in.measured) == core::Status::kOk;
+  g_flow.Pass(Checkpoint::kJointsRead);
+  in.command_valid = hal::ReadOperator(in.command) == core::Status::kOk;
+  hal::StepCostBegin();  // the boards' CST figure: from here to StepCostEnd
+  g_flow.Pass(Checkpoint::kOperatorRead);
+  RunRomTestSlice(g_rom_test, g_state);
+  g_flow.Pass(Checkpoint::kRomSliceChecked);
+  HoldAfterFlowError(g_flow, g_state);
+  core::Step(g_tables, config, g_state, in, out);
+  g_flow.Pass(Checkpoint::kStepped);
+  hal::StepCostEnd();
+  WriteOutput(out, g_state, g_failures);
+  g_flow.Pass(Checkpoint::kOutputWritten);
+  SendTelemetryRecord(out.telemetry, g_failures);
+  g_flow.Pass(Checkpoint::kTelemetrySent);
+  EndCycleAndKickWatchdog(g_flow, g_state);  // only after every checkpoint, in order
+}
+
+}  // namespace
+
+int RunController() {
+  // A board boots once, but the host runs the loop again and again (sweeps,
+  // tests): nothing of a previous run's image, flow or failures may carry over.
+  g_rom_test = core::ImageScrubState{};
+  g_flow = ProgramFlow{};
+  g_failures = OutputFailures{};
+  const core::ControllerConfig config = Boot();
 
   bool have_time = false;
   std::uint64_t last_time_us = 0;
@@ -109,29 +147,9 @@ int RunController() {
     }
     have_time = true;
     last_time_us = now_us;
-
-    core::CycleInput in{};
-    in.time_us = now_us;
-    in.measured_valid = hal::ReadJoints(in.measured);
-    g_flow.Pass(Checkpoint::kJointsRead);
-    in.command_valid = hal::ReadOperator(in.command);
-    g_flow.Pass(Checkpoint::kOperatorRead);
-    // Inside the step's measured cost on the boards (ReadOperator to the write).
-    RunRomTestSlice(g_rom_test, g_state);
-    g_flow.Pass(Checkpoint::kRomSliceChecked);
-    HoldAfterFlowError(g_flow, g_state);
-    core::Step(g_tables, config, g_state, in, out);
-    g_flow.Pass(Checkpoint::kStepped);
-    if (out.motion_enabled) {
-      hal::WriteSetpoints(out.setpoint);
-    } else {
-      hal::CommandSafeState();
-    }
-    g_flow.Pass(Checkpoint::kOutputWritten);
-    hal::SendTelemetry(out.telemetry);
-    g_flow.Pass(Checkpoint::kTelemetrySent);
-    EndCycleAndKickWatchdog(g_flow, g_state);  // only after every checkpoint, in order
+    RunCycle(config, now_us, out);
   }
+  ReportTelemetryLoss(g_failures);
   return g_state.latched_fault == core::FaultCode::kNone ? 0 : 1;
 }
 

@@ -6,21 +6,23 @@
 #include <cstdint>
 
 #include "core/cycle/cycle_types.hpp"
+#include "core/status.hpp"
 #include "hal/common/text_line.hpp"
 #include "hal/hal.hpp"
 
-void RealSendTelemetry(const core::TelemetryRecord& record) asm(
+core::Status RealSendTelemetry(const core::TelemetryRecord& record) asm(
     "__real__ZN3hal13SendTelemetryERKN4core15TelemetryRecordE");
-void WrappedSendTelemetry(const core::TelemetryRecord& record) asm(
+core::Status WrappedSendTelemetry(const core::TelemetryRecord& record) asm(
     "__wrap__ZN3hal13SendTelemetryERKN4core15TelemetryRecordE");
 
 namespace {
 constexpr std::uint32_t kExtraKickInCycle = 30;
 }  // namespace
 
-void WrappedSendTelemetry(const core::TelemetryRecord& record) {
-  RealSendTelemetry(record);
-  if (record.cycle != kExtraKickInCycle) return;
+core::Status WrappedSendTelemetry(const core::TelemetryRecord& record) {
+  const core::Status sent = RealSendTelemetry(record);
+  if (record.cycle != kExtraKickInCycle) return sent;
   hal::Log(hal::TextLine().Text("kick probe: an extra watchdog kick in cycle ").Dec(record.cycle).c_str());
   hal::KickWatchdog();
+  return sent;
 }

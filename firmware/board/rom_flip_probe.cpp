@@ -7,23 +7,24 @@
 #include <cstdint>
 
 #include "core/cycle/cycle_types.hpp"
+#include "core/status.hpp"
 #include "core/tables/image_format.hpp"
 #include "core/tables/image_scrub.hpp"
 #include "hal/common/text_line.hpp"
 #include "hal/hal.hpp"
 
-void RealSendTelemetry(const core::TelemetryRecord& record) asm(
+core::Status RealSendTelemetry(const core::TelemetryRecord& record) asm(
     "__real__ZN3hal13SendTelemetryERKN4core15TelemetryRecordE");
-void WrappedSendTelemetry(const core::TelemetryRecord& record) asm(
+core::Status WrappedSendTelemetry(const core::TelemetryRecord& record) asm(
     "__wrap__ZN3hal13SendTelemetryERKN4core15TelemetryRecordE");
 
 namespace {
 constexpr std::uint32_t kFlipAfterCycle = 100;
 }  // namespace
 
-void WrappedSendTelemetry(const core::TelemetryRecord& record) {
-  RealSendTelemetry(record);
-  if (record.cycle != kFlipAfterCycle) return;
+core::Status WrappedSendTelemetry(const core::TelemetryRecord& record) {
+  const core::Status sent = RealSendTelemetry(record);
+  if (record.cycle != kFlipAfterCycle) return sent;
   std::size_t slot_bytes = 0;
   const std::uint8_t* image = hal::TableImage(slot_bytes);
   const std::uint32_t image_bytes = core::image::ReadU32(image + core::image::offset::kImageSize);
@@ -33,7 +34,7 @@ void WrappedSendTelemetry(const core::TelemetryRecord& record) {
       (per_pass == 0 ? 0 : record.cycle % per_pass) * core::kImageScrubSliceBytes + core::kImageScrubSliceBytes / 2;
   if (byte >= image_bytes || image_bytes > slot_bytes) {
     hal::Log("rom probe: the image is too small to flip a bit in (wrong test data)");
-    return;
+    return sent;
   }
   auto* flash = reinterpret_cast<volatile std::uint8_t*>(reinterpret_cast<std::uintptr_t>(image));
   flash[byte] = static_cast<std::uint8_t>(flash[byte] ^ 0x10u);
@@ -43,4 +44,5 @@ void WrappedSendTelemetry(const core::TelemetryRecord& record) {
                .Text(" flipped after cycle ")
                .Dec(record.cycle)
                .c_str());
+  return sent;
 }

@@ -10,8 +10,9 @@ using core::image::ReadU32;
 
 namespace {
 
-// Bytes 57..63: one injected plant fault (kind, joint, first cycle, magnitude).
-bool LoadPlantFault(const std::uint8_t* data, PlantFault& fault, const char*& error) {
+// Bytes 57..63: one injected plant fault (kind, joint, first cycle,
+// magnitude). Null when in range, else the reason.
+const char* LoadPlantFault(const std::uint8_t* data, PlantFault& fault) {
   const std::uint8_t kind = data[57] & 0x0F;
   fault.kind = static_cast<PlantFaultKind>(kind);
   fault.joint = static_cast<std::uint8_t>((data[57] >> 4) & 0x03);
@@ -20,14 +21,12 @@ bool LoadPlantFault(const std::uint8_t* data, PlantFault& fault, const char*& er
   const std::uint32_t raw = std::uint32_t{data[61]} | std::uint32_t{data[62]} << 8 | std::uint32_t{data[63]} << 16;
   fault.magnitude = static_cast<std::int32_t>(raw << 8);
   if (kind > kPlantFaultKindMax || (data[57] & 0xC0) != 0) {
-    error = "run script plant fault (byte 57) out of range: expected kind 0..4 in bits 0-3, bits 6-7 zero";
-    return false;
+    return "run script plant fault (byte 57) out of range: expected kind 0..4 in bits 0-3, bits 6-7 zero";
   }
   if (fault.kind == PlantFaultKind::kNone && (data[57] != 0 || fault.from_cycle != 0 || fault.magnitude != 0)) {
-    error = "run script bytes 57..63 must be 0 when no plant fault is injected";
-    return false;
+    return "run script bytes 57..63 must be 0 when no plant fault is injected";
   }
-  return true;
+  return nullptr;
 }
 
 }  // namespace
@@ -71,19 +70,18 @@ const char* SettingsError(const std::uint8_t* data, const RunSettings& s) {
 
 }  // namespace
 
-bool RunScript::Load(const std::uint8_t* data, std::size_t size, const char*& error) {
-  error = nullptr;
+core::Status RunScript::Load(const std::uint8_t* data, std::size_t size) {
+  error_ = TextLine();
+  const auto refuse = [this](core::Status status, const char* reason) {
+    error_ = TextLine().Text(reason);
+    return status;
+  };
   if (data == nullptr || size < kRunScriptHeaderBytes) {
-    error = "run script truncated: shorter than its header";
-    return false;
+    return refuse(core::Status::kDataLoss, "run script truncated: shorter than its header");
   }
-  if (ReadU32(data) != kRunScriptMagic) {
-    error = "not a run script (bad magic)";
-    return false;
-  }
+  if (ReadU32(data) != kRunScriptMagic) return refuse(core::Status::kInvalidArgument, "not a run script (bad magic)");
   if (ReadU16(data + 4) != kRunScriptVersion) {
-    error = "unsupported run script version";
-    return false;
+    return refuse(core::Status::kUnimplemented, "unsupported run script version");
   }
   RunSettings s{};
   s.cycle_count = ReadU32(data + 8);
@@ -96,11 +94,10 @@ bool RunScript::Load(const std::uint8_t* data, std::size_t size, const char*& er
   s.k_um = ReadI32(data + 48);
   s.machine_id = ReadU32(data + 52);
   s.slide_rule = data[56];
-  if (!LoadPlantFault(data, s.plant.fault, error)) return false;
-  if ((error = SettingsError(data, s)) != nullptr) return false;
+  if (const char* reason = LoadPlantFault(data, s.plant.fault)) return refuse(core::Status::kOutOfRange, reason);
+  if (const char* reason = SettingsError(data, s)) return refuse(core::Status::kOutOfRange, reason);
   if ((size - kRunScriptHeaderBytes) / kRunScriptCommandBytes < s.cycle_count) {
-    error = "run script truncated: fewer commands than its cycle count";
-    return false;
+    return refuse(core::Status::kDataLoss, "run script truncated: fewer commands than its cycle count");
   }
   // Every command: the controller never sees a deflection beyond full stick
   // or a flag it does not know from a script (bounded by the cycle count).
@@ -110,21 +107,20 @@ bool RunScript::Load(const std::uint8_t* data, std::size_t size, const char*& er
     for (std::uint32_t a = 0; a < 4; ++a) {
       const auto v = static_cast<std::int16_t>(ReadU16(data + at + 2 * a));
       if (v < -core::kStickFull || v > core::kStickFull) {
-        error_line_ =
-            TextLine().Text("run script command of cycle ").Dec(i).Text(" (byte ").Dec(at + 2 * a).Text("): ");
-        error = error_line_.Text(kAxes[a]).Text(" ").Dec(v).Text(" outside -1000 .. 1000").c_str();
-        return false;
+        error_ = TextLine().Text("run script command of cycle ").Dec(i).Text(" (byte ").Dec(at + 2 * a).Text("): ");
+        error_.Text(kAxes[a]).Text(" ").Dec(v).Text(" outside -1000 .. 1000");
+        return core::Status::kOutOfRange;
       }
     }
     if ((data[at + 8] & kUnknownFlagBits) != 0u) {
-      error_line_ = TextLine().Text("run script command of cycle ").Dec(i).Text(" (byte ").Dec(at + 8).Text("): ");
-      error = error_line_.Text("flags use bits other than 0 (acknowledge) and 1 (link lost)").c_str();
-      return false;
+      error_ = TextLine().Text("run script command of cycle ").Dec(i).Text(" (byte ").Dec(at + 8).Text("): ");
+      error_.Text("flags use bits other than 0 (acknowledge) and 1 (link lost)");
+      return core::Status::kOutOfRange;
     }
   }
   settings_ = s;
   commands_ = data + kRunScriptHeaderBytes;
-  return true;
+  return core::Status::kOk;
 }
 
 void ApplyRunSettings(const RunSettings& rs, core::ControllerConfig& config) {

@@ -30,6 +30,7 @@
 
 #include "core/cycle/controller_config.hpp"
 #include "core/cycle/cycle_types.hpp"
+#include "core/status.hpp"
 #include "hal/common/plant_model.hpp"
 #include "hal/common/text_line.hpp"
 
@@ -61,10 +62,15 @@ void ApplyRunSettings(const RunSettings& rs, core::ControllerConfig& config);
 
 class RunScript {
  public:
-  // False (and a reason naming the field, its byte and the expected range)
-  // when the bytes are not a valid script: every header field and every
-  // command is bounded (docs/scenario-format.md, "The run script").
-  bool Load(const std::uint8_t* data, std::size_t size, const char*& error);
+  // Not kOk when the bytes are not a valid script: every header field and
+  // every command is bounded (docs/scenario-format.md, "The run script").
+  // kDataLoss: too short; kInvalidArgument: not a run script;
+  // kUnimplemented: another version; kOutOfRange: a field, a reserved byte
+  // or a command outside its range. error() then names the field, its byte
+  // and the expected range.
+  [[nodiscard]] core::Status Load(const std::uint8_t* data, std::size_t size);
+  // Why the last Load failed; "" after one that succeeded (or none).
+  const char* error() const { return error_.c_str(); }
   const RunSettings& settings() const { return settings_; }
   // The command of cycle i (i < cycle_count); returns false if the operator
   // link is lost in that cycle.
@@ -73,7 +79,7 @@ class RunScript {
  private:
   RunSettings settings_{};
   const std::uint8_t* commands_ = nullptr;
-  TextLine error_line_;  // a refusal that names its cycle and byte
+  TextLine error_;  // a copy, so that a copied script keeps its reason
 };
 
 }  // namespace hal

@@ -2,16 +2,17 @@
 
 namespace hal {
 
-bool SimulatedMachine::Init(const std::uint8_t* script, std::size_t script_bytes, const core::ExcavatorParams& params,
-                            const char*& error) {
-  if (!script_.Load(script, script_bytes, error)) return false;
+core::Status SimulatedMachine::Init(const std::uint8_t* script, std::size_t script_bytes,
+                                    const core::ExcavatorParams& params) {
+  const core::Status loaded = script_.Load(script, script_bytes);
+  if (loaded != core::Status::kOk) return loaded;
   plant_.Init(params, script_.settings().plant, script_.settings().initial_joints);
   setpoint_ = script_.settings().initial_joints;
   moving_ = false;
   started_ = false;
   cycle_ = 0;
   time_us_ = 0;
-  return true;
+  return core::Status::kOk;
 }
 
 std::uint64_t SimulatedMachine::AdvanceCycle() {
@@ -24,12 +25,14 @@ std::uint64_t SimulatedMachine::AdvanceCycle() {
   return time_us_;
 }
 
-bool SimulatedMachine::ReadJoints(core::JointAngles& out) {
+core::Status SimulatedMachine::ReadJoints(core::JointAngles& out) {
   out = plant_.Measure(cycle_);
-  return true;
+  return core::Status::kOk;
 }
 
-bool SimulatedMachine::ReadOperator(core::OperatorCommand& out) const { return script_.CommandAt(cycle_, out); }
+core::Status SimulatedMachine::ReadOperator(core::OperatorCommand& out) const {
+  return script_.CommandAt(cycle_, out) ? core::Status::kOk : core::Status::kFailedPrecondition;
+}
 
 void SimulatedMachine::WriteSetpoints(const core::JointAngles& setpoints) {
   setpoint_ = setpoints;

@@ -16,6 +16,7 @@
 
 #include "core/cycle/cycle_types.hpp"
 #include "core/kinematics/excavator_params.hpp"
+#include "core/status.hpp"
 #include "hal/common/plant_model.hpp"
 #include "hal/common/run_script.hpp"
 
@@ -25,13 +26,16 @@ class SimulatedMachine {
  public:
   // `params` drive the plant's rate limits; pass the table image's
   // kinematics (or defaults when the image is invalid: the plant then never
-  // moves, since the controller holds).
-  bool Init(const std::uint8_t* script, std::size_t script_bytes, const core::ExcavatorParams& params,
-            const char*& error);
+  // moves, since the controller holds). Not kOk when the script is refused
+  // (RunScript::Load; script().error() says why).
+  [[nodiscard]] core::Status Init(const std::uint8_t* script, std::size_t script_bytes,
+                                  const core::ExcavatorParams& params);
 
   std::uint64_t AdvanceCycle();
-  bool ReadJoints(core::JointAngles& out);
-  bool ReadOperator(core::OperatorCommand& out) const;
+  // The simulated encoders never fail; the script's operator link may be
+  // lost in a cycle (kFailedPrecondition, with the script's command in `out`).
+  [[nodiscard]] core::Status ReadJoints(core::JointAngles& out);
+  [[nodiscard]] core::Status ReadOperator(core::OperatorCommand& out) const;
   void WriteSetpoints(const core::JointAngles& setpoints);
   void CommandSafeState();
   // True while another cycle of the script remains to be run.

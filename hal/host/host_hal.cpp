@@ -26,11 +26,18 @@ HostState& State() {
   return state;
 }
 
+// `result`, unless the run injects a failure of this call in this cycle.
+core::Status Injected(host::InjectedFailure host::HostRun::*failure, core::Status result) {
+  const HostState& s = State();
+  if (s.run == nullptr || !(s.run->*failure).At(s.machine.cycle())) return result;
+  return (s.run->*failure).status;
+}
+
 }  // namespace
 
 namespace host {
 
-std::string Configure(HostRun& run) {
+core::Status Configure(HostRun& run) {
   HostState& s = State();
   s = HostState{};
   s.run = &run;
@@ -47,10 +54,10 @@ std::string Configure(HostRun& run) {
       view.has_kinematics) {
     params = view.kinematics;
   }
-  const char* error = nullptr;
-  if (!s.machine.Init(run.run_script.data(), run.run_script.size(), params, error)) return error;
-  return "";
+  return s.machine.Init(run.run_script.data(), run.run_script.size(), params);
 }
+
+const char* ConfigureError() { return State().machine.script().error(); }
 
 const SimulatedMachine& Machine() { return State().machine; }
 const core::ControllerConfig& EffectiveConfig() { return State().config; }
@@ -58,7 +65,10 @@ core::KSource EffectiveKSource() { return State().k_source; }
 
 }  // namespace host
 
-core::Status Init() { return State().run == nullptr ? core::Status::kFailedPrecondition : core::Status::kOk; }
+core::Status Init() {
+  const HostState& s = State();
+  return s.run == nullptr ? core::Status::kFailedPrecondition : s.run->init_status;
+}
 
 const std::uint8_t* TableImage(std::size_t& size_bytes) {
   size_bytes = State().image_bytes;
@@ -86,17 +96,38 @@ void AdjustControllerConfig(core::ControllerConfig& config) {
   s.k_source = core::ApplyClearanceK(s.config, config.k_um, image_ok ? view.info.suggested_k_um : 0);
 }
 
-bool ReadJoints(core::JointAngles& out) { return State().machine.ReadJoints(out); }
-bool ReadOperator(core::OperatorCommand& out) { return State().machine.ReadOperator(out); }
-void WriteSetpoints(const core::JointAngles& setpoints) { State().machine.WriteSetpoints(setpoints); }
+core::Status ReadJoints(core::JointAngles& out) {
+  HostState& s = State();
+  const core::Status read = s.machine.ReadJoints(out);
+  return Injected(&host::HostRun::fail_read_joints, read);
+}
+
+core::Status ReadOperator(core::OperatorCommand& out) {
+  HostState& s = State();
+  const core::Status read = s.machine.ReadOperator(out);
+  return Injected(&host::HostRun::fail_read_operator, read);
+}
+
+void StepCostBegin() {}
+void StepCostEnd() {}
+
+core::Status WriteSetpoints(const core::JointAngles& setpoints) {
+  const core::Status written = Injected(&host::HostRun::fail_write_setpoints, core::Status::kOk);
+  if (written == core::Status::kOk) State().machine.WriteSetpoints(setpoints);
+  return written;
+}
+
 void CommandSafeState() { State().machine.CommandSafeState(); }
 std::uint64_t WaitForNextCycle() { return State().machine.AdvanceCycle(); }
 void KickWatchdog() {}
 
-void SendTelemetry(const core::TelemetryRecord& record) {
+core::Status SendTelemetry(const core::TelemetryRecord& record) {
   HostState& s = State();
+  const core::Status sent = Injected(&host::HostRun::fail_send_telemetry, core::Status::kOk);
+  if (sent != core::Status::kOk) return sent;
   s.last = record;
   if (s.run != nullptr && s.run->on_cycle) s.run->on_cycle(record, s.machine.plant().actual());
+  return sent;
 }
 
 void Log(const char* text) {

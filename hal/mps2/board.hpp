@@ -17,9 +17,11 @@ inline constexpr int kExitCpuFault = 3;      // a CPU fault handler ran
 inline constexpr int kExitWatchdog = 4;      // the watchdog expired (NMI)
 
 // The UART console. Safe to call before hal::Init() and from fault handlers.
+// The writes return false when the UART stayed full past a bounded wait, so
+// that some of the text may be lost (fault handlers do not care).
 void ConsoleInit();
-void ConsoleWrite(const char* text);
-void ConsoleWriteLine(const char* text);
+bool ConsoleWrite(const char* text);
+bool ConsoleWriteLine(const char* text);
 
 // Latch a CPU fault (first one wins), command the safe state and report it
 // on the console. Returns the latched code.

@@ -12,23 +12,28 @@ void ConsoleInit() {
 
 namespace {
 
-void PutChar(char c) {
+// False when the wait ran out: the character may be lost.
+bool PutChar(char c) {
   // Bounded wait: a stuck UART must not hang a fault handler for ever.
-  for (std::uint32_t spin = 0; spin < 1000000u && (Reg(uart0::kState) & uart0::kStateTxFull) != 0; ++spin) {
+  std::uint32_t spin = 0;
+  for (; spin < 1000000u && (Reg(uart0::kState) & uart0::kStateTxFull) != 0; ++spin) {
   }
   Reg(uart0::kData) = static_cast<std::uint8_t>(c);
+  return spin < 1000000u;
 }
 
 }  // namespace
 
-void ConsoleWrite(const char* text) {
-  if (text == nullptr) return;
-  for (std::uint32_t i = 0; i < 4096u && text[i] != '\0'; ++i) PutChar(text[i]);
+bool ConsoleWrite(const char* text) {
+  if (text == nullptr) return true;
+  bool sent = true;
+  for (std::uint32_t i = 0; i < 4096u && text[i] != '\0'; ++i) sent = PutChar(text[i]) && sent;
+  return sent;
 }
 
-void ConsoleWriteLine(const char* text) {
-  ConsoleWrite(text);
-  PutChar('\n');
+bool ConsoleWriteLine(const char* text) {
+  const bool sent = ConsoleWrite(text);
+  return PutChar('\n') && sent;
 }
 
 }  // namespace hal::mps2

@@ -14,7 +14,9 @@
 // - Tables: the .table_image slot at 0x00200000; the image header says how
 //   many of its 2 MiB are valid.
 // - Console and telemetry: CMSDK UART0, one "TLM <hex>" line per cycle,
-//   then one "CST <ticks>" line: SysTick ticks spent in core::Step.
+//   then one "CST <ticks>" line: SysTick ticks spent in core::Step, between
+//   the loop's StepCostBegin and StepCostEnd. A UART that stays full past
+//   the console's bounded wait fails SendTelemetry.
 // - Watchdog: CMSDK APB watchdog, 8 periods, NMI on expiry (a fault);
 //   windowed in software: the window opens when the loop has taken the
 //   cycle's period boundary (WaitForNextCycle), so a second kick within one
@@ -76,8 +78,9 @@ struct Board {
   std::uint32_t period_ticks;
   bool timer_started;
   std::uint32_t consumed_boundaries;
-  // Step cost: SysTick from the last read before core::Step (ReadOperator)
-  // to the first write after it (setpoints or safe state).
+  // Step cost: SysTick from StepCostBegin to StepCostEnd, which the loop
+  // calls right after the last read before core::Step and right before the
+  // first write after it.
   bool step_open;
   std::uint32_t step_start_cvr;
   std::uint32_t step_start_boundaries;
@@ -185,12 +188,11 @@ core::Status Init() {
 
   std::size_t script_bytes = 0;
   const std::uint8_t* script = ScriptSlot(script_bytes);
-  const char* error = nullptr;
-  b.script_ok = b.machine.Init(script, script_bytes, params, error);
+  b.script_ok = b.machine.Init(script, script_bytes, params) == core::Status::kOk;
   b.init_status = core::Status::kOk;
   b.period_us = 10000;
   if (!b.script_ok) {
-    mps2::ConsoleWriteLine(TextLine().Text("RUN SCRIPT REJECTED: ").Text(error).c_str());
+    mps2::ConsoleWriteLine(TextLine().Text("RUN SCRIPT REJECTED: ").Text(b.machine.script().error()).c_str());
     b.init_status = core::Status::kFailedPrecondition;
   } else {
     const RunSettings& rs = b.machine.script().settings();
@@ -225,26 +227,27 @@ void AdjustControllerConfig(core::ControllerConfig& config) {
   config.period_us = g_board.period_us;
 }
 
-bool ReadJoints(core::JointAngles& out) { return g_board.machine.ReadJoints(out); }
+core::Status ReadJoints(core::JointAngles& out) { return g_board.machine.ReadJoints(out); }
 
-bool ReadOperator(core::OperatorCommand& out) {
-  const bool ok = g_board.machine.ReadOperator(out);
-  // The controller loop steps the core right after this read.
+core::Status ReadOperator(core::OperatorCommand& out) { return g_board.machine.ReadOperator(out); }
+
+void StepCostBegin() {
   g_board.step_start_boundaries = g_boundaries;
   g_board.step_start_cvr = Reg(mps2::systick::kCvr);
   g_board.step_open = g_board.timer_started;
-  return ok;
 }
 
-void WriteSetpoints(const core::JointAngles& setpoints) {
-  CloseStep();
-  if (g_board.cpu_fault != core::FaultCode::kNone) return;  // a latched CPU fault holds for good
+void StepCostEnd() { CloseStep(); }
+
+core::Status WriteSetpoints(const core::JointAngles& setpoints) {
+  // A latched CPU fault holds for good: the write does not happen.
+  if (g_board.cpu_fault != core::FaultCode::kNone) return core::Status::kFailedPrecondition;
   g_board.machine.WriteSetpoints(setpoints);
   ++g_board.setpoint_writes;
+  return core::Status::kOk;
 }
 
 void CommandSafeState() {
-  CloseStep();
   g_board.machine.CommandSafeState();
   ++g_board.safe_state_holds;
 }
@@ -291,17 +294,18 @@ void KickWatchdog() {
   Reg(mps2::watchdog::kLock) = 0;
 }
 
-void SendTelemetry(const core::TelemetryRecord& record) {
+core::Status SendTelemetry(const core::TelemetryRecord& record) {
   std::uint8_t bytes[core::kTelemetryBytes];
   char hex[2 * core::kTelemetryBytes + 1];
   core::EncodeTelemetry(record, bytes);
   core::TelemetryToHex(bytes, hex);
-  mps2::ConsoleWrite("TLM ");
-  mps2::ConsoleWriteLine(hex);
+  bool sent = mps2::ConsoleWrite("TLM ");
+  sent = mps2::ConsoleWriteLine(hex) && sent;
   // The step's cost this cycle, in SysTick ticks (see PrintRunSummary).
-  mps2::ConsoleWriteLine(TextLine().Text("CST ").Dec(g_board.last_step_ticks).c_str());
+  sent = mps2::ConsoleWriteLine(TextLine().Text("CST ").Dec(g_board.last_step_ticks).c_str()) && sent;
   g_board.last_step_ticks = 0;
   ++g_board.telemetry_lines;
+  return sent ? core::Status::kOk : core::Status::kResourceExhausted;
 }
 
 void Log(const char* text) { mps2::ConsoleWriteLine(text); }

@@ -27,6 +27,11 @@ stickslip_add_gtest(firmware_loop_rom_test SOURCES loop_rom_test.cpp
                     LIBS stickslip_hal_host stickslip_firmware_loop stickslip_tool_common)
 target_compile_definitions(firmware_loop_rom_test PRIVATE STICKSLIP_FW_DATA_DIR="${fw_data}")
 add_dependencies(firmware_loop_rom_test stickslip_fw_test_data)
+# The loop's reaction to each failing HAL call (hal/include/hal/hal.hpp), injected by the host HAL.
+stickslip_add_gtest(firmware_hal_failure_test SOURCES hal_failure_test.cpp
+                    LIBS stickslip_hal_host stickslip_firmware_loop stickslip_tool_common)
+target_compile_definitions(firmware_hal_failure_test PRIVATE STICKSLIP_FW_DATA_DIR="${fw_data}")
+add_dependencies(firmware_hal_failure_test stickslip_fw_test_data)
 
 # stickslip-tables inspect gives the firmware's verdict on the same images
 # (the QEMU tests below expect these words on the UART).

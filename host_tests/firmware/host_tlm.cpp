@@ -33,9 +33,8 @@ int main(int argc, char** argv) {
       std::cout << "TLM " << hex << "\n";
     };
     run.on_log = [](const std::string& line) { std::cout << line << "\n"; };
-    const std::string error = hal::host::Configure(run);
-    if (!error.empty()) {
-      std::cerr << argv[2] << ": " << error << "\n";
+    if (hal::host::Configure(run) != core::Status::kOk) {
+      std::cerr << argv[2] << ": " << hal::host::ConfigureError() << "\n";
       return 2;
     }
     return firmware::RunController();

@@ -45,7 +45,7 @@ LoopRun RunDemo(std::uint32_t flip_after, std::size_t byte) {
     image[byte] = static_cast<std::uint8_t>(image[byte] ^ 0x10u);
   };
   run.on_log = [&r](const std::string& line) { r.log.push_back(line); };
-  EXPECT_EQ(hal::host::Configure(run), "");
+  EXPECT_EQ(hal::host::Configure(run), core::Status::kOk) << hal::host::ConfigureError();
   r.exit_code = firmware::RunController();
   return r;
 }
@@ -143,7 +143,7 @@ TEST(LoopRomTest, ARunWithRefusedTablesDoesNotScrubThePreviousImage) {
   run.run_script = tools::ReadBinaryFile(STICKSLIP_FW_DATA_DIR "/demo.run");
   run.on_cycle = [&bad](const core::TelemetryRecord& record, const core::JointAngles&) { bad.tlm.push_back(record); };
   run.on_log = [&bad](const std::string& line) { bad.log.push_back(line); };
-  ASSERT_EQ(hal::host::Configure(run), "");
+  ASSERT_EQ(hal::host::Configure(run), core::Status::kOk) << hal::host::ConfigureError();
   bad.exit_code = firmware::RunController();
   EXPECT_TRUE(Logged(bad, "TABLES REJECTED"));
   EXPECT_FALSE(Logged(bad, "CORRUPTED"));  // no scrub of a stale image

@@ -30,7 +30,7 @@ void RunLoop(const std::vector<std::uint8_t>& script) {
   hal::host::HostRun run;
   run.table_image = Image();
   run.run_script = script;
-  if (!hal::host::Configure(run).empty()) return;
+  if (hal::host::Configure(run) != core::Status::kOk) return;
   firmware::RunController();
 }
 
@@ -56,9 +56,8 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::vector<std::uint8_t> bytes(data, data + size);  // exact size: ASan sees overreads
   hal::RunScript script;
-  const char* error = nullptr;
-  const bool loaded = script.Load(bytes.data(), bytes.size(), error);
-  fuzz::Require(loaded == (error == nullptr), "a refused script says why, an accepted one nothing");
+  const bool loaded = script.Load(bytes.data(), bytes.size()) == core::Status::kOk;
+  fuzz::Require(loaded == (script.error()[0] == '\0'), "a refused script says why, an accepted one nothing");
   if (!loaded || script.settings().cycle_count > kMaxCycles) return 0;
   // Every command of an accepted script is readable.
   for (std::uint32_t i = 0; i < script.settings().cycle_count; ++i) {

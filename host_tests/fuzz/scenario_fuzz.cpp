@@ -52,8 +52,7 @@ void Compile(tools::sim::Scenario s) {
   }
   const tools::sim::CompiledScript compiled = tools::sim::CompileRunScript(s, 0, 0);
   hal::RunScript script;
-  const char* error = nullptr;
-  fuzz::Require(script.Load(compiled.bytes.data(), compiled.bytes.size(), error),
+  fuzz::Require(script.Load(compiled.bytes.data(), compiled.bytes.size()) == core::Status::kOk,
                 "a compiled scenario is a valid run script");
   fuzz::Require(script.settings().cycle_count == compiled.cycle_count, "the script holds every compiled cycle");
 }

@@ -30,18 +30,16 @@ std::vector<std::uint8_t> Script(const std::uint8_t (&fault)[7]) {
 
 TEST(RunScriptPlantFault, NoFaultIsAllZero) {
   hal::RunScript rs;
-  const char* error = nullptr;
   const auto s = Script({0, 0, 0, 0, 0, 0, 0});
-  ASSERT_TRUE(rs.Load(s.data(), s.size(), error)) << error;
+  ASSERT_EQ(rs.Load(s.data(), s.size()), core::Status::kOk) << rs.error();
   EXPECT_EQ(rs.settings().plant.fault.kind, PlantFaultKind::kNone);
 }
 
 TEST(RunScriptPlantFault, KindJointCycleAndMagnitudeRoundTrip) {
   hal::RunScript rs;
-  const char* error = nullptr;
   // Drift on the stick (2) from cycle 0x030201, -2 units of 256 counts per cycle.
   const auto s = Script({0x23, 0x01, 0x02, 0x03, 0xFE, 0xFF, 0xFF});
-  ASSERT_TRUE(rs.Load(s.data(), s.size(), error)) << error;
+  ASSERT_EQ(rs.Load(s.data(), s.size()), core::Status::kOk) << rs.error();
   const hal::PlantFault& f = rs.settings().plant.fault;
   EXPECT_EQ(f.kind, PlantFaultKind::kEncoderDrift);
   EXPECT_EQ(f.joint, core::kStick);
@@ -49,11 +47,11 @@ TEST(RunScriptPlantFault, KindJointCycleAndMagnitudeRoundTrip) {
   EXPECT_EQ(f.magnitude, -512);
   // The i24 extremes cover the whole int32 range in steps of 256.
   const auto top = Script({0x31, 0, 0, 0, 0xFF, 0xFF, 0x7F});
-  ASSERT_TRUE(rs.Load(top.data(), top.size(), error)) << error;
+  ASSERT_EQ(rs.Load(top.data(), top.size()), core::Status::kOk) << rs.error();
   EXPECT_EQ(rs.settings().plant.fault.kind, PlantFaultKind::kEncoderJump);
   EXPECT_EQ(rs.settings().plant.fault.magnitude, 0x7FFFFF00);
   const auto bottom = Script({0x01, 0, 0, 0, 0x00, 0x00, 0x80});
-  ASSERT_TRUE(rs.Load(bottom.data(), bottom.size(), error)) << error;
+  ASSERT_EQ(rs.Load(bottom.data(), bottom.size()), core::Status::kOk) << rs.error();
   EXPECT_EQ(rs.settings().plant.fault.magnitude, std::int32_t{-0x7FFFFFFF} - 1);
 }
 
@@ -69,11 +67,9 @@ TEST(RunScriptPlantFault, UnknownKindsAndStrayBytesAreRefused) {
   };
   for (const auto& b : bad) {
     hal::RunScript rs;
-    const char* error = nullptr;
     const auto s = Script(b);
-    EXPECT_FALSE(rs.Load(s.data(), s.size(), error)) << "byte 57 = " << int{b[0]};
-    ASSERT_NE(error, nullptr);
-    EXPECT_NE(std::string(error).find("57"), std::string::npos) << error;
+    EXPECT_EQ(rs.Load(s.data(), s.size()), core::Status::kOutOfRange) << "byte 57 = " << int{b[0]};
+    EXPECT_NE(std::string(rs.error()).find("57"), std::string::npos) << rs.error();
   }
 }
 

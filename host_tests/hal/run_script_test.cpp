@@ -31,8 +31,7 @@ TEST(RunScript, CarriesTheSlideRuleToTheConfiguration) {
                        Case{1, core::SlideRule::kPaperMask}, Case{2, core::SlideRule::kMaskThenTangent}}) {
     const std::vector<std::uint8_t> bytes = Script(c.byte, 0);
     hal::RunScript script;
-    const char* error = nullptr;
-    ASSERT_TRUE(script.Load(bytes.data(), bytes.size(), error)) << error;
+    ASSERT_EQ(script.Load(bytes.data(), bytes.size()), core::Status::kOk) << script.error();
     core::ControllerConfig config = core::DefaultControllerConfig();
     hal::ApplyRunSettings(script.settings(), config);
     EXPECT_EQ(config.slide, c.expected) << int{c.byte};
@@ -43,18 +42,15 @@ TEST(RunScript, CarriesTheSlideRuleToTheConfiguration) {
 TEST(RunScript, RefusesAnUnknownSlideRule) {
   const std::vector<std::uint8_t> bytes = Script(3, 0);
   hal::RunScript script;
-  const char* error = nullptr;
-  EXPECT_FALSE(script.Load(bytes.data(), bytes.size(), error));
-  ASSERT_NE(error, nullptr);
-  EXPECT_NE(std::string(error).find("slide rule (byte 56) out of range"), std::string::npos) << error;
+  EXPECT_EQ(script.Load(bytes.data(), bytes.size()), core::Status::kOutOfRange);
+  EXPECT_NE(std::string(script.error()).find("slide rule (byte 56) out of range"), std::string::npos) << script.error();
 }
 
 // Loads `bytes`; "" when accepted, else the reason.
 std::string LoadError(const std::vector<std::uint8_t>& bytes) {
   hal::RunScript script;
-  const char* error = nullptr;
-  if (script.Load(bytes.data(), bytes.size(), error)) return "";
-  return error != nullptr ? error : "(no reason)";
+  if (script.Load(bytes.data(), bytes.size()) == core::Status::kOk) return "";
+  return script.error()[0] != '\0' ? script.error() : "(no reason)";
 }
 
 TEST(RunScript, EveryHeaderFieldIsBounded) {
@@ -143,8 +139,7 @@ TEST(RunScript, EveryCommandIsBounded) {
 TEST(RunScript, AScriptKBelowTheStepBoundTightensTheStep) {
   const std::vector<std::uint8_t> bytes = Script(0, 40000);  // 4 cm, below the 5 cm default step
   hal::RunScript script;
-  const char* error = nullptr;
-  ASSERT_TRUE(script.Load(bytes.data(), bytes.size(), error)) << error;
+  ASSERT_EQ(script.Load(bytes.data(), bytes.size()), core::Status::kOk) << script.error();
   core::ControllerConfig config = core::DefaultControllerConfig();
   config.k_um = core::kKNotRequested;  // as the firmware loop asks
   hal::ApplyRunSettings(script.settings(), config);
@@ -157,14 +152,42 @@ TEST(RunScript, AScriptKBelowTheStepBoundTightensTheStep) {
 TEST(RunScript, AScriptKOfZeroRequestsNothing) {
   const std::vector<std::uint8_t> bytes = Script(0, 0);
   hal::RunScript script;
-  const char* error = nullptr;
-  ASSERT_TRUE(script.Load(bytes.data(), bytes.size(), error)) << error;
+  ASSERT_EQ(script.Load(bytes.data(), bytes.size()), core::Status::kOk) << script.error();
   core::ControllerConfig config = core::DefaultControllerConfig();
   config.k_um = core::kKNotRequested;
   hal::ApplyRunSettings(script.settings(), config);
   EXPECT_EQ(config.k_um, core::kKNotRequested);
   EXPECT_EQ(core::ApplyClearanceK(config, config.k_um, 150000), core::KSource::kImageSuggestion);
   EXPECT_EQ(config.k_um, 150000);
+}
+
+// Each refusal is a status of its kind, with a reason; an accepted script
+// after a refused one has none.
+TEST(RunScript, RefusalsCarryAStatusAndAReason) {
+  struct Case {
+    std::size_t size;  // 0: the whole script
+    std::size_t at;
+    std::uint8_t byte;
+    core::Status status;
+  };
+  const Case cases[] = {
+      {hal::kRunScriptHeaderBytes - 1, 0, 0x53, core::Status::kDataLoss},    // shorter than the header
+      {hal::kRunScriptHeaderBytes + 1, 0, 0x53, core::Status::kDataLoss},    // fewer commands
+      {0, 0, 0x00, core::Status::kInvalidArgument},                          // magic
+      {0, 4, 0x02, core::Status::kUnimplemented},                            // version
+      {0, 56, 0x03, core::Status::kOutOfRange},                              // slide rule
+      {0, hal::kRunScriptHeaderBytes + 8, 0x04, core::Status::kOutOfRange},  // a command's flags
+  };
+  for (const Case& c : cases) {
+    std::vector<std::uint8_t> bytes = Script(0, 0);
+    bytes[c.at] = c.byte;
+    hal::RunScript script;
+    EXPECT_EQ(script.Load(bytes.data(), c.size == 0 ? bytes.size() : c.size), c.status) << "byte " << c.at;
+    EXPECT_STRNE(script.error(), "") << "byte " << c.at;
+    const std::vector<std::uint8_t> good = Script(0, 0);
+    EXPECT_EQ(script.Load(good.data(), good.size()), core::Status::kOk);
+    EXPECT_STREQ(script.error(), "");
+  }
 }
 
 }  // namespace

@@ -81,8 +81,7 @@ RunResult RunSimulation(const RunInputs& in) {
     }
   };
   run.on_log = [&](const std::string& line) { trace.log.push_back(line); };
-  const std::string error = hal::host::Configure(run);
-  if (!error.empty()) throw ToolError("run script", "", error);
+  if (hal::host::Configure(run) != core::Status::kOk) throw ToolError("run script", "", hal::host::ConfigureError());
   trace.samples.reserve(in.script.cycle_count);
   result.controller_exit = firmware::RunController();
   trace.k_m = hal::host::EffectiveConfig().k_um * 1e-6;

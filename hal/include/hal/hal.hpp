@@ -2,6 +2,31 @@
 // pw_sys_io works): this header declares the functions, and exactly one
 // backend defines them: hal/host/ (the simulated excavator) or hal/mps2/
 // (the QEMU boards). The build picks one; there are no virtual calls.
+//
+// One error idiom: a call that can fail returns core::Status, and the caller
+// must look at it ([[nodiscard]]). What each failure means for the cycle is
+// decided here, once, and done by firmware/controller_loop.cpp:
+//
+//   ReadJoints     not kOk: the joints are unknown. CycleInput::measured_valid
+//                  is false; the core latches kSensorFault and holds.
+//   ReadOperator   not kOk: the operator's link is lost. command_valid is
+//                  false; the core latches kOperatorFault and holds.
+//   WriteSetpoints not kOk: the setpoints may not have reached the valves,
+//                  which may then be anywhere. The loop commands the safe
+//                  state at once, latches kHardFault (the output stage is
+//                  hardware the controller can no longer trust), logs it, and
+//                  holds for the rest of the run: no acknowledgement clears
+//                  it, since nothing proves the output path works again.
+//   SendTelemetry  not kOk: the record is lost. The loop counts the losses,
+//                  logs the first and the total at the end, and carries on:
+//                  telemetry is a diagnostic channel, not a safety function,
+//                  so the machine's motion never depends on it.
+//   Init           not kOk: the backend is not as configured (a rejected run
+//                  script); the loop logs it, and the backend keeps motion
+//                  disabled.
+//
+// CommandSafeState has no failure to report: it is the last resort, which a
+// backend must make work without the path that may have failed.
 #pragma once
 
 #include <cstddef>
@@ -14,7 +39,7 @@
 namespace hal {
 
 // Bring up clocks, timers, UART and sensors. Called once, first.
-core::Status Init();
+[[nodiscard]] core::Status Init();
 
 // The table image: its bytes and size. On a board it is the dedicated flash
 // section; on the host, a file loaded at start-up.
@@ -27,14 +52,22 @@ std::uint32_t ExpectedMachineId();
 // (for example k and the period from a run script).
 void AdjustControllerConfig(core::ControllerConfig& config);
 
-// Joint sensors. False when a reading is unavailable or implausible.
-bool ReadJoints(core::JointAngles& out);
+// Joint sensors. Not kOk when a reading is unavailable; `out` may still hold
+// what the device gave (telemetry records it), but nothing acts on it.
+[[nodiscard]] core::Status ReadJoints(core::JointAngles& out);
 
-// The operator's joystick. False when the link is lost.
-bool ReadOperator(core::OperatorCommand& out);
+// The operator's joystick. Not kOk when the link is lost; `out` as above.
+[[nodiscard]] core::Status ReadOperator(core::OperatorCommand& out);
+
+// The measured cost of core::Step (on the boards the CST line after each
+// TLM line, and the STEP COST summary; tools/firmware_report.sh reads them).
+// The loop begins it right after the last read before the step and ends it
+// right before the first write after it. No-ops where nothing is measured.
+void StepCostBegin();
+void StepCostEnd();
 
 // Joint setpoints for the valves' position loops.
-void WriteSetpoints(const core::JointAngles& setpoints);
+[[nodiscard]] core::Status WriteSetpoints(const core::JointAngles& setpoints);
 
 // Hold every joint (valves centred); used by the safe state and faults.
 void CommandSafeState();
@@ -49,7 +82,8 @@ std::uint64_t WaitForNextCycle();
 // (firmware/program_flow.hpp).
 void KickWatchdog();
 
-void SendTelemetry(const core::TelemetryRecord& record);
+// One telemetry record of the cycle.
+[[nodiscard]] core::Status SendTelemetry(const core::TelemetryRecord& record);
 
 // One line of human-readable text (the UART on a board, stderr on the host).
 void Log(const char* text);

@@ -196,8 +196,7 @@ TEST(SensorFaultScenario, TheFaultTravelsInTheRunScript) {
   EXPECT_EQ(s.plant.fault, hal::PlantFaultKind::kEncoderDrift);
   const auto script = tools::sim::CompileRunScript(s, test_support::kTestMachineId, 0);
   hal::RunScript rs;
-  const char* error = nullptr;
-  ASSERT_TRUE(rs.Load(script.bytes.data(), script.bytes.size(), error)) << error;
+  ASSERT_EQ(rs.Load(script.bytes.data(), script.bytes.size()), core::Status::kOk) << rs.error();
   const hal::PlantFault& f = rs.settings().plant.fault;
   EXPECT_EQ(f.kind, hal::PlantFaultKind::kEncoderDrift);
   EXPECT_EQ(f.joint, core::kStick);
