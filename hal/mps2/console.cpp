@@ -12,28 +12,39 @@ void ConsoleInit() {
 
 namespace {
 
-// False when the wait ran out: the character may be lost.
-bool PutChar(char c) {
+constexpr std::uint32_t kMaxSpins = 1000000u;
+// A character's wait ran out since the write began. Set only on that rare
+// path, so the common one costs each character what it did. (A fault
+// handler that writes in between may reset it: it ends the run anyway.)
+bool g_stalled = false;
+
+void PutChar(char c) {
   // Bounded wait: a stuck UART must not hang a fault handler for ever.
   std::uint32_t spin = 0;
-  for (; spin < 1000000u && (Reg(uart0::kState) & uart0::kStateTxFull) != 0; ++spin) {
+  for (; spin < kMaxSpins && (Reg(uart0::kState) & uart0::kStateTxFull) != 0; ++spin) {
   }
+  if (spin == kMaxSpins) g_stalled = true;  // the character may be lost
   Reg(uart0::kData) = static_cast<std::uint8_t>(c);
-  return spin < 1000000u;
+}
+
+void PutText(const char* text) {
+  if (text == nullptr) return;
+  for (std::uint32_t i = 0; i < 4096u && text[i] != '\0'; ++i) PutChar(text[i]);
 }
 
 }  // namespace
 
 bool ConsoleWrite(const char* text) {
-  if (text == nullptr) return true;
-  bool sent = true;
-  for (std::uint32_t i = 0; i < 4096u && text[i] != '\0'; ++i) sent = PutChar(text[i]) && sent;
-  return sent;
+  g_stalled = false;
+  PutText(text);
+  return !g_stalled;
 }
 
 bool ConsoleWriteLine(const char* text) {
-  const bool sent = ConsoleWrite(text);
-  return PutChar('\n') && sent;
+  g_stalled = false;
+  PutText(text);
+  PutChar('\n');
+  return !g_stalled;
 }
 
 }  // namespace hal::mps2

@@ -22,8 +22,8 @@
 //                  telemetry is a diagnostic channel, not a safety function,
 //                  so the machine's motion never depends on it.
 //   Init           not kOk: the backend is not as configured (a rejected run
-//                  script); the loop logs it, and the backend keeps motion
-//                  disabled.
+//                  script). The loop logs it and latches kConfigInvalid, a
+//                  boot fault: motion stays disabled until a restart.
 //
 // CommandSafeState has no failure to report: it is the last resort, which a
 // backend must make work without the path that may have failed.
