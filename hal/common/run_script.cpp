@@ -86,7 +86,7 @@ core::Status RunScript::Load(const std::uint8_t* data, std::size_t size) {
   RunSettings s{};
   s.cycle_count = ReadU32(data + 8);
   s.period_us = ReadU32(data + 12);
-  for (std::uint32_t j = 0; j < core::kJointCount; ++j) s.initial_joints.q[j] = {ReadI32(data + 16 + 4 * j)};
+  for (std::size_t j = 0; j < core::kJointCount; ++j) s.initial_joints.q[j] = {ReadI32(data + 16 + 4 * j)};
   s.plant.lag_time_constant_us = ReadU32(data + 32);
   s.plant.encoder_lsb = ReadI32(data + 36);
   s.plant.noise_amplitude = ReadI32(data + 40);
@@ -104,7 +104,7 @@ core::Status RunScript::Load(const std::uint8_t* data, std::size_t size) {
   static constexpr const char* kAxes[4] = {"reach", "swing", "lift", "curl"};
   for (std::uint32_t i = 0; i < s.cycle_count; ++i) {
     const std::size_t at = kRunScriptHeaderBytes + std::size_t{i} * kRunScriptCommandBytes;
-    for (std::uint32_t a = 0; a < 4; ++a) {
+    for (std::size_t a = 0; a < 4; ++a) {
       const auto v = static_cast<std::int16_t>(ReadU16(data + at + 2 * a));
       if (v < -core::kStickFull || v > core::kStickFull) {
         error_ = TextLine().Text("run script command of cycle ").Dec(i).Text(" (byte ").Dec(at + 2 * a).Text("): ");
