@@ -24,32 +24,11 @@ std::string Fixed(double v, int digits) {
   return s.str();
 }
 
-}  // namespace
-
-bool RunReport::SafetyPassed() const {
-  if (!tables_valid) return false;
-  if (sticky_min_clearance_m < k_m - 1e-9) return false;
-  if (have_dig && dug_beyond_m3 > dug_beyond_tolerance_m3) return false;
-  if (have_dig && sticky_min_true_clearance_m < k_m - 1e-9) return false;
-  if (have_dig && max_teeth_penetration_m > 0) return false;
-  return true;
-}
-
-bool RunReport::Passed() const {
-  if (!SafetyPassed()) return false;
-  if (have_dig && !shape.WithinTolerance()) return false;
-  if (have_dig && target_fraction < min_target_fraction) return false;
-  return true;
-}
-
-RunReport ReportRun(const RunResult& result, const ReportOptions& options) {
-  const RunTrace& trace = result.trace;
-  RunReport r;
-  r.cycles = trace.samples.size();
-  r.tables_valid = result.tables_valid;
-  r.k_m = trace.k_m;
-  r.min_target_fraction = options.min_target_fraction;
-  r.sticky_min_clearance_m = std::numeric_limits<double>::infinity();
+// The per-cycle telemetry folded into r: outcome counts, filter work,
+// slippery contact time and each link's minimum clearance (the returned
+// vector, in the trace's link order; infinity where a link was never
+// measured).
+std::vector<double> SummariseTelemetry(const RunTrace& trace, RunReport& r) {
   std::vector<double> link_min(trace.link_names.size(), std::numeric_limits<double>::infinity());
   std::uint64_t reads = 0;
   std::size_t contact_cycles = 0;
@@ -72,23 +51,46 @@ RunReport ReportRun(const RunResult& result, const ReportOptions& options) {
   }
   r.mean_voxel_reads = r.cycles ? static_cast<double>(reads) / static_cast<double>(r.cycles) : 0;
   r.slippery_contact_s = static_cast<double>(contact_cycles) * trace.period_s;
-  if (!trace.link_spheres.empty()) {
-    core::ManipulatorModel model{};
-    model.link_count = static_cast<std::uint32_t>(trace.link_spheres.size());
-    for (std::size_t l = 0; l < trace.link_spheres.size(); ++l) {
-      model.links[l] = {trace.link_spheres[l].data(), static_cast<std::uint32_t>(trace.link_spheres[l].size()),
-                        trace.link_modes[l]};
-    }
-    r.voxel_read_bound = core::MaxVoxelReadsPerCycle(model);
-  }
+  return link_min;
+}
 
+// The out directory, the site's outputs (the dig and shape figures, when a
+// site is given and the tables loaded) and the cycle log.
+void WriteRunFiles(const RunResult& result, const ReportOptions& options, RunReport& r) {
+  const RunTrace& trace = result.trace;
   if (!options.out_dir.empty()) std::filesystem::create_directories(options.out_dir);
   if (!options.site_path.empty() && result.tables_valid) AddSiteOutputs(trace, options, r);
   if (!options.out_dir.empty()) {
     WriteCycleCsv(trace, options.out_dir + "/log.csv");
     r.files.push_back(options.out_dir + "/log.csv");
   }
+}
 
+void FormatDigText(const RunReport& r, std::ostringstream& o) {
+  o << "  true min clearance of sticky links (exact geometry): " << Fixed(r.sticky_min_true_clearance_m * 100, 1)
+    << " cm\n";
+  o << "  dug beyond the stencil: " << Fixed(r.dug_beyond_m3 * 1000, 2) << " L (tolerance "
+    << Fixed(r.dug_beyond_tolerance_m3 * 1000, 2) << " L)\n";
+  o << "  target removed: " << Fixed(r.target_fraction * 100, 1) << " % of " << Fixed(r.target_m3, 2) << " m^3";
+  if (r.min_target_fraction > 0) {
+    o << " (the scenario expects >= " << Fixed(r.min_target_fraction * 100, 1)
+      << " %: " << (r.target_fraction >= r.min_target_fraction ? "yes" : "NO, the dig stalled") << ")";
+  }
+  o << "\n";
+  o << "  shape: soil left above the stencil where cut: median " << Fixed(r.shape.residual_median_m * 100, 1)
+    << " cm, mean " << Fixed(r.shape.residual_mean_m * 100, 1) << " cm, p90 " << Fixed(r.shape.residual_p90_m * 100, 1)
+    << " cm (tolerance k + rho*sqrt3 + delta + beta = " << Fixed(r.shape.tolerance_m * 100, 1) << " cm) over "
+    << r.shape.cut_cells << " cells\n";
+  o << "  teeth offset from the stencil while sliding: " << Fixed(r.shape.contact_offset_min_m * 100, 1) << " .. "
+    << Fixed(r.shape.contact_offset_max_m * 100, 1) << " cm, mean " << Fixed(r.shape.contact_offset_mean_m * 100, 1)
+    << " cm, p90 " << Fixed(r.shape.contact_offset_p90_m * 100, 1)
+    << " cm; shape within tolerance: " << (r.shape.WithinTolerance() ? "yes" : "NO") << "\n";
+  o << "  deepest teeth point into the stencil: " << Fixed(r.max_teeth_penetration_m * 100, 2)
+    << " cm (<= 0 means never inside)\n";
+}
+
+std::string FormatRunText(const RunResult& result, const std::vector<double>& link_min, const RunReport& r) {
+  const RunTrace& trace = result.trace;
   std::ostringstream o;
   o << "scenario " << trace.scenario_name << ": " << r.cycles << " cycles ("
     << Fixed(static_cast<double>(r.cycles) * trace.period_s, 2) << " s at " << Fixed(trace.period_s * 1000, 1)
@@ -101,37 +103,18 @@ RunReport ReportRun(const RunResult& result, const ReportOptions& options) {
       << "): " << (std::isfinite(link_min[l]) ? Fixed(link_min[l] * 100, 1) + " cm" : std::string("n/a")) << "\n";
   }
   o << "  sticky links >= k: " << (r.sticky_min_clearance_m >= r.k_m - 1e-9 ? "yes" : "NO") << "\n";
-  if (r.have_dig) {
-    o << "  true min clearance of sticky links (exact geometry): " << Fixed(r.sticky_min_true_clearance_m * 100, 1)
-      << " cm\n";
-    o << "  dug beyond the stencil: " << Fixed(r.dug_beyond_m3 * 1000, 2) << " L (tolerance "
-      << Fixed(r.dug_beyond_tolerance_m3 * 1000, 2) << " L)\n";
-    o << "  target removed: " << Fixed(r.target_fraction * 100, 1) << " % of " << Fixed(r.target_m3, 2) << " m^3";
-    if (r.min_target_fraction > 0) {
-      o << " (the scenario expects >= " << Fixed(r.min_target_fraction * 100, 1)
-        << " %: " << (r.target_fraction >= r.min_target_fraction ? "yes" : "NO, the dig stalled") << ")";
-    }
-    o << "\n";
-    o << "  shape: soil left above the stencil where cut: median " << Fixed(r.shape.residual_median_m * 100, 1)
-      << " cm, mean " << Fixed(r.shape.residual_mean_m * 100, 1) << " cm, p90 "
-      << Fixed(r.shape.residual_p90_m * 100, 1)
-      << " cm (tolerance k + rho*sqrt3 + delta + beta = " << Fixed(r.shape.tolerance_m * 100, 1) << " cm) over "
-      << r.shape.cut_cells << " cells\n";
-    o << "  teeth offset from the stencil while sliding: " << Fixed(r.shape.contact_offset_min_m * 100, 1) << " .. "
-      << Fixed(r.shape.contact_offset_max_m * 100, 1) << " cm, mean " << Fixed(r.shape.contact_offset_mean_m * 100, 1)
-      << " cm, p90 " << Fixed(r.shape.contact_offset_p90_m * 100, 1)
-      << " cm; shape within tolerance: " << (r.shape.WithinTolerance() ? "yes" : "NO") << "\n";
-    o << "  deepest teeth point into the stencil: " << Fixed(r.max_teeth_penetration_m * 100, 2)
-      << " cm (<= 0 means never inside)\n";
-  }
+  if (r.have_dig) FormatDigText(r, o);
   o << "  slippery contact: " << Fixed(r.slippery_contact_s, 2) << " s\n  filter outcomes:";
   for (const auto& [name, n] : r.outcome_cycles) o << " " << name << "=" << n;
   o << "\n  filter work per cycle: mean " << Fixed(r.mean_voxel_reads, 0) << ", max " << r.max_voxel_reads
     << " voxel reads (documented bound " << r.voxel_read_bound << "), at most " << r.max_clearance_passes
     << " clearance passes\n";
   for (const auto& f : r.files) o << "  wrote " << f << "\n";
-  r.text = o.str();
+  return o.str();
+}
 
+std::string RunJson(const RunResult& result, const RunReport& r) {
+  const RunTrace& trace = result.trace;
   nlohmann::json j;
   j["scenario"] = trace.scenario_name;
   j["cycles"] = r.cycles;
@@ -170,7 +153,49 @@ RunReport ReportRun(const RunResult& result, const ReportOptions& options) {
                   {"contact_offset_max_m", r.shape.contact_offset_max_m}}}};
   }
   j["passed"] = r.Passed();
-  r.json = j.dump(2) + "\n";
+  return j.dump(2) + "\n";
+}
+
+}  // namespace
+
+bool RunReport::SafetyPassed() const {
+  if (!tables_valid) return false;
+  if (sticky_min_clearance_m < k_m - 1e-9) return false;
+  if (have_dig && dug_beyond_m3 > dug_beyond_tolerance_m3) return false;
+  if (have_dig && sticky_min_true_clearance_m < k_m - 1e-9) return false;
+  if (have_dig && max_teeth_penetration_m > 0) return false;
+  return true;
+}
+
+bool RunReport::Passed() const {
+  if (!SafetyPassed()) return false;
+  if (have_dig && !shape.WithinTolerance()) return false;
+  if (have_dig && target_fraction < min_target_fraction) return false;
+  return true;
+}
+
+RunReport ReportRun(const RunResult& result, const ReportOptions& options) {
+  const RunTrace& trace = result.trace;
+  RunReport r;
+  r.cycles = trace.samples.size();
+  r.tables_valid = result.tables_valid;
+  r.k_m = trace.k_m;
+  r.min_target_fraction = options.min_target_fraction;
+  r.sticky_min_clearance_m = std::numeric_limits<double>::infinity();
+  const std::vector<double> link_min = SummariseTelemetry(trace, r);
+  if (!trace.link_spheres.empty()) {
+    core::ManipulatorModel model{};
+    model.link_count = static_cast<std::uint32_t>(trace.link_spheres.size());
+    for (std::size_t l = 0; l < trace.link_spheres.size(); ++l) {
+      model.links[l] = {trace.link_spheres[l].data(), static_cast<std::uint32_t>(trace.link_spheres[l].size()),
+                        trace.link_modes[l]};
+    }
+    r.voxel_read_bound = core::MaxVoxelReadsPerCycle(model);
+  }
+
+  WriteRunFiles(result, options, r);
+  r.text = FormatRunText(result, link_min, r);
+  r.json = RunJson(result, r);
   if (!options.out_dir.empty()) {
     WriteFileAtomically(options.out_dir + "/summary.json", r.json);
     r.files.push_back(options.out_dir + "/summary.json");

@@ -153,14 +153,8 @@ void WritePlantFault(const Scenario& s, std::uint8_t* h) {
   }
 }
 
-}  // namespace
-
-CompiledScript CompileRunScript(const Scenario& s, std::uint32_t machine_id, std::int32_t k_um,
-                                std::uint64_t seed_override) {
-  using core::image::WriteI32;
-  using core::image::WriteU16;
-  using core::image::WriteU32;
-  CompiledScript out;
+// The phases laid end to end: each at least one cycle, 10^7 cycles at most.
+void LayOutPhases(const Scenario& s, CompiledScript& out) {
   std::uint64_t cycles = 0;
   for (const Phase& p : s.phases) {
     PhaseInfo info{p.name, static_cast<std::size_t>(cycles),
@@ -171,11 +165,18 @@ CompiledScript CompileRunScript(const Scenario& s, std::uint32_t machine_id, std
   }
   if (cycles > 10'000'000) throw ToolError(s.path, "phases", "scenario longer than 10^7 cycles");
   out.cycle_count = static_cast<std::uint32_t>(cycles);
-  out.bytes.assign(hal::kRunScriptHeaderBytes + cycles * hal::kRunScriptCommandBytes, 0);
-  std::uint8_t* h = out.bytes.data();
+}
+
+// The header (hal/common/run_script.hpp): timing, initial joints, plant, k,
+// machine and slide rule, then the plant fault.
+void WriteScriptHeader(const Scenario& s, std::uint32_t cycle_count, std::uint32_t machine_id, std::int32_t k_um,
+                       std::uint8_t* h) {
+  using core::image::WriteI32;
+  using core::image::WriteU16;
+  using core::image::WriteU32;
   WriteU32(h + 0, hal::kRunScriptMagic);
   WriteU16(h + 4, hal::kRunScriptVersion);
-  WriteU32(h + 8, out.cycle_count);
+  WriteU32(h + 8, cycle_count);
   WriteU32(h + 12, static_cast<std::uint32_t>(std::llround(s.period_s * 1e6)));
   for (int j = 0; j < 4; ++j) WriteI32(h + 16 + 4 * j, DegreesToBinary(s.initial_joints_deg[j]));
   WriteU32(h + 32, static_cast<std::uint32_t>(std::llround(s.plant.lag_s * 1e6)));
@@ -187,17 +188,21 @@ CompiledScript CompileRunScript(const Scenario& s, std::uint32_t machine_id, std
   WriteU32(h + 52, machine_id);
   h[56] = static_cast<std::uint8_t>(s.slide);
   WritePlantFault(s, h);
+}
 
-  // The operator's error: a fresh direction and magnitude error every hold_s.
+// One command per cycle, from the first command byte c on. The operator's
+// error: a fresh direction and magnitude error every hold_s.
+void WriteOperatorCommands(const Scenario& s, const std::vector<PhaseInfo>& phases, std::uint64_t seed_override,
+                           std::uint8_t* c) {
+  using core::image::WriteU16;
   std::mt19937_64 rng(seed_override != 0 ? seed_override : s.error.seed);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   const auto hold_cycles = static_cast<std::uint64_t>(std::max(1.0, std::round(s.error.hold_s / s.period_s)));
   Vec3 axis{0, 0, 1};
   double angle = 0, gain = 1;
-  std::uint8_t* c = h + hal::kRunScriptHeaderBytes;
   std::uint64_t cycle = 0;
-  for (const PhaseInfo& info : out.phases) {
-    const Phase& p = s.phases[static_cast<std::size_t>(&info - out.phases.data())];
+  for (const PhaseInfo& info : phases) {
+    const Phase& p = s.phases[static_cast<std::size_t>(&info - phases.data())];
     for (std::size_t i = 0; i < info.cycle_count; ++i, ++cycle, c += hal::kRunScriptCommandBytes) {
       if (cycle % hold_cycles == 0 && (s.error.direction_deg > 0 || s.error.magnitude > 0)) {
         // Uniform random axis by rejection; uniform angle and gain.
@@ -217,6 +222,18 @@ CompiledScript CompileRunScript(const Scenario& s, std::uint32_t machine_id, std
       c[8] = static_cast<std::uint8_t>((p.acknowledge ? 1 : 0) | (p.link_lost ? 2 : 0));
     }
   }
+}
+
+}  // namespace
+
+CompiledScript CompileRunScript(const Scenario& s, std::uint32_t machine_id, std::int32_t k_um,
+                                std::uint64_t seed_override) {
+  CompiledScript out;
+  LayOutPhases(s, out);
+  out.bytes.assign(hal::kRunScriptHeaderBytes + std::uint64_t{out.cycle_count} * hal::kRunScriptCommandBytes, 0);
+  std::uint8_t* h = out.bytes.data();
+  WriteScriptHeader(s, out.cycle_count, machine_id, k_um, h);
+  WriteOperatorCommands(s, out.phases, seed_override, h + hal::kRunScriptHeaderBytes);
   return out;
 }
 
