@@ -17,20 +17,77 @@ namespace {
 constexpr const char* kHelp =
     "usage: stickslip-tables bench-site --site SITE.json [options]\n"
     "\n"
-    "Loads the site, generates its voxel distance map (nothing is written) and\n"
-    "reports the generation time, the EDT time alone, the worst slack and the peak\n"
+    "Loads the site, generates its voxel distance map (nothing is written) "
+    "and\n"
+    "reports the generation time, the EDT time alone, the worst slack and the "
+    "peak\n"
     "memory. Output format: docs/table-tools.md, \"bench-site\".\n"
     "\n"
     "options:\n"
     "  --site FILE          site description\n"
-    "  --voxel M            use this resolution instead of the file's grid.voxel\n"
-    "  --memory-budget GB   refuse grids needing more working memory (default 2)\n"
-    "  --refine-band M      exact refinement only below this EDT bound (default: all)\n"
+    "  --voxel M            use this resolution instead of the file's "
+    "grid.voxel\n"
+    "  --memory-budget GB   refuse grids needing more working memory (default "
+    "2)\n"
+    "  --refine-band M      exact refinement only below this EDT bound "
+    "(default: all)\n"
     "  --threads N          worker threads (default: all cores)\n"
     "  --json               one JSON object on stdout instead of text\n"
     "  --label NAME         a case name, echoed as \"case\" in the JSON\n"
     "  --quiet              no progress lines on stderr\n"
     "  --help               this text\n";
+
+// What one generation measured, for the report.
+struct BenchMeasures {
+  std::size_t voxels = 0;
+  unsigned threads = 0;
+  std::size_t peak_rss_bytes = 0;
+  std::size_t rss_before_bytes = 0;
+};
+
+// --json: one line; ordered_json keeps the keys in this order.
+void PrintBenchJson(const std::string& label, const site::Site& site, const site::SiteMap& map,
+                    const BenchMeasures& measured) {
+  const auto& g = map.geometry;
+  nlohmann::ordered_json j;
+  j["case"] = label;
+  j["site"] = site.name;
+  j["site_file"] = site.path;
+  j["voxel_m"] = g.voxel_um / 1e6;
+  j["code_step_m"] = g.code_step_um / 1e6;
+  j["dims"] = {g.nx, g.ny, g.nz};
+  j["voxels"] = measured.voxels;
+  j["padded_voxels"] = map.padded_voxels;
+  j["occupied_voxels"] = map.occupied_voxels;
+  j["refined_voxels"] = map.refined_voxels;
+  j["threads"] = measured.threads;
+  j["total_s"] = map.total_seconds;
+  j["raster_s"] = map.raster_seconds;
+  j["edt_s"] = map.edt_seconds;
+  j["refine_s"] = map.refine_seconds;
+  j["worst_slack_m"] = map.worst_slack_m;
+  j["slack_checked"] = map.slack_checked;
+  j["working_bytes"] = map.peak_bytes;
+  j["peak_rss_bytes"] = measured.peak_rss_bytes;
+  j["rss_before_bytes"] = measured.rss_before_bytes;
+  std::printf("%s\n", j.dump().c_str());
+}
+
+void PrintBenchText(const site::Site& site, const site::SiteMap& map, const BenchMeasures& measured) {
+  const auto& g = map.geometry;
+  std::printf("site          %s (%s)\n", site.name.c_str(), site.path.c_str());
+  std::printf(
+      "grid          %u x %u x %u = %zu voxels at rho %.3f m (%zu in "
+      "the padded EDT grid)\n",
+      g.nx, g.ny, g.nz, measured.voxels, g.voxel_um * 1e-6, map.padded_voxels);
+  std::printf("generation    %.3f s total on %u threads\n", map.total_seconds, measured.threads);
+  std::printf("  rasterise   %.3f s (%zu voxels occupied)\n", map.raster_seconds, map.occupied_voxels);
+  std::printf("  EDT         %.3f s\n", map.edt_seconds);
+  std::printf("  refine      %.3f s (%zu voxels exact)\n", map.refine_seconds, map.refined_voxels);
+  std::printf("worst slack   %.4f m over %zu voxels\n", map.worst_slack_m, map.slack_checked);
+  std::printf("memory        %.1f MB working (estimate), peak RSS %.1f MB\n", static_cast<double>(map.peak_bytes) / 1e6,
+              static_cast<double>(measured.peak_rss_bytes) / 1e6);
+}
 
 }  // namespace
 
@@ -59,40 +116,11 @@ int RunBenchSite(int argc, char** argv) {
   const std::size_t voxels = std::size_t{g.nx} * g.ny * g.nz;
   const unsigned threads = options.threads > 0 ? options.threads : std::thread::hardware_concurrency();
 
+  const BenchMeasures measured{voxels, threads, rss, rss_before};
   if (args.Flag("--json")) {
-    nlohmann::ordered_json j;
-    j["case"] = args.ValueOr("--label", site.name);
-    j["site"] = site.name;
-    j["site_file"] = site.path;
-    j["voxel_m"] = g.voxel_um / 1e6;
-    j["code_step_m"] = g.code_step_um / 1e6;
-    j["dims"] = {g.nx, g.ny, g.nz};
-    j["voxels"] = voxels;
-    j["padded_voxels"] = map.padded_voxels;
-    j["occupied_voxels"] = map.occupied_voxels;
-    j["refined_voxels"] = map.refined_voxels;
-    j["threads"] = threads;
-    j["total_s"] = map.total_seconds;
-    j["raster_s"] = map.raster_seconds;
-    j["edt_s"] = map.edt_seconds;
-    j["refine_s"] = map.refine_seconds;
-    j["worst_slack_m"] = map.worst_slack_m;
-    j["slack_checked"] = map.slack_checked;
-    j["working_bytes"] = map.peak_bytes;
-    j["peak_rss_bytes"] = rss;
-    j["rss_before_bytes"] = rss_before;
-    std::printf("%s\n", j.dump().c_str());
+    PrintBenchJson(args.ValueOr("--label", site.name), site, map, measured);
   } else {
-    std::printf("site          %s (%s)\n", site.name.c_str(), site.path.c_str());
-    std::printf("grid          %u x %u x %u = %zu voxels at rho %.3f m (%zu in the padded EDT grid)\n", g.nx, g.ny,
-                g.nz, voxels, g.voxel_um * 1e-6, map.padded_voxels);
-    std::printf("generation    %.3f s total on %u threads\n", map.total_seconds, threads);
-    std::printf("  rasterise   %.3f s (%zu voxels occupied)\n", map.raster_seconds, map.occupied_voxels);
-    std::printf("  EDT         %.3f s\n", map.edt_seconds);
-    std::printf("  refine      %.3f s (%zu voxels exact)\n", map.refine_seconds, map.refined_voxels);
-    std::printf("worst slack   %.4f m over %zu voxels\n", map.worst_slack_m, map.slack_checked);
-    std::printf("memory        %.1f MB working (estimate), peak RSS %.1f MB\n",
-                static_cast<double>(map.peak_bytes) / 1e6, static_cast<double>(rss) / 1e6);
+    PrintBenchText(site, map, measured);
   }
   return 0;
 }

@@ -40,6 +40,71 @@ constexpr const char* kHelp =
 using Clock = std::chrono::steady_clock;
 double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
+// Refuse to write what the controller would refuse to load: the image must
+// pass the core's own parser. Returns the CRC-32 that parser read.
+std::uint32_t CheckBootable(const std::vector<std::uint8_t>& image, std::uint32_t machine_id,
+                            const std::string& out_path) {
+  core::TablesView view{};
+  core::ImageFault fault = core::ImageFault::kNone;
+  std::vector<std::uint32_t> aligned((image.size() + 3) / 4);
+  std::memcpy(aligned.data(), image.data(), image.size());
+  if (core::ParseTablesImage(reinterpret_cast<const std::uint8_t*>(aligned.data()), image.size(), machine_id, view,
+                             fault) != core::Status::kOk) {
+    // The inputs passed the tools' checks, but the controller's boot check
+    // has the last word: name its reason rather than write a dead image.
+    throw ToolError(out_path, "",
+                    std::string("the controller's boot check refuses the built image: ") + core::ImageFaultName(fault) +
+                        "; nothing written (check the value it names against "
+                        "docs/machine-format.md and docs/site-format.md)");
+  }
+  return view.info.crc32;
+}
+
+// What was built and written, and how long it took.
+struct BuildSummary {
+  const std::string& machine_path;
+  const std::string& out_path;
+  const ImageContents& contents;
+  std::size_t image_bytes;
+  std::uint32_t image_crc32;
+  double machine_seconds;
+  double total_seconds;
+};
+
+void PrintBuildSummary(const site::Site& site, const site::SiteMap& map, const machine::GeneratedMachine& m,
+                       const BuildSummary& b) {
+  const auto& g = map.geometry;
+  const std::size_t voxels = std::size_t{g.nx} * g.ny * g.nz;
+  std::size_t spheres = 0;
+  for (const auto& l : m.links) spheres += l.spheres.size();
+  std::printf("site      %s (%s), id %s\n", site.name.c_str(), site.path.c_str(), Hex32(site.site_id).c_str());
+  std::printf("map       %u x %u x %u = %zu voxels, rho %.3f m, delta %.4f m (saturates at %.2f m)\n", g.nx, g.ny, g.nz,
+              voxels, g.voxel_um * 1e-6, g.code_step_um * 1e-6, 255 * g.code_step_um * 1e-6);
+  std::printf("          %zu occupied, %zu refined exactly, %zu in the padded EDT grid\n", map.occupied_voxels,
+              map.refined_voxels, map.padded_voxels);
+  std::printf("slack     worst %.4f m over %zu voxels checked (code * delta <= exact distance)\n", map.worst_slack_m,
+              map.slack_checked);
+  std::printf("machine   %s (%s), id %s, %zu links, %zu spheres, beta %.4f m (target %.3f m)\n", m.name.c_str(),
+              b.machine_path.c_str(), Hex32(m.machine_id).c_str(), m.links.size(), spheres, m.beta_max_m,
+              m.target_accuracy_m);
+  for (std::size_t i = 0; i < m.links.size(); ++i) {
+    const auto& l = m.links[i];
+    const double beta = i < m.reports.size() ? m.reports[i].beta_m : 0;
+    const double gap = i < m.reports.size() ? m.reports[i].coverage_gap_m : 0;
+    std::printf("  link %-16s %-8s %5zu spheres  beta %.4f m  coverage gap %.4f m\n", l.name.c_str(),
+                l.mode == core::LinkMode::kSlippery ? "slippery" : "sticky", l.spheres.size(), beta, gap);
+  }
+  std::printf("placement base (%.3f, %.3f, %.3f) m, heading %.2f deg\n", site.machine_position_m.x,
+              site.machine_position_m.y, site.machine_position_m.z,
+              site.machine_heading_rad * 180 / 3.14159265358979323846);
+  std::printf("k         %.3f m (%s)\n", b.contents.suggested_k_um * 1e-6, site.has_suggested_k ? "site" : "machine");
+  std::printf("timings   map %.3f s (rasterise %.3f, EDT %.3f, refine %.3f), machine %.3f s, total %.3f s\n",
+              map.total_seconds, map.raster_seconds, map.edt_seconds, map.refine_seconds, b.machine_seconds,
+              b.total_seconds);
+  std::printf("wrote     %s: %zu bytes, CRC-32 %s, peak RSS %.0f MB\n", b.out_path.c_str(), b.image_bytes,
+              Hex32(b.image_crc32).c_str(), static_cast<double>(PeakRssBytes()) / 1e6);
+}
+
 }  // namespace
 
 int RunBuild(int argc, char** argv) {
@@ -78,52 +143,11 @@ int RunBuild(int argc, char** argv) {
   const ImageContents c = ComposeImage(site, map, m);
   const std::vector<std::uint8_t> image = BuildTablesImage(c);
 
-  // Refuse to write what the controller would refuse to load.
-  core::TablesView view{};
-  core::ImageFault fault = core::ImageFault::kNone;
-  std::vector<std::uint32_t> aligned((image.size() + 3) / 4);
-  std::memcpy(aligned.data(), image.data(), image.size());
-  if (core::ParseTablesImage(reinterpret_cast<const std::uint8_t*>(aligned.data()), image.size(), m.machine_id, view,
-                             fault) != core::Status::kOk) {
-    // The inputs passed the tools' checks, but the controller's boot check
-    // has the last word: name its reason rather than write a dead image.
-    throw ToolError(out_path, "",
-                    std::string("the controller's boot check refuses the built image: ") + core::ImageFaultName(fault) +
-                        "; nothing written (check the value it names against "
-                        "docs/machine-format.md and docs/site-format.md)");
-  }
+  const std::uint32_t crc32 = CheckBootable(image, m.machine_id, out_path);
   WriteFileAtomically(out_path, image.data(), image.size());
   const double total = Since(t0);
 
-  const auto& g = map.geometry;
-  const std::size_t voxels = std::size_t{g.nx} * g.ny * g.nz;
-  std::size_t spheres = 0;
-  for (const auto& l : m.links) spheres += l.spheres.size();
-  std::printf("site      %s (%s), id %s\n", site.name.c_str(), site.path.c_str(), Hex32(site.site_id).c_str());
-  std::printf("map       %u x %u x %u = %zu voxels, rho %.3f m, delta %.4f m (saturates at %.2f m)\n", g.nx, g.ny, g.nz,
-              voxels, g.voxel_um * 1e-6, g.code_step_um * 1e-6, 255 * g.code_step_um * 1e-6);
-  std::printf("          %zu occupied, %zu refined exactly, %zu in the padded EDT grid\n", map.occupied_voxels,
-              map.refined_voxels, map.padded_voxels);
-  std::printf("slack     worst %.4f m over %zu voxels checked (code * delta <= exact distance)\n", map.worst_slack_m,
-              map.slack_checked);
-  std::printf("machine   %s (%s), id %s, %zu links, %zu spheres, beta %.4f m (target %.3f m)\n", m.name.c_str(),
-              machine_path.c_str(), Hex32(m.machine_id).c_str(), m.links.size(), spheres, m.beta_max_m,
-              m.target_accuracy_m);
-  for (std::size_t i = 0; i < m.links.size(); ++i) {
-    const auto& l = m.links[i];
-    const double beta = i < m.reports.size() ? m.reports[i].beta_m : 0;
-    const double gap = i < m.reports.size() ? m.reports[i].coverage_gap_m : 0;
-    std::printf("  link %-16s %-8s %5zu spheres  beta %.4f m  coverage gap %.4f m\n", l.name.c_str(),
-                l.mode == core::LinkMode::kSlippery ? "slippery" : "sticky", l.spheres.size(), beta, gap);
-  }
-  std::printf("placement base (%.3f, %.3f, %.3f) m, heading %.2f deg\n", site.machine_position_m.x,
-              site.machine_position_m.y, site.machine_position_m.z,
-              site.machine_heading_rad * 180 / 3.14159265358979323846);
-  std::printf("k         %.3f m (%s)\n", c.suggested_k_um * 1e-6, site.has_suggested_k ? "site" : "machine");
-  std::printf("timings   map %.3f s (rasterise %.3f, EDT %.3f, refine %.3f), machine %.3f s, total %.3f s\n",
-              map.total_seconds, map.raster_seconds, map.edt_seconds, map.refine_seconds, machine_seconds, total);
-  std::printf("wrote     %s: %zu bytes, CRC-32 %s, peak RSS %.0f MB\n", out_path.c_str(), image.size(),
-              Hex32(view.info.crc32).c_str(), static_cast<double>(PeakRssBytes()) / 1e6);
+  PrintBuildSummary(site, map, m, {machine_path, out_path, c, image.size(), crc32, machine_seconds, total});
   return 0;
 }
 

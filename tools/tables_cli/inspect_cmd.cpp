@@ -67,6 +67,135 @@ std::uint32_t ParseId(const std::string& text) {
 
 double Um(std::int32_t v) { return v * 1e-6; }
 
+// The header: the image, its identities, the map's geometry, the measured
+// accuracy figures.
+void PrintHeader(const std::string& path, std::size_t file_bytes, const core::TablesView& view) {
+  const core::TablesInfo& info = view.info;
+  const core::VoxelGridGeometry& g = view.map.geometry();
+  std::printf("image         %s: %u bytes (file %zu), format version %u, CRC-32 %s ok\n", path.c_str(),
+              info.image_bytes, file_bytes, info.format_version, Hex32(info.crc32).c_str());
+  std::printf("machine       \"%s\", id %s\n", info.machine_name, Hex32(info.machine_id).c_str());
+  std::printf("site id       %s\n", Hex32(info.site_id).c_str());
+  std::printf("map           %u x %u x %u = %zu voxels, rho %.4f m, delta %.4f m (saturates at %.3f m)\n", g.nx, g.ny,
+              g.nz, view.map.voxel_count(), Um(g.voxel_um), Um(g.code_step_um), 255 * Um(g.code_step_um));
+  std::printf("              origin (%.3f, %.3f, %.3f) m, far corner (%.3f, %.3f, %.3f) m\n", Um(g.origin_um.x),
+              Um(g.origin_um.y), Um(g.origin_um.z), Um(g.origin_um.x) + g.nx * Um(g.voxel_um),
+              Um(g.origin_um.y) + g.ny * Um(g.voxel_um), Um(g.origin_um.z) + g.nz * Um(g.voxel_um));
+  std::printf("measured      map slack %.4f m, sphere beta %.4f m, suggested k %.3f m\n", Um(info.map_slack_um),
+              Um(info.sphere_beta_um), Um(info.suggested_k_um));
+}
+
+// Code statistics: min, max, mean and a histogram in 32-code bands.
+void PrintCodeStatistics(const core::TablesView& view) {
+  const core::VoxelGridGeometry& g = view.map.geometry();
+  std::size_t hist[256] = {};
+  const std::uint8_t* codes = view.map.codes();
+  const std::size_t n = view.map.voxel_count();
+  for (std::size_t i = 0; i < n; ++i) ++hist[codes[i]];
+  int lo = 0, hi = 255;
+  while (lo < 255 && hist[lo] == 0) ++lo;
+  while (hi > 0 && hist[hi] == 0) --hi;
+  double mean = 0;
+  for (int c = 0; c < 256; ++c) mean += static_cast<double>(c) * static_cast<double>(hist[c]);
+  mean /= static_cast<double>(n);
+  std::printf("codes         min %d, max %d, mean %.1f (distance %.3f m)\n", lo, hi, mean, mean * Um(g.code_step_um));
+  std::printf("histogram     code range      distance (m)      voxels   share\n");
+  auto row = [&](int a, int b) {
+    std::size_t count = 0;
+    for (int c = a; c <= b; ++c) count += hist[c];
+    std::printf("              %3d..%-3d    %6.3f..%-6.3f %12zu  %5.1f%%\n", a, b, a * Um(g.code_step_um),
+                (b + 1) * Um(g.code_step_um), count, 100.0 * static_cast<double>(count) / static_cast<double>(n));
+  };
+  row(0, 0);
+  for (int a = 1; a < 255; a += 32) row(a, std::min(a + 31, 254));
+  row(255, 255);
+}
+
+void PrintLinks(const core::TablesView& view) {
+  const core::ManipulatorModel& model = view.model;
+  std::printf("links         %u links, %u spheres\n", model.link_count, model.TotalSpheres());
+  for (std::uint32_t l = 0; l < model.link_count; ++l) {
+    const core::LinkModel& lm = model.links[l];
+    std::int32_t rmin = 0, rmax = 0;
+    for (std::uint32_t s = 0; s < lm.sphere_count; ++s) {
+      const std::int32_t r = lm.spheres[s].radius_um;
+      rmin = s == 0 ? r : std::min(rmin, r);
+      rmax = s == 0 ? r : std::max(rmax, r);
+    }
+    std::printf("  %-16s %-8s %5u spheres, radius %.3f..%.3f m\n", view.link_names[l],
+                lm.mode == core::LinkMode::kSlippery ? "slippery" : "sticky", lm.sphere_count, Um(rmin), Um(rmax));
+  }
+}
+
+void PrintKinematics(const core::TablesView& view) {
+  if (view.has_kinematics) {
+    const core::ExcavatorParams& k = view.kinematics;
+    const double turn_deg = 360.0 / 4294967296.0;
+    std::printf("kinematics    base (%.3f, %.3f, %.3f) m, heading %.2f deg\n", Um(k.base_position_um.x),
+                Um(k.base_position_um.y), Um(k.base_position_um.z), k.base_heading.raw * turn_deg);
+    std::printf(
+        "              swing height %.3f m, boom foot (%.3f, %.3f) m, boom %.3f m, stick %.3f m, bucket %.3f m\n",
+        Um(k.swing_height_um), Um(k.boom_foot_x_um), Um(k.boom_foot_z_um), Um(k.boom_length_um), Um(k.stick_length_um),
+        Um(k.bucket_length_um));
+    static const char* kJoints[4] = {"swing", "boom", "stick", "bucket"};
+    for (int j = 0; j < 4; ++j) {
+      std::printf("              %-6s [%8.2f, %8.2f] deg, max rate %.2f deg/s\n", kJoints[j],
+                  k.joint_min[j].raw * turn_deg, k.joint_max[j].raw * turn_deg,
+                  k.joint_rate_max_per_s[j].raw * turn_deg);
+    }
+  } else {
+    std::printf("kinematics    none\n");
+  }
+}
+
+// The slice indices along axis a: --at-m world coordinates, else --at
+// fractions of the axis.
+std::vector<std::size_t> SliceIndices(const CliArgs& args, const core::VoxelGridGeometry& g, int a) {
+  const std::size_t dims[3] = {g.nx, g.ny, g.nz};
+  const double origin[3] = {Um(g.origin_um.x), Um(g.origin_um.y), Um(g.origin_um.z)};
+  std::vector<std::size_t> indices;
+  if (args.Has("--at-m")) {
+    for (double m : NumberList(args.Value("--at-m"), "--at-m")) {
+      const double idx = std::floor((m - origin[a]) / Um(g.voxel_um));
+      if (idx < 0 || idx >= static_cast<double>(dims[a])) {
+        throw ToolError("command line", "--at-m", "coordinate " + std::to_string(m) + " m lies outside the map");
+      }
+      indices.push_back(static_cast<std::size_t>(idx));
+    }
+  } else {
+    for (double f : NumberList(args.ValueOr("--at", "0.5"), "--at")) {
+      if (f < 0 || f > 1) throw ToolError("command line", "--at", "fractions must lie in [0, 1]");
+      indices.push_back(static_cast<std::size_t>(std::lround(f * static_cast<double>(dims[a] - 1))));
+    }
+  }
+  return indices;
+}
+
+// --slices DIR: pictures of the map across axis ("x", "y" or "z"), in format
+// ("pgm", "svg" or "both").
+void WriteSlices(const CliArgs& args, const core::TablesView& view, const std::string& axis,
+                 const std::string& format) {
+  const core::VoxelGridGeometry& g = view.map.geometry();
+  const std::string dir = args.Value("--slices");
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw ToolError(dir, "", "cannot create the slice directory: " + ec.message());
+  const int a = axis == "x" ? 0 : (axis == "y" ? 1 : 2);
+  const std::vector<std::size_t> indices = SliceIndices(args, g, a);
+  for (std::size_t idx : indices) {
+    const Slice s = ExtractSlice(view.map, a, idx);
+    const std::string stem = (std::filesystem::path(dir) / SliceStem(a, idx)).string();
+    if (format != "svg") {
+      WriteFileAtomically(stem + ".pgm", SliceToPgm(s));
+      std::printf("slice         %s.pgm\n", stem.c_str());
+    }
+    if (format != "pgm") {
+      WriteFileAtomically(stem + ".svg", SliceToSvg(s));
+      std::printf("slice         %s.svg\n", stem.c_str());
+    }
+  }
+}
+
 }  // namespace
 
 std::string Hex32(std::uint32_t v) {
@@ -117,112 +246,11 @@ int RunInspect(int argc, char** argv) {
     throw ToolError(
         path, "", std::string("image refused (") + core::StatusName(st) + "): " + core::ImageFaultName(fault) + where);
   }
-  const core::TablesInfo& info = view.info;
-  const core::VoxelGridGeometry& g = view.map.geometry();
-  std::printf("image         %s: %u bytes (file %zu), format version %u, CRC-32 %s ok\n", path.c_str(),
-              info.image_bytes, bytes.size(), info.format_version, Hex32(info.crc32).c_str());
-  std::printf("machine       \"%s\", id %s\n", info.machine_name, Hex32(info.machine_id).c_str());
-  std::printf("site id       %s\n", Hex32(info.site_id).c_str());
-  std::printf("map           %u x %u x %u = %zu voxels, rho %.4f m, delta %.4f m (saturates at %.3f m)\n", g.nx, g.ny,
-              g.nz, view.map.voxel_count(), Um(g.voxel_um), Um(g.code_step_um), 255 * Um(g.code_step_um));
-  std::printf("              origin (%.3f, %.3f, %.3f) m, far corner (%.3f, %.3f, %.3f) m\n", Um(g.origin_um.x),
-              Um(g.origin_um.y), Um(g.origin_um.z), Um(g.origin_um.x) + g.nx * Um(g.voxel_um),
-              Um(g.origin_um.y) + g.ny * Um(g.voxel_um), Um(g.origin_um.z) + g.nz * Um(g.voxel_um));
-  std::printf("measured      map slack %.4f m, sphere beta %.4f m, suggested k %.3f m\n", Um(info.map_slack_um),
-              Um(info.sphere_beta_um), Um(info.suggested_k_um));
-
-  // Code statistics.
-  std::size_t hist[256] = {};
-  const std::uint8_t* codes = view.map.codes();
-  const std::size_t n = view.map.voxel_count();
-  for (std::size_t i = 0; i < n; ++i) ++hist[codes[i]];
-  int lo = 0, hi = 255;
-  while (lo < 255 && hist[lo] == 0) ++lo;
-  while (hi > 0 && hist[hi] == 0) --hi;
-  double mean = 0;
-  for (int c = 0; c < 256; ++c) mean += static_cast<double>(c) * static_cast<double>(hist[c]);
-  mean /= static_cast<double>(n);
-  std::printf("codes         min %d, max %d, mean %.1f (distance %.3f m)\n", lo, hi, mean, mean * Um(g.code_step_um));
-  std::printf("histogram     code range      distance (m)      voxels   share\n");
-  auto row = [&](int a, int b) {
-    std::size_t count = 0;
-    for (int c = a; c <= b; ++c) count += hist[c];
-    std::printf("              %3d..%-3d    %6.3f..%-6.3f %12zu  %5.1f%%\n", a, b, a * Um(g.code_step_um),
-                (b + 1) * Um(g.code_step_um), count, 100.0 * static_cast<double>(count) / static_cast<double>(n));
-  };
-  row(0, 0);
-  for (int a = 1; a < 255; a += 32) row(a, std::min(a + 31, 254));
-  row(255, 255);
-
-  // Links and spheres.
-  const core::ManipulatorModel& model = view.model;
-  std::printf("links         %u links, %u spheres\n", model.link_count, model.TotalSpheres());
-  for (std::uint32_t l = 0; l < model.link_count; ++l) {
-    const core::LinkModel& lm = model.links[l];
-    std::int32_t rmin = 0, rmax = 0;
-    for (std::uint32_t s = 0; s < lm.sphere_count; ++s) {
-      const std::int32_t r = lm.spheres[s].radius_um;
-      rmin = s == 0 ? r : std::min(rmin, r);
-      rmax = s == 0 ? r : std::max(rmax, r);
-    }
-    std::printf("  %-16s %-8s %5u spheres, radius %.3f..%.3f m\n", view.link_names[l],
-                lm.mode == core::LinkMode::kSlippery ? "slippery" : "sticky", lm.sphere_count, Um(rmin), Um(rmax));
-  }
-  if (view.has_kinematics) {
-    const core::ExcavatorParams& k = view.kinematics;
-    const double turn_deg = 360.0 / 4294967296.0;
-    std::printf("kinematics    base (%.3f, %.3f, %.3f) m, heading %.2f deg\n", Um(k.base_position_um.x),
-                Um(k.base_position_um.y), Um(k.base_position_um.z), k.base_heading.raw * turn_deg);
-    std::printf(
-        "              swing height %.3f m, boom foot (%.3f, %.3f) m, boom %.3f m, stick %.3f m, bucket %.3f m\n",
-        Um(k.swing_height_um), Um(k.boom_foot_x_um), Um(k.boom_foot_z_um), Um(k.boom_length_um), Um(k.stick_length_um),
-        Um(k.bucket_length_um));
-    static const char* kJoints[4] = {"swing", "boom", "stick", "bucket"};
-    for (int j = 0; j < 4; ++j) {
-      std::printf("              %-6s [%8.2f, %8.2f] deg, max rate %.2f deg/s\n", kJoints[j],
-                  k.joint_min[j].raw * turn_deg, k.joint_max[j].raw * turn_deg,
-                  k.joint_rate_max_per_s[j].raw * turn_deg);
-    }
-  } else {
-    std::printf("kinematics    none\n");
-  }
-
-  if (args.Has("--slices")) {
-    const std::string dir = args.Value("--slices");
-    std::error_code ec;
-    std::filesystem::create_directories(dir, ec);
-    if (ec) throw ToolError(dir, "", "cannot create the slice directory: " + ec.message());
-    const int a = axis == "x" ? 0 : (axis == "y" ? 1 : 2);
-    const std::size_t dims[3] = {g.nx, g.ny, g.nz};
-    const double origin[3] = {Um(g.origin_um.x), Um(g.origin_um.y), Um(g.origin_um.z)};
-    std::vector<std::size_t> indices;
-    if (args.Has("--at-m")) {
-      for (double m : NumberList(args.Value("--at-m"), "--at-m")) {
-        const double idx = std::floor((m - origin[a]) / Um(g.voxel_um));
-        if (idx < 0 || idx >= static_cast<double>(dims[a])) {
-          throw ToolError("command line", "--at-m", "coordinate " + std::to_string(m) + " m lies outside the map");
-        }
-        indices.push_back(static_cast<std::size_t>(idx));
-      }
-    } else {
-      for (double f : NumberList(args.ValueOr("--at", "0.5"), "--at")) {
-        if (f < 0 || f > 1) throw ToolError("command line", "--at", "fractions must lie in [0, 1]");
-        indices.push_back(static_cast<std::size_t>(std::lround(f * static_cast<double>(dims[a] - 1))));
-      }
-    }
-    for (std::size_t idx : indices) {
-      const Slice s = ExtractSlice(view.map, a, idx);
-      const std::string stem = (std::filesystem::path(dir) / SliceStem(a, idx)).string();
-      if (format != "svg") {
-        WriteFileAtomically(stem + ".pgm", SliceToPgm(s));
-        std::printf("slice         %s.pgm\n", stem.c_str());
-      }
-      if (format != "pgm") {
-        WriteFileAtomically(stem + ".svg", SliceToSvg(s));
-        std::printf("slice         %s.svg\n", stem.c_str());
-      }
-    }
-  }
+  PrintHeader(path, bytes.size(), view);
+  PrintCodeStatistics(view);
+  PrintLinks(view);
+  PrintKinematics(view);
+  if (args.Has("--slices")) WriteSlices(args, view, axis, format);
   return 0;
 }
 
