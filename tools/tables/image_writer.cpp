@@ -23,6 +23,106 @@ void PutName(std::uint8_t* dst, const std::string& name, std::size_t capacity, c
   std::memcpy(dst, name.data(), name.size());
 }
 
+// The controller's capacities: its link and sphere arrays are fixed-size.
+void CheckCapacity(const ImageContents& c, std::uint64_t sphere_count) {
+  if (c.links.size() > core::kMaxLinks) {
+    throw ToolError("", "links",
+                    std::to_string(c.links.size()) + " links exceed the controller's capacity of " +
+                        std::to_string(core::kMaxLinks));
+  }
+  if (sphere_count > core::kMaxSpheres) {
+    throw ToolError("", "spheres",
+                    std::to_string(sphere_count) + " spheres exceed the controller's capacity of " +
+                        std::to_string(core::kMaxSpheres) + "; use a coarser sphere accuracy");
+  }
+}
+
+// Where each section lies: header, codes, link records, sphere records,
+// kinematics, each aligned to kSectionAlign.
+struct ImageLayout {
+  std::uint32_t codes_offset, links_offset, spheres_offset, kin_offset, kin_size;
+  std::uint64_t total;
+};
+
+ImageLayout LayOut(const ImageContents& c, std::uint64_t voxels, std::uint64_t sphere_count) {
+  const std::uint32_t codes_offset = kHeaderBytes;
+  const std::uint32_t links_offset = AlignUp(codes_offset + voxels);
+  const std::uint32_t spheres_offset = AlignUp(links_offset + c.links.size() * kLinkRecordBytes);
+  const std::uint32_t kin_offset = AlignUp(spheres_offset + sphere_count * kSphereRecordBytes);
+  const std::uint32_t kin_size = c.kinematics ? kKinematicsBytes : 0;
+  const std::uint64_t total = AlignUp(std::uint64_t{kin_offset} + kin_size);
+  if (total > 0xFFFFFFFFull) throw ToolError("", "image", "image would exceed 4 GiB");
+  return {codes_offset, links_offset, spheres_offset, kin_offset, kin_size, total};
+}
+
+// Every header field but the CRC.
+void WriteHeader(const ImageContents& c, const ImageLayout& layout, std::uint64_t voxels, std::uint64_t sphere_count,
+                 std::uint8_t* h) {
+  const auto& g = c.geometry;
+  WriteU32(h + offset::kMagic, kMagic);
+  WriteU16(h + offset::kVersion, kFormatVersion);
+  WriteU16(h + offset::kHeaderSize, static_cast<std::uint16_t>(kHeaderBytes));
+  WriteU32(h + offset::kImageSize, static_cast<std::uint32_t>(layout.total));
+  WriteU32(h + offset::kMachineId, c.machine_id);
+  PutName(h + offset::kMachineName, c.machine_name, kMachineNameBytes, "machine name");
+  WriteU16(h + offset::kNx, g.nx);
+  WriteU16(h + offset::kNy, g.ny);
+  WriteU16(h + offset::kNz, g.nz);
+  WriteI32(h + offset::kOriginX, g.origin_um.x);
+  WriteI32(h + offset::kOriginY, g.origin_um.y);
+  WriteI32(h + offset::kOriginZ, g.origin_um.z);
+  WriteI32(h + offset::kVoxelUm, g.voxel_um);
+  WriteI32(h + offset::kCodeStepUm, g.code_step_um);
+  WriteU32(h + offset::kCodesOffset, layout.codes_offset);
+  WriteU32(h + offset::kCodesSize, static_cast<std::uint32_t>(voxels));
+  WriteU32(h + offset::kLinksOffset, layout.links_offset);
+  WriteU32(h + offset::kLinkCount, static_cast<std::uint32_t>(c.links.size()));
+  WriteU32(h + offset::kSpheresOffset, layout.spheres_offset);
+  WriteU32(h + offset::kSphereCount, static_cast<std::uint32_t>(sphere_count));
+  WriteU32(h + offset::kKinematicsOffset, layout.kin_size ? layout.kin_offset : 0);
+  WriteU32(h + offset::kKinematicsSize, layout.kin_size);
+  WriteI32(h + offset::kSuggestedKUm, c.suggested_k_um);
+  WriteI32(h + offset::kMapSlackUm, c.map_slack_um);
+  WriteI32(h + offset::kSphereBetaUm, c.sphere_beta_um);
+  WriteU32(h + offset::kSiteId, c.site_id);
+}
+
+// The link records and, per link, its spheres.
+void WriteLinksAndSpheres(const ImageContents& c, const ImageLayout& layout, std::uint8_t* h) {
+  std::uint32_t first = 0;
+  std::uint8_t* sp = h + layout.spheres_offset;
+  for (std::size_t l = 0; l < c.links.size(); ++l) {
+    std::uint8_t* rec = h + layout.links_offset + l * kLinkRecordBytes;
+    PutName(rec + link_offset::kName, c.links[l].name, kLinkNameBytes, "link name");
+    WriteU32(rec + link_offset::kFirstSphere, first);
+    WriteU32(rec + link_offset::kSphereCount, static_cast<std::uint32_t>(c.links[l].spheres.size()));
+    rec[link_offset::kMode] = c.links[l].mode == core::LinkMode::kSlippery ? 1 : 0;
+    // Compact groups of the core's cluster size: cheaper culling (sphere_order.hpp).
+    for (const auto& s : ClusterOrder(c.links[l].spheres, core::kClusterSize)) {
+      WriteI32(sp + 0, s.centre_um.x);
+      WriteI32(sp + 4, s.centre_um.y);
+      WriteI32(sp + 8, s.centre_um.z);
+      WriteI32(sp + 12, s.radius_um);
+      sp += kSphereRecordBytes;
+    }
+    first += static_cast<std::uint32_t>(c.links[l].spheres.size());
+  }
+}
+
+// The kinematics section at dst: 22 int32 fields, the geometry, then per
+// joint its minimum, maximum and maximum rate.
+void WriteKinematics(const core::ExcavatorParams& p, std::uint8_t* dst) {
+  std::int32_t f[kKinematicsBytes / 4] = {
+      p.base_position_um.x, p.base_position_um.y, p.base_position_um.z, p.base_heading.raw, p.swing_height_um,
+      p.boom_foot_x_um,     p.boom_foot_z_um,     p.boom_length_um,     p.stick_length_um,  p.bucket_length_um};
+  for (std::uint32_t j = 0; j < core::kJointCount; ++j) {
+    f[10 + j] = p.joint_min[j].raw;
+    f[14 + j] = p.joint_max[j].raw;
+    f[18 + j] = p.joint_rate_max_per_s[j].raw;
+  }
+  for (std::uint32_t i = 0; i < kKinematicsBytes / 4; ++i) WriteI32(dst + 4 * i, f[i]);
+}
+
 }  // namespace
 
 std::uint32_t Fnv1a32(const std::string& text) {
@@ -43,85 +143,15 @@ std::vector<std::uint8_t> BuildTablesImage(const ImageContents& c) {
   }
   std::uint64_t sphere_count = 0;
   for (const auto& l : c.links) sphere_count += l.spheres.size();
-  if (c.links.size() > core::kMaxLinks) {
-    throw ToolError("", "links",
-                    std::to_string(c.links.size()) + " links exceed the controller's capacity of " +
-                        std::to_string(core::kMaxLinks));
-  }
-  if (sphere_count > core::kMaxSpheres) {
-    throw ToolError("", "spheres",
-                    std::to_string(sphere_count) + " spheres exceed the controller's capacity of " +
-                        std::to_string(core::kMaxSpheres) + "; use a coarser sphere accuracy");
-  }
+  CheckCapacity(c, sphere_count);
+  const ImageLayout layout = LayOut(c, voxels, sphere_count);
 
-  const std::uint32_t codes_offset = kHeaderBytes;
-  const std::uint32_t links_offset = AlignUp(codes_offset + voxels);
-  const std::uint32_t spheres_offset = AlignUp(links_offset + c.links.size() * kLinkRecordBytes);
-  const std::uint32_t kin_offset = AlignUp(spheres_offset + sphere_count * kSphereRecordBytes);
-  const std::uint32_t kin_size = c.kinematics ? kKinematicsBytes : 0;
-  const std::uint64_t total = AlignUp(std::uint64_t{kin_offset} + kin_size);
-  if (total > 0xFFFFFFFFull) throw ToolError("", "image", "image would exceed 4 GiB");
-
-  std::vector<std::uint8_t> img(total, 0);
+  std::vector<std::uint8_t> img(layout.total, 0);
   std::uint8_t* h = img.data();
-  WriteU32(h + offset::kMagic, kMagic);
-  WriteU16(h + offset::kVersion, kFormatVersion);
-  WriteU16(h + offset::kHeaderSize, static_cast<std::uint16_t>(kHeaderBytes));
-  WriteU32(h + offset::kImageSize, static_cast<std::uint32_t>(total));
-  WriteU32(h + offset::kMachineId, c.machine_id);
-  PutName(h + offset::kMachineName, c.machine_name, kMachineNameBytes, "machine name");
-  WriteU16(h + offset::kNx, g.nx);
-  WriteU16(h + offset::kNy, g.ny);
-  WriteU16(h + offset::kNz, g.nz);
-  WriteI32(h + offset::kOriginX, g.origin_um.x);
-  WriteI32(h + offset::kOriginY, g.origin_um.y);
-  WriteI32(h + offset::kOriginZ, g.origin_um.z);
-  WriteI32(h + offset::kVoxelUm, g.voxel_um);
-  WriteI32(h + offset::kCodeStepUm, g.code_step_um);
-  WriteU32(h + offset::kCodesOffset, codes_offset);
-  WriteU32(h + offset::kCodesSize, static_cast<std::uint32_t>(voxels));
-  WriteU32(h + offset::kLinksOffset, links_offset);
-  WriteU32(h + offset::kLinkCount, static_cast<std::uint32_t>(c.links.size()));
-  WriteU32(h + offset::kSpheresOffset, spheres_offset);
-  WriteU32(h + offset::kSphereCount, static_cast<std::uint32_t>(sphere_count));
-  WriteU32(h + offset::kKinematicsOffset, kin_size ? kin_offset : 0);
-  WriteU32(h + offset::kKinematicsSize, kin_size);
-  WriteI32(h + offset::kSuggestedKUm, c.suggested_k_um);
-  WriteI32(h + offset::kMapSlackUm, c.map_slack_um);
-  WriteI32(h + offset::kSphereBetaUm, c.sphere_beta_um);
-  WriteU32(h + offset::kSiteId, c.site_id);
-
-  std::memcpy(h + codes_offset, c.codes.data(), c.codes.size());
-  std::uint32_t first = 0;
-  std::uint8_t* sp = h + spheres_offset;
-  for (std::size_t l = 0; l < c.links.size(); ++l) {
-    std::uint8_t* rec = h + links_offset + l * kLinkRecordBytes;
-    PutName(rec + link_offset::kName, c.links[l].name, kLinkNameBytes, "link name");
-    WriteU32(rec + link_offset::kFirstSphere, first);
-    WriteU32(rec + link_offset::kSphereCount, static_cast<std::uint32_t>(c.links[l].spheres.size()));
-    rec[link_offset::kMode] = c.links[l].mode == core::LinkMode::kSlippery ? 1 : 0;
-    // Compact groups of the core's cluster size: cheaper culling (sphere_order.hpp).
-    for (const auto& s : ClusterOrder(c.links[l].spheres, core::kClusterSize)) {
-      WriteI32(sp + 0, s.centre_um.x);
-      WriteI32(sp + 4, s.centre_um.y);
-      WriteI32(sp + 8, s.centre_um.z);
-      WriteI32(sp + 12, s.radius_um);
-      sp += kSphereRecordBytes;
-    }
-    first += static_cast<std::uint32_t>(c.links[l].spheres.size());
-  }
-  if (c.kinematics) {
-    const core::ExcavatorParams& p = *c.kinematics;
-    std::int32_t f[kKinematicsBytes / 4] = {
-        p.base_position_um.x, p.base_position_um.y, p.base_position_um.z, p.base_heading.raw, p.swing_height_um,
-        p.boom_foot_x_um,     p.boom_foot_z_um,     p.boom_length_um,     p.stick_length_um,  p.bucket_length_um};
-    for (std::uint32_t j = 0; j < core::kJointCount; ++j) {
-      f[10 + j] = p.joint_min[j].raw;
-      f[14 + j] = p.joint_max[j].raw;
-      f[18 + j] = p.joint_rate_max_per_s[j].raw;
-    }
-    for (std::uint32_t i = 0; i < kKinematicsBytes / 4; ++i) WriteI32(h + kin_offset + 4 * i, f[i]);
-  }
+  WriteHeader(c, layout, voxels, sphere_count, h);
+  std::memcpy(h + layout.codes_offset, c.codes.data(), c.codes.size());
+  WriteLinksAndSpheres(c, layout, h);
+  if (c.kinematics) WriteKinematics(*c.kinematics, h + layout.kin_offset);
   WriteU32(h + offset::kCrc, ComputeImageCrc(img.data(), img.size()));
   return img;
 }
