@@ -31,7 +31,7 @@ endif()
 add_library(stickslip_fcl_peer STATIC fcl_peer.cpp)
 target_link_libraries(stickslip_fcl_peer PUBLIC stickslip_bench_scene PRIVATE fcl stickslip_warnings)
 
-add_executable(stickslip-bench bench_main.cpp)
+add_executable(stickslip-bench bench_main.cpp bench_report.cpp conservativeness.cpp)
 target_link_libraries(stickslip-bench PRIVATE stickslip_fcl_peer benchmark::benchmark stickslip_warnings)
 
 # CI: build it and run everything once, so it cannot rot. The smoke run

@@ -126,6 +126,69 @@ std::string DescribeJoints(const core::JointAngles& q) {
   return buf;
 }
 
+namespace {
+
+// Free motion (reach out, swing, lift) from the start.
+bool FindNominal(const Scene& scene, const core::ControllerConfig& base, const core::JointAngles& q, Cases& cases) {
+  const core::OperatorCommand away{600, 300, 500, 0, false};  // out, left, up
+  cases.nominal.name = "nominal";
+  cases.nominal.config = base;
+  cases.nominal.input = {q, true, away, true, 0};
+  cases.nominal.output = RunFresh(scene, cases.nominal);
+  if (cases.nominal.output.telemetry.outcome != core::FilterOutcome::kFree) return false;
+  cases.nominal.note = "free motion (reach out, swing, lift) with the bucket " +
+                       std::to_string(cases.nominal.output.telemetry.link_clearance_um[core::kLinkBucket] / 1000) +
+                       " mm clear";
+  return true;
+}
+
+// The bucket sticky, driven down and out until the filter stops it.
+bool FindStickyStop(const Scene& scene, const core::ControllerConfig& base, const core::JointAngles& q, Cases& cases) {
+  const core::OperatorCommand dig{500, 300, -1000, 0, false};  // out, left, down
+  core::ControllerConfig sticky = base;
+  sticky.link_mode[core::kLinkBucket] = core::LinkMode::kSticky;
+  cases.sticky.name = "sticky stop";
+  if (!Drive(
+          scene, sticky, q, dig,
+          [](const core::CycleOutput& o) { return o.telemetry.outcome == core::FilterOutcome::kStuck; },
+          cases.sticky)) {
+    return false;
+  }
+  cases.sticky.note = "bucket configured sticky, driven down and out until the filter stops it";
+  return true;
+}
+
+// Every bucket sphere below k at the candidate: k is raised above the
+// bucket's largest clearance (the work of the step does not depend on k's
+// value, only on which branch it takes).
+bool FindWorstSlippery(const Scene& scene, const core::ControllerConfig& base, const core::JointAngles& q,
+                       std::uint32_t bucket_spheres, Cases& cases) {
+  const core::OperatorCommand push{1000, 300, -1000, 0, false};
+  core::ControllerConfig worst = base;
+  const double k_worst = MaxBucketClearanceM(scene, q) + 0.05;
+  worst.k_um = static_cast<std::int32_t>(std::lround(k_worst * 1e6));
+  cases.worst.name = "worst-case slippery";
+  if (!Drive(
+          scene, worst, q, push,
+          [&](const core::CycleOutput& o) {
+            const auto out = o.telemetry.outcome;
+            return (core::IsSlide(out) || out == core::FilterOutcome::kRecheckFailed) &&
+                   o.telemetry.contact_spheres == bucket_spheres;
+          },
+          cases.worst)) {
+    return false;
+  }
+  char note[200];
+  std::snprintf(note, sizeof note,
+                "bucket slippery, k raised to %.3f m so that all %u bucket spheres are in contact; "
+                "driven out, left and down until Λ and the re-check run",
+                k_worst, bucket_spheres);
+  cases.worst.note = note;
+  return true;
+}
+
+}  // namespace
+
 Cases FindCases(const Scene& scene) {
   const core::ManipulatorModel& model = scene.tables.model;
   if (model.link_count != core::kExcavatorLinkCount || model.links[core::kLinkBucket].sphere_count == 0) {
@@ -140,58 +203,13 @@ Cases FindCases(const Scene& scene) {
   base.k_um = static_cast<std::int32_t>(std::lround(scene.k_m * 1e6));
   base.max_sphere_step_um = std::min(base.max_sphere_step_um, base.k_um);
 
-  const core::OperatorCommand away{600, 300, 500, 0, false};   // out, left, up
-  const core::OperatorCommand dig{500, 300, -1000, 0, false};  // out, left, down
-  const core::OperatorCommand push{1000, 300, -1000, 0, false};
-
   const std::size_t tries = std::min<std::size_t>(starts.size(), 40);
   for (std::size_t t = 0; t < tries; ++t) {
     Cases cases;
     cases.approach = starts[t].q;
-
-    cases.nominal.name = "nominal";
-    cases.nominal.config = base;
-    cases.nominal.input = {starts[t].q, true, away, true, 0};
-    cases.nominal.output = RunFresh(scene, cases.nominal);
-    if (cases.nominal.output.telemetry.outcome != core::FilterOutcome::kFree) continue;
-    cases.nominal.note = "free motion (reach out, swing, lift) with the bucket " +
-                         std::to_string(cases.nominal.output.telemetry.link_clearance_um[core::kLinkBucket] / 1000) +
-                         " mm clear";
-
-    core::ControllerConfig sticky = base;
-    sticky.link_mode[core::kLinkBucket] = core::LinkMode::kSticky;
-    cases.sticky.name = "sticky stop";
-    if (!Drive(
-            scene, sticky, starts[t].q, dig,
-            [](const core::CycleOutput& o) { return o.telemetry.outcome == core::FilterOutcome::kStuck; },
-            cases.sticky)) {
-      continue;
-    }
-    cases.sticky.note = "bucket configured sticky, driven down and out until the filter stops it";
-
-    // Every bucket sphere below k at the candidate: k is raised above the
-    // bucket's largest clearance (the work of the step does not depend on
-    // k's value, only on which branch it takes).
-    core::ControllerConfig worst = base;
-    const double k_worst = MaxBucketClearanceM(scene, starts[t].q) + 0.05;
-    worst.k_um = static_cast<std::int32_t>(std::lround(k_worst * 1e6));
-    cases.worst.name = "worst-case slippery";
-    if (!Drive(
-            scene, worst, starts[t].q, push,
-            [&](const core::CycleOutput& o) {
-              const auto out = o.telemetry.outcome;
-              return (core::IsSlide(out) || out == core::FilterOutcome::kRecheckFailed) &&
-                     o.telemetry.contact_spheres == bucket_spheres;
-            },
-            cases.worst)) {
-      continue;
-    }
-    char note[200];
-    std::snprintf(note, sizeof note,
-                  "bucket slippery, k raised to %.3f m so that all %u bucket spheres are in contact; "
-                  "driven out, left and down until Λ and the re-check run",
-                  k_worst, bucket_spheres);
-    cases.worst.note = note;
+    if (!FindNominal(scene, base, starts[t].q, cases)) continue;
+    if (!FindStickyStop(scene, base, starts[t].q, cases)) continue;
+    if (!FindWorstSlippery(scene, base, starts[t].q, bucket_spheres, cases)) continue;
     for (CycleCase* c : {&cases.nominal, &cases.sticky, &cases.worst}) c->checks = c->output.telemetry.clearance_passes;
     return cases;
   }
