@@ -1,6 +1,8 @@
 # The method itself: integer-only, allocation-free, hardware-free.
 add_library(stickslip_core STATIC
   clearance/clearance.cpp
+  clearance/cluster_bounds.cpp
+  clearance/evaluator.cpp
   cycle/telemetry_codec.cpp
   filter/filter.cpp
   filter/slippery_mask.cpp

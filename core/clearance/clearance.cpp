@@ -1,467 +1,25 @@
 #include "core/clearance/clearance.hpp"
 
-#include <bit>
-#include <type_traits>
-
+#include "core/clearance/fast_path.hpp"
 #include "core/fixed/fixed_math.hpp"
 
 namespace core {
-namespace {
-
-// A 64-bit host takes the wide form of a few steps (clearance below): same
-// values, fewer instructions there.
-constexpr bool kWideHost = sizeof(void*) >= 8;
-
-// The per-sphere work of EvaluateClearance is the inner loop of every check
-// of the cycle, so it has a fast path that gives bit-identical results to
-// SphereClearanceUm(map, Apply(pose, c), r) with fewer operations, because the cycle's
-// cost on a Cortex-M is dominated by it (docs/performance.md). It is written for a 32-bit core: three 32x32->64
-// multiply-accumulates per axis, one 32x32->64 multiply per index, 32-bit
-// compares, no 64x64 product and no libgcc helper.
-//
-//   s_a = row_a(R) . c                              (int64, exact)
-//   q_a = round_half_away(s_a / 2^30)               = (s_a + 2^29 + (s_a >> 63)) >> 30
-//   d_a = q_a + (t_a - o_a)                         (no saturation)
-//   inside <=> 0 <= d_a < n_a * rho on every axis;  voxel i_a = d_a / rho
-//
-// Apply() instead saturates q_a to int32 (Rotate) and then q_a + t_a to
-// int32 (Add), and Locate() subtracts the origin o_a. Both agree when, per
-// axis, with L = o_a and U = o_a + n_a * rho (|L|, |U| < 2^31 by the view's
-// ±2000 m bound):
-//   (1) every |R_ij| <= 1.25 * 2^30 (then |s_a| <= 3.75 * 2^61: no overflow
-//       here nor in Rotate; composed rotations may exceed 2^30 by a few LSB),
-//       and
-//   (2) L - t_a >= INT32_MIN + 1 and U - 1 - t_a <= INT32_MAX - 1.
-// Proof sketch for one axis. If q_a fits int32, Rotate does not saturate and
-// p_a = Sat(q_a + t_a): when q_a + t_a lies in [L, U) it is p_a itself, and
-// when it does not, saturating cannot bring it into [L, U), which lies
-// strictly inside int32. If q_a > INT32_MAX, Rotate returns INT32_MAX and
-// p_a = Sat(INT32_MAX + t_a) >= U by (2), while q_a + t_a > INT32_MAX + t_a
-// >= U too: both outside. Symmetrically for q_a < INT32_MIN with L.
-// Links whose pose breaks (1) or (2) take the plain path.
-//
-// How d_a is formed on a 32-bit core. With K_a = (t_a - o_a) * 2^30 + 2^29
-// per link pose (|t_a - o_a| < 2^31 by (2), so |K_a| < 2^61 + 2^29),
-//   V_a = K_a + s_a - [s_a < 0],   d_a = floor(V_a / 2^30)   (= q_a + t_a - o_a).
-// |V_a| < 2^61 + 2^29 + 3.75 * 2^61 + 1 < 1.5 * 2^63 can exceed int64, so
-// K_a + s_a is summed modulo 2^64 (three 32x32->64 multiply-accumulates into
-// K_a, SMLAL). A V_a outside [0, 2^62) could only wrap into [0, 2^62) from
-// |V_a| >= 2^64 - 2^62 = 1.5 * 2^63, so
-//   0 <= d_a < 2^32  <=>  0 <= V_a < 2^62  <=>  (V_a mod 2^64) < 2^62,
-// a test of the high word alone; then d_a is the low 32 bits of V_a >> 30.
-// The sign term only matters in a tie (s_a = 2^29 mod 2^30: the low 30 bits
-// of K_a + s_a are all zero), and only then is s_a worked out, so the common
-// case pays one test for the rounding. A 64-bit host adds [s_a < 0] always
-// (two instructions, no branch): the same V_a.
-struct FastLink {
-  std::int32_t r[3][3];
-  std::uint64_t k[3];  // K_a modulo 2^64
-  bool usable;
-};
-
-FastLink PrepareLink(const VoxelMapView& map, const PoseUm& pose) {
-  FastLink f;  // every member written below: no zeroing on the cycle's path
-  const VoxelGridGeometry& g = map.geometry();
-  const std::int32_t origin[3] = {g.origin_um.x, g.origin_um.y, g.origin_um.z};
-  const std::int32_t translation[3] = {pose.translation_um.x, pose.translation_um.y, pose.translation_um.z};
-  const std::uint16_t n[3] = {g.nx, g.ny, g.nz};
-  f.usable = true;
-  for (int a = 0; a < 3; ++a) {
-    for (int b = 0; b < 3; ++b) {
-      f.r[a][b] = pose.rotation.m[a][b];
-      f.usable = f.usable && fx::Abs64(f.r[a][b]) <= std::int64_t{kQ30One} + (std::int64_t{kQ30One} >> 2);
-    }
-    const std::int64_t lo = origin[a];
-    const std::int64_t hi = lo + std::int64_t{n[a]} * g.voxel_um;  // U, exclusive
-    f.usable = f.usable && lo - translation[a] >= std::int64_t{fx::kInt32Min} + 1 &&
-               hi - 1 - translation[a] <= std::int64_t{fx::kInt32Max} - 1;
-    // |offset| < 2^32 always (two int32): no overflow here, usable or not.
-    const std::int64_t offset = std::int64_t{translation[a]} - lo;
-    f.k[a] = static_cast<std::uint64_t>(offset * (std::int64_t{1} << kQ30Bits) + (std::int64_t{1} << (kQ30Bits - 1)));
-  }
-  return f;
-}
-
-// V_a of one axis (above), modulo 2^64. Each product is exact (|R_ij| <=
-// 1.25 * 2^30, so |s_a| <= 3.75 * 2^61 < 2^63 too).
-// kWide: the 64-bit host's form (kWideHost below); the 32-bit core's form
-// otherwise. Both give the same values; tests run both on the host.
-template <bool kWide>
-inline std::uint64_t AxisSum(const std::int32_t (&row)[3], std::uint64_t k, std::int32_t cx, std::int32_t cy,
-                             std::int32_t cz) {
-  const std::uint64_t p0 = static_cast<std::uint64_t>(std::int64_t{row[0]} * cx);
-  const std::uint64_t p1 = static_cast<std::uint64_t>(std::int64_t{row[1]} * cy);
-  const std::uint64_t p2 = static_cast<std::uint64_t>(std::int64_t{row[2]} * cz);
-  const std::uint64_t v = k + p0 + p1 + p2;
-  if constexpr (kWide) {  // a 64-bit host adds the sign: two instructions, no branch
-    return v + static_cast<std::uint64_t>(static_cast<std::int64_t>(p0 + p1 + p2) >> 63);
-  }
-  if ((static_cast<std::uint32_t>(v) << 2) != 0) [[likely]]
-    return v;
-  // A tie: half away from zero. s_a = V_a - K_a (|s_a| < 2^63: exact), not
-  // the products again, so the common path stays one SMLAL chain.
-  return static_cast<std::int64_t>(v - k) < 0 ? v - 1 : v;
-}
-
-// 0 <= V_a < 2^62 on every axis (the high words' top two bits).
-inline bool OffsetsFit32(std::uint64_t vx, std::uint64_t vy, std::uint64_t vz) {
-  return (static_cast<std::uint32_t>((vx | vy | vz) >> 32) >> 30) == 0;
-}
-
-// d_a = V_a >> 30 for 0 <= V_a < 2^62: a 32-bit word on a 32-bit core, a
-// 64-bit one on a 64-bit host (no zero-extension before the multiply).
-template <bool kWide>
-using Offset = std::conditional_t<kWide, std::uint64_t, std::uint32_t>;
-template <bool kWide>
-inline Offset<kWide> Offset32(std::uint64_t v) {
-  return static_cast<Offset<kWide>>(v >> kQ30Bits);
-}
-
-// floor(d / rho) as (d * m) >> (32 + shift_hi), with 2^(32 + shift_hi) >=
-// extent * rho and m = ceil(2^(32 + shift_hi) / rho), extent = max(nx, ny,
-// nz) * rho: d * m / 2^shift exceeds d / rho by less than d / 2^shift, so the
-// floor is exact for d < extent, and it is never below floor(d / rho), so an
-// index computed for any d >= extent is >= the dimension and reads as
-// outside. Usable when m < 2^32 (maps up to about 2147 m across; larger ones
-// take the plain path): then d < 2^32 makes d * m one 32x32->64 multiply, and
-// the index is its high word shifted right by shift_hi.
-// `culls` keeps the culled path's rule of before (m <= 2^32, with the least
-// shift; the same m whenever that shift is >= 32, and below 2^32 otherwise),
-// so that culling happens on exactly the same maps: m == 2^32 (rho a power
-// of two on a map over 2147 m) culls, with members by the plain path.
-struct Reciprocal {
-  std::uint32_t m;
-  std::uint32_t shift_hi;
-  std::uint32_t shift;  // 32 + shift_hi
-  bool usable;          // m < 2^32
-  bool culls;           // m <= 2^32
-};
-
-// floor(d / rho) for d < extent (>= the dimension for larger d). A 64-bit
-// host shifts the product once; a 32-bit core takes the high word (UMULL)
-// and shifts that: the same value.
-template <bool kWide>
-inline std::uint32_t VoxelIndex32(const Reciprocal& inv, Offset<kWide> d) {
-  if constexpr (kWide) {
-    return static_cast<std::uint32_t>((d * inv.m) >> inv.shift);  // d < 2^32
-  } else {
-    return static_cast<std::uint32_t>((std::uint64_t{d} * inv.m) >> 32) >> inv.shift_hi;
-  }
-}
-
-// Once per link pose, so without a loop over the shift or a 64-bit division:
-// shift = max(32, ceil(log2(n * rho^2))), and m - 1 = floor((2^shift - 1) /
-// rho) by long division in 8-bit digits (remainders below rho < 2^24).
-template <bool kWide>
-Reciprocal MakeReciprocal(const VoxelGridGeometry& g) {
-  std::uint32_t n = g.nx;
-  if (g.ny > n) n = g.ny;
-  if (g.nz > n) n = g.nz;
-  const std::uint32_t rho = static_cast<std::uint32_t>(g.voxel_um);
-  if (rho == 0 || n == 0) return {0, 0, 32, false, false};     // a default view: no voxels, the plain path
-  const std::uint64_t product = std::uint64_t{n} * rho * rho;  // in [1, 2^56) by the view's bounds
-  const unsigned width = static_cast<unsigned>(std::bit_width(product - 1));  // 2^width >= product
-  const std::uint32_t shift_hi = width > 32 ? width - 32 : 0;                 // <= 24
-  const std::uint32_t shift = 32 + shift_hi;
-  if constexpr (kWide) {  // a 64-bit host divides in one instruction
-    const std::uint64_t m = (((std::uint64_t{1} << shift) - 1) / rho) + 1;
-    constexpr std::uint64_t k2To32 = std::uint64_t{1} << 32;
-    return {static_cast<std::uint32_t>(m), shift_hi, shift, m < k2To32, m <= k2To32};
-  }
-  // 2^shift - 1 = high * 2^32 + (2^32 - 1); m < 2^32 needs high < rho.
-  const std::uint32_t high = (std::uint32_t{1} << shift_hi) - 1;
-  if (high >= rho) return {0, shift_hi, shift, false, false};  // m > 2^32
-  std::uint32_t rem = high;
-  std::uint32_t q = 0;
-  for (int digit = 0; digit < 4; ++digit) {  // four 8-bit digits of the low word, all ones
-    rem = (rem << 8) | 0xFFu;                // rem < rho < 2^24 before the shift
-    q = (q << 8) | (rem / rho);
-    rem %= rho;
-  }
-  if (q == 0xFFFFFFFFu) return {0, shift_hi, shift, false, true};  // m == 2^32
-  return {q + 1, shift_hi, shift, true, true};
-}
-
-// a - b saturated to int32, without a 64-bit subtraction.
-inline std::int32_t SubSat32(std::int32_t a, std::int32_t b) {
-  std::int32_t out;
-  if (__builtin_sub_overflow(a, b, &out)) out = b < 0 ? fx::kInt32Max : fx::kInt32Min;
-  return out;
-}
-
-// What the per-sphere fast path needs, once per link pose.
-struct FastContext {
-  FastLink f;
-  Reciprocal inv;
-  std::uint32_t nx, ny, nz;
-  std::uint32_t stride_z;  // nx * ny
-  const std::uint8_t* codes;
-  std::int32_t step;
-  std::int32_t minus_hd;
-};
-
-FastContext MakeContext(const VoxelMapView& map, const FastLink& f, const Reciprocal& inv) {
-  const VoxelGridGeometry& g = map.geometry();
-  return {f, inv, g.nx, g.ny, g.nz, std::uint32_t{g.nx} * g.ny, map.codes(), g.code_step_um, -map.half_diagonal_um()};
-}
-
-// Spheres [begin, end) of a table by the fast path: calls sink(s, c) and
-// folds the minimum into link_min; returns how many were outside the map
-// (not read). code * step - hd lies in (-2^24, 2^28) (step <= 1 m, rho <=
-// 10 m), so only the radius needs a saturating subtraction, and the value is
-// SphereClearanceUm's exactly. The minimum is kept in a local: stores through
-// the reference could alias the context and force reloads in the loop.
-template <bool kWide, typename Sink>
-[[gnu::always_inline]] inline std::uint32_t FastSpheres(const FastContext& x, const SphereUm* spheres,
-                                                        std::uint32_t begin, std::uint32_t end,
-                                                        std::int32_t& link_min_out, Sink& sink) {
-  std::int32_t link_min = link_min_out;
-  Sink local_sink = sink;                        // a local the loop can keep in registers
-  std::uint32_t outside = 0;                     // reads = spheres - outside: no counter on the common path
-  for (std::uint32_t s = begin; s < end; ++s) {  // bounded by the table, checked at load
-    const SphereUm& sphere = spheres[s];
-    const std::int32_t cx = sphere.centre_um.x, cy = sphere.centre_um.y, cz = sphere.centre_um.z;
-    const std::uint64_t vx = AxisSum<kWide>(x.f.r[0], x.f.k[0], cx, cy, cz);
-    const std::uint64_t vy = AxisSum<kWide>(x.f.r[1], x.f.k[1], cx, cy, cz);
-    const std::uint64_t vz = AxisSum<kWide>(x.f.r[2], x.f.k[2], cx, cy, cz);
-    std::int32_t c = kOutsideMapClearanceUm;
-    bool read = false;
-    // The high words: all three offsets in [0, 2^32) (proof above).
-    if (OffsetsFit32(vx, vy, vz)) {
-      const std::uint32_t i = VoxelIndex32<kWide>(x.inv, Offset32<kWide>(vx));
-      const std::uint32_t j = VoxelIndex32<kWide>(x.inv, Offset32<kWide>(vy));
-      const std::uint32_t k = VoxelIndex32<kWide>(x.inv, Offset32<kWide>(vz));
-      if (i < x.nx && j < x.ny && k < x.nz) {
-        // PointClearanceUm, then SphereClearanceUm's radius.
-        const std::int32_t point = std::int32_t{x.codes[k * x.stride_z + j * x.nx + i]} * x.step + x.minus_hd;
-        c = SubSat32(point, sphere.radius_um);
-        read = true;
-      }
-    }
-    outside += read ? 0u : 1u;
-    local_sink(s, c);
-    link_min = c < link_min ? c : link_min;
-  }
-  link_min_out = link_min;
-  return outside;
-}
-
-// Calls sink(s, clearance_um) for every sphere of the link and returns f_m.
-template <bool kWide, typename Sink>
-std::int32_t LinkClearance(const VoxelMapView& map, const LinkModel& link, const PoseUm& pose, WorkCounter& work,
-                           Sink sink) {
-  const FastLink f = PrepareLink(map, pose);
-  const Reciprocal inv = MakeReciprocal<kWide>(map.geometry());
-  if (!f.usable || !inv.usable) {
-    std::int32_t link_min = fx::kInt32Max;
-    for (std::uint32_t s = 0; s < link.sphere_count; ++s) {  // bounded by the table, checked at load
-      const SphereUm& sphere = link.spheres[s];
-      const std::int32_t c = SphereClearanceUm(map, Apply(pose, sphere.centre_um), sphere.radius_um, work);
-      sink(s, c);
-      link_min = fx::Min(link_min, c);
-    }
-    return link_min;
-  }
-  const FastContext x = MakeContext(map, f, inv);
-  std::int32_t link_min = fx::kInt32Max;
-  const std::uint32_t outside = FastSpheres<kWide>(x, link.spheres, 0, link.sphere_count, link_min, sink);
-  work.voxel_reads += link.sphere_count - outside;
-  return link_min;
-}
-
-// ||R^T R||_inf <= 1 + 2^-20 (Q60), so the spectral norm of R is at most
-// 1 + 2^-21: what the clusters' pose slack assumes. With |R_ij| <= 1.25 * 2^30
-// (FastLink::usable) each |G_ij| < 4.7 * 2^60, and the row sum is checked
-// after every term, so it stays below 6 * 2^60 < 2^63.
-bool NormWithinClusterSlack(const FastLink& f) {
-  constexpr std::int64_t kLimit = (std::int64_t{1} << 60) + (std::int64_t{1} << 40);
-  for (int i = 0; i < 3; ++i) {
-    std::int64_t row = 0;
-    for (int j = 0; j < 3; ++j) {
-      const std::int64_t g = std::int64_t{f.r[0][i]} * f.r[0][j] + std::int64_t{f.r[1][i]} * f.r[1][j] +
-                             std::int64_t{f.r[2][i]} * f.r[2][j];
-      row += fx::Abs64(g);
-      if (row > kLimit) return false;
-    }
-  }
-  return true;
-}
-
-// The culled form of LinkClearance (clearance.hpp, "Cluster culling"): sink
-// is called only for the members of clusters that are not culled. `bounds`
-// holds ceil(sphere_count / kClusterSize) clusters.
-template <bool kWide, typename Sink>
-std::int32_t CulledLinkClearance(const VoxelMapView& map, const LinkModel& link, const SphereUm* bounds,
-                                 std::uint32_t cluster_count, const PoseUm& pose, std::int32_t exact_below_um,
-                                 WorkCounter& work, Sink sink) {
-  const FastLink f = PrepareLink(map, pose);
-  const VoxelGridGeometry& g = map.geometry();
-  const Reciprocal inv = MakeReciprocal<kWide>(g);
-  if (!f.usable || !inv.culls || !NormWithinClusterSlack(f)) return LinkClearance<kWide>(map, link, pose, work, sink);
-  const FastContext x = MakeContext(map, f, inv);
-  const std::int64_t extent_x = std::int64_t{g.nx} * g.voxel_um;
-  const std::int64_t extent_y = std::int64_t{g.ny} * g.voxel_um;
-  const std::int64_t extent_z = std::int64_t{g.nz} * g.voxel_um;
-  // T + 2 hd + δ + slack, clamped to int32: f(B) < 2^28 never reaches a
-  // larger threshold, so clamping keeps every decision.
-  const std::int64_t hd = map.half_diagonal_um();
-  const std::int32_t cull_at = fx::SaturateToInt32(std::int64_t{exact_below_um} + 2 * hd + x.step + kCullSlackUm);
-  std::int32_t link_min = fx::kInt32Max;
-  std::uint32_t reads = 0;
-  for (std::uint32_t b = 0; b < cluster_count; ++b) {  // bounded by kMaxClusters, checked at build
-    const std::uint32_t begin = b * kClusterSize;
-    const std::uint32_t end = begin + kClusterSize < link.sphere_count ? begin + kClusterSize : link.sphere_count;
-    const SphereUm& bound = bounds[b];
-    const std::int32_t cx = bound.centre_um.x, cy = bound.centre_um.y, cz = bound.centre_um.z;
-    const std::uint64_t vx = AxisSum<kWide>(f.r[0], f.k[0], cx, cy, cz);
-    const std::uint64_t vy = AxisSum<kWide>(f.r[1], f.k[1], cx, cy, cz);
-    const std::uint64_t vz = AxisSum<kWide>(f.r[2], f.k[2], cx, cy, cz);
-    const std::int32_t rb = bound.radius_um;  // in [0, 2^30) as built; any rb >= 0 is handled alike
-    // B inside the map on every axis: then so is every member's centre, and
-    // the offsets are in [0, 2^32), so the reciprocal index is exact.
-    if (OffsetsFit32(vx, vy, vz)) {
-      const std::uint32_t dx = static_cast<std::uint32_t>(Offset32<kWide>(vx));
-      const std::uint32_t dy = static_cast<std::uint32_t>(Offset32<kWide>(vy));
-      const std::uint32_t dz = static_cast<std::uint32_t>(Offset32<kWide>(vz));
-      if (std::int64_t{dx} >= rb && std::int64_t{dy} >= rb && std::int64_t{dz} >= rb &&
-          std::int64_t{dx} + rb < extent_x && std::int64_t{dy} + rb < extent_y && std::int64_t{dz} + rb < extent_z) {
-        // 32-bit divisions, exact (and one per cluster): no reciprocal needed.
-        const std::uint32_t rho = static_cast<std::uint32_t>(g.voxel_um);
-        const std::uint32_t i = dx / rho, j = dy / rho, k = dz / rho;
-        ++reads;
-        // Saturated like the sphere values: the minimum and the comparison
-        // (cull_at > INT32_MIN) are those of the unsaturated value.
-        const std::int32_t point = std::int32_t{x.codes[k * x.stride_z + j * x.nx + i]} * x.step + x.minus_hd;
-        const std::int32_t fb = SubSat32(point, rb);
-        if (fb >= cull_at) {
-          link_min = fb < link_min ? fb : link_min;
-          continue;
-        }
-      }
-    }
-    if (inv.usable) {
-      reads += (end - begin) - FastSpheres<kWide>(x, link.spheres, begin, end, link_min, sink);
-      continue;
-    }
-    for (std::uint32_t s = begin; s < end; ++s) {  // m == 2^32: the plain path, same values
-      const SphereUm& sphere = link.spheres[s];
-      const std::int32_t c = SphereClearanceUm(map, Apply(pose, sphere.centre_um), sphere.radius_um, work);
-      sink(s, c);
-      link_min = fx::Min(link_min, c);
-    }
-  }
-  work.voxel_reads += reads;
-  return link_min;
-}
-
-// The clusters of link l if they were built for exactly this link.
-bool ClustersFor(const ClusterBounds& c, std::uint32_t l, const LinkModel& link) {
-  return l < c.link_count && l < kMaxLinks && c.count[l] != 0 && c.spheres[l] == link.spheres &&
-         c.sphere_count[l] == link.sphere_count;
-}
-
-// One cluster's bound (clearance.hpp): the centre is the middle of the
-// members' box, clamped to the members' centres so it is an int32; false if
-// the members are too far apart for the 64-bit norm or the bound too large.
-bool BoundCluster(const SphereUm* members, std::uint32_t count, SphereUm& out) {
-  // count >= 1: start from member 0.
-  const std::int64_t c0[3] = {members[0].centre_um.x, members[0].centre_um.y, members[0].centre_um.z};
-  std::int64_t lo[3] = {c0[0], c0[1], c0[2]}, hi[3] = {c0[0], c0[1], c0[2]};
-  std::int64_t cmin[3] = {c0[0], c0[1], c0[2]}, cmax[3] = {c0[0], c0[1], c0[2]};
-  for (std::uint32_t s = 0; s < count; ++s) {  // count <= kClusterSize
-    const std::int64_t c[3] = {members[s].centre_um.x, members[s].centre_um.y, members[s].centre_um.z};
-    const std::int64_t r = members[s].radius_um > 0 ? members[s].radius_um : 0;
-    for (int a = 0; a < 3; ++a) {
-      lo[a] = c[a] - r < lo[a] ? c[a] - r : lo[a];
-      hi[a] = c[a] + r > hi[a] ? c[a] + r : hi[a];
-      cmin[a] = c[a] < cmin[a] ? c[a] : cmin[a];
-      cmax[a] = c[a] > cmax[a] ? c[a] : cmax[a];
-    }
-  }
-  constexpr std::int64_t kMaxApartUm = std::int64_t{1} << 30;
-  std::int32_t centre[3];
-  for (int a = 0; a < 3; ++a) {
-    if (cmax[a] - cmin[a] > kMaxApartUm) return false;
-    std::int64_t m = (lo[a] + hi[a]) >> 1;  // floor; any point is correct, the middle is tight
-    m = m < cmin[a] ? cmin[a] : (m > cmax[a] ? cmax[a] : m);
-    centre[a] = static_cast<std::int32_t>(m);
-  }
-  std::int64_t radius = 0;
-  for (std::uint32_t s = 0; s < count; ++s) {
-    // |diff| <= 2^30 per axis: the squares sum below 2^62.
-    const std::int64_t dx = std::int64_t{members[s].centre_um.x} - centre[0];
-    const std::int64_t dy = std::int64_t{members[s].centre_um.y} - centre[1];
-    const std::int64_t dz = std::int64_t{members[s].centre_um.z} - centre[2];
-    const std::uint64_t sq = static_cast<std::uint64_t>(dx * dx + dy * dy + dz * dz);
-    const std::int64_t reach =
-        std::int64_t{fx::IsqrtCeil64(sq)} + (members[s].radius_um > 0 ? members[s].radius_um : 0);
-    radius = reach > radius ? reach : radius;
-  }
-  radius += (radius >> 20) + 3;  // the pose slack
-  if (radius >= (std::int64_t{1} << 30)) return false;
-  out = {{centre[0], centre[1], centre[2]}, static_cast<std::int32_t>(radius)};
-  return true;
-}
-
-// The sink that marks spheres below a mark: the mark and the bit array by
-// value, so that the loop keeps them in registers (stores through the bits
-// could otherwise alias them and force reloads).
-inline auto MarkBelow(std::int32_t mark_um, std::uint32_t* bits, std::uint32_t& count) {
-  return [mark_um, bits, counter = &count](std::uint32_t s, std::int32_t c) {
-    if (c < mark_um) {
-      bits[s / 32] |= std::uint32_t{1} << (s % 32);
-      ++*counter;
-    }
-  };
-}
-
-// The bodies of EvaluateLinkClearance and EvaluateLinkClearanceCulled, for
-// either form of the fast path.
-template <bool kWide>
-std::int32_t LinkEntry(const VoxelMapView& map, const LinkModel& link, const PoseUm& pose, WorkCounter& work,
-                       std::int32_t mark_below_um, std::uint32_t* below_bits, std::uint32_t* below_count) {
-  if (below_bits == nullptr) return LinkClearance<kWide>(map, link, pose, work, [](std::uint32_t, std::int32_t) {});
-  std::uint32_t count = 0;
-  const std::int32_t m = LinkClearance<kWide>(map, link, pose, work, MarkBelow(mark_below_um, below_bits, count));
-  if (below_count != nullptr) *below_count += count;
-  return m;
-}
-
-template <bool kWide>
-std::int32_t CulledEntry(const VoxelMapView& map, const LinkModel& link, const ClusterBounds& clusters,
-                         std::uint32_t link_index, const PoseUm& pose, std::int32_t exact_below_um, WorkCounter& work,
-                         std::int32_t mark_below_um, std::uint32_t* below_bits, std::uint32_t* below_count) {
-  if (!ClustersFor(clusters, link_index, link)) {
-    return LinkEntry<kWide>(map, link, pose, work, mark_below_um, below_bits, below_count);
-  }
-  const SphereUm* bounds = clusters.bound + clusters.first[link_index];
-  const std::uint32_t n = clusters.count[link_index];
-  if (below_bits == nullptr) {
-    return CulledLinkClearance<kWide>(map, link, bounds, n, pose, exact_below_um, work,
-                                      [](std::uint32_t, std::int32_t) {});
-  }
-  // Marking stays exact only below the threshold: raise it to the mark.
-  const std::int32_t threshold = exact_below_um > mark_below_um ? exact_below_um : mark_below_um;
-  std::uint32_t count = 0;
-  const std::int32_t m = CulledLinkClearance<kWide>(map, link, bounds, n, pose, threshold, work,
-                                                    MarkBelow(mark_below_um, below_bits, count));
-  if (below_count != nullptr) *below_count += count;
-  return m;
-}
-
-}  // namespace
 
 std::int32_t EvaluateLinkClearance(const VoxelMapView& map, const LinkModel& link, const PoseUm& pose,
-                                   WorkCounter& work, std::int32_t mark_below_um, std::uint32_t* below_bits,
-                                   std::uint32_t* below_count) {
-  return LinkEntry<kWideHost>(map, link, pose, work, mark_below_um, below_bits, below_count);
+                                   WorkCounter& work) {
+  return LinkEntry<kWideHost>(map, link, pose, work);
+}
+
+std::int32_t EvaluateLinkClearance(const VoxelMapView& map, const LinkModel& link, const PoseUm& pose,
+                                   WorkCounter& work, SphereMarks& marks) {
+  return LinkEntry<kWideHost>(map, link, pose, work, marks);
 }
 
 void EvaluateClearance(const VoxelMapView& map, const ManipulatorModel& model, const PoseUm* poses,
                        ClearanceReport& out, WorkCounter& work) {
   out.manipulator_um = fx::kInt32Max;
   for (std::uint32_t l = 0; l < kMaxLinks; ++l) out.link_um[l] = fx::kInt32Max;
-  const std::uint32_t links = model.link_count < kMaxLinks ? model.link_count : kMaxLinks;
+  const std::uint32_t links = model.LinkCount();
   for (std::uint32_t l = 0; l < links; ++l) {
     const std::int32_t link_min =
         LinkClearance<kWideHost>(map, model.links[l], poses[l], work, [](std::uint32_t, std::int32_t) {});
@@ -473,7 +31,7 @@ void EvaluateClearance(const VoxelMapView& map, const ManipulatorModel& model, c
 void EvaluateSphereClearances(const VoxelMapView& map, const ManipulatorModel& model, const PoseUm* poses,
                               std::int32_t* out_um, std::uint32_t out_capacity, WorkCounter& work) {
   std::uint32_t n = 0;
-  const std::uint32_t links = model.link_count < kMaxLinks ? model.link_count : kMaxLinks;
+  const std::uint32_t links = model.LinkCount();
   for (std::uint32_t l = 0; l < links && n < out_capacity; ++l) {
     LinkModel link = model.links[l];
     // Only as many spheres as fit: the rest are neither evaluated nor read.
@@ -483,15 +41,15 @@ void EvaluateSphereClearances(const VoxelMapView& map, const ManipulatorModel& m
   }
 }
 
-bool LocateMarkedSpheres(const VoxelMapView& map, const LinkModel& link, const PoseUm& pose, const std::uint32_t* bits,
-                         VoxelIndex* out, std::uint32_t capacity, std::uint32_t* count) {
-  *count = 0;
+Status LocateMarkedSpheres(const VoxelMapView& map, const LinkModel& link, const PoseUm& pose,
+                           const std::uint32_t* bits, VoxelIndex* out, std::uint32_t capacity, std::uint32_t& located) {
+  located = 0;
   const FastLink f = PrepareLink(map, pose);
   const Reciprocal inv = MakeReciprocal<kWideHost>(map.geometry());
   const VoxelGridGeometry& g = map.geometry();
   for (std::uint32_t s = 0; s < link.sphere_count; ++s) {  // bounded by the table, checked at load
     if ((bits[s / 32] & (std::uint32_t{1} << (s % 32))) == 0) continue;
-    if (*count >= capacity) return false;
+    if (located >= capacity) return Status::kResourceExhausted;
     const Vec3Um& c = link.spheres[s].centre_um;
     VoxelIndex v{};
     bool inside = false;
@@ -508,99 +66,10 @@ bool LocateMarkedSpheres(const VoxelMapView& map, const LinkModel& link, const P
     } else {
       inside = map.Locate(Apply(pose, c), v);
     }
-    if (!inside) return false;
-    out[(*count)++] = v;
+    if (!inside) return Status::kOutOfRange;
+    out[located++] = v;
   }
-  return true;
-}
-
-std::uint32_t BuildClusterBounds(const ManipulatorModel& model, ClusterBounds& out) {
-  std::uint32_t used = 0;
-  out.link_count = model.link_count < kMaxLinks ? model.link_count : kMaxLinks;
-  for (std::uint32_t l = 0; l < kMaxLinks; ++l) {
-    out.first[l] = used;
-    out.count[l] = 0;
-    out.spheres[l] = nullptr;
-    out.sphere_count[l] = 0;
-    if (l >= out.link_count) continue;
-    const LinkModel& link = model.links[l];
-    const std::uint32_t n = (link.sphere_count / kClusterSize) + (link.sphere_count % kClusterSize != 0 ? 1 : 0);
-    if (n == 0 || link.spheres == nullptr || n > kMaxClusters - used) continue;
-    bool ok = true;
-    for (std::uint32_t b = 0; b < n && ok; ++b) {  // n <= kMaxClusters
-      const std::uint32_t begin = b * kClusterSize;
-      const std::uint32_t left = link.sphere_count - begin;
-      ok = BoundCluster(link.spheres + begin, left < kClusterSize ? left : kClusterSize, out.bound[used + b]);
-    }
-    if (!ok) continue;
-    out.count[l] = n;
-    out.spheres[l] = link.spheres;
-    out.sphere_count[l] = link.sphere_count;
-    used += n;
-  }
-  return used;
-}
-
-std::int32_t EvaluateLinkClearanceCulled(const VoxelMapView& map, const LinkModel& link, const ClusterBounds& clusters,
-                                         std::uint32_t link_index, const PoseUm& pose, std::int32_t exact_below_um,
-                                         WorkCounter& work, std::int32_t mark_below_um, std::uint32_t* below_bits,
-                                         std::uint32_t* below_count) {
-  return CulledEntry<kWideHost>(map, link, clusters, link_index, pose, exact_below_um, work, mark_below_um, below_bits,
-                                below_count);
-}
-
-namespace detail {
-
-std::int32_t EvaluateLinkClearanceNarrow(const VoxelMapView& map, const LinkModel& link, const PoseUm& pose,
-                                         WorkCounter& work, std::int32_t mark_below_um, std::uint32_t* below_bits,
-                                         std::uint32_t* below_count) {
-  if constexpr (!kWideHost) return EvaluateLinkClearance(map, link, pose, work, mark_below_um, below_bits, below_count);
-  return LinkEntry<false>(map, link, pose, work, mark_below_um, below_bits, below_count);
-}
-
-std::int32_t EvaluateLinkClearanceCulledNarrow(const VoxelMapView& map, const LinkModel& link,
-                                               const ClusterBounds& clusters, std::uint32_t link_index,
-                                               const PoseUm& pose, std::int32_t exact_below_um, WorkCounter& work,
-                                               std::int32_t mark_below_um, std::uint32_t* below_bits,
-                                               std::uint32_t* below_count) {
-  if constexpr (!kWideHost) {
-    return EvaluateLinkClearanceCulled(map, link, clusters, link_index, pose, exact_below_um, work, mark_below_um,
-                                       below_bits, below_count);
-  }
-  return CulledEntry<false>(map, link, clusters, link_index, pose, exact_below_um, work, mark_below_um, below_bits,
-                            below_count);
-}
-
-}  // namespace detail
-
-std::int32_t EvaluateLinkClearanceMemo(const VoxelMapView& map, const LinkModel& link, const ClusterBounds& clusters,
-                                       std::uint32_t link_index, const PoseUm& pose, std::int32_t exact_below_um,
-                                       WorkCounter& work, LinkClearanceMemo& memo) {
-  if (link_index >= kMaxLinks)
-    return EvaluateLinkClearanceCulled(map, link, clusters, link_index, pose, exact_below_um, work);
-  LinkClearanceMemo::Entry& e = memo.link[link_index];
-  if (e.valid && e.exact_below_um == exact_below_um && e.pose == pose) return e.value_um;
-  e.value_um = EvaluateLinkClearanceCulled(map, link, clusters, link_index, pose, exact_below_um, work);
-  e.pose = pose;
-  e.exact_below_um = exact_below_um;
-  e.valid = true;
-  return e.value_um;
-}
-
-void EvaluateClearanceCulled(const VoxelMapView& map, const ManipulatorModel& model, const ClusterBounds& clusters,
-                             const PoseUm* poses, std::int32_t exact_below_um, ClearanceReport& out, WorkCounter& work,
-                             LinkClearanceMemo* memo) {
-  out.manipulator_um = fx::kInt32Max;
-  for (std::uint32_t l = 0; l < kMaxLinks; ++l) out.link_um[l] = fx::kInt32Max;
-  const std::uint32_t links = model.link_count < kMaxLinks ? model.link_count : kMaxLinks;
-  for (std::uint32_t l = 0; l < links; ++l) {
-    const std::int32_t link_min =
-        memo != nullptr
-            ? EvaluateLinkClearanceMemo(map, model.links[l], clusters, l, poses[l], exact_below_um, work, *memo)
-            : EvaluateLinkClearanceCulled(map, model.links[l], clusters, l, poses[l], exact_below_um, work);
-    out.link_um[l] = link_min;
-    out.manipulator_um = fx::Min(out.manipulator_um, link_min);
-  }
+  return Status::kOk;
 }
 
 }  // namespace core

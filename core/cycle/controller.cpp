@@ -1,6 +1,6 @@
 #include "core/cycle/controller.hpp"
 
-#include "core/clearance/clearance.hpp"
+#include "core/clearance/evaluator.hpp"
 #include "core/fixed/fixed_math.hpp"
 #include "core/kinematics/excavator_kinematics.hpp"
 
@@ -198,11 +198,11 @@ Status InitController(const TablesView& tables, const ControllerConfig& config, 
     state.status = CycleStatus::kSafeState;
     return Status::kInvalidArgument;
   }
-  state.model = tables.model;
-  BuildClusterBounds(state.model, state.clusters);
+  ManipulatorModel model = tables.model;
   if (!config.use_image_modes) {
-    for (std::uint32_t l = 0; l < kExcavatorLinkCount; ++l) state.model.links[l].mode = config.link_mode[l];
+    for (std::uint32_t l = 0; l < kExcavatorLinkCount; ++l) model.links[l].mode = config.link_mode[l];
   }
+  state.clearance.Bind(tables.map, model, ClearancePath::kCulledMemo);
   const ExcavatorParams& p = tables.kinematics;
   const std::int32_t house = MaxSphereNormUm(tables.model.links[kLinkHouse]);
   const std::int32_t boom = MaxSphereNormUm(tables.model.links[kLinkBoom]);
@@ -260,7 +260,6 @@ void Step(const TablesView& tables, const ControllerConfig& config, ControllerSt
   t.outcome = FilterOutcome::kStuck;
   t.lambda = LambdaMask{};
   const ExcavatorParams& p = tables.kinematics;
-  const ManipulatorModel& model = state.model;
   WorkCounter monitor;
 
   if (!IsBootFault(state.latched_fault)) {
@@ -283,8 +282,7 @@ void Step(const TablesView& tables, const ControllerConfig& config, ControllerSt
     const ExcavatorPoses now = ForwardKinematics(p, in.measured);
     monitor_passes = 1;
     // Culled: exact below the fault threshold and k (telemetry), lower bounds above.
-    EvaluateClearanceCulled(tables.map, model, state.clusters, now.link,
-                            fx::Max(config.k_um, config.clearance_fault_um), measured, monitor, &state.clearance_memo);
+    state.clearance.Manipulator(now.link, fx::Max(config.k_um, config.clearance_fault_um), measured, monitor);
     if (state.latched_fault == FaultCode::kNone && measured.manipulator_um < config.clearance_fault_um) {
       LatchFault(state, FaultCode::kClearanceLost);
     }
@@ -355,8 +353,7 @@ void Step(const TablesView& tables, const ControllerConfig& config, ControllerSt
     if (from_setpoint) {
       f.current = state.last_setpoint_clearance;
     } else {
-      EvaluateClearanceCulled(tables.map, model, state.clusters, fk.link, config.k_um, f.current, work,
-                              &state.clearance_memo);
+      state.clearance.Manipulator(fk.link, config.k_um, f.current, work);
       f.clearance_passes = 1;
     }
     f.accepted = f.current;
@@ -366,12 +363,10 @@ void Step(const TablesView& tables, const ControllerConfig& config, ControllerSt
     out.setpoint = reference;
   } else {
     const PoseProvider provider(motion);
-    FilterSettings settings{config.k_um, kLinkBucket, config.slide};
-    settings.clusters = &state.clusters;  // culled with threshold k
-    settings.memo = &state.clearance_memo;
-    f = from_setpoint ? FilterCommand(tables.map, model, fk.link, state.last_setpoint_clearance, command, settings,
+    const FilterSettings settings{config.k_um, kLinkBucket, config.slide};  // every pass with threshold k
+    f = from_setpoint ? FilterCommand(state.clearance, fk.link, state.last_setpoint_clearance, command, settings,
                                       provider, state.workspace)
-                      : FilterCommand(tables.map, model, fk.link, command, settings, provider, state.workspace);
+                      : FilterCommand(state.clearance, fk.link, command, settings, provider, state.workspace);
     const bool moved = Moves(f.outcome);
     moved_setpoint = moved;
     out.setpoint = moved ? motion.last_q : reference;

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 
+#include "core/clearance/evaluator.hpp"
 #include "core/cycle/controller_config.hpp"
 #include "core/cycle/cycle_types.hpp"
 #include "core/cycle/sensor_plausibility.hpp"
@@ -29,12 +30,10 @@ struct ControllerState {
   ClearanceReport last_setpoint_clearance;
   // FK(last_setpoint), as the last cycle computed it: the same reuse.
   ExcavatorPoses last_setpoint_poses;
-  ManipulatorModel model;  // the image's model with the configured modes
-  // Bounding spheres of model's clusters: the cycle's clearance passes are
-  // culled (core/clearance/clearance.hpp), with decisions exact below k.
-  ClusterBounds clusters;
-  // The last culled value per link: unmoved links are not read again.
-  LinkClearanceMemo clearance_memo;
+  // The map and the image's model with the configured modes, bound at init:
+  // the cycle's clearance passes are culled (core/clearance/cluster_bounds.hpp),
+  // with decisions exact below k, and unmoved links are not read again.
+  ClearanceEvaluator clearance;
   // Per joint: an upper bound on the distance from the joint's axis to any
   // sphere centre it moves (µm), for the no-tunnelling bound.
   std::int32_t joint_reach_um[kJointCount];
@@ -52,8 +51,9 @@ std::uint32_t MaxVoxelReadsPerCycle(const ManipulatorModel& model, SlideRule sli
 std::int64_t SphereStepBoundUm(const ControllerState& state, const JointAngles& from, const JointAngles& to);
 
 // Validates the tables for control (kinematics present, links match) and the
-// configuration (ValidateControllerConfig), and clears the state. Tables
-// that cannot drive an excavator latch kTablesInvalid and return
+// configuration (ValidateControllerConfig), and clears the state. The state
+// keeps views into the tables (map, spheres): Step must be given the same
+// tables. Tables that cannot drive an excavator latch kTablesInvalid and return
 // kFailedPrecondition; a configuration out of range latches kConfigInvalid
 // and returns kInvalidArgument. Both hold the machine for good.
 Status InitController(const TablesView& tables, const ControllerConfig& config, ControllerState& state);

@@ -5,36 +5,22 @@
 namespace core {
 namespace {
 
-// f_r at the candidate, marking the commanded link's spheres below k.
-void EvaluateWithContacts(const VoxelMapView& map, const ManipulatorModel& model, const PoseUm* poses,
-                          const FilterSettings& settings, ClearanceReport& out, FilterWorkspace& ws,
-                          std::uint32_t& contacts, WorkCounter& work) {
+// f_r at the candidate, marking the commanded link's spheres below k: with
+// threshold k, the same decisions and contact bits on every path of the
+// evaluator (core/clearance/cluster_bounds.hpp).
+void EvaluateWithContacts(ClearanceEvaluator& clearance, const PoseUm* poses, const FilterSettings& settings,
+                          ClearanceReport& out, FilterWorkspace& ws, std::uint32_t& contacts, WorkCounter& work) {
   out.manipulator_um = fx::kInt32Max;
   for (std::uint32_t l = 0; l < kMaxLinks; ++l) out.link_um[l] = fx::kInt32Max;
   for (auto& word : ws.contact_bits) word = 0;
-  contacts = 0;
-  for (std::uint32_t l = 0; l < model.link_count; ++l) {
-    // The fast per-link pass: bit for bit SphereClearanceUm(Apply(...)) per
-    // sphere, marking the commanded link's spheres below k.
-    // With cluster bounds, culled with threshold k: the same decisions and
-    // contact bits (core/clearance/clearance.hpp).
-    const bool mark = (l == settings.commanded_link);
-    std::int32_t link_min = 0;
-    if (settings.clusters != nullptr) {
-      link_min = mark ? EvaluateLinkClearanceCulled(map, model.links[l], *settings.clusters, l, poses[l], settings.k_um,
-                                                    work, settings.k_um, ws.contact_bits, &contacts)
-                 : settings.memo != nullptr ? EvaluateLinkClearanceMemo(map, model.links[l], *settings.clusters, l,
-                                                                        poses[l], settings.k_um, work, *settings.memo)
-                                            : EvaluateLinkClearanceCulled(map, model.links[l], *settings.clusters, l,
-                                                                          poses[l], settings.k_um, work);
-    } else {
-      link_min =
-          mark ? EvaluateLinkClearance(map, model.links[l], poses[l], work, settings.k_um, ws.contact_bits, &contacts)
-               : EvaluateLinkClearance(map, model.links[l], poses[l], work);
-    }
+  SphereMarks marks{settings.k_um, ws.contact_bits, 0};
+  for (std::uint32_t l = 0; l < clearance.model().LinkCount(); ++l) {
+    const std::int32_t link_min = l == settings.commanded_link ? clearance.Link(l, poses[l], settings.k_um, work, marks)
+                                                               : clearance.Link(l, poses[l], settings.k_um, work);
     out.link_um[l] = link_min;
     out.manipulator_um = fx::Min(out.manipulator_um, link_min);
   }
+  contacts = marks.count;
 }
 
 // Our acceptance rule: clear of k, or (back-out) not making things worse.
@@ -91,16 +77,12 @@ namespace {
 // Re-checks the whole manipulator at `slid`, attitude held: safety never
 // rests on the voxel prediction alone. kSlid when acceptable, with its
 // report in *accepted.
-FilterOutcome Recheck(const VoxelMapView& map, const ManipulatorModel& model, const Vec3Um& slid,
-                      const ClearanceReport& current, const FilterSettings& settings, const PoseProvider& poses_for,
-                      FilterWorkspace& ws, ClearanceReport& accepted, WorkCounter& work) {
+FilterOutcome Recheck(ClearanceEvaluator& clearance, const Vec3Um& slid, const ClearanceReport& current,
+                      const FilterSettings& settings, const PoseProvider& poses_for, FilterWorkspace& ws,
+                      ClearanceReport& accepted, WorkCounter& work) {
   if (!poses_for(slid, false, ws.candidate)) return FilterOutcome::kUnreachable;
   ClearanceReport recheck{};
-  if (settings.clusters != nullptr) {
-    EvaluateClearanceCulled(map, model, *settings.clusters, ws.candidate, settings.k_um, recheck, work, settings.memo);
-  } else {
-    EvaluateClearance(map, model, ws.candidate, recheck, work);
-  }
+  clearance.Manipulator(ws.candidate, settings.k_um, recheck, work);
   if (!Acceptable(recheck, current, settings.k_um)) return FilterOutcome::kRecheckFailed;
   accepted = recheck;
   return FilterOutcome::kSlid;
@@ -114,15 +96,15 @@ struct Candidate {
 // Re-checks candidates[0 .. count) in order, skipping zero commands and
 // repeats of an earlier one. On the first that passes, fills r and returns
 // true; otherwise `failure` is the last re-check's outcome.
-bool TryCandidates(const VoxelMapView& map, const ManipulatorModel& model, const Candidate* candidates,
-                   std::uint32_t count, FilterResult& r, const FilterSettings& settings, const PoseProvider& poses_for,
-                   FilterWorkspace& ws, WorkCounter& work, std::uint32_t& passes, FilterOutcome& failure) {
+bool TryCandidates(ClearanceEvaluator& clearance, const Candidate* candidates, std::uint32_t count, FilterResult& r,
+                   const FilterSettings& settings, const PoseProvider& poses_for, FilterWorkspace& ws,
+                   WorkCounter& work, std::uint32_t& passes, FilterOutcome& failure) {
   for (std::uint32_t c = 0; c < count && c < 3; ++c) {
     const Vec3Um& next = candidates[c].command_um;
     bool repeat = false;
     for (std::uint32_t e = 0; e < c; ++e) repeat = repeat || candidates[e].command_um == next;
     if (IsZero(next) || repeat) continue;
-    failure = Recheck(map, model, next, r.current, settings, poses_for, ws, r.accepted, work);
+    failure = Recheck(clearance, next, r.current, settings, poses_for, ws, r.accepted, work);
     ++passes;
     if (failure == FilterOutcome::kSlid) {
       r = Slid(r, next, candidates[c].outcome);
@@ -158,9 +140,11 @@ bool ContactNormal(const VoxelMapView& map, const VoxelIndex* voxels, std::uint3
 }
 
 // Both public forms: `known` is f_r at `current` when the caller has it.
-FilterResult Filter(const VoxelMapView& map, const ManipulatorModel& model, const PoseUm* current,
-                    const ClearanceReport* known, const Vec3Um& command_um, const FilterSettings& settings,
-                    const PoseProvider& poses_for, FilterWorkspace& ws) {
+FilterResult Filter(ClearanceEvaluator& clearance, const PoseUm* current, const ClearanceReport* known,
+                    const Vec3Um& command_um, const FilterSettings& settings, const PoseProvider& poses_for,
+                    FilterWorkspace& ws) {
+  const VoxelMapView& map = clearance.map();
+  const ManipulatorModel& model = clearance.model();
   WorkCounter work;
   FilterResult r{};
   r.lambda = LambdaMask{};
@@ -181,18 +165,15 @@ FilterResult Filter(const VoxelMapView& map, const ManipulatorModel& model, cons
   }
   if (known != nullptr) {
     r.current = *known;
-  } else if (settings.clusters != nullptr) {
-    // Culled with T = k too: the decisions below only compare values < k.
-    EvaluateClearanceCulled(map, model, *settings.clusters, current, settings.k_um, r.current, work, settings.memo);
-    ++passes;
   } else {
-    EvaluateClearance(map, model, current, r.current, work);
+    // With T = k too: the decisions below only compare values < k.
+    clearance.Manipulator(current, settings.k_um, r.current, work);
     ++passes;
   }
   if (!poses_for(command_um, true, ws.candidate)) return finish(Zero(r, FilterOutcome::kUnreachable));
 
   ClearanceReport candidate{};
-  EvaluateWithContacts(map, model, ws.candidate, settings, candidate, ws, r.contact_spheres, work);
+  EvaluateWithContacts(clearance, ws.candidate, settings, candidate, ws, r.contact_spheres, work);
   ++passes;
   if (Acceptable(candidate, r.current, settings.k_um)) {
     r.command_um = command_um;
@@ -212,8 +193,8 @@ FilterResult Filter(const VoxelMapView& map, const ManipulatorModel& model, cons
   // Slippery (method §3.2): Λ is the minimum over the spheres in contact,
   // each judged from the voxel at its centre at X_m.
   std::uint32_t located = 0;
-  const bool inside = LocateMarkedSpheres(map, moving, current[settings.commanded_link], ws.contact_bits,
-                                          ws.contact_voxels, kMaxSpheres, &located);
+  const bool inside = clearance.LocateContacts(settings.commanded_link, current[settings.commanded_link],
+                                               ws.contact_bits, ws.contact_voxels, kMaxSpheres, located) == Status::kOk;
   LambdaMask lambda = ContactLambda(map, ws.contact_voxels, located, command_um, work);
   if (!inside) lambda = {false, false, false};  // a sphere outside the map: no safe direction
   r.lambda = lambda;
@@ -233,7 +214,7 @@ FilterResult Filter(const VoxelMapView& map, const ManipulatorModel& model, cons
   const bool tangent_rule = settings.slide == SlideRule::kMaskThenTangent && inside;
   const bool mask_first = !IsZero(masked) && RemovedComponents(command_um, masked) <= 1;
   if (!tangent_rule || mask_first) {
-    if (TryCandidates(map, model, candidates, 1, r, settings, poses_for, ws, work, passes, failure)) return finish(r);
+    if (TryCandidates(clearance, candidates, 1, r, settings, poses_for, ws, work, passes, failure)) return finish(r);
     if (!tangent_rule) return finish(Zero(r, failure));
   }
   DirectionQ14 normal{};
@@ -255,22 +236,21 @@ FilterResult Filter(const VoxelMapView& map, const ManipulatorModel& model, cons
     candidates[2] = climb;
     count = 3;
   }
-  if (TryCandidates(map, model, candidates, count, r, settings, poses_for, ws, work, passes, failure)) return finish(r);
+  if (TryCandidates(clearance, candidates, count, r, settings, poses_for, ws, work, passes, failure)) return finish(r);
   return finish(Zero(r, failure));
 }
 
 }  // namespace
 
-FilterResult FilterCommand(const VoxelMapView& map, const ManipulatorModel& model, const PoseUm* current,
-                           const Vec3Um& command_um, const FilterSettings& settings, const PoseProvider& poses_for,
-                           FilterWorkspace& workspace) {
-  return Filter(map, model, current, nullptr, command_um, settings, poses_for, workspace);
+FilterResult FilterCommand(ClearanceEvaluator& clearance, const PoseUm* current, const Vec3Um& command_um,
+                           const FilterSettings& settings, const PoseProvider& poses_for, FilterWorkspace& workspace) {
+  return Filter(clearance, current, nullptr, command_um, settings, poses_for, workspace);
 }
 
-FilterResult FilterCommand(const VoxelMapView& map, const ManipulatorModel& model, const PoseUm* current,
-                           const ClearanceReport& current_report, const Vec3Um& command_um,
-                           const FilterSettings& settings, const PoseProvider& poses_for, FilterWorkspace& workspace) {
-  return Filter(map, model, current, &current_report, command_um, settings, poses_for, workspace);
+FilterResult FilterCommand(ClearanceEvaluator& clearance, const PoseUm* current, const ClearanceReport& current_report,
+                           const Vec3Um& command_um, const FilterSettings& settings, const PoseProvider& poses_for,
+                           FilterWorkspace& workspace) {
+  return Filter(clearance, current, &current_report, command_um, settings, poses_for, workspace);
 }
 
 bool TranslateOneLink::operator()(const Vec3Um& translation_um, bool /*with_rotation*/, PoseUm* out) const {

@@ -6,6 +6,7 @@
 #include <cstdint>
 
 #include "core/clearance/clearance.hpp"
+#include "core/clearance/evaluator.hpp"
 #include "core/filter/slippery_mask.hpp"
 #include "core/filter/tangent_slide.hpp"
 #include "core/fixed/rotation.hpp"
@@ -70,15 +71,6 @@ struct FilterSettings {
   std::int32_t k_um;             // minimum allowable clearance
   std::uint32_t commanded_link;  // the link the translation command moves
   SlideRule slide = SlideRule::kPaperMask;
-  // Cluster bounds of the model (core/clearance/clearance.hpp), or nullptr.
-  // With them the candidate pass and the final re-check are culled with
-  // threshold k: every decision and contact bit is the exact path's (on
-  // refined maps), link values >= k are lower bounds, and each culled pass
-  // may read up to ClusterCount(model) voxels more than its spheres.
-  const ClusterBounds* clusters = nullptr;
-  // With clusters: the last culled value per link (core/clearance), so links
-  // whose pose did not change are not read again; nullptr: none.
-  LinkClearanceMemo* memo = nullptr;
 };
 
 struct FilterResult {
@@ -112,19 +104,24 @@ struct FilterWorkspace {
   VoxelIndex contact_voxels[kMaxSpheres];  // at X_m, located once for Λ and the normals
 };
 
-// Filters one translation command. `current` holds the poses at X_m. Every
-// loop is bounded by the model's sphere counts (<= kMaxSpheres) and links.
-FilterResult FilterCommand(const VoxelMapView& map, const ManipulatorModel& model, const PoseUm* current,
-                           const Vec3Um& command_um, const FilterSettings& settings, const PoseProvider& poses_for,
-                           FilterWorkspace& workspace);
+// Filters one translation command on the map and the model `clearance` is
+// bound to. `current` holds the poses at X_m. Every pass runs with threshold
+// k: on a culled evaluator (core/clearance/evaluator.hpp) every decision and
+// contact bit is the exact path's (on refined maps), link values >= k are
+// lower bounds, and each culled pass may read up to ClusterCount(model)
+// voxels more than its spheres; through its memo, links whose pose did not
+// change are not read again. Every loop is bounded by the model's sphere
+// counts (<= kMaxSpheres) and links.
+FilterResult FilterCommand(ClearanceEvaluator& clearance, const PoseUm* current, const Vec3Um& command_um,
+                           const FilterSettings& settings, const PoseProvider& poses_for, FilterWorkspace& workspace);
 
 // The same, with f_r at `current` already known (for example the previous
 // cycle's accepted report, computed at exactly these poses): one voxel read
-// per sphere fewer. `current_report` must be what EvaluateClearance would
-// return for `current`.
-FilterResult FilterCommand(const VoxelMapView& map, const ManipulatorModel& model, const PoseUm* current,
-                           const ClearanceReport& current_report, const Vec3Um& command_um,
-                           const FilterSettings& settings, const PoseProvider& poses_for, FilterWorkspace& workspace);
+// per sphere fewer. `current_report` must be what clearance.Manipulator
+// would return for `current` with threshold k.
+FilterResult FilterCommand(ClearanceEvaluator& clearance, const PoseUm* current, const ClearanceReport& current_report,
+                           const Vec3Um& command_um, const FilterSettings& settings, const PoseProvider& poses_for,
+                           FilterWorkspace& workspace);
 
 // A pose provider for the simplest motion: one rigid link translates, the
 // rest stay. Used by tests and by tools that probe a single link.

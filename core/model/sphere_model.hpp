@@ -33,11 +33,17 @@ struct LinkModel {
 // All links of the manipulator; link i's spheres are posed by link i's pose.
 struct ManipulatorModel {
   LinkModel links[kMaxLinks];
-  std::uint32_t link_count;
+  std::uint32_t link_count;  // as stored; LinkCount() is what may be indexed
 
-  std::uint32_t TotalSpheres() const {
+  // The links that exist: link_count, but never more than links[] holds. The
+  // parser refuses more (kCapacity); a model built by hand may still claim
+  // more, and every loop over links goes to LinkCount() so that none reads
+  // past the array.
+  constexpr std::uint32_t LinkCount() const { return link_count < kMaxLinks ? link_count : kMaxLinks; }
+
+  constexpr std::uint32_t TotalSpheres() const {
     std::uint32_t n = 0;
-    for (std::uint32_t l = 0; l < link_count && l < kMaxLinks; ++l) n += links[l].sphere_count;
+    for (std::uint32_t l = 0; l < LinkCount(); ++l) n += links[l].sphere_count;
     return n;
   }
 };

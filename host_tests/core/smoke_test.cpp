@@ -30,7 +30,8 @@ TEST(Smoke, WallRemovesNormalComponent) {
   core::TranslateOneLink motion{poses, 1, 0};
   core::PoseProvider provider(motion);
   core::FilterWorkspace ws{};
-  const auto r = core::FilterCommand(map.value(), model, poses, {200000, 30000, -30000}, {200000, 0}, provider, ws);
+  core::ClearanceEvaluator clearance(map.value(), model, core::ClearancePath::kExact);
+  const auto r = core::FilterCommand(clearance, poses, {200000, 30000, -30000}, {200000, 0}, provider, ws);
   EXPECT_EQ(r.outcome, core::FilterOutcome::kSlid) << core::FilterOutcomeName(r.outcome);
   EXPECT_EQ(r.command_um, (core::Vec3Um{0, 30000, -30000}));
 }

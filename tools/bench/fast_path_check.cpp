@@ -57,9 +57,9 @@ void Compare(const core::VoxelMapView& map, const core::ManipulatorModel& model,
   for (std::uint32_t l = 0; l < model.link_count; ++l) {
     const std::int32_t threshold = expected_report.link_um[l] == INT32_MAX ? 0 : expected_report.link_um[l] + 50000;
     std::vector<std::uint32_t> bits((model.links[l].sphere_count + 31) / 32 + 1, 0);
-    std::uint32_t count = 0;
-    const std::int32_t m =
-        core::EvaluateLinkClearance(map, model.links[l], poses[l], link_work, threshold, bits.data(), &count);
+    core::SphereMarks marks{threshold, bits.data(), 0};
+    const std::int32_t m = core::EvaluateLinkClearance(map, model.links[l], poses[l], link_work, marks);
+    const std::uint32_t count = marks.count;
     if (m != expected_report.link_um[l]) fail("EvaluateLinkClearance minimum of link " + std::to_string(l));
     std::uint32_t want = 0;
     for (std::uint32_t s = 0; s < model.links[l].sphere_count; ++s) {

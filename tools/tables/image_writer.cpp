@@ -2,7 +2,7 @@
 
 #include <cstring>
 
-#include "core/clearance/clearance.hpp"
+#include "core/clearance/cluster_bounds.hpp"
 #include "core/tables/image_format.hpp"
 #include "tools/common/tool_error.hpp"
 #include "tools/tables/sphere_order.hpp"

@@ -1,5 +1,5 @@
 // The order of a link's spheres in the table image. The core's cluster
-// culling (core/clearance/clearance.hpp) bounds groups of kClusterSize
+// culling (core/clearance/cluster_bounds.hpp) bounds groups of kClusterSize
 // consecutive spheres by one sphere, so consecutive spheres should be close:
 // a scattered group gets a large bound, which is rarely culled. Any order is
 // correct; this one only makes the cycle cheaper.

@@ -1,5 +1,5 @@
-// Cluster culling of the clearance passes (core/clearance/clearance.hpp,
-// "Cluster culling"): the bounds contain their members under any pose the
+// Cluster culling of the clearance passes (core/clearance/cluster_bounds.hpp,
+// "Culling"): the bounds contain their members under any pose the
 // fast path takes, culled values stay below the true distance, and on maps
 // built from exact distances (what tools/site writes) every decision below
 // the threshold is the exact path's: the value itself below T and the
@@ -13,6 +13,8 @@
 #include <vector>
 
 #include "core/clearance/clearance.hpp"
+#include "core/clearance/cluster_bounds.hpp"
+#include "core/clearance/evaluator.hpp"
 #include "core/fixed/angle.hpp"
 #include "host_tests/core/clearance/cluster_scene.hpp"
 
@@ -103,11 +105,10 @@ TEST(ClusterCulling, ValuesBelowThresholdAreExactAndContactsIdentical) {
       const core::LinkModel& link = model.links[l];
       std::uint32_t bits_exact[core::kMaxSpheres / 32] = {};
       std::uint32_t bits_culled[core::kMaxSpheres / 32] = {};
-      std::uint32_t count_exact = 0, count_culled = 0;
+      core::SphereMarks marks_exact{mark, bits_exact, 0}, marks_culled{mark, bits_culled, 0};
       WorkCounter we, wc;
-      const std::int32_t exact = core::EvaluateLinkClearance(w.view, link, pose, we, mark, bits_exact, &count_exact);
-      const std::int32_t v =
-          core::EvaluateLinkClearanceCulled(w.view, link, c, l, pose, t, wc, mark, bits_culled, &count_culled);
+      const std::int32_t exact = core::EvaluateLinkClearance(w.view, link, pose, we, marks_exact);
+      const std::int32_t v = core::EvaluateLinkClearanceCulled(w.view, link, c, l, pose, t, wc, marks_culled);
       exact_reads += we.voxel_reads;
       culled_reads += wc.voxel_reads;
       culled_links += v != exact;
@@ -119,7 +120,7 @@ TEST(ClusterCulling, ValuesBelowThresholdAreExactAndContactsIdentical) {
         ++above;
         EXPECT_GE(exact, t) << "trial " << trial << " link " << l;
       }
-      EXPECT_EQ(count_culled, count_exact);
+      EXPECT_EQ(marks_culled.count, marks_exact.count);
       for (std::uint32_t i = 0; i < core::kMaxSpheres / 32; ++i) ASSERT_EQ(bits_culled[i], bits_exact[i]) << i;
       // Without marking: the same value.
       WorkCounter w2;
@@ -131,7 +132,7 @@ TEST(ClusterCulling, ValuesBelowThresholdAreExactAndContactsIdentical) {
     core::ClearanceReport exact{}, culled{};
     WorkCounter we, wc;
     core::EvaluateClearance(w.view, model, poses.data(), exact, we);
-    core::EvaluateClearanceCulled(w.view, model, c, poses.data(), t, culled, wc);
+    core::ClearanceEvaluator(w.view, model, core::ClearancePath::kCulled).Manipulator(poses.data(), t, culled, wc);
     for (std::uint32_t l = 0; l < core::kMaxLinks; ++l) {
       if (culled.link_um[l] < t) {
         EXPECT_EQ(culled.link_um[l], exact.link_um[l]);

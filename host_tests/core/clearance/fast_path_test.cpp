@@ -1,6 +1,6 @@
 // The fast path of core/clearance (what the cycle costs on a Cortex-M),
 // in both its forms (the 64-bit host's and the 32-bit core's, the latter
-// through core::detail::*Narrow) against two references, bit for bit, on random maps, poses and
+// through narrow_forms.hpp) against two references, bit for bit, on random maps, poses and
 // spheres near and beyond the map's borders and the int32 extremes:
 //   - SphereClearanceUm(map, Apply(pose, c), r) per sphere (the definition);
 //   - the implementation it replaced (kept below, verbatim but for the
@@ -17,8 +17,11 @@
 #include <vector>
 
 #include "core/clearance/clearance.hpp"
+#include "core/clearance/cluster_bounds.hpp"
+#include "core/clearance/evaluator.hpp"
 #include "core/fixed/angle.hpp"
 #include "core/fixed/fixed_math.hpp"
+#include "host_tests/core/clearance/narrow_forms.hpp"
 
 namespace {
 
@@ -455,9 +458,9 @@ TEST(ClearanceFastPath, EverySphereAsApplyThenSphereClearance) {
     // Minimum and marks.
     WorkCounter w2;
     Marks marks(spheres.size());
-    EXPECT_EQ(core::EvaluateLinkClearance(map.view, link, pose, w2, mark, marks.bits.data(), &marks.count),
-              expected_min)
-        << "trial " << trial;
+    core::SphereMarks sphere_marks{mark, marks.bits.data(), 0};
+    EXPECT_EQ(core::EvaluateLinkClearance(map.view, link, pose, w2, sphere_marks), expected_min) << "trial " << trial;
+    marks.count = sphere_marks.count;
     EXPECT_EQ(marks.bits, expected_marks.bits) << "trial " << trial;
     EXPECT_EQ(marks.count, expected_marks.count) << "trial " << trial;
     EXPECT_EQ(w2.voxel_reads, exact_work.voxel_reads) << "trial " << trial;
@@ -467,14 +470,14 @@ TEST(ClearanceFastPath, EverySphereAsApplyThenSphereClearance) {
     // The 32-bit core's form of the same path, run here under the sanitizers.
     WorkCounter w5, w6;
     Marks narrow_marks(spheres.size());
-    EXPECT_EQ(core::detail::EvaluateLinkClearanceNarrow(map.view, link, pose, w5, mark, narrow_marks.bits.data(),
-                                                        &narrow_marks.count),
-              expected_min)
+    core::SphereMarks narrow_sphere_marks{mark, narrow_marks.bits.data(), 0};
+    EXPECT_EQ(narrow::EvaluateLinkClearance(map.view, link, pose, w5, narrow_sphere_marks), expected_min)
         << "trial " << trial;
+    narrow_marks.count = narrow_sphere_marks.count;
     EXPECT_EQ(narrow_marks.bits, expected_marks.bits) << "trial " << trial;
     EXPECT_EQ(narrow_marks.count, expected_marks.count) << "trial " << trial;
     EXPECT_EQ(w5.voxel_reads, exact_work.voxel_reads) << "trial " << trial;
-    EXPECT_EQ(core::detail::EvaluateLinkClearanceNarrow(map.view, link, pose, w6), expected_min) << "trial " << trial;
+    EXPECT_EQ(narrow::EvaluateLinkClearance(map.view, link, pose, w6), expected_min) << "trial " << trial;
     if (testing::Test::HasFailure()) return;
 
     // The previous implementation agreed too (the references agree).
@@ -530,10 +533,12 @@ bool CompareCulled(const core::VoxelMapView& map, const core::ManipulatorModel& 
   const core::LinkModel& link = model.links[l];
   WorkCounter w_new, w_old;
   Marks m_new(link.sphere_count), m_old(link.sphere_count);
-  std::uint32_t* bits_new = with_marks ? m_new.bits.data() : nullptr;
   std::uint32_t* bits_old = with_marks ? m_old.bits.data() : nullptr;
-  const std::int32_t v_new =
-      core::EvaluateLinkClearanceCulled(map, link, clusters, l, pose, t, w_new, mark, bits_new, &m_new.count);
+  core::SphereMarks marks_new{mark, m_new.bits.data(), 0};
+  const std::int32_t v_new = with_marks
+                                 ? core::EvaluateLinkClearanceCulled(map, link, clusters, l, pose, t, w_new, marks_new)
+                                 : core::EvaluateLinkClearanceCulled(map, link, clusters, l, pose, t, w_new);
+  m_new.count = marks_new.count;
   const std::int32_t v_old =
       previous::CulledEntry(map, link, clusters, l, pose, t, w_old, mark, bits_old, &m_old.count);
   EXPECT_EQ(v_new, v_old) << "trial " << trial;
@@ -543,11 +548,12 @@ bool CompareCulled(const core::VoxelMapView& map, const core::ManipulatorModel& 
   // The 32-bit core's form.
   WorkCounter w_narrow;
   Marks m_narrow(link.sphere_count);
-  EXPECT_EQ(
-      core::detail::EvaluateLinkClearanceCulledNarrow(map, link, clusters, l, pose, t, w_narrow, mark,
-                                                      with_marks ? m_narrow.bits.data() : nullptr, &m_narrow.count),
-      v_old)
+  core::SphereMarks marks_narrow{mark, m_narrow.bits.data(), 0};
+  EXPECT_EQ(with_marks ? narrow::EvaluateLinkClearanceCulled(map, link, clusters, l, pose, t, w_narrow, marks_narrow)
+                       : narrow::EvaluateLinkClearanceCulled(map, link, clusters, l, pose, t, w_narrow),
+            v_old)
       << "trial " << trial;
+  m_narrow.count = marks_narrow.count;
   EXPECT_EQ(w_narrow.voxel_reads, w_old.voxel_reads) << "trial " << trial;
   EXPECT_EQ(m_narrow.bits, m_old.bits) << "trial " << trial;
   EXPECT_EQ(m_narrow.count, m_old.count) << "trial " << trial;
@@ -587,7 +593,7 @@ TEST(ClearanceFastPath, CulledPathAsBefore) {
     core::ClearanceReport a{}, b{};
     WorkCounter wa, wb;
     const core::PoseUm poses[2] = {pose, pose};
-    core::EvaluateClearanceCulled(map.view, model, clusters, poses, 50'000, a, wa);
+    core::ClearanceEvaluator(map.view, model, core::ClearancePath::kCulled).Manipulator(poses, 50'000, a, wa);
     for (std::uint32_t l = 0; l < model.link_count; ++l) {
       b.link_um[l] =
           previous::CulledEntry(map.view, model.links[l], clusters, l, pose, 50'000, wb, 0, nullptr, nullptr);
@@ -685,8 +691,7 @@ TEST(ClearanceFastPath, OffsetsBeyond32BitsDoNotAlias) {
           const std::int32_t expected = core::SphereClearanceUm(map, core::Apply(pose, sphere.centre_um), 1000, e);
           ASSERT_EQ(expected, core::kOutsideMapClearanceUm) << axis << " " << target << " " << dc;
           EXPECT_EQ(core::EvaluateLinkClearance(map, link, pose, w), expected) << axis << " " << target << " " << dc;
-          EXPECT_EQ(core::detail::EvaluateLinkClearanceNarrow(map, link, pose, w), expected)
-              << axis << " " << target << " " << dc;
+          EXPECT_EQ(narrow::EvaluateLinkClearance(map, link, pose, w), expected) << axis << " " << target << " " << dc;
           EXPECT_EQ(w.voxel_reads, 0u);
           ++checked;
         }
@@ -729,8 +734,7 @@ TEST(ClearanceFastPath, TiesOnVoxelBoundaries) {
             const std::int32_t expected = core::SphereClearanceUm(map, core::Apply(pose, sphere.centre_um), 10, e);
             inside += e.voxel_reads;
             EXPECT_EQ(core::EvaluateLinkClearance(map, link, pose, w1), expected) << axis << " " << entry << " " << c;
-            EXPECT_EQ(core::detail::EvaluateLinkClearanceNarrow(map, link, pose, w2), expected)
-                << axis << " " << entry << " " << c;
+            EXPECT_EQ(narrow::EvaluateLinkClearance(map, link, pose, w2), expected) << axis << " " << entry << " " << c;
             EXPECT_EQ(w1.voxel_reads, e.voxel_reads);
             EXPECT_EQ(w2.voxel_reads, e.voxel_reads);
           }

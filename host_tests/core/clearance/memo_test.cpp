@@ -1,12 +1,12 @@
-// The per-link memo of culled clearance values (core/clearance/clearance.hpp,
-// LinkClearanceMemo): the same report bit for bit as without it, and no
+// The per-link memo of culled clearance values (core/clearance/link_memo.hpp,
+// through the evaluator's kCulledMemo path): the same report bit for bit as without it, and no
 // reads for a link whose pose and threshold did not change.
 #include <gtest/gtest.h>
 
 #include <random>
 #include <vector>
 
-#include "core/clearance/clearance.hpp"
+#include "core/clearance/evaluator.hpp"
 #include "host_tests/core/filter/filter_rig.hpp"
 
 namespace {
@@ -30,10 +30,8 @@ TEST(LinkClearanceMemo, SameValuesAndNoReadsForUnmovedLinks) {
                 {uniform(800000, 3200000), uniform(800000, 3200000), uniform(1200000, 3000000)});
   }
   const core::ManipulatorModel model = rig.Model();
-  core::ClusterBounds clusters{};
-  core::BuildClusterBounds(model, clusters);
-  core::LinkClearanceMemo memo{};
-  memo.Clear();
+  core::ClearanceEvaluator culled(rig.map(), model, core::ClearancePath::kCulled);
+  core::ClearanceEvaluator memo(rig.map(), model, core::ClearancePath::kCulledMemo);
   std::vector<core::PoseUm> poses = rig.Poses();
   int reused_links = 0;
   for (int step = 0; step < 400; ++step) {
@@ -46,15 +44,15 @@ TEST(LinkClearanceMemo, SameValuesAndNoReadsForUnmovedLinks) {
     const std::int32_t threshold = step % 7 == 0 ? 200000 : 50000;
     core::ClearanceReport plain{}, memoised{};
     core::WorkCounter plain_work, memo_work;
-    core::EvaluateClearanceCulled(rig.map(), model, clusters, poses.data(), threshold, plain, plain_work);
-    core::EvaluateClearanceCulled(rig.map(), model, clusters, poses.data(), threshold, memoised, memo_work, &memo);
+    culled.Manipulator(poses.data(), threshold, plain, plain_work);
+    memo.Manipulator(poses.data(), threshold, memoised, memo_work);
     ASSERT_EQ(memoised.manipulator_um, plain.manipulator_um) << step;
     for (std::uint32_t l = 0; l < core::kMaxLinks; ++l) ASSERT_EQ(memoised.link_um[l], plain.link_um[l]) << step;
     ASSERT_LE(memo_work.voxel_reads, plain_work.voxel_reads);
     if (memo_work.voxel_reads < plain_work.voxel_reads) ++reused_links;
     // Asked again at once: nothing moved, nothing is read.
     core::WorkCounter again;
-    core::EvaluateClearanceCulled(rig.map(), model, clusters, poses.data(), threshold, memoised, again, &memo);
+    memo.Manipulator(poses.data(), threshold, memoised, again);
     ASSERT_EQ(again.voxel_reads, 0u) << step;
     ASSERT_EQ(memoised.manipulator_um, plain.manipulator_um);
   }

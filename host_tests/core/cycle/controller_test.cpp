@@ -275,7 +275,7 @@ TEST(Controller, MonitorLatchesClearanceLostWhenTheMeasuredMachineIsInCollision)
 
 TEST(Controller, VoxelReadsStayWithinTheDocumentedBound) {
   Harness h(CornerTables());
-  const std::uint32_t bound = core::MaxVoxelReadsPerCycle(h.state.model);
+  const std::uint32_t bound = core::MaxVoxelReadsPerCycle(h.state.clearance.model());
   std::uint32_t worst = 0;
   std::mt19937_64 rng(22);
   std::uniform_int_distribution<int> axis(-1000, 1000);
@@ -284,7 +284,7 @@ TEST(Controller, VoxelReadsStayWithinTheDocumentedBound) {
     worst = std::max(worst, out.telemetry.voxel_reads);
     ASSERT_LE(out.telemetry.voxel_reads, bound);
   }
-  EXPECT_GT(worst, 2 * h.state.model.TotalSpheres());  // contact cycles do more than the nominal 2N
+  EXPECT_GT(worst, 2 * h.state.clearance.model().TotalSpheres());  // contact cycles do more than the nominal 2N
 }
 
 TEST(ControllerConfig, EveryFieldIsBounded) {

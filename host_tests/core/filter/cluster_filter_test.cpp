@@ -1,5 +1,5 @@
-// The filter with cluster bounds (FilterSettings::clusters) against the
-// exact filter: on exact-distance maps every decision is the same (outcome,
+// The filter on a culled evaluator (core::ClearancePath::kCulled) against
+// the exact filter: on exact-distance maps every decision is the same (outcome,
 // filtered command, Λ, contact count).
 #include <gtest/gtest.h>
 
@@ -18,7 +18,6 @@ using cluster_test::RandomMachine;
 using cluster_test::RandomPose;
 using cluster_test::Uniform;
 using cluster_test::World;
-using core::ClusterBounds;
 using core::Vec3Um;
 
 // The filter with and without cluster bounds, on random machines, poses and
@@ -30,8 +29,6 @@ TEST(ClusterFilter, DecisionsIdenticalWithAndWithoutClusters) {
   for (int trial = 0; trial < 400; ++trial) {
     const Model m = RandomMachine(rng, 700'000, 150'000);
     const core::ManipulatorModel model = m.View();
-    ClusterBounds c{};
-    core::BuildClusterBounds(model, c);
     std::vector<core::PoseUm> poses(core::kMaxLinks, core::kIdentityPose);
     for (std::uint32_t l = 0; l < model.link_count; ++l) {
       poses[l] = RandomPose(rng, {1'000'000, 1'000'000, 2'600'000}, 600'000);
@@ -47,14 +44,12 @@ TEST(ClusterFilter, DecisionsIdenticalWithAndWithoutClusters) {
       const core::PoseProvider provider(motion);
       // Both slide rules: odd trials the tangent rule (its extra candidates and re-checks).
       const core::SlideRule rule = (trial / 2) % 2 ? core::SlideRule::kMaskThenTangent : core::SlideRule::kPaperMask;
-      const core::FilterSettings exact_settings{k, link, rule};
-      core::FilterSettings culled_settings{k, link, rule};
-      culled_settings.clusters = &c;
+      const core::FilterSettings settings{k, link, rule};
+      core::ClearanceEvaluator exact(w.view, model, core::ClearancePath::kExact);
+      core::ClearanceEvaluator culled(w.view, model, core::ClearancePath::kCulled);
       core::FilterWorkspace ws_exact{}, ws_culled{};
-      const core::FilterResult e =
-          core::FilterCommand(w.view, model, poses.data(), command, exact_settings, provider, ws_exact);
-      const core::FilterResult v =
-          core::FilterCommand(w.view, model, poses.data(), command, culled_settings, provider, ws_culled);
+      const core::FilterResult e = core::FilterCommand(exact, poses.data(), command, settings, provider, ws_exact);
+      const core::FilterResult v = core::FilterCommand(culled, poses.data(), command, settings, provider, ws_culled);
       ASSERT_EQ(v.outcome, e.outcome) << "trial " << trial;
       EXPECT_EQ(v.command_um, e.command_um) << "trial " << trial;
       EXPECT_EQ(v.rotation_passed, e.rotation_passed);

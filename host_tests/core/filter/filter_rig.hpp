@@ -63,7 +63,8 @@ class Rig {
     const std::vector<core::PoseUm> poses = Poses();
     core::TranslateOneLink motion{poses.data(), model.link_count, link};
     core::PoseProvider provider(motion);
-    return core::FilterCommand(view_, model, poses.data(), command_um, {k_um, link, slide_}, provider, workspace_);
+    core::ClearanceEvaluator clearance(view_, model, core::ClearancePath::kExact);
+    return core::FilterCommand(clearance, poses.data(), command_um, {k_um, link, slide_}, provider, workspace_);
   }
 
   // The slide rule of later Filter() calls (the paper's Λ by default).

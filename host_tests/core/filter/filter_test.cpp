@@ -117,7 +117,8 @@ struct BadModel {
     const core::VoxelMapView map = owned.View();
     core::TranslateOneLink motion{poses, model.link_count, provider_link};
     core::PoseProvider provider(motion);
-    return core::FilterCommand(map, model, poses, {1000, 0, 0}, {kK, commanded}, provider, ws);
+    core::ClearanceEvaluator clearance(map, model, core::ClearancePath::kExact);
+    return core::FilterCommand(clearance, poses, {1000, 0, 0}, {kK, commanded}, provider, ws);
   }
 };
 
@@ -204,7 +205,8 @@ TEST(FilterBadInput, APoseProviderThatFailsOnTheRecheckGivesZero) {
   };
   core::PoseProvider provider(fails_without_rotation);
   core::FilterWorkspace ws{};
-  const core::FilterResult r = core::FilterCommand(map, model, current, {100000, 50000, 0}, {kK, 0}, provider, ws);
+  core::ClearanceEvaluator clearance(map, model, core::ClearancePath::kExact);
+  const core::FilterResult r = core::FilterCommand(clearance, current, {100000, 50000, 0}, {kK, 0}, provider, ws);
   EXPECT_EQ(calls, 2);
   EXPECT_EQ(r.outcome, FilterOutcome::kUnreachable);
   EXPECT_EQ(r.command_um, (Vec3Um{0, 0, 0}));

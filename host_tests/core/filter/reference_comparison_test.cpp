@@ -139,8 +139,9 @@ TEST(ReferenceComparison, SameDecisionsOutsideTheBand) {
       core::TranslateOneLink motion{t.poses.data(), 2, t.link};
       core::PoseProvider provider(motion);
       core::FilterWorkspace ws{};
+      core::ClearanceEvaluator clearance(map, t.model, core::ClearancePath::kExact);
       const core::FilterResult got =
-          core::FilterCommand(map, t.model, t.poses.data(), t.command, {t.k_um, t.link}, provider, ws);
+          core::FilterCommand(clearance, t.poses.data(), t.command, {t.k_um, t.link}, provider, ws);
 
       std::vector<ref::RefPose> rposes;
       for (std::size_t l = 0; l < t.spheres.size(); ++l) rposes.push_back(ref::FromCore(t.poses[l]));
@@ -223,8 +224,9 @@ TEST(ReferenceComparison, StickyDecisionsAgainstExactDistances) {
     core::TranslateOneLink motion{t.poses.data(), 2, t.link};
     core::PoseProvider provider(motion);
     core::FilterWorkspace ws{};
+    core::ClearanceEvaluator clearance(map, t.model, core::ClearancePath::kExact);
     const core::FilterResult got =
-        core::FilterCommand(map, t.model, t.poses.data(), t.command, {t.k_um, t.link}, provider, ws);
+        core::FilterCommand(clearance, t.poses.data(), t.command, {t.k_um, t.link}, provider, ws);
     std::vector<ref::RefPose> rposes;
     for (std::size_t l = 0; l < t.spheres.size(); ++l) rposes.push_back(ref::FromCore(t.poses[l]));
     const ref::RefFilterResult want = ref::RefFilterCommand(

@@ -251,13 +251,14 @@ TEST(Slippery, RecheckCoversStickyLinksThatMoveWithTheCommand) {
   };
   core::PoseProvider provider(both_move);
   core::FilterWorkspace ws{};
-  const core::FilterResult r = core::FilterCommand(map, model, current, {100000, 0, -100000}, {kK, 0}, provider, ws);
+  core::ClearanceEvaluator clearance(map, model, core::ClearancePath::kExact);
+  const core::FilterResult r = core::FilterCommand(clearance, current, {100000, 0, -100000}, {kK, 0}, provider, ws);
   EXPECT_EQ(r.outcome, FilterOutcome::kRecheckFailed) << core::FilterOutcomeName(r.outcome);
   EXPECT_EQ(r.lambda, (core::LambdaMask{true, true, false}));
   EXPECT_EQ(r.command_um, (Vec3Um{0, 0, 0}));
   // If only the sticky link would collide, there is nothing to slide along:
   // the commanded (slippery) link has no contact sphere, so it is sticky.
-  const core::FilterResult stuck = core::FilterCommand(map, model, current, {100000, 0, 0}, {kK, 0}, provider, ws);
+  const core::FilterResult stuck = core::FilterCommand(clearance, current, {100000, 0, 0}, {kK, 0}, provider, ws);
   EXPECT_EQ(stuck.contact_spheres, 0u);
   EXPECT_EQ(stuck.outcome, FilterOutcome::kStuck);
 }

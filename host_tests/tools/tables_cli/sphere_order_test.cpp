@@ -10,7 +10,7 @@
 #include <random>
 #include <vector>
 
-#include "core/clearance/clearance.hpp"
+#include "core/clearance/cluster_bounds.hpp"
 #include "host_tests/support/test_tables.hpp"
 
 namespace {

@@ -1,0 +1,64 @@
+#include "core/clearance/evaluator.hpp"
+
+#include "core/fixed/fixed_math.hpp"
+
+namespace core {
+
+void ClearanceEvaluator::Bind(const VoxelMapView& map, const ManipulatorModel& model, ClearancePath path) {
+  map_ = map;
+  model_ = model;
+  path_ = path;
+  if (path == ClearancePath::kExact) {
+    clusters_.link_count = 0;  // covers no link
+  } else {
+    BuildClusterBounds(model_, clusters_);
+  }
+  memo_.Clear();
+}
+
+std::int32_t ClearanceEvaluator::Link(std::uint32_t l, const PoseUm& pose, std::int32_t exact_below_um,
+                                      WorkCounter& work) {
+  if (l >= model_.LinkCount()) return fx::kInt32Max;  // no spheres to read
+  const LinkModel& link = model_.links[l];
+  switch (path_) {
+    case ClearancePath::kExact: return EvaluateLinkClearance(map_, link, pose, work);
+    case ClearancePath::kCulled:
+      return EvaluateLinkClearanceCulled(map_, link, clusters_, l, pose, exact_below_um, work);
+    case ClearancePath::kCulledMemo: break;
+  }
+  LinkClearanceMemo::Entry& e = memo_.link[l];
+  if (e.Holds(pose, exact_below_um)) return e.value_um;
+  e.value_um = EvaluateLinkClearanceCulled(map_, link, clusters_, l, pose, exact_below_um, work);
+  e.pose = pose;
+  e.exact_below_um = exact_below_um;
+  e.valid = true;
+  return e.value_um;
+}
+
+std::int32_t ClearanceEvaluator::Link(std::uint32_t l, const PoseUm& pose, std::int32_t exact_below_um,
+                                      WorkCounter& work, SphereMarks& marks) {
+  if (l >= model_.LinkCount()) return fx::kInt32Max;
+  const LinkModel& link = model_.links[l];
+  if (path_ == ClearancePath::kExact) return EvaluateLinkClearance(map_, link, pose, work, marks);
+  return EvaluateLinkClearanceCulled(map_, link, clusters_, l, pose, exact_below_um, work, marks);
+}
+
+void ClearanceEvaluator::Manipulator(const PoseUm* poses, std::int32_t exact_below_um, ClearanceReport& out,
+                                     WorkCounter& work) {
+  out.manipulator_um = fx::kInt32Max;
+  for (std::uint32_t l = 0; l < kMaxLinks; ++l) out.link_um[l] = fx::kInt32Max;
+  for (std::uint32_t l = 0; l < model_.LinkCount(); ++l) {
+    const std::int32_t link_min = Link(l, poses[l], exact_below_um, work);
+    out.link_um[l] = link_min;
+    out.manipulator_um = fx::Min(out.manipulator_um, link_min);
+  }
+}
+
+Status ClearanceEvaluator::LocateContacts(std::uint32_t l, const PoseUm& pose, const std::uint32_t* bits,
+                                          VoxelIndex* out, std::uint32_t capacity, std::uint32_t& located) const {
+  located = 0;
+  if (l >= model_.LinkCount()) return Status::kFailedPrecondition;
+  return LocateMarkedSpheres(map_, model_.links[l], pose, bits, out, capacity, located);
+}
+
+}  // namespace core

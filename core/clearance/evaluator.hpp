@@ -1,0 +1,77 @@
+// The clearances the cycle asks for, from one object: it holds the voxel map,
+// the sphere model, the model's cluster bounds and the per-link memo, bound
+// once (InitController), and answers three questions: one link, the whole
+// manipulator, and where the marked contact spheres are. Which of the three
+// flavours of pass it runs (exact, culled, culled through the memo) is fixed
+// when it is bound, so no caller picks one.
+#pragma once
+
+#include <cstdint>
+
+#include "core/clearance/clearance.hpp"
+#include "core/clearance/cluster_bounds.hpp"
+#include "core/clearance/link_memo.hpp"
+#include "core/fixed/rotation.hpp"
+#include "core/map/voxel_map.hpp"
+#include "core/model/sphere_model.hpp"
+#include "core/status.hpp"
+
+namespace core {
+
+// How a ClearanceEvaluator computes a link's value.
+enum class ClearancePath : std::uint8_t {
+  kExact = 0,   // every sphere read (EvaluateLinkClearance); thresholds are ignored
+  kCulled,      // cluster culling (cluster_bounds.hpp): exact below the threshold
+  kCulledMemo,  // culled, and a link at its remembered pose and threshold is not read again
+};
+
+class ClearanceEvaluator {
+ public:
+  // Bound to nothing: no links, an empty map. Constant, all zero: a static
+  // ControllerState stays in .bss.
+  constexpr ClearanceEvaluator() = default;
+  ClearanceEvaluator(const VoxelMapView& map, const ManipulatorModel& model, ClearancePath path) {
+    Bind(map, model, path);
+  }
+
+  // Binds a copy of the map view and of the model (views: the tables they
+  // point into must outlive the binding), builds the model's cluster bounds
+  // for the culled paths and forgets every remembered value. In place, so that no temporary copy
+  // of the bounds lands on the stack.
+  void Bind(const VoxelMapView& map, const ManipulatorModel& model, ClearancePath path);
+
+  const VoxelMapView& map() const { return map_; }
+  const ManipulatorModel& model() const { return model_; }
+  ClearancePath path() const { return path_; }
+
+  // f_m of link l posed by `pose`. Exact below exact_below_um; at or above
+  // it, on the culled paths, a lower bound that is itself at least
+  // exact_below_um (cluster_bounds.hpp). INT32_MAX for a link the model
+  // does not have.
+  std::int32_t Link(std::uint32_t l, const PoseUm& pose, std::int32_t exact_below_um, WorkCounter& work);
+  // The same, marking link l's spheres below marks.below_um exactly as the
+  // plain pass would (a lower threshold is raised to it). Never from the
+  // memo: the marks need the reads.
+  std::int32_t Link(std::uint32_t l, const PoseUm& pose, std::int32_t exact_below_um, WorkCounter& work,
+                    SphereMarks& marks);
+
+  // Every link posed by poses[0 .. model().LinkCount()), and f_r: Link()
+  // per link; INT32_MAX for the rest of out.link_um.
+  void Manipulator(const PoseUm* poses, std::int32_t exact_below_um, ClearanceReport& out, WorkCounter& work);
+
+  // LocateMarkedSpheres of link l (clearance.hpp): the voxels of the spheres
+  // marked in `bits`, posed by `pose`, into out[0 .. located).
+  // kFailedPrecondition, with nothing located, for a link the model does not
+  // have.
+  Status LocateContacts(std::uint32_t l, const PoseUm& pose, const std::uint32_t* bits, VoxelIndex* out,
+                        std::uint32_t capacity, std::uint32_t& located) const;
+
+ private:
+  VoxelMapView map_{};
+  ManipulatorModel model_{};
+  ClusterBounds clusters_{};  // built for model_ on the culled paths, covering no link on kExact
+  LinkClearanceMemo memo_{};  // used on kCulledMemo only
+  ClearancePath path_ = ClearancePath::kExact;
+};
+
+}  // namespace core
