@@ -14,6 +14,10 @@
 // β on top, relative to the link's true surface. No piecewise-constant
 // lookup can do better than ρ√3 in the worst case: d can change by the voxel
 // diagonal ρ√3 inside one voxel, and a safe constant must sit at its minimum.
+//
+// This header has the plain passes, every sphere read. Cluster culling is in
+// cluster_bounds.hpp, the per-link memo in link_memo.hpp, and the cycle and
+// the filter ask ClearanceEvaluator (evaluator.hpp), which holds all of them.
 #pragma once
 
 #include <cstdint>

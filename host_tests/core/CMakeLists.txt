@@ -10,7 +10,7 @@ stickslip_add_gtest(core_map_test SOURCES map/voxel_map_test.cpp LIBS stickslip_
 
 stickslip_add_gtest(core_clearance_test
   SOURCES clearance/clearance_test.cpp clearance/tightness_test.cpp clearance/cluster_test.cpp clearance/fast_path_test.cpp
-          clearance/memo_test.cpp clearance/narrow_forms.cpp
+          clearance/memo_test.cpp clearance/evaluator_test.cpp clearance/narrow_forms.cpp
   LIBS stickslip_core stickslip_reference)
 
 stickslip_add_gtest(core_filter_test
