@@ -36,18 +36,18 @@ class ClearanceEvaluator {
 
   // Binds a copy of the map view and of the model (views: the tables they
   // point into must outlive the binding), builds the model's cluster bounds
-  // for the culled paths and forgets every remembered value. In place, so that no temporary copy
-  // of the bounds lands on the stack.
+  // for the culled paths and forgets every remembered value. In place, so
+  // that no temporary copy of the bounds lands on the stack.
   void Bind(const VoxelMapView& map, const ManipulatorModel& model, ClearancePath path);
 
   const VoxelMapView& map() const { return map_; }
   const ManipulatorModel& model() const { return model_; }
   ClearancePath path() const { return path_; }
 
-  // f_m of link l posed by `pose`. Exact below exact_below_um; at or above
-  // it, on the culled paths, a lower bound that is itself at least
-  // exact_below_um (cluster_bounds.hpp). INT32_MAX for a link the model
-  // does not have.
+  // f_m of link l posed by `pose`. On kExact the plain value; on the culled
+  // paths never above it, and on the maps tools/site writes the plain value
+  // below exact_below_um and at least exact_below_um otherwise
+  // (cluster_bounds.hpp). INT32_MAX for a link the model does not have.
   std::int32_t Link(std::uint32_t l, const PoseUm& pose, std::int32_t exact_below_um, WorkCounter& work);
   // The same, marking link l's spheres below marks.below_um exactly as the
   // plain pass would (a lower threshold is raised to it). Never from the
