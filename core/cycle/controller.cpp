@@ -1,6 +1,6 @@
 #include "core/cycle/controller.hpp"
 
-#include "core/clearance/clearance.hpp"
+#include "core/clearance/evaluator.hpp"
 #include "core/cycle/motion.hpp"
 #include "core/cycle/safe_state.hpp"
 #include "core/cycle/step_telemetry.hpp"
@@ -58,11 +58,11 @@ Status InitController(const TablesView& tables, const ControllerConfig& config, 
     state.status = CycleStatus::kSafeState;
     return Status::kInvalidArgument;
   }
-  state.model = tables.model;
-  BuildClusterBounds(state.model, state.clusters);
+  ManipulatorModel model = tables.model;
   if (!config.use_image_modes) {
-    for (std::uint32_t l = 0; l < kExcavatorLinkCount; ++l) state.model.links[l].mode = config.link_mode[l];
+    for (std::uint32_t l = 0; l < kExcavatorLinkCount; ++l) model.links[l].mode = config.link_mode[l];
   }
+  state.clearance.Bind(tables.map, model, ClearancePath::kCulledMemo);
   const ExcavatorParams& p = tables.kinematics;
   const std::int32_t house = MaxSphereNormUm(tables.model.links[kLinkHouse]);
   const std::int32_t boom = MaxSphereNormUm(tables.model.links[kLinkBoom]);
@@ -112,7 +112,6 @@ bool MonitorProvenByLastSetpoint(const ControllerState& state, const ControllerC
 // the last setpoint proves it, or after a boot fault. Returns the passes run.
 std::uint32_t MonitorMeasuredClearance(const TablesView& tables, const ControllerConfig& config, const CycleInput& in,
                                        ControllerState& state, ClearanceReport& measured, WorkCounter& monitor) {
-  const ManipulatorModel& model = state.model;
   if (state.latched_fault == FaultCode::kNone && MonitorProvenByLastSetpoint(state, config, in.measured)) {
     // Nothing to read: the measured configuration is proven clear of the
     // fault threshold, and `measured` is not used on this path.
@@ -121,8 +120,7 @@ std::uint32_t MonitorMeasuredClearance(const TablesView& tables, const Controlle
   if (cycle::IsBootFault(state.latched_fault)) return 0;
   const ExcavatorPoses now = ForwardKinematics(tables.kinematics, in.measured);
   // Culled: exact below the fault threshold and k (telemetry), lower bounds above.
-  EvaluateClearanceCulled(tables.map, model, state.clusters, now.link, fx::Max(config.k_um, config.clearance_fault_um),
-                          measured, monitor, &state.clearance_memo);
+  state.clearance.Manipulator(now.link, fx::Max(config.k_um, config.clearance_fault_um), measured, monitor);
   if (state.latched_fault == FaultCode::kNone && measured.manipulator_um < config.clearance_fault_um) {
     LatchFault(state, FaultCode::kClearanceLost);
   }
@@ -132,15 +130,13 @@ std::uint32_t MonitorMeasuredClearance(const TablesView& tables, const Controlle
 // At rest the setpoint stays exactly where it is: no IK round trip, no
 // drift. Its clearance is the last cycle's when the reference is its
 // setpoint, else one pass at the reference's poses `fk`.
-void HoldAtRest(const TablesView& tables, const ControllerConfig& config, bool from_setpoint, const ExcavatorPoses& fk,
-                ControllerState& state, FilterResult& f) {
-  const ManipulatorModel& model = state.model;
+void HoldAtRest(const ControllerConfig& config, bool from_setpoint, const ExcavatorPoses& fk, ControllerState& state,
+                FilterResult& f) {
   WorkCounter work;
   if (from_setpoint) {
     f.current = state.last_setpoint_clearance;
   } else {
-    EvaluateClearanceCulled(tables.map, model, state.clusters, fk.link, config.k_um, f.current, work,
-                            &state.clearance_memo);
+    state.clearance.Manipulator(fk.link, config.k_um, f.current, work);
     f.clearance_passes = 1;
   }
   f.accepted = f.current;
@@ -151,16 +147,13 @@ void HoldAtRest(const TablesView& tables, const ControllerConfig& config, bool f
 
 // The sticky and slippery filter on the command from the reference's poses
 // `fk`, asking `motion` for candidate configurations.
-FilterResult FilterMotion(const TablesView& tables, const ControllerConfig& config, bool from_setpoint,
-                          const ExcavatorPoses& fk, ControllerState& state, cycle::MotionContext& motion) {
-  const ManipulatorModel& model = state.model;
+FilterResult FilterMotion(const ControllerConfig& config, bool from_setpoint, const ExcavatorPoses& fk,
+                          ControllerState& state, cycle::MotionContext& motion) {
   const PoseProvider provider(motion);
-  FilterSettings settings{config.k_um, kLinkBucket, config.slide};
-  settings.clusters = &state.clusters;  // culled with threshold k
-  settings.memo = &state.clearance_memo;
-  return from_setpoint ? FilterCommand(tables.map, model, fk.link, state.last_setpoint_clearance, motion.command,
+  const FilterSettings settings{config.k_um, kLinkBucket, config.slide};  // every pass with threshold k
+  return from_setpoint ? FilterCommand(state.clearance, fk.link, state.last_setpoint_clearance, motion.command,
                                        settings, provider, state.workspace)
-                       : FilterCommand(tables.map, model, fk.link, motion.command, settings, provider, state.workspace);
+                       : FilterCommand(state.clearance, fk.link, motion.command, settings, provider, state.workspace);
 }
 
 // Drive to the filter's last candidate when the setpoint `moved`, else stay
@@ -206,9 +199,9 @@ void Step(const TablesView& tables, const ControllerConfig& config, ControllerSt
   FilterResult f{};
   bool moved = false;
   if (cycle::AtRest(command)) {
-    HoldAtRest(tables, config, reference.from_setpoint, fk, state, f);
+    HoldAtRest(config, reference.from_setpoint, fk, state, f);
   } else {
-    f = FilterMotion(tables, config, reference.from_setpoint, fk, state, motion);
+    f = FilterMotion(config, reference.from_setpoint, fk, state, motion);
     moved = Moves(f.outcome);
   }
   CommitSetpoint(f, moved, motion, fk, state, out);
