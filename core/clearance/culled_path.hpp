@@ -10,6 +10,7 @@
 #include "core/fixed/fixed_math.hpp"
 
 namespace core {
+// NOLINTBEGIN(cert-dcl59-cpp,misc-definitions-in-headers): private header: internal linkage on purpose, as fast_path.hpp
 namespace {
 
 // ||R^T R||_inf <= 1 + 2^-20 (Q60), so the spectral norm of R is at most
@@ -128,4 +129,5 @@ std::int32_t CulledEntry(const VoxelMapView& map, const LinkModel& link, const C
 }
 
 }  // namespace
+// NOLINTEND(cert-dcl59-cpp,misc-definitions-in-headers)
 }  // namespace core

@@ -14,6 +14,7 @@
 #include "core/fixed/fixed_math.hpp"
 
 namespace core {
+// NOLINTBEGIN(cert-dcl59-cpp,misc-definitions-in-headers): private header: internal linkage on purpose (see above)
 namespace {
 
 // A 64-bit host takes the wide form of a few steps (clearance below): same
@@ -305,4 +306,5 @@ std::int32_t LinkEntry(const VoxelMapView& map, const LinkModel& link, const Pos
 }
 
 }  // namespace
+// NOLINTEND(cert-dcl59-cpp,misc-definitions-in-headers)
 }  // namespace core

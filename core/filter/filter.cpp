@@ -139,11 +139,68 @@ bool ContactNormal(const VoxelMapView& map, const VoxelIndex* voxels, std::uint3
   return sum.Direction(normal);
 }
 
+// Slippery (method §3.2), once the command collided with the commanded
+// link in contact: Λ over the contact spheres, then the candidates in the
+// slide rule's order, each re-checked. True when one passed (r filled);
+// false with `failure` saying why none did.
+bool SlideAlongContact(ClearanceEvaluator& clearance, const PoseUm* current, const Vec3Um& command_um,
+                       const FilterSettings& settings, const PoseProvider& poses_for, FilterWorkspace& ws,
+                       FilterResult& r, WorkCounter& work, std::uint32_t& passes, FilterOutcome& failure) {
+  const VoxelMapView& map = clearance.map();
+  // Slippery (method §3.2): Λ is the minimum over the spheres in contact,
+  // each judged from the voxel at its centre at X_m.
+  std::uint32_t located = 0;
+  const bool inside = clearance.LocateContacts(settings.commanded_link, current[settings.commanded_link],
+                                               ws.contact_bits, ws.contact_voxels, kMaxSpheres, located) == Status::kOk;
+  LambdaMask lambda = ContactLambda(map, ws.contact_voxels, located, command_um, work);
+  if (!inside) lambda = {false, false, false};  // a sphere outside the map: no safe direction
+  r.lambda = lambda;
+  const Vec3Um masked = ApplyMask(lambda, command_um);
+
+  // The candidates, each re-checked over the whole manipulator in turn; the
+  // first that passes is taken (at most 3 re-checks). The paper's rule has Λ
+  // alone. The tangent rule (docs/slides.md) tries Λ first where it removed
+  // at most one commanded component, as on a floor or a wall, and reads no
+  // normals unless Λ fails there. Otherwise it compares what Λ and the
+  // tangent keep of the command: the larger first, and after a failed
+  // tangent the step out before Λ, since a tangent that fails on a slope has
+  // met the map's voxel steps, which stepping out crosses.
+  Candidate candidates[3] = {{masked, FilterOutcome::kSlid}, {}, {}};
+  std::uint32_t count = 1;
+  failure = FilterOutcome::kSlipBlocked;
+  const bool tangent_rule = settings.slide == SlideRule::kMaskThenTangent && inside;
+  const bool mask_first = !IsZero(masked) && RemovedComponents(command_um, masked) <= 1;
+  if (!tangent_rule || mask_first) {
+    if (TryCandidates(clearance, candidates, 1, r, settings, poses_for, ws, work, passes, failure)) return true;
+    if (!tangent_rule) return false;
+  }
+  DirectionQ14 normal{};
+  if (!ContactNormal(map, ws.contact_voxels, located, normal, work)) return false;
+  std::uint64_t kept_um2 = 0;
+  const Candidate slide{TangentSlide(command_um, normal, &kept_um2), FilterOutcome::kSlidTangent};
+  const Candidate climb{Climb(command_um, normal), FilterOutcome::kClimbed};
+  if (mask_first) {  // Λ was tried
+    candidates[0] = slide;
+    candidates[1] = climb;
+    count = 2;
+  } else if (kept_um2 > NormSquaredUm2(masked)) {
+    candidates[0] = slide;
+    candidates[1] = climb;
+    candidates[2] = {masked, FilterOutcome::kSlid};
+    count = 3;
+  } else {
+    candidates[1] = slide;
+    candidates[2] = climb;
+    count = 3;
+  }
+  if (TryCandidates(clearance, candidates, count, r, settings, poses_for, ws, work, passes, failure)) return true;
+  return false;
+}
+
 // Both public forms: `known` is f_r at `current` when the caller has it.
 FilterResult Filter(ClearanceEvaluator& clearance, const PoseUm* current, const ClearanceReport* known,
                     const Vec3Um& command_um, const FilterSettings& settings, const PoseProvider& poses_for,
                     FilterWorkspace& ws) {
-  const VoxelMapView& map = clearance.map();
   const ManipulatorModel& model = clearance.model();
   WorkCounter work;
   FilterResult r{};
@@ -190,53 +247,10 @@ FilterResult Filter(ClearanceEvaluator& clearance, const PoseUm* current, const 
     return finish(Zero(r, FilterOutcome::kStuck));
   }
 
-  // Slippery (method §3.2): Λ is the minimum over the spheres in contact,
-  // each judged from the voxel at its centre at X_m.
-  std::uint32_t located = 0;
-  const bool inside = clearance.LocateContacts(settings.commanded_link, current[settings.commanded_link],
-                                               ws.contact_bits, ws.contact_voxels, kMaxSpheres, located) == Status::kOk;
-  LambdaMask lambda = ContactLambda(map, ws.contact_voxels, located, command_um, work);
-  if (!inside) lambda = {false, false, false};  // a sphere outside the map: no safe direction
-  r.lambda = lambda;
-  const Vec3Um masked = ApplyMask(lambda, command_um);
-
-  // The candidates, each re-checked over the whole manipulator in turn; the
-  // first that passes is taken (at most 3 re-checks). The paper's rule has Λ
-  // alone. The tangent rule (docs/slides.md) tries Λ first where it removed
-  // at most one commanded component, as on a floor or a wall, and reads no
-  // normals unless Λ fails there. Otherwise it compares what Λ and the
-  // tangent keep of the command: the larger first, and after a failed
-  // tangent the step out before Λ, since a tangent that fails on a slope has
-  // met the map's voxel steps, which stepping out crosses.
-  Candidate candidates[3] = {{masked, FilterOutcome::kSlid}, {}, {}};
-  std::uint32_t count = 1;
   FilterOutcome failure = FilterOutcome::kSlipBlocked;
-  const bool tangent_rule = settings.slide == SlideRule::kMaskThenTangent && inside;
-  const bool mask_first = !IsZero(masked) && RemovedComponents(command_um, masked) <= 1;
-  if (!tangent_rule || mask_first) {
-    if (TryCandidates(clearance, candidates, 1, r, settings, poses_for, ws, work, passes, failure)) return finish(r);
-    if (!tangent_rule) return finish(Zero(r, failure));
+  if (SlideAlongContact(clearance, current, command_um, settings, poses_for, ws, r, work, passes, failure)) {
+    return finish(r);
   }
-  DirectionQ14 normal{};
-  if (!ContactNormal(map, ws.contact_voxels, located, normal, work)) return finish(Zero(r, failure));
-  std::uint64_t kept_um2 = 0;
-  const Candidate slide{TangentSlide(command_um, normal, &kept_um2), FilterOutcome::kSlidTangent};
-  const Candidate climb{Climb(command_um, normal), FilterOutcome::kClimbed};
-  if (mask_first) {  // Λ was tried
-    candidates[0] = slide;
-    candidates[1] = climb;
-    count = 2;
-  } else if (kept_um2 > NormSquaredUm2(masked)) {
-    candidates[0] = slide;
-    candidates[1] = climb;
-    candidates[2] = {masked, FilterOutcome::kSlid};
-    count = 3;
-  } else {
-    candidates[1] = slide;
-    candidates[2] = climb;
-    count = 3;
-  }
-  if (TryCandidates(clearance, candidates, count, r, settings, poses_for, ws, work, passes, failure)) return finish(r);
   return finish(Zero(r, failure));
 }
 
