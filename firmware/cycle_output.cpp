@@ -6,7 +6,7 @@
 namespace firmware {
 
 void HoldAfterSetpointFailure(const OutputFailures& failures, core::ControllerState& state) {
-  if (failures.setpoints_failed) core::LatchFault(state, core::FaultCode::kHardFault);
+  if (failures.setpoints_failed) core::LatchFault(state, core::FaultCode::kOutputFault);
 }
 
 void WriteOutput(core::CycleOutput& out, core::ControllerState& state, OutputFailures& failures) {
@@ -19,7 +19,7 @@ void WriteOutput(core::CycleOutput& out, core::ControllerState& state, OutputFai
                  .Dec(out.telemetry.cycle)
                  .Text(" (")
                  .Text(core::StatusName(written))
-                 .Text("): safe state commanded and latched as hard_fault; motion disabled until restart")
+                 .Text("): safe state commanded and latched as output_fault; motion disabled until restart")
                  .c_str());
   }
   // After a failed write the valves may hold this setpoint, the last one or
@@ -28,7 +28,7 @@ void WriteOutput(core::CycleOutput& out, core::ControllerState& state, OutputFai
   if (!failures.setpoints_failed) return;
   // Latched again over an acknowledgement the step accepted, and the record,
   // sent after this, says so.
-  core::LatchFault(state, core::FaultCode::kHardFault);
+  core::LatchFault(state, core::FaultCode::kOutputFault);
   out.motion_enabled = false;
   out.status = state.status;
   out.telemetry.status = state.status;

@@ -22,7 +22,7 @@ void HoldAfterSetpointFailure(const OutputFailures& failures, core::ControllerSt
 
 // The step's output: its setpoints while motion is enabled, else the safe
 // state. A write that fails commands the safe state at once and latches
-// kHardFault, reported once; from then on every cycle holds, and its
+// kOutputFault, reported once; from then on every cycle holds, and its
 // telemetry record says so even in a cycle whose acknowledgement the step
 // accepted.
 void WriteOutput(core::CycleOutput& out, core::ControllerState& state, OutputFailures& failures);

@@ -13,6 +13,7 @@ const char* FaultCodeName(FaultCode code) {
     case FaultCode::kClearanceLost: return "clearance_lost";
     case FaultCode::kWatchdog: return "watchdog";
     case FaultCode::kConfigInvalid: return "config_invalid";
+    case FaultCode::kOutputFault: return "output_fault";
     case FaultCode::kProgramFlow: return "program_flow";
   }
   return "unknown";

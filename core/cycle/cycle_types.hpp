@@ -59,6 +59,7 @@ enum class FaultCode : std::uint8_t {
   kWatchdog,
   kProgramFlow,    // the cycle missed, repeated or reordered a checkpoint (firmware/program_flow.hpp)
   kConfigInvalid,  // the controller's configuration failed validation at boot (ValidateControllerConfig)
+  kOutputFault,    // a setpoint write failed: the valves' state is unknown (firmware/cycle_output.hpp)
 };
 
 const char* FaultCodeName(FaultCode code);

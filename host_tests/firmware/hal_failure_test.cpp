@@ -106,9 +106,11 @@ TEST(HalFailure, AFailedSetpointWriteHoldsTheMachineForTheRestOfTheRun) {
   ASSERT_EQ(r.tlm.size(), kDemoCycles);
   EXPECT_EQ(Encoded(r.tlm[kMoving - 1]), Encoded(clean.tlm[kMoving - 1]));
   EXPECT_EQ(Logged(r, "FAULT setpoint write failed in cycle 100 (failed_precondition): safe state commanded"), 1);
+  EXPECT_EQ(Logged(r, "latched as output_fault; motion disabled until restart"), 1);
+  EXPECT_STREQ(core::FaultCodeName(core::FaultCode::kOutputFault), "output_fault");
   // From the cycle of the failure on, through the demo's acknowledgements.
   for (std::uint32_t c = kMoving; c < kDemoCycles; ++c) {
-    EXPECT_EQ(r.tlm[c].fault, core::FaultCode::kHardFault) << "cycle " << c;
+    EXPECT_EQ(r.tlm[c].fault, core::FaultCode::kOutputFault) << "cycle " << c;
     EXPECT_EQ(r.tlm[c].status, core::CycleStatus::kSafeState) << "cycle " << c;
   }
   // The setpoint never reached the plant: it holds where the last one left it.

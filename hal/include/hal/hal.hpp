@@ -13,7 +13,7 @@
 //                  false; the core latches kOperatorFault and holds.
 //   WriteSetpoints not kOk: the setpoints may not have reached the valves,
 //                  which may then be anywhere. The loop commands the safe
-//                  state at once, latches kHardFault (the output stage is
+//                  state at once, latches kOutputFault (the output stage is
 //                  hardware the controller can no longer trust), logs it, and
 //                  holds for the rest of the run: no acknowledgement clears
 //                  it, since nothing proves the output path works again.
