@@ -6,6 +6,7 @@ add_library(stickslip_site STATIC
   geometry.cpp
   grid_files.cpp
   height_grid.cpp
+  map_layout.cpp
   heightfield_obstacle.cpp
   mesh_obstacle.cpp
   point_cloud_obstacle.cpp
