@@ -84,17 +84,60 @@ std::string FormatBytes(double bytes) {
   return s;
 }
 
-HeightGrid ParseAscGrid(const std::string& text, const std::string& path, double max_bytes) {
-  Tokenizer tok{text};
-  std::string_view line;
-  std::size_t size_line = 0;  // the later of the ncols / nrows lines
-  std::size_t x_line = 0, y_line = 0, cell_line = 0;
-  std::size_t data_start = text.size();  // byte offset of the first data line
+namespace {
+
+// What the header of an ESRI ASCII grid says, with the lines that said it
+// (for the messages), up to its first data line.
+struct AscHeader {
   double ncols = -1, nrows = -1, xll = NAN, yll = NAN, cell = -1, nodata = NAN;
   bool x_corner = true, y_corner = true, have_nodata = false;
   bool have_x = false, have_y = false;
+  std::size_t size_line = 0;  // the later of the ncols / nrows lines
+  std::size_t x_line = 0, y_line = 0, cell_line = 0;
+  std::size_t data_start = 0;             // byte offset of the first data line
   std::vector<std::string_view> pending;  // first data line's tokens
   std::size_t pending_line = 0;
+};
+
+// Stores the value of one "key value" header line.
+void SetHeaderKey(AscHeader& h, std::string_view raw_key, const std::string& key, double v, std::size_t line,
+                  const std::string& path) {
+  if (key == "ncols") {
+    h.ncols = v;
+    h.size_line = line;
+  } else if (key == "nrows") {
+    h.nrows = v;
+    h.size_line = line;
+  } else if (key == "xllcorner" || key == "xllcenter") {
+    h.xll = v;
+    h.have_x = true;
+    h.x_corner = key == "xllcorner";
+    h.x_line = line;
+  } else if (key == "yllcorner" || key == "yllcenter") {
+    h.yll = v;
+    h.have_y = true;
+    h.y_corner = key == "yllcorner";
+    h.y_line = line;
+  } else if (key == "cellsize") {
+    h.cell = v;
+    h.cell_line = line;
+  } else if (key == "nodata_value") {
+    h.nodata = v;
+    h.have_nodata = true;
+  } else {
+    throw ToolError(path, Line(line),
+                    "unknown ESRI ASCII grid header key \"" + std::string(raw_key) +
+                        "\"; expected ncols, nrows, xllcorner|xllcenter, yllcorner|yllcenter, cellsize, "
+                        "NODATA_value");
+  }
+}
+
+// Reads the header lines; stops after the first data line (a line that does
+// not start with a letter), which it keeps in pending.
+AscHeader ReadAscHeader(Tokenizer& tok, const std::string& path) {
+  AscHeader h;
+  h.data_start = tok.text.size();
+  std::string_view line;
   std::size_t line_start = tok.pos;
   while (tok.NextLine(line)) {
     const auto parts = Split(line, false);
@@ -103,9 +146,9 @@ HeightGrid ParseAscGrid(const std::string& text, const std::string& path, double
       continue;
     }
     if (!std::isalpha(static_cast<unsigned char>(parts[0][0]))) {
-      pending = parts;
-      pending_line = tok.line;
-      data_start = line_start;
+      h.pending = parts;
+      h.pending_line = tok.line;
+      h.data_start = line_start;
       break;
     }
     line_start = tok.pos;
@@ -117,57 +160,41 @@ HeightGrid ParseAscGrid(const std::string& text, const std::string& path, double
     if (!ParseDouble(parts[1], v)) {
       throw ToolError(path, Line(tok.line), "expected a number after " + key + ", found " + Shown(parts[1]));
     }
-    if (key == "ncols") {
-      ncols = v;
-      size_line = tok.line;
-    } else if (key == "nrows") {
-      nrows = v;
-      size_line = tok.line;
-    } else if (key == "xllcorner" || key == "xllcenter") {
-      xll = v;
-      have_x = true;
-      x_corner = key == "xllcorner";
-      x_line = tok.line;
-    } else if (key == "yllcorner" || key == "yllcenter") {
-      yll = v;
-      have_y = true;
-      y_corner = key == "yllcorner";
-      y_line = tok.line;
-    } else if (key == "cellsize") {
-      cell = v;
-      cell_line = tok.line;
-    } else if (key == "nodata_value") {
-      nodata = v;
-      have_nodata = true;
-    } else {
-      throw ToolError(path, Line(tok.line),
-                      "unknown ESRI ASCII grid header key \"" + std::string(parts[0]) +
-                          "\"; expected ncols, nrows, xllcorner|xllcenter, yllcorner|yllcenter, cellsize, "
-                          "NODATA_value");
-    }
+    SetHeaderKey(h, parts[0], key, v, tok.line, path);
   }
+  return h;
+}
+
+// The grid the header describes, without its heights; refuses a header
+// that lacks a key or has one out of range.
+HeightGrid GridFromHeader(const AscHeader& h, const std::string& path) {
   auto require = [&](bool ok, const char* what) {
     if (!ok) throw ToolError(path, "header", std::string("missing or invalid ") + what);
   };
-  require(ncols >= 2 && ncols <= 100000 && ncols == std::floor(ncols), "ncols (an integer in [2, 100000])");
-  require(nrows >= 2 && nrows <= 100000 && nrows == std::floor(nrows), "nrows (an integer in [2, 100000])");
-  require(have_x, "xllcorner or xllcenter");
-  require(have_y, "yllcorner or yllcenter");
-  require(cell > 0 && cell <= 1e4, "cellsize (a number in (0, 10000])");
+  require(h.ncols >= 2 && h.ncols <= 100000 && h.ncols == std::floor(h.ncols), "ncols (an integer in [2, 100000])");
+  require(h.nrows >= 2 && h.nrows <= 100000 && h.nrows == std::floor(h.nrows), "nrows (an integer in [2, 100000])");
+  require(h.have_x, "xllcorner or xllcenter");
+  require(h.have_y, "yllcorner or yllcenter");
+  require(h.cell > 0 && h.cell <= 1e4, "cellsize (a number in (0, 10000])");
   HeightGrid g;
-  g.cols = static_cast<std::size_t>(ncols);
-  g.rows = static_cast<std::size_t>(nrows);
-  g.cell = cell;
-  g.x0 = x_corner ? xll + cell / 2 : xll;
-  g.y0 = y_corner ? yll + cell / 2 : yll;
+  g.cols = static_cast<std::size_t>(h.ncols);
+  g.rows = static_cast<std::size_t>(h.nrows);
+  g.cell = h.cell;
+  g.x0 = h.x_corner ? h.xll + h.cell / 2 : h.xll;
+  g.y0 = h.y_corner ? h.yll + h.cell / 2 : h.yll;
+  return g;
+}
+
+// Checks what the header asks for against what the file can hold, against
+// the data bound and against the memory budget before reserving anything.
+void CheckAscSize(const AscHeader& h, const HeightGrid& g, std::size_t text_bytes, const std::string& path,
+                  double max_bytes) {
   const std::size_t expected = g.cols * g.rows;
-  // Check what the header asks for against what the file can hold and
-  // against the memory budget before reserving anything: every value
-  // takes at least a digit and a separator.
-  const std::size_t have_bytes = text.size() - data_start;
+  // Every value takes at least a digit and a separator.
+  const std::size_t have_bytes = text_bytes - h.data_start;
   const std::size_t can_hold = (have_bytes + 1) / 2;
   if (can_hold < expected) {
-    throw ToolError(path, Line(size_line),
+    throw ToolError(path, Line(h.size_line),
                     "truncated grid: expected ncols x nrows = " + std::to_string(g.cols) + " x " +
                         std::to_string(g.rows) + " = " + std::to_string(expected) + " values, but the " +
                         std::to_string(have_bytes) + " bytes after the header hold at most " +
@@ -175,45 +202,61 @@ HeightGrid ParseAscGrid(const std::string& text, const std::string& path, double
   }
   // The grid's footprint, in metres, must lie within the data bound.
   auto footprint = [&](double lo, std::size_t n, std::size_t at, const char* axis) {
-    const double hi = lo + static_cast<double>(n - 1) * cell;
+    const double hi = lo + static_cast<double>(n - 1) * g.cell;
     if (!(std::fabs(lo) <= kMaxDataCoordM && std::fabs(hi) <= kMaxDataCoordM)) {
       throw ToolError(path, Line(at),
                       std::string("the grid's samples span ") + axis + " = " + Num(lo) + " to " + Num(hi) +
                           " m; expected within ±" + Num(kMaxDataCoordM) + " m of the world origin");
     }
   };
-  footprint(g.x0, g.cols, std::max(x_line, cell_line), "x");
-  footprint(g.y0, g.rows, std::max(y_line, cell_line), "y");
+  footprint(g.x0, g.cols, std::max(h.x_line, h.cell_line), "x");
+  footprint(g.y0, g.rows, std::max(h.y_line, h.cell_line), "y");
   const double memory = kAscBytesPerSample * static_cast<double>(expected);
   if (memory > max_bytes) {
-    throw ToolError(path, Line(size_line),
+    throw ToolError(path, Line(h.size_line),
                     "ncols x nrows = " + std::to_string(expected) + " samples need about " + FormatBytes(memory) +
                         " of working memory, over what is left of the memory budget (" + FormatBytes(max_bytes) +
                         "); resample the grid to a coarser cellsize or crop it, or raise --memory-budget");
   }
-  g.heights.reserve(expected);
-  auto take = [&](const std::vector<std::string_view>& parts, std::size_t line_no) {
-    for (const auto& t : parts) {
-      double v = 0;
-      if (!ParseDouble(t, v)) throw ToolError(path, Line(line_no), "expected a height, found " + Shown(t));
-      if (have_nodata && v == nodata) {
-        throw ToolError(path, Line(line_no),
-                        "NODATA value " + std::string(t) + " at sample " + std::to_string(g.heights.size()) + " (row " +
-                            std::to_string(g.heights.size() / g.cols) + " from the north); fill the grid");
-      }
-      if (g.heights.size() == expected) {
-        throw ToolError(path, Line(line_no), "more than ncols x nrows = " + std::to_string(expected) + " values");
-      }
-      if (!(std::fabs(v) <= kMaxDataCoordM)) {
-        throw ToolError(path, Line(line_no),
-                        "height " + Shown(t) + " at sample " + std::to_string(g.heights.size()) +
-                            " is out of range: expected within ±" + Num(kMaxDataCoordM) + " m");
-      }
-      g.heights.push_back(v);
+}
+
+// Appends one data line's heights to g, refusing NODATA, extra values and
+// heights beyond the data bound.
+void TakeHeights(const AscHeader& h, const std::vector<std::string_view>& parts, std::size_t line_no,
+                 const std::string& path, HeightGrid& g) {
+  const std::size_t expected = g.cols * g.rows;
+  for (const auto& t : parts) {
+    double v = 0;
+    if (!ParseDouble(t, v)) throw ToolError(path, Line(line_no), "expected a height, found " + Shown(t));
+    if (h.have_nodata && v == h.nodata) {
+      throw ToolError(path, Line(line_no),
+                      "NODATA value " + std::string(t) + " at sample " + std::to_string(g.heights.size()) + " (row " +
+                          std::to_string(g.heights.size() / g.cols) + " from the north); fill the grid");
     }
-  };
-  if (pending_line != 0) take(pending, pending_line);
-  while (tok.NextLine(line)) take(Split(line, false), tok.line);
+    if (g.heights.size() == expected) {
+      throw ToolError(path, Line(line_no), "more than ncols x nrows = " + std::to_string(expected) + " values");
+    }
+    if (!(std::fabs(v) <= kMaxDataCoordM)) {
+      throw ToolError(path, Line(line_no),
+                      "height " + Shown(t) + " at sample " + std::to_string(g.heights.size()) +
+                          " is out of range: expected within ±" + Num(kMaxDataCoordM) + " m");
+    }
+    g.heights.push_back(v);
+  }
+}
+
+}  // namespace
+
+HeightGrid ParseAscGrid(const std::string& text, const std::string& path, double max_bytes) {
+  Tokenizer tok{text};
+  const AscHeader h = ReadAscHeader(tok, path);
+  HeightGrid g = GridFromHeader(h, path);
+  CheckAscSize(h, g, text.size(), path, max_bytes);
+  const std::size_t expected = g.cols * g.rows;
+  g.heights.reserve(expected);
+  if (h.pending_line != 0) TakeHeights(h, h.pending, h.pending_line, path, g);
+  std::string_view line;
+  while (tok.NextLine(line)) TakeHeights(h, Split(line, false), tok.line, path, g);
   if (g.heights.size() != expected) {
     throw ToolError(path, Line(tok.line),
                     "truncated grid: expected ncols x nrows = " + std::to_string(expected) + " values, found " +
