@@ -19,7 +19,8 @@
 //    solid-angle sum, not the ray count its queries use); a violation names
 //    the obstacle and is never a table.
 //
-// The layout, its budget and step 1 live in map_layout.cpp.
+// The layout, its memory budget and the rasterisation of one obstacle
+// (step 1) live in map_layout.cpp.
 #include <algorithm>
 #include <atomic>
 #include <chrono>
