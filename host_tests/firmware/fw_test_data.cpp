@@ -47,27 +47,6 @@ using core::kUmPerM;
 
 constexpr std::int32_t Mm(double mm) { return static_cast<std::int32_t>(mm * 1000.0); }
 
-// The shared synthetic excavator (tools/common/synthetic_excavator: base,
-// boom 5.7 m, stick 2.9 m, bucket 1.5 m), mounted lower, with its own joint
-// ranges and slower rates: the start pose holds the bucket grid level with
-// the bucket at 70 deg, past the shared machine's 40 deg limit, and the
-// board tests' expectations (the floor contact, the k test) are set on it.
-core::ExcavatorParams MachineParams() {
-  core::ExcavatorParams p = tools::SyntheticExcavatorParams();
-  p.swing_height_um = Mm(1000);
-  p.boom_foot_x_um = Mm(200);
-  p.boom_foot_z_um = Mm(800);
-  const std::int32_t min_mdeg[4] = {-170000, -60000, -160000, -90000};
-  const std::int32_t max_mdeg[4] = {170000, 70000, -20000, 150000};
-  const std::int32_t rate_mdeg[4] = {30000, 25000, 30000, 40000};
-  for (int j = 0; j < 4; ++j) {
-    p.joint_min[j] = AngleFromMillidegrees(min_mdeg[j]);
-    p.joint_max[j] = AngleFromMillidegrees(max_mdeg[j]);
-    p.joint_rate_max_per_s[j] = AngleFromMillidegrees(rate_mdeg[j]);
-  }
-  return p;
-}
-
 // boom + stick + bucket = 0: the bucket frame is level, its grid horizontal.
 core::JointAngles LevelBucketJoints() {
   core::JointAngles q{};
@@ -154,7 +133,7 @@ std::vector<std::uint8_t> BuildImage(bool paper, std::uint32_t machine_id, const
   c.geometry = site.geometry;
   c.codes = FloorCodes(site);
   c.links = MachineLinks(paper);
-  c.kinematics = MachineParams();
+  c.kinematics = tools::BoardTestExcavatorParams();
   c.suggested_k_um = 100000;
   c.map_slack_um = (site.geometry.voxel_um * 866 + 999) / 1000 + site.geometry.code_step_um;
   c.sphere_beta_um = 0;
@@ -219,7 +198,7 @@ std::vector<std::uint8_t> WithField(std::vector<std::uint8_t> image, std::size_t
 
 void WriteDemo(const std::filesystem::path& dir) {
   const std::uint32_t id = tools::Fnv1a32("stickslip firmware test machine");
-  const core::ExcavatorParams params = MachineParams();
+  const core::ExcavatorParams params = tools::BoardTestExcavatorParams();
   const core::JointAngles q0 = LevelBucketJoints();
   // ρ = 20 cm, δ = 2 cm; the floor 0.6 m below the bucket grid at start.
   Site site{{70, 60, 40, {-3 * kUmPerM, -6 * kUmPerM, -3 * kUmPerM}, 200000, 20000}, 0};
@@ -274,7 +253,7 @@ void WriteDemo(const std::filesystem::path& dir) {
 
 void WritePaper(const std::filesystem::path& dir) {
   const std::uint32_t id = tools::Fnv1a32("stickslip firmware paper-size machine");
-  const core::ExcavatorParams params = MachineParams();
+  const core::ExcavatorParams params = tools::BoardTestExcavatorParams();
   const core::JointAngles q0 = LevelBucketJoints();
   // 133 x 133 x 93 voxels of 15 cm: 19.95 x 19.95 x 13.95 m, 1,645,077 voxels.
   Site site{{133, 133, 93, {-9975000, -9975000, -4500000}, 150000, 10000}, 0};

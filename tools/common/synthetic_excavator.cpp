@@ -36,4 +36,20 @@ core::ExcavatorParams SyntheticExcavatorParams() {
   return p;
 }
 
+core::ExcavatorParams BoardTestExcavatorParams() {
+  core::ExcavatorParams p = SyntheticExcavatorParams();
+  p.swing_height_um = Um(1.0);
+  p.boom_foot_x_um = Um(0.2);
+  p.boom_foot_z_um = Um(0.8);
+  const std::int32_t min_mdeg[4] = {-170000, -60000, -160000, -90000};
+  const std::int32_t max_mdeg[4] = {170000, 70000, -20000, 150000};
+  const std::int32_t rate_mdeg[4] = {30000, 25000, 30000, 40000};
+  for (int j = 0; j < 4; ++j) {
+    p.joint_min[j] = core::AngleFromMillidegrees(min_mdeg[j]);
+    p.joint_max[j] = core::AngleFromMillidegrees(max_mdeg[j]);
+    p.joint_rate_max_per_s[j] = core::AngleFromMillidegrees(rate_mdeg[j]);
+  }
+  return p;
+}
+
 }  // namespace tools

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/kinematics/excavator_kinematics.hpp"
+#include "tools/common/synthetic_excavator.hpp"
 #include "tools/sim/run_trace.hpp"
 #include "tools/site/site.hpp"
 
@@ -90,16 +91,13 @@ inline core::BinaryAngle Deg(double d) {
   return core::AngleFromMillidegrees(static_cast<std::int32_t>(std::lround(d * 1000)));
 }
 
+// The shared synthetic excavator, mounted as these tests' scenes expect,
+// with every joint free to ±179° at 60°/s.
 inline core::ExcavatorParams TestParams() {
-  core::ExcavatorParams p{};
-  p.base_position_um = {0, 0, 0};
-  p.base_heading = {0};
+  core::ExcavatorParams p = tools::SyntheticExcavatorParams();
   p.swing_height_um = 1'000'000;
   p.boom_foot_x_um = 500'000;
   p.boom_foot_z_um = 500'000;
-  p.boom_length_um = 5'700'000;
-  p.stick_length_um = 2'900'000;
-  p.bucket_length_um = 1'500'000;
   for (std::uint32_t j = 0; j < core::kJointCount; ++j) {
     p.joint_min[j] = Deg(-179);
     p.joint_max[j] = Deg(179);
