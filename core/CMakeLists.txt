@@ -9,6 +9,9 @@ add_library(stickslip_core STATIC
   filter/tangent_slide.cpp
   fixed/angle.cpp
   kinematics/excavator_kinematics.cpp
+  link/cobs.cpp
+  link/link_frame.cpp
+  link/link_monitor.cpp
   cycle/controller.cpp
   cycle/controller_config.cpp
   cycle/cycle_types.cpp

@@ -23,5 +23,10 @@ stickslip_add_gtest(core_tables_test SOURCES tables/tables_view_test.cpp tables/
 stickslip_add_gtest(core_cycle_test SOURCES cycle/telemetry_codec_test.cpp cycle/sensor_plausibility_test.cpp
                     LIBS stickslip_core)
 
+# The operator link's safety layer: CRC, frames, monitor, COBS.
+stickslip_add_gtest(core_link_test
+  SOURCES link/safety_crc_test.cpp link/link_frame_test.cpp link/link_monitor_test.cpp link/cobs_test.cpp
+  LIBS stickslip_core)
+
 stickslip_add_gtest(kinematics_test SOURCES kinematics/kinematics_test.cpp LIBS stickslip_core stickslip_test_support)
 stickslip_add_gtest(controller_test SOURCES cycle/controller_test.cpp LIBS stickslip_core stickslip_test_support)
