@@ -16,15 +16,15 @@ constexpr std::size_t kReserved = 9;  // 3 bytes, 0
 constexpr std::size_t kMachineId = 12;
 constexpr std::size_t kLastSequence = 16;
 constexpr std::size_t kManipulatorClearance = 20;
-constexpr std::size_t kLinkClearances = 24;                         // kMaxLinks x i32
-constexpr std::size_t kCounters = kLinkClearances + 4 * kMaxLinks;  // 9 x u32
-constexpr std::size_t kLastGoodAge = kCounters + 4 * 9;
+constexpr std::size_t kLinkClearances = 24;                                      // kMaxLinks x i32
+constexpr std::size_t kCounters = kLinkClearances + std::size_t{4} * kMaxLinks;  // 9 x u32
+constexpr std::size_t kLastGoodAge = kCounters + std::size_t{4} * 9;
 constexpr std::size_t kCrc = kLastGoodAge + 4;
 }  // namespace return_offset
 static_assert(return_offset::kCrc + 4 == kReturnFrameBytes);
 static_assert(command_offset::kCrc + 4 == kCommandFrameBytes);
 
-constexpr bool AxisInRange(std::int16_t v) { return v >= -kAxisLimitPerMille && v <= kAxisLimitPerMille; }
+constexpr unsigned OutOfRange(std::int16_t v) { return (v < -kAxisLimitPerMille || v > kAxisLimitPerMille) ? 1u : 0u; }
 
 // The first failure in the documented order; every flag was computed before.
 constexpr FrameVerdict FirstFailure(bool magic_ok, bool version_ok, bool crc_ok, bool reserved_ok, bool axes_ok) {
@@ -104,8 +104,8 @@ FrameVerdict DecodeCommandFrame(const std::uint8_t* bytes, std::size_t size, Com
   const std::int16_t swing = le::ReadI16(bytes + o::kAxes + 2);
   const std::int16_t lift = le::ReadI16(bytes + o::kAxes + 4);
   const std::int16_t curl = le::ReadI16(bytes + o::kAxes + 6);
-  // & rather than &&: every axis is checked, whatever the first one holds.
-  const bool axes_ok = AxisInRange(reach) & AxisInRange(swing) & AxisInRange(lift) & AxisInRange(curl);
+  // A sum rather than &&: every axis is checked, whatever the first one holds.
+  const bool axes_ok = OutOfRange(reach) + OutOfRange(swing) + OutOfRange(lift) + OutOfRange(curl) == 0;
   const FrameVerdict verdict = FirstFailure(magic_ok, version_ok, crc_ok, reserved_ok, axes_ok);
   if (verdict != FrameVerdict::kOk) return verdict;
   out.command = OperatorCommand{reach, swing, lift, curl, (buttons & kButtonAcknowledge) != 0};

@@ -1,6 +1,6 @@
 // The operator link's CRC-32: polynomial 0xF4ACFB13 (the one OPC UA Safety
-// uses; Hamming distance 6 up to 32,738 data bits, which covers every link
-// frame), with the CRC-32/AUTOSAR parameters of the RevEng catalogue:
+// uses, chosen for safety protocols for its Hamming distance at short
+// frame lengths), with the CRC-32/AUTOSAR parameters of the RevEng catalogue:
 // reflected in and out, init 0xFFFFFFFF, final XOR 0xFFFFFFFF, check value
 // 0x1697D06A over ASCII "123456789". docs/link-format.md says why.
 //

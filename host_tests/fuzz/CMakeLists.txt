@@ -63,3 +63,5 @@ stickslip_add_fuzzer(machine SOURCE machine_fuzz.cpp LIBS stickslip_machine MAX_
 stickslip_add_fuzzer(scenario SOURCE scenario_fuzz.cpp LIBS stickslip_sim MAX_LEN 4096 RUNS 3000
                      SEEDS ${reference}/scenarios ${PROJECT_SOURCE_DIR}/host_tests/firmware/data
                            ${PROJECT_SOURCE_DIR}/host_tests/tools/sim/data)
+# The operator link's receive path: COBS deframer, frame decoders, monitor.
+stickslip_add_fuzzer(link SOURCE link_fuzz.cpp LIBS stickslip_core MAX_LEN 1024 RUNS 20000)
