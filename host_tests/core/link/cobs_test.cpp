@@ -1,6 +1,7 @@
 // COBS framing (core/link/cobs.hpp): round trips of random payloads with
 // zeros, the 254-byte block boundary, resynchronisation after garbage, and
-// truncated and oversize frames counted and never overrun.
+// truncated and oversize frames counted and never overrun, and command
+// frames carried through a noisy stream.
 #include "core/link/cobs.hpp"
 
 #include <gtest/gtest.h>
@@ -8,6 +9,8 @@
 #include <algorithm>
 #include <random>
 #include <vector>
+
+#include "core/link/link_frame.hpp"
 
 namespace {
 
@@ -146,6 +149,36 @@ TEST(Cobs, DecodeRefusesMalformedInput) {
   const std::uint8_t too_long[] = {0x04, 1, 2, 3};
   EXPECT_EQ(core::link::CobsDecode(too_long, 4, out, 2), -1);
   EXPECT_EQ(core::link::CobsDecode(too_long, 4, out, 3), 3);
+}
+
+}  // namespace
+
+namespace {
+
+// The UART path end to end: command frames COBS-encoded into one stream with
+// line noise between them; the deframer's payloads go to the frame decoder.
+TEST(Cobs, CarriesCommandFramesThroughNoise) {
+  std::vector<std::uint8_t> stream = {0x13, 0x37, 0x00};  // noise, then a delimiter
+  for (std::uint32_t s = 1; s <= 5; ++s) {
+    core::link::CommandFrame f{};
+    f.command = core::OperatorCommand{0, 0, static_cast<std::int16_t>(s), 0, false};
+    f.sequence = s;
+    std::uint8_t raw[core::link::kCommandFrameBytes];
+    core::link::EncodeCommandFrame(f, raw);
+    const auto e = Encode(std::vector<std::uint8_t>(raw, raw + sizeof(raw)));
+    stream.insert(stream.end(), e.begin(), e.end());
+  }
+  CobsDeframer d;
+  const auto frames = Feed(d, stream);
+  ASSERT_EQ(frames.size(), 5u);
+  for (std::uint32_t s = 1; s <= 5; ++s) {
+    core::link::CommandFrame back{};
+    ASSERT_EQ(core::link::DecodeCommandFrame(frames[s - 1].data(), frames[s - 1].size(), back),
+              core::link::FrameVerdict::kOk);
+    EXPECT_EQ(back.sequence, s);
+    EXPECT_EQ(back.command.lift, static_cast<std::int16_t>(s));
+  }
+  EXPECT_EQ(d.dropped(), 1u);
 }
 
 }  // namespace

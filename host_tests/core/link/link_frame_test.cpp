@@ -108,9 +108,12 @@ TEST(CommandFrame, EveryFlippedBitIsRefused) {
     b[bit / 8] ^= static_cast<std::uint8_t>(1u << (bit % 8));
     CommandFrame out{};
     const FrameVerdict v = Decode(b, out);
-    EXPECT_NE(v, FrameVerdict::kOk) << "bit " << bit;
-    // Past the magic and version, an unsealed edit is a CRC failure.
-    if (bit >= 48) {
+    // The CRC fails for every flip; the earlier checks win where they fail too.
+    if (bit < 32) {
+      EXPECT_EQ(v, FrameVerdict::kBadMagic) << "bit " << bit;
+    } else if (bit < 48) {
+      EXPECT_EQ(v, FrameVerdict::kBadVersion) << "bit " << bit;
+    } else {
       EXPECT_EQ(v, FrameVerdict::kBadCrc) << "bit " << bit;
     }
   }
