@@ -40,6 +40,10 @@ void Reseal(std::vector<std::uint8_t>& b) {
     b[kCommandFrameBytes - 4 + static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(crc >> (8 * i));
 }
 
+std::uint32_t Le32(const std::uint8_t* p) {
+  return std::uint32_t{p[0]} | (std::uint32_t{p[1]} << 8) | (std::uint32_t{p[2]} << 16) | (std::uint32_t{p[3]} << 24);
+}
+
 FrameVerdict Decode(const std::vector<std::uint8_t>& b, CommandFrame& out) {
   return core::link::DecodeCommandFrame(b.data(), b.size(), out);
 }
@@ -56,7 +60,7 @@ TEST(CommandFrame, LayoutIsTheDocumentedOne) {
       0x88, 0x77, 0x66, 0x55, 0x44, 0x33, 0x22, 0x11};  // timestamp µs
   EXPECT_EQ(std::memcmp(b.data(), expected, sizeof(expected)), 0);
   const std::uint32_t crc = core::link::SafetyCrc(b.data(), 36);
-  EXPECT_EQ(b[36] | (b[37] << 8) | (b[38] << 16) | (static_cast<std::uint32_t>(b[39]) << 24), crc);
+  EXPECT_EQ(Le32(b.data() + 36), crc);
 }
 
 TEST(CommandFrame, RoundTripsRandomFrames) {
@@ -120,7 +124,7 @@ TEST(CommandFrame, EveryFlippedBitIsRefused) {
 }
 
 TEST(CommandFrame, ReservedButtonBitsMustBeZero) {
-  for (int bit = 1; bit < 16; ++bit) {
+  for (std::size_t bit = 1; bit < 16; ++bit) {
     auto b = Encoded(Sample());
     b[6 + bit / 8] |= static_cast<std::uint8_t>(1u << (bit % 8));
     Reseal(b);
@@ -170,7 +174,7 @@ TEST(ReturnFrame, RoundTripsAndHasItsOwnMagicAndCrc) {
   EXPECT_EQ(b[56], 1);     // counters begin with good
   EXPECT_EQ(b[92], 0xEF);  // the age
   const std::uint32_t crc = core::link::SafetyCrc(b, 96);
-  EXPECT_EQ(b[96] | (b[97] << 8) | (b[98] << 16) | (static_cast<std::uint32_t>(b[99]) << 24), crc);
+  EXPECT_EQ(Le32(b + 96), crc);
   core::link::ReturnFrame back{};
   ASSERT_EQ(core::link::DecodeReturnFrame(b, sizeof(b), back), FrameVerdict::kOk);
   EXPECT_EQ(back, SampleReturn());
