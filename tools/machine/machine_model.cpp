@@ -236,8 +236,11 @@ GeneratedMachine GenerateMachine(const MachineDescription& d, double accuracy_m,
     }
     if (c.uncovered_cells != 0) {
       throw ToolError(path, "links." + link.name,
-                      "internal error: the sphere model leaves " + std::to_string(c.uncovered_cells) +
-                          " certificate cells uncovered; no image written");
+                      "the sphere model leaves " + std::to_string(c.uncovered_cells) +
+                          " cells of the link's coverage certificate uncovered, so it cannot be proven to "
+                          "contain the link; no image written. This is a defect of the sphere cover, not of "
+                          "the file: please report it with this machine file; a different "
+                          "geometry.target_accuracy_m (or --accuracy) may avoid it meanwhile");
     }
     ImageLink il;
     il.name = link.name;
