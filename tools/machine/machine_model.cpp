@@ -240,7 +240,7 @@ GeneratedMachine GenerateMachine(const MachineDescription& d, double accuracy_m,
                           " cells of the link's coverage certificate uncovered, so it cannot be proven to "
                           "contain the link; no image written. This is a defect of the sphere cover, not of "
                           "the file: please report it with this machine file; a different "
-                          "geometry.target_accuracy_m (or --accuracy) may avoid it meanwhile");
+                          "target_accuracy_m (or --accuracy) may avoid it meanwhile");
     }
     ImageLink il;
     il.name = link.name;
