@@ -12,6 +12,7 @@ add_library(stickslip_core STATIC
   link/cobs.cpp
   link/link_frame.cpp
   link/link_monitor.cpp
+  link/operator_link.cpp
   cycle/controller.cpp
   cycle/controller_config.cpp
   cycle/cycle_types.cpp

@@ -15,6 +15,7 @@ enum class Status : std::uint8_t {
   kResourceExhausted,   // a compile-time capacity would be exceeded
   kUnimplemented,       // a format version or feature this build does not know
   kPermissionDenied,    // a table image built for another machine
+  kUnavailable,         // nothing to read now (no frame waiting); try again later
 };
 
 // Short stable names, for telemetry and error messages.
@@ -28,6 +29,7 @@ constexpr const char* StatusName(Status status) {
     case Status::kResourceExhausted: return "resource_exhausted";
     case Status::kUnimplemented: return "unimplemented";
     case Status::kPermissionDenied: return "permission_denied";
+    case Status::kUnavailable: return "unavailable";
   }
   return "unknown";
 }

@@ -5,6 +5,7 @@
 #include "core/tables/tables_view.hpp"
 #include "firmware/cycle_output.hpp"
 #include "firmware/diagnostics.hpp"
+#include "firmware/operator_frames.hpp"
 #include "firmware/program_flow.hpp"
 #include "hal/common/text_line.hpp"
 #include "hal/hal.hpp"
@@ -19,6 +20,9 @@ core::ControllerState g_state;
 core::ImageScrubState g_rom_test;
 ProgramFlow g_flow;
 OutputFailures g_failures;
+core::link::OperatorLink g_link;
+ReceivedFrames g_frames;
+std::uint32_t g_machine_id;  // the destination of the operator's frames, the source of the return frames
 
 void LogTables(const core::TablesView& t) {
   const auto& g = t.map.geometry();
@@ -98,6 +102,8 @@ core::ControllerConfig Boot() {
   // A HAL not as configured (a rejected run script) runs no configuration
   // the controller can trust; the first fault latched above stays.
   if (hal_up != core::Status::kOk) core::LatchFault(g_state, core::FaultCode::kConfigInvalid);
+  g_machine_id = parsed == core::Status::kOk ? g_tables.info.machine_id : hal::ExpectedMachineId();
+  g_link.Configure(OperatorLinkConfig(g_machine_id));
   return config;
 }
 
@@ -109,8 +115,9 @@ void RunCycle(const core::ControllerConfig& config, std::uint64_t now_us, core::
   in.time_us = now_us;
   in.measured_valid = hal::ReadJoints(in.measured) == core::Status::kOk;
   g_flow.Pass(Checkpoint::kJointsRead);
-  in.command_valid = hal::ReadOperator(in.command) == core::Status::kOk;
-  hal::StepCostBegin();  // the boards' CST figure: from here to StepCostEnd
+  CollectOperatorFrames(g_frames);
+  hal::StepCostBegin();  // the boards' CST figure, the link's decoding included: from here to StepCostEnd
+  AcceptOperatorFrames(g_frames, now_us, g_link, in);
   g_flow.Pass(Checkpoint::kOperatorRead);
   RunRomTestSlice(g_rom_test, g_state);
   g_flow.Pass(Checkpoint::kRomSliceChecked);
@@ -121,6 +128,7 @@ void RunCycle(const core::ControllerConfig& config, std::uint64_t now_us, core::
   WriteOutput(out, g_state, g_failures);
   g_flow.Pass(Checkpoint::kOutputWritten);
   SendTelemetryRecord(out.telemetry, g_failures);
+  SendReturnFrame(out.telemetry, g_machine_id, g_failures.return_frames_lost);
   g_flow.Pass(Checkpoint::kTelemetrySent);
   EndCycleAndKickWatchdog(g_flow, g_state);  // only after every checkpoint, in order
 }

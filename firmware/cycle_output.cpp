@@ -51,8 +51,16 @@ void SendTelemetryRecord(const core::TelemetryRecord& record, OutputFailures& fa
 }
 
 void ReportTelemetryLoss(const OutputFailures& failures) {
-  if (failures.telemetry_lost == 0) return;
-  hal::Log(hal::TextLine().Text("telemetry lost: ").Dec(failures.telemetry_lost).Text(" records not sent").c_str());
+  if (failures.telemetry_lost != 0) {
+    hal::Log(hal::TextLine().Text("telemetry lost: ").Dec(failures.telemetry_lost).Text(" records not sent").c_str());
+  }
+  if (failures.return_frames_lost != 0) {
+    hal::Log(hal::TextLine()
+                 .Text("return frames lost: ")
+                 .Dec(failures.return_frames_lost)
+                 .Text(" not sent to the operator station")
+                 .c_str());
+  }
 }
 
 }  // namespace firmware

@@ -9,6 +9,7 @@ target_link_libraries(stickslip_hal_api INTERFACE stickslip_core)
 add_library(stickslip_hal_common STATIC
   common/plant_model.cpp
   common/run_script.cpp
+  common/scripted_operator.cpp
   common/simulated_machine.cpp
 )
 target_include_directories(stickslip_hal_common PUBLIC ${PROJECT_SOURCE_DIR})

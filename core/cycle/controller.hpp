@@ -61,8 +61,10 @@ Status InitController(const TablesView& tables, const ControllerConfig& config, 
 struct CycleInput {
   JointAngles measured;
   bool measured_valid;
+  // The command of the last good operator frame; acted on only while the
+  // link is ok (link.state), since a timed-out or degraded link latches a fault.
   OperatorCommand command;
-  bool command_valid;
+  link::LinkReport link;
   std::uint64_t time_us;
 };
 

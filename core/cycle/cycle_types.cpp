@@ -15,6 +15,8 @@ const char* FaultCodeName(FaultCode code) {
     case FaultCode::kConfigInvalid: return "config_invalid";
     case FaultCode::kOutputFault: return "output_fault";
     case FaultCode::kProgramFlow: return "program_flow";
+    case FaultCode::kLinkTimeout: return "link_timeout";
+    case FaultCode::kLinkDegraded: return "link_degraded";
   }
   return "unknown";
 }

@@ -8,6 +8,7 @@
 #include "core/fixed/angle.hpp"
 #include "core/fixed/length.hpp"
 #include "core/kinematics/excavator_params.hpp"
+#include "core/link/link_state.hpp"
 
 namespace core {
 
@@ -52,7 +53,7 @@ enum class FaultCode : std::uint8_t {
   kNone = 0,
   kTablesInvalid,  // the table image failed validation at boot, or the run-time ROM test
   kSensorFault,    // joint sensors unreadable or out of range
-  kOperatorFault,  // operator link lost or command out of range
+  kOperatorFault,  // operator command out of range
   kCycleOverrun,   // the cycle missed its period
   kHardFault,      // a CPU fault handler ran
   kClearanceLost,  // measured configuration far below k (beyond noise)
@@ -60,6 +61,8 @@ enum class FaultCode : std::uint8_t {
   kProgramFlow,    // the cycle missed, repeated or reordered a checkpoint (firmware/program_flow.hpp)
   kConfigInvalid,  // the controller's configuration failed validation at boot (ValidateControllerConfig)
   kOutputFault,    // a setpoint write failed: the valves' state is unknown (firmware/cycle_output.hpp)
+  kLinkTimeout,    // no good operator frame for the link's timeout (core/link/link_monitor.hpp)
+  kLinkDegraded,   // too many bad operator frames lately (core/link/link_monitor.hpp)
 };
 
 const char* FaultCodeName(FaultCode code);
@@ -84,6 +87,7 @@ struct TelemetryRecord {
   std::uint32_t voxel_reads;
   std::uint32_t contact_spheres;
   std::uint8_t clearance_passes;  // whole-manipulator clearance passes this cycle, the monitor's included
+  link::LinkReport link;          // the operator link as this cycle saw it
 };
 
 }  // namespace core

@@ -29,7 +29,15 @@ void LatchInputFaults(const ExcavatorParams& p, const ControllerConfig& config, 
                               in.measured_valid ? &in.measured : nullptr, state.sensor) != SensorVerdict::kPlausible) {
     LatchFault(state, FaultCode::kSensorFault);
   }
-  if (!in.command_valid || !CommandPlausible(in.command)) LatchFault(state, FaultCode::kOperatorFault);
+  // The link first: a command that did not arrive, or came over a link that
+  // fails, is no command to act on, whatever its values.
+  if (in.link.state == link::LinkState::kTimedOut) {
+    LatchFault(state, FaultCode::kLinkTimeout);
+  } else if (in.link.state != link::LinkState::kOk) {
+    LatchFault(state, FaultCode::kLinkDegraded);
+  } else if (!CommandPlausible(in.command)) {
+    LatchFault(state, FaultCode::kOperatorFault);
+  }
 }
 
 void HoldInSafeState(const ExcavatorParams& p, const ControllerConfig& config, const CycleInput& in,
@@ -37,9 +45,9 @@ void HoldInSafeState(const ExcavatorParams& p, const ControllerConfig& config, c
   out.setpoint = in.measured;
   out.motion_enabled = false;
   state.status = CycleStatus::kSafeState;
-  const bool clearable = !IsBootFault(state.latched_fault) && in.measured_valid && in.command_valid &&
-                         CommandPlausible(in.command) && JointsPlausible(p, in.measured) &&
-                         measured.manipulator_um >= config.clearance_fault_um;
+  const bool clearable = !IsBootFault(state.latched_fault) && in.measured_valid &&
+                         in.link.state == link::LinkState::kOk && CommandPlausible(in.command) &&
+                         JointsPlausible(p, in.measured) && measured.manipulator_um >= config.clearance_fault_um;
   if (clearable && in.command.acknowledge) {
     if (AtNeutral(in.command)) {
       state.latched_fault = FaultCode::kNone;

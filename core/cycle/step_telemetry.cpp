@@ -15,6 +15,7 @@ void StartTelemetry(std::uint32_t cycle, const CycleInput& in, TelemetryRecord& 
   t.time_us = in.time_us;
   t.measured = in.measured;
   t.command = in.command;
+  t.link = in.link;
   t.outcome = FilterOutcome::kStuck;
   t.lambda = LambdaMask{};
 }

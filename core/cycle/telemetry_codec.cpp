@@ -60,6 +60,13 @@ void EncodeTelemetry(const TelemetryRecord& r, std::uint8_t (&out)[kTelemetryByt
   w.U32(r.voxel_reads);
   w.U32(r.contact_spheres);
   w.U8(r.clearance_passes);
+  w.U8(static_cast<std::uint8_t>(r.link.state));
+  w.U32(r.link.last_good_age_us);
+  w.U32(r.link.last_sequence);
+  const link::LinkCounters& c = r.link.counters;
+  const std::uint32_t counters[link::kLinkCounterCount] = {
+      c.good, c.corruption, c.repetition, c.loss, c.wrong_order, c.insertion, c.delay, c.masquerade, c.addressing};
+  for (const std::uint32_t v : counters) w.U32(v);
 }
 
 void TelemetryToHex(const std::uint8_t (&bytes)[kTelemetryBytes], char (&out)[2 * kTelemetryBytes + 1]) {

@@ -8,6 +8,7 @@
 #include <cstdint>
 
 #include "core/cycle/cycle_types.hpp"
+#include "core/link/link_state.hpp"
 #include "core/model/sphere_model.hpp"
 
 namespace core::link {
@@ -62,31 +63,6 @@ void EncodeCommandFrame(const CommandFrame& frame, std::uint8_t (&out)[kCommandF
 // the work is the same whatever its content: the CRC runs over every byte and
 // every check runs, the verdict picks the first failure afterwards.
 FrameVerdict DecodeCommandFrame(const std::uint8_t* bytes, std::size_t size, CommandFrame& out);
-
-// The link's counters, one per error class (link_monitor.hpp says which
-// event each counts); the return frame carries them in this order.
-struct LinkCounters {
-  std::uint32_t good;
-  std::uint32_t corruption;
-  std::uint32_t repetition;
-  std::uint32_t loss;  // missing frames, not gaps
-  std::uint32_t wrong_order;
-  std::uint32_t insertion;
-  std::uint32_t delay;
-  std::uint32_t masquerade;
-  std::uint32_t addressing;
-
-  friend constexpr bool operator==(const LinkCounters&, const LinkCounters&) = default;
-};
-
-// The link's state as the cycle sees it.
-enum class LinkState : std::uint8_t {
-  kOk = 0,
-  kDegraded,  // too many bad frames lately (link_monitor.hpp)
-  kTimedOut,  // no good frame for the timeout, or none yet
-};
-
-const char* LinkStateName(LinkState state);
 
 struct ReturnFrame {
   std::uint32_t machine_id;

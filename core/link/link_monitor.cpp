@@ -42,24 +42,37 @@ AcceptResult LinkMonitor::Accept(const std::uint8_t* bytes, std::size_t size, st
 FrameEvent LinkMonitor::Classify(const CommandFrame& frame, std::uint64_t now_us) {
   if (frame.source_id != config_.source_id) return FrameEvent::kMasquerade;
   if (frame.destination_id != config_.destination_id) return FrameEvent::kAddressing;
-  std::uint32_t missing = 0;
+  if (!has_good_ || now_us - last_good_us_ >= config_.timeout_us) return Resynchronise(frame, now_us);
+  const std::uint32_t ahead = frame.sequence - last_sequence_;  // modulo 2^32
+  if (ahead == 0) return FrameEvent::kRepetition;
+  if (ahead >= 0x80000000u) return FrameEvent::kWrongOrder;
+  if (ahead > kSequenceWindow) return FrameEvent::kInsertion;
+  // Late by the sender's clock: positive when the frame took longer than
+  // the fastest frame so far.
+  const auto late_us = static_cast<std::int64_t>(now_us - frame.timestamp_us - clock_offset_us_);
+  const std::int64_t max_delay_us = config_.max_delay_us;
+  if (late_us > max_delay_us) return FrameEvent::kDelay;
+  if (late_us < -max_delay_us) return FrameEvent::kInsertion;
+  if (late_us < 0) clock_offset_us_ = now_us - frame.timestamp_us;
+  counters_.loss += ahead - 1;
+  return Take(frame, now_us);
+}
+
+// The first frame, or the first after a timeout: the sequence and the clock
+// are learned again (the station may have restarted, or sent on through a
+// long outage). Safe because a timed-out link has latched the safe state,
+// which only an acknowledgement at neutral clears. The frames the outage
+// swallowed count as lost when the sequence tells how many.
+FrameEvent LinkMonitor::Resynchronise(const CommandFrame& frame, std::uint64_t now_us) {
   if (has_good_) {
-    const std::uint32_t ahead = frame.sequence - last_sequence_;  // modulo 2^32
-    if (ahead == 0) return FrameEvent::kRepetition;
-    if (ahead >= 0x80000000u) return FrameEvent::kWrongOrder;
-    if (ahead > kSequenceWindow) return FrameEvent::kInsertion;
-    // Late by the sender's clock: positive when the frame took longer than
-    // the fastest frame so far.
-    const auto late_us = static_cast<std::int64_t>(now_us - frame.timestamp_us - clock_offset_us_);
-    const std::int64_t max_delay_us = config_.max_delay_us;
-    if (late_us > max_delay_us) return FrameEvent::kDelay;
-    if (late_us < -max_delay_us) return FrameEvent::kInsertion;
-    if (late_us < 0) clock_offset_us_ = now_us - frame.timestamp_us;
-    missing = ahead - 1;
-  } else {
-    clock_offset_us_ = now_us - frame.timestamp_us;
+    const std::uint32_t ahead = frame.sequence - last_sequence_;
+    if (ahead != 0 && ahead < 0x80000000u) counters_.loss += ahead - 1;
   }
-  counters_.loss += missing;
+  clock_offset_us_ = now_us - frame.timestamp_us;
+  return Take(frame, now_us);
+}
+
+FrameEvent LinkMonitor::Take(const CommandFrame& frame, std::uint64_t now_us) {
   has_good_ = true;
   last_good_us_ = now_us;
   last_sequence_ = frame.sequence;

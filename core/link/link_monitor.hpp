@@ -21,7 +21,11 @@
 // comes (any sequence) and teaches the sender clock offset, offset = now -
 // timestamp; a later good frame that arrives faster tightens it (the
 // offset is the smallest one-way delay seen, so a slow first frame makes
-// later frames look early, never late).
+// later frames look early, never late). After a timeout the link
+// resynchronises the same way on the next frame that passes the source and
+// destination checks: a station that restarted, or sent on through a long
+// outage, is heard again, and the timed-out cycle's safe state still needs
+// the operator's acknowledgement at neutral.
 #pragma once
 
 #include <cstddef>
@@ -87,6 +91,8 @@ class LinkMonitor {
 
  private:
   FrameEvent Classify(const CommandFrame& frame, std::uint64_t now_us);
+  FrameEvent Resynchronise(const CommandFrame& frame, std::uint64_t now_us);
+  FrameEvent Take(const CommandFrame& frame, std::uint64_t now_us);
   void Record(FrameEvent event);
 
   LinkConfig config_;

@@ -37,9 +37,27 @@ constexpr std::uint32_t kMaxRunCycles = 10000000;   // what the scenario compile
 constexpr std::uint32_t kMaxPlantLagUs = 10000000;  // 10 s
 constexpr std::int32_t kMaxEncoderLsb = 1 << 24;    // an 8-bit encoder
 constexpr std::int32_t kMaxNoiseCounts = 59652324;  // 5° as a binary angle, rounded up
-constexpr unsigned kUnknownFlagBits = 0xFCu;        // all but acknowledge (bit 0) and link lost (bit 1)
+constexpr unsigned kUnknownFlagBits = 0xE0u;        // bits 5-7: above acknowledge, link lost and link fault
 
 bool PowerOfTwo(std::int32_t v) { return v > 0 && (v & (v - 1)) == 0; }
+
+// Bytes 64..79, the operator link (null: all in range).
+const char* LinkSettingsError(const std::uint8_t* data, const RunSettings& s) {
+  const RunLinkSettings& l = s.link;
+  if (l.station_id == 0) return "run script operator station ID (byte 64) is 0: expected a nonzero ID";
+  const std::uint32_t timeout_us = l.timeout_us != 0 ? l.timeout_us : core::link::kDefaultTimeoutUs;
+  if (timeout_us < kMinLinkTimeoutUs || timeout_us > kMaxLinkTimeoutUs) {
+    return "run script link timeout (byte 68) out of range: expected 0 (200 ms) or 20 ms .. 5 s";
+  }
+  if (timeout_us < 2 * std::uint64_t{s.period_us}) {
+    return "run script link timeout (byte 68) shorter than two periods: one late frame would stop the machine";
+  }
+  if (l.max_delay_us != 0 && (l.max_delay_us < kMinLinkDelayUs || l.max_delay_us > timeout_us)) {
+    return "run script link delay (byte 72) out of range: expected 0 (50 ms) or 1 ms .. the link timeout";
+  }
+  if (ReadU32(data + 76) != 0) return "run script bytes 76..79 (reserved) are not 0";
+  return nullptr;
+}
 
 // The header's numbers against their documented ranges (null: all in range).
 const char* SettingsError(const std::uint8_t* data, const RunSettings& s) {
@@ -65,7 +83,7 @@ const char* SettingsError(const std::uint8_t* data, const RunSettings& s) {
   if (s.slide_rule > static_cast<std::uint8_t>(RunSlideRule::kMaskThenTangent)) {
     return "run script slide rule (byte 56) out of range: expected 0 (default), 1 (paper) or 2 (tangent)";
   }
-  return nullptr;
+  return LinkSettingsError(data, s);
 }
 
 }  // namespace
@@ -81,7 +99,8 @@ core::Status RunScript::Load(const std::uint8_t* data, std::size_t size) {
   }
   if (ReadU32(data) != kRunScriptMagic) return refuse(core::Status::kInvalidArgument, "not a run script (bad magic)");
   if (ReadU16(data + 4) != kRunScriptVersion) {
-    return refuse(core::Status::kUnimplemented, "unsupported run script version");
+    return refuse(core::Status::kUnimplemented,
+                  "unsupported run script version: this build reads version 2 (compile the scenario again)");
   }
   RunSettings s{};
   s.cycle_count = ReadU32(data + 8);
@@ -94,6 +113,7 @@ core::Status RunScript::Load(const std::uint8_t* data, std::size_t size) {
   s.k_um = ReadI32(data + 48);
   s.machine_id = ReadU32(data + 52);
   s.slide_rule = data[56];
+  s.link = {ReadU32(data + 64), ReadU32(data + 68), ReadU32(data + 72)};
   if (const char* reason = LoadPlantFault(data, s.plant.fault)) return refuse(core::Status::kOutOfRange, reason);
   if (const char* reason = SettingsError(data, s)) return refuse(core::Status::kOutOfRange, reason);
   if ((size - kRunScriptHeaderBytes) / kRunScriptCommandBytes < s.cycle_count) {
@@ -114,7 +134,7 @@ core::Status RunScript::Load(const std::uint8_t* data, std::size_t size) {
     }
     if ((data[at + 8] & kUnknownFlagBits) != 0u) {
       error_ = TextLine().Text("run script command of cycle ").Dec(i).Text(" (byte ").Dec(at + 8).Text("): ");
-      error_.Text("flags use bits other than 0 (acknowledge) and 1 (link lost)");
+      error_.Text("flags use bits 5-7: expected 0 (bit 0 acknowledge, 1 link lost, 2-4 link fault)");
       return core::Status::kOutOfRange;
     }
   }
@@ -146,16 +166,24 @@ void ApplyRunSettings(const RunSettings& rs, core::ControllerConfig& config) {
   }
 }
 
-bool RunScript::CommandAt(std::uint32_t cycle, core::OperatorCommand& out) const {
-  out = core::OperatorCommand{};
+void ApplyRunLinkSettings(const RunSettings& rs, core::link::LinkConfig& config) {
+  config.source_id = rs.link.station_id;
+  if (rs.link.timeout_us != 0) config.timeout_us = rs.link.timeout_us;
+  if (rs.link.max_delay_us != 0) config.max_delay_us = rs.link.max_delay_us;
+}
+
+bool RunScript::CommandAt(std::uint32_t cycle, ScriptedCommand& out) const {
+  out = ScriptedCommand{};
   if (commands_ == nullptr || cycle >= settings_.cycle_count) return false;
   const std::uint8_t* c = commands_ + std::size_t{cycle} * kRunScriptCommandBytes;
-  out.reach = static_cast<std::int16_t>(ReadU16(c));
-  out.swing = static_cast<std::int16_t>(ReadU16(c + 2));
-  out.lift = static_cast<std::int16_t>(ReadU16(c + 4));
-  out.curl = static_cast<std::int16_t>(ReadU16(c + 6));
-  out.acknowledge = (c[8] & 1) != 0;
-  return (c[8] & 2) == 0;
+  out.command.reach = static_cast<std::int16_t>(ReadU16(c));
+  out.command.swing = static_cast<std::int16_t>(ReadU16(c + 2));
+  out.command.lift = static_cast<std::int16_t>(ReadU16(c + 4));
+  out.command.curl = static_cast<std::int16_t>(ReadU16(c + 6));
+  out.command.acknowledge = (c[8] & 1) != 0;
+  out.link_lost = (c[8] & 2) != 0;
+  out.link_fault = static_cast<ScriptLinkFault>((c[8] >> 2) & 7u);  // all 8 values are faults (kScriptLinkFaultMax)
+  return true;
 }
 
 }  // namespace hal

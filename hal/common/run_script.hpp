@@ -21,8 +21,13 @@
 //   58  3  the fault's first cycle (u24)
 //   61  3  the fault's magnitude (i24, units of 256 binary-angle counts): the jump,
 //          or the drift per cycle; 0 for the other kinds
-//   64  N * 9 commands: reach, swing, lift, curl (i16), flags (u8: bit0 acknowledge,
-//        bit1 operator link lost)
+//   64  4  the operator station's ID (the source of every command frame; not 0)
+//   68  4  link timeout µs (0: the default, 200 ms; else 20 ms .. 5 s, and at least 2 periods)
+//   72  4  longest acceptable frame delay µs (0: the default, 50 ms; else 1 ms .. the timeout)
+//   76  4  reserved, 0
+//   80  N * 9 commands: reach, swing, lift, curl (i16), flags (u8: bit 0 acknowledge,
+//        bit 1 no frame sent (the link lost), bits 2-4 the frame's injected link fault
+//        (ScriptLinkFault, 0: none), bits 5-7 zero)
 #pragma once
 
 #include <cstddef>
@@ -30,6 +35,7 @@
 
 #include "core/cycle/controller_config.hpp"
 #include "core/cycle/cycle_types.hpp"
+#include "core/link/link_monitor.hpp"
 #include "core/status.hpp"
 #include "hal/common/plant_model.hpp"
 #include "hal/common/text_line.hpp"
@@ -37,9 +43,42 @@
 namespace hal {
 
 inline constexpr std::uint32_t kRunScriptMagic = 0x53525353u;
-inline constexpr std::uint16_t kRunScriptVersion = 1;
-inline constexpr std::size_t kRunScriptHeaderBytes = 64;
+inline constexpr std::uint16_t kRunScriptVersion = 2;
+inline constexpr std::size_t kRunScriptHeaderBytes = 80;
 inline constexpr std::size_t kRunScriptCommandBytes = 9;
+
+// The operator link as the script's station runs it; 0 selects a default.
+struct RunLinkSettings {
+  std::uint32_t station_id;
+  std::uint32_t timeout_us;
+  std::uint32_t max_delay_us;
+};
+
+inline constexpr std::uint32_t kMinLinkTimeoutUs = 20000;
+inline constexpr std::uint32_t kMaxLinkTimeoutUs = 5000000;
+inline constexpr std::uint32_t kMinLinkDelayUs = 1000;
+
+// What the script's station does to one cycle's frame (command flags bits
+// 2-4), so that every error class of the link can be played. Each faulty
+// frame replaces the cycle's good one (hal/common/scripted_operator.hpp).
+enum class ScriptLinkFault : std::uint8_t {
+  kNone = 0,
+  kCorrupt,      // one bit flipped after the CRC: corruption
+  kRepeat,       // the last good frame again: repetition
+  kMasquerade,   // from another station (CRC valid): masquerade
+  kMisaddress,   // to another machine (CRC valid): addressing
+  kOldSequence,  // two sequence numbers back: wrong order
+  kInsertion,    // 1000 sequence numbers ahead: insertion
+  kDelayed,      // stamped twice the longest delay ago: delay
+};
+inline constexpr std::uint8_t kScriptLinkFaultMax = 7;
+
+// One cycle of the script.
+struct ScriptedCommand {
+  core::OperatorCommand command;
+  bool link_lost;  // no frame this cycle
+  ScriptLinkFault link_fault;
+};
 
 struct RunSettings {
   std::uint32_t cycle_count;
@@ -49,6 +88,7 @@ struct RunSettings {
   std::int32_t k_um;
   std::uint32_t machine_id;
   std::uint8_t slide_rule;  // RunSlideRule: which slide the bucket uses
+  RunLinkSettings link;
 };
 
 // Byte 56 of the header. kDefault keeps the controller's default rule.
@@ -59,6 +99,9 @@ enum class RunSlideRule : std::uint8_t { kDefault = 0, kPaperMask = 1, kMaskThen
 // becomes the requested k (config.k_um); 0 leaves config.k_um as it was, and
 // core::ApplyClearanceK then decides from the image's suggestion.
 void ApplyRunSettings(const RunSettings& rs, core::ControllerConfig& config);
+// The same for the operator link's configuration (its destination is not
+// the script's to set).
+void ApplyRunLinkSettings(const RunSettings& rs, core::link::LinkConfig& config);
 
 class RunScript {
  public:
@@ -72,9 +115,8 @@ class RunScript {
   // Why the last Load failed; "" after one that succeeded (or none).
   const char* error() const { return error_.c_str(); }
   const RunSettings& settings() const { return settings_; }
-  // The command of cycle i (i < cycle_count); returns false if the operator
-  // link is lost in that cycle.
-  bool CommandAt(std::uint32_t cycle, core::OperatorCommand& out) const;
+  // Cycle i's command and link flags; false (and all zero) past the end.
+  bool CommandAt(std::uint32_t cycle, ScriptedCommand& out) const;
 
  private:
   RunSettings settings_{};

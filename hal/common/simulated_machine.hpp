@@ -7,7 +7,8 @@
 //   AdvanceCycle()   the plant moves for one period under the last setpoint
 //                    (or holds after CommandSafeState); returns the time
 //   ReadJoints()     the plant's encoders
-//   ReadOperator()   the script's command for this cycle
+//   ReceiveOperatorFrame()  the script's frame for this cycle, once
+//                    (hal/common/scripted_operator.hpp)
 //   WriteSetpoints() / CommandSafeState()
 #pragma once
 
@@ -18,7 +19,9 @@
 #include "core/kinematics/excavator_params.hpp"
 #include "core/status.hpp"
 #include "hal/common/plant_model.hpp"
+#include "core/link/operator_link.hpp"
 #include "hal/common/run_script.hpp"
+#include "hal/common/scripted_operator.hpp"
 
 namespace hal {
 
@@ -26,16 +29,19 @@ class SimulatedMachine {
  public:
   // `params` drive the plant's rate limits; pass the table image's
   // kinematics (or defaults when the image is invalid: the plant then never
-  // moves, since the controller holds). Not kOk when the script is refused
-  // (RunScript::Load; script().error() says why).
+  // moves, since the controller holds). The script's operator addresses
+  // `machine_id`. Not kOk when the script is refused (RunScript::Load;
+  // script().error() says why).
   [[nodiscard]] core::Status Init(const std::uint8_t* script, std::size_t script_bytes,
-                                  const core::ExcavatorParams& params);
+                                  const core::ExcavatorParams& params, std::uint32_t machine_id);
 
   std::uint64_t AdvanceCycle();
-  // The simulated encoders never fail; the script's operator link may be
-  // lost in a cycle (kFailedPrecondition, with the script's command in `out`).
+  // The simulated encoders never fail.
   [[nodiscard]] core::Status ReadJoints(core::JointAngles& out);
-  [[nodiscard]] core::Status ReadOperator(core::OperatorCommand& out) const;
+  // The script's frame of this cycle, then kUnavailable (also in a cycle
+  // whose frame the script loses).
+  [[nodiscard]] core::Status ReceiveOperatorFrame(std::uint8_t (&buffer)[core::link::kReceiveBufferBytes],
+                                                  std::size_t& size);
   void WriteSetpoints(const core::JointAngles& setpoints);
   void CommandSafeState();
   // True while another cycle of the script remains to be run.
@@ -47,9 +53,12 @@ class SimulatedMachine {
   const RunScript& script() const { return script_; }
   const PlantModel& plant() const { return plant_; }
   std::uint32_t cycle() const { return cycle_; }
+  std::uint64_t time_us() const { return time_us_; }
 
  private:
   RunScript script_{};
+  ScriptedOperator operator_{};
+  bool frame_taken_ = false;  // this cycle's frame was received
   PlantModel plant_{};
   core::JointAngles setpoint_{};
   bool moving_ = false;

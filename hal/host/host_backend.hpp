@@ -4,6 +4,8 @@
 // Host-only: it may use the standard library.
 #pragma once
 
+#include <csignal>
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -11,6 +13,8 @@
 
 #include "core/cycle/controller_config.hpp"
 #include "core/cycle/cycle_types.hpp"
+#include "core/link/link_frame.hpp"
+#include "core/link/operator_link.hpp"
 #include "core/status.hpp"
 #include "hal/common/simulated_machine.hpp"
 
@@ -28,6 +32,18 @@ struct InjectedFailure {
   bool At(std::uint32_t cycle) const { return cycle >= from_cycle && cycle - from_cycle < cycles; }
 };
 
+// Where the operator's frames come from when not from the run script's
+// operator: a live UDP socket, a recorded schedule, a simulated station.
+// Host-only. Called by hal::ReceiveOperatorFrame and hal::SendReturnFrame,
+// with the simulated machine's cycle and time.
+class OperatorTransport {
+ public:
+  virtual ~OperatorTransport() = default;
+  virtual core::Status Receive(std::uint32_t cycle, std::uint64_t now_us,
+                               std::uint8_t (&buffer)[core::link::kReceiveBufferBytes], std::size_t& size) = 0;
+  virtual core::Status Send(std::uint32_t cycle, const std::uint8_t (&frame)[core::link::kReturnFrameBytes]) = 0;
+};
+
 struct HostRun {
   std::vector<std::uint8_t> table_image;  // the image bytes (copied into aligned storage)
   std::vector<std::uint8_t> run_script;   // a compiled scenario
@@ -37,6 +53,18 @@ struct HostRun {
   // true joints, so the simulator can log, cut soil and draw.
   std::function<void(const core::TelemetryRecord&, const core::JointAngles& actual)> on_cycle;
   std::function<void(const std::string&)> on_log;
+  // Every return frame the controller sends, with its cycle.
+  std::function<void(std::uint32_t cycle, const std::uint8_t (&frame)[core::link::kReturnFrameBytes])> on_return_frame;
+
+  // Null: the run script's operator sends the frames. Else this transport,
+  // and the script only sets the run (period, plant, k, link settings).
+  OperatorTransport* operator_transport = nullptr;
+  // Paced in real time (a live run): each cycle waits for its boundary on
+  // the monotonic clock, and a late one steps the plant through the
+  // periods it missed, as a board does. Otherwise time is virtual.
+  bool real_time = false;
+  // Set (from a signal handler, say) to end the run at the next cycle.
+  const volatile std::sig_atomic_t* stop_requested = nullptr;
 
   // Failures to inject (hal/include/hal/hal.hpp says what each one means).
   // A failed read still reads the machine, so the plant's noise sequence
@@ -44,7 +72,7 @@ struct HostRun {
   // machine; a failed telemetry record does not reach on_cycle.
   core::Status init_status = core::Status::kOk;  // what hal::Init returns
   InjectedFailure fail_read_joints;
-  InjectedFailure fail_read_operator;
+  InjectedFailure fail_receive_operator;  // each receive call fails: the transport's fault
   InjectedFailure fail_write_setpoints;
   InjectedFailure fail_send_telemetry;
 };

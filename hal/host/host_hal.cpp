@@ -7,6 +7,7 @@
 #include "core/tables/tables_view.hpp"
 #include "hal/hal.hpp"
 #include "hal/host/host_backend.hpp"
+#include "hal/host/real_time_pacer.hpp"
 
 namespace hal {
 namespace {
@@ -19,6 +20,7 @@ struct HostState {
   core::ControllerConfig config{};
   core::KSource k_source = core::KSource::kDefault;
   core::TelemetryRecord last{};
+  host::RealTimePacer pacer;
 };
 
 HostState& State() {
@@ -49,12 +51,13 @@ core::Status Configure(HostRun& run) {
   core::TablesView view{};
   core::ImageFault fault{};
   core::ExcavatorParams params{};
-  if (core::ParseTablesImage(reinterpret_cast<const std::uint8_t*>(s.aligned_image.get()), s.image_bytes,
-                             core::kAnyMachine, view, fault) == core::Status::kOk &&
-      view.has_kinematics) {
-    params = view.kinematics;
-  }
-  return s.machine.Init(run.run_script.data(), run.run_script.size(), params);
+  const bool image_ok = core::ParseTablesImage(reinterpret_cast<const std::uint8_t*>(s.aligned_image.get()),
+                                               s.image_bytes, core::kAnyMachine, view, fault) == core::Status::kOk;
+  if (image_ok && view.has_kinematics) params = view.kinematics;
+  // The script's operator addresses the machine the image is for, as a
+  // station configured for that machine would.
+  const std::uint32_t addressed = image_ok ? view.info.machine_id : run.expected_machine_id;
+  return s.machine.Init(run.run_script.data(), run.run_script.size(), params, addressed);
 }
 
 const char* ConfigureError() { return State().machine.script().error(); }
@@ -102,10 +105,27 @@ core::Status ReadJoints(core::JointAngles& out) {
   return Injected(&host::HostRun::fail_read_joints, read);
 }
 
-core::Status ReadOperator(core::OperatorCommand& out) {
+void AdjustLinkConfig(core::link::LinkConfig& config) {
+  ApplyRunLinkSettings(State().machine.script().settings(), config);
+}
+
+core::Status ReceiveOperatorFrame(std::uint8_t (&buffer)[core::link::kReceiveBufferBytes], std::size_t& size) {
   HostState& s = State();
-  const core::Status read = s.machine.ReadOperator(out);
-  return Injected(&host::HostRun::fail_read_operator, read);
+  host::OperatorTransport* transport = s.run != nullptr ? s.run->operator_transport : nullptr;
+  const core::Status got = transport != nullptr
+                               ? transport->Receive(s.machine.cycle(), s.machine.time_us(), buffer, size)
+                               : s.machine.ReceiveOperatorFrame(buffer, size);
+  // An injected failure stands for one failed receive call, then the cycle's reads end.
+  if (got == core::Status::kUnavailable) return got;
+  return Injected(&host::HostRun::fail_receive_operator, got);
+}
+
+core::Status SendReturnFrame(const std::uint8_t (&frame)[core::link::kReturnFrameBytes]) {
+  HostState& s = State();
+  if (s.run == nullptr) return core::Status::kOk;
+  if (s.run->on_return_frame) s.run->on_return_frame(s.machine.cycle(), frame);
+  return s.run->operator_transport != nullptr ? s.run->operator_transport->Send(s.machine.cycle(), frame)
+                                              : core::Status::kOk;
 }
 
 void StepCostBegin() {}
@@ -118,7 +138,11 @@ core::Status WriteSetpoints(const core::JointAngles& setpoints) {
 }
 
 void CommandSafeState() { State().machine.CommandSafeState(); }
-std::uint64_t WaitForNextCycle() { return State().machine.AdvanceCycle(); }
+std::uint64_t WaitForNextCycle() {
+  HostState& s = State();
+  if (s.run == nullptr || !s.run->real_time) return s.machine.AdvanceCycle();
+  return s.pacer.WaitForNextCycle(s.machine);
+}
 void KickWatchdog() {}
 
 core::Status SendTelemetry(const core::TelemetryRecord& record) {
@@ -135,6 +159,10 @@ void Log(const char* text) {
   if (s.run != nullptr && s.run->on_log) s.run->on_log(text);
 }
 
-bool KeepRunning() { return State().machine.KeepRunning(); }
+bool KeepRunning() {
+  const HostState& s = State();
+  if (s.run != nullptr && s.run->stop_requested != nullptr && *s.run->stop_requested != 0) return false;
+  return s.machine.KeepRunning();
+}
 
 }  // namespace hal

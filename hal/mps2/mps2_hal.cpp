@@ -181,14 +181,15 @@ core::Status Init() {
   const std::uint8_t* image = TableImage(image_bytes);
   core::ImageFault fault = core::ImageFault::kNone;
   core::ExcavatorParams params{};
-  if (core::ParseTablesImage(image, image_bytes, core::kAnyMachine, g_plant_view, fault) == core::Status::kOk &&
-      g_plant_view.has_kinematics) {
-    params = g_plant_view.kinematics;
-  }
+  const bool image_ok =
+      core::ParseTablesImage(image, image_bytes, core::kAnyMachine, g_plant_view, fault) == core::Status::kOk;
+  if (image_ok && g_plant_view.has_kinematics) params = g_plant_view.kinematics;
 
   std::size_t script_bytes = 0;
   const std::uint8_t* script = ScriptSlot(script_bytes);
-  b.script_ok = b.machine.Init(script, script_bytes, params) == core::Status::kOk;
+  // The script's operator addresses the machine the image is for.
+  const std::uint32_t addressed = image_ok ? g_plant_view.info.machine_id : ExpectedMachineId();
+  b.script_ok = b.machine.Init(script, script_bytes, params, addressed) == core::Status::kOk;
   b.init_status = core::Status::kOk;
   b.period_us = 10000;
   if (!b.script_ok) {
@@ -229,7 +230,17 @@ void AdjustControllerConfig(core::ControllerConfig& config) {
 
 core::Status ReadJoints(core::JointAngles& out) { return g_board.machine.ReadJoints(out); }
 
-core::Status ReadOperator(core::OperatorCommand& out) { return g_board.machine.ReadOperator(out); }
+void AdjustLinkConfig(core::link::LinkConfig& config) {
+  if (g_board.script_ok) ApplyRunLinkSettings(g_board.machine.script().settings(), config);
+}
+
+core::Status ReceiveOperatorFrame(std::uint8_t (&buffer)[core::link::kReceiveBufferBytes], std::size_t& size) {
+  return g_board.machine.ReceiveOperatorFrame(buffer, size);
+}
+
+// A scripted run has no station to answer: the frame is made (and its cost
+// paid) as in a live run, and dropped here.
+core::Status SendReturnFrame(const std::uint8_t (&)[core::link::kReturnFrameBytes]) { return core::Status::kOk; }
 
 void StepCostBegin() {
   g_board.step_start_boundaries = g_boundaries;

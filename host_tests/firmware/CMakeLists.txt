@@ -86,7 +86,7 @@ foreach(board mps2-an385 mps2-an500)
   add_test(NAME fw_${board}_runs_demo
            COMMAND ${qemu_run} --board ${board} --elf ${fw} ${demo} --exit 0
                    --expect "stickslip firmware on ${board}: boot" --expect "tables ok: machine fw-test-demo"
-                   --expect "RUN END cycles=343 " --reject "REJECTED" --reject "FAULT" --expect "overruns=0 "
+                   --expect "RUN END cycles=365 " --reject "REJECTED" --reject "FAULT" --expect "overruns=0 "
                    --expect "rom test: 169120 bytes in slices of 2048" --reject "CORRUPTED")
   add_test(NAME fw_${board}_telemetry_bit_identical_to_host
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_tlm.sh ${board} ${fw} ${fw_data}/demo.img

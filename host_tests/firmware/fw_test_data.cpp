@@ -166,6 +166,7 @@ std::vector<std::uint8_t> BuildScript(const std::vector<Phase>& phases, std::uin
   WriteU32(&s[44], 12345);
   WriteI32(&s[48], 100000);  // k = 10 cm
   WriteU32(&s[52], machine_id);
+  WriteU32(&s[64], 0x53544E31u);  // the operator station "STN1"; the link's default timeout and delay
   std::size_t at = hal::kRunScriptHeaderBytes;
   for (const Phase& ph : phases) {
     for (std::uint32_t i = 0; i < ph.cycles; ++i, at += hal::kRunScriptCommandBytes) {
@@ -215,7 +216,7 @@ void WriteDemo(const std::filesystem::path& dir) {
       {90, 600, 300, -600, 0, 0},  // out, swing and down: slides along the floor
       {60, -800, 0, -300, 0, 0},   // in and down: slides back
       {30, 0, 0, 1000, 0, 0},      // up, free
-      {3, 0, 0, 0, 0, 2},          // operator link lost: safe state
+      {25, 0, 0, 0, 0, 2},         // operator link lost for 250 ms: the 200 ms timeout, safe state
       {5, 300, 0, 0, 0, 1},        // acknowledge off neutral: still held
       {5, 0, 0, 0, 0, 1},          // acknowledge at neutral: released
       {20, 500, -400, 0, 200, 0},  // free motion with curl

@@ -1,8 +1,8 @@
 // What the firmware's loop does when a HAL call fails (the contract in
 // hal/include/hal/hal.hpp), on the host HAL with its injected failures
-// (hal::host::InjectedFailure) and the firmware test data's demo: 343
+// (hal::host::InjectedFailure) and the firmware test data's demo: 365
 // cycles, the machine moving from cycle 20 on, an operator link loss in
-// cycles 310..312 acknowledged at neutral from cycle 318.
+// cycles 310..334 (timed out from 329) acknowledged at neutral from 340.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -26,7 +26,7 @@ struct LoopRun {
   int exit_code = -1;
 };
 
-constexpr std::uint32_t kDemoCycles = 343;
+constexpr std::uint32_t kDemoCycles = 365;
 constexpr std::uint32_t kMoving = 100;  // a cycle in which the bucket moves, long before any fault
 
 // The demo, with `setup` applied to its run (the failures to inject).
@@ -90,13 +90,35 @@ TEST(HalFailure, UnreadableJointsLatchASensorFault) {
   EXPECT_EQ(r.tlm.back().fault, core::FaultCode::kNone);
 }
 
-TEST(HalFailure, ALostOperatorLinkLatchesAnOperatorFault) {
-  const LoopRun r = RunDemo([](hal::host::HostRun& run) { run.fail_read_operator = At(kMoving); });
+TEST(HalFailure, AFailedReceiveCountsAsCorruptionAndABurstDegradesTheLink) {
+  // One failure: one corrupt frame, and the link carries on.
+  const LoopRun one = RunDemo([](hal::host::HostRun& run) { run.fail_receive_operator = At(kMoving); });
+  ASSERT_EQ(one.tlm.size(), kDemoCycles);
+  EXPECT_EQ(one.tlm[kMoving - 1].link.counters.corruption, 0u);
+  EXPECT_EQ(one.tlm[kMoving].link.counters.corruption, 1u);
+  EXPECT_EQ(one.tlm[kMoving].link.state, core::link::LinkState::kOk);
+  EXPECT_EQ(one.tlm[kMoving].fault, core::FaultCode::kNone);
+  EXPECT_EQ(one.tlm[kMoving].link.last_good_age_us, 10000u);  // the last cycle's frame
+  // Four in a row: more than 3 bad of the last 16, the link is degraded.
+  const LoopRun burst = RunDemo([](hal::host::HostRun& run) { run.fail_receive_operator = At(kMoving, 4); });
+  EXPECT_EQ(burst.tlm[kMoving + 2].fault, core::FaultCode::kNone);
+  EXPECT_EQ(burst.tlm[kMoving + 3].link.state, core::link::LinkState::kDegraded);
+  EXPECT_EQ(burst.tlm[kMoving + 3].fault, core::FaultCode::kLinkDegraded);
+  EXPECT_EQ(burst.tlm[kMoving + 3].status, core::CycleStatus::kSafeState);
+  EXPECT_EQ(burst.tlm.back().fault, core::FaultCode::kNone);  // the demo's acknowledgement at neutral clears it
+}
+
+TEST(HalFailure, TheDemosLinkLossTimesOutAfter200MsAndItsAcknowledgementClearsIt) {
+  const LoopRun r = CleanDemo();
   ASSERT_EQ(r.tlm.size(), kDemoCycles);
-  EXPECT_EQ(r.tlm[kMoving - 1].fault, core::FaultCode::kNone);
-  EXPECT_EQ(r.tlm[kMoving].fault, core::FaultCode::kOperatorFault);
-  EXPECT_EQ(r.tlm[kMoving].status, core::CycleStatus::kSafeState);
-  EXPECT_EQ(r.tlm.back().fault, core::FaultCode::kNone);
+  EXPECT_EQ(r.tlm[328].fault, core::FaultCode::kNone);  // 190 ms after the last good frame (cycle 309)
+  EXPECT_EQ(r.tlm[328].link.last_good_age_us, 190000u);
+  EXPECT_EQ(r.tlm[329].fault, core::FaultCode::kLinkTimeout);
+  EXPECT_EQ(r.tlm[329].status, core::CycleStatus::kSafeState);
+  EXPECT_EQ(r.tlm[335].link.state, core::link::LinkState::kOk);  // frames again, acknowledged off neutral
+  EXPECT_EQ(r.tlm[335].link.counters.loss, 25u);
+  EXPECT_EQ(r.tlm[339].fault, core::FaultCode::kLinkTimeout);
+  EXPECT_EQ(r.tlm[340].fault, core::FaultCode::kNone);
 }
 
 TEST(HalFailure, AFailedSetpointWriteHoldsTheMachineForTheRestOfTheRun) {

@@ -28,7 +28,7 @@ struct LoopRun {
 constexpr std::uint32_t kNoFlip = 0xFFFFFFFFu;
 
 // The firmware test data's demo (stickslip-fw-testdata): 169,120 bytes,
-// 343 cycles. Flips bit 4 of `byte` after cycle `flip_after`, from the
+// 365 cycles. Flips bit 4 of `byte` after cycle `flip_after`, from the
 // telemetry hook, i.e. between two cycles.
 LoopRun RunDemo(std::uint32_t flip_after, std::size_t byte) {
   LoopRun r;
@@ -67,7 +67,7 @@ std::uint32_t FirstTablesFault(const LoopRun& r) {
 
 TEST(LoopRomTest, UntouchedImageRunsClean) {
   const LoopRun r = RunDemo(kNoFlip, 0);
-  ASSERT_EQ(r.tlm.size(), 343u);
+  ASSERT_EQ(r.tlm.size(), 365u);
   EXPECT_TRUE(Logged(r,
                      "rom test: 169120 bytes in slices of 2048, a pass every 83 cycles; "
                      "a flipped bit is reported within 166 cycles"));

@@ -25,7 +25,7 @@ void RunCycles(const core::TablesView& view) {
   // Full reach out and down from the joints' mid-range: the filter meets the map.
   core::CycleInput in{};
   in.measured_valid = true;
-  in.command_valid = true;
+  in.link = core::link::LinkReport{};  // a good link: the fuzzed image is what is under test
   if (view.has_kinematics) {
     for (std::size_t j = 0; j < core::kJointCount; ++j) {
       const std::int64_t mid = (std::int64_t{view.kinematics.joint_min[j].raw} + view.kinematics.joint_max[j].raw) / 2;

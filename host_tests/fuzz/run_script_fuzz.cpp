@@ -39,10 +39,11 @@ std::vector<std::uint8_t> PrimingScript() {
   std::vector<std::uint8_t> s(hal::kRunScriptHeaderBytes + 8 * hal::kRunScriptCommandBytes, 0);
   core::image::WriteU32(s.data(), hal::kRunScriptMagic);
   core::image::WriteU16(s.data() + 4, hal::kRunScriptVersion);
-  core::image::WriteU32(s.data() + 8, 8);       // cycles
-  core::image::WriteU32(s.data() + 12, 10000);  // period µs
-  core::image::WriteU32(s.data() + 32, 50000);  // plant lag µs
-  core::image::WriteU32(s.data() + 36, 4096);   // encoder LSB
+  core::image::WriteU32(s.data() + 8, 8);             // cycles
+  core::image::WriteU32(s.data() + 12, 10000);        // period µs
+  core::image::WriteU32(s.data() + 32, 50000);        // plant lag µs
+  core::image::WriteU32(s.data() + 36, 4096);         // encoder LSB
+  core::image::WriteU32(s.data() + 64, 0x53544E31u);  // the operator station
   return s;
 }
 

@@ -24,6 +24,7 @@ std::vector<std::uint8_t> Script(const std::uint8_t (&fault)[7]) {
   core::image::WriteU32(&s[32], 50000);
   core::image::WriteI32(&s[36], 4096);
   core::image::WriteU32(&s[44], 1);
+  core::image::WriteU32(&s[64], 0x53544E31u);  // the operator station
   for (int i = 0; i < 7; ++i) s[57 + static_cast<std::size_t>(i)] = fault[i];
   return s;
 }

@@ -19,6 +19,7 @@ std::vector<std::uint8_t> Script(std::uint8_t slide_rule, std::int32_t k_um) {
   core::image::WriteU32(&s[12], 10000);  // period, µs
   core::image::WriteI32(&s[48], k_um);
   s[56] = slide_rule;
+  core::image::WriteU32(&s[64], 0x53544E31u);  // the operator station
   return s;
 }
 
@@ -67,7 +68,8 @@ TEST(RunScript, EveryHeaderFieldIsBounded) {
       {12, 0, 4, "period (byte 12) out of range"},
       {12, 19, 4, "period (byte 12) out of range"},
       {12, 20, 4, ""},
-      {12, 1000000, 4, ""},
+      {12, 100000, 4, ""},
+      {12, 1000000, 4, "link timeout (byte 68) shorter than two periods"},  // with the default 200 ms
       {12, 1000001, 4, "period (byte 12) out of range"},
       {12, 14000000, 4, "period (byte 12) out of range"},  // overflowed int64 in the controller's Increment
       {32, 10000000, 4, ""},
@@ -86,6 +88,16 @@ TEST(RunScript, EveryHeaderFieldIsBounded) {
       {48, 999, 4, "k (byte 48) out of range"},
       {48, 5000001, 4, "k (byte 48) out of range"},
       {56, 3, 1, "slide rule (byte 56) out of range"},
+      {64, 0, 4, "operator station ID (byte 64) is 0"},
+      {68, 19999, 4, "link timeout (byte 68) out of range"},
+      {68, 20000, 4, ""},
+      {68, 5000000, 4, ""},
+      {68, 5000001, 4, "link timeout (byte 68) out of range"},
+      {72, 999, 4, "link delay (byte 72) out of range"},
+      {72, 1000, 4, ""},
+      {72, 200000, 4, ""},  // the default timeout
+      {72, 200001, 4, "link delay (byte 72) out of range"},
+      {76, 1, 4, "bytes 76..79 (reserved) are not 0"},
   };
   for (const Case& c : cases) {
     std::vector<std::uint8_t> bytes = Script(0, 0);
@@ -107,13 +119,13 @@ TEST(RunScript, EveryCommandIsBounded) {
     std::int16_t value;
     const char* reason;
   };
-  // Cycle 0's command starts at byte 64, cycle 1's at 73.
+  // Cycle 0's command starts at byte 80, cycle 1's at 89.
   const Case cases[] = {
-      {64, 1000, ""},
-      {70, -1000, ""},
-      {73, 1001, "command of cycle 1 (byte 73): reach 1001 outside -1000 .. 1000"},
-      {70, -1001, "command of cycle 0 (byte 70): curl -1001 outside -1000 .. 1000"},
-      {77, INT16_MIN, "command of cycle 1 (byte 77): lift -32768 outside"},
+      {80, 1000, ""},
+      {86, -1000, ""},
+      {89, 1001, "command of cycle 1 (byte 89): reach 1001 outside -1000 .. 1000"},
+      {86, -1001, "command of cycle 0 (byte 86): curl -1001 outside -1000 .. 1000"},
+      {93, INT16_MIN, "command of cycle 1 (byte 93): lift -32768 outside"},
   };
   for (const Case& c : cases) {
     std::vector<std::uint8_t> bytes = Script(0, 0);
@@ -125,14 +137,54 @@ TEST(RunScript, EveryCommandIsBounded) {
       EXPECT_NE(error.find(c.reason), std::string::npos) << c.at << ": " << error;
     }
   }
-  for (const std::uint8_t flags : {std::uint8_t{4}, std::uint8_t{0x80}}) {
+  for (const std::uint8_t flags : {std::uint8_t{0x20}, std::uint8_t{0x80}}) {
     std::vector<std::uint8_t> bytes = Script(0, 0);
-    bytes[81] = flags;  // cycle 1's flags
-    EXPECT_NE(LoadError(bytes).find("command of cycle 1 (byte 81): flags use bits other than"), std::string::npos)
+    bytes[97] = flags;  // cycle 1's flags
+    EXPECT_NE(LoadError(bytes).find("command of cycle 1 (byte 97): flags use bits 5-7"), std::string::npos)
         << int{flags};
   }
   std::vector<std::uint8_t> bytes = Script(0, 0);
-  bytes[81] = 3;  // acknowledge and link lost: both known
+  bytes[97] = 3 | 7 << 2;  // acknowledge, link lost and the last link fault: all known
+  EXPECT_EQ(LoadError(bytes), "");
+}
+
+TEST(RunScript, TheLinkSettingsReachTheLinkAndTheFlagsEachCycle) {
+  std::vector<std::uint8_t> bytes = Script(0, 0);
+  core::image::WriteU32(&bytes[68], 300000);
+  core::image::WriteU32(&bytes[72], 30000);
+  bytes[hal::kRunScriptHeaderBytes + 8] = 1 | static_cast<std::uint8_t>(hal::ScriptLinkFault::kMisaddress) << 2;
+  bytes[hal::kRunScriptHeaderBytes + hal::kRunScriptCommandBytes + 8] = 2;
+  hal::RunScript script;
+  ASSERT_EQ(script.Load(bytes.data(), bytes.size()), core::Status::kOk) << script.error();
+  core::link::LinkConfig link{};
+  hal::ApplyRunLinkSettings(script.settings(), link);
+  EXPECT_EQ(link.source_id, 0x53544E31u);
+  EXPECT_EQ(link.timeout_us, 300000u);
+  EXPECT_EQ(link.max_delay_us, 30000u);
+  hal::ScriptedCommand c{};
+  ASSERT_TRUE(script.CommandAt(0, c));
+  EXPECT_TRUE(c.command.acknowledge);
+  EXPECT_FALSE(c.link_lost);
+  EXPECT_EQ(c.link_fault, hal::ScriptLinkFault::kMisaddress);
+  ASSERT_TRUE(script.CommandAt(1, c));
+  EXPECT_TRUE(c.link_lost);
+  EXPECT_EQ(c.link_fault, hal::ScriptLinkFault::kNone);
+  EXPECT_FALSE(script.CommandAt(2, c));
+  // Zeros keep the link's defaults.
+  const std::vector<std::uint8_t> plain = Script(0, 0);
+  ASSERT_EQ(script.Load(plain.data(), plain.size()), core::Status::kOk);
+  core::link::LinkConfig defaults{};
+  hal::ApplyRunLinkSettings(script.settings(), defaults);
+  EXPECT_EQ(defaults.timeout_us, core::link::kDefaultTimeoutUs);
+  EXPECT_EQ(defaults.max_delay_us, core::link::kDefaultMaxDelayUs);
+}
+
+TEST(RunScript, ATimeoutShorterThanTwoPeriodsIsRefused) {
+  std::vector<std::uint8_t> bytes = Script(0, 0);
+  core::image::WriteU32(&bytes[12], 20000);  // 20 ms period
+  core::image::WriteU32(&bytes[68], 39999);
+  EXPECT_NE(LoadError(bytes).find("shorter than two periods"), std::string::npos);
+  core::image::WriteU32(&bytes[68], 40000);
   EXPECT_EQ(LoadError(bytes), "");
 }
 
@@ -174,9 +226,10 @@ TEST(RunScript, RefusalsCarryAStatusAndAReason) {
       {hal::kRunScriptHeaderBytes - 1, 0, 0x53, core::Status::kDataLoss},    // shorter than the header
       {hal::kRunScriptHeaderBytes + 1, 0, 0x53, core::Status::kDataLoss},    // fewer commands
       {0, 0, 0x00, core::Status::kInvalidArgument},                          // magic
-      {0, 4, 0x02, core::Status::kUnimplemented},                            // version
+      {0, 4, 0x01, core::Status::kUnimplemented},                            // the old version
+      {0, 4, 0x03, core::Status::kUnimplemented},                            // a newer one
       {0, 56, 0x03, core::Status::kOutOfRange},                              // slide rule
-      {0, hal::kRunScriptHeaderBytes + 8, 0x04, core::Status::kOutOfRange},  // a command's flags
+      {0, hal::kRunScriptHeaderBytes + 8, 0x20, core::Status::kOutOfRange},  // a command's flags
   };
   for (const Case& c : cases) {
     std::vector<std::uint8_t> bytes = Script(0, 0);

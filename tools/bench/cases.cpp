@@ -36,7 +36,7 @@ bool Drive(const Scene& scene, const core::ControllerConfig& config, core::Joint
            const core::OperatorCommand& command, Pred want, CycleCase& out) {
   core::ControllerState state = FreshState(scene, config);
   for (std::uint32_t n = 0; n < kMaxDriveCycles; ++n) {
-    core::CycleInput in{q, true, command, true, std::uint64_t{n} * config.period_us};
+    core::CycleInput in{q, true, command, core::link::LinkReport{}, std::uint64_t{n} * config.period_us};
     core::CycleOutput o{};
     core::Step(scene.tables, config, state, in, o);
     if (o.status == core::CycleStatus::kSafeState) return false;
@@ -133,7 +133,7 @@ bool FindNominal(const Scene& scene, const core::ControllerConfig& base, const c
   const core::OperatorCommand away{600, 300, 500, 0, false};  // out, left, up
   cases.nominal.name = "nominal";
   cases.nominal.config = base;
-  cases.nominal.input = {q, true, away, true, 0};
+  cases.nominal.input = {q, true, away, core::link::LinkReport{}, 0};
   cases.nominal.output = RunFresh(scene, cases.nominal);
   if (cases.nominal.output.telemetry.outcome != core::FilterOutcome::kFree) return false;
   cases.nominal.note = "free motion (reach out, swing, lift) with the bucket " +

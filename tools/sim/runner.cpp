@@ -69,6 +69,9 @@ RunResult RunSimulation(const RunInputs& in) {
   run.run_script = in.script.bytes;
   run.expected_machine_id = in.expected_machine_id;
   run.k_override_um = in.k_override_um;
+  run.operator_transport = in.transport;
+  run.real_time = in.transport != nullptr;
+  run.stop_requested = in.stop;
   std::size_t phase = 0;
   run.on_cycle = [&](const core::TelemetryRecord& t, const core::JointAngles& actual) {
     TraceSample s;
@@ -138,7 +141,9 @@ void WriteCycleCsv(const RunTrace& trace, const std::string& path) {
   o << ",commanded_x_mm,commanded_y_mm,commanded_z_mm,filtered_x_mm,filtered_y_mm,filtered_z_mm";
   for (const auto& name : trace.link_names) o << ",clearance_" << name << "_mm";
   o << ",clearance_min_mm,mode,lambda_x,lambda_y,lambda_z,status,fault,voxel_reads,contact_spheres,clearance_passes";
-  o << ",teeth_x_m,teeth_y_m,teeth_z_m\n";
+  o << ",teeth_x_m,teeth_y_m,teeth_z_m";
+  o << ",link_state,link_age_ms,link_sequence,link_good,link_corruption,link_repetition,link_loss,link_wrong_order"
+       ",link_insertion,link_delay,link_masquerade,link_addressing\n";
   for (const TraceSample& s : trace.samples) {
     const core::TelemetryRecord& t = s.telemetry;
     o.precision(3);
@@ -158,7 +163,17 @@ void WriteCycleCsv(const RunTrace& trace, const std::string& path) {
       << core::FaultCodeName(t.fault) << ',' << t.voxel_reads << ',' << t.contact_spheres << ','
       << unsigned{t.clearance_passes};
     o.precision(4);
-    o << ',' << s.teeth_m.x << ',' << s.teeth_m.y << ',' << s.teeth_m.z << '\n';
+    o << ',' << s.teeth_m.x << ',' << s.teeth_m.y << ',' << s.teeth_m.z;
+    const core::link::LinkReport& l = t.link;
+    o << ',' << core::link::LinkStateName(l.state) << ',';
+    if (l.last_good_age_us != 0xFFFFFFFFu) o << l.last_good_age_us / 1000;  // empty before any good frame
+    o << ',' << l.last_sequence;
+    for (const std::uint32_t n :
+         {l.counters.good, l.counters.corruption, l.counters.repetition, l.counters.loss, l.counters.wrong_order,
+          l.counters.insertion, l.counters.delay, l.counters.masquerade, l.counters.addressing}) {
+      o << ',' << n;
+    }
+    o << '\n';
   }
   WriteFileAtomically(path, o.str());
 }

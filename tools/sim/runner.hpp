@@ -2,10 +2,12 @@
 // host HAL for one compiled scenario, and records the run.
 #pragma once
 
+#include <csignal>
 #include <cstdint>
 #include <string>
 #include <vector>
 
+#include "hal/host/host_backend.hpp"
 #include "tools/sim/run_trace.hpp"
 #include "tools/sim/scenario.hpp"
 
@@ -19,6 +21,10 @@ struct RunInputs {
   std::uint32_t expected_machine_id = 0;  // 0: the script's
   std::int32_t k_override_um = 0;
   bool collect_tlm = false;  // keep the "TLM <hex>" lines
+  // A live run (stickslip-sim run --live): frames from this transport, paced
+  // in real time, until the script's cycles are spent or *stop is set.
+  hal::host::OperatorTransport* transport = nullptr;
+  const volatile std::sig_atomic_t* stop = nullptr;
 };
 
 struct RunResult {

@@ -66,6 +66,27 @@ void LoadPlantFault(const JsonReader& f, PlantSettings& plant) {
   if (drift) plant.fault_magnitude_deg = f.Number("drift_deg_per_s", -90, 90);
 }
 
+// "link_fault": the names of hal::ScriptLinkFault.
+hal::ScriptLinkFault ParseLinkFault(const JsonReader& ph) {
+  static constexpr const char* kNames[] = {"none",       "corrupt",      "repeat",    "masquerade",
+                                           "misaddress", "old_sequence", "insertion", "delayed"};
+  static_assert(sizeof(kNames) / sizeof(kNames[0]) == hal::kScriptLinkFaultMax + 1);
+  const std::string name = ph.StringOr("link_fault", "none");
+  for (std::uint8_t i = 0; i <= hal::kScriptLinkFaultMax; ++i) {
+    if (name == kNames[i]) return static_cast<hal::ScriptLinkFault>(i);
+  }
+  ph.Fail("link_fault",
+          "expected none, corrupt, repeat, masquerade, misaddress, old_sequence, insertion or delayed, found \"" +
+              name + "\"");
+}
+
+void LoadLink(const JsonReader& l, LinkSettings& link) {
+  l.RequireKeys({"station_id", "timeout_ms", "max_delay_ms"});
+  link.station_id = static_cast<std::uint32_t>(l.IntegerOr("station_id", link.station_id, 1, 0xFFFFFFFFll));
+  link.timeout_s = l.NumberOr("timeout_ms", 200, 20, 5000) / 1000.0;
+  link.max_delay_s = l.NumberOr("max_delay_ms", 50, 1, link.timeout_s * 1000.0) / 1000.0;
+}
+
 }  // namespace
 
 hal::RunSlideRule ParseSlideRule(const std::string& name, const std::string& where, const std::string& key) {
@@ -80,7 +101,7 @@ Scenario LoadScenario(const std::string& path) {
   const nlohmann::json doc = JsonReader::ParseFile(path);
   const JsonReader r(doc, path, "");
   r.RequireKeys({"name", "description", "period_ms", "k_m", "initial_joints_deg", "plant", "operator_error", "phases",
-                 "slide", "min_target_removed"});
+                 "slide", "min_target_removed", "link"});
   Scenario s;
   s.path = path;
   s.name = r.String("name");
@@ -106,6 +127,9 @@ Scenario LoadScenario(const std::string& path) {
     s.plant.noise_seed = static_cast<std::uint32_t>(p.IntegerOr("noise_seed", 1, 0, 0xFFFFFFFFll));
     if (p.Has("fault")) LoadPlantFault(p.Object("fault"), s.plant);
   }
+  if (r.Has("link")) LoadLink(r.Object("link"), s.link);
+  if (s.link.timeout_s < 2 * s.period_s)
+    r.Fail("link", "timeout_ms shorter than two periods: one late frame would stop the machine");
   if (r.Has("operator_error")) {
     const JsonReader e = r.Object("operator_error");
     e.RequireKeys({"direction_deg", "magnitude", "hold_ms", "seed"});
@@ -118,7 +142,7 @@ Scenario LoadScenario(const std::string& path) {
   if (phases.Size() == 0) phases.Fail("expected at least one phase, found none");
   for (std::size_t i = 0; i < phases.Size(); ++i) {
     const JsonReader ph = phases.At(i);
-    ph.RequireKeys({"name", "duration_s", "reach", "swing", "lift", "curl", "acknowledge", "link_lost"});
+    ph.RequireKeys({"name", "duration_s", "reach", "swing", "lift", "curl", "acknowledge", "link_lost", "link_fault"});
     Phase p;
     p.name = ph.String("name");
     p.duration_s = ph.Number("duration_s", 0.01, 3600);
@@ -128,6 +152,7 @@ Scenario LoadScenario(const std::string& path) {
     p.curl = ph.NumberOr("curl", 0, -1, 1);
     p.acknowledge = ph.BoolOr("acknowledge", false);
     p.link_lost = ph.BoolOr("link_lost", false);
+    p.link_fault = ParseLinkFault(ph);
     s.phases.push_back(p);
   }
   return s;
@@ -188,6 +213,9 @@ void WriteScriptHeader(const Scenario& s, std::uint32_t cycle_count, std::uint32
   WriteU32(h + 52, machine_id);
   h[56] = static_cast<std::uint8_t>(s.slide);
   WritePlantFault(s, h);
+  WriteU32(h + 64, s.link.station_id);
+  WriteU32(h + 68, static_cast<std::uint32_t>(std::llround(s.link.timeout_s * 1e6)));
+  WriteU32(h + 72, static_cast<std::uint32_t>(std::llround(s.link.max_delay_s * 1e6)));
 }
 
 // One command per cycle, from the first command byte c on. The operator's
@@ -219,7 +247,8 @@ void WriteOperatorCommands(const Scenario& s, const std::vector<PhaseInfo>& phas
       WriteU16(c + 2, static_cast<std::uint16_t>(Axis(v.y)));
       WriteU16(c + 4, static_cast<std::uint16_t>(Axis(v.z)));
       WriteU16(c + 6, static_cast<std::uint16_t>(Axis(p.curl * gain)));
-      c[8] = static_cast<std::uint8_t>((p.acknowledge ? 1 : 0) | (p.link_lost ? 2 : 0));
+      c[8] = static_cast<std::uint8_t>((p.acknowledge ? 1 : 0) | (p.link_lost ? 2 : 0) |
+                                       static_cast<unsigned>(p.link_fault) << 2);
     }
   }
 }

@@ -19,8 +19,16 @@ struct Phase {
   // Joystick deflection per axis in [-1, 1]: reach out +, swing left +,
   // lift up +, curl in +.
   double reach = 0, swing = 0, lift = 0, curl = 0;
-  bool acknowledge = false;  // hold the fault-acknowledge button
-  bool link_lost = false;    // simulate a lost operator link
+  bool acknowledge = false;                                       // hold the fault-acknowledge button
+  bool link_lost = false;                                         // the station sends no frame: the link is lost
+  hal::ScriptLinkFault link_fault = hal::ScriptLinkFault::kNone;  // what each frame of the phase suffers
+};
+
+// The operator link as the scenario's station runs it ("link").
+struct LinkSettings {
+  std::uint32_t station_id = 0x53544E31u;  // "STN1"
+  double timeout_s = 0.2;
+  double max_delay_s = 0.05;
 };
 
 // The operator's imprecision, re-drawn every hold_s: the command's direction
@@ -55,6 +63,7 @@ struct Scenario {
   double min_target_fraction = 0;                         // "min_target_removed": what the strategy must dig, 0..1
   double initial_joints_deg[4] = {0, 20, -100, -60};      // swing, boom, stick, bucket
   PlantSettings plant;
+  LinkSettings link;
   OperatorError error;
   std::vector<Phase> phases;
 };

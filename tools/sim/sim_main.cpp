@@ -1,5 +1,6 @@
 // stickslip-sim: runs the controller's firmware loop against the simulated
 // excavator for a scenario, and reports what it dug.
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -7,6 +8,7 @@
 #include <map>
 #include <sstream>
 
+#include "hal/host/udp_link.hpp"
 #include "tools/common/atomic_file.hpp"
 #include "tools/common/cli_args.hpp"
 #include "tools/common/json_reader.hpp"
@@ -24,6 +26,7 @@ usage:
   stickslip-sim run --tables T.img --scenario S.json (--machine M.json | --machine-id HEX)
                     [--site SITE.json] [--out DIR] [--seed N] [--k METRES] [--tlm FILE] [--quiet]
                     [--slide paper|tangent] [--check | --check-safety]
+                    [--live [--port P] [--reply-port Q] [--duration-s D]]
       Runs the firmware's main loop for the scenario. Writes DIR/log.csv (one row per cycle),
       DIR/summary.json and, with --site, the soil model, metrics and SVG pictures.
       --tlm writes the per-cycle telemetry as "TLM <hex>" lines, as the firmware prints them.
@@ -31,6 +34,11 @@ usage:
       teeth never entered the stencil and the shape is within tolerance; --check-safety drops the shape.
       --slide overrides the scenario's slide rule: "paper" is method §3.2's Λ alone, "tangent" (the
       controller's default) adds the tangent slide for sloped stencils (docs/slides.md).
+      --live [--port P] [--reply-port Q] [--duration-s D]: a live run in real time. The operator's
+      command frames (docs/link-format.md) come as UDP datagrams to 127.0.0.1:P (default 47000), and
+      each cycle's return frame goes back to the last sender (or to 127.0.0.1:Q). The scenario sets the
+      run (period, start, plant, k, the link's station ID and timeout) and its phases only the duration,
+      unless --duration-s D is given; Ctrl-C ends the run early, and the outputs are written as usual.
   stickslip-sim compile --scenario S.json (--machine M.json | --machine-id HEX) -o RUN.bin [--seed N] [--k METRES]
                        [--slide paper|tangent]
       Compiles the scenario (phases and seeded operator error) into the binary run script that the
@@ -105,11 +113,46 @@ tools::sim::RunInputs Inputs(const tools::CliArgs& args, const tools::sim::Scena
   return in;
 }
 
+volatile std::sig_atomic_t g_stop = 0;
+extern "C" void RequestStop(int) { g_stop = 1; }
+
+// --live: the scenario's phases make way for one at neutral of the asked
+// duration (the frames bring the commands).
+void MakeLive(const tools::CliArgs& args, tools::sim::Scenario& scenario) {
+  if (!args.Has("--duration-s")) return;
+  tools::sim::Phase live;
+  live.name = "live";
+  live.duration_s = args.Number("--duration-s", 0, 0.05, 86400);
+  scenario.phases = {live};
+}
+
 int Run(const tools::CliArgs& args) {
-  const tools::sim::Scenario scenario = LoadScenarioWithOptions(args);
+  const bool live = args.Flag("--live");
+  for (const char* flag : {"--port", "--reply-port", "--duration-s"}) {
+    if (!live && args.Has(flag)) throw tools::ToolError("command line", flag, "only with --live");
+  }
+  tools::sim::Scenario scenario = LoadScenarioWithOptions(args);
+  if (live) MakeLive(args, scenario);
   tools::sim::RunInputs in = Inputs(args, scenario, Seed(args));
   in.collect_tlm = args.Has("--tlm");
+  hal::host::UdpOperatorLink udp;
+  if (live) {
+    const auto port = static_cast<std::uint16_t>(args.Number("--port", 47000, 0, 65535));
+    const std::string error = udp.Open(port);
+    if (!error.empty()) throw tools::ToolError("command line", "--port", error);
+    if (args.Has("--reply-port")) udp.ReplyTo(static_cast<std::uint16_t>(args.Number("--reply-port", 0, 1, 65535)));
+    std::signal(SIGINT, RequestStop);
+    std::signal(SIGTERM, RequestStop);
+    in.transport = &udp;
+    in.stop = &g_stop;
+    std::cout << "live: listening for operator frames on UDP 127.0.0.1:" << udp.port() << " for "
+              << in.script.cycle_count * scenario.period_s << " s (Ctrl-C ends it)" << std::endl;
+  }
   const tools::sim::RunResult result = tools::sim::RunSimulation(in);
+  if (live) {
+    std::cout << "live: " << udp.datagrams() << " datagrams received (" << udp.oversize() << " oversize), "
+              << udp.return_frames() << " return frames sent" << std::endl;
+  }
   if (args.Has("--tlm")) {
     std::string text;
     for (const auto& l : result.tlm_lines) text += l + "\n";
@@ -192,8 +235,8 @@ int main(int argc, char** argv) {
     if (cmd == "run") {
       return Run(tools::CliArgs(argc, argv, 2,
                                 {"--tables", "--scenario", "--machine", "--machine-id", "--site", "--out", "--seed",
-                                 "--k", "--tlm", "--slide"},
-                                {"--quiet", "--check", "--check-safety"}));
+                                 "--k", "--tlm", "--slide", "--port", "--reply-port", "--duration-s"},
+                                {"--quiet", "--check", "--check-safety", "--live"}));
     }
     if (cmd == "compile") {
       return Compile(tools::CliArgs(argc, argv, 2,

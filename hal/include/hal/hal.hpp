@@ -9,15 +9,21 @@
 //
 //   ReadJoints     not kOk: the joints are unknown. CycleInput::measured_valid
 //                  is false; the core latches kSensorFault and holds.
-//   ReadOperator   not kOk: the operator's link is lost. command_valid is
-//                  false; the core latches kOperatorFault and holds.
+//   ReceiveOperatorFrame
+//                  kUnavailable: no frame is waiting (the normal end of a
+//                  cycle's reads). Any other failure: the transport lost or
+//                  damaged what it carried (a socket error, a UART overrun);
+//                  the loop counts it as a corrupt frame, so the link's
+//                  degraded detection and its timeout decide, as for any
+//                  frame that did not arrive whole (core/link/link_monitor.hpp).
 //   WriteSetpoints not kOk: the setpoints may not have reached the valves,
 //                  which may then be anywhere. The loop commands the safe
 //                  state at once, latches kOutputFault (the output stage is
 //                  hardware the controller can no longer trust), logs it, and
 //                  holds for the rest of the run: no acknowledgement clears
 //                  it, since nothing proves the output path works again.
-//   SendTelemetry  not kOk: the record is lost. The loop counts the losses,
+//   SendTelemetry, SendReturnFrame
+//                  not kOk: the record is lost. The loop counts the losses,
 //                  logs the first and the total at the end, and carries on:
 //                  telemetry is a diagnostic channel, not a safety function,
 //                  so the machine's motion never depends on it.
@@ -34,6 +40,9 @@
 
 #include "core/cycle/controller_config.hpp"
 #include "core/cycle/cycle_types.hpp"
+#include "core/link/link_frame.hpp"
+#include "core/link/link_monitor.hpp"
+#include "core/link/operator_link.hpp"
 #include "core/status.hpp"
 
 namespace hal {
@@ -56,8 +65,18 @@ void AdjustControllerConfig(core::ControllerConfig& config);
 // what the device gave (telemetry records it), but nothing acts on it.
 [[nodiscard]] core::Status ReadJoints(core::JointAngles& out);
 
-// The operator's joystick. Not kOk when the link is lost; `out` as above.
-[[nodiscard]] core::Status ReadOperator(core::OperatorCommand& out);
+// The operator link's settings for this run on top of the defaults: the
+// operator station's ID, the timeout and the longest acceptable delay (from
+// the run script). The loop sets the destination, this machine's ID.
+void AdjustLinkConfig(core::link::LinkConfig& config);
+
+// The next operator frame the transport holds, one per call: its bytes into
+// `buffer` and their count into `size`; a longer frame arrives cut to the
+// buffer, which the decoder refuses by its size. The transport is a black
+// channel: nothing it delivers is trusted (core/link/operator_link.hpp).
+// The loop calls it at most core::link::kMaxFramesPerCycle times a cycle.
+[[nodiscard]] core::Status ReceiveOperatorFrame(std::uint8_t (&buffer)[core::link::kReceiveBufferBytes],
+                                                std::size_t& size);
 
 // The measured cost of core::Step (on the boards the CST line after each
 // TLM line, and the STEP COST summary; tools/firmware_report.sh reads them).
@@ -84,6 +103,10 @@ void KickWatchdog();
 
 // One telemetry record of the cycle.
 [[nodiscard]] core::Status SendTelemetry(const core::TelemetryRecord& record);
+
+// The cycle's return frame to the operator station (the same transport as
+// the command frames; a scripted run keeps it for its log or drops it).
+[[nodiscard]] core::Status SendReturnFrame(const std::uint8_t (&frame)[core::link::kReturnFrameBytes]);
 
 // One line of human-readable text (the UART on a board, stderr on the host).
 void Log(const char* text);

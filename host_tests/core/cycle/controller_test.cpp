@@ -13,6 +13,14 @@
 
 namespace {
 
+// A link report as the operator link would give it in that state.
+core::link::LinkReport LinkOf(core::link::LinkState state) {
+  core::link::LinkReport r{};
+  r.state = state;
+  r.last_good_age_us = state == core::link::LinkState::kTimedOut ? 250000u : 0u;
+  return r;
+}
+
 core::BinaryAngle Deg(double d) {
   return core::AngleFromMillidegrees(static_cast<std::int32_t>(std::lround(d * 1000)));
 }
@@ -51,8 +59,9 @@ struct Harness {
   }
 
   // One cycle with an ideal plant: the joints reach the setpoint.
-  core::CycleOutput Cycle(const core::OperatorCommand& cmd, bool joints_valid = true, bool cmd_valid = true) {
-    core::CycleInput in{joints, joints_valid, cmd, cmd_valid, time_us};
+  core::CycleOutput Cycle(const core::OperatorCommand& cmd, bool joints_valid = true,
+                          core::link::LinkState link = core::link::LinkState::kOk) {
+    core::CycleInput in{joints, joints_valid, cmd, LinkOf(link), time_us};
     core::CycleOutput out{};
     core::Step(tables.view, config, state, in, out);
     if (out.motion_enabled) joints = out.setpoint;
@@ -109,11 +118,32 @@ TEST(Controller, SafeStateLatchesUntilAcknowledgedAtNeutral) {
   EXPECT_EQ(out.telemetry.outcome, core::FilterOutcome::kFree);
 }
 
-TEST(Controller, OperatorLinkLossAndOutOfRangeCommandsLatchOperatorFault) {
+TEST(Controller, ALinkTimeoutOrADegradedLinkLatchesItsFaultUntilAGoodLinkAndAnAcknowledgeAtNeutral) {
+  using core::link::LinkState;
   Harness h(FreeTables());
-  auto out = h.Cycle(Cmd(0, 0, 0, 0), true, /*cmd_valid=*/false);
-  EXPECT_EQ(out.telemetry.fault, core::FaultCode::kOperatorFault);
+  EXPECT_TRUE(h.Cycle(Cmd(500, 0, 0, 0)).motion_enabled);
+  auto out = h.Cycle(Cmd(500, 0, 0, 0), true, LinkState::kTimedOut);
+  EXPECT_EQ(out.telemetry.fault, core::FaultCode::kLinkTimeout);
+  EXPECT_FALSE(out.motion_enabled);
+  // An acknowledgement at neutral does not clear it while the link is down.
+  out = h.Cycle(Cmd(0, 0, 0, 0, true), true, LinkState::kTimedOut);
+  EXPECT_EQ(out.telemetry.fault, core::FaultCode::kLinkTimeout);
+  out = h.Cycle(Cmd(0, 0, 0, 0, true), true, LinkState::kDegraded);
+  EXPECT_EQ(out.telemetry.fault, core::FaultCode::kLinkTimeout);  // the first fault stays
+  // A good link alone does not either: the operator must acknowledge at neutral.
+  out = h.Cycle(Cmd(500, 0, 0, 0));
+  EXPECT_FALSE(out.motion_enabled);
+  out = h.Cycle(Cmd(0, 0, 0, 0, true));
+  EXPECT_EQ(out.telemetry.fault, core::FaultCode::kNone);
+  EXPECT_TRUE(h.Cycle(Cmd(500, 0, 0, 0)).motion_enabled);
+  out = h.Cycle(Cmd(500, 0, 0, 0), true, LinkState::kDegraded);
+  EXPECT_EQ(out.telemetry.fault, core::FaultCode::kLinkDegraded);
+  EXPECT_FALSE(out.motion_enabled);
+}
+
+TEST(Controller, OutOfRangeCommandsLatchOperatorFault) {
   Harness g(FreeTables());
+  core::CycleOutput out{};
   out = g.Cycle(Cmd(1001, 0, 0, 0));
   EXPECT_EQ(out.telemetry.fault, core::FaultCode::kOperatorFault);
   EXPECT_FALSE(out.motion_enabled);
@@ -134,8 +164,8 @@ TEST(Controller, InvalidTablesLatchAForeverSafeState) {
   EXPECT_EQ(state.latched_fault, core::FaultCode::kTablesInvalid);
   core::CycleOutput out{};
   for (int i = 0; i < 3; ++i) {
-    core::Step(broken.view, core::DefaultControllerConfig(), state, {Start(), true, Cmd(0, 0, 0, 0, true), true, 0},
-               out);
+    core::Step(broken.view, core::DefaultControllerConfig(), state,
+               {Start(), true, Cmd(0, 0, 0, 0, true), LinkOf(core::link::LinkState::kOk), 0}, out);
     EXPECT_FALSE(out.motion_enabled);
     EXPECT_EQ(out.telemetry.fault, core::FaultCode::kTablesInvalid);  // acknowledging cannot clear it
   }
@@ -169,7 +199,8 @@ TEST(Controller, AWrongLinkCountIsRefusedForControl) {
         << links;
     EXPECT_EQ(state.latched_fault, core::FaultCode::kTablesInvalid) << links;
     core::CycleOutput out{};
-    core::Step(wrong.view, core::DefaultControllerConfig(), state, {Start(), true, Cmd(1000, 0, 0, 0), true, 0}, out);
+    core::Step(wrong.view, core::DefaultControllerConfig(), state,
+               {Start(), true, Cmd(1000, 0, 0, 0), LinkOf(core::link::LinkState::kOk), 0}, out);
     EXPECT_FALSE(out.motion_enabled) << links;
     EXPECT_EQ(out.telemetry.fault, core::FaultCode::kTablesInvalid) << links;
     EXPECT_EQ(out.telemetry.voxel_reads, 0u) << links;  // nothing read with tables it cannot trust
@@ -299,7 +330,7 @@ TEST(Controller, MonitorLatchesClearanceLostWhenTheMeasuredMachineIsInCollision)
   core::JointAngles sunk = h.joints;
   sunk.q[core::kBoom] = h.tables.view.kinematics.joint_min[core::kBoom];
   sunk.q[core::kStick] = h.tables.view.kinematics.joint_max[core::kStick];
-  core::CycleInput in{sunk, true, Cmd(0, 0, 0, 0), true, h.time_us};
+  core::CycleInput in{sunk, true, Cmd(0, 0, 0, 0), LinkOf(core::link::LinkState::kOk), h.time_us};
   core::CycleOutput o{};
   core::Step(h.tables.view, h.config, h.state, in, o);
   EXPECT_EQ(o.telemetry.fault, core::FaultCode::kClearanceLost);
@@ -406,7 +437,8 @@ TEST(ControllerConfig, ABadConfigurationLatchesItsOwnForeverFault) {
   core::CycleOutput out{};
   for (int i = 0; i < 3; ++i) {
     // Full stick and an acknowledgement at neutral: neither moves nor clears.
-    core::Step(FreeTables().view, config, state, {Start(), true, Cmd(i == 2 ? 0 : 1000, 0, 0, 0, true), true, 0}, out);
+    core::Step(FreeTables().view, config, state,
+               {Start(), true, Cmd(i == 2 ? 0 : 1000, 0, 0, 0, true), LinkOf(core::link::LinkState::kOk), 0}, out);
     EXPECT_FALSE(out.motion_enabled);
     EXPECT_EQ(out.telemetry.fault, core::FaultCode::kConfigInvalid);
     EXPECT_EQ(out.status, core::CycleStatus::kSafeState);

@@ -9,7 +9,10 @@
 //   53 commanded 3 x i32 | 65 filtered 3 x i32 | 77 link clearances 8 x i32 |
 //   109 manipulator clearance i32 | 113 outcome u8 | 114 lambda bits u8
 //   (x 1, y 2, z 4) | 115 status u8 | 116 fault u8 | 117 voxel_reads u32 |
-//   121 contact_spheres u32 | 125 clearance_passes u8 | 126 end.
+//   121 contact_spheres u32 | 125 clearance_passes u8 | 126 link state u8 |
+//   127 last good age u32 | 131 last sequence u32 | 135 link counters 9 x u32
+//   (good, corruption, repetition, loss, wrong order, insertion, delay,
+//   masquerade, addressing) | 171 end.
 #include "core/cycle/telemetry_codec.hpp"
 
 #include <gtest/gtest.h>
@@ -21,7 +24,7 @@ namespace {
 
 constexpr std::uint8_t kCanary = 0xA5;
 
-static_assert(core::kTelemetryBytes == 126);
+static_assert(core::kTelemetryBytes == 171);
 
 core::TelemetryRecord Sample() {
   core::TelemetryRecord r{};
@@ -44,6 +47,10 @@ core::TelemetryRecord Sample() {
   r.voxel_reads = 0xDEADBEEFu;
   r.contact_spheres = 2048;
   r.clearance_passes = 6;
+  r.link.state = core::link::LinkState::kDegraded;
+  r.link.last_good_age_us = 0xFFFFFFFFu;
+  r.link.last_sequence = 0x80000001u;
+  r.link.counters = {1, 2, 3, 4, 5, 6, 7, 8, 0xFFFFFFFEu};
   return r;
 }
 
@@ -107,6 +114,11 @@ TEST(TelemetryCodec, EveryFieldAtItsOffsetLittleEndian) {
   EXPECT_EQ(U32(b + 117), 0xDEADBEEFu);
   EXPECT_EQ(U32(b + 121), 2048u);
   EXPECT_EQ(b[125], 6);
+  EXPECT_EQ(b[126], static_cast<std::uint8_t>(core::link::LinkState::kDegraded));
+  EXPECT_EQ(U32(b + 127), 0xFFFFFFFFu);
+  EXPECT_EQ(U32(b + 131), 0x80000001u);
+  for (std::uint32_t i = 0; i < 8; ++i) EXPECT_EQ(U32(b + 135 + 4 * i), i + 1) << "counter " << i;
+  EXPECT_EQ(U32(b + 167), 0xFFFFFFFEu);
 }
 
 TEST(TelemetryCodec, LambdaBitsAndAcknowledge) {
