@@ -70,7 +70,7 @@ RunResult RunSimulation(const RunInputs& in) {
   run.expected_machine_id = in.expected_machine_id;
   run.k_override_um = in.k_override_um;
   run.operator_transport = in.transport;
-  run.real_time = in.transport != nullptr;
+  run.real_time = in.real_time;
   run.stop_requested = in.stop;
   std::size_t phase = 0;
   run.on_cycle = [&](const core::TelemetryRecord& t, const core::JointAngles& actual) {

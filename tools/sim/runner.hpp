@@ -21,9 +21,11 @@ struct RunInputs {
   std::uint32_t expected_machine_id = 0;  // 0: the script's
   std::int32_t k_override_um = 0;
   bool collect_tlm = false;  // keep the "TLM <hex>" lines
-  // A live run (stickslip-sim run --live): frames from this transport, paced
-  // in real time, until the script's cycles are spent or *stop is set.
+  // Frames from this transport instead of the script's operator (a live
+  // UDP link, a simulated station), until the script's cycles are spent or
+  // *stop is set; real_time paces the cycles on the wall clock (a live run).
   hal::host::OperatorTransport* transport = nullptr;
+  bool real_time = false;
   const volatile std::sig_atomic_t* stop = nullptr;
 };
 

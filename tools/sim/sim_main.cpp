@@ -144,6 +144,7 @@ int Run(const tools::CliArgs& args) {
     std::signal(SIGINT, RequestStop);
     std::signal(SIGTERM, RequestStop);
     in.transport = &udp;
+    in.real_time = true;
     in.stop = &g_stop;
     std::cout << "live: listening for operator frames on UDP 127.0.0.1:" << udp.port() << " for "
               << in.script.cycle_count * scenario.period_s << " s (Ctrl-C ends it)" << std::endl;
