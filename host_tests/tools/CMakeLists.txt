@@ -2,6 +2,7 @@
 add_subdirectory(common)
 add_subdirectory(mesh)
 add_subdirectory(machine)
+add_subdirectory(link)
 add_subdirectory(sim)
 add_subdirectory(site)
 add_subdirectory(tables_cli)

@@ -64,7 +64,7 @@ std::uint32_t ParseLinkId(const std::string& text, const std::string& option) {
       AllDigits(digits, hex) && digits.size() <= 10 ? ParseBounded(digits, hex ? 16 : 10, 0xFFFFFFFFu, ok) : 0;
   if (!ok) {
     throw ToolError("command line", option,
-                    "expected a 32-bit ID, hex with 0x (0x53544E31) or decimal (1398034993), found \"" + text + "\"");
+                    "expected a 32-bit ID, hex with 0x (0x53544E31) or decimal (1398033969), found \"" + text + "\"");
   }
   return static_cast<std::uint32_t>(v);
 }
