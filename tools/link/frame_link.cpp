@@ -7,6 +7,7 @@
 
 #include <boost/asio/buffer.hpp>
 #include <boost/asio/error.hpp>
+#include <boost/system/system_error.hpp>
 #include <boost/asio/write.hpp>
 
 namespace tools::link {
@@ -146,7 +147,12 @@ class CobsTcpLink final : public FrameLink {
 }  // namespace
 
 std::unique_ptr<FrameLink> ConnectUdp(asio::io_context& io, const LinkAddress& peer) {
-  return std::make_unique<UdpLink>(io, peer);
+  try {
+    return std::make_unique<UdpLink>(io, peer);
+  } catch (const boost::system::system_error& e) {
+    throw std::runtime_error("cannot open UDP to " + FormatLinkAddress(peer.address, peer.port) + ": " +
+                             e.code().message());
+  }
 }
 
 std::unique_ptr<FrameLink> ConnectCobsTcp(asio::io_context& io, const LinkAddress& peer) {

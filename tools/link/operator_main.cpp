@@ -119,10 +119,9 @@ int Run(const OperatorOptions& options) {
   session.Start();
   io.run();
   link->Drain(io, std::chrono::milliseconds(500));
-  std::cout << "stickslip-operator: " << session.totals().SummaryLine() << "\n";
-  if (link->stats().send_errors > 0) {
-    std::cout << "stickslip-operator: " << link->stats().send_errors << " frames could not be sent\n";
-  }
+  // Frames the socket refused (ICMP port unreachable: nothing listening yet) are not lost silently.
+  std::cout << "stickslip-operator: " << session.totals().SummaryLine() << " send_errors=" << link->stats().send_errors
+            << "\n";
   return 0;
 }
 

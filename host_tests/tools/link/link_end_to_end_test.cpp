@@ -129,6 +129,7 @@ TEST_F(LinkEndToEnd, InjectedFaultsAreWhatTheMonitorCounts) {
   EXPECT_EQ(SummaryField(summary, "bad_return_frames"), 0u) << summary;
   EXPECT_EQ(CheckLog(PathOf("log.jsonl")), returned);
   EXPECT_NE(summary.find("last_status=running last_fault=none"), std::string::npos) << summary;
+  EXPECT_NE(summary.find(" send_errors=0"), std::string::npos) << summary;
 }
 
 TEST_F(LinkEndToEnd, OperatorOverTheCobsStreamIsCountedGoodInOrder) {
