@@ -23,8 +23,9 @@
 
 namespace tools::link {
 
-// The largest datagram taken whole; a frame is 40 or 100 bytes, anything
-// bigger is forwarded or refused as it comes, never cut silently.
+// The receive buffer: larger than any IPv4 UDP payload (65,507 bytes), so
+// no datagram is cut. A frame is 40 or 100 bytes; anything else is
+// forwarded or refused as it comes.
 inline constexpr std::size_t kMaxDatagramBytes = 65536;
 // Frames queued for a TCP peer that does not read: beyond this they are
 // dropped and counted, so memory stays bounded.

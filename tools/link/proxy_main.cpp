@@ -56,7 +56,7 @@ class ProxySession {
   }
 
   std::string Report() const {
-    return tools::link::ProxyReportJson(options_.injector, injector_.counts(), returns_, upstream_.stats(),
+    return tools::link::ProxyReportJson(options_.injector, injector_.counts(), counts_, upstream_.stats(),
                                         downstream_.stats());
   }
 
@@ -64,6 +64,10 @@ class ProxySession {
   void OnCommand(const std::uint8_t* bytes, std::size_t size) {
     if (stopped_) return;
     for (tools::link::Outgoing& out : injector_.OnCommand(bytes, size)) {
+      if (out.delay_ms != 0 && delayed_.size() >= tools::link::kMaxDelayedFrames) {
+        ++counts_.delay_queue_full;
+        out.delay_ms = 0;
+      }
       if (out.delay_ms == 0) {
         downstream_.Send(out.bytes.data(), out.bytes.size());
         continue;
@@ -89,8 +93,8 @@ class ProxySession {
   }
 
   void OnReturn(const std::uint8_t* bytes, std::size_t size) {
-    ++returns_.frames_in;
-    if (!upstream_.has_sender()) ++returns_.without_sender;
+    ++counts_.return_frames_in;
+    if (!upstream_.has_sender()) ++counts_.returns_without_sender;
     upstream_.Send(bytes, size);
   }
 
@@ -111,7 +115,7 @@ class ProxySession {
   FrameLink& downstream_;
   const ProxyOptions& options_;
   tools::link::FaultInjector injector_;
-  tools::link::ReturnPathCounts returns_;
+  tools::link::ProxyCounts counts_;
   std::deque<std::pair<Clock::time_point, std::vector<std::uint8_t>>> delayed_;
   asio::steady_timer delay_timer_;
   asio::steady_timer stop_timer_;

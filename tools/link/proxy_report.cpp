@@ -4,7 +4,7 @@
 
 namespace tools::link {
 
-std::string ProxyReportJson(const InjectorConfig& config, const InjectionCounts& c, const ReturnPathCounts& returns,
+std::string ProxyReportJson(const InjectorConfig& config, const InjectionCounts& c, const ProxyCounts& proxy,
                             const LinkStats& upstream, const LinkStats& downstream) {
   nlohmann::ordered_json j;
   j["seed"] = config.seed;
@@ -27,14 +27,15 @@ std::string ProxyReportJson(const InjectorConfig& config, const InjectionCounts&
   j["reordered"] = c.reordered;
   j["delayed"] = c.delayed;
   j["passed_invalid"] = c.passed_invalid;
+  j["delay_queue_full"] = proxy.delay_queue_full;
   j["downstream_send_errors"] = downstream.send_errors;
   j["downstream_stream_dropped"] = downstream.stream_dropped;
   j["downstream_stream_oversize"] = downstream.stream_oversize;
   j["downstream_closed"] = downstream.stream_closed;
-  j["return_frames_in"] = returns.frames_in;
+  j["return_frames_in"] = proxy.return_frames_in;
   j["return_frames_out"] = upstream.frames_sent;
-  j["return_frames_without_sender"] = returns.without_sender;
-  j["upstream_send_errors"] = upstream.send_errors - returns.without_sender;
+  j["return_frames_without_sender"] = proxy.returns_without_sender;
+  j["upstream_send_errors"] = upstream.send_errors - proxy.returns_without_sender;
   return j.dump(2);
 }
 
