@@ -138,8 +138,15 @@ int Run(const ProxyOptions& options) {
   io.run();
   downstream->Drain(io, std::chrono::milliseconds(1000));
   const std::string report = session.Report();
+  // The file first (stdout may be a pipe whose reader has gone); stdout still
+  // gets the counts if the file cannot be written.
+  try {
+    if (!options.report_path.empty()) tools::WriteFileAtomically(options.report_path, report + "\n");
+  } catch (const tools::ToolError&) {
+    std::cout << report << std::endl;
+    throw;
+  }
   std::cout << report << std::endl;
-  if (!options.report_path.empty()) tools::WriteFileAtomically(options.report_path, report + "\n");
   return 0;
 }
 

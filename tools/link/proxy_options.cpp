@@ -73,6 +73,11 @@ ProxyOptions ParseProxyOptions(int argc, char** argv) {
   ProxyOptions o;
   o.listen = ParseLinkAddress(args.Value("--listen"), "--listen", true);
   o.downstream = Downstream(args, o.to_tcp);
+  const bool same_port = o.listen.port != 0 && o.listen.port == o.downstream.port;
+  if (!o.to_tcp && same_port && (o.listen.address == o.downstream.address || o.listen.address.is_unspecified())) {
+    // Every frame sent would come back as a new command frame, duplicates doubling: a loop.
+    throw ToolError("command line", "--to-udp", "is the --listen address: the proxy would send to itself");
+  }
   if (args.Has("--seed")) o.injector.seed = ParseSeed(args.Value("--seed"));
   FaultRates& r = o.injector.rates;
   r.drop = args.Number("--drop", 0, 0, 1);

@@ -115,6 +115,9 @@ TEST_F(LinkCli, ProxyBadCommandLines) {
   ExpectUsageError(Proxy(With(ok, {"--delay", "0.1", "--delay-ms", "0"})), "--delay-ms: expected a number in [1");
   ExpectUsageError(Proxy(With(ok, {"--duration-s", "0"})), "--duration-s: expected a number");
   ExpectUsageError(Proxy(With(ok, {"stray"})), "stray: unexpected argument");
+  ExpectUsageError(Proxy({"--listen", "127.0.0.1:47005", "--to-udp", "127.0.0.1:47005"}),
+                   "--to-udp: is the --listen address");
+  ExpectUsageError(Proxy(With(ok, {"--report", (dir_ / "no" / "such" / "r.json").string()})), "r.json");
 }
 
 TEST_F(LinkCli, ProxyWithNoControllerOnTcpExitsOne) {
