@@ -101,6 +101,14 @@ foreach(board mps2-an385 mps2-an500)
                      ${CMAKE_CURRENT_SOURCE_DIR}/data/fw_demo_scenario.json ${fw_data}/demo.machine_id
                      $<TARGET_FILE:stickslip-sim> ${CMAKE_CURRENT_BINARY_DIR}/sim-compare-${board})
     set_tests_properties(fw_${board}_telemetry_bit_identical_to_simulator PROPERTIES LABELS target TIMEOUT 180)
+    # Every error class of the operator link, played by the scripted station
+    # into the board's decoder: the counters, the degraded link and the
+    # timeout bit-identical to the simulator (host_tests/tools/sim/link_faults_test.cpp).
+    add_test(NAME fw_${board}_link_faults_bit_identical_to_simulator
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_with_sim.sh ${board} ${fw} ${fw_data}/demo.img
+                     ${CMAKE_CURRENT_SOURCE_DIR}/data/fw_link_faults_scenario.json ${fw_data}/demo.machine_id
+                     $<TARGET_FILE:stickslip-sim> ${CMAKE_CURRENT_BINARY_DIR}/link-faults-${board})
+    set_tests_properties(fw_${board}_link_faults_bit_identical_to_simulator PROPERTIES LABELS target TIMEOUT 180)
     # An injected stuck boom encoder (from cycle 50) latches sensor_fault on
     # the board, bit-identically to the simulator (docs/reliability.md).
     add_test(NAME fw_${board}_sensor_fault_latches_bit_identical_to_simulator
