@@ -245,4 +245,44 @@ TEST(LinkMonitor, DegradedAboveThreeBadInTheLastSixteen) {
   EXPECT_EQ(m.Tick(now + core::link::kDefaultTimeoutUs), LinkState::kTimedOut);
 }
 
+TEST(LinkMonitor, AfterATimeoutTheNextGoodFrameResynchronisesAndCountsTheGap) {
+  LinkMonitor m = Running();  // frames 1..3, the last received at 31 ms
+  const std::uint64_t later = 3 * kPeriodUs + 1000 + core::link::kDefaultTimeoutUs;
+  // Before the timeout a frame 100 ahead is an insertion...
+  EXPECT_EQ(Send(m, Make(103, later - 2000), later - 1000), FrameEvent::kInsertion);
+  // ...after it, the station that sent on through the outage is heard again,
+  // and the 99 frames between count as lost.
+  EXPECT_EQ(m.Tick(later), LinkState::kTimedOut);
+  EXPECT_EQ(Send(m, Make(103, later), later), FrameEvent::kGood);
+  EXPECT_EQ(m.counters().loss, 99u);
+  EXPECT_EQ(m.last_sequence(), 103u);
+  EXPECT_EQ(m.Tick(later), LinkState::kOk);
+  // The rules apply again from there: a repeat is a repetition.
+  EXPECT_EQ(Send(m, Make(103, later), later + 100), FrameEvent::kRepetition);
+}
+
+TEST(LinkMonitor, AStationThatRestartedIsHeardAfterTheTimeout) {
+  LinkMonitor m = Running();
+  const std::uint64_t later = 3 * kPeriodUs + 1000 + core::link::kDefaultTimeoutUs;
+  // Its sequence back at 1 and a new clock: wrong order while the link lives,
+  // taken once it has timed out, and no loss invented.
+  EXPECT_EQ(Send(m, Make(1, 5), later - 1000), FrameEvent::kWrongOrder);
+  EXPECT_EQ(Send(m, Make(1, 5), later), FrameEvent::kGood);
+  EXPECT_EQ(m.counters().loss, 0u);
+  EXPECT_EQ(Send(m, Make(2, 5 + kPeriodUs), later + kPeriodUs), FrameEvent::kGood);
+  // Its new clock was learned: a frame stamped on time is not late.
+  EXPECT_EQ(m.counters().delay, 0u);
+}
+
+TEST(LinkMonitor, AResynchronisingFrameMustStillComeFromTheStationToThisMachine) {
+  LinkMonitor m = Running();
+  const std::uint64_t later = 3 * kPeriodUs + 1000 + core::link::kDefaultTimeoutUs;
+  EXPECT_EQ(Send(m, Make(50, later, kStation ^ 1u), later), FrameEvent::kMasquerade);
+  EXPECT_EQ(Send(m, Make(50, later, kStation, kMachine ^ 1u), later), FrameEvent::kAddressing);
+  Frame corrupt = Make(50, later);
+  corrupt.bytes[10] ^= 0x01;
+  EXPECT_EQ(Send(m, corrupt, later), FrameEvent::kCorruption);
+  EXPECT_EQ(m.Tick(later), LinkState::kTimedOut);
+}
+
 }  // namespace
