@@ -4,6 +4,7 @@ add_library(stickslip_core STATIC
   clearance/cluster_bounds.cpp
   clearance/evaluator.cpp
   cycle/telemetry_codec.cpp
+  filter/approach_band.cpp
   filter/filter.cpp
   filter/slippery_mask.cpp
   filter/tangent_slide.cpp

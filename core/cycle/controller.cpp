@@ -20,14 +20,16 @@ std::int32_t MaxSphereNormUm(const LinkModel& link) {
 
 }  // namespace
 
-std::uint32_t MaxVoxelReadsPerCycle(const ManipulatorModel& model, SlideRule slide) {
+std::uint32_t MaxVoxelReadsPerCycle(const ManipulatorModel& model, SlideRule slide, bool approach_band) {
   const std::uint32_t bucket = model.link_count > kLinkBucket ? model.links[kLinkBucket].sphere_count : 0;
   // Culled passes (monitor, current, candidate, re-checks: one for Λ, three
   // under the tangent rule) may each read one voxel per cluster on top of
   // their spheres.
   const std::uint32_t culled_passes = slide == SlideRule::kPaperMask ? 4 : 6;
+  // With an approach band, its pass over the bucket (one more culled pass).
+  const std::uint32_t band = approach_band ? MaxVoxelReadsPerApproachBand(bucket) + ClusterCount(model) : 0;
   return MaxVoxelReadsPerFilter(model.TotalSpheres(), bucket, slide) + model.TotalSpheres() +
-         culled_passes * ClusterCount(model);
+         culled_passes * ClusterCount(model) + band;
 }
 
 std::int64_t SphereStepBoundUm(const ControllerState& state, const JointAngles& from, const JointAngles& to) {
@@ -145,6 +147,20 @@ void HoldAtRest(const ControllerConfig& config, bool from_setpoint, const Excava
   f.voxel_reads = work.voxel_reads;
 }
 
+// Fractional λ on the command before the filter (core/filter/approach_band.hpp).
+// Skipped with no band, and when the last cycle already found the bucket
+// below k at this very reference: the slippery rule acts alone there.
+std::uint16_t SlowInApproachBand(const ControllerConfig& config, bool from_setpoint, const ExcavatorPoses& fk,
+                                 ControllerState& state, cycle::MotionContext& motion, WorkCounter& work) {
+  if (config.approach_band_um <= 0) return kApproachScaleFull;
+  if (from_setpoint && state.last_setpoint_clearance.link_um[kLinkBucket] < config.k_um) return kApproachScaleFull;
+  const FilterSettings settings{config.k_um, kLinkBucket, config.slide};
+  const ApproachResult band = SlowTowardsObstacles(state.clearance, fk.link, motion.command, settings,
+                                                   config.approach_band_um, state.workspace, work);
+  motion.command = band.command_um;
+  return band.scale;
+}
+
 // The sticky and slippery filter on the command from the reference's poses
 // `fk`, asking `motion` for candidate configurations.
 FilterResult FilterMotion(const ControllerConfig& config, bool from_setpoint, const ExcavatorPoses& fk,
@@ -198,14 +214,17 @@ void Step(const TablesView& tables, const ControllerConfig& config, ControllerSt
   cycle::MotionContext motion = cycle::StartMotion(p, config, state, reference.q, fk, command);
   FilterResult f{};
   bool moved = false;
+  std::uint16_t approach_scale = kApproachScaleFull;
   if (cycle::AtRest(command)) {
     HoldAtRest(config, reference.from_setpoint, fk, state, f);
   } else {
+    approach_scale = SlowInApproachBand(config, reference.from_setpoint, fk, state, motion, monitor);
     f = FilterMotion(config, reference.from_setpoint, fk, state, motion);
     moved = Moves(f.outcome);
   }
   CommitSetpoint(f, moved, motion, fk, state, out);
   cycle::WriteFilteredTelemetry(command.translation_um, f, out, monitor, monitor_passes, out.telemetry);
+  out.telemetry.approach_scale = approach_scale;
 }
 
 }  // namespace core

@@ -44,7 +44,9 @@ struct ControllerState {
 // Documented worst case of voxel reads per cycle: the filter's bound plus
 // one read per sphere for the measured-configuration monitor.
 // The default rule's bound is the larger, so it holds for either rule.
-std::uint32_t MaxVoxelReadsPerCycle(const ManipulatorModel& model, SlideRule slide = SlideRule::kMaskThenTangent);
+// An approach band (ControllerConfig::approach_band_um > 0) adds its pass.
+std::uint32_t MaxVoxelReadsPerCycle(const ManipulatorModel& model, SlideRule slide = SlideRule::kMaskThenTangent,
+                                    bool approach_band = false);
 
 // Upper bound on any sphere centre's displacement (µm) when the joints move
 // from `from` to `to`: sum over joints of |Δθ| (rad) * joint_reach_um.

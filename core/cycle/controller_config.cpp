@@ -19,6 +19,7 @@ ControllerConfig DefaultControllerConfig() {
   c.tracking_window = AngleFromMillidegrees(1000);
   c.clearance_fault_um = 0;
   c.slide = SlideRule::kMaskThenTangent;
+  c.approach_band_um = 0;  // today's behaviour unless a run asks for the band
   c.sensor = DefaultSensorPlausibilityConfig();
   return c;
 }
@@ -58,6 +59,7 @@ const char* ConfigFaultName(ConfigFault fault) {
     case ConfigFault::kClearanceFaultOutOfRange: return "clearance_fault_out_of_range: expected 0 .. k";
     case ConfigFault::kBadLinkMode: return "link_mode_invalid: expected sticky or slippery";
     case ConfigFault::kBadSlideRule: return "slide_rule_invalid: expected paper or tangent";
+    case ConfigFault::kApproachBandOutOfRange: return "approach_band_out_of_range: expected 0 .. 2 m";
   }
   return "unknown";
 }
@@ -78,6 +80,7 @@ ConfigFault ValidateControllerConfig(const ControllerConfig& c) {
     if (mode != LinkMode::kSticky && mode != LinkMode::kSlippery) return ConfigFault::kBadLinkMode;
   }
   if (c.slide != SlideRule::kPaperMask && c.slide != SlideRule::kMaskThenTangent) return ConfigFault::kBadSlideRule;
+  if (!in(c.approach_band_um, 0, kMaxApproachBandUm)) return ConfigFault::kApproachBandOutOfRange;
   return ConfigFault::kNone;
 }
 

@@ -6,6 +6,7 @@
 #include <cstdint>
 
 #include "core/cycle/sensor_plausibility.hpp"
+#include "core/filter/approach_band.hpp"
 #include "core/filter/filter.hpp"
 #include "core/fixed/angle.hpp"
 #include "core/kinematics/excavator_params.hpp"
@@ -36,6 +37,9 @@ struct ControllerConfig {
   SlideRule slide;
   // Rate, stuck and tracking checks on the joint readings (kSensorFault).
   SensorPlausibilityConfig sensor;
+  // Fractional λ: the band above k in which the commanded link slows
+  // towards obstacles (core/filter/approach_band.hpp); 0: off.
+  std::int32_t approach_band_um;
 };
 
 // The controller's own k when neither the run nor the image gives one.
@@ -80,8 +84,9 @@ enum class ConfigFault : std::uint8_t {
   kClearanceFaultOutOfRange,
   kBadLinkMode,
   kBadSlideRule,
+  kApproachBandOutOfRange,
 };
-inline constexpr ConfigFault kLastConfigFault = ConfigFault::kBadSlideRule;
+inline constexpr ConfigFault kLastConfigFault = ConfigFault::kApproachBandOutOfRange;
 const char* ConfigFaultName(ConfigFault fault);
 
 // Every field of `config` against its range; the first one out of range.

@@ -88,6 +88,9 @@ struct TelemetryRecord {
   std::uint32_t contact_spheres;
   std::uint8_t clearance_passes;  // whole-manipulator clearance passes this cycle, the monitor's included
   link::LinkReport link;          // the operator link as this cycle saw it
+  // Fractional λ's s in thousandths (core/filter/approach_band.hpp): 1000
+  // when nothing was slowed.
+  std::uint16_t approach_scale;
 };
 
 }  // namespace core

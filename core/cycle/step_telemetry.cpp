@@ -16,6 +16,7 @@ void StartTelemetry(std::uint32_t cycle, const CycleInput& in, TelemetryRecord& 
   t.measured = in.measured;
   t.command = in.command;
   t.link = in.link;
+  t.approach_scale = kApproachScaleFull;
   t.outcome = FilterOutcome::kStuck;
   t.lambda = LambdaMask{};
 }

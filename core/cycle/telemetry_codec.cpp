@@ -67,6 +67,7 @@ void EncodeTelemetry(const TelemetryRecord& r, std::uint8_t (&out)[kTelemetryByt
   const std::uint32_t counters[link::kLinkCounterCount] = {
       c.good, c.corruption, c.repetition, c.loss, c.wrong_order, c.insertion, c.delay, c.masquerade, c.addressing};
   for (const std::uint32_t v : counters) w.U32(v);
+  w.U16(r.approach_scale);
 }
 
 void TelemetryToHex(const std::uint8_t (&bytes)[kTelemetryBytes], char (&out)[2 * kTelemetryBytes + 1]) {

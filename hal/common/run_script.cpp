@@ -59,6 +59,17 @@ const char* LinkSettingsError(const std::uint8_t* data, const RunSettings& s) {
   return nullptr;
 }
 
+// Bytes 80..95, the filter's extensions (null: all in range).
+const char* FilterSettingsError(const std::uint8_t* data, const RunSettings& s) {
+  if (s.approach_band_um < 0 || s.approach_band_um > core::kMaxApproachBandUm) {
+    return "run script approach band (byte 80) out of range: expected 0 (off) .. 2 m";
+  }
+  for (std::size_t at = 84; at < 96; ++at) {
+    if (data[at] != 0) return "run script bytes 84..95 (reserved) are not 0";
+  }
+  return nullptr;
+}
+
 // The header's numbers against their documented ranges (null: all in range).
 const char* SettingsError(const std::uint8_t* data, const RunSettings& s) {
   if (ReadU16(data + 6) != 0) return "run script bytes 6..7 (reserved) are not 0";
@@ -83,7 +94,8 @@ const char* SettingsError(const std::uint8_t* data, const RunSettings& s) {
   if (s.slide_rule > static_cast<std::uint8_t>(RunSlideRule::kMaskThenTangent)) {
     return "run script slide rule (byte 56) out of range: expected 0 (default), 1 (paper) or 2 (tangent)";
   }
-  return LinkSettingsError(data, s);
+  if (const char* link = LinkSettingsError(data, s)) return link;
+  return FilterSettingsError(data, s);
 }
 
 }  // namespace
@@ -100,7 +112,7 @@ core::Status RunScript::Load(const std::uint8_t* data, std::size_t size) {
   if (ReadU32(data) != kRunScriptMagic) return refuse(core::Status::kInvalidArgument, "not a run script (bad magic)");
   if (ReadU16(data + 4) != kRunScriptVersion) {
     return refuse(core::Status::kUnimplemented,
-                  "unsupported run script version: this build reads version 2 (compile the scenario again)");
+                  "unsupported run script version: this build reads version 3 (compile the scenario again)");
   }
   RunSettings s{};
   s.cycle_count = ReadU32(data + 8);
@@ -114,6 +126,7 @@ core::Status RunScript::Load(const std::uint8_t* data, std::size_t size) {
   s.machine_id = ReadU32(data + 52);
   s.slide_rule = data[56];
   s.link = {ReadU32(data + 64), ReadU32(data + 68), ReadU32(data + 72)};
+  s.approach_band_um = ReadI32(data + 80);
   if (const char* reason = LoadPlantFault(data, s.plant.fault)) return refuse(core::Status::kOutOfRange, reason);
   if (const char* reason = SettingsError(data, s)) return refuse(core::Status::kOutOfRange, reason);
   if ((size - kRunScriptHeaderBytes) / kRunScriptCommandBytes < s.cycle_count) {
@@ -145,6 +158,7 @@ core::Status RunScript::Load(const std::uint8_t* data, std::size_t size) {
 
 void ApplyRunSettings(const RunSettings& rs, core::ControllerConfig& config) {
   config.period_us = rs.period_us;
+  config.approach_band_um = rs.approach_band_um;
   if (rs.k_um > 0) config.k_um = rs.k_um;
   if (rs.slide_rule == static_cast<std::uint8_t>(RunSlideRule::kPaperMask)) config.slide = core::SlideRule::kPaperMask;
   if (rs.slide_rule == static_cast<std::uint8_t>(RunSlideRule::kMaskThenTangent)) {

@@ -25,7 +25,9 @@
 //   68  4  link timeout µs (0: the default, 200 ms; else 20 ms .. 5 s, and at least 2 periods)
 //   72  4  longest acceptable frame delay µs (0: the default, 50 ms; else 1 ms .. the timeout)
 //   76  4  reserved, 0
-//   80  N * 9 commands: reach, swing, lift, curl (i16), flags (u8: bit 0 acknowledge,
+//   80  4  approach band µm (fractional λ, core/filter/approach_band.hpp; 0: off; <= 2 m)
+//   84  12 reserved, 0
+//   96  N * 9 commands: reach, swing, lift, curl (i16), flags (u8: bit 0 acknowledge,
 //        bit 1 no frame sent (the link lost), bits 2-4 the frame's injected link fault
 //        (ScriptLinkFault, 0: none), bits 5-7 zero)
 #pragma once
@@ -43,8 +45,8 @@
 namespace hal {
 
 inline constexpr std::uint32_t kRunScriptMagic = 0x53525353u;
-inline constexpr std::uint16_t kRunScriptVersion = 2;
-inline constexpr std::size_t kRunScriptHeaderBytes = 80;
+inline constexpr std::uint16_t kRunScriptVersion = 3;
+inline constexpr std::size_t kRunScriptHeaderBytes = 96;
 inline constexpr std::size_t kRunScriptCommandBytes = 9;
 
 // The operator link as the script's station runs it; 0 selects a default.
@@ -89,6 +91,7 @@ struct RunSettings {
   std::uint32_t machine_id;
   std::uint8_t slide_rule;  // RunSlideRule: which slide the bucket uses
   RunLinkSettings link;
+  std::int32_t approach_band_um;
 };
 
 // Byte 56 of the header. kDefault keeps the controller's default rule.

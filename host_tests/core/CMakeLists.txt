@@ -16,6 +16,7 @@ stickslip_add_gtest(core_clearance_test
 stickslip_add_gtest(core_filter_test
   SOURCES filter/sticky_test.cpp filter/slippery_test.cpp filter/slippery_mask_test.cpp filter/filter_test.cpp
           filter/reference_comparison_test.cpp filter/cluster_filter_test.cpp filter/tangent_slide_test.cpp
+          filter/approach_band_test.cpp
   LIBS stickslip_core stickslip_reference)
 
 stickslip_add_gtest(core_tables_test SOURCES tables/tables_view_test.cpp tables/image_scrub_test.cpp LIBS stickslip_core stickslip_tool_common)

@@ -98,6 +98,11 @@ TEST(RunScript, EveryHeaderFieldIsBounded) {
       {72, 200000, 4, ""},  // the default timeout
       {72, 200001, 4, "link delay (byte 72) out of range"},
       {76, 1, 4, "bytes 76..79 (reserved) are not 0"},
+      {80, 2000000, 4, ""},
+      {80, 2000001, 4, "approach band (byte 80) out of range"},
+      {80, -1, 4, "approach band (byte 80) out of range"},
+      {84, 1, 4, "bytes 84..95 (reserved) are not 0"},
+      {92, 1, 4, "bytes 84..95 (reserved) are not 0"},
   };
   for (const Case& c : cases) {
     std::vector<std::uint8_t> bytes = Script(0, 0);
@@ -119,13 +124,13 @@ TEST(RunScript, EveryCommandIsBounded) {
     std::int16_t value;
     const char* reason;
   };
-  // Cycle 0's command starts at byte 80, cycle 1's at 89.
+  // Cycle 0's command starts at byte 96, cycle 1's at 105.
   const Case cases[] = {
-      {80, 1000, ""},
-      {86, -1000, ""},
-      {89, 1001, "command of cycle 1 (byte 89): reach 1001 outside -1000 .. 1000"},
-      {86, -1001, "command of cycle 0 (byte 86): curl -1001 outside -1000 .. 1000"},
-      {93, INT16_MIN, "command of cycle 1 (byte 93): lift -32768 outside"},
+      {96, 1000, ""},
+      {102, -1000, ""},
+      {105, 1001, "command of cycle 1 (byte 105): reach 1001 outside -1000 .. 1000"},
+      {102, -1001, "command of cycle 0 (byte 102): curl -1001 outside -1000 .. 1000"},
+      {109, INT16_MIN, "command of cycle 1 (byte 109): lift -32768 outside"},
   };
   for (const Case& c : cases) {
     std::vector<std::uint8_t> bytes = Script(0, 0);
@@ -139,12 +144,12 @@ TEST(RunScript, EveryCommandIsBounded) {
   }
   for (const std::uint8_t flags : {std::uint8_t{0x20}, std::uint8_t{0x80}}) {
     std::vector<std::uint8_t> bytes = Script(0, 0);
-    bytes[97] = flags;  // cycle 1's flags
-    EXPECT_NE(LoadError(bytes).find("command of cycle 1 (byte 97): flags use bits 5-7"), std::string::npos)
+    bytes[113] = flags;  // cycle 1's flags
+    EXPECT_NE(LoadError(bytes).find("command of cycle 1 (byte 113): flags use bits 5-7"), std::string::npos)
         << int{flags};
   }
   std::vector<std::uint8_t> bytes = Script(0, 0);
-  bytes[97] = 3 | 7 << 2;  // acknowledge, link lost and the last link fault: all known
+  bytes[113] = 3 | 7 << 2;  // acknowledge, link lost and the last link fault: all known
   EXPECT_EQ(LoadError(bytes), "");
 }
 
@@ -227,7 +232,8 @@ TEST(RunScript, RefusalsCarryAStatusAndAReason) {
       {hal::kRunScriptHeaderBytes + 1, 0, 0x53, core::Status::kDataLoss},    // fewer commands
       {0, 0, 0x00, core::Status::kInvalidArgument},                          // magic
       {0, 4, 0x01, core::Status::kUnimplemented},                            // the old version
-      {0, 4, 0x03, core::Status::kUnimplemented},                            // a newer one
+      {0, 4, 0x02, core::Status::kUnimplemented},                            // the operator link's first
+      {0, 4, 0x04, core::Status::kUnimplemented},                            // a newer one
       {0, 56, 0x03, core::Status::kOutOfRange},                              // slide rule
       {0, hal::kRunScriptHeaderBytes + 8, 0x20, core::Status::kOutOfRange},  // a command's flags
   };

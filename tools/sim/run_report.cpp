@@ -104,6 +104,14 @@ std::string FormatRunText(const RunResult& result, const std::vector<double>& li
   }
   o << "  sticky links >= k: " << (r.sticky_min_clearance_m >= r.k_m - 1e-9 ? "yes" : "NO") << "\n";
   if (r.have_dig) FormatDigText(r, o);
+  if (r.motion.first_contact_cycle) {
+    o << "  first contact at " << Fixed(r.motion.first_contact_s, 2) << " s, approaching at "
+      << Fixed(r.motion.approach_speed_m_per_s, 3) << " m/s (" << Fixed(r.motion.approach_descent_m_per_s, 3)
+      << " m/s down); approach band " << Fixed(r.approach_band_m * 100, 1) << " cm slowed " << r.motion.slowed_cycles
+      << " cycles\n";
+  }
+  o << "  teeth jerk: RMS " << Fixed(r.motion.jerk_rms_m_per_s3, 1) << " m/s^3, max "
+    << Fixed(r.motion.jerk_max_m_per_s3, 1) << " m/s^3\n";
   o << "  slippery contact: " << Fixed(r.slippery_contact_s, 2) << " s\n  filter outcomes:";
   for (const auto& [name, n] : r.outcome_cycles) o << " " << name << "=" << n;
   o << "\n  filter work per cycle: mean " << Fixed(r.mean_voxel_reads, 0) << ", max " << r.max_voxel_reads
@@ -126,6 +134,13 @@ std::string RunJson(const RunResult& result, const RunReport& r) {
   j["sticky_min_clearance_m"] = std::isfinite(r.sticky_min_clearance_m) ? r.sticky_min_clearance_m : -1.0;
   j["slippery_contact_s"] = r.slippery_contact_s;
   j["outcome_cycles"] = r.outcome_cycles;
+  j["motion"] = {{"approach_band_m", r.approach_band_m},
+                 {"first_contact_s", r.motion.first_contact_cycle ? r.motion.first_contact_s : -1.0},
+                 {"approach_speed_m_per_s", r.motion.approach_speed_m_per_s},
+                 {"approach_descent_m_per_s", r.motion.approach_descent_m_per_s},
+                 {"jerk_rms_m_per_s3", r.motion.jerk_rms_m_per_s3},
+                 {"jerk_max_m_per_s3", r.motion.jerk_max_m_per_s3},
+                 {"slowed_cycles", r.motion.slowed_cycles}};
   j["voxel_reads"] = {{"max", r.max_voxel_reads},
                       {"mean", r.mean_voxel_reads},
                       {"bound", r.voxel_read_bound},
@@ -182,6 +197,8 @@ RunReport ReportRun(const RunResult& result, const ReportOptions& options) {
   r.k_m = trace.k_m;
   r.min_target_fraction = options.min_target_fraction;
   r.sticky_min_clearance_m = std::numeric_limits<double>::infinity();
+  r.approach_band_m = trace.approach_band_m;
+  r.motion = ComputeMotionMetrics(trace);
   const std::vector<double> link_min = SummariseTelemetry(trace, r);
   if (!trace.link_spheres.empty()) {
     core::ManipulatorModel model{};
@@ -190,7 +207,8 @@ RunReport ReportRun(const RunResult& result, const ReportOptions& options) {
       model.links[l] = {trace.link_spheres[l].data(), static_cast<std::uint32_t>(trace.link_spheres[l].size()),
                         trace.link_modes[l]};
     }
-    r.voxel_read_bound = core::MaxVoxelReadsPerCycle(model);
+    r.voxel_read_bound =
+        core::MaxVoxelReadsPerCycle(model, core::SlideRule::kMaskThenTangent, trace.approach_band_m > 0);
   }
 
   WriteRunFiles(result, options, r);

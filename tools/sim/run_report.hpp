@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "tools/sim/motion_metrics.hpp"
 #include "tools/sim/runner.hpp"
 #include "tools/sim/scenario.hpp"
 #include "tools/sim/shape_metrics.hpp"
@@ -46,6 +47,8 @@ struct RunReport {
   double min_target_fraction = 0;  // what the strategy must remove, at least
   double max_teeth_penetration_m = 0;
   ShapeMetrics shape;
+  MotionMetrics motion;
+  double approach_band_m = 0;
   std::vector<std::string> files;
   // The safety claims, the shape within tolerance, and at least the
   // scenario's minimum of the target removed (a stalled dig fails).

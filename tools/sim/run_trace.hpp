@@ -32,6 +32,7 @@ struct RunTrace {
   std::string scenario_name;
   double period_s = 0.01;
   double k_m = 0.1;
+  double approach_band_m = 0;  // the controller's fractional-λ band (0: off)
   // From the table image: what bounds the clearance estimate's slack.
   double voxel_m = 0;      // ρ
   double code_step_m = 0;  // δ

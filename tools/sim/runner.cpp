@@ -98,6 +98,7 @@ RunResult RunSimulation(const RunInputs& in) {
   trace.samples.reserve(in.script.cycle_count);
   result.controller_exit = firmware::RunController();
   trace.k_m = hal::host::EffectiveConfig().k_um * 1e-6;
+  trace.approach_band_m = hal::host::EffectiveConfig().approach_band_um * 1e-6;
   if (!result.tables_valid) {
     // Fall back to what the controller itself said.
     for (const auto& line : trace.log) {

@@ -101,13 +101,14 @@ Scenario LoadScenario(const std::string& path) {
   const nlohmann::json doc = JsonReader::ParseFile(path);
   const JsonReader r(doc, path, "");
   r.RequireKeys({"name", "description", "period_ms", "k_m", "initial_joints_deg", "plant", "operator_error", "phases",
-                 "slide", "min_target_removed", "link"});
+                 "slide", "min_target_removed", "link", "approach_band_m"});
   Scenario s;
   s.path = path;
   s.name = r.String("name");
   s.description = r.StringOr("description", "");
   s.period_s = r.NumberOr("period_ms", 10, 1, 100) / 1000.0;
   s.k_m = r.NumberOr("k_m", 0, 0, 2);
+  s.approach_band_m = r.NumberOr("approach_band_m", 0, 0, 2);
   s.min_target_fraction = r.NumberOr("min_target_removed", 0, 0, 1);
   if (r.Has("slide")) s.slide = ParseSlideRule(r.String("slide"), path, "slide");
   if (r.Has("initial_joints_deg")) {
@@ -216,6 +217,7 @@ void WriteScriptHeader(const Scenario& s, std::uint32_t cycle_count, std::uint32
   WriteU32(h + 64, s.link.station_id);
   WriteU32(h + 68, static_cast<std::uint32_t>(std::llround(s.link.timeout_s * 1e6)));
   WriteU32(h + 72, static_cast<std::uint32_t>(std::llround(s.link.max_delay_s * 1e6)));
+  WriteI32(h + 80, static_cast<std::int32_t>(std::llround(s.approach_band_m * 1e6)));
 }
 
 // One command per cycle, from the first command byte c on. The operator's

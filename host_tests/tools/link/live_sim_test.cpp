@@ -83,9 +83,13 @@ TEST(LiveSimulator, DrivenThroughTheProxyCountsWhatWasInjectedAnswersAndStopsOnT
                                                 "--misaddress", "0.04", "--report", (dir / "proxy.json").string()});
   const std::string proxy_port = PortAfter(proxy.ReadLine(kGenerous), "listening on 127.0.0.1:");
   ASSERT_FALSE(proxy_port.empty()) << proxy.output();
-  // Acknowledge at neutral (the link starts timed out), then reach out.
+  // Acknowledge at neutral (the link starts timed out), then reach out; and
+  // again, since a host that stalls the live run for 1.5 periods latches a
+  // cycle overrun, as a late cycle on a board would.
   const fs::path script = dir / "operator.json";
-  std::ofstream(script) << R"([{"duration_s": 0.3, "acknowledge": true}, {"duration_s": 1.7, "reach": 500}])";
+  std::ofstream(script) << R"([{"duration_s": 0.3, "acknowledge": true}, {"duration_s": 0.4, "reach": 500},
+                               {"duration_s": 0.2, "acknowledge": true}, {"duration_s": 0.4, "reach": 500},
+                               {"duration_s": 0.2, "acknowledge": true}, {"duration_s": 0.5, "reach": 500}])";
   ChildProcess op(STICKSLIP_OPERATOR_BIN, {"--udp", "127.0.0.1:" + proxy_port, "--destination-id", machine_id,
                                            "--script", script.string(), "--log", (dir / "returns.jsonl").string()});
   ASSERT_EQ(op.Wait(kGenerous), 0) << op.output();
@@ -106,8 +110,11 @@ TEST(LiveSimulator, DrivenThroughTheProxyCountsWhatWasInjectedAnswersAndStopsOnT
   bool moved = false;
   for (const auto& r : rows) moved = moved || (r.at("status") == "running" && r.at("cmd_reach") == "500");
   EXPECT_TRUE(moved);
-  EXPECT_EQ(last.at("fault"), "link_timeout");
+  // The link's own state, whichever fault latched first (a stalled host's
+  // overrun may come before the timeout).
+  EXPECT_EQ(last.at("link_state"), "timed_out");
   EXPECT_EQ(last.at("status"), "safe_state");
+  EXPECT_TRUE(last.at("fault") == "link_timeout" || last.at("fault") == "cycle_overrun") << last.at("fault");
   // The station heard the machine: good return frames from this machine.
   std::ifstream returns(dir / "returns.jsonl");
   int good_returns = 0;

@@ -17,6 +17,9 @@ stickslip_add_gtest(link_faults_test SOURCES link_faults_test.cpp LIBS stickslip
 target_compile_definitions(link_faults_test
                            PRIVATE STICKSLIP_FW_DATA_SOURCE="${PROJECT_SOURCE_DIR}/host_tests/firmware/data"
                                    STICKSLIP_SIM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+stickslip_add_gtest(approach_band_closed_loop_test SOURCES approach_band_closed_loop_test.cpp
+                    LIBS stickslip_sim stickslip_test_support)
+target_compile_definitions(approach_band_closed_loop_test PRIVATE STICKSLIP_SIM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 stickslip_add_gtest(sim_cli_test SOURCES sim_cli_test.cpp LIBS stickslip_test_support)
 target_compile_definitions(sim_cli_test PRIVATE STICKSLIP_SIM_BIN="$<TARGET_FILE:stickslip-sim>")
 add_dependencies(sim_cli_test stickslip-sim)

@@ -144,7 +144,7 @@ TEST_F(SimCli, CompileWritesARunScript) {
   const Outcome o =
       Sim("compile --scenario " + Path("short.json") + " --machine-id " + Id() + " -o " + Path("run.bin"));
   ASSERT_EQ(o.exit_code, 0) << o.output;
-  EXPECT_EQ(fs::file_size(Path("run.bin")), 80u + 20u * 9u);
+  EXPECT_EQ(fs::file_size(Path("run.bin")), 96u + 20u * 9u);
 }
 
 TEST_F(SimCli, SlideRuleIsCheckedAndReachesTheRunScript) {

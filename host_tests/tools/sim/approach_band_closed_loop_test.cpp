@@ -1,0 +1,60 @@
+// Fractional λ in closed loop: the corner dig on the synthetic corner
+// tables, with and without a 30 cm approach band. The band slows the bucket
+// before it reaches k, and the guarantees do not move: the sticky links stay
+// clear of k and the bucket's telemetry never reports a clearance below the
+// run without the band's minimum by more than noise.
+#include <gtest/gtest.h>
+
+#include "test_tables.hpp"
+#include "tools/sim/motion_metrics.hpp"
+#include "tools/sim/runner.hpp"
+#include "tools/sim/scenario.hpp"
+
+namespace {
+
+const test_support::TestTables& CornerTables() {
+  static const auto t =
+      test_support::MakeTables(test_support::TestContents({}, test_support::CornerStencil(8.0, -1.8, 4.0)));
+  return t;
+}
+
+tools::sim::RunResult Dig(double band_m) {
+  tools::sim::Scenario s = tools::sim::LoadScenario(STICKSLIP_SIM_TEST_DATA "/corner_test.json");
+  s.approach_band_m = band_m;
+  tools::sim::RunInputs in;
+  in.image = CornerTables().Bytes();
+  in.script = tools::sim::CompileRunScript(s, test_support::kTestMachineId, 0, 1);
+  in.scenario_name = s.name;
+  in.period_s = s.period_s;
+  return tools::sim::RunSimulation(in);
+}
+
+std::int32_t MinSticky(const tools::sim::RunResult& r) {
+  std::int32_t m = INT32_MAX;
+  for (const auto& s : r.trace.samples) {
+    for (std::uint32_t l = 0; l < core::kLinkBucket; ++l) m = std::min(m, s.telemetry.link_clearance_um[l]);
+  }
+  return m;
+}
+
+TEST(ApproachBandClosedLoop, TheBandSlowsTheApproachAndKeepsTheGuarantees) {
+  const tools::sim::RunResult off = Dig(0);
+  const tools::sim::RunResult on = Dig(0.3);
+  ASSERT_TRUE(on.tables_valid) << on.tables_error;
+  const tools::sim::MotionMetrics m_off = tools::sim::ComputeMotionMetrics(off.trace);
+  const tools::sim::MotionMetrics m_on = tools::sim::ComputeMotionMetrics(on.trace);
+  EXPECT_EQ(m_off.slowed_cycles, 0u);
+  EXPECT_GT(m_on.slowed_cycles, 10u);
+  ASSERT_TRUE(m_off.first_contact_cycle.has_value());
+  ASSERT_TRUE(m_on.first_contact_cycle.has_value());
+  EXPECT_LT(m_on.approach_speed_m_per_s, m_off.approach_speed_m_per_s) << "slower into contact";
+  EXPECT_GT(*m_on.first_contact_cycle, *m_off.first_contact_cycle) << "and later";
+  // Nothing latched, and the sticky links' clearance never below k.
+  for (const auto& s : on.trace.samples) ASSERT_EQ(s.telemetry.fault, core::FaultCode::kNone) << s.telemetry.cycle;
+  EXPECT_GE(MinSticky(on), 100000);
+  // Every cycle's scale in [0, 1000], and 1000 whenever no band is set.
+  for (const auto& s : on.trace.samples) ASSERT_LE(s.telemetry.approach_scale, core::kApproachScaleFull);
+  for (const auto& s : off.trace.samples) ASSERT_EQ(s.telemetry.approach_scale, core::kApproachScaleFull);
+}
+
+}  // namespace
