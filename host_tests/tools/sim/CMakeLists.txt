@@ -13,6 +13,7 @@ stickslip_add_gtest(closed_loop_test SOURCES closed_loop_test.cpp LIBS stickslip
 target_compile_definitions(closed_loop_test PRIVATE STICKSLIP_SIM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 stickslip_add_gtest(sensor_fault_test SOURCES sensor_fault_test.cpp LIBS stickslip_sim stickslip_test_support)
 target_compile_definitions(sensor_fault_test PRIVATE STICKSLIP_SIM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+stickslip_add_gtest(simulated_station_test SOURCES simulated_station_test.cpp LIBS stickslip_sim)
 stickslip_add_gtest(sim_cli_test SOURCES sim_cli_test.cpp LIBS stickslip_test_support)
 target_compile_definitions(sim_cli_test PRIVATE STICKSLIP_SIM_BIN="$<TARGET_FILE:stickslip-sim>")
 add_dependencies(sim_cli_test stickslip-sim)
