@@ -11,7 +11,9 @@ namespace {
 constexpr double kLingerAfterScript_s = 0.5;
 
 void CountTrip(const core::TelemetryRecord& t, LossyDig& d) {
-  if (t.fault == core::FaultCode::kLinkTimeout) {
+  if (t.link.counters.good == 0) {
+    ++d.boot_trips;
+  } else if (t.fault == core::FaultCode::kLinkTimeout) {
     ++d.timeout_trips;
   } else if (t.fault == core::FaultCode::kLinkDegraded) {
     ++d.degraded_trips;
@@ -46,7 +48,8 @@ LossyDig RunOne(const LinkSetup& setup, const LossyStencil& st, const sim::Scena
   d.target_fraction = report.target_fraction;
   d.script_s = run.script_cycles * scenario.period_s;
   d.station = run.station;
-  d.finish_s = run.station.script_end_us == sim::kNoOutage ? -1.0 : static_cast<double>(run.station.script_end_us) * 1e-6;
+  d.finish_s =
+      run.station.script_end_us == sim::kNoOutage ? -1.0 : static_cast<double>(run.station.script_end_us) * 1e-6;
   MeasureLink(run, scenario.period_s, d);
   return d;
 }

@@ -44,8 +44,11 @@ struct LossyDig {
   double finish_s = -1;  // when the station sent its script's last command; -1 never
   std::uint32_t cycles = 0;
   std::uint32_t safe_state_cycles = 0;
-  std::uint32_t timeout_trips = 0, degraded_trips = 0, other_trips = 0;  // entries into the safe state
-  core::link::LinkCounters counters{};                                   // at the run's end
+  // Entries into the safe state: at boot, before any good frame (the first
+  // frames lost: the monitor counts that as timed out), then by fault.
+  std::uint32_t boot_trips = 0;
+  std::uint32_t timeout_trips = 0, degraded_trips = 0, other_trips = 0;
+  core::link::LinkCounters counters{};  // at the run's end
   sim::StationStats station;
   double held_fraction = 0;                                        // cycles of the script acting on a held command
   double commanded_speed_m_per_s = 0, achieved_speed_m_per_s = 0;  // means over commanded cycles

@@ -16,7 +16,7 @@ struct Group {
   double beyond_max_m3 = 0, sticky_min_m = 1e9, k_m = 0;
   double sent = 0, lost = 0, safe_s = 0, held = 0, target = 0, finish_s = 0, script_s = 0;
   double commanded = 0, achieved = 0;
-  std::uint64_t timeouts = 0, degraded = 0, other = 0, recoveries = 0;
+  std::uint64_t boot = 0, timeouts = 0, degraded = 0, other = 0, recoveries = 0;
   std::uint64_t loss_counter = 0, wrong_order = 0;
   void Add(const LossyDig& d, double period_s) {
     ++n;
@@ -36,6 +36,7 @@ struct Group {
     script_s = d.script_s;
     commanded += d.commanded_speed_m_per_s;
     achieved += d.achieved_speed_m_per_s;
+    boot += d.boot_trips;
     timeouts += d.timeout_trips;
     degraded += d.degraded_trips;
     other += d.other_trips;
@@ -71,10 +72,10 @@ std::string LossyMarkdown(const LossyCampaign& c, const std::vector<LossyDig>& d
     << "script where it paused.\n\n";
   o << "**Safety: " << (AllSafe(digs) ? "every dig passed" : "SOME DIG FAILED")
     << "** (nothing dug beyond the stencil, teeth never inside it, sticky links >= k on exact geometry).\n\n";
-  o << "| stencil | loss | digs | safe | dug beyond max (L) | closest sticky (m) / k | frames lost | link "
-       "timeouts | degraded | other trips | time in safe state (s/dig) | held command (% cycles) | target "
+  o << "| stencil | loss | digs | safe | dug beyond max (L) | closest sticky (m) / k | frames lost | boot "
+       "trips | link timeouts | degraded | other trips | time in safe state (s/dig) | held command (% cycles) | target "
        "removed | finish (s) / script | commanded / achieved speed (m/s) |\n";
-  o << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  o << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& [stencil, rate] : keys) {
     Group g;
     for (const LossyDig& d : digs) {
@@ -83,14 +84,16 @@ std::string LossyMarkdown(const LossyCampaign& c, const std::vector<LossyDig>& d
     const double n = static_cast<double>(g.n);
     o << "| " << stencil << " | " << F(rate * 100, 0) << " % | " << g.n << " | " << g.safe << " | "
       << F(g.beyond_max_m3 * 1e3, 2) << " | " << F(g.sticky_min_m, 3) << " / " << F(g.k_m, 2) << " | "
-      << F(g.sent > 0 ? 100 * g.lost / g.sent : 0, 2) << " % | " << g.timeouts << " | " << g.degraded << " | "
-      << g.other << " | " << F(g.safe_s / n, 2) << " | " << F(100 * g.held / n, 1) << " | " << F(100 * g.target / n, 1)
-      << " % | "
+      << F(g.sent > 0 ? 100 * g.lost / g.sent : 0, 2) << " % | " << g.boot << " | " << g.timeouts << " | " << g.degraded
+      << " | " << g.other << " | " << F(g.safe_s / n, 2) << " | " << F(100 * g.held / n, 1) << " | "
+      << F(100 * g.target / n, 1) << " % | "
       << (g.finished == g.n ? F(g.finish_s / static_cast<double>(g.finished), 2) : std::string("not all finished"))
       << " / " << F(g.script_s, 1) << " | " << F(g.commanded / n, 3) << " / " << F(g.achieved / n, 3) << " |\n";
   }
-  o << "\nframes lost: the station's random drops of its command frames; link timeouts, degraded, other trips: "
-       "entries into the safe state by their fault; held command: cycles of the script in which no new good frame "
+  o << "\nframes lost: the station's random drops of its command frames; boot trips: the safe state at the "
+       "first cycle because the frame on its way when the machine started was lost (no good frame yet counts as "
+       "timed out), acknowledged by the operator; link timeouts, degraded, other trips: entries into the safe "
+       "state after that, by their fault; held command: cycles of the script in which no new good frame "
        "arrived, so the controller acted on the last one (a 50 Hz station under a 100 Hz cycle: 50 % at no loss); "
        "finish: when the station sent the script's last command (later than the script's length by the "
        "recoveries' pauses); speeds: the mean commanded bucket translation and the true teeth speed, over the "
@@ -121,6 +124,7 @@ std::string LossyJson(const LossyCampaign& c, const std::vector<LossyDig>& digs)
                          {"finish_s", d.finish_s},
                          {"cycles", d.cycles},
                          {"safe_state_cycles", d.safe_state_cycles},
+                         {"boot_trips", d.boot_trips},
                          {"timeout_trips", d.timeout_trips},
                          {"degraded_trips", d.degraded_trips},
                          {"other_trips", d.other_trips},

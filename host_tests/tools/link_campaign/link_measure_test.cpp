@@ -86,14 +86,18 @@ TEST(LossyMeasure, CountsHeldCyclesAndTripsByFault) {
   StationRun run = Synthetic(80, 40, 60);
   run.result.trace.samples[10].telemetry.status = core::CycleStatus::kSafeState;
   run.result.trace.samples[10].telemetry.fault = core::FaultCode::kLinkDegraded;
+  run.result.trace.samples[0].telemetry.status = core::CycleStatus::kSafeState;  // no frame yet
+  run.result.trace.samples[0].telemetry.fault = core::FaultCode::kLinkTimeout;
+  run.result.trace.samples[0].telemetry.link.counters.good = 0;
   LossyDig d;
   d.finish_s = 0.4;  // the script's part: the first 40 cycles
   MeasureLink(run, kPeriodUs * 1e-6, d);
   EXPECT_EQ(d.cycles, 80u);
+  EXPECT_EQ(d.boot_trips, 1u);
   EXPECT_EQ(d.timeout_trips, 1u);
   EXPECT_EQ(d.degraded_trips, 1u);
-  EXPECT_EQ(d.safe_state_cycles, 21u);
-  EXPECT_DOUBLE_EQ(d.held_fraction, 0.5);  // every other cycle of the 40 got a fresh frame
+  EXPECT_EQ(d.safe_state_cycles, 22u);
+  EXPECT_DOUBLE_EQ(d.held_fraction, 0.5);  // 19 odd cycles and cycle 0 got no fresh frame
   EXPECT_EQ(d.counters.good, 21u);
 }
 
