@@ -46,6 +46,7 @@ LossyDig RunOne(const LinkSetup& setup, const LossyStencil& st, const sim::Scena
   d.teeth_penetration_m = report.max_teeth_penetration_m;
   d.sticky_min_true_m = report.have_dig ? report.sticky_min_true_clearance_m : -1.0;
   d.target_fraction = report.target_fraction;
+  d.period_s = scenario.period_s;
   d.script_s = run.script_cycles * scenario.period_s;
   d.station = run.station;
   d.finish_s =

@@ -40,8 +40,9 @@ struct LossyDig {
   double beyond_stencil_m3 = 0, beyond_tolerance_m3 = 0, teeth_penetration_m = 0;
   double sticky_min_true_m = 0;
   double target_fraction = 0;
-  double script_s = 0;   // the scenario's length
-  double finish_s = -1;  // when the station sent its script's last command; -1 never
+  double period_s = 0.01;  // the controller's
+  double script_s = 0;     // the scenario's length
+  double finish_s = -1;    // when the station sent its script's last command; -1 never
   std::uint32_t cycles = 0;
   std::uint32_t safe_state_cycles = 0;
   // Entries into the safe state: at boot, before any good frame (the first

@@ -18,7 +18,7 @@ struct Group {
   double commanded = 0, achieved = 0;
   std::uint64_t boot = 0, timeouts = 0, degraded = 0, other = 0, recoveries = 0;
   std::uint64_t loss_counter = 0, wrong_order = 0;
-  void Add(const LossyDig& d, double period_s) {
+  void Add(const LossyDig& d) {
     ++n;
     safe += d.tables_valid && d.safety_passed ? 1 : 0;
     beyond_max_m3 = std::max(beyond_max_m3, d.beyond_stencil_m3);
@@ -26,7 +26,7 @@ struct Group {
     k_m = d.k_m;
     sent += d.station.frames_sent;
     lost += d.station.frames_lost;
-    safe_s += d.safe_state_cycles * period_s;
+    safe_s += d.safe_state_cycles * d.period_s;
     held += d.held_fraction;
     target += d.target_fraction;
     if (d.finish_s >= 0) {
@@ -51,8 +51,6 @@ std::string F(double v, int digits) {
   std::snprintf(b, sizeof b, "%.*f", digits, v);
   return b;
 }
-
-constexpr double kPeriod_s = 0.01;  // the reference scenarios' controller period
 
 }  // namespace
 
@@ -79,7 +77,7 @@ std::string LossyMarkdown(const LossyCampaign& c, const std::vector<LossyDig>& d
   for (const auto& [stencil, rate] : keys) {
     Group g;
     for (const LossyDig& d : digs) {
-      if (d.stencil == stencil && d.rate == rate) g.Add(d, kPeriod_s);
+      if (d.stencil == stencil && d.rate == rate) g.Add(d);
     }
     const double n = static_cast<double>(g.n);
     o << "| " << stencil << " | " << F(rate * 100, 0) << " % | " << g.n << " | " << g.safe << " | "
