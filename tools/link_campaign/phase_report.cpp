@@ -128,6 +128,7 @@ std::string PhaseJson(const PhaseCampaignResult& r) {
                                {"p90", Percentile(v, 90)},
                                {"p99", Percentile(v, 99)},
                                {"max", Percentile(v, 100)}};
+    for (const auto& [cycles, n] : Histogram(v, r.period_us)) j["histogram_cycles"][name][std::to_string(cycles)] = n;
   }
   for (const PhaseRun& x : r.runs) {
     j["runs"].push_back({{"index", x.index},
