@@ -31,6 +31,9 @@ void Default_Handler();
 void SysTick_Handler() __attribute__((weak, alias("Default_Handler")));
 void SVC_Handler() __attribute__((weak, alias("Default_Handler")));
 void PendSV_Handler() __attribute__((weak, alias("Default_Handler")));
+// UART1's receive interrupt: the live operator link (hal/mps2/link_uart.cpp),
+// enabled only in a live run.
+void LinkUartRx_Handler() __attribute__((weak, alias("Default_Handler")));
 }
 
 namespace {
@@ -38,8 +41,8 @@ namespace {
 using Handler = void (*)();
 using hal::mps2::Reg;
 
-// AN385 and AN500 route 32 external interrupts; none is enabled, and any
-// that fires is a fault.
+// AN385 and AN500 route 32 external interrupts; only the link UART's receive
+// interrupt is ever enabled (in a live run), and any other that fires is a fault.
 constexpr int kExternalIrqs = 32;
 
 struct VectorTable {
@@ -61,6 +64,7 @@ constexpr VectorTable MakeVectorTable() {
   t.exceptions[13] = PendSV_Handler;
   t.exceptions[14] = SysTick_Handler;
   for (auto& irq : t.irqs) irq = Default_Handler;
+  t.irqs[hal::mps2::uart1::kRxIrq] = LinkUartRx_Handler;
   return t;
 }
 

@@ -41,7 +41,7 @@ constexpr unsigned kUnknownFlagBits = 0xE0u;        // bits 5-7: above acknowled
 
 bool PowerOfTwo(std::int32_t v) { return v > 0 && (v & (v - 1)) == 0; }
 
-// Bytes 64..79, the operator link (null: all in range).
+// Bytes 64..79, the operator link and its source (null: all in range).
 const char* LinkSettingsError(const std::uint8_t* data, const RunSettings& s) {
   const RunLinkSettings& l = s.link;
   if (l.station_id == 0) return "run script operator station ID (byte 64) is 0: expected a nonzero ID";
@@ -55,7 +55,10 @@ const char* LinkSettingsError(const std::uint8_t* data, const RunSettings& s) {
   if (l.max_delay_us != 0 && (l.max_delay_us < kMinLinkDelayUs || l.max_delay_us > timeout_us)) {
     return "run script link delay (byte 72) out of range: expected 0 (50 ms) or 1 ms .. the link timeout";
   }
-  if (ReadU32(data + 76) != 0) return "run script bytes 76..79 (reserved) are not 0";
+  if (data[76] > static_cast<std::uint8_t>(RunOperatorSource::kLive)) {
+    return "run script operator source (byte 76) out of range: expected 0 (the script's operator) or 1 (live frames)";
+  }
+  if ((ReadU32(data + 76) >> 8) != 0) return "run script bytes 77..79 (reserved) are not 0";
   return nullptr;
 }
 
@@ -113,7 +116,7 @@ core::Status RunScript::Load(const std::uint8_t* data, std::size_t size) {
   s.k_um = ReadI32(data + 48);
   s.machine_id = ReadU32(data + 52);
   s.slide_rule = data[56];
-  s.link = {ReadU32(data + 64), ReadU32(data + 68), ReadU32(data + 72)};
+  s.link = {ReadU32(data + 64), ReadU32(data + 68), ReadU32(data + 72), static_cast<RunOperatorSource>(data[76])};
   if (const char* reason = LoadPlantFault(data, s.plant.fault)) return refuse(core::Status::kOutOfRange, reason);
   if (const char* reason = SettingsError(data, s)) return refuse(core::Status::kOutOfRange, reason);
   if ((size - kRunScriptHeaderBytes) / kRunScriptCommandBytes < s.cycle_count) {

@@ -24,7 +24,10 @@
 //   64  4  the operator station's ID (the source of every command frame; not 0)
 //   68  4  link timeout µs (0: the default, 200 ms; else 20 ms .. 5 s, and at least 2 periods)
 //   72  4  longest acceptable frame delay µs (0: the default, 50 ms; else 1 ms .. the timeout)
-//   76  4  reserved, 0
+//   76  1  operator source (RunOperatorSource): 0 the script's operator (its commands
+//          below), 1 live frames from the backend's transport (the boards' link UART,
+//          the host's OperatorTransport); the commands then only count the cycles
+//   77  3  reserved, 0
 //   80  N * 9 commands: reach, swing, lift, curl (i16), flags (u8: bit 0 acknowledge,
 //        bit 1 no frame sent (the link lost), bits 2-4 the frame's injected link fault
 //        (ScriptLinkFault, 0: none), bits 5-7 zero)
@@ -47,11 +50,18 @@ inline constexpr std::uint16_t kRunScriptVersion = 2;
 inline constexpr std::size_t kRunScriptHeaderBytes = 80;
 inline constexpr std::size_t kRunScriptCommandBytes = 9;
 
+// Byte 76: where the operator's frames come from.
+enum class RunOperatorSource : std::uint8_t {
+  kScript = 0,  // the script's own station (hal/common/scripted_operator.hpp)
+  kLive = 1,    // a live station on the backend's transport; the script sets only the run
+};
+
 // The operator link as the script's station runs it; 0 selects a default.
 struct RunLinkSettings {
   std::uint32_t station_id;
   std::uint32_t timeout_us;
   std::uint32_t max_delay_us;
+  RunOperatorSource source;
 };
 
 inline constexpr std::uint32_t kMinLinkTimeoutUs = 20000;

@@ -36,7 +36,8 @@ core::Status SimulatedMachine::ReadJoints(core::JointAngles& out) {
 core::Status SimulatedMachine::ReceiveOperatorFrame(std::uint8_t (&buffer)[core::link::kReceiveBufferBytes],
                                                     std::size_t& size) {
   size = 0;
-  if (frame_taken_) return core::Status::kUnavailable;
+  // A live run's frames come from the backend's transport, never the script.
+  if (frame_taken_ || script_.settings().link.source != RunOperatorSource::kScript) return core::Status::kUnavailable;
   frame_taken_ = true;
   std::uint8_t frame[core::link::kCommandFrameBytes];
   if (!operator_.FrameOf(script_, cycle_, time_us_, frame)) return core::Status::kUnavailable;

@@ -39,7 +39,7 @@ class SimulatedMachine {
   // The simulated encoders never fail.
   [[nodiscard]] core::Status ReadJoints(core::JointAngles& out);
   // The script's frame of this cycle, then kUnavailable (also in a cycle
-  // whose frame the script loses).
+  // whose frame the script loses, and always in a live run: byte 76).
   [[nodiscard]] core::Status ReceiveOperatorFrame(std::uint8_t (&buffer)[core::link::kReceiveBufferBytes],
                                                   std::size_t& size);
   void WriteSetpoints(const core::JointAngles& setpoints);

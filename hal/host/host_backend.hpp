@@ -57,7 +57,9 @@ struct HostRun {
   std::function<void(std::uint32_t cycle, const std::uint8_t (&frame)[core::link::kReturnFrameBytes])> on_return_frame;
 
   // Null: the run script's operator sends the frames. Else this transport,
-  // and the script only sets the run (period, plant, k, link settings).
+  // and the script only sets the run (period, plant, k, link settings). A
+  // script whose operator source is live (byte 76 = 1) needs a transport:
+  // Configure refuses it without one (ConfigureError says so).
   OperatorTransport* operator_transport = nullptr;
   // Paced in real time (a live run): each cycle waits for its boundary on
   // the monotonic clock, and a late one steps the plant through the
@@ -78,7 +80,8 @@ struct HostRun {
 };
 
 // Must be called before firmware::RunController(). Not kOk when the run
-// script is refused; ConfigureError() then says why.
+// script is refused, or is live without an operator transport
+// (kFailedPrecondition); ConfigureError() then says why.
 [[nodiscard]] core::Status Configure(HostRun& run);
 // Why the last Configure failed; "" after one that succeeded.
 const char* ConfigureError();

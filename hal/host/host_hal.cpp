@@ -21,7 +21,12 @@ struct HostState {
   core::KSource k_source = core::KSource::kDefault;
   core::TelemetryRecord last{};
   host::RealTimePacer pacer;
+  const char* configure_error = nullptr;  // a refusal of the run, not of the script's bytes
 };
+
+constexpr const char* kLiveWithoutTransport =
+    "run script operator source (byte 76) is 1, live frames, but this run has no operator transport: "
+    "run it live (stickslip-sim run --live) or compile the scenario without \"link\": {\"source\": \"live\"}";
 
 HostState& State() {
   static HostState state;
@@ -57,10 +62,21 @@ core::Status Configure(HostRun& run) {
   // The script's operator addresses the machine the image is for, as a
   // station configured for that machine would.
   const std::uint32_t addressed = image_ok ? view.info.machine_id : run.expected_machine_id;
-  return s.machine.Init(run.run_script.data(), run.run_script.size(), params, addressed);
+  const core::Status loaded = s.machine.Init(run.run_script.data(), run.run_script.size(), params, addressed);
+  if (loaded != core::Status::kOk) return loaded;
+  // A live script has no operator of its own: without a transport no frame
+  // would ever come, and the run would only show a link that never rose.
+  if (s.machine.script().settings().link.source == RunOperatorSource::kLive && run.operator_transport == nullptr) {
+    s.configure_error = kLiveWithoutTransport;
+    return core::Status::kFailedPrecondition;
+  }
+  return core::Status::kOk;
 }
 
-const char* ConfigureError() { return State().machine.script().error(); }
+const char* ConfigureError() {
+  const HostState& s = State();
+  return s.configure_error != nullptr ? s.configure_error : s.machine.script().error();
+}
 
 const SimulatedMachine& Machine() { return State().machine; }
 const core::ControllerConfig& EffectiveConfig() { return State().config; }

@@ -10,7 +10,10 @@
 //   plant and script player the host HAL uses: the same tables and script
 //   give bit-identical telemetry on host and board.
 // - Operator: the run script is EMBEDDED in flash (the .run_script slot at
-//   0x001C0000, linker/mps2-zbt-ssram.ld), not streamed over the UART.
+//   0x001C0000, linker/mps2-zbt-ssram.ld). Its station sends the frames,
+//   unless its operator source (byte 76) is live: then they come on UART1
+//   (hal/mps2/link_uart.hpp), and the return frames go back on it; the
+//   script still sets the run (cycles, period, plant, k, station, timeout).
 // - Tables: the .table_image slot at 0x00200000; the image header says how
 //   many of its 2 MiB are valid.
 // - Console and telemetry: CMSDK UART0, one "TLM <hex>" line per cycle,
@@ -28,8 +31,9 @@
 #include "core/tables/tables_view.hpp"
 #include "hal/common/simulated_machine.hpp"
 #include "hal/hal.hpp"
-#include "hal/mps2/board.hpp"
 #include "hal/common/text_line.hpp"
+#include "hal/mps2/board.hpp"
+#include "hal/mps2/link_uart.hpp"
 #include "hal/mps2/mps2_registers.hpp"
 
 #ifndef STICKSLIP_BOARD_NAME
@@ -73,6 +77,7 @@ struct Board {
   bool initialised;
   core::Status init_status;
   bool script_ok;
+  bool live;  // the operator's frames come on the link UART
   SimulatedMachine machine;
   std::uint32_t period_us;
   std::uint32_t period_ticks;
@@ -205,6 +210,8 @@ core::Status Init() {
     } else {
       b.period_us = rs.period_us;
     }
+    b.live = rs.link.source == RunOperatorSource::kLive;
+    if (b.live) mps2::LinkUartInit();
   }
   b.period_ticks = b.period_us * (mps2::kCoreClockHz / 1000000u);
   return b.init_status;
@@ -235,12 +242,15 @@ void AdjustLinkConfig(core::link::LinkConfig& config) {
 }
 
 core::Status ReceiveOperatorFrame(std::uint8_t (&buffer)[core::link::kReceiveBufferBytes], std::size_t& size) {
+  if (g_board.live) return mps2::LinkUartReceive(g_board.machine.cycle(), buffer, size);
   return g_board.machine.ReceiveOperatorFrame(buffer, size);
 }
 
 // A scripted run has no station to answer: the frame is made (and its cost
 // paid) as in a live run, and dropped here.
-core::Status SendReturnFrame(const std::uint8_t (&)[core::link::kReturnFrameBytes]) { return core::Status::kOk; }
+core::Status SendReturnFrame(const std::uint8_t (&frame)[core::link::kReturnFrameBytes]) {
+  return g_board.live ? mps2::LinkUartSend(frame) : core::Status::kOk;
+}
 
 void StepCostBegin() {
   g_board.step_start_boundaries = g_boundaries;
@@ -272,6 +282,7 @@ std::uint64_t WaitForNextCycle() {
     g_boundaries = 0;
     StartCycleTimer();
     StartWatchdog();
+    if (b.live) mps2::LinkUartStartCycle();
     return b.machine.AdvanceCycle();
   }
   // Sleep until a boundary. Interrupts are masked around the check so that a
@@ -290,6 +301,7 @@ std::uint64_t WaitForNextCycle() {
   if (elapsed > 1) ++b.overruns;
   std::uint64_t time_us = 0;
   for (std::uint32_t i = 0; i < elapsed && i < kMaxCatchUpPeriods; ++i) time_us = b.machine.AdvanceCycle();
+  if (b.live) mps2::LinkUartStartCycle();
   return time_us;
 }
 
@@ -346,6 +358,7 @@ void PrintRunSummary() {
                        .Dec(b.safe_state_holds)
                        .Text(" end")
                        .c_str());
+  if (b.live) LinkUartPrintSummary();
   const StepCost& c = b.cost;
   // One SysTick tick is one core clock (25 MHz): 40 ns, which under QEMU's
   // -icount shift=0 (1 ns per instruction) is 40 instructions.

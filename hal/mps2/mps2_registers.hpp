@@ -26,6 +26,33 @@ inline constexpr std::uint32_t kStateTxFull = 1u << 0;
 inline constexpr std::uint32_t kCtrlTxEnable = 1u << 0;
 }  // namespace uart0
 
+// CMSDK APB UART1: the operator link in a live run (QEMU's second -serial).
+// At 0x40005000, receive interrupt IRQ 2 (transmit 3), on both boards (QEMU
+// hw/arm/mps2.c: AN385 and AN500 alike). Its receive buffer holds one byte:
+// a byte that arrives while it is full sets RX overrun (QEMU instead holds
+// the byte back until it is read, and only then offers the next).
+namespace uart1 {
+inline constexpr std::uintptr_t kBase = 0x40005000;
+inline constexpr std::uintptr_t kData = kBase + 0x00;
+inline constexpr std::uintptr_t kState = kBase + 0x04;      // bit 0 TX full, 1 RX full, 3 RX overrun (W1C)
+inline constexpr std::uintptr_t kCtrl = kBase + 0x08;       // bit 0 TX enable, 1 RX enable, 3 RX interrupt enable
+inline constexpr std::uintptr_t kIntStatus = kBase + 0x0C;  // bit 1 RX interrupt (W1C)
+inline constexpr std::uintptr_t kBaudDiv = kBase + 0x10;
+inline constexpr std::uint32_t kStateTxFull = 1u << 0;
+inline constexpr std::uint32_t kStateRxFull = 1u << 1;
+inline constexpr std::uint32_t kStateRxOverrun = 1u << 3;
+inline constexpr std::uint32_t kCtrlTxEnable = 1u << 0;
+inline constexpr std::uint32_t kCtrlRxEnable = 1u << 1;
+inline constexpr std::uint32_t kCtrlRxIntEnable = 1u << 3;
+inline constexpr std::uint32_t kIntRx = 1u << 1;
+inline constexpr int kRxIrq = 2;
+}  // namespace uart1
+
+// NVIC: enabling an external interrupt.
+namespace nvic {
+inline constexpr std::uintptr_t kIser0 = 0xE000E100;  // bit n: enable IRQ n (0..31)
+}  // namespace nvic
+
 // CMSDK APB watchdog: first expiry raises NMI, which the firmware treats as
 // a fault (safe state).
 namespace watchdog {

@@ -13,6 +13,14 @@ add_executable(stickslip-fw-host-tlm host_tlm.cpp)
 target_link_libraries(stickslip-fw-host-tlm PRIVATE stickslip_hal_host stickslip_firmware_loop stickslip_tool_common
                       stickslip_warnings)
 
+# The live link's proof: a test operator station on the board's link UART,
+# and the host replay of what the board received (check_live_link.sh).
+add_executable(stickslip-fw-live-station live_station.cpp)
+target_link_libraries(stickslip-fw-live-station PRIVATE stickslip_core stickslip_tool_common stickslip_warnings)
+add_executable(stickslip-fw-live-check live_replay_check.cpp)
+target_link_libraries(stickslip-fw-live-check PRIVATE stickslip_hal_host stickslip_firmware_loop stickslip_tool_common
+                      stickslip_warnings)
+
 set(fw_data ${CMAKE_CURRENT_BINARY_DIR}/data)
 add_custom_command(OUTPUT ${fw_data}/demo.img ${fw_data}/demo.run ${fw_data}/paper.img
   COMMAND stickslip-fw-testdata ${fw_data} --paper

@@ -97,7 +97,10 @@ TEST(RunScript, EveryHeaderFieldIsBounded) {
       {72, 1000, 4, ""},
       {72, 200000, 4, ""},  // the default timeout
       {72, 200001, 4, "link delay (byte 72) out of range"},
-      {76, 1, 4, "bytes 76..79 (reserved) are not 0"},
+      {76, 1, 1, ""},  // live frames
+      {76, 2, 1, "operator source (byte 76) out of range: expected 0 (the script's operator) or 1 (live frames)"},
+      {76, 0x100, 4, "bytes 77..79 (reserved) are not 0"},
+      {76, 0x01000001, 4, "bytes 77..79 (reserved) are not 0"},
   };
   for (const Case& c : cases) {
     std::vector<std::uint8_t> bytes = Script(0, 0);
@@ -177,6 +180,19 @@ TEST(RunScript, TheLinkSettingsReachTheLinkAndTheFlagsEachCycle) {
   hal::ApplyRunLinkSettings(script.settings(), defaults);
   EXPECT_EQ(defaults.timeout_us, core::link::kDefaultTimeoutUs);
   EXPECT_EQ(defaults.max_delay_us, core::link::kDefaultMaxDelayUs);
+}
+
+TEST(RunScript, ByteSeventySixChoosesTheOperatorSource) {
+  std::vector<std::uint8_t> bytes = Script(0, 0);
+  hal::RunScript script;
+  ASSERT_EQ(script.Load(bytes.data(), bytes.size()), core::Status::kOk) << script.error();
+  EXPECT_EQ(script.settings().link.source, hal::RunOperatorSource::kScript);
+  bytes[76] = 1;
+  ASSERT_EQ(script.Load(bytes.data(), bytes.size()), core::Status::kOk) << script.error();
+  EXPECT_EQ(script.settings().link.source, hal::RunOperatorSource::kLive);
+  // The rest of the run is the script's all the same.
+  EXPECT_EQ(script.settings().cycle_count, 2u);
+  EXPECT_EQ(script.settings().link.station_id, 0x53544E31u);
 }
 
 TEST(RunScript, ATimeoutShorterThanTwoPeriodsIsRefused) {

@@ -81,7 +81,14 @@ hal::ScriptLinkFault ParseLinkFault(const JsonReader& ph) {
 }
 
 void LoadLink(const JsonReader& l, LinkSettings& link) {
-  l.RequireKeys({"station_id", "timeout_ms", "max_delay_ms"});
+  l.RequireKeys({"station_id", "timeout_ms", "max_delay_ms", "source"});
+  const std::string source = l.StringOr("source", "script");
+  if (source == "live") {
+    link.source = hal::RunOperatorSource::kLive;
+  } else if (source != "script") {
+    l.Fail("source", "expected \"script\" (the phases' operator) or \"live\" (frames from a live station), found \"" +
+                         source + "\"");
+  }
   link.station_id = static_cast<std::uint32_t>(l.IntegerOr("station_id", link.station_id, 1, 0xFFFFFFFFll));
   link.timeout_s = l.NumberOr("timeout_ms", 200, 20, 5000) / 1000.0;
   link.max_delay_s = l.NumberOr("max_delay_ms", 50, 1, link.timeout_s * 1000.0) / 1000.0;
@@ -216,6 +223,7 @@ void WriteScriptHeader(const Scenario& s, std::uint32_t cycle_count, std::uint32
   WriteU32(h + 64, s.link.station_id);
   WriteU32(h + 68, static_cast<std::uint32_t>(std::llround(s.link.timeout_s * 1e6)));
   WriteU32(h + 72, static_cast<std::uint32_t>(std::llround(s.link.max_delay_s * 1e6)));
+  h[76] = static_cast<std::uint8_t>(s.link.source);
 }
 
 // One command per cycle, from the first command byte c on. The operator's

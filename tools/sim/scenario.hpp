@@ -29,6 +29,9 @@ struct LinkSettings {
   std::uint32_t station_id = 0x53544E31u;  // "STN1"
   double timeout_s = 0.2;
   double max_delay_s = 0.05;
+  // Where the frames come from: the phases' station, or a live one (the
+  // host's --live transport, a board's link UART).
+  hal::RunOperatorSource source = hal::RunOperatorSource::kScript;
 };
 
 // The operator's imprecision, re-drawn every hold_s: the command's direction

@@ -40,9 +40,11 @@ usage:
       run (period, start, plant, k, the link's station ID and timeout) and its phases only the duration,
       unless --duration-s D is given; Ctrl-C ends the run early, and the outputs are written as usual.
   stickslip-sim compile --scenario S.json (--machine M.json | --machine-id HEX) -o RUN.bin [--seed N] [--k METRES]
-                       [--slide paper|tangent]
+                       [--slide paper|tangent] [--live [--duration-s D]]
       Compiles the scenario (phases and seeded operator error) into the binary run script that the
-      boards embed.
+      boards embed. --live (or the scenario's "link": {"source": "live"}) makes it a live script: a
+      board then takes the operator's frames on its link UART (docs/firmware.md), and the phases only
+      set the duration, unless --duration-s D is given.
   stickslip-sim sweep --tables T.img --scenario S.json --machine M.json --site SITE.json --seeds N
                       [--first-seed S] [--direction-deg D] [--magnitude M] [--out DIR]
                       [--slide paper|tangent] [--check | --check-safety]
@@ -93,12 +95,27 @@ std::uint64_t Seed(const tools::CliArgs& args) {
   return static_cast<std::uint64_t>(args.Number("--seed", 0, 0, 9.0e15));
 }
 
+// --live: the frames bring the commands, and the scenario's phases make way
+// for one at neutral of the asked duration.
+void MakeLive(const tools::CliArgs& args, tools::sim::Scenario& scenario) {
+  scenario.link.source = hal::RunOperatorSource::kLive;
+  if (!args.Has("--duration-s")) return;
+  tools::sim::Phase live;
+  live.name = "live";
+  live.duration_s = args.Number("--duration-s", 0, 0.05, 86400);
+  scenario.phases = {live};
+}
+
 int Compile(const tools::CliArgs& args) {
-  const tools::sim::Scenario scenario = LoadScenarioWithOptions(args);
+  tools::sim::Scenario scenario = LoadScenarioWithOptions(args);
+  if (args.Has("--duration-s") && !args.Flag("--live"))
+    throw tools::ToolError("command line", "--duration-s", "only with --live");
+  if (args.Flag("--live")) MakeLive(args, scenario);
   const auto script = tools::sim::CompileRunScript(scenario, MachineId(args), KUm(args), Seed(args));
   tools::WriteFileAtomically(args.Value("-o"), script.bytes.data(), script.bytes.size());
   std::cout << "run script: " << script.cycle_count << " cycles, " << script.bytes.size() << " bytes -> "
-            << args.Value("-o") << "\n";
+            << args.Value("-o")
+            << (scenario.link.source == hal::RunOperatorSource::kLive ? " (operator: live frames)" : "") << "\n";
   return 0;
 }
 
@@ -115,16 +132,6 @@ tools::sim::RunInputs Inputs(const tools::CliArgs& args, const tools::sim::Scena
 
 volatile std::sig_atomic_t g_stop = 0;
 extern "C" void RequestStop(int) { g_stop = 1; }
-
-// --live: the scenario's phases make way for one at neutral of the asked
-// duration (the frames bring the commands).
-void MakeLive(const tools::CliArgs& args, tools::sim::Scenario& scenario) {
-  if (!args.Has("--duration-s")) return;
-  tools::sim::Phase live;
-  live.name = "live";
-  live.duration_s = args.Number("--duration-s", 0, 0.05, 86400);
-  scenario.phases = {live};
-}
 
 int Run(const tools::CliArgs& args) {
   const bool live = args.Flag("--live");
@@ -240,8 +247,9 @@ int main(int argc, char** argv) {
                                 {"--quiet", "--check", "--check-safety", "--live"}));
     }
     if (cmd == "compile") {
-      return Compile(tools::CliArgs(argc, argv, 2,
-                                    {"--scenario", "--machine", "--machine-id", "-o", "--seed", "--k", "--slide"}, {}));
+      return Compile(tools::CliArgs(
+          argc, argv, 2, {"--scenario", "--machine", "--machine-id", "-o", "--seed", "--k", "--slide", "--duration-s"},
+          {"--live"}));
     }
     if (cmd == "sweep") {
       return Sweep(tools::CliArgs(argc, argv, 2,
