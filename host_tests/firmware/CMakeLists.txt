@@ -122,6 +122,13 @@ foreach(board mps2-an385 mps2-an500)
                      ${CMAKE_CURRENT_SOURCE_DIR}/data/fw_k_scenario.json ${fw_data}/demo.machine_id
                      $<TARGET_FILE:stickslip-sim> ${CMAKE_CURRENT_BINARY_DIR}/k-${board})
     set_tests_properties(fw_${board}_run_script_k_takes_effect PROPERTIES LABELS target TIMEOUT 300)
+    # The live operator link on the board's UART1, replayed on the host bit for bit.
+    add_test(NAME fw_${board}_live_link_bit_identical_to_host
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_live_link.sh ${board} ${fw} ${fw_data}/demo.img
+                     ${CMAKE_CURRENT_SOURCE_DIR}/data/fw_live_scenario.json ${fw_data}/demo.machine_id
+                     $<TARGET_FILE:stickslip-sim> $<TARGET_FILE:stickslip-fw-live-station>
+                     $<TARGET_FILE:stickslip-fw-live-check> ${CMAKE_CURRENT_BINARY_DIR}/live-${board})
+    set_tests_properties(fw_${board}_live_link_bit_identical_to_host PROPERTIES LABELS target TIMEOUT 300)
   endif()
 
   # Boot validation: each broken check keeps motion disabled and says why.

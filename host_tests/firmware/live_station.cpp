@@ -134,8 +134,9 @@ Bytes Frame(const Plan& plan, std::uint32_t i, std::uint64_t stamp_us, std::uint
   return Bytes(bytes, bytes + sizeof(bytes));
 }
 
-// Step i's bytes on the wire: injections (at most one every 8 steps, so the
-// link's degraded window, 4 bad in 16, is never reached), then the good frame.
+// Step i's bytes on the wire: injections, then the good frame. A refused
+// frame at most every 8 steps: the link's degraded window (4 bad in 16) is
+// never reached, so the run stays bit-comparable without latching it.
 Bytes StepBytes(const Plan& plan, std::uint32_t i, std::uint64_t stamp_us, Expected& e) {
   const Bytes good = Frame(plan, i, stamp_us, plan.machine_id);
   const Bytes wire = Stuffed(good.data(), good.size());
@@ -146,10 +147,15 @@ Bytes StepBytes(const Plan& plan, std::uint32_t i, std::uint64_t stamp_us, Expec
     bad[10] ^= 0x04;
     add(Stuffed(bad.data(), bad.size()));
   }
-  if (i % 24 == 20) {  // valid, but for another machine
+  if (i % 48 == 20) {  // valid, but for another machine
     const Bytes other = Frame(plan, i, stamp_us, plan.machine_id + 1);
     add(Stuffed(other.data(), other.size()));
     ++e.addressing;
+  }
+  if (i % 48 == 44) {  // two frames run together: longer than the board's buffer, handed on cut
+    Bytes twice = good;
+    twice.insert(twice.end(), good.begin(), good.end());
+    add(Stuffed(twice.data(), twice.size()));
   }
   if (i % 48 == 8) add({0x00, 0x05, 0x11, 0x22, 0x00});  // a code byte running past the end
   if (i % 48 == 40) {                                    // longer than any frame
