@@ -40,6 +40,11 @@ stickslip_add_gtest(firmware_hal_failure_test SOURCES hal_failure_test.cpp
                     LIBS stickslip_hal_host stickslip_firmware_loop stickslip_tool_common)
 target_compile_definitions(firmware_hal_failure_test PRIVATE STICKSLIP_FW_DATA_DIR="${fw_data}")
 add_dependencies(firmware_hal_failure_test stickslip_fw_test_data)
+# A live run script on the host HAL: refused without a transport, else fed by it alone.
+stickslip_add_gtest(firmware_live_source_test SOURCES live_source_test.cpp
+                    LIBS stickslip_hal_host stickslip_firmware_loop stickslip_tool_common)
+target_compile_definitions(firmware_live_source_test PRIVATE STICKSLIP_FW_DATA_DIR="${fw_data}")
+add_dependencies(firmware_live_source_test stickslip_fw_test_data)
 
 # stickslip-tables inspect gives the firmware's verdict on the same images
 # (the QEMU tests below expect these words on the UART).
