@@ -168,6 +168,40 @@ TEST_F(SimCli, SlideRuleIsCheckedAndReachesTheRunScript) {
   }
 }
 
+TEST_F(SimCli, TheLinkSourceReachesByte76AndALiveScriptNeedsALiveRun) {
+  auto byte76 = [](const std::string& file) {
+    std::ifstream bin(Path(file), std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(bin)), std::istreambuf_iterator<char>());
+    return bytes.size() > 76 ? static_cast<int>(static_cast<unsigned char>(bytes[76])) : -1;
+  };
+  Write("live.json", R"({"name": "l", "link": {"source": "live"}, "phases": [{"name": "p", "duration_s": 0.2}]})");
+  Outcome o = Sim("compile --scenario " + Path("live.json") + " --machine-id " + Id() + " -o " + Path("live.bin"));
+  ASSERT_EQ(o.exit_code, 0) << o.output;
+  EXPECT_NE(o.output.find("(operator: live frames)"), std::string::npos) << o.output;
+  EXPECT_EQ(byte76("live.bin"), 1);
+  // --live makes any scenario live, and --duration-s sets its length.
+  o = Sim("compile --scenario " + Path("short.json") + " --machine-id " + Id() + " -o " + Path("short_live.bin") +
+          " --live --duration-s 0.5");
+  ASSERT_EQ(o.exit_code, 0) << o.output;
+  EXPECT_EQ(byte76("short_live.bin"), 1);
+  EXPECT_EQ(fs::file_size(Path("short_live.bin")), 80u + 50u * 9u);
+  o = Sim("compile --scenario " + Path("short.json") + " --machine-id " + Id() + " -o " + Path("short.bin"));
+  ASSERT_EQ(o.exit_code, 0) << o.output;
+  EXPECT_EQ(byte76("short.bin"), 0);
+  // Without a transport a live script has no operator: the run says so.
+  o = Sim(RunArgs("good.img", "live.json"));
+  EXPECT_EQ(o.exit_code, 2);
+  EXPECT_NE(o.output.find("operator source (byte 76) is 1, live frames, but this run has no operator transport"),
+            std::string::npos)
+      << o.output;
+  Write("bad_source.json",
+        R"({"name": "b", "link": {"source": "radio"}, "phases": [{"name": "p", "duration_s": 0.2}]})");
+  o = Sim(RunArgs("good.img", "bad_source.json"));
+  EXPECT_EQ(o.exit_code, 2);
+  EXPECT_NE(o.output.find("expected \"script\" (the phases' operator) or \"live\""), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("found \"radio\""), std::string::npos) << o.output;
+}
+
 TEST_F(SimCli, MinimumTargetRemovedIsRangeChecked) {
   Write("min.json", R"({"name": "m", "min_target_removed": 1.5, "phases": [{"name": "p", "duration_s": 0.2}]})");
   const Outcome o = Sim(RunArgs("good.img", "min.json"));
