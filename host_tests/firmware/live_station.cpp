@@ -248,19 +248,15 @@ int Run(const tools::CliArgs& args) {
   std::uint32_t step = 0;
   std::size_t answered = 0;  // return frames seen when the last step was sent
   bool open = true;
-  auto last_send = std::chrono::steady_clock::now();
   while (open && step < plan.frames) {
     open = rx.Read(fd, 20);
-    // One step per return frame; if none comes for 100 ms, send anyway.
-    const bool due =
-        rx.returns.size() > answered ||
-        (!rx.returns.empty() && std::chrono::steady_clock::now() - last_send > std::chrono::milliseconds(100));
-    if (!open || !due) continue;
+    // One step for each return frame, or for each batch of them if this
+    // process fell behind: never ahead of the board, whatever the load.
+    if (!open || rx.returns.size() <= answered) continue;
     answered = rx.returns.size();
     const Bytes bytes = StepBytes(plan, step, std::uint64_t{plan.period_us} * answered, e);
     Predict(bytes, predictor, e);
     SendAll(fd, bytes);
-    last_send = std::chrono::steady_clock::now();
     ++step;
   }
   // The sender stops; the board's link times out; read to the run's end.
