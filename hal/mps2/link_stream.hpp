@@ -26,10 +26,14 @@ inline constexpr std::uint32_t kLinkRxBytesPerCycle = 256;
 // Bytes between the receive interrupt (the only producer) and the cycle (the
 // only consumer), on one core: each side writes only its own index, so no
 // lock is needed. A byte that finds the ring full is lost and counted; the
-// cycle then reports an overrun. 512 bytes: two cycles' budget.
+// cycle then reports an overrun. 4096 bytes, 16 cycles' budget: QEMU delivers
+// received bytes from its main loop, and after the host has starved that loop
+// it hands over a backlog of frames at once (seen under load: 20 steps in a
+// burst, more than a 512-byte ring held); the cycle then works it off at up
+// to four frames a cycle.
 class LinkByteRing {
  public:
-  static constexpr std::uint32_t kBytes = 512;
+  static constexpr std::uint32_t kBytes = 4096;
 
   // The interrupt's side.
   void Push(std::uint8_t byte) {

@@ -136,7 +136,9 @@ TEST(LinkStream, BytesLostToAFullRingAreOneTransportFaultThenTheStreamResumes) {
   EXPECT_EQ(rx.Receive(ring, buffer, size), core::Status::kDataLoss);
   EXPECT_EQ(rx.stats().overruns, 1u);
   // The ring's bytes are an oversize frame; after its delimiter the stream is whole again.
-  for (int c = 0; c < 3; ++c) EXPECT_TRUE(Cycle(rx, ring).empty());
+  for (std::uint32_t c = 0; c <= LinkByteRing::kBytes / hal::mps2::kLinkRxBytesPerCycle; ++c) {
+    EXPECT_TRUE(Cycle(rx, ring).empty());
+  }
   Feed(ring, {0x00});
   Feed(ring, Stuffed(CommandFrame(3)));
   const std::vector<Bytes> frames = Cycle(rx, ring);
