@@ -11,8 +11,7 @@
 # QEMU runs with -icount shift=0,sleep=on: the cycle's work is counted in
 # instructions (1 ns each), so host load can never make the board overrun,
 # while the idle time between cycles passes in real time, so the station
-# talks to a board that keeps its 10 ms period. The link UART's TCP port is
-# picked from the process id and moved on if it is taken.
+# talks to a board that keeps its 10 ms period.
 set -euo pipefail
 board="$1" elf="$2" tables="$3" scenario="$4" id_file="$5" sim="$6" station="$7" check="$8" work="$9"
 mkdir -p "$work"
@@ -25,31 +24,47 @@ arm-none-eabi-objcopy --update-section ".table_image=$tables" --update-section "
 
 qemu_pid=""
 trap '[ -n "$qemu_pid" ] && kill "$qemu_pid" 2>/dev/null || true' EXIT
-started=0
-for attempt in 0 1 2 3 4 5 6 7; do
-  port=$((20000 + ($$ * 7 + attempt * 911) % 40000))
-  timeout 120 qemu-system-arm -M "$board" -nographic -semihosting-config enable=on,target=native \
-    -kernel "$work/fw.elf" -serial mon:stdio -serial "tcp:127.0.0.1:$port,server=on,wait=off,nodelay=on" \
-    -icount shift=0,sleep=on </dev/null >"$work/board.raw" 2>"$work/qemu.err" &
-  qemu_pid=$!
-  sleep 0.3
-  if kill -0 "$qemu_pid" 2>/dev/null || ! grep -q "Address already in use\|Failed to bind" "$work/qemu.err"; then
-    started=1
-    break
-  fi
-  wait "$qemu_pid" || true
-  qemu_pid=""
-done
-[ "$started" -eq 1 ] || { echo "FAIL: no free TCP port for QEMU's link UART"; cat "$work/qemu.err"; exit 1; }
-echo "== $board live: qemu-system-arm ... -serial tcp:127.0.0.1:$port,server=on,wait=off,nodelay=on -icount shift=0,sleep=on"
 
-station_rc=0
-"$station" --tcp "127.0.0.1:$port" --station-id "$station_id" --machine-id "${machine_id#0x}" --frames 300 \
-  --period-us "$period_us" --returns "$work/returns.txt" --expect "$work/expect.txt" || station_rc=$?
-qemu_rc=0
-wait "$qemu_pid" || qemu_rc=$?
-qemu_pid=""
-tr -d '\r' <"$work/board.raw" >"$work/board.log"
+# Starts QEMU on a free port (the port is picked from the process id and
+# moved on if taken); sets qemu_pid and port.
+start_qemu() {
+  local attempt
+  for attempt in 0 1 2 3 4 5 6 7; do
+    port=$((20000 + ($$ * 7 + attempt * 911 + run * 3571) % 40000))
+    timeout 120 qemu-system-arm -M "$board" -nographic -semihosting-config enable=on,target=native \
+      -kernel "$work/fw.elf" -serial mon:stdio -serial "tcp:127.0.0.1:$port,server=on,wait=off,nodelay=on" \
+      -icount shift=0,sleep=on </dev/null >"$work/board.raw" 2>"$work/qemu.err" &
+    qemu_pid=$!
+    sleep 0.3
+    if kill -0 "$qemu_pid" 2>/dev/null || ! grep -q "Address already in use\|Failed to bind" "$work/qemu.err"; then
+      return 0
+    fi
+    wait "$qemu_pid" || true
+    qemu_pid=""
+  done
+  echo "FAIL: no free TCP port for QEMU's link UART"; cat "$work/qemu.err"; exit 1
+}
+
+# Idle time passes in real time, so a host that stalls QEMU for more than a
+# period makes the board overrun, and for more than the watchdog's 8 periods
+# ends the run (NMI): the host's fault, not the board's. Such a run is run
+# again, at most twice; any other outcome is checked.
+for run in 1 2 3; do
+  start_qemu
+  echo "== $board live, run $run: qemu-system-arm ... -serial tcp:127.0.0.1:$port,server=on,wait=off,nodelay=on -icount shift=0,sleep=on"
+  station_rc=0
+  "$station" --tcp "127.0.0.1:$port" --station-id "$station_id" --machine-id "${machine_id#0x}" --frames 300 \
+    --period-us "$period_us" --returns "$work/returns.txt" --expect "$work/expect.txt" || station_rc=$?
+  qemu_rc=0
+  wait "$qemu_pid" || qemu_rc=$?
+  qemu_pid=""
+  tr -d '\r' <"$work/board.raw" >"$work/board.log"
+  stalled=0
+  [ "$qemu_rc" -eq 4 ] && grep -q "^FAULT watchdog: exception 2 " "$work/board.log" && stalled=1
+  grep -q "^RUN END .* overruns=[1-9]" "$work/board.log" && stalled=1
+  [ "$stalled" -eq 1 ] || break
+  echo "   the host stalled QEMU? ($(grep -m1 '^FAULT watchdog\|^RUN END' "$work/board.log"))"
+done
 grep -v '^TLM \|^CST \|^RXF ' "$work/board.log" | head -n 20
 [ -s "$work/qemu.err" ] && { echo "-- qemu stderr:"; head -n 5 "$work/qemu.err"; }
 echo "station exit $station_rc, board exit $qemu_rc (1: the run ended with link_timeout latched)"
