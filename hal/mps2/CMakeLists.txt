@@ -1,6 +1,7 @@
 # The board backend of the HAL for the MPS2 boards in QEMU (board builds only).
 add_library(stickslip_hal_mps2 STATIC
   console.cpp
+  link_uart.cpp
   mps2_hal.cpp
   semihosting.cpp
 )

@@ -13,6 +13,14 @@ add_executable(stickslip-fw-host-tlm host_tlm.cpp)
 target_link_libraries(stickslip-fw-host-tlm PRIVATE stickslip_hal_host stickslip_firmware_loop stickslip_tool_common
                       stickslip_warnings)
 
+# The live link's proof: a test operator station on the board's link UART,
+# and the host replay of what the board received (check_live_link.sh).
+add_executable(stickslip-fw-live-station live_station.cpp)
+target_link_libraries(stickslip-fw-live-station PRIVATE stickslip_core stickslip_tool_common stickslip_warnings)
+add_executable(stickslip-fw-live-check live_replay_check.cpp)
+target_link_libraries(stickslip-fw-live-check PRIVATE stickslip_hal_host stickslip_firmware_loop stickslip_tool_common
+                      stickslip_warnings)
+
 set(fw_data ${CMAKE_CURRENT_BINARY_DIR}/data)
 add_custom_command(OUTPUT ${fw_data}/demo.img ${fw_data}/demo.run ${fw_data}/paper.img
   COMMAND stickslip-fw-testdata ${fw_data} --paper
@@ -32,6 +40,11 @@ stickslip_add_gtest(firmware_hal_failure_test SOURCES hal_failure_test.cpp
                     LIBS stickslip_hal_host stickslip_firmware_loop stickslip_tool_common)
 target_compile_definitions(firmware_hal_failure_test PRIVATE STICKSLIP_FW_DATA_DIR="${fw_data}")
 add_dependencies(firmware_hal_failure_test stickslip_fw_test_data)
+# A live run script on the host HAL: refused without a transport, else fed by it alone.
+stickslip_add_gtest(firmware_live_source_test SOURCES live_source_test.cpp
+                    LIBS stickslip_hal_host stickslip_firmware_loop stickslip_tool_common)
+target_compile_definitions(firmware_live_source_test PRIVATE STICKSLIP_FW_DATA_DIR="${fw_data}")
+add_dependencies(firmware_live_source_test stickslip_fw_test_data)
 
 # stickslip-tables inspect gives the firmware's verdict on the same images
 # (the QEMU tests below expect these words on the UART).
@@ -128,6 +141,13 @@ foreach(board mps2-an385 mps2-an500)
                      ${CMAKE_CURRENT_SOURCE_DIR}/data/fw_k_scenario.json ${fw_data}/demo.machine_id
                      $<TARGET_FILE:stickslip-sim> ${CMAKE_CURRENT_BINARY_DIR}/k-${board})
     set_tests_properties(fw_${board}_run_script_k_takes_effect PROPERTIES LABELS target TIMEOUT 300)
+    # The live operator link on the board's UART1, replayed on the host bit for bit.
+    add_test(NAME fw_${board}_live_link_bit_identical_to_host
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_live_link.sh ${board} ${fw} ${fw_data}/demo.img
+                     ${CMAKE_CURRENT_SOURCE_DIR}/data/fw_live_scenario.json ${fw_data}/demo.machine_id
+                     $<TARGET_FILE:stickslip-sim> $<TARGET_FILE:stickslip-fw-live-station>
+                     $<TARGET_FILE:stickslip-fw-live-check> ${CMAKE_CURRENT_BINARY_DIR}/live-${board})
+    set_tests_properties(fw_${board}_live_link_bit_identical_to_host PROPERTIES LABELS target TIMEOUT 300)
   endif()
 
   # Boot validation: each broken check keeps motion disabled and says why.
