@@ -184,7 +184,7 @@ TEST_F(SimCli, TheLinkSourceReachesByte76AndALiveScriptNeedsALiveRun) {
           " --live --duration-s 0.5");
   ASSERT_EQ(o.exit_code, 0) << o.output;
   EXPECT_EQ(byte76("short_live.bin"), 1);
-  EXPECT_EQ(fs::file_size(Path("short_live.bin")), 80u + 50u * 9u);
+  EXPECT_EQ(fs::file_size(Path("short_live.bin")), 96u + 50u * 9u);
   o = Sim("compile --scenario " + Path("short.json") + " --machine-id " + Id() + " -o " + Path("short.bin"));
   ASSERT_EQ(o.exit_code, 0) << o.output;
   EXPECT_EQ(byte76("short.bin"), 0);
