@@ -4,6 +4,7 @@
 #include <iostream>
 #include <string>
 
+#include "tools/common/tool_main.hpp"
 #include "tools/campaign/dig.hpp"
 #include "tools/common/atomic_file.hpp"
 #include "tools/common/cli_args.hpp"
@@ -59,7 +60,7 @@ int Dig(const tools::CliArgs& args) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
+  return tools::GuardedMain("stickslip-campaign", 2, [&] {
     const std::string cmd = argc > 1 ? argv[1] : "";
     if (cmd.empty() || cmd == "--help" || cmd == "-h" || cmd == "help") {
       std::cout << kUsage;
@@ -77,11 +78,5 @@ int main(int argc, char** argv) {
           {}));
     }
     throw tools::ToolError("command line", cmd, "unknown command; expected dig or header (see --help)");
-  } catch (const tools::ToolError& e) {
-    std::cerr << "stickslip-campaign: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "stickslip-campaign: error: " << e.what() << "\n";
-    return 2;
-  }
+  });
 }

@@ -13,6 +13,7 @@
 #include <boost/asio/steady_timer.hpp>
 
 #include "core/link/link_frame.hpp"
+#include "tools/common/tool_main.hpp"
 #include "tools/common/cli_args.hpp"
 #include "tools/link/frame_link.hpp"
 #include "tools/link/operator_options.hpp"
@@ -128,19 +129,11 @@ int Run(const OperatorOptions& options) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    for (int i = 1; i < argc; ++i) {
-      if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") {
-        std::cout << tools::link::kOperatorUsage;
-        return 0;
-      }
+  return tools::GuardedMain("stickslip-operator", 1, [&] {
+    if (tools::WantsHelp(argc, argv)) {
+      std::cout << tools::link::kOperatorUsage;
+      return 0;
     }
     return Run(tools::link::ParseOperatorOptions(argc, argv));
-  } catch (const tools::ToolError& e) {
-    std::cerr << "stickslip-operator: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "stickslip-operator: " << e.what() << "\n";
-    return 1;
-  }
+  });
 }

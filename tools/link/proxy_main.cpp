@@ -14,6 +14,7 @@
 #include <boost/asio/signal_set.hpp>
 #include <boost/asio/steady_timer.hpp>
 
+#include "tools/common/tool_main.hpp"
 #include "tools/common/atomic_file.hpp"
 #include "tools/common/tool_error.hpp"
 #include "tools/link/fault_injector.hpp"
@@ -153,19 +154,11 @@ int Run(const ProxyOptions& options) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    for (int i = 1; i < argc; ++i) {
-      if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") {
-        std::cout << tools::link::kProxyUsage;
-        return 0;
-      }
+  return tools::GuardedMain("stickslip-link-proxy", 1, [&] {
+    if (tools::WantsHelp(argc, argv)) {
+      std::cout << tools::link::kProxyUsage;
+      return 0;
     }
     return Run(tools::link::ParseProxyOptions(argc, argv));
-  } catch (const tools::ToolError& e) {
-    std::cerr << "stickslip-link-proxy: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "stickslip-link-proxy: " << e.what() << "\n";
-    return 1;
-  }
+  });
 }

@@ -5,6 +5,7 @@
 #include <sstream>
 #include <string>
 
+#include "tools/common/tool_main.hpp"
 #include "tools/common/atomic_file.hpp"
 #include "tools/common/cli_args.hpp"
 #include "tools/common/tool_error.hpp"
@@ -111,7 +112,7 @@ int Lossy(const tools::CliArgs& args) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
+  return tools::GuardedMain("stickslip-link-campaign", 2, [&] {
     const std::string cmd = argc > 1 ? argv[1] : "";
     if (cmd.empty() || cmd == "--help" || cmd == "-h" || cmd == "help") {
       std::cout << kUsage;
@@ -131,11 +132,5 @@ int main(int argc, char** argv) {
                                   {}));
     }
     throw tools::ToolError("command line", cmd, "unknown command; expected loss-phases or lossy (see --help)");
-  } catch (const tools::ToolError& e) {
-    std::cerr << "stickslip-link-campaign: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "stickslip-link-campaign: error: " << e.what() << "\n";
-    return 2;
-  }
+  });
 }

@@ -13,6 +13,7 @@
 #include "tools/common/cli_args.hpp"
 #include "tools/common/json_reader.hpp"
 #include "tools/common/tool_error.hpp"
+#include "tools/common/tool_main.hpp"
 #include "tools/sim/run_report.hpp"
 #include "tools/sim/runner.hpp"
 #include "tools/sim/scenario.hpp"
@@ -231,7 +232,7 @@ int Sweep(const tools::CliArgs& args) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
+  return tools::GuardedMain("stickslip-sim", 2, [&] {
     const std::string cmd = argc > 1 ? argv[1] : "";
     if (cmd.empty() || cmd == "--help" || cmd == "-h" || cmd == "help") {
       std::cout << kUsage;
@@ -251,10 +252,10 @@ int main(int argc, char** argv) {
                          {"--quiet", "--check", "--check-safety", "--live"}));
     }
     if (cmd == "compile") {
-      return Compile(tools::CliArgs(
-          argc, argv, 2,
-          {"--scenario", "--machine", "--machine-id", "-o", "--seed", "--k", "--slide", "--duration-s", "--approach-band"},
-          {"--live"}));
+      return Compile(tools::CliArgs(argc, argv, 2,
+                                    {"--scenario", "--machine", "--machine-id", "-o", "--seed", "--k", "--slide",
+                                     "--duration-s", "--approach-band"},
+                                    {"--live"}));
     }
     if (cmd == "sweep") {
       return Sweep(
@@ -264,11 +265,5 @@ int main(int argc, char** argv) {
                          {"--check", "--check-safety"}));
     }
     throw tools::ToolError("command line", cmd, "unknown command; expected run, compile or sweep (see --help)");
-  } catch (const tools::ToolError& e) {
-    std::cerr << "stickslip-sim: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "stickslip-sim: error: " << e.what() << "\n";
-    return 2;
-  }
+  });
 }
