@@ -16,5 +16,18 @@ add_library(stickslip_site STATIC
   site_map.cpp
   slab_stencils.cpp
   wave_stencil.cpp
+  # Survey data: the site frame, rasters (GDAL), LAS, LandXML (pugixml), pipes
+  design_surface.cpp
+  landxml_files.cpp
+  las_files.cpp
+  pipe_files.cpp
+  pipe_obstacle.cpp
+  raster_files.cpp
+  site_frame.cpp
+  site_inputs.cpp
 )
 target_link_libraries(stickslip_site PUBLIC stickslip_tool_common Threads::Threads PRIVATE stickslip_warnings)
+# GDAL/PROJ read every raster format and CRS; pugixml reads LandXML.
+find_package(GDAL REQUIRED)
+find_package(pugixml REQUIRED)
+target_link_libraries(stickslip_site PRIVATE GDAL::GDAL pugixml::pugixml)

@@ -223,12 +223,13 @@ void CheckAscSize(const AscHeader& h, const HeightGrid& g, std::size_t text_byte
 // Appends one data line's heights to g, refusing NODATA, extra values and
 // heights beyond the data bound.
 void TakeHeights(const AscHeader& h, const std::vector<std::string_view>& parts, std::size_t line_no,
-                 const std::string& path, HeightGrid& g) {
+                 const std::string& path, const GridReadOptions& options, HeightGrid& g) {
   const std::size_t expected = g.cols * g.rows;
   for (const auto& t : parts) {
     double v = 0;
     if (!ParseDouble(t, v)) throw ToolError(path, Line(line_no), "expected a height, found " + Shown(t));
-    if (h.have_nodata && v == h.nodata) {
+    const bool nodata = h.have_nodata && v == h.nodata;
+    if (nodata && !options.keep_nodata) {
       throw ToolError(path, Line(line_no),
                       "NODATA value " + std::string(t) + " at sample " + std::to_string(g.heights.size()) + " (row " +
                           std::to_string(g.heights.size() / g.cols) + " from the north); fill the grid");
@@ -236,6 +237,11 @@ void TakeHeights(const AscHeader& h, const std::vector<std::string_view>& parts,
     if (g.heights.size() == expected) {
       throw ToolError(path, Line(line_no), "more than ncols x nrows = " + std::to_string(expected) + " values");
     }
+    if (nodata) {
+      g.heights.push_back(NAN);
+      continue;
+    }
+    v -= options.survey_origin_m.z;
     if (!(std::fabs(v) <= kMaxDataCoordM)) {
       throw ToolError(path, Line(line_no),
                       "height " + Shown(t) + " at sample " + std::to_string(g.heights.size()) +
@@ -247,16 +253,19 @@ void TakeHeights(const AscHeader& h, const std::vector<std::string_view>& parts,
 
 }  // namespace
 
-HeightGrid ParseAscGrid(const std::string& text, const std::string& path, double max_bytes) {
+HeightGrid ParseAscGrid(const std::string& text, const std::string& path, double max_bytes,
+                        const GridReadOptions& options) {
   Tokenizer tok{text};
   const AscHeader h = ReadAscHeader(tok, path);
   HeightGrid g = GridFromHeader(h, path);
+  g.x0 -= options.survey_origin_m.x;  // double precision, before anything else
+  g.y0 -= options.survey_origin_m.y;
   CheckAscSize(h, g, text.size(), path, max_bytes);
   const std::size_t expected = g.cols * g.rows;
   g.heights.reserve(expected);
-  if (h.pending_line != 0) TakeHeights(h, h.pending, h.pending_line, path, g);
+  if (h.pending_line != 0) TakeHeights(h, h.pending, h.pending_line, path, options, g);
   std::string_view line;
-  while (tok.NextLine(line)) TakeHeights(h, Split(line, false), tok.line, path, g);
+  while (tok.NextLine(line)) TakeHeights(h, Split(line, false), tok.line, path, options, g);
   if (g.heights.size() != expected) {
     throw ToolError(path, Line(tok.line),
                     "truncated grid: expected ncols x nrows = " + std::to_string(expected) + " values, found " +
@@ -265,11 +274,12 @@ HeightGrid ParseAscGrid(const std::string& text, const std::string& path, double
   return g;
 }
 
-HeightGrid LoadAscGrid(const std::string& path, double max_bytes) {
-  return ParseAscGrid(ReadTextFile(path), path, max_bytes);
+HeightGrid LoadAscGrid(const std::string& path, double max_bytes, const GridReadOptions& options) {
+  return ParseAscGrid(ReadTextFile(path), path, max_bytes, options);
 }
 
-std::vector<Vec3> ParseXyzPoints(const std::string& text, const std::string& path, double scale, double max_bytes) {
+std::vector<Vec3> ParseXyzPoints(const std::string& text, const std::string& path, double scale, double max_bytes,
+                                 const Vec3& survey_origin_m) {
   Tokenizer tok{text};
   std::string_view line;
   std::vector<Vec3> points;
@@ -287,8 +297,9 @@ std::vector<Vec3> ParseXyzPoints(const std::string& text, const std::string& pat
             std::string("expected a number for ") + "xyz"[i] + ", found " + Shown(parts[static_cast<std::size_t>(i)]));
       }
     }
+    const double origin[3] = {survey_origin_m.x, survey_origin_m.y, survey_origin_m.z};
     for (int i = 0; i < 3; ++i) {
-      v[i] *= scale;
+      v[i] = v[i] * scale - origin[i];
       if (!(std::fabs(v[i]) <= kMaxDataCoordM)) {
         throw ToolError(path, Line(tok.line),
                         std::string("coordinate ") + "xyz"[i] + " = " + Shown(parts[static_cast<std::size_t>(i)]) +
@@ -308,8 +319,8 @@ std::vector<Vec3> ParseXyzPoints(const std::string& text, const std::string& pat
   return points;
 }
 
-std::vector<Vec3> LoadXyzPoints(const std::string& path, double scale, double max_bytes) {
-  return ParseXyzPoints(ReadTextFile(path), path, scale, max_bytes);
+std::vector<Vec3> LoadXyzPoints(const std::string& path, double scale, double max_bytes, const Vec3& survey_origin_m) {
+  return ParseXyzPoints(ReadTextFile(path), path, scale, max_bytes, survey_origin_m);
 }
 
 }  // namespace tools::site

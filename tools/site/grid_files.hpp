@@ -36,17 +36,29 @@ std::string FormatBytes(double bytes);
 // at cell centres: a corner origin is shifted by half a cell. Before any
 // memory is reserved, ncols x nrows is checked against the bytes the file
 // holds and, at kAscBytesPerSample, against max_bytes.
-HeightGrid LoadAscGrid(const std::string& path, double max_bytes = kUnlimitedBytes);
-HeightGrid ParseAscGrid(const std::string& text, const std::string& path_for_errors,
-                        double max_bytes = kUnlimitedBytes);
+//
+// With options: coordinates and heights are first shifted by
+// survey_origin_m (a file in survey coordinates, into the site frame, in
+// double precision), and with keep_nodata NODATA samples come back as NaN
+// for the caller's NODATA policy (raster_files.hpp) instead of an error.
+struct GridReadOptions {
+  Vec3 survey_origin_m{};
+  bool keep_nodata = false;
+};
+HeightGrid LoadAscGrid(const std::string& path, double max_bytes = kUnlimitedBytes,
+                       const GridReadOptions& options = {});
+HeightGrid ParseAscGrid(const std::string& text, const std::string& path_for_errors, double max_bytes = kUnlimitedBytes,
+                        const GridReadOptions& options = {});
 
 // One point a line: "x y z" (spaces, tabs or commas); further columns
 // (intensity, colour) are ignored; blank lines and lines starting with '#'
 // or '//' are skipped. Coordinates are multiplied by `scale` (file units to
 // metres) and must then lie within ±kMaxDataCoordM; the points may take at
 // most max_bytes at kXyzBytesPerPoint.
-std::vector<Vec3> LoadXyzPoints(const std::string& path, double scale = 1.0, double max_bytes = kUnlimitedBytes);
+// survey_origin_m is subtracted (after the scale) before the bound applies.
+std::vector<Vec3> LoadXyzPoints(const std::string& path, double scale = 1.0, double max_bytes = kUnlimitedBytes,
+                                const Vec3& survey_origin_m = {});
 std::vector<Vec3> ParseXyzPoints(const std::string& text, const std::string& path_for_errors, double scale = 1.0,
-                                 double max_bytes = kUnlimitedBytes);
+                                 double max_bytes = kUnlimitedBytes, const Vec3& survey_origin_m = {});
 
 }  // namespace tools::site

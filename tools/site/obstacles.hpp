@@ -4,6 +4,8 @@
 // queries; the map generator (site_map.cpp) only sees tools::site::Obstacle.
 #pragma once
 
+#include <array>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -68,6 +70,24 @@ struct WaveParams {
 std::unique_ptr<Obstacle> MakeCorner(const Pose& pose, const CornerParams& p);
 std::unique_ptr<Obstacle> MakeTrench(const Pose& pose, const TrenchParams& p);
 std::unique_ptr<Obstacle> MakeWave(const Pose& pose, const WaveParams& p);
+
+// A TIN design surface (LandXML): vertices in the site frame, faces as
+// vertex indices. The solid is the union over faces of the prism from
+// `thickness_m` below the lowest vertex up to the face; a stencil, whose
+// dig volume lies between the surface and the soil over its footprint.
+struct Tin {
+  std::vector<Vec3> vertices;
+  std::vector<std::array<std::uint32_t, 3>> faces;
+};
+std::unique_ptr<Obstacle> MakeDesignSurface(const Tin& tin, double thickness_m);
+
+// Buried utilities: each polyline swept by a ball of its radius (a union of
+// capsules).
+struct PipeRun {
+  std::vector<Vec3> points;  // at least 2
+  double radius_m = 0.1;
+};
+std::unique_ptr<Obstacle> MakePipe(std::vector<PipeRun> runs);
 
 // The wave stencil's distance is a lower bound, within twice this of the
 // exact distance (the chord sag of its polyline, subtracted once to stay

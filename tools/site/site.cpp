@@ -21,6 +21,8 @@ const char* ObstacleKindName(ObstacleKind kind) {
     case ObstacleKind::kCorner: return "corner";
     case ObstacleKind::kTrench: return "trench";
     case ObstacleKind::kWave: return "wave";
+    case ObstacleKind::kDesignSurface: return "design_surface";
+    case ObstacleKind::kPipe: return "pipe";
   }
   return "unknown";
 }

@@ -14,6 +14,7 @@
 #include "tools/common/mesh.hpp"
 #include "tools/common/vec3.hpp"
 #include "tools/site/pose.hpp"
+#include "tools/site/site_frame.hpp"
 
 namespace tools::site {
 
@@ -33,7 +34,18 @@ core::VoxelGridGeometry GridGeometry(const Grid& grid, const std::string& file_f
 // (origin + i * ρ + floor(ρ / 2), in µm).
 Vec3 VoxelCentre(const core::VoxelGridGeometry& g, std::int64_t i, std::int64_t j, std::int64_t k);
 
-enum class ObstacleKind { kBox, kCylinder, kMesh, kHeightfield, kPointCloud, kCorner, kTrench, kWave };
+enum class ObstacleKind {
+  kBox,
+  kCylinder,
+  kMesh,
+  kHeightfield,
+  kPointCloud,
+  kCorner,
+  kTrench,
+  kWave,
+  kDesignSurface,  // a stencil: the solid below a TIN design surface
+  kPipe,           // buried utilities: capsules along polylines
+};
 const char* ObstacleKindName(ObstacleKind kind);
 
 // An analytic solid that an obstacle is made of, for peers that have such
@@ -120,8 +132,12 @@ struct Site {
   double machine_heading_rad = 0;
   double suggested_k_m = 0.1;    // default minimum clearance for this site
   bool has_suggested_k = false;  // false: the machine's default applies
+  SiteFrame frame;               // survey origin and CRS; not given: files are in the local frame
   Soil soil;
   std::vector<std::unique_ptr<Obstacle>> obstacles;
+  // What the loader did with imperfect data (NODATA filled, the CRS a file
+  // had), one line each, for the tools to show the user.
+  std::vector<std::string> data_notes;
   // Working memory the data files' contents hold once loaded (grid_files.hpp
   // costs); it counts against the map's memory budget.
   double data_bytes = 0;

@@ -11,6 +11,7 @@
 #include "tools/site/grid_files.hpp"
 #include "tools/site/obstacles.hpp"
 #include "tools/site/site.hpp"
+#include "tools/site/site_inputs.hpp"
 #include "tools/tables/image_writer.hpp"
 
 namespace tools::site {
@@ -87,8 +88,18 @@ struct Loader {
   const Grid* grid = nullptr;
   double budget_bytes = kDefaultMemoryBudgetBytes;
   double data_bytes = 0;
+  const SiteFrame* frame = nullptr;
+  std::vector<std::string>* notes = nullptr;
 
   double RemainingBytes() const { return std::max(0.0, budget_bytes - data_bytes); }
+  // Survey data readers (site_inputs.hpp): what they load counts against the budget.
+  template <typename Read>
+  auto ReadInput(Read read) {
+    detail::InputContext ctx{*frame, RemainingBytes(), *notes};
+    auto out = read(ctx);
+    data_bytes += ctx.bytes_used;
+    return out;
+  }
 
   std::string ResolveFile(const JsonReader& r, const char* key) {
     const std::string name = r.String(key);
@@ -105,15 +116,15 @@ struct Loader {
 
   // Flat ground at surface_z, or the surface of an .asc grid.
   Soil ReadSoil(const JsonReader& s) {
-    s.RequireKeys({"surface_z", "heightfield"});
+    s.RequireKeys({"surface_z", "heightfield", "frame", "nodata", "band"});
     if (s.Has("surface_z") == s.Has("heightfield")) s.Fail("give exactly one of surface_z or heightfield");
     Soil soil;
     if (s.Has("surface_z")) {
       soil.surface_z_m = s.Number("surface_z", -kMaxCoordM, kMaxCoordM);
       return soil;
     }
-    const HeightGrid hg = LoadAscGrid(ResolveFile(s, "heightfield"), RemainingBytes());
-    data_bytes += kAscBytesPerSample * static_cast<double>(hg.heights.size());
+    const std::string file = ResolveFile(s, "heightfield");
+    const HeightGrid hg = ReadInput([&](auto& ctx) { return detail::ReadSurfaceGrid(s, "heightfield", file, ctx); });
     soil.heights_m = hg.heights;
     soil.cols = hg.cols;
     soil.rows = hg.rows;
@@ -125,8 +136,8 @@ struct Loader {
   }
 
   std::unique_ptr<Obstacle> ReadObstacle(const JsonReader& r) {
-    const std::string type =
-        r.Choice("type", {"box", "cylinder", "mesh", "heightfield", "point_cloud", "corner", "trench", "wave"});
+    const std::string type = r.Choice("type", {"box", "cylinder", "mesh", "heightfield", "point_cloud", "corner",
+                                               "trench", "wave", "design_surface", "pipe"});
     std::unique_ptr<Obstacle> o;
     if (type == "box") {
       r.RequireKeys({"type", "name", "position", "rpy_deg", "heading_deg", "size"});
@@ -147,6 +158,14 @@ struct Loader {
     } else if (type == "trench") {
       const auto [pose, p] = ReadSlabStencil<TrenchParams>(r, "the wall tops");
       o = MakeTrench(pose, p);
+    } else if (type == "design_surface") {
+      r.RequireKeys({"type", "name", "file", "surface", "thickness", "frame"});
+      const std::string file = ResolveFile(r, "file");
+      o = ReadInput([&](auto& ctx) { return detail::ReadDesignSurface(r, file, ctx); });
+    } else if (type == "pipe") {
+      r.RequireKeys({"type", "name", "points", "file", "radius", "frame"});
+      const std::string file = r.Has("file") ? ResolveFile(r, "file") : std::string();
+      o = ReadInput([&](auto& ctx) { return detail::ReadPipe(r, file, ctx); });
     } else {
       o = ReadWave(r);
     }
@@ -185,11 +204,10 @@ struct Loader {
   }
 
   std::unique_ptr<Obstacle> ReadHeightfield(const JsonReader& r) {
-    r.RequireKeys({"type", "name", "file", "position", "bottom_z"});
+    r.RequireKeys({"type", "name", "file", "position", "bottom_z", "frame", "nodata", "band"});
     const std::string file = ResolveFile(r, "file");
     const Vec3 shift = r.Has("position") ? ReadVec(r, "position", -kMaxCoordM, kMaxCoordM) : Vec3{};
-    HeightGrid g = LoadAscGrid(file, RemainingBytes());
-    data_bytes += kAscBytesPerSample * static_cast<double>(g.heights.size());
+    HeightGrid g = ReadInput([&](auto& ctx) { return detail::ReadSurfaceGrid(r, "file", file, ctx); });
     g.x0 += shift.x;
     g.y0 += shift.y;
     for (double& h : g.heights) h += shift.z;
@@ -203,13 +221,12 @@ struct Loader {
   }
 
   std::unique_ptr<Obstacle> ReadPointCloud(const JsonReader& r) {
-    r.RequireKeys({"type", "name", "file", "radius", "scale", "position", "rpy_deg", "heading_deg"});
+    r.RequireKeys({"type", "name", "file", "radius", "scale", "position", "rpy_deg", "heading_deg", "frame"});
     const std::string file = ResolveFile(r, "file");
     const double radius = r.NumberOr("radius", 0.0, 0.0, 10.0);
     const double scale = r.NumberOr("scale", 1.0, 1e-6, 1e6);
     const Pose pose = ReadPose(r, false);
-    std::vector<Vec3> pts = LoadXyzPoints(file, scale, RemainingBytes());
-    data_bytes += kXyzBytesPerPoint * static_cast<double>(pts.size());
+    std::vector<Vec3> pts = ReadInput([&](auto& ctx) { return detail::ReadScanPoints(r, file, scale, ctx); });
     for (auto& p : pts) p = pose.ToWorld(p);
     return MakePointCloud(std::move(pts), radius);
   }
@@ -221,7 +238,8 @@ Site ParseSite(const std::string& text, const std::string& path, const std::stri
                double memory_budget_bytes) {
   const nlohmann::json doc = JsonReader::ParseText(text, path);
   const JsonReader top(doc, path, "");
-  top.RequireKeys({"format", "name", "description", "grid", "machine", "suggested_k", "soil", "obstacles"});
+  top.RequireKeys(
+      {"format", "name", "description", "site_frame", "grid", "machine", "suggested_k", "soil", "obstacles"});
   const std::string format = top.String("format");
   if (format != kFormat) {
     top.Fail("format", std::string("expected \"") + kFormat + "\", found \"" + format + "\"");
@@ -248,7 +266,8 @@ Site ParseSite(const std::string& text, const std::string& path, const std::stri
     site.has_suggested_k = true;
   }
 
-  Loader loader{path, base_dir, "", &site.grid, memory_budget_bytes};
+  if (top.Has("site_frame")) site.frame = detail::ReadSiteFrame(top.Object("site_frame"));
+  Loader loader{path, base_dir, "", &site.grid, memory_budget_bytes, 0, &site.frame, &site.data_notes};
   if (top.Has("soil")) site.soil = loader.ReadSoil(top.Object("soil"));
 
   if (top.Has("obstacles")) {

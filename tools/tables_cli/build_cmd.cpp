@@ -78,6 +78,7 @@ void PrintBuildSummary(const site::Site& site, const site::SiteMap& map, const m
   std::size_t spheres = 0;
   for (const auto& l : m.links) spheres += l.spheres.size();
   std::printf("site      %s (%s), id %s\n", site.name.c_str(), site.path.c_str(), Hex32(site.site_id).c_str());
+  for (const auto& note : site.data_notes) std::printf("data      %s\n", note.c_str());
   std::printf("map       %u x %u x %u = %zu voxels, rho %.3f m, delta %.4f m (saturates at %.2f m)\n", g.nx, g.ny, g.nz,
               voxels, g.voxel_um * 1e-6, g.code_step_um * 1e-6, 255 * g.code_step_um * 1e-6);
   std::printf("          %zu occupied, %zu refined exactly, %zu in the padded EDT grid\n", map.occupied_voxels,
