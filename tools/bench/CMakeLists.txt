@@ -21,6 +21,14 @@ endif()
 add_executable(stickslip-bench-cycle cycle_driver.cpp)
 target_link_libraries(stickslip-bench-cycle PRIVATE stickslip_bench_scene stickslip_warnings)
 
+# The synthetic survey site of the scale benchmark (survey_site_bench.sh);
+# GDAL writes its GeoTIFF.
+find_package(GDAL QUIET)
+if(GDAL_FOUND)
+  add_executable(stickslip-survey-site-gen survey_site_gen.cpp)
+  target_link_libraries(stickslip-survey-site-gen PRIVATE stickslip_tool_common GDAL::GDAL stickslip_warnings)
+endif()
+
 find_package(benchmark QUIET)
 find_package(fcl QUIET)
 if(NOT benchmark_FOUND OR NOT fcl_FOUND)

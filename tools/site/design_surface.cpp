@@ -35,10 +35,16 @@ class PlanIndex {
       geo::Grow(box_, f.c);
     }
     const double w = std::max(box_.max.x - box_.min.x, 1e-9), h = std::max(box_.max.y - box_.min.y, 1e-9);
-    const double cells = std::clamp(static_cast<double>(faces_.size()), 1.0, 4.0e6);
-    cell_ = std::max(std::sqrt(w * h / cells), 1e-6);
-    nx_ = static_cast<std::size_t>(std::min(w / cell_, 4.0e6)) + 1;
-    ny_ = static_cast<std::size_t>(std::min(h / cell_, 4.0e6)) + 1;
+    // About one cell a face; coarser while large faces would fill too many
+    // cells (faces spanning the whole plan would otherwise cost n² entries).
+    double cells = std::clamp(static_cast<double>(faces_.size()), 1.0, 4.0e6);
+    while (true) {
+      cell_ = std::max(std::sqrt(w * h / cells), 1e-6);
+      nx_ = static_cast<std::size_t>(std::min(w / cell_, 4.0e6)) + 1;
+      ny_ = static_cast<std::size_t>(std::min(h / cell_, 4.0e6)) + 1;
+      if (cells <= 1 || Entries() <= 16 * faces_.size() + 1024) break;
+      cells /= 4;
+    }
     std::vector<std::vector<std::uint32_t>> buckets(nx_ * ny_);
     for (std::uint32_t i = 0; i < faces_.size(); ++i) {
       const auto& f = faces_[i];
@@ -75,6 +81,17 @@ class PlanIndex {
   const mesh::Aabb& box() const { return box_; }
 
  private:
+  // Bucket entries the current cell size would need.
+  std::size_t Entries() const {
+    std::size_t n = 0;
+    for (const auto& f : faces_) {
+      const auto [x0, y0] = CellOf(geo::Min3(f.a.x, f.b.x, f.c.x), geo::Min3(f.a.y, f.b.y, f.c.y));
+      const auto [x1, y1] = CellOf(geo::Max3(f.a.x, f.b.x, f.c.x), geo::Max3(f.a.y, f.b.y, f.c.y));
+      n += (x1 - x0 + 1) * (y1 - y0 + 1);
+    }
+    return n;
+  }
+
   // Twice the signed area of (a, b, p) in plan: >= 0 left of a->b.
   static double Edge(const Vec3& a, const Vec3& b, double x, double y) {
     return (b.x - a.x) * (y - a.y) - (b.y - a.y) * (x - a.x);

@@ -42,7 +42,7 @@ std::string CrsName(const std::string& text, const std::string& file, const std:
 
 std::string RequireSiteCrs(const SiteFrame& frame, const std::string& file_crs, const std::string& file,
                            const std::string& where) {
-  if (file_crs.empty()) return "no CRS in the file";
+  if (file_crs.empty()) return "none given (taken to be the site's)";
   OGRSpatialReference theirs;
   if (!ReadCrs(file_crs, theirs)) {
     throw ToolError(file, where, "the file's coordinate reference system cannot be read");

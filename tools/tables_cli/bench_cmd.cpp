@@ -1,6 +1,7 @@
 // stickslip-tables bench-site: the map-generation benchmark
 // (time, EDT time, peak memory). One site and resolution per process, so
 // the peak RSS belongs to that case alone.
+#include <chrono>
 #include <cstdio>
 #include <thread>
 
@@ -43,6 +44,7 @@ struct BenchMeasures {
   unsigned threads = 0;
   std::size_t peak_rss_bytes = 0;
   std::size_t rss_before_bytes = 0;
+  double load_seconds = 0;  // reading the site and its data files
 };
 
 // --json: one line; ordered_json keeps the keys in this order.
@@ -61,6 +63,7 @@ void PrintBenchJson(const std::string& label, const site::Site& site, const site
   j["occupied_voxels"] = map.occupied_voxels;
   j["refined_voxels"] = map.refined_voxels;
   j["threads"] = measured.threads;
+  j["load_s"] = measured.load_seconds;
   j["total_s"] = map.total_seconds;
   j["raster_s"] = map.raster_seconds;
   j["edt_s"] = map.edt_seconds;
@@ -80,6 +83,7 @@ void PrintBenchText(const site::Site& site, const site::SiteMap& map, const Benc
       "grid          %u x %u x %u = %zu voxels at rho %.3f m (%zu in "
       "the padded EDT grid)\n",
       g.nx, g.ny, g.nz, measured.voxels, g.voxel_um * 1e-6, map.padded_voxels);
+  std::printf("load          %.3f s (the site and its data files)\n", measured.load_seconds);
   std::printf("generation    %.3f s total on %u threads\n", map.total_seconds, measured.threads);
   std::printf("  rasterise   %.3f s (%zu voxels occupied)\n", map.raster_seconds, map.occupied_voxels);
   std::printf("  EDT         %.3f s\n", map.edt_seconds);
@@ -102,7 +106,9 @@ int RunBenchSite(int argc, char** argv) {
     throw ToolError("command line", args.positional()[0], "unexpected argument (see --help)");
   }
   const double memory_budget_bytes = args.Number("--memory-budget", 2.0, 1e-6, 1024) * 1e9;
+  const auto load_start = std::chrono::steady_clock::now();
   const site::Site site = site::LoadSite(args.Value("--site"), memory_budget_bytes);  // data files count too
+  const double load_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - load_start).count();
   site::MapOptions options;
   options.voxel_override_m = args.Number("--voxel", 0, 0.001, 10);
   options.memory_budget_bytes = memory_budget_bytes;
@@ -116,7 +122,7 @@ int RunBenchSite(int argc, char** argv) {
   const std::size_t voxels = std::size_t{g.nx} * g.ny * g.nz;
   const unsigned threads = options.threads > 0 ? options.threads : std::thread::hardware_concurrency();
 
-  const BenchMeasures measured{voxels, threads, rss, rss_before};
+  const BenchMeasures measured{voxels, threads, rss, rss_before, load_seconds};
   if (args.Flag("--json")) {
     PrintBenchJson(args.ValueOr("--label", site.name), site, map, measured);
   } else {

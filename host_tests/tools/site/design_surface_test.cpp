@@ -17,7 +17,7 @@ using tools::site::ParseSite;
 
 struct RefTin {
   std::vector<Vec3> v;
-  std::vector<std::array<int, 3>> faces;  // visible ones
+  std::vector<std::array<std::size_t, 3>> faces;  // visible ones
   double bottom = 0;
   // Each face's prism, closed, by brute force.
   static bool InPlan(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& p, double& z) {
@@ -71,7 +71,10 @@ std::string TinXml(RefTin& ref, const std::string& crs = "32633", const char* un
         std::snprintf(line, sizeof line, "<F%s>p%d p%d p%d</F>\n", hidden ? " i=\"1\"" : "", f[0], flip ? f[2] : f[1],
                       flip ? f[1] : f[2]);
         faces += line;
-        if (!hidden) ref.faces.push_back(f);
+        if (!hidden) {
+          ref.faces.push_back(
+              {static_cast<std::size_t>(f[0]), static_cast<std::size_t>(f[1]), static_cast<std::size_t>(f[2])});
+        }
       }
     }
   double lowest = 1e300;
@@ -172,6 +175,32 @@ TEST(DesignSurface, BadFilesNameTheLine) {
                                dir.dir());
              }),
              "zone32.xml: CoordinateSystem: its coordinate reference system is WGS 84 / UTM zone 32N");
+}
+
+}  // namespace
+
+namespace {
+
+// The committed reference survey site (stickslip-survey-site-gen --reference):
+// every survey format at once, the paper's trench as a design surface.
+TEST(ReferenceSurveySite, LoadsWithItsDesignTrenchInFrontOfTheMachine) {
+  const auto site =
+      tools::site::LoadSite(std::string(STICKSLIP_SOURCE_DIR) + "/tools/reference/sites/survey/site.json");
+  EXPECT_EQ(site.name, "survey-trench");
+  ASSERT_EQ(site.obstacles.size(), 5u);
+  int stencils = 0;
+  for (const auto& o : site.obstacles) stencils += o->IsStencil() ? 1 : 0;
+  EXPECT_EQ(stencils, 1);
+  std::string notes;
+  for (const auto& n : site.data_notes) notes += n + "\n";
+  EXPECT_HAS(notes, "dem.tif: 1 NODATA sample(s)");
+  EXPECT_HAS(notes, "design.xml: CRS WGS 84 / UTM zone 33N (EPSG:32633)");
+  EXPECT_HAS(notes, "scan.las: CRS");
+  // The trench floor 1.5 m below the ground, 4.5 to 9 m ahead.
+  EXPECT_TRUE(site.InDigVolume({6.75, 0, -1.0}));
+  EXPECT_TRUE(site.InsideStencilSolid({6.75, 0, -1.6}));
+  EXPECT_FALSE(site.InDigVolume({3.5, 0, -1.0}));
+  EXPECT_GT(site.Distance({0, 0, 1.5}), 0.5);  // the machine's place is clear
 }
 
 }  // namespace

@@ -150,6 +150,43 @@ EOF
     run 0 "$tables" bench-site --site "$data/tiny-site.json" --voxel 0.1 --quiet
     has "60 x 60 x 40 = 144000 voxels"; has "EDT"; has "peak RSS"
     ;;
+  survey_bad_files_leave_nothing)
+    # Survey data files that are cut, malformed or in another CRS: the
+    # message names the file and the place, and no image appears.
+    survey_site() {  # OBSTACLE_JSON
+      printf '%s\n' '{"format": "stickslip-site/1", "site_frame": {"origin": [500000, 5400000, 300], "crs": "EPSG:32633"},' \
+        '"grid": {"origin": [-3, -3, -1.5], "extent": [6, 6, 4], "voxel": 0.2}, "machine": {"position": [0, 0, 0]},' \
+        "\"obstacles\": [$1]}" > survey.json
+    }
+    printf 'LASF\001\002' > cut.las
+    survey_site '{"type": "point_cloud", "file": "cut.las"}'
+    run 1 "$tables" build --site survey.json --machine "$data/tiny-machine.json" -o out.img --quiet
+    has "cut.las: header: truncated: 6 bytes"
+    printf 'not a raster\n' > dem.tif
+    survey_site '{"type": "heightfield", "file": "dem.tif"}'
+    run 1 "$tables" build --site survey.json --machine "$data/tiny-machine.json" -o out.img --quiet
+    has "dem.tif: GDAL cannot read it as a raster"
+    printf '<LandXML>\n<CoordinateSystem epsgCode="32632"/>\n<Surfaces><Surface name="d"><Definition surfType="TIN">\n<Pnts><P id="1">5400000 500000 300</P><P id="2">5400000 500001 300</P><P id="3">5400001 500000 300</P></Pnts>\n<Faces><F>1 2 3</F></Faces></Definition></Surface></Surfaces></LandXML>\n' > zone32.xml
+    survey_site '{"type": "design_surface", "file": "zone32.xml"}'
+    run 1 "$tables" build --site survey.json --machine "$data/tiny-machine.json" -o out.img --quiet
+    has "zone32.xml: CoordinateSystem: its coordinate reference system is WGS 84 / UTM zone 32N"
+    head -c 200 zone32.xml > cut.xml
+    survey_site '{"type": "design_surface", "file": "cut.xml"}'
+    run 1 "$tables" build --site survey.json --machine "$data/tiny-machine.json" -o out.img --quiet
+    has "cut.xml: line "; has "not well-formed XML"
+    printf 'a,0,0,nan\na,1,1,1\n' > pipes.csv
+    survey_site '{"type": "pipe", "file": "pipes.csv", "radius": 0.1, "frame": "local"}'
+    run 1 "$tables" build --site survey.json --machine "$data/tiny-machine.json" -o out.img --quiet
+    has "pipes.csv: line 1: expected"
+    [ ! -e out.img ] || fail "a refused survey file left out.img"
+    no_temp_files .
+    # And a good survey site builds, saying what its files had.
+    survey_site '{"type": "design_surface", "file": "good.xml"}'
+    sed 's/32632/32633/' zone32.xml > good.xml
+    run 0 "$tables" build --site survey.json --machine "$data/tiny-machine.json" -o out.img
+    has "data      "; has "good.xml: CRS WGS 84 / UTM zone 33N (EPSG:32633)"
+    [ -s out.img ] || fail "the good survey site wrote no image"
+    ;;
   hostile_json)
     # Every JSON input goes through the one reader: located messages, never
     # a crash or an "internal error".
