@@ -189,6 +189,105 @@ LandXmlSurface ParseLandXmlSurface(const std::string& text, const std::string& p
   return out;
 }
 
+namespace {
+
+struct Structure {
+  double e = 0, n = 0;
+  double sump = NAN;
+  std::unordered_map<std::string, double> inverts;  // by pipe name
+};
+
+std::unordered_map<std::string, Structure> ReadStructures(const pugi::xml_node& network, double unit,
+                                                          const Lines& lines, const std::string& path) {
+  std::unordered_map<std::string, Structure> out;
+  for (const pugi::xml_node& s : network.child("Structs").children("Struct")) {
+    const std::string name = s.attribute("name").as_string();
+    double ne[2];
+    if (name.empty() || !Numbers(s.child_value("Center"), ne, 2)) {
+      throw ToolError(path, lines.At(s), "a <Struct> needs a name and a <Center> of two numbers \"northing easting\"");
+    }
+    Structure st{ne[1] * unit, ne[0] * unit, NAN, {}};
+    if (s.attribute("elevSump")) st.sump = s.attribute("elevSump").as_double(NAN) * unit;
+    for (const pugi::xml_node& inv : s.children("Invert")) {
+      const double elev = inv.attribute("elev").as_double(NAN);
+      if (!std::isfinite(elev)) throw ToolError(path, lines.At(inv), "an <Invert> without a finite elev");
+      st.inverts[inv.attribute("refPipe").as_string()] = elev * unit;
+    }
+    if (!out.emplace(name, st).second)
+      throw ToolError(path, lines.At(s), "structure \"" + name + "\" is defined twice");
+  }
+  return out;
+}
+
+// The centreline end at a structure: its centre, a radius above the invert.
+Vec3 PipeEnd(const Structure& s, const std::string& pipe, double radius, const Vec3& origin, const pugi::xml_node& at,
+             const Lines& lines, const std::string& path) {
+  const auto inv = s.inverts.find(pipe);
+  const double invert = inv != s.inverts.end() ? inv->second : s.sump;
+  if (!std::isfinite(invert)) {
+    throw ToolError(path, lines.At(at),
+                    "pipe \"" + pipe + "\": its structure gives no <Invert> for it and no elevSump");
+  }
+  const Vec3 v = Vec3{s.e, s.n, invert + radius} - origin;
+  if (!(std::fabs(v.x) <= kMaxDataCoordM && std::fabs(v.y) <= kMaxDataCoordM && std::fabs(v.z) <= kMaxDataCoordM)) {
+    throw ToolError(path, lines.At(at),
+                    "pipe \"" + pipe + "\" ends at (" + Num(v.x) + ", " + Num(v.y) + ", " + Num(v.z) +
+                        ") m in the local frame; expected within ±" + Num(kMaxDataCoordM) + " m");
+  }
+  return v;
+}
+
+}  // namespace
+
+std::vector<PipeRun> ParseLandXmlPipes(const std::string& text, const std::string& path, const Vec3& origin,
+                                       double max_bytes, std::string* crs_found) {
+  const Lines lines{text};
+  pugi::xml_document doc;
+  const pugi::xml_parse_result parsed = doc.load_buffer(text.data(), text.size());
+  if (!parsed) {
+    throw ToolError(path, lines.At(parsed.offset), std::string("not well-formed XML: ") + parsed.description());
+  }
+  const pugi::xml_node root = doc.child("LandXML");
+  if (!root) throw ToolError(path, lines.At(doc.first_child()), "expected a <LandXML> root element");
+  const double unit = LinearUnit(root, lines, path);
+  if (crs_found) *crs_found = Crs(root);
+  std::vector<PipeRun> runs;
+  for (const pugi::xml_node& net : root.child("PipeNetworks").children("PipeNetwork")) {
+    const auto structs = ReadStructures(net, unit, lines, path);
+    for (const pugi::xml_node& p : net.child("Pipes").children("Pipe")) {
+      const std::string name = p.attribute("name").as_string();
+      auto find = [&](const char* key) {
+        const auto it = structs.find(p.attribute(key).as_string());
+        if (it == structs.end()) {
+          throw ToolError(path, lines.At(p), "pipe \"" + name + "\": " + key + " names no structure of its network");
+        }
+        return it->second;
+      };
+      pugi::xml_node shape = p.child("CircPipe");
+      const double diameter = shape.attribute("diameter").as_double(NAN) * unit;
+      if (!(diameter / 2 >= 0.005 && diameter / 2 <= 5)) {
+        throw ToolError(
+            path, lines.At(p),
+            "pipe \"" + name + "\": expected <CircPipe diameter> of 0.01 to 10 m, found " + Num(diameter) + " m");
+      }
+      if (100.0 * static_cast<double>(runs.size() + 1) > max_bytes) {
+        throw ToolError(path, lines.At(p), "too many pipes for what is left of the memory budget");
+      }
+      const double r = diameter / 2;
+      runs.push_back({{PipeEnd(find("refStart"), name, r, origin, p, lines, path),
+                       PipeEnd(find("refEnd"), name, r, origin, p, lines, path)},
+                      r});
+    }
+  }
+  if (runs.empty()) throw ToolError(path, "", "no <PipeNetworks><PipeNetwork><Pipes><Pipe> in the file");
+  return runs;
+}
+
+std::vector<PipeRun> LoadLandXmlPipes(const std::string& path, const Vec3& origin, double max_bytes,
+                                      std::string* crs_found) {
+  return ParseLandXmlPipes(ReadTextFile(path), path, origin, max_bytes, crs_found);
+}
+
 LandXmlSurface LoadLandXmlSurface(const std::string& path, const std::string& surface, const Vec3& origin,
                                   double max_bytes) {
   return ParseLandXmlSurface(ReadTextFile(path), path, surface, origin, max_bytes);

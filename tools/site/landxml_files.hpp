@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "tools/common/vec3.hpp"
 #include "tools/site/grid_files.hpp"
@@ -30,6 +31,22 @@ LandXmlSurface ParseLandXmlSurface(const std::string& text, const std::string& p
                                    double max_bytes = kUnlimitedBytes);
 LandXmlSurface LoadLandXmlSurface(const std::string& path, const std::string& surface, const Vec3& survey_origin_m = {},
                                   double max_bytes = kUnlimitedBytes);
+
+// Gravity pipe networks: <PipeNetworks><PipeNetwork><Structs><Struct
+// name=".." elevSump=".."><Center>N E</Center><Invert refPipe=".."
+// elev=".."/></Struct>...<Pipes><Pipe name=".." refStart=".." refEnd="..">
+// <CircPipe diameter=".."/></Pipe>. Each pipe runs between its structures'
+// centres, its invert (the inside bottom) at the structure's <Invert> for
+// that pipe, else at the structure's elevSump; the centreline lies a radius
+// above the invert. Diameters are in the file's linear unit. A pipe that
+// names a missing structure, has no diameter or no elevation is an error
+// with its line.
+// crs_found: the file's <CoordinateSystem>, as for surfaces.
+std::vector<PipeRun> ParseLandXmlPipes(const std::string& text, const std::string& path_for_errors,
+                                       const Vec3& survey_origin_m = {}, double max_bytes = kUnlimitedBytes,
+                                       std::string* crs_found = nullptr);
+std::vector<PipeRun> LoadLandXmlPipes(const std::string& path, const Vec3& survey_origin_m = {},
+                                      double max_bytes = kUnlimitedBytes, std::string* crs_found = nullptr);
 
 // Working memory a TIN face costs once loaded (its prism's triangles, the
 // search tree and the plan index).

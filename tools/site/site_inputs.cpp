@@ -128,7 +128,15 @@ std::unique_ptr<Obstacle> ReadPipe(const JsonReader& r, const std::string& file,
   std::vector<PipeRun> runs;
   if (!file.empty()) {
     if (r.Has("points")) r.Fail("points", "give either file or points, not both");
-    runs = LoadPipeCsv(file, radius, origin, ctx.max_bytes);
+    const std::string ext = Extension(file);
+    if (ext == ".xml" || ext == ".landxml") {
+      if (r.Has("radius")) r.Fail("radius", "a LandXML pipe network gives each pipe's diameter; leave radius out");
+      std::string crs;
+      runs = LoadLandXmlPipes(file, origin, ctx.max_bytes, &crs);
+      CheckCrs(ctx, crs, file, "CoordinateSystem");
+    } else {
+      runs = LoadPipeCsv(file, radius, origin, ctx.max_bytes);
+    }
   } else {
     if (!r.Has("radius")) r.Fail("radius", "required: the pipe's outer radius in metres");
     const JsonReader pts = r.Array("points");

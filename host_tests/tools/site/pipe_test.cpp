@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "survey_test_support.hpp"
+#include "tools/site/landxml_files.hpp"
 #include "tools/site/pipe_files.hpp"
 #include "tools/site/site.hpp"
 
@@ -44,6 +45,50 @@ TEST(Pipe, MapIsConservativeForPipesFromJsonAndCsv) {
     ASSERT_NEAR(site.Distance(p), exact(p), 1e-9);
     ASSERT_EQ(site.InsideAnyObstacle(p), exact(p) == 0);
   }
+}
+
+// A LandXML gravity network: two pipes between three manholes, inverts per
+// pipe (and a sump where none is given), diameters in millimetres.
+std::string Network(const std::string& pipe2_end = "MH3") {
+  return std::string("<?xml version=\"1.0\"?>\n<LandXML>\n<Units><Metric linearUnit=\"millimeter\"/></Units>\n") +
+         "<CoordinateSystem epsgCode=\"32633\"/>\n<PipeNetworks><PipeNetwork name=\"sewer\">\n<Structs>\n" +
+         "<Struct name=\"MH1\" elevSump=\"310000\"><Center>5401234750 500122250</Center>" +
+         "<Invert refPipe=\"P1\" elev=\"310500\"/></Struct>\n" +
+         "<Struct name=\"MH2\" elevSump=\"310200\"><Center>5401235750 500123250</Center></Struct>\n" +
+         "<Struct name=\"MH3\" elevSump=\"310100\"><Center>5401235750 500125250</Center></Struct>\n" +
+         "</Structs>\n<Pipes>\n<Pipe name=\"P1\" refStart=\"MH1\" refEnd=\"MH2\"><CircPipe "
+         "diameter=\"400\"/></Pipe>\n" +
+         "<Pipe name=\"P2\" refStart=\"MH2\" refEnd=\"" + pipe2_end +
+         "\"><CircPipe diameter=\"300\"/></Pipe>\n</Pipes>\n</PipeNetwork></PipeNetworks>\n</LandXML>\n";
+}
+
+TEST(Pipe, LandXmlNetworksRunBetweenTheirStructuresInverts) {
+  const TempDir dir;
+  dir.Write("sewer.xml", Network());
+  const auto site = ParseSite(SurveySite(R"({"type": "pipe", "name": "sewer", "file": "sewer.xml"})"),
+                              dir.dir() + "/s.json", dir.dir());
+  // P1: MH1 (-1, 0) invert 310.5 -> MH2 (0, 1) sump 310.2, radius 0.2; P2:
+  // MH2 -> MH3 (2, 1) at the sumps 310.2 and 310.1, radius 0.15.
+  const Vec3 mh1{-1, 0, 310.5 - kZ0 + 0.2}, mh2a{0, 1, 310.2 - kZ0 + 0.2}, mh2b{0, 1, 310.2 - kZ0 + 0.15},
+      mh3{2, 1, 310.1 - kZ0 + 0.15};
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> u(-3, 3);
+  for (int i = 0; i < 500; ++i) {
+    const Vec3 p{u(rng), u(rng), u(rng) / 2 - 2};
+    const double exact = std::min(CapsuleDistance(p, mh1, mh2a, 0.2), CapsuleDistance(p, mh2b, mh3, 0.15));
+    ASSERT_NEAR(site.Distance(p), exact, 1e-9);
+  }
+  auto err = [&](const std::string& xml) {
+    return ErrorOf([&] { (void)tools::site::ParseLandXmlPipes(xml, "n.xml", {kE0, kN0, kZ0}); });
+  };
+  EXPECT_HAS(err(Network("MH9")), "n.xml: line 13: pipe \"P2\": refEnd names no structure");
+  std::string no_diameter = Network();
+  no_diameter.replace(no_diameter.find("diameter=\"300\""), 14, "size=\"300\"");
+  EXPECT_HAS(err(no_diameter), "n.xml: line 13: pipe \"P2\": expected <CircPipe diameter>");
+  std::string no_elev = Network();
+  no_elev.replace(no_elev.find(" elevSump=\"310100\""), 18, "");
+  EXPECT_HAS(err(no_elev), "pipe \"P2\": its structure gives no <Invert> for it and no elevSump");
+  EXPECT_HAS(err("<LandXML/>"), "n.xml: no <PipeNetworks>");
 }
 
 TEST(Pipe, BadRowsAndKeysNameTheirPlace) {
