@@ -85,6 +85,9 @@ struct LasHeader {
   double scale[3] = {1, 1, 1}, offset[3] = {0, 0, 0};
 };
 
+void ReadCountAndScales(const Bytes& in, const std::string& path, double max_bytes, LasHeader& h);
+
+// Signature, version, sizes, offsets and the point format.
 LasHeader ReadHeader(const Bytes& in, const std::string& path, double max_bytes) {
   const std::size_t size = in.b.size();
   if (size < 4 || std::memcmp(in.b.data(), "LASF", 4) != 0) {
@@ -102,7 +105,6 @@ LasHeader ReadHeader(const Bytes& in, const std::string& path, double max_bytes)
   }
   h.header_size = in.At<std::uint16_t>(kHeaderSize);
   h.points_at = in.At<std::uint32_t>(kOffsetToPoints);
-  const std::size_t vlrs = in.At<std::uint32_t>(kVlrCount);
   const int raw_format = in.At<std::uint8_t>(kPointFormat);
   h.record = in.At<std::uint16_t>(kRecordLength);
   if (raw_format & 0xC0) {
@@ -132,6 +134,12 @@ LasHeader ReadHeader(const Bytes& in, const std::string& path, double max_bytes)
                     std::to_string(h.record) + " bytes; point format " + std::to_string(h.format) + " needs at least " +
                         std::to_string(LasMinRecordLength(h.format)));
   }
+  ReadCountAndScales(in, path, max_bytes, h);
+  return h;
+}
+
+// The point count (against the file and the budget), scales and offsets.
+void ReadCountAndScales(const Bytes& in, const std::string& path, double max_bytes, LasHeader& h) {
   const std::uint64_t legacy = in.At<std::uint32_t>(kLegacyCount);
   std::uint64_t count = legacy;
   if (h.minor >= 4) {
@@ -143,7 +151,7 @@ LasHeader ReadHeader(const Bytes& in, const std::string& path, double max_bytes)
     }
     count = extended;
   }
-  const std::uint64_t room = (size - h.points_at) / h.record;
+  const std::uint64_t room = (in.b.size() - h.points_at) / h.record;
   if (count > room) {
     throw ToolError(path, "header (point count)",
                     "truncated: the header says " + std::to_string(count) + " points of " + std::to_string(h.record) +
@@ -172,8 +180,6 @@ LasHeader ReadHeader(const Bytes& in, const std::string& path, double max_bytes)
                       Num(h.offset[a]) + "; expected within ±" + Num(kMaxSurveyCoordM) + " m");
     }
   }
-  (void)vlrs;
-  return h;
 }
 
 }  // namespace

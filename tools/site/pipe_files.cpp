@@ -46,6 +46,22 @@ bool Parse(std::string_view t, double& v) {
   return ec == std::errc() && p == t.data() + t.size() && std::isfinite(v);
 }
 
+// A row's vertex in the local frame, and its radius, bounded.
+Vec3 CheckedVertex(const double v[4], const Vec3& origin, const std::string& path, const std::string& where) {
+  if (!(v[3] >= kMinPipeRadiusM && v[3] <= kMaxPipeRadiusM)) {
+    throw ToolError(path, where,
+                    "radius " + Num(v[3]) + " m; expected " + Num(kMinPipeRadiusM) + " to " + Num(kMaxPipeRadiusM) +
+                        " m (give it per row or as the obstacle's radius)");
+  }
+  const Vec3 p = Vec3{v[0], v[1], v[2]} - origin;
+  if (!(std::fabs(p.x) <= kMaxDataCoordM && std::fabs(p.y) <= kMaxDataCoordM && std::fabs(p.z) <= kMaxDataCoordM)) {
+    throw ToolError(path, where,
+                    "the vertex lies at (" + Num(p.x) + ", " + Num(p.y) + ", " + Num(p.z) +
+                        ") m in the local frame; expected within ±" + Num(kMaxDataCoordM) + " m");
+  }
+  return p;
+}
+
 }  // namespace
 
 std::vector<PipeRun> ParsePipeCsv(const std::string& text, const std::string& path, double default_radius,
@@ -77,17 +93,7 @@ std::vector<PipeRun> ParsePipeCsv(const std::string& text, const std::string& pa
                           std::string(line.substr(0, 60)) + "\"");
     }
     if (f.size() == 5 && !Parse(f[4], v[3])) throw ToolError(path, where, "expected a radius in metres");
-    if (!(v[3] >= kMinPipeRadiusM && v[3] <= kMaxPipeRadiusM)) {
-      throw ToolError(path, where,
-                      "radius " + Num(v[3]) + " m; expected " + Num(kMinPipeRadiusM) + " to " + Num(kMaxPipeRadiusM) +
-                          " m (give it per row or as the obstacle's radius)");
-    }
-    const Vec3 p = Vec3{v[0], v[1], v[2]} - origin;
-    if (!(std::fabs(p.x) <= kMaxDataCoordM && std::fabs(p.y) <= kMaxDataCoordM && std::fabs(p.z) <= kMaxDataCoordM)) {
-      throw ToolError(path, where,
-                      "the vertex lies at (" + Num(p.x) + ", " + Num(p.y) + ", " + Num(p.z) +
-                          ") m in the local frame; expected within ±" + Num(kMaxDataCoordM) + " m");
-    }
+    const Vec3 p = CheckedVertex(v, origin, path, where);
     if (kPipeBytesPerVertex * static_cast<double>(++vertices) > max_bytes) {
       throw ToolError(path, where, "too many vertices for what is left of the memory budget");
     }
