@@ -63,7 +63,7 @@ Vec3 SurveyOrigin(const JsonReader& r, const SiteFrame& frame) {
   return frame.origin_m;
 }
 
-HeightGrid ReadSurfaceGrid(const JsonReader& r, const char* file_key, const std::string& file, InputContext& ctx) {
+HeightGrid ReadSurfaceGrid(const JsonReader& r, const std::string& file, InputContext& ctx) {
   const Vec3 origin = SurveyOrigin(r, ctx.frame);
   const NodataPolicy nodata = ReadNodata(r);
   HeightGrid g;
@@ -84,7 +84,6 @@ HeightGrid ReadSurfaceGrid(const JsonReader& r, const char* file_key, const std:
   const std::string done = ApplyNodata(g, nodata, file);
   if (!done.empty()) ctx.notes.push_back(file + ": " + done);
   ctx.bytes_used += kAscBytesPerSample * static_cast<double>(g.heights.size());
-  (void)file_key;
   return g;
 }
 

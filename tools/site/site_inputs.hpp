@@ -30,7 +30,7 @@ Vec3 SurveyOrigin(const JsonReader& r, const SiteFrame& frame);
 // A height grid: an ESRI ASCII grid (.asc, our own reader) or any raster
 // GDAL reads (keys "band", "nodata", "frame"), NODATA handled as "nodata"
 // says.
-HeightGrid ReadSurfaceGrid(const JsonReader& r, const char* file_key, const std::string& file, InputContext& ctx);
+HeightGrid ReadSurfaceGrid(const JsonReader& r, const std::string& file, InputContext& ctx);
 
 // Points of a scan: XYZ text, or LAS (.las); LAZ is refused.
 std::vector<Vec3> ReadScanPoints(const JsonReader& r, const std::string& file, double scale, InputContext& ctx);

@@ -124,7 +124,7 @@ struct Loader {
       return soil;
     }
     const std::string file = ResolveFile(s, "heightfield");
-    const HeightGrid hg = ReadInput([&](auto& ctx) { return detail::ReadSurfaceGrid(s, "heightfield", file, ctx); });
+    const HeightGrid hg = ReadInput([&](auto& ctx) { return detail::ReadSurfaceGrid(s, file, ctx); });
     soil.heights_m = hg.heights;
     soil.cols = hg.cols;
     soil.rows = hg.rows;
@@ -207,7 +207,7 @@ struct Loader {
     r.RequireKeys({"type", "name", "file", "position", "bottom_z", "frame", "nodata", "band"});
     const std::string file = ResolveFile(r, "file");
     const Vec3 shift = r.Has("position") ? ReadVec(r, "position", -kMaxCoordM, kMaxCoordM) : Vec3{};
-    HeightGrid g = ReadInput([&](auto& ctx) { return detail::ReadSurfaceGrid(r, "file", file, ctx); });
+    HeightGrid g = ReadInput([&](auto& ctx) { return detail::ReadSurfaceGrid(r, file, ctx); });
     g.x0 += shift.x;
     g.y0 += shift.y;
     for (double& h : g.heights) h += shift.z;
