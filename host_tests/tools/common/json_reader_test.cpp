@@ -50,7 +50,8 @@ TEST(JsonReaderTest, NestingUpToTheLimitIsAccepted) {
   // Objects count as well as arrays.
   std::string objects;
   for (std::size_t i = 0; i <= n; ++i) objects += "{\"k\":";
-  objects += "1" + std::string(n + 1, '}');
+  objects += "1";  // two appends: GCC 12's -Wrestrict misreads "1" + std::string at -O2
+  objects.append(n + 1, '}');
   EXPECT_CONTAINS(ErrorOf(objects), "nested more than");
 }
 
@@ -60,7 +61,9 @@ TEST(JsonReaderTest, NumberBeyondADoubleIsLocated) {
   EXPECT_CONTAINS(msg, "in.json: line 2, column 15: number out of range: 1e400");
   EXPECT_EQ(msg.find("json.exception"), std::string::npos) << msg;
   EXPECT_CONTAINS(ErrorOf("[-1e400]"), "number out of range: -1e400");
-  EXPECT_CONTAINS(ErrorOf("1" + std::string(400, '0')), "number out of range");
+  std::string huge = "1";
+  huge.append(400, '0');
+  EXPECT_CONTAINS(ErrorOf(huge), "number out of range");
 }
 
 TEST(JsonReaderTest, DuplicateKeysAreRefusedWithPathAndLine) {
