@@ -26,6 +26,7 @@ add_subdirectory(site)
 add_subdirectory(tables_cli)
 add_subdirectory(machine)
 add_subdirectory(link)
+add_subdirectory(station)
 # Site map + machine -> image contents: one function for the CLI and the benchmarks.
 add_library(stickslip_image_compose STATIC tables/compose_image.cpp)
 target_link_libraries(stickslip_image_compose PUBLIC stickslip_site stickslip_machine stickslip_tool_common

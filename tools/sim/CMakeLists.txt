@@ -6,5 +6,5 @@ add_library(stickslip_sim STATIC scenario.cpp runner.cpp run_report.cpp site_out
 target_link_libraries(stickslip_sim PUBLIC stickslip_tool_common stickslip_hal_host stickslip_firmware_loop
                       stickslip_sim_output PRIVATE stickslip_warnings)
 
-add_executable(stickslip-sim sim_main.cpp)
+add_executable(stickslip-sim sim_main.cpp telemetry_sender.cpp)
 target_link_libraries(stickslip-sim PRIVATE stickslip_sim stickslip_warnings)

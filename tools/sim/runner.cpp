@@ -85,6 +85,7 @@ RunResult RunSimulation(const RunInputs& in) {
     while (phase + 1 < trace.phases.size() && t.cycle >= trace.phases[phase + 1].first_cycle) ++phase;
     s.phase = phase;
     trace.samples.push_back(s);
+    if (in.on_telemetry) in.on_telemetry(t);
     if (in.collect_tlm) {
       std::uint8_t bytes[core::kTelemetryBytes];
       char hex[2 * core::kTelemetryBytes + 1];

@@ -4,6 +4,7 @@
 
 #include <csignal>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,8 @@ struct RunInputs {
   hal::host::OperatorTransport* transport = nullptr;
   bool real_time = false;
   const volatile std::sig_atomic_t* stop = nullptr;
+  // Each cycle's telemetry as it happens (a live run's stream to a station).
+  std::function<void(const core::TelemetryRecord&)> on_telemetry;
 };
 
 struct RunResult {

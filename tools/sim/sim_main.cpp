@@ -16,6 +16,7 @@
 #include "tools/sim/run_report.hpp"
 #include "tools/sim/runner.hpp"
 #include "tools/sim/scenario.hpp"
+#include "tools/sim/telemetry_sender.hpp"
 #include "tools/tables/image_writer.hpp"
 
 namespace {
@@ -26,7 +27,7 @@ usage:
   stickslip-sim run --tables T.img --scenario S.json (--machine M.json | --machine-id HEX)
                     [--site SITE.json] [--out DIR] [--seed N] [--k METRES] [--tlm FILE] [--quiet]
                     [--slide paper|tangent] [--check | --check-safety]
-                    [--live [--port P] [--reply-port Q] [--duration-s D]]
+                    [--live [--port P] [--reply-port Q] [--duration-s D] [--telemetry-port T]]
       Runs the firmware's main loop for the scenario. Writes DIR/log.csv (one row per cycle),
       DIR/summary.json and, with --site, the soil model, metrics and SVG pictures.
       --tlm writes the per-cycle telemetry as "TLM <hex>" lines, as the firmware prints them.
@@ -39,6 +40,8 @@ usage:
       each cycle's return frame goes back to the last sender (or to 127.0.0.1:Q). The scenario sets the
       run (period, start, plant, k, the link's station ID and timeout) and its phases only the duration,
       unless --duration-s D is given; Ctrl-C ends the run early, and the outputs are written as usual.
+      --telemetry-port T also sends each cycle's telemetry record (the bytes of a "TLM" line) as one
+      UDP datagram to 127.0.0.1:T, for the operator station's view (stickslip-station).
   stickslip-sim compile --scenario S.json (--machine M.json | --machine-id HEX) -o RUN.bin [--seed N] [--k METRES]
                        [--slide paper|tangent]
       Compiles the scenario (phases and seeded operator error) into the binary run script that the
@@ -128,7 +131,7 @@ void MakeLive(const tools::CliArgs& args, tools::sim::Scenario& scenario) {
 
 int Run(const tools::CliArgs& args) {
   const bool live = args.Flag("--live");
-  for (const char* flag : {"--port", "--reply-port", "--duration-s"}) {
+  for (const char* flag : {"--port", "--reply-port", "--duration-s", "--telemetry-port"}) {
     if (!live && args.Has(flag)) throw tools::ToolError("command line", flag, "only with --live");
   }
   tools::sim::Scenario scenario = LoadScenarioWithOptions(args);
@@ -136,6 +139,13 @@ int Run(const tools::CliArgs& args) {
   tools::sim::RunInputs in = Inputs(args, scenario, Seed(args));
   in.collect_tlm = args.Has("--tlm");
   hal::host::UdpOperatorLink udp;
+  tools::sim::TelemetrySender telemetry;
+  if (args.Has("--telemetry-port")) {
+    const auto port = static_cast<std::uint16_t>(args.Number("--telemetry-port", 0, 1, 65535));
+    const std::string error = telemetry.Open(port);
+    if (!error.empty()) throw tools::ToolError("command line", "--telemetry-port", error);
+    in.on_telemetry = [&telemetry](const core::TelemetryRecord& t) { telemetry.Send(t); };
+  }
   if (live) {
     const auto port = static_cast<std::uint16_t>(args.Number("--port", 47000, 0, 65535));
     const std::string error = udp.Open(port);
@@ -234,10 +244,11 @@ int main(int argc, char** argv) {
       }
     }
     if (cmd == "run") {
-      return Run(tools::CliArgs(argc, argv, 2,
-                                {"--tables", "--scenario", "--machine", "--machine-id", "--site", "--out", "--seed",
-                                 "--k", "--tlm", "--slide", "--port", "--reply-port", "--duration-s"},
-                                {"--quiet", "--check", "--check-safety", "--live"}));
+      return Run(
+          tools::CliArgs(argc, argv, 2,
+                         {"--tables", "--scenario", "--machine", "--machine-id", "--site", "--out", "--seed", "--k",
+                          "--tlm", "--slide", "--port", "--reply-port", "--duration-s", "--telemetry-port"},
+                         {"--quiet", "--check", "--check-safety", "--live"}));
     }
     if (cmd == "compile") {
       return Compile(tools::CliArgs(argc, argv, 2,

@@ -1,0 +1,209 @@
+// The live station in a real browser, against the live simulator:
+//  1. the page loads and connects (the telemetry reaches the view);
+//  2. a screenshot's pixels show the spheres where the telemetry puts them;
+//  3. keys held with the dead-man move the machine (seen in the telemetry);
+//  4. releasing the dead-man stops it;
+//  5. killing the station stops the machine within the link timeout plus one
+//     cycle (the simulator's log.csv: last good frame to link_timeout).
+// usage: node live.test.mjs SIM STATION TABLES MACHINE_ID_FILE SCENARIO OUT_DIR
+import fs from 'node:fs';
+import path from 'node:path';
+import { Child, assert, freeUdpPort, launchBrowser, waitInPage, readCsv, run, sleep, pixelsAt } from './harness.mjs';
+
+const [sim, stationBin, tables, idFile, scenario, out] = process.argv.slice(2);
+const machineId = fs.readFileSync(idFile, 'utf8').trim();
+const TIMEOUT_MS = 500, PERIOD_MS = 50;  // the scenario's link timeout and period (station_live_scenario.json)
+
+const hueOf = ([r, g, b]) => {
+  const max = Math.max(r, g, b), min = Math.min(r, g, b), d = max - min;
+  if (d === 0) return { h: 0, s: 0 };
+  const h = max === r ? ((g - b) / d + 6) % 6 : max === g ? (b - r) / d + 2 : (r - g) / d + 4;
+  return { h: h * 60, s: d / max };
+};
+const hueDistance = (a, b) => Math.min(Math.abs(a - b), 360 - Math.abs(a - b));
+
+// The world centre of sphere i of link l by the moment's own transform (not the view's).
+function worldCentre(sample, model, l, i) {
+  const [x, y, z] = model.links[l].spheres[i];
+  const t = sample.L[l];
+  return [0, 1, 2].map((r) => t[4 * r] * x + t[4 * r + 1] * y + t[4 * r + 2] * z + t[4 * r + 3]);
+}
+
+// A sphere of link l whose centre no sphere of another link hides from the camera.
+function visibleSphere(sample, model, l, eye) {
+  const sub = (a, b) => a.map((v, i) => v - b[i]);
+  const dot = (a, b) => a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+  const others = [];
+  model.links.forEach((link, m) => {
+    if (m !== l) link.spheres.forEach((s, i) => others.push([worldCentre(sample, model, m, i), s[3]]));
+  });
+  const order = model.links[l].spheres.map((s, i) => i).sort((a, b) => model.links[l].spheres[b][3] - model.links[l].spheres[a][3]);
+  for (const i of order) {
+    const c = worldCentre(sample, model, l, i), radius = model.links[l].spheres[i][3];
+    const d = sub(c, eye), len = Math.sqrt(dot(d, d)), dir = d.map((v) => v / len);
+    // Hidden when another link's sphere meets the ray to the centre before this sphere's surface does.
+    const hidden = others.some(([o, r]) => {
+      const v = sub(o, eye), t = dot(v, dir), off2 = dot(v, v) - t * t, big = (r * 1.1) ** 2;
+      return off2 < big && t - Math.sqrt(big - off2) < len - radius + 0.05;
+    });
+    if (!hidden) return c;
+  }
+  return null;
+}
+
+async function checkSpheresInScreenshot(page) {
+  const { sample, model, colours, background, eye } = await page.evaluate(() => ({
+    sample: window.station.lastSample,
+    model: window.station.config.model,
+    colours: window.station.view.links.map((l) => l.material.color.getHexString()),
+    background: window.station.view.scene.background.getHexString(),
+    eye: window.station.view.camera.position.toArray(),
+  }));
+  const png = await page.screenshot({ encoding: 'base64' });
+  fs.writeFileSync(path.join(out, 'live.png'), Buffer.from(png, 'base64'));
+  const probes = [];
+  for (const l of [1, 2, 3, 4]) {  // house, boom, stick, bucket
+    const c = visibleSphere(sample, model, l, eye);
+    if (!c) continue;
+    const p = await page.evaluate((w) => window.station.view.project(w[0], w[1], w[2]), c);
+    probes.push({ l, p });
+  }
+  assert.ok(probes.length >= 3, 'at least three links have a sphere in view');
+  const pixels = await pixelsAt(page, png, [...probes.map(({ p }) => [p.x, p.y]), [30, 60]]);
+  const hex = (s) => [0, 2, 4].map((i) => parseInt(s.slice(i, i + 2), 16));
+  probes.forEach(({ l, p }, k) => {
+    const want = hueOf(hex(colours[l])), got = hueOf(pixels[k]);
+    assert.ok(got.s > 0.25 && hueDistance(want.h, got.h) < 25,
+      `link ${l}: the pixel at (${p.x.toFixed(0)}, ${p.y.toFixed(0)}) where the telemetry puts its sphere is ` +
+      `rgb(${pixels[k]}), not the link's colour #${colours[l]}`);
+  });
+  const bg = pixels[pixels.length - 1], want = hex(background);
+  assert.ok(bg.every((v, i) => Math.abs(v - want[i]) < 40), `a pixel far from the machine is rgb(${bg}), not the background`);
+  console.log(`   ${probes.length} links found at their telemetry positions`);
+}
+
+// Clears a latched fault the way an operator does: keys released, acknowledge at neutral.
+// (A loaded machine can overrun a cycle of the sanitized simulator: that latches cycle_overrun.)
+async function acknowledge(page, held) {
+  for (const k of held) await page.keyboard.up(k);
+  await page.keyboard.down('Enter');
+  await waitInPage(page, () => window.station.lastSample.fault === 'none' &&
+    window.station.lastSample.status === 'running', null, 'the acknowledged machine to run');
+  await page.keyboard.up('Enter');
+  for (const k of held) await page.keyboard.down(k);
+}
+
+// Waits for fn(sample, arg) in the page, acknowledging any fault that latches meanwhile.
+async function driveUntil(page, fn, arg, held, what) {
+  const deadline = Date.now() + 120000;
+  for (;;) {
+    const r = await page.evaluate((f, a) => {
+      const s = window.station.lastSample;
+      return { done: new Function('s', 'a', `return (${f})(s, a)`)(s, a), fault: s.fault, s };
+    }, fn.toString(), arg);
+    if (r.done) return r.s;
+    if (r.fault !== 'none') {
+      console.log(`   (fault ${r.fault} latched: acknowledging)`);
+      await acknowledge(page, held);
+    }
+    if (Date.now() > deadline) throw new Error(`timed out waiting for ${what}`);
+    await sleep(50);
+  }
+}
+
+const moved = (a, b) => Math.hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]);
+
+run(async (cleanup) => {
+  fs.mkdirSync(out, { recursive: true });
+  const telemetryPort = await freeUdpPort();
+  const simulator = new Child('stickslip-sim', sim, ['run', '--live', '--port', '0', '--telemetry-port',
+    String(telemetryPort), '--duration-s', '600', '--tables', tables, '--machine-id', machineId, '--scenario', scenario,
+    '--out', path.join(out, 'sim'), '--quiet']);
+  cleanup.push(() => simulator.kill('SIGKILL'));
+  const simPort = (await simulator.waitFor(/UDP 127\.0\.0\.1:(\d+)/))[1];
+  const station = new Child('stickslip-station', stationBin, ['--tables', tables, '--udp', `127.0.0.1:${simPort}`,
+    '--telemetry-port', String(telemetryPort), '--http-port', '0']);
+  cleanup.push(() => station.kill('SIGKILL'));
+  const url = `http://127.0.0.1:${(await station.waitFor(/page at http:\/\/127\.0\.0\.1:(\d+)\//))[1]}/`;
+  const browser = await launchBrowser();
+  cleanup.push(() => browser.close());
+  const page = await browser.newPage();
+  page.on('console', (m) => console.log(`page: ${m.text()}`));
+  page.on('pageerror', (e) => console.log(`page error: ${e}`));
+  await page.goto(url);
+  await page.bringToFront();
+
+  console.log('1. the page loads, connects and shows the telemetry');
+  await waitInPage(page, () => window.station.ready && window.station.live.connected && window.station.lastSample,
+    null, 'the page to connect and a first moment');
+  // Before the first good frame the controller holds in link_timeout; acknowledge at neutral.
+  await acknowledge(page, []);
+
+  console.log('2. a screenshot shows the spheres where the telemetry puts them');
+  await page.evaluate(() => window.station.view.sidePreset());
+  await sleep(500);
+  await checkSpheresInScreenshot(page);
+  await page.evaluate(() => window.station.view.orbitPreset());
+  await sleep(500);
+  await checkSpheresInScreenshot(page);
+
+  console.log('3. keys held with the dead-man move the machine');
+  const start = await page.evaluate(() => window.station.lastSample.teeth);
+  await page.keyboard.down('Space');
+  await page.keyboard.down('KeyW');
+  const movedTo = (await driveUntil(page, (t, s) =>
+    t.cmd[0] > 0 && Math.hypot(t.teeth[0] - s[0], t.teeth[1] - s[1], t.teeth[2] - s[2]) > 0.15,
+  start, ['Space', 'KeyW'], 'the teeth to move 15 cm with reach held')).teeth;
+  assert.ok(movedTo[0] > start[0], `reach out moved the teeth outwards (x ${start[0]} -> ${movedTo[0]})`);
+
+  console.log('4. releasing the dead-man stops it (reach still held)');
+  await page.keyboard.up('Space');
+  await waitInPage(page, () => window.station.lastSample.cmd.every((v) => v === 0), null, 'a neutral command');
+  // Stopped by the released dead-man, not by a fault: a window with a fault is tried again.
+  for (let attempt = 1; ; ++attempt) {
+    await sleep(1000);  // the plant's lag settles
+    const held = await page.evaluate(() => window.station.lastSample);
+    await sleep(1000);
+    const after = await page.evaluate(() => ({ s: window.station.lastSample, status: window.station.status }));
+    if (held.fault !== 'none' || after.s.fault !== 'none' || held.cycle === after.s.cycle) {
+      assert.ok(attempt < 4, 'three tries without a fault-free second');
+      if (after.s.fault !== 'none') await acknowledge(page, ['KeyW']);
+      continue;
+    }
+    const d = moved(held.teeth, after.s.teeth);
+    assert.ok(d < 0.002, `the machine stopped: moved ${d} m in 1 s`);
+    assert.ok(after.s.cmd.every((v) => v === 0), 'the command stayed neutral with reach held');
+    assert.ok(after.status.sending, 'the station still sends (neutral) frames: the link stays up');
+    break;
+  }
+
+  console.log('5. killing the station stops the machine within the link timeout plus one cycle');
+  await page.keyboard.down('Space');
+  await driveUntil(page, (t) => t.cmd[0] > 0, null, ['Space', 'KeyW'], 'reach commanded again');
+  await sleep(300);
+  station.kill('SIGKILL');
+  await station.exited;
+  await waitInPage(page, () => !window.station.live.connected, null, 'the page to see the station gone');
+  await sleep(1000);
+  simulator.kill('SIGINT');
+  const end = await simulator.exited;
+  assert.equal(end.code, 0, `the simulator ended cleanly:\n${simulator.output}`);
+  const rows = readCsv(path.join(out, 'sim', 'log.csv'));
+  let lastGood = -1;
+  rows.forEach((r, i) => { if (i > 0 && Number(r.link_good) > Number(rows[i - 1].link_good)) lastGood = i; });
+  assert.ok(lastGood > 0, 'good frames arrived');
+  assert.ok(Number(rows[lastGood].cmd_reach) > 0, 'the machine was commanded to move when the frames stopped');
+  // The state, not the fault's name: a fault latched just before (an overrun) keeps its name.
+  const timedOut = rows.findIndex((r, i) => i > lastGood && r.link_state === 'timed_out');
+  assert.ok(timedOut > lastGood, 'the link timed out after the last good frame');
+  const ms = (Number(rows[timedOut].time_s) - Number(rows[lastGood].time_s)) * 1000;
+  assert.ok(ms <= TIMEOUT_MS + PERIOD_MS + 0.5, `safe state ${ms} ms after the last good frame`);
+  const frozen = rows.slice(timedOut);
+  const joints = ['swing', 'boom', 'stick', 'bucket'].map((j) => `setpoint_${j}_deg`);
+  for (const r of frozen) {
+    assert.equal(r.status, 'safe_state');
+    for (const j of joints) assert.equal(r[j], frozen[0][j], `the setpoint ${j} stays put in the safe state`);
+  }
+  console.log(`   last good frame at ${rows[lastGood].time_s} s, safe state ${ms.toFixed(0)} ms later, ` +
+    `${frozen.length} cycles held`);
+});
