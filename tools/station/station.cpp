@@ -28,9 +28,7 @@ std::uint64_t MonotonicUs() {
 }
 
 Station::Station(asio::io_context& io, const StationOptions& options, const StationData& data)
-    : io_(io),
-      options_(options),
-      data_(data),
+    : data_(data),
       commands_(options.station_id, options.machine_id != 0 ? options.machine_id : data.machine.machine_id()),
       send_timer_(io),
       status_timer_(io),

@@ -39,8 +39,6 @@ class Station {
   void SoilTick();
   std::optional<HttpReply> Api(const std::string& path) const;
 
-  boost::asio::io_context& io_;
-  const StationOptions& options_;
   const StationData& data_;
   std::unique_ptr<WebServer> web_;
   std::unique_ptr<link::FrameLink> link_;

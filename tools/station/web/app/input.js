@@ -82,9 +82,12 @@ export class OperatorInput {
   }
 
   hint() {
+    const arrows = { ArrowUp: '↑', ArrowDown: '↓', ArrowLeft: '←', ArrowRight: '→' };
+    const k = (code) => arrows[code] || code.replace(/^Key|^Digit/, '');
     const m = this.mapping, a = m.axes;
-    return `Hold ${m.deadman.key} (dead-man) and drive: reach ${a.reach.plus}/${a.reach.minus}, swing ` +
-      `${a.swing.plus}/${a.swing.minus}, lift ${a.lift.plus}/${a.lift.minus}, curl ${a.curl.plus}/${a.curl.minus}. ` +
-      `${m.acknowledge.key} acknowledges a fault at neutral (needed once at the start).`;
+    const pair = (x) => `${k(x.plus)}/${k(x.minus)}`;
+    return `Hold ${k(m.deadman.key)} (dead-man) and drive: reach ${pair(a.reach)}, swing ${pair(a.swing)}, ` +
+      `lift ${pair(a.lift)}, curl ${pair(a.curl)}. ${k(m.acknowledge.key)} acknowledges a fault at neutral ` +
+      '(needed once at the start). A gamepad works too.';
   }
 }

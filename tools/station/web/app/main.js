@@ -23,7 +23,13 @@ async function main() {
   setupMapping(input);
 
   let lastLivePathTeeth = null;
-  const show = (s) => { station.lastSample = s; view.setPose(s); panels.showSample(s); };
+  const show = (s) => {
+    const first = !station.lastSample;
+    station.lastSample = s;
+    view.setPose(s);
+    panels.showSample(s);
+    if (first) view.orbitPreset();  // frames the machine once its pose is known
+  };
   const live = (station.live = new LiveLink(input, {
     enabled: () => station.mode === 'live' && config.live,
     sample: (s) => {
