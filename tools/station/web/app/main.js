@@ -9,6 +9,8 @@ const $ = (id) => document.getElementById(id);
 // What the browser tests read.
 const station = (window.station = { ready: false, mode: 'live', lastSample: null, status: null });
 
+const observer = new URLSearchParams(location.search).has('observe');
+
 async function main() {
   const config = await (await fetch('/api/config')).json();
   station.config = config;
@@ -19,7 +21,7 @@ async function main() {
   if (config.obstacles) await view.loadSite('/api/site.gltf');
   const panels = new Panels(config.model, config.k_m);
   const input = new OperatorInput(loadMapping());
-  $('keys-hint').textContent = input.hint();
+  $('keys-hint').textContent = observer ? 'Observing: this page never drives the machine.' : input.hint();
   setupMapping(input);
 
   let lastLivePathTeeth = null;
@@ -31,7 +33,8 @@ async function main() {
     if (first) view.orbitPreset();  // frames the machine once its pose is known
   };
   const live = (station.live = new LiveLink(input, {
-    enabled: () => station.mode === 'live' && config.live,
+    // ?observe: a second screen that shows the machine and never drives it.
+    enabled: () => station.mode === 'live' && config.live && !observer,
     sample: (s) => {
       station.lastLiveSample = s;
       if (station.mode !== 'live') return;

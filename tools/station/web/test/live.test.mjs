@@ -3,7 +3,9 @@
 //  2. a screenshot's pixels show the spheres where the telemetry puts them;
 //  3. keys held with the dead-man move the machine (seen in the telemetry);
 //  4. releasing the dead-man stops it;
-//  5. killing the station stops the machine within the link timeout plus one
+//  5. closing the page stops the commands, and the link timeout the machine
+//     (seen from a second page that only observes);
+//  6. killing the station stops the machine within the link timeout plus one
 //     cycle (the simulator's log.csv: last good frame to link_timeout).
 // usage: node live.test.mjs SIM STATION TABLES MACHINE_ID_FILE SCENARIO OUT_DIR
 import fs from 'node:fs';
@@ -127,7 +129,7 @@ run(async (cleanup) => {
   const url = `http://127.0.0.1:${(await station.waitFor(/page at http:\/\/127\.0\.0\.1:(\d+)\//))[1]}/`;
   const browser = await launchBrowser();
   cleanup.push(() => browser.close());
-  const page = await browser.newPage();
+  let page = await browser.newPage();
   page.on('console', (m) => console.log(`page: ${m.text()}`));
   page.on('pageerror', (e) => console.log(`page error: ${e}`));
   await page.goto(url);
@@ -177,7 +179,26 @@ run(async (cleanup) => {
     break;
   }
 
-  console.log('5. killing the station stops the machine within the link timeout plus one cycle');
+  console.log('5. closing the page stops the commands, and the controller\'s timeout the machine');
+  const observer = await browser.newPage();
+  await observer.goto(`${url}?observe`);
+  await waitInPage(observer, () => window.station.ready && window.station.lastSample, null, 'the observer page');
+  await page.bringToFront();
+  await page.keyboard.down('Space');
+  await driveUntil(page, (t) => t.cmd[0] > 0, null, ['Space', 'KeyW'], 'reach commanded again');
+  await page.close();
+  const stopped = await waitInPage(observer, () => window.station.lastSample.ls === 'timed_out' &&
+    window.station.status && !window.station.status.sending && window.station.lastSample, null,
+  'the link to time out after the page closed');
+  assert.equal(stopped.status, 'safe_state', 'the timed-out link holds the machine in the safe state');
+  page = await browser.newPage();
+  await page.goto(url);
+  await waitInPage(page, () => window.station.ready && window.station.live.connected && window.station.lastSample,
+    null, 'a new driving page');
+  await page.keyboard.down('KeyW');
+  await acknowledge(page, ['KeyW']);
+
+  console.log('6. killing the station stops the machine within the link timeout plus one cycle');
   await page.keyboard.down('Space');
   await driveUntil(page, (t) => t.cmd[0] > 0, null, ['Space', 'KeyW'], 'reach commanded again');
   await sleep(300);
