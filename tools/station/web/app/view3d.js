@@ -35,7 +35,19 @@ export class View3D {
     new ResizeObserver(() => this.resize()).observe(container);
     this.resize();
     this.orbitPreset();
-    const loop = () => { this.renderer.render(this.scene, this.camera); requestAnimationFrame(loop); };
+    // Drawn on demand, at most 30 times a second: a machine without a GPU (software WebGL) has the
+    // controller running beside the browser.
+    this.dirty = true;
+    this.controls.addEventListener('change', () => { this.dirty = true; });
+    let last = 0;
+    const loop = (now) => {
+      if (this.dirty && now - last >= 33) {
+        this.dirty = false;
+        last = now;
+        this.renderer.render(this.scene, this.camera);
+      }
+      requestAnimationFrame(loop);
+    };
     requestAnimationFrame(loop);
   }
 
@@ -44,6 +56,7 @@ export class View3D {
     this.renderer.setSize(w, h, false);
     this.camera.aspect = w / h;
     this.camera.updateProjectionMatrix();
+    this.dirty = true;
   }
 
   addPath() {
@@ -56,7 +69,7 @@ export class View3D {
     this.scene.add(this.path);
   }
 
-  clearPath() { this.pathCount = 0; this.path.geometry.setDrawRange(0, 0); }
+  clearPath() { this.pathCount = 0; this.path.geometry.setDrawRange(0, 0); this.dirty = true; }
 
   addPathPoint(p) {
     if (this.pathCount >= MAX_PATH_POINTS) return;
@@ -64,11 +77,12 @@ export class View3D {
     a.setXYZ(this.pathCount++, p[0], p[1], p[2]);
     a.needsUpdate = true;
     this.path.geometry.setDrawRange(0, this.pathCount);
+    this.dirty = true;
   }
 
   setModel(model, k_m) {
     this.k_m = k_m;
-    const sphere = new THREE.SphereGeometry(1, 20, 14);
+    const sphere = new THREE.SphereGeometry(1, 16, 10);
     const m = new THREE.Matrix4();
     model.links.forEach((link, l) => {
       const base = new THREE.Color(LINK_COLOURS[l % LINK_COLOURS.length]);
@@ -97,6 +111,7 @@ export class View3D {
       link.material.color.copy(this.clearanceColour(link.base, sample.cl ? sample.cl[l] : undefined));
     });
     if (sample.teeth) this.focus.set(sample.teeth[0], sample.teeth[1], sample.teeth[2]);
+    this.dirty = true;
   }
 
   // The link's own colour while clear of 2k, red at k and below.
@@ -127,8 +142,9 @@ export class View3D {
     geometry.setAttribute('position', new THREE.BufferAttribute(positions, 3));
     geometry.setIndex(index);
     geometry.computeVertexNormals();
-    const material = new THREE.MeshLambertMaterial({ color: '#a07850', side: THREE.DoubleSide,
-      polygonOffset: true, polygonOffsetFactor: 1, polygonOffsetUnits: 1 });
+    // See-through, so the stencils and the bucket below the ground stay in view.
+    const material = new THREE.MeshLambertMaterial({ color: '#a07850', side: THREE.DoubleSide, transparent: true,
+      opacity: 0.72, depthWrite: false });
     if (this.soil) this.scene.remove(this.soil.mesh);
     this.soil = { mesh: new THREE.Mesh(geometry, material), initial: Float32Array.from(z), nx };
     this.scene.add(this.soil.mesh);
@@ -140,12 +156,13 @@ export class View3D {
     const a = this.soil.mesh.geometry.attributes.position;
     for (const [i, z] of cells) if (i >= 0 && i < a.count) a.setZ(i, z / 1000);
     a.needsUpdate = true;
-    this.soil.dirty = true;
+    this.dirty = true;
     if (!this.soilNormalsTimer) {
       // Normals are the costly part: at most a few times a second.
       this.soilNormalsTimer = setTimeout(() => {
         this.soilNormalsTimer = null;
         this.soil.mesh.geometry.computeVertexNormals();
+        this.dirty = true;
       }, 200);
     }
   }
@@ -164,6 +181,7 @@ export class View3D {
       if (o.isMesh) o.material.depthWrite = !o.material.transparent;
     });
     this.scene.add(gltf.scene);
+    this.dirty = true;
   }
 
   floorGrid(z) {
@@ -184,6 +202,7 @@ export class View3D {
     this.camera.position.copy(target).addScaledVector(direction.normalize(), distance);
     this.camera.lookAt(target);
     this.controls.update();
+    this.dirty = true;
   }
 
   // Where a world point lands on the canvas, in CSS pixels from its top left (for the tests).

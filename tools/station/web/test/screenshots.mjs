@@ -49,12 +49,25 @@ run(async (cleanup) => {
   await page.keyboard.up('Enter');
   await hold(page, ['Space', 'ArrowDown'], 5000);
   await hold(page, ['Space', 'KeyW', 'ArrowDown'], 6000);
-  await page.keyboard.down('Space');
-  await page.keyboard.down('KeyW');
-  await page.keyboard.down('ArrowDown');
-  await sleep(1500);
   await page.evaluate(() => window.station.view.orbitPreset());
-  await sleep(800);
+  // The picture when the bucket slides along the stencil (a loaded machine can overrun a cycle: acknowledged).
+  const keys = ['Space', 'KeyW', 'ArrowDown'];
+  const seen = {};
+  for (const k of keys) await page.keyboard.down(k);
+  for (const until = Date.now() + 60000; Date.now() < until;) {
+    const s = await page.evaluate(() => window.station.lastSample);
+    seen[`${s.fault}/${s.mode}`] = (seen[`${s.fault}/${s.mode}`] || 0) + 1;
+    if (s.fault === 'none' && s.mode.startsWith('slid')) break;
+    if (s.fault !== 'none') {
+      for (const k of keys) await page.keyboard.up(k);
+      await page.keyboard.down('Enter');
+      await sleep(150);
+      await page.keyboard.up('Enter');
+      for (const k of keys) await page.keyboard.down(k);
+    }
+    await sleep(20);
+  }
+  console.log(JSON.stringify(seen));
   await page.screenshot({ path: path.join(docs, 'station-live.png') });
   for (const k of ['Space', 'KeyW', 'ArrowDown']) await page.keyboard.up(k);
 
