@@ -30,8 +30,8 @@ pids=()
 cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; wait 2>/dev/null || true; }
 trap cleanup EXIT INT TERM
 
-echo "== live simulator on UDP 127.0.0.1:$sim_port (the log is written to $out/live/ when it ends)"
-"$bin/stickslip-sim" run --live --port "$sim_port" --telemetry-port "$telemetry_port" --duration-s 86400 \
+echo "== live simulator on UDP 127.0.0.1:$sim_port for an hour (the log is written to $out/live/ when it ends)"
+"$bin/stickslip-sim" run --live --port "$sim_port" --telemetry-port "$telemetry_port" --duration-s 3600 \
   --tables "$image" --machine "$machine" --scenario "$scenario" --site "$site" --out "$out/live" --quiet &
 pids+=($!)
 echo "== operator station"

@@ -54,59 +54,67 @@ nlohmann::json Accessor(std::size_t view, std::size_t count, const Range* range)
   return a;
 }
 
-}  // namespace
-
-nlohmann::json SiteGltf(const site::Site& site) {
+// The buffer and the arrays that index it, as the obstacles are added.
+struct GltfParts {
   std::vector<std::uint8_t> buffer;
   nlohmann::json views = nlohmann::json::array(), accessors = nlohmann::json::array();
   nlohmann::json meshes = nlohmann::json::array(), nodes = nlohmann::json::array();
-  std::size_t total = 0;
-  for (const auto& obstacle : site.obstacles) {
-    const std::vector<mesh::Triangle> triangles = obstacle->Triangulate();
-    total += triangles.size();
-    if (total > kMaxGltfTriangles) {
-      throw ToolError(
-          site.path, "obstacles",
-          "more than " + std::to_string(kMaxGltfTriangles) + " triangles: too many to draw (simplify the meshes)");
-    }
-    std::vector<Vec3> positions, normals;
-    Range range;
-    for (const mesh::Triangle& t : triangles) {
-      const Vec3 n = Normalized(Cross(t.b - t.a, t.c - t.a));
-      for (const Vec3& p : {t.a, t.b, t.c}) {
-        if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
-          throw ToolError(site.path, obstacle->name(), "a non-finite vertex in the obstacle's surface");
-        }
-        positions.push_back(p);
-        normals.push_back(n);
-        range.Add(p);
-      }
-    }
-    if (positions.empty()) continue;
-    const std::size_t first = views.size();
-    for (const std::vector<Vec3>* data : {&positions, &normals}) {
-      const std::size_t offset = buffer.size();
-      for (const Vec3& v : *data) {
-        PutFloat(buffer, v.x);
-        PutFloat(buffer, v.y);
-        PutFloat(buffer, v.z);
-      }
-      views.push_back(
-          {{"buffer", 0}, {"byteOffset", offset}, {"byteLength", buffer.size() - offset}, {"target", kArrayBuffer}});
-    }
-    accessors.push_back(Accessor(first, positions.size(), &range));
-    accessors.push_back(Accessor(first + 1, normals.size(), nullptr));
-    const bool stencil = obstacle->IsStencil();
-    meshes.push_back(
-        {{"name", obstacle->name()},
-         {"primitives",
-          {{{"attributes", {{"POSITION", first}, {"NORMAL", first + 1}}}, {"material", stencil ? 0 : 1}}}}});
-    nodes.push_back({{"name", obstacle->name()},
-                     {"mesh", meshes.size() - 1},
-                     {"extras", {{"kind", site::ObstacleKindName(obstacle->Kind())}, {"stencil", stencil}}}});
+  std::size_t triangles = 0;
+};
+
+// One obstacle's flat-shaded triangles: positions and normals, one mesh, one node.
+void AddObstacle(const site::Site& site, const site::Obstacle& obstacle, GltfParts& g) {
+  const std::vector<mesh::Triangle> triangles = obstacle.Triangulate();
+  g.triangles += triangles.size();
+  if (g.triangles > kMaxGltfTriangles) {
+    throw ToolError(
+        site.path, "obstacles",
+        "more than " + std::to_string(kMaxGltfTriangles) + " triangles: too many to draw (simplify the meshes)");
   }
+  std::vector<Vec3> positions, normals;
+  Range range;
+  for (const mesh::Triangle& t : triangles) {
+    const Vec3 n = Normalized(Cross(t.b - t.a, t.c - t.a));
+    for (const Vec3& p : {t.a, t.b, t.c}) {
+      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
+        throw ToolError(site.path, obstacle.name(), "a non-finite vertex in the obstacle's surface");
+      }
+      positions.push_back(p);
+      normals.push_back(n);
+      range.Add(p);
+    }
+  }
+  if (positions.empty()) return;
+  const std::size_t first = g.views.size();
+  for (const std::vector<Vec3>* data : {&positions, &normals}) {
+    const std::size_t offset = g.buffer.size();
+    for (const Vec3& v : *data) {
+      PutFloat(g.buffer, v.x);
+      PutFloat(g.buffer, v.y);
+      PutFloat(g.buffer, v.z);
+    }
+    g.views.push_back(
+        {{"buffer", 0}, {"byteOffset", offset}, {"byteLength", g.buffer.size() - offset}, {"target", kArrayBuffer}});
+  }
+  g.accessors.push_back(Accessor(first, positions.size(), &range));
+  g.accessors.push_back(Accessor(first + 1, normals.size(), nullptr));
+  const bool stencil = obstacle.IsStencil();
+  g.meshes.push_back(
+      {{"name", obstacle.name()},
+       {"primitives",
+        {{{"attributes", {{"POSITION", first}, {"NORMAL", first + 1}}}, {"material", stencil ? 0 : 1}}}}});
+  g.nodes.push_back({{"name", obstacle.name()},
+                     {"mesh", g.meshes.size() - 1},
+                     {"extras", {{"kind", site::ObstacleKindName(obstacle.Kind())}, {"stencil", stencil}}}});
+}
+
+}  // namespace
+
+nlohmann::json SiteGltf(const site::Site& site) {
+  GltfParts g;
+  for (const auto& obstacle : site.obstacles) AddObstacle(site, *obstacle, g);
   nlohmann::json scene_nodes = nlohmann::json::array();
-  for (std::size_t i = 0; i < nodes.size(); ++i) scene_nodes.push_back(i);
+  for (std::size_t i = 0; i < g.nodes.size(); ++i) scene_nodes.push_back(i);
   // The same colours as the SVG pictures: stencils pale blue, other obstacles grey.
   nlohmann::json materials = {
       {{"name", "stencil"},
@@ -119,14 +127,14 @@ nlohmann::json SiteGltf(const site::Site& site) {
   nlohmann::json gltf = {{"asset", {{"version", "2.0"}, {"generator", "stickslip-station"}}},
                          {"scene", 0},
                          {"scenes", {{{"name", site.name}, {"nodes", scene_nodes}}}},
-                         {"nodes", nodes},
-                         {"meshes", meshes},
+                         {"nodes", g.nodes},
+                         {"meshes", g.meshes},
                          {"materials", materials}};
-  if (!buffer.empty()) {
+  if (!g.buffer.empty()) {
     gltf["buffers"] = {
-        {{"byteLength", buffer.size()}, {"uri", "data:application/octet-stream;base64," + Base64(buffer)}}};
-    gltf["bufferViews"] = views;
-    gltf["accessors"] = accessors;
+        {{"byteLength", g.buffer.size()}, {"uri", "data:application/octet-stream;base64," + Base64(g.buffer)}}};
+    gltf["bufferViews"] = g.views;
+    gltf["accessors"] = g.accessors;
   }
   return gltf;
 }

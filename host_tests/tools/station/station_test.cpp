@@ -9,7 +9,9 @@
 #include "core/link/link_frame.hpp"
 #include "tools/common/tool_error.hpp"
 #include "tools/station/operator_input.hpp"
+#include "tools/site/site.hpp"
 #include "tools/station/replay.hpp"
+#include "tools/station/site_gltf.hpp"
 #include "tools/station/telemetry_decode.hpp"
 #include "tools/station/web_server.hpp"
 
@@ -200,6 +202,34 @@ TEST(StationWeb, ServesOnlyThePagesFoldersAndThreeJs) {
     EXPECT_FALSE(StaticPath("/w", bad).has_value()) << bad;
   }
   EXPECT_EQ("text/javascript; charset=utf-8", ContentType("/x/y.js"));
+}
+
+TEST(StationSite, ObstaclesAndStencilsBecomeOneGltfNodeEach) {
+  const char* json = R"({"format": "stickslip-site/1", "name": "t",
+    "grid": {"origin": [-5, -5, -3], "extent": [10, 10, 6], "voxel": 0.2, "code_step": 0.016},
+    "machine": {"position": [0, 0, 0], "heading_deg": 0}, "soil": {"surface_z": 0},
+    "obstacles": [
+      {"type": "box", "name": "block", "position": [2, 0, 0.5], "size": [1, 1, 1]},
+      {"type": "corner", "name": "corner", "position": [3, 0, 0], "heading_deg": 0, "length": 2, "width": 2,
+       "depth": 1, "height": 0, "thickness": 0.4}]})";
+  const tools::site::Site site = tools::site::ParseSite(json, "t.json", ".");
+  const nlohmann::json g = SiteGltf(site);
+  EXPECT_EQ("2.0", g["asset"]["version"]);
+  ASSERT_EQ(2u, g["nodes"].size());
+  EXPECT_EQ("block", g["nodes"][0]["name"]);
+  EXPECT_FALSE(g["nodes"][0]["extras"]["stencil"].get<bool>());
+  EXPECT_TRUE(g["nodes"][1]["extras"]["stencil"].get<bool>());
+  // A box: 12 triangles, 36 flat-shaded vertices, within its own bounds.
+  const nlohmann::json& a = g["accessors"][0];
+  EXPECT_EQ(36, a["count"]);
+  EXPECT_DOUBLE_EQ(1.5, a["min"][0].get<double>());
+  EXPECT_DOUBLE_EQ(2.5, a["max"][0].get<double>());
+  EXPECT_DOUBLE_EQ(1.0, a["max"][2].get<double>());
+  std::size_t bytes = 0;
+  for (const auto& v : g["bufferViews"]) bytes += v["byteLength"].get<std::size_t>();
+  EXPECT_EQ(g["buffers"][0]["byteLength"].get<std::size_t>(), bytes);
+  const std::string uri = g["buffers"][0]["uri"];
+  EXPECT_EQ((bytes + 2) / 3 * 4, uri.size() - uri.find(',') - 1);
 }
 
 }  // namespace

@@ -8,7 +8,7 @@ import { Replay } from './replay.js';
 const $ = (id) => document.getElementById(id);
 // What the browser tests read.
 const station = (window.station = { ready: false, mode: 'live', lastSample: null, status: null });
-
+// ?observe: a second screen that shows the machine and never drives it.
 const observer = new URLSearchParams(location.search).has('observe');
 
 async function main() {
@@ -23,8 +23,6 @@ async function main() {
   const input = new OperatorInput(loadMapping());
   $('keys-hint').textContent = observer ? 'Observing: this page never drives the machine.' : input.hint();
   setupMapping(input);
-
-  let lastLivePathTeeth = null;
   const show = (s) => {
     const first = !station.lastSample;
     station.lastSample = s;
@@ -32,39 +30,8 @@ async function main() {
     panels.showSample(s);
     if (first) view.orbitPreset();  // frames the machine once its pose is known
   };
-  const live = (station.live = new LiveLink(input, {
-    // ?observe: a second screen that shows the machine and never drives it.
-    enabled: () => station.mode === 'live' && config.live && !observer,
-    sample: (s) => {
-      station.lastLiveSample = s;
-      if (station.mode !== 'live') return;
-      show(s);
-      const t = s.teeth;
-      if (!lastLivePathTeeth || Math.hypot(t[0] - lastLivePathTeeth[0], t[1] - lastLivePathTeeth[1],
-        t[2] - lastLivePathTeeth[2]) > 0.01) { view.addPathPoint(t); lastLivePathTeeth = t; }
-    },
-    status: (m) => {
-      station.status = m;
-      $('sending').textContent = m.sending ? `sending (${m.frames_sent})` : 'stopped';
-      $('command').textContent = m.command.join(' ');
-      if (m.ret && station.mode === 'live') panels.showReturn(m.ret, live.samples > 0);
-    },
-    soil: (cells) => { if (station.mode === 'live') view.updateSoil(cells); },
-  }));
-
-  let replay = null;
-  if (config.replay) {
-    const doc = await (await fetch('/api/replay')).json();
-    replay = station.replay = new Replay(doc, {
-      sample: show,
-      soil: (cells) => view.updateSoil(cells),
-      soilReset: () => view.resetSoil(),
-      path: (samples, i, back) => {
-        if (back || i < view.pathCount) view.clearPath();
-        for (let j = view.pathCount; j <= i; ++j) view.addPathPoint(samples[j].teeth);
-      },
-    });
-  }
+  const live = (station.live = startLive(config, input, view, panels, show));
+  const replay = config.replay ? (station.replay = await startReplay(view, show)) : null;
   const setMode = (mode) => {
     station.mode = mode;
     $('mode-live').classList.toggle('active', mode === 'live');
@@ -72,7 +39,7 @@ async function main() {
     $('live-section').hidden = mode !== 'live';
     $('replay-section').hidden = mode !== 'replay';
     view.clearPath();
-    lastLivePathTeeth = null;
+    live.lastPathTeeth = null;
     if (mode === 'replay' && replay) { view.resetSoil(); replay.soilApplied = -1; replay.seek(0); }
     if (mode === 'live') { live.stop(); view.resetSoil(); }
   };
@@ -86,6 +53,41 @@ async function main() {
   $('preset-orbit').onclick = () => view.orbitPreset();
   station.setMode = setMode;
   station.ready = true;
+}
+
+function startLive(config, input, view, panels, show) {
+  const live = new LiveLink(input, {
+    enabled: () => station.mode === 'live' && config.live && !observer,
+    sample: (s) => {
+      station.lastLiveSample = s;
+      if (station.mode !== 'live') return;
+      show(s);
+      // The teeth path: a point every centimetre.
+      const t = s.teeth, p = live.lastPathTeeth;
+      if (!p || Math.hypot(t[0] - p[0], t[1] - p[1], t[2] - p[2]) > 0.01) { view.addPathPoint(t); live.lastPathTeeth = t; }
+    },
+    status: (m) => {
+      station.status = m;
+      $('sending').textContent = m.sending ? `sending (${m.frames_sent})` : 'stopped';
+      $('command').textContent = m.command.join(' ');
+      if (m.ret && station.mode === 'live') panels.showReturn(m.ret, live.samples > 0);
+    },
+    soil: (cells) => { if (station.mode === 'live') view.updateSoil(cells); },
+  });
+  return live;
+}
+
+async function startReplay(view, show) {
+  const doc = await (await fetch('/api/replay')).json();
+  return new Replay(doc, {
+    sample: show,
+    soil: (cells) => view.updateSoil(cells),
+    soilReset: () => view.resetSoil(),
+    path: (samples, i, back) => {
+      if (back || i < view.pathCount) view.clearPath();
+      for (let j = view.pathCount; j <= i; ++j) view.addPathPoint(samples[j].teeth);
+    },
+  });
 }
 
 function setupMapping(input) {

@@ -115,7 +115,8 @@ async function driveUntil(page, fn, arg, held, what) {
 
 const moved = (a, b) => Math.hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]);
 
-run(async (cleanup) => {
+// The simulator, the station and the browser's driving page.
+async function startAll(cleanup) {
   fs.mkdirSync(out, { recursive: true });
   const telemetryPort = await freeUdpPort();
   const simulator = new Child('stickslip-sim', sim, ['run', '--live', '--port', '0', '--telemetry-port',
@@ -129,27 +130,15 @@ run(async (cleanup) => {
   const url = `http://127.0.0.1:${(await station.waitFor(/page at http:\/\/127\.0\.0\.1:(\d+)\//))[1]}/`;
   const browser = await launchBrowser();
   cleanup.push(() => browser.close());
-  let page = await browser.newPage();
+  const page = await browser.newPage();
   page.on('console', (m) => console.log(`page: ${m.text()}`));
   page.on('pageerror', (e) => console.log(`page error: ${e}`));
   await page.goto(url);
   await page.bringToFront();
+  return { simulator, station, browser, page, url };
+}
 
-  console.log('1. the page loads, connects and shows the telemetry');
-  await waitInPage(page, () => window.station.ready && window.station.live.connected && window.station.lastSample,
-    null, 'the page to connect and a first moment');
-  // Before the first good frame the controller holds in link_timeout; acknowledge at neutral.
-  await acknowledge(page, []);
-
-  console.log('2. a screenshot shows the spheres where the telemetry puts them');
-  await page.evaluate(() => window.station.view.sidePreset());
-  await sleep(500);
-  await checkSpheresInScreenshot(page);
-  await page.evaluate(() => window.station.view.orbitPreset());
-  await sleep(500);
-  await checkSpheresInScreenshot(page);
-
-  console.log('3. keys held with the dead-man move the machine');
+async function deadManMoves(page) {
   const start = await page.evaluate(() => window.station.lastSample.teeth);
   await page.keyboard.down('Space');
   await page.keyboard.down('KeyW');
@@ -157,8 +146,9 @@ run(async (cleanup) => {
     t.cmd[0] > 0 && Math.hypot(t.teeth[0] - s[0], t.teeth[1] - s[1], t.teeth[2] - s[2]) > 0.15,
   start, ['Space', 'KeyW'], 'the teeth to move 15 cm with reach held')).teeth;
   assert.ok(movedTo[0] > start[0], `reach out moved the teeth outwards (x ${start[0]} -> ${movedTo[0]})`);
+}
 
-  console.log('4. releasing the dead-man stops it (reach still held)');
+async function releasedDeadManStops(page) {
   await page.keyboard.up('Space');
   await waitInPage(page, () => window.station.lastSample.cmd.every((v) => v === 0), null, 'a neutral command');
   // Stopped by the released dead-man, not by a fault: a window with a fault is tried again.
@@ -176,10 +166,12 @@ run(async (cleanup) => {
     assert.ok(d < 0.002, `the machine stopped: moved ${d} m in 1 s`);
     assert.ok(after.s.cmd.every((v) => v === 0), 'the command stayed neutral with reach held');
     assert.ok(after.status.sending, 'the station still sends (neutral) frames: the link stays up');
-    break;
+    return;
   }
+}
 
-  console.log('5. closing the page stops the commands, and the controller\'s timeout the machine');
+// Returns the new driving page.
+async function closingThePageStops(browser, page, url) {
   const observer = await browser.newPage();
   await observer.goto(`${url}?observe`);
   await waitInPage(observer, () => window.station.ready && window.station.lastSample, null, 'the observer page');
@@ -191,14 +183,16 @@ run(async (cleanup) => {
     window.station.status && !window.station.status.sending && window.station.lastSample, null,
   'the link to time out after the page closed');
   assert.equal(stopped.status, 'safe_state', 'the timed-out link holds the machine in the safe state');
-  page = await browser.newPage();
-  await page.goto(url);
-  await waitInPage(page, () => window.station.ready && window.station.live.connected && window.station.lastSample,
+  const next = await browser.newPage();
+  await next.goto(url);
+  await waitInPage(next, () => window.station.ready && window.station.live.connected && window.station.lastSample,
     null, 'a new driving page');
-  await page.keyboard.down('KeyW');
-  await acknowledge(page, ['KeyW']);
+  await next.keyboard.down('KeyW');
+  await acknowledge(next, ['KeyW']);
+  return next;
+}
 
-  console.log('6. killing the station stops the machine within the link timeout plus one cycle');
+async function killingTheStationStops(page, station, simulator) {
   await page.keyboard.down('Space');
   await driveUntil(page, (t) => t.cmd[0] > 0, null, ['Space', 'KeyW'], 'reach commanded again');
   await sleep(300);
@@ -227,4 +221,27 @@ run(async (cleanup) => {
   }
   console.log(`   last good frame at ${rows[lastGood].time_s} s, safe state ${ms.toFixed(0)} ms later, ` +
     `${frozen.length} cycles held`);
+}
+
+run(async (cleanup) => {
+  const { simulator, station, browser, page, url } = await startAll(cleanup);
+  console.log('1. the page loads, connects and shows the telemetry');
+  await waitInPage(page, () => window.station.ready && window.station.live.connected && window.station.lastSample,
+    null, 'the page to connect and a first moment');
+  // Before the first good frame the controller holds in link_timeout; acknowledge at neutral.
+  await acknowledge(page, []);
+  console.log('2. a screenshot shows the spheres where the telemetry puts them');
+  for (const preset of ['sidePreset', 'orbitPreset']) {
+    await page.evaluate((p) => window.station.view[p](), preset);
+    await sleep(500);
+    await checkSpheresInScreenshot(page);
+  }
+  console.log('3. keys held with the dead-man move the machine');
+  await deadManMoves(page);
+  console.log('4. releasing the dead-man stops it (reach still held)');
+  await releasedDeadManStops(page);
+  console.log('5. closing the page stops the commands, and the controller\'s timeout the machine');
+  const next = await closingThePageStops(browser, page, url);
+  console.log('6. killing the station stops the machine within the link timeout plus one cycle');
+  await killingTheStationStops(next, station, simulator);
 });
