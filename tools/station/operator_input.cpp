@@ -8,6 +8,11 @@ namespace tools::station {
 
 std::string ParsePageMessage(const std::string& text, OperatorInput& input, bool& stop) {
   stop = false;
+  // An input message is a few dozen bytes: anything far longer is refused before it is parsed.
+  if (text.size() > kMaxPageMessageBytes) {
+    return "a message of " + std::to_string(text.size()) + " bytes (at most " + std::to_string(kMaxPageMessageBytes) +
+           " expected)";
+  }
   const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
   if (j.is_discarded() || !j.is_object()) return "expected a JSON object";
   const auto type = j.find("type");

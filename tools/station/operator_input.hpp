@@ -6,6 +6,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <string>
 
@@ -16,6 +17,7 @@ namespace tools::station {
 // Input older than this is no input: the page froze, lost its connection or
 // its tab was hidden (browsers throttle hidden tabs' timers).
 inline constexpr std::uint64_t kInputFreshUs = 150'000;
+inline constexpr std::size_t kMaxPageMessageBytes = 1024;
 
 struct OperatorInput {
   bool deadman = false;

@@ -1,6 +1,8 @@
 # The operator station: its pieces in one process (unit), and the page in a
 # real browser (label "browser"): headless Chromium from Debian, driven by
 # puppeteer-core over the DevTools protocol, against the live simulator.
+# Each runs alone (RUN_SERIAL): software WebGL takes a core, and the real-time
+# tests beside it (these and the link's live_sim_test) would overrun their cycles.
 stickslip_add_gtest(station_test SOURCES station_test.cpp LIBS stickslip_station)
 
 find_program(STICKSLIP_NODE node)
@@ -17,7 +19,7 @@ add_test(NAME station_browser_live
          COMMAND ${STICKSLIP_NODE} ${web}/test/live.test.mjs $<TARGET_FILE:stickslip-sim> $<TARGET_FILE:stickslip-station>
                  ${fw_data}/demo.img ${fw_data}/demo.machine_id ${CMAKE_CURRENT_SOURCE_DIR}/data/station_live_scenario.json
                  ${out}/live)
-set_tests_properties(station_browser_live PROPERTIES LABELS browser TIMEOUT 600
+set_tests_properties(station_browser_live PROPERTIES LABELS browser TIMEOUT 600 RUN_SERIAL TRUE
                      ENVIRONMENT CHROMIUM=${STICKSLIP_CHROMIUM})
 
 # A replay of a short recorded run: the firmware demo scenario, run (not live) first.
@@ -29,7 +31,7 @@ set_tests_properties(station_demo_recording PROPERTIES LABELS browser FIXTURES_S
 add_test(NAME station_browser_replay_demo
          COMMAND ${STICKSLIP_NODE} ${web}/test/replay.test.mjs $<TARGET_FILE:stickslip-station> ${fw_data}/demo.img
                  ${out}/demo-run/log.csv ${out}/replay-demo)
-set_tests_properties(station_browser_replay_demo PROPERTIES LABELS browser TIMEOUT 600
+set_tests_properties(station_browser_replay_demo PROPERTIES LABELS browser TIMEOUT 600 RUN_SERIAL TRUE
                      FIXTURES_REQUIRED station_demo_recording ENVIRONMENT CHROMIUM=${STICKSLIP_CHROMIUM})
 
 # The corner dig of the paper on the reference tables, replayed with its site
@@ -46,7 +48,7 @@ if(CMAKE_BUILD_TYPE STREQUAL "Release")
   add_test(NAME station_browser_replay_corner
            COMMAND ${STICKSLIP_NODE} ${web}/test/replay.test.mjs $<TARGET_FILE:stickslip-station> ${image}
                    ${out}/corner-run/log.csv ${ref}/sites/paper-corner.json ${out}/replay-corner)
-  set_tests_properties(station_browser_replay_corner PROPERTIES LABELS "closed_loop;browser" TIMEOUT 600
+  set_tests_properties(station_browser_replay_corner PROPERTIES LABELS "closed_loop;browser" TIMEOUT 600 RUN_SERIAL TRUE
                        FIXTURES_REQUIRED "tables_corner;station_corner_recording"
                        ENVIRONMENT CHROMIUM=${STICKSLIP_CHROMIUM})
 endif()

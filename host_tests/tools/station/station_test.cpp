@@ -111,6 +111,7 @@ TEST(StationInput, PageMessagesAreCheckedAndOnlyTheDeadManMoves) {
     EXPECT_FALSE(stop);
     EXPECT_EQ(before.axes, in.axes) << bad;
   }
+  EXPECT_NE(ParsePageMessage(std::string(5000, '['), in, stop).find("5000 bytes"), std::string::npos);
   EXPECT_EQ("stop", ParsePageMessage(R"({"type":"stop"})", in, stop));
   EXPECT_TRUE(stop);
 }
