@@ -36,6 +36,20 @@ std::unique_ptr<Obstacle> MakeBox(const Pose& pose, const Vec3& size_m);
 std::unique_ptr<Obstacle> MakeCylinder(const Pose& pose, double radius_m, double length_m);
 // `world_mesh` must be closed (mesh::RequireClosed); vertices in world frame.
 std::unique_ptr<Obstacle> MakeMesh(const mesh::Mesh& world_mesh);
+
+// A repaired mesh (mesh_repair.hpp) in world frame. solid: surface + caps
+// must be closed; the solid is where their winding number is >= 0.5 in
+// magnitude, grown by shift_m. Not solid: the points within thickness_m / 2
+// + shift_m of the surface. Slivers are obstacle points either way.
+struct MeshShape {
+  std::vector<mesh::Triangle> surface, caps, slivers;
+  std::string source;  // the file, for messages
+  std::string report;  // what the repair did (RepairReport::Summary)
+  bool solid = true;
+  double thickness_m = 0;
+  double shift_m = 0;  // the weld's largest vertex move
+};
+std::unique_ptr<Obstacle> MakeMeshShape(const MeshShape& shape);
 // Solid from bottom_z up to the surface over the grid's footprint.
 std::unique_ptr<Obstacle> MakeHeightfield(HeightGrid grid, double bottom_z_m);
 // Balls of radius_m (may be 0) around each point.

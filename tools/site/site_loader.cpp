@@ -9,6 +9,8 @@
 #include "tools/common/json_reader.hpp"
 #include "tools/common/tool_error.hpp"
 #include "tools/site/grid_files.hpp"
+#include "tools/site/mesh_import.hpp"
+#include "tools/site/mesh_repair.hpp"
 #include "tools/site/obstacles.hpp"
 #include "tools/site/site.hpp"
 #include "tools/tables/image_writer.hpp"
@@ -154,12 +156,24 @@ struct Loader {
     return o;
   }
 
+  // Any mesh format (mesh_import.hpp), repaired (mesh_repair.hpp), as a
+  // solid or a sheet.
   std::unique_ptr<Obstacle> ReadMesh(const JsonReader& r) {
-    r.RequireKeys({"type", "name", "file", "scale", "position", "rpy_deg", "heading_deg"});
+    r.RequireKeys(
+        {"type", "name", "file", "scale", "up", "weld", "solid", "thickness", "position", "rpy_deg", "heading_deg"});
     const std::string file = ResolveFile(r, "file");
-    const double scale = r.NumberOr("scale", 1.0, 1e-6, 1e6);
+    MeshImportOptions import;
+    import.scale = r.NumberOr("scale", 1.0, 1e-6, 1e6);
+    const std::string up = r.ChoiceOr("up", "auto", {"auto", "z", "y"});
+    import.up = up == "z" ? UpAxis::kZ : up == "y" ? UpAxis::kY : UpAxis::kAuto;
+    import.max_file_bytes = RemainingBytes();
+    const double weld = r.NumberOr("weld", 1e-5, 0.0, 0.1);
+    MeshShape shape;
+    shape.solid = r.BoolOr("solid", true);
+    if (shape.solid && r.Has("thickness")) r.Fail("thickness", "only a sheet (\"solid\": false) takes a thickness");
+    shape.thickness_m = r.NumberOr("thickness", 0.0, 0.0, 10.0);
     const Pose pose = ReadPose(r, false);
-    mesh::Mesh m = mesh::LoadStl(file, scale);
+    const mesh::Mesh m = LoadMeshFile(file, import);
     const double memory = kStlBytesPerTriangle * static_cast<double>(m.triangles.size());
     if (memory > RemainingBytes()) {
       throw ToolError(file, "",
@@ -168,20 +182,17 @@ struct Loader {
                           FormatBytes(RemainingBytes()) + "); simplify the mesh or raise --memory-budget");
     }
     data_bytes += memory;
-    mesh::RequireClosed(m, r.path() + ".file");
-    // Closed and consistently oriented, but possibly inside out: turn it
-    // around so its faces point outwards, as written STL expects.
-    const double volume = mesh::SignedVolume(m);
-    if (!(std::fabs(volume) > 0)) r.Fail("file", "the mesh in \"" + file + "\" encloses no volume");
-    if (volume < 0) {
-      for (auto& t : m.triangles) std::swap(t.b, t.c);
+    RepairedMesh repaired = RepairMesh(m, weld);
+    shape.source = file;
+    shape.report = repaired.report.Summary();
+    shape.shift_m = repaired.report.weld_shift_m;
+    for (auto* part : {&repaired.surface, &repaired.caps, &repaired.slivers}) {
+      for (auto& t : *part) t = {pose.ToWorld(t.a), pose.ToWorld(t.b), pose.ToWorld(t.c)};
     }
-    for (auto& t : m.triangles) {
-      t.a = pose.ToWorld(t.a);
-      t.b = pose.ToWorld(t.b);
-      t.c = pose.ToWorld(t.c);
-    }
-    return MakeMesh(m);
+    shape.surface = std::move(repaired.surface);
+    shape.caps = std::move(repaired.caps);
+    shape.slivers = std::move(repaired.slivers);
+    return MakeMeshShape(shape);
   }
 
   std::unique_ptr<Obstacle> ReadHeightfield(const JsonReader& r) {

@@ -84,6 +84,10 @@ void PrintBuildSummary(const site::Site& site, const site::SiteMap& map, const m
               map.refined_voxels, map.padded_voxels);
   std::printf("slack     worst %.4f m over %zu voxels checked (code * delta <= exact distance)\n", map.worst_slack_m,
               map.slack_checked);
+  // What the mesh import repaired, so the user sees what the map is made of.
+  for (const auto& o : site.obstacles) {
+    if (o->Kind() == site::ObstacleKind::kMesh) std::printf("obstacle  %s\n", o->Describe().c_str());
+  }
   std::printf("machine   %s (%s), id %s, %zu links, %zu spheres, beta %.4f m (target %.3f m)\n", m.name.c_str(),
               b.machine_path.c_str(), Hex32(m.machine_id).c_str(), m.links.size(), spheres, m.beta_max_m,
               m.target_accuracy_m);

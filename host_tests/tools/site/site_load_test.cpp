@@ -130,21 +130,26 @@ TEST(SiteLoad, MissingFilesNameTheKey) {
   EXPECT_HAS(Error(With(R"("obstacles": [{"type": "point_cloud", "file": ""}])"), dir), "expected a file name");
 }
 
-TEST(SiteLoad, MeshesMustBeClosedAndWhole) {
+TEST(SiteLoad, MeshesAreRepairedOrRefused) {
   TempDir dir;
   tools::mesh::Mesh open;
   open.triangles = BoxTriangles({0, 0, 0}, {1, 1, 1}, {});
-  open.triangles.pop_back();  // a hole
+  open.triangles.pop_back();  // a hole: capped, and reported
   dir.Write("open.stl", tools::mesh::AsciiStl(open));
-  std::string e = Error(With(R"("obstacles": [{"type": "mesh", "file": "open.stl"}])"), dir);
-  EXPECT_HAS(e, "obstacles[0]");
-  EXPECT_FALSE(e.empty());
+  const auto capped =
+      ParseSite(With(R"("obstacles": [{"type": "mesh", "file": "open.stl"}])"), dir.dir() + "/s.json", dir.dir());
+  EXPECT_TRUE(capped.obstacles[0]->Inside({0.9, 0.5, 0.1}));
+  EXPECT_NEAR(capped.obstacles[0]->Distance({0.5, 0.5, -1}), 1.0, 1e-9);
+  EXPECT_HAS(capped.obstacles[0]->Describe(), "1 holes (3 edges) capped");
+  EXPECT_HAS(Error(With(R"("obstacles": [{"type": "mesh", "file": "open.stl", "thickness": 0.1}])"), dir),
+             "obstacles[0].thickness: only a sheet");
+  EXPECT_HAS(Error(With(R"("obstacles": [{"type": "mesh", "file": "open.stl", "up": "x"}])"), dir), "obstacles[0].up");
   tools::mesh::Mesh closed;
   closed.triangles = BoxTriangles({0, 0, 0}, {1, 1, 1}, {});
   auto bytes = tools::mesh::BinaryStl(closed);
   bytes.resize(bytes.size() - 20);  // truncated
   dir.WriteBytes("cut.stl", bytes);
-  e = Error(With(R"("obstacles": [{"type": "mesh", "file": "cut.stl"}])"), dir);
+  std::string e = Error(With(R"("obstacles": [{"type": "mesh", "file": "cut.stl"}])"), dir);
   EXPECT_HAS(e, "cut.stl");
   dir.Write("bad.stl", "solid x\n facet normal 0 0 1\n  outer loop\n   vertex 0 0 zero\n");
   e = Error(With(R"("obstacles": [{"type": "mesh", "file": "bad.stl"}])"), dir);

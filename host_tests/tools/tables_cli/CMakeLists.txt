@@ -4,7 +4,7 @@ stickslip_add_gtest(tables_image_test
   LIBS stickslip_site)
 
 foreach(case help usage_errors build_and_inspect failed_build_leaves_nothing inspect_rejects_corruption embed
-             cmake_embed bench_site hostile_json directory_for_a_file empty_link file_size_limit symlink_output)
+             cmake_embed bench_site hostile_json mesh_files directory_for_a_file empty_link file_size_limit symlink_output)
   add_test(NAME tables_cli_${case}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh ${case} $<TARGET_FILE:stickslip-tables>
                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work $<TARGET_FILE:stickslip-sim>)

@@ -61,6 +61,38 @@ case "$case_name" in
     run 0 "$tables" inspect out.img --slices pics --at-m 0.55 --format pgm
     [ -s pics/slice_z_010.pgm ] || fail "slice at z = 0.55 m missing: $(ls pics)"
     ;;
+  mesh_files)
+    # A shed exported as OBJ with its floor missing: repaired, and the repair reported.
+    printf 'v -2.5 1.5 0\nv -1.5 1.5 0\nv -1.5 2.5 0\nv -2.5 2.5 0\nv -2.5 1.5 1\nv -1.5 1.5 1\nv -1.5 2.5 1\nv -2.5 2.5 1\n' > shed.obj
+    printf 'f 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\nf 2 3 7\nf 2 7 6\nf 3 4 8\nf 3 8 7\nf 4 1 5\nf 4 5 8\n' >> shed.obj
+    sed 's/{"type": "box", "name": "shed", "position": \[-2, 2, 0.5\], "size": \[1, 1, 1\]}/{"type": "mesh", "name": "shed", "file": "shed.obj"}/' \
+      "$data/tiny-site.json" > mesh-site.json
+    grep -q shed.obj mesh-site.json || fail "the site was not rewritten"
+    run 0 "$tables" build --site mesh-site.json --machine "$data/tiny-machine.json" -o out.img --quiet
+    has 'obstacle  mesh "shed" (solid) from'; has "1 holes (4 edges) capped"; has "wrote"
+    # Broken files of several formats: named, and no image.
+    rm -f out.img
+    for bad in "cut.ply:ply
+format binary_little_endian 1.0
+element vertex 3
+property float x
+property float y
+property float z
+element face 1
+property list uchar int vertex_indices
+end_header
+abc" "nan.obj:v 0 0 0
+v 1 0 nan
+v 0 1 0
+f 1 2 3" "cut.gltf:{\"asset\": {\"version\": \"2.0\"}, \"meshes\": [" "bad.glb:glTF...."; do
+      name="${bad%%:*}"; printf '%s' "${bad#*:}" > "$name"
+      sed "s/shed.obj/$name/" mesh-site.json > bad-site.json
+      run 1 "$tables" build --site bad-site.json --machine "$data/tiny-machine.json" -o out.img --quiet
+      has "$name"; lacks "internal error"
+      [ ! -e out.img ] || fail "a broken $name left out.img"
+    done
+    no_temp_files .
+    ;;
   failed_build_leaves_nothing)
     sed 's/"name": "shed"/"name": "shed", "colour": "red"/' "$data/tiny-site.json" > bad-site.json
     run 1 "$tables" build --site bad-site.json --machine "$data/tiny-machine.json" -o out.img --quiet
