@@ -189,9 +189,10 @@ mesh::Mesh LoadMeshFile(const std::string& path, const MeshImportOptions& o) {
                         " bytes a mesh file may have (the memory budget); simplify it or raise --memory-budget");
   }
   const std::string ext = Extension(path);
-  // glTF is y up by its specification; assimp's DXF reader turns DXF's z up
-  // into its own y up.
-  const bool y_up = o.up == UpAxis::kY || (o.up == UpAxis::kAuto && (ext == ".gltf" || ext == ".glb" || ext == ".dxf"));
+  // glTF is y up by its specification; assimp's readers turn the z up of
+  // DXF and 3DS, and COLLADA's declared up axis, into its own y up.
+  const bool auto_y = ext == ".gltf" || ext == ".glb" || ext == ".dxf" || ext == ".3ds" || ext == ".dae";
+  const bool y_up = o.up == UpAxis::kY || (o.up == UpAxis::kAuto && auto_y);
   if (!ImportsThroughAssimp(path)) {
     mesh::Mesh m = mesh::LoadStl(path, o.scale);
     if (static_cast<double>(m.triangles.size()) > o.max_triangles) {

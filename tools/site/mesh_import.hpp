@@ -10,8 +10,9 @@
 namespace tools::site {
 
 // Which file axis points up in the world (z up): kAuto takes y for glTF/GLB
-// (their specification says y up) and DXF (assimp's reader turns its z up
-// into y up), z for everything else.
+// (their specification says y up) and for DXF, 3DS and COLLADA (assimp's
+// readers turn their z up, or COLLADA's declared up axis, into y up), z for
+// everything else (OBJ, PLY, STL, FBX, ...: read as written).
 enum class UpAxis { kAuto, kZ, kY };
 
 struct MeshImportOptions {

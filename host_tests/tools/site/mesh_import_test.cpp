@@ -1,12 +1,16 @@
 // Mesh files of every format the site imports give the same geometry, and
 // bad files of each are refused with the file and the place in it.
+#include <assimp/Exporter.hpp>
+#include <assimp/scene.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <functional>
+#include <memory>
 
 #include "mesh_files.hpp"
 #include "site_test_support.hpp"
+#include "tools/common/atomic_file.hpp"
 #include "tools/common/tool_error.hpp"
 #include "tools/site/mesh_import.hpp"
 #include "tools/site/mesh_repair.hpp"
@@ -72,6 +76,62 @@ TEST(MeshImport, EveryFormatGivesTheSameSolid) {
     EXPECT_EQ(r.report.holes, 0u) << r.report.Summary();
     EXPECT_EQ(r.report.degenerate, 0u);
     EXPECT_NEAR(ClosedVolume(r), volume, 1e-5);
+  }
+}
+
+// A one-mesh assimp scene holding the triangles as they are.
+std::unique_ptr<aiScene> Scene(const std::vector<Triangle>& tris) {
+  auto s = std::make_unique<aiScene>();
+  s->mRootNode = new aiNode();
+  s->mMaterials = new aiMaterial* [1] { new aiMaterial() };
+  s->mNumMaterials = 1;
+  s->mMeshes = new aiMesh* [1] { new aiMesh() };
+  s->mNumMeshes = 1;
+  s->mRootNode->mMeshes = new unsigned[1]{0};
+  s->mRootNode->mNumMeshes = 1;
+  aiMesh* m = s->mMeshes[0];
+  m->mPrimitiveTypes = aiPrimitiveType_TRIANGLE;
+  m->mNumVertices = static_cast<unsigned>(3 * tris.size());
+  m->mVertices = new aiVector3D[m->mNumVertices];
+  m->mNumFaces = static_cast<unsigned>(tris.size());
+  m->mFaces = new aiFace[m->mNumFaces];
+  for (unsigned f = 0; f < m->mNumFaces; ++f) {
+    const Vec3 c[3] = {tris[f].a, tris[f].b, tris[f].c};
+    m->mFaces[f].mNumIndices = 3;
+    m->mFaces[f].mIndices = new unsigned[3];
+    for (unsigned k = 0; k < 3; ++k) {
+      m->mVertices[3 * f + k] =
+          aiVector3D(static_cast<float>(c[k].x), static_cast<float>(c[k].y), static_cast<float>(c[k].z));
+      m->mFaces[f].mIndices[k] = 3 * f + k;
+    }
+  }
+  return s;
+}
+
+// Files assimp writes (z up as written): 3DS, COLLADA declared Z_UP, ASCII
+// FBX. The default up axis brings each back z up.
+TEST(MeshImport, SceneFormatsComeBackZUp) {
+  TempDir dir;
+  const std::vector<Triangle> l = LPrism({1, 2, 0.5}, 2, 1.5);
+  const auto scene = Scene(l);
+  Assimp::Exporter exporter;
+  const std::string files[3][2] = {{"3ds", "l.3ds"}, {"collada", "l.dae"}, {"fbxa", "l.fbx"}};
+  for (const auto& f : files) {
+    SCOPED_TRACE(f[1]);
+    const std::string path = dir.dir() + "/" + f[1];
+    ASSERT_EQ(exporter.Export(scene.get(), f[0], path), AI_SUCCESS) << exporter.GetErrorString();
+    if (f[0] == "collada") {
+      std::string text = tools::ReadTextFile(path);
+      ASSERT_NE(text.find("Y_UP"), std::string::npos);
+      text.replace(text.find("Y_UP"), 4, "Z_UP");
+      dir.Write(f[1], text);
+    }
+    const auto m = LoadMeshFile(path, {});
+    EXPECT_EQ(m.triangles.size(), l.size());
+    const auto b = tools::mesh::Bounds(m);
+    EXPECT_NEAR(b.min.y, 2, 1e-6);
+    EXPECT_NEAR(b.min.z, 0.5, 1e-6);
+    EXPECT_NEAR(b.max.z, 2.0, 1e-6);
   }
 }
 

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 
 #include "cgal_reference.hpp"
 #include "mesh_files.hpp"
@@ -77,6 +78,8 @@ struct Case {
   std::string bytes;       // its content
   std::string extra_keys;  // e.g. "\"solid\": false, \"thickness\": 0.2"
   CgalReference reference;
+  // Optional: points no voxel with a clearance may hold.
+  std::function<bool(const Vec3&)> solid = nullptr;
 };
 
 // Builds a map (0.2 m voxels) of a 5 x 5 x 3.5 m site holding the case's mesh and checks
@@ -104,6 +107,7 @@ void CheckMap(const Case& c) {
         const double exact = c.reference.Distance(tools::site::VoxelCentre(g, i, j, k));
         const double stored = code * delta;
         if (stored > exact + 1e-9) ++over;
+        if (code > 0 && c.solid && c.solid(tools::site::VoxelCentre(g, i, j, k))) ++over;
         if (std::min(exact, 255 * delta) - stored > delta + 2e-5) ++loose;
         (code == 0 ? zero : clear) += 1;
       }
@@ -132,7 +136,10 @@ TEST(MeshMap, ClosedObj) { CheckMap({"closed.obj", mesh_files::Obj(L()), "", Cga
 TEST(MeshMap, BoxWithAHoleIsTheBoxItWasMeantToBe) {
   auto holed = Box();
   holed.erase(holed.begin() + 2, holed.begin() + 4);  // no top
-  CheckMap({"holed.ply", mesh_files::PlyAscii(holed), "", CgalReference(Box(), true)});
+  // And Jacobson's solid of the open mesh as it is, |w0| >= 0.5, is solid
+  // in the map too.
+  auto jacobson = [holed](const Vec3& p) { return std::fabs(tools::mesh::WindingNumber(holed, p)) >= 0.5; };
+  CheckMap({"holed.ply", mesh_files::PlyAscii(holed), "", CgalReference(Box(), true), jacobson});
 }
 
 TEST(MeshMap, FacesTheWrongWayRoundAreTurned) {
