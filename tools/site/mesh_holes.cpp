@@ -20,13 +20,24 @@ namespace {
 // Directed edges left uncancelled, as out-lists per vertex.
 std::unordered_map<std::size_t, std::vector<std::size_t>> OpenEdges(const std::vector<IndexedTriangle>& tris,
                                                                     std::size_t& count) {
-  std::unordered_map<std::uint64_t, std::int64_t> net;  // key (lo, hi): +1 per lo->hi, -1 per hi->lo
+  // Each half-edge as (lo, hi) with +1 for lo->hi, -1 for hi->lo; sorted,
+  // a run's sum is the edge's net direction.
+  std::vector<std::pair<std::uint64_t, int>> half;
+  half.reserve(3 * tris.size());
   for (const auto& t : tris) {
     for (int k = 0; k < 3; ++k) {
       const std::size_t u = t.v[k], v = t.v[(k + 1) % 3];
-      const std::uint64_t key = (static_cast<std::uint64_t>(std::min(u, v)) << 32) | std::max(u, v);
-      net[key] += u < v ? 1 : -1;
+      half.emplace_back((static_cast<std::uint64_t>(std::min(u, v)) << 32) | std::max(u, v), u < v ? 1 : -1);
     }
+  }
+  std::sort(half.begin(), half.end());
+  std::vector<std::pair<std::uint64_t, std::int64_t>> net;
+  for (std::size_t i = 0; i < half.size();) {
+    std::int64_t sum = 0;
+    std::size_t j = i;
+    for (; j < half.size() && half[j].first == half[i].first; ++j) sum += half[j].second;
+    if (sum != 0) net.emplace_back(half[i].first, sum);
+    i = j;
   }
   std::unordered_map<std::size_t, std::vector<std::size_t>> out;
   count = 0;

@@ -4,9 +4,8 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <map>
+#include <cstring>
 #include <sstream>
-#include <tuple>
 #include <unordered_map>
 
 namespace tools::site {
@@ -14,15 +13,24 @@ namespace {
 
 using detail::IndexedTriangle;
 
+constexpr std::uint32_t kNone = 0xffffffffu;
+
 struct CellHash {
-  std::size_t operator()(const std::array<std::int64_t, 3>& c) const {
+  template <typename Int>
+  std::size_t operator()(const std::array<Int, 3>& c) const {
     std::uint64_t h = 1469598103934665603ull;
-    for (std::int64_t v : c) h = (h ^ static_cast<std::uint64_t>(v)) * 1099511628211ull;
+    for (Int v : c) {
+      std::uint64_t x = static_cast<std::uint64_t>(v);
+      x ^= x >> 33;  // mix every bit in: coordinates differ mostly in low mantissa bits
+      x *= 0xff51afd7ed558ccdull;
+      x ^= x >> 33;
+      h = (h ^ x) * 1099511628211ull;
+    }
     return static_cast<std::size_t>(h);
   }
 };
 
-// Snaps every corner onto the first earlier vertex within tol (a grid of
+// Snaps every corner onto an earlier vertex within tol (a grid of
 // tol-sized cells finds the candidates), so no vertex moves more than tol.
 class Welder {
  public:
@@ -31,7 +39,8 @@ class Welder {
   Welder(double tol, RepairReport& report) : tol_(tol >= 1e-9 ? tol : 0), report_(report) {}
 
   std::size_t Id(const Vec3& p) {
-    const auto exact = exact_.find(std::make_tuple(p.x, p.y, p.z));
+    const auto bits = Bits(p);
+    const auto exact = exact_.find(bits);
     if (exact != exact_.end()) return exact->second;
     ++report_.input_vertices;
     std::size_t id = vertices_.size();
@@ -43,7 +52,7 @@ class Welder {
           for (std::int64_t dz = -1; dz <= 1 && !merged; ++dz) {
             const auto it = cells_.find({c[0] + dx, c[1] + dy, c[2] + dz});
             if (it == cells_.end()) continue;
-            for (std::size_t v : it->second) {
+            for (std::size_t v = it->second; v != kNoVertex; v = next_in_cell_[v]) {
               const double d = Norm(vertices_[v] - p);
               if (d <= tol_) {
                 id = v;
@@ -55,19 +64,33 @@ class Welder {
           }
         }
       }
-      if (!merged) cells_[c].push_back(id);
+      if (!merged) {
+        const auto [it, fresh] = cells_.try_emplace(c, id);
+        next_in_cell_.push_back(fresh ? kNoVertex : it->second);
+        it->second = id;
+      }
     }
     if (merged) {
       ++report_.welded_vertices;
     } else {
       vertices_.push_back(p);
     }
-    exact_.emplace(std::make_tuple(p.x, p.y, p.z), id);
+    exact_.emplace(bits, id);
     return id;
   }
   const std::vector<Vec3>& vertices() const { return vertices_; }
 
  private:
+  static constexpr std::size_t kNoVertex = static_cast<std::size_t>(-1);
+
+  // -0 and +0 are one coordinate.
+  static std::array<std::uint64_t, 3> Bits(const Vec3& p) {
+    std::array<std::uint64_t, 3> b{};
+    const double c[3] = {p.x + 0.0, p.y + 0.0, p.z + 0.0};
+    for (int k = 0; k < 3; ++k) std::memcpy(&b[static_cast<std::size_t>(k)], &c[k], sizeof(double));
+    return b;
+  }
+
   std::array<std::int64_t, 3> Cell(const Vec3& p) const {
     return {static_cast<std::int64_t>(std::floor(p.x / tol_)), static_cast<std::int64_t>(std::floor(p.y / tol_)),
             static_cast<std::int64_t>(std::floor(p.z / tol_))};
@@ -76,8 +99,9 @@ class Welder {
   double tol_;
   RepairReport& report_;
   std::vector<Vec3> vertices_;
-  std::map<std::tuple<double, double, double>, std::size_t> exact_;
-  std::unordered_map<std::array<std::int64_t, 3>, std::vector<std::size_t>, CellHash> cells_;
+  std::unordered_map<std::array<std::uint64_t, 3>, std::size_t, CellHash> exact_;  // coordinate bits -> vertex
+  std::unordered_map<std::array<std::int64_t, 3>, std::size_t, CellHash> cells_;   // cell -> its last vertex
+  std::vector<std::size_t> next_in_cell_;                                          // per vertex, kNoVertex ends
 };
 
 std::uint64_t EdgeKey(std::size_t a, std::size_t b) {
@@ -93,6 +117,30 @@ bool Forward(const IndexedTriangle& t, std::size_t a, std::size_t b) {
 }
 
 void Flip(IndexedTriangle& t) { std::swap(t.v[1], t.v[2]); }
+
+// Drops every triangle on the same three vertices as an earlier one.
+std::vector<IndexedTriangle> WithoutDuplicates(std::vector<IndexedTriangle> tris, RepairReport& r) {
+  std::vector<std::pair<std::array<std::size_t, 3>, std::uint32_t>> keys(tris.size());
+  for (std::uint32_t t = 0; t < tris.size(); ++t) {
+    keys[t] = {{tris[t].v[0], tris[t].v[1], tris[t].v[2]}, t};
+    std::sort(keys[t].first.begin(), keys[t].first.end());
+  }
+  std::sort(keys.begin(), keys.end());
+  std::vector<bool> dup(tris.size(), false);
+  for (std::size_t i = 1; i < keys.size(); ++i) {
+    if (keys[i].first == keys[i - 1].first) dup[keys[i].second] = true;  // sorted by index within a run
+  }
+  std::vector<IndexedTriangle> kept;
+  kept.reserve(tris.size());
+  for (std::size_t t = 0; t < tris.size(); ++t) {
+    if (dup[t]) {
+      ++r.duplicates;
+    } else {
+      kept.push_back(tris[t]);
+    }
+  }
+  return kept;
+}
 
 // Turns the component (its triangles in `members`) outwards: positive
 // volume about its centroid.
@@ -116,21 +164,38 @@ void TurnOutwards(const std::vector<Vec3>& verts, const std::vector<std::uint32_
 // manifold edge run it in opposite directions), then outwards: positive
 // volume about the component's centroid. Returns the component count.
 std::size_t Orient(const std::vector<Vec3>& verts, std::vector<IndexedTriangle>& tris, RepairReport& r) {
-  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> edges;
+  // Half-edges sorted by their undirected edge: a run of two is a manifold
+  // edge, the two triangles' neighbourhood (at most three a triangle).
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> half;
+  half.reserve(3 * tris.size());
   for (std::uint32_t t = 0; t < tris.size(); ++t) {
-    for (int k = 0; k < 3; ++k) edges[EdgeKey(tris[t].v[k], tris[t].v[(k + 1) % 3])].push_back(t);
+    for (int k = 0; k < 3; ++k) half.emplace_back(EdgeKey(tris[t].v[k], tris[t].v[(k + 1) % 3]), t);
   }
+  std::sort(half.begin(), half.end());
   struct Neighbour {
-    std::uint32_t tri;
-    std::uint64_t edge;
+    std::uint32_t tri = kNone;
+    std::uint64_t edge = 0;
   };
-  std::vector<std::vector<Neighbour>> neighbours(tris.size());
-  for (const auto& [key, list] : edges) {
-    if (list.size() > 2) ++r.non_manifold_edges;
-    if (list.size() != 2) continue;  // a border, or no orientation to agree on
-    neighbours[list[0]].push_back({list[1], key});
-    neighbours[list[1]].push_back({list[0], key});
+  std::vector<std::array<Neighbour, 3>> neighbours(tris.size());
+  auto add = [&](std::uint32_t t, std::uint32_t n, std::uint64_t key) {
+    for (Neighbour& slot : neighbours[t]) {
+      if (slot.tri == kNone) {
+        slot = {n, key};
+        return;
+      }
+    }
+  };
+  for (std::size_t i = 0; i < half.size();) {
+    std::size_t j = i;
+    while (j < half.size() && half[j].first == half[i].first) ++j;
+    if (j - i > 2) ++r.non_manifold_edges;
+    if (j - i == 2 && half[i].second != half[i + 1].second) {  // else a border, or nothing to agree on
+      add(half[i].second, half[i + 1].second, half[i].first);
+      add(half[i + 1].second, half[i].second, half[i].first);
+    }
+    i = j;
   }
+  std::vector<std::pair<std::uint64_t, std::uint32_t>>().swap(half);
   std::vector<std::int32_t> component(tris.size(), -1);
   std::vector<bool> flipped(tris.size(), false);
   std::size_t count = 0;
@@ -142,6 +207,7 @@ std::size_t Orient(const std::vector<Vec3>& verts, std::vector<IndexedTriangle>&
     for (std::size_t q = 0; q < queue.size(); ++q) {
       const std::uint32_t t = queue[q];
       for (const Neighbour& nb : neighbours[t]) {
+        if (nb.tri == kNone) break;
         const std::uint32_t n = nb.tri;
         const std::size_t a = static_cast<std::size_t>(nb.edge >> 32),
                           b = static_cast<std::size_t>(nb.edge & 0xffffffffu);
@@ -200,7 +266,6 @@ RepairedMesh RepairMesh(const mesh::Mesh& m, double weld_m) {
   Welder welder(weld_m, r);
   std::vector<IndexedTriangle> tris;
   tris.reserve(m.triangles.size());
-  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> seen;  // smallest edge -> triangles, for duplicates
   for (const mesh::Triangle& t : m.triangles) {
     IndexedTriangle it{{welder.Id(t.a), welder.Id(t.b), welder.Id(t.c)}};
     const auto& v = welder.vertices();
@@ -210,21 +275,9 @@ RepairedMesh RepairMesh(const mesh::Mesh& m, double weld_m) {
       out.slivers.push_back({v[it.v[0]], v[it.v[1]], v[it.v[2]]});
       continue;
     }
-    std::array<std::size_t, 3> sorted{it.v[0], it.v[1], it.v[2]};
-    std::sort(sorted.begin(), sorted.end());
-    auto& same = seen[EdgeKey(sorted[0], sorted[1])];
-    const bool dup = std::any_of(same.begin(), same.end(), [&](std::uint32_t o) {
-      std::array<std::size_t, 3> s{tris[o].v[0], tris[o].v[1], tris[o].v[2]};
-      std::sort(s.begin(), s.end());
-      return s == sorted;
-    });
-    if (dup) {
-      ++r.duplicates;
-      continue;
-    }
-    same.push_back(static_cast<std::uint32_t>(tris.size()));
     tris.push_back(it);
   }
+  tris = WithoutDuplicates(std::move(tris), r);
   const auto& verts = welder.vertices();
   r.components = Orient(verts, tris, r);
   for (const auto& t : tris) out.surface.push_back({verts[t.v[0]], verts[t.v[1]], verts[t.v[2]]});
