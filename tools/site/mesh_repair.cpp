@@ -31,7 +31,7 @@ struct CellHash {
 };
 
 // Snaps every corner onto an earlier vertex within tol (a grid of
-// tol-sized cells finds the candidates), so no vertex moves more than tol.
+// 2 tol cells finds the candidates), so no vertex moves more than tol.
 class Welder {
  public:
   // Below a nanometre (or not a number): exact matches only, and the cell
@@ -46,11 +46,13 @@ class Welder {
     std::size_t id = vertices_.size();
     bool merged = false;
     if (tol_ > 0) {
-      const auto c = Cell(p);
-      for (std::int64_t dx = -1; dx <= 1 && !merged; ++dx) {
-        for (std::int64_t dy = -1; dy <= 1 && !merged; ++dy) {
-          for (std::int64_t dz = -1; dz <= 1 && !merged; ++dz) {
-            const auto it = cells_.find({c[0] + dx, c[1] + dy, c[2] + dz});
+      // Cells are 2 tol wide, so the ball of radius tol around p touches at
+      // most two along each axis.
+      const auto lo = Cell(p - Vec3{tol_, tol_, tol_}), hi = Cell(p + Vec3{tol_, tol_, tol_});
+      for (std::int64_t x = lo[0]; x <= hi[0] && !merged; ++x) {
+        for (std::int64_t y = lo[1]; y <= hi[1] && !merged; ++y) {
+          for (std::int64_t z = lo[2]; z <= hi[2] && !merged; ++z) {
+            const auto it = cells_.find({x, y, z});
             if (it == cells_.end()) continue;
             for (std::size_t v = it->second; v != kNoVertex; v = next_in_cell_[v]) {
               const double d = Norm(vertices_[v] - p);
@@ -64,6 +66,7 @@ class Welder {
           }
         }
       }
+      const auto c = Cell(p);
       if (!merged) {
         const auto [it, fresh] = cells_.try_emplace(c, id);
         next_in_cell_.push_back(fresh ? kNoVertex : it->second);
@@ -92,8 +95,9 @@ class Welder {
   }
 
   std::array<std::int64_t, 3> Cell(const Vec3& p) const {
-    return {static_cast<std::int64_t>(std::floor(p.x / tol_)), static_cast<std::int64_t>(std::floor(p.y / tol_)),
-            static_cast<std::int64_t>(std::floor(p.z / tol_))};
+    const double cell = 2 * tol_;
+    return {static_cast<std::int64_t>(std::floor(p.x / cell)), static_cast<std::int64_t>(std::floor(p.y / cell)),
+            static_cast<std::int64_t>(std::floor(p.z / cell))};
   }
 
   double tol_;
