@@ -1,5 +1,5 @@
 // The concrete obstacle kinds of a site (docs/site-format.md): posed boxes
-// and cylinders, closed STL meshes, ESRI heightfields, XYZ point clouds and
+// and cylinders, triangle meshes (solids and sheets), ESRI heightfields, XYZ point clouds and
 // the paper's three stencils (method §4). Each answers exact distance
 // queries; the map generator (site_map.cpp) only sees tools::site::Obstacle.
 #pragma once
