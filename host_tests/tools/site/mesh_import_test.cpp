@@ -64,7 +64,11 @@ TEST(MeshImport, EveryFormatGivesTheSameSolid) {
   int i = 0;
   for (const Format& f : Formats()) {
     SCOPED_TRACE(f.ext);
-    const std::string path = dir.Write("l" + std::to_string(i++) + "." + f.ext, f.write(l));
+    std::string name = "l";  // appended: GCC 12's -Wrestrict misreads "l" + std::string at -O2
+    name += std::to_string(i++);
+    name += ".";
+    name += f.ext;
+    const std::string path = dir.Write(name, f.write(l));
     const tools::mesh::Mesh m = LoadMeshFile(path, {});
     EXPECT_EQ(m.triangles.size(), l.size());
     const auto b = tools::mesh::Bounds(m);

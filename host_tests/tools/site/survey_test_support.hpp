@@ -85,7 +85,9 @@ inline std::vector<std::uint8_t> MakeLas(const LasSpec& s) {
   std::vector<std::uint8_t> vlr;
   if (!s.wkt.empty()) {
     vlr.assign(54 + s.wkt.size() + 1, 0);
-    std::memcpy(vlr.data() + 2, "LASF_Projection", 15);
+    // Byte by byte: GCC 12 at -O2 loses vlr's size here and reports a memcpy out of bounds.
+    const char user_id[] = "LASF_Projection";
+    for (std::size_t i = 0; i + 1 < sizeof user_id; ++i) vlr[2 + i] = static_cast<std::uint8_t>(user_id[i]);
     const std::uint16_t id = 2112, len = static_cast<std::uint16_t>(s.wkt.size() + 1);
     std::memcpy(vlr.data() + 18, &id, 2);
     std::memcpy(vlr.data() + 20, &len, 2);
