@@ -52,7 +52,10 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     // Only a defect of the tool gets here: bad input is a ToolError (the
     // JSON reader and the file functions turn library errors into one).
-    std::fprintf(stderr, "stickslip-tables %s: internal error: %s\n", cmd.c_str(), e.what());
+    std::fprintf(stderr,
+                 "stickslip-tables %s: stopped by an unexpected failure: %s (no output was written; this is a "
+                 "defect of the tool: please report it with the input files)\n",
+                 cmd.c_str(), e.what());
     return 1;
   }
 }
