@@ -162,18 +162,25 @@ void ReadFaces(const pugi::xml_node& faces, const std::unordered_map<std::string
   }
 }
 
-}  // namespace
-
-LandXmlSurface ParseLandXmlSurface(const std::string& text, const std::string& path, const std::string& surface,
-                                   const Vec3& origin, double max_bytes) {
-  const Lines lines{text};
-  pugi::xml_document doc;
+// The document's <LandXML> root, or a ToolError at the line where it is not.
+pugi::xml_node LandXmlRoot(pugi::xml_document& doc, const std::string& text, const std::string& path,
+                           const Lines& lines) {
   const pugi::xml_parse_result parsed = doc.load_buffer(text.data(), text.size());
   if (!parsed) {
     throw ToolError(path, lines.At(parsed.offset), std::string("not well-formed XML: ") + parsed.description());
   }
   const pugi::xml_node root = doc.child("LandXML");
   if (!root) throw ToolError(path, lines.At(doc.first_child()), "expected a <LandXML> root element");
+  return root;
+}
+
+}  // namespace
+
+LandXmlSurface ParseLandXmlSurface(const std::string& text, const std::string& path, const std::string& surface,
+                                   const Vec3& origin, double max_bytes) {
+  const Lines lines{text};
+  pugi::xml_document doc;
+  const pugi::xml_node root = LandXmlRoot(doc, text, path, lines);
   LandXmlSurface out;
   out.crs = Crs(root);
   const double unit = LinearUnit(root, lines, path);
@@ -243,12 +250,7 @@ std::vector<PipeRun> ParseLandXmlPipes(const std::string& text, const std::strin
                                        double max_bytes, std::string* crs_found) {
   const Lines lines{text};
   pugi::xml_document doc;
-  const pugi::xml_parse_result parsed = doc.load_buffer(text.data(), text.size());
-  if (!parsed) {
-    throw ToolError(path, lines.At(parsed.offset), std::string("not well-formed XML: ") + parsed.description());
-  }
-  const pugi::xml_node root = doc.child("LandXML");
-  if (!root) throw ToolError(path, lines.At(doc.first_child()), "expected a <LandXML> root element");
+  const pugi::xml_node root = LandXmlRoot(doc, text, path, lines);
   const double unit = LinearUnit(root, lines, path);
   if (crs_found) *crs_found = Crs(root);
   std::vector<PipeRun> runs;
