@@ -88,8 +88,16 @@ class CobsTcpLink final : public FrameLink {
     if (!writing_) Write();
   }
 
+  // A delimiter first: it ends whatever the peer's deframer held from an
+  // earlier connection (a board's UART keeps its bytes), so the first frame
+  // counts. The first frame read may be cut (a board was mid-frame when we
+  // connected): it fails its checks like any corrupt frame.
   void Start(FrameHandler on_frame) override {
     on_frame_ = std::move(on_frame);
+    const std::uint8_t delimiter = 0x00;
+    boost::system::error_code ec;
+    asio::write(socket_, asio::buffer(&delimiter, 1), ec);
+    if (ec) stats_.stream_closed = true;
     Read();
   }
 

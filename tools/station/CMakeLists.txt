@@ -12,6 +12,7 @@ add_library(stickslip_station STATIC
   station_data.cpp
   station_options.cpp
   telemetry_decode.cpp
+  tlm_follow.cpp
   view_sample.cpp
   web_server.cpp
 )

@@ -17,8 +17,9 @@ namespace {
 constexpr auto kSendPeriod = std::chrono::milliseconds(20);     // 50 Hz
 constexpr auto kStatusPeriod = std::chrono::milliseconds(100);  // the panels' return frame
 constexpr auto kSoilPeriod = std::chrono::milliseconds(250);
-constexpr auto kSamplePeriod = std::chrono::milliseconds(20);  // the view's live moments, at most
-constexpr std::size_t kMaxPendingSoil = 10'000;                // moments waiting for the soil
+constexpr auto kConsolePeriod = std::chrono::milliseconds(20);  // a board's console file, read as it grows
+constexpr auto kSamplePeriod = std::chrono::milliseconds(20);   // the view's live moments, at most
+constexpr std::size_t kMaxPendingSoil = 10'000;                 // moments waiting for the soil
 
 }  // namespace
 
@@ -33,6 +34,7 @@ Station::Station(asio::io_context& io, const StationOptions& options, const Stat
       send_timer_(io),
       status_timer_(io),
       soil_timer_(io),
+      console_timer_(io),
       telemetry_socket_(io) {
   WebHandlers handlers;
   handlers.api = [this](const std::string& path) { return Api(path); };
@@ -54,6 +56,7 @@ Station::Station(asio::io_context& io, const StationOptions& options, const Stat
       // Already said at start-up (LoadStationData): the view goes without soil.
     }
   }
+  if (!options.board_tlm_path.empty()) console_.emplace(options.board_tlm_path);
   if (options.has_peer) {
     link_ = options.tcp ? link::ConnectCobsTcp(io, options.peer) : link::ConnectUdp(io, options.peer);
   }
@@ -68,6 +71,7 @@ void Station::Start() {
   ReceiveTelemetry();
   StatusTick();
   SoilTick();
+  if (console_) ConsoleTick();
 }
 
 // Slot k is due at start + k periods; a slot missed by more than a period
@@ -110,15 +114,30 @@ void Station::OnTelemetry(std::size_t size) {
     ++telemetry_refused_;
     return;
   }
+  ShowTelemetry(t, false);
+}
+
+// send_now: the page gets this moment whatever the last one's age (the
+// newest of a burst read from a board's console).
+void Station::ShowTelemetry(const Telemetry& t, bool send_now) {
   ++telemetry_records_;
   const ViewSample sample = FromTelemetry(t, data_.machine.link_count());
   if (soil_ && soil_pending_.size() < kMaxPendingSoil) soil_pending_.push_back(sample);
   const auto now = Clock::now();
-  if (now - last_sample_sent_ < kSamplePeriod || web_->client_count() == 0) return;
+  if ((!send_now && now - last_sample_sent_ < kSamplePeriod) || web_->client_count() == 0) return;
   last_sample_sent_ = now;
   nlohmann::json j = SampleJson(sample, data_.machine);
   j["type"] = "sample";
   web_->Broadcast(j.dump(), true);
+}
+
+void Station::ConsoleTick() {
+  const std::vector<Telemetry> records = console_->Poll();
+  for (std::size_t i = 0; i < records.size(); ++i) ShowTelemetry(records[i], i + 1 == records.size());
+  console_timer_.expires_after(kConsolePeriod);
+  console_timer_.async_wait([this](const boost::system::error_code& ec) {
+    if (!ec) ConsoleTick();
+  });
 }
 
 void Station::OnPageMessage(WebClient& client, const std::string& text) {
@@ -150,7 +169,7 @@ void Station::StatusTick() {
                         {"returns", returns_good_},
                         {"returns_refused", returns_refused_},
                         {"telemetry", telemetry_records_},
-                        {"telemetry_refused", telemetry_refused_},
+                        {"telemetry_refused", telemetry_refused_ + (console_ ? console_->refused() : 0)},
                         {"page_errors", page_errors_},
                         {"command", {cmd.reach, cmd.swing, cmd.lift, cmd.curl}},
                         {"deadman", in.deadman},

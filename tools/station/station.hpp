@@ -18,6 +18,7 @@
 #include "tools/station/operator_input.hpp"
 #include "tools/station/soil_view.hpp"
 #include "tools/station/station_data.hpp"
+#include "tools/station/tlm_follow.hpp"
 #include "tools/station/web_server.hpp"
 
 namespace tools::station {
@@ -34,6 +35,8 @@ class Station {
   void OnReturn(const std::uint8_t* bytes, std::size_t size);
   void ReceiveTelemetry();
   void OnTelemetry(std::size_t size);
+  void ShowTelemetry(const Telemetry& t, bool send_now);
+  void ConsoleTick();
   void OnPageMessage(WebClient& client, const std::string& text);
   void StatusTick();
   void SoilTick();
@@ -43,12 +46,13 @@ class Station {
   std::unique_ptr<WebServer> web_;
   std::unique_ptr<link::FrameLink> link_;
   CommandSource commands_;
-  boost::asio::steady_timer send_timer_, status_timer_, soil_timer_;
+  boost::asio::steady_timer send_timer_, status_timer_, soil_timer_, console_timer_;
   std::chrono::steady_clock::time_point start_;
 
   boost::asio::ip::udp::socket telemetry_socket_;
   std::vector<std::uint8_t> telemetry_buffer_ = std::vector<std::uint8_t>(link::kMaxDatagramBytes);
   std::uint64_t telemetry_records_ = 0, telemetry_refused_ = 0;
+  std::optional<TlmFollower> console_;  // --board-tlm: a board's console file
   std::chrono::steady_clock::time_point last_sample_sent_{};
   std::optional<SoilView> soil_;
   std::vector<ViewSample> soil_pending_;

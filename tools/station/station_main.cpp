@@ -21,6 +21,9 @@ int Run(const tools::station::StationOptions& options) {
   station.Start();
   std::cout << "station: page at http://127.0.0.1:" << station.http_port() << "/" << std::endl;
   std::cout << "station: telemetry on UDP 127.0.0.1:" << station.telemetry_port() << std::endl;
+  if (!options.board_tlm_path.empty()) {
+    std::cout << "station: telemetry from the board's console " << options.board_tlm_path << std::endl;
+  }
   if (options.has_peer) {
     std::cout << "station: command frames to " << (options.tcp ? "tcp " : "udp ")
               << tools::link::FormatLinkAddress(options.peer.address, options.peer.port) << std::endl;

@@ -13,7 +13,7 @@ const char* const kStationUsage = R"(stickslip-station: the operator station, a 
 usage:
   stickslip-station --tables T.img [--udp HOST:PORT | --tcp HOST:PORT] [--machine-id ID] [--station-id ID]
                     [--telemetry-port P] [--http-port H] [--site SITE.json] [--replay FILE] [--k METRES]
-                    [--web DIR]
+                    [--board-tlm FILE] [--web DIR]
 
   --tables T.img       the controller's table image: the machine's spheres and kinematics for the view
   --udp HOST:PORT      command frames as UDP datagrams (stickslip-sim run --live --port PORT)
@@ -24,6 +24,8 @@ usage:
   --telemetry-port P   UDP port on 127.0.0.1 for the live telemetry (stickslip-sim --telemetry-port P);
                        default 47001, 0 picks a free one
   --http-port H        the page on http://127.0.0.1:H/ (default 47080, 0 picks a free one)
+  --board-tlm FILE     a board's console as QEMU writes it (-serial file:FILE on UART0): its TLM lines,
+                       read as the file grows, are the live telemetry (a board has no --telemetry-port)
   --site SITE.json     the site: obstacles, stencils and soil in the view
   --replay FILE        a recorded run for the page's replay: a log.csv of stickslip-sim, or TLM lines
   --k METRES           the clearance bars' k (default: the table image's suggested k)
@@ -37,7 +39,7 @@ Exit codes: 0 done; 1 a socket could not be opened; 2 bad input.
 StationOptions ParseStationOptions(int argc, char** argv) {
   const CliArgs args(argc, argv, 1,
                      {"--tables", "--udp", "--tcp", "--machine-id", "--station-id", "--telemetry-port", "--http-port",
-                      "--site", "--replay", "--k", "--web"},
+                      "--site", "--replay", "--k", "--web", "--board-tlm"},
                      {});
   StationOptions o;
   o.tables_path = args.Value("--tables");
@@ -57,6 +59,7 @@ StationOptions ParseStationOptions(int argc, char** argv) {
   o.web_root = args.ValueOr("--web", STICKSLIP_STATION_WEB_DIR);
   o.site_path = args.ValueOr("--site", "");
   o.replay_path = args.ValueOr("--replay", "");
+  o.board_tlm_path = args.ValueOr("--board-tlm", "");
   o.k_m = args.Number("--k", 0, 0.001, 10);
   if (!args.positional().empty()) {
     throw ToolError("command line", args.positional().front(), "unexpected argument (options start with --)");

@@ -23,7 +23,8 @@ struct StationOptions {
   std::string web_root;
   std::string site_path;
   std::string replay_path;
-  double k_m = 0;  // 0: the image's suggested k
+  std::string board_tlm_path;  // a board's console file (QEMU -serial file:), its TLM lines as telemetry
+  double k_m = 0;              // 0: the image's suggested k
 };
 
 StationOptions ParseStationOptions(int argc, char** argv);

@@ -66,7 +66,10 @@ TEST(FrameLink, CobsStreamCarriesFramesBothWaysAndResynchronises) {
   EXPECT_EQ(link->stats().frames_sent, 2u);
   core::link::CobsDeframer deframer;
   std::vector<Bytes> sent;
-  std::uint8_t byte = 0;
+  std::uint8_t byte = 0xFF;
+  // A delimiter before the first frame: it ends what a board's deframer held from before.
+  ASSERT_EQ(asio::read(peer, asio::buffer(&byte, 1)), 1u);
+  EXPECT_EQ(byte, 0x00);
   while (sent.size() < 2 && asio::read(peer, asio::buffer(&byte, 1)) == 1) {
     if (deframer.Push(byte) == core::link::DeframeEvent::kFrame) {
       sent.emplace_back(deframer.payload(), deframer.payload() + deframer.payload_size());

@@ -4,6 +4,7 @@
 # Each runs alone (RUN_SERIAL): software WebGL takes a core, and the real-time
 # tests beside it (these and the link's live_sim_test) would overrun their cycles.
 stickslip_add_gtest(station_test SOURCES station_test.cpp LIBS stickslip_station)
+stickslip_add_gtest(station_tlm_follow_test SOURCES tlm_follow_test.cpp LIBS stickslip_station)
 
 find_program(STICKSLIP_NODE node)
 find_program(STICKSLIP_CHROMIUM NAMES chromium chromium-browser)
@@ -21,6 +22,30 @@ add_test(NAME station_browser_live
                  ${out}/live)
 set_tests_properties(station_browser_live PROPERTIES LABELS browser TIMEOUT 600 RUN_SERIAL TRUE
                      ENVIRONMENT CHROMIUM=${STICKSLIP_CHROMIUM})
+
+# The same, driven by a gamepad: a fake one (the Gamepad API's navigator.getGamepads) made before the page loads.
+add_test(NAME station_browser_gamepad
+         COMMAND ${STICKSLIP_NODE} ${web}/test/gamepad.test.mjs $<TARGET_FILE:stickslip-sim> $<TARGET_FILE:stickslip-station>
+                 ${fw_data}/demo.img ${fw_data}/demo.machine_id ${CMAKE_CURRENT_SOURCE_DIR}/data/station_live_scenario.json
+                 ${out}/gamepad)
+set_tests_properties(station_browser_gamepad PROPERTIES LABELS browser TIMEOUT 600 RUN_SERIAL TRUE
+                     ENVIRONMENT CHROMIUM=${STICKSLIP_CHROMIUM})
+
+# The station against a board in QEMU (label "target"): the board's link
+# UART on TCP, its console in a file the station follows for the telemetry,
+# driven from the page. The firmware is the one host_tests/firmware builds.
+find_program(STICKSLIP_QEMU_ARM qemu-system-arm)
+find_program(STICKSLIP_ARM_OBJCOPY arm-none-eabi-objcopy)
+if(STICKSLIP_BOARD_TESTS AND STICKSLIP_QEMU_ARM AND STICKSLIP_ARM_OBJCOPY)
+  set(board mps2-an385)
+  add_test(NAME station_browser_${board}_live
+           COMMAND ${STICKSLIP_NODE} ${web}/test/board.test.mjs ${board}
+                   ${CMAKE_BINARY_DIR}/host_tests/firmware/${board}/firmware/board/stickslip-fw.elf ${fw_data}/demo.img
+                   ${fw_data}/demo.machine_id ${CMAKE_CURRENT_SOURCE_DIR}/data/station_board_scenario.json
+                   $<TARGET_FILE:stickslip-sim> $<TARGET_FILE:stickslip-station> ${out}/board-${board})
+  set_tests_properties(station_browser_${board}_live PROPERTIES LABELS "target;browser" TIMEOUT 600 RUN_SERIAL TRUE
+                       ENVIRONMENT CHROMIUM=${STICKSLIP_CHROMIUM})
+endif()
 
 # A replay of a short recorded run: the firmware demo scenario, run (not live) first.
 set(demo_scenario ${PROJECT_SOURCE_DIR}/host_tests/firmware/data/fw_demo_scenario.json)
