@@ -16,6 +16,7 @@ const [sim, stationBin, tables, idFile, scenario, out] = process.argv.slice(2);
 const machineId = fs.readFileSync(idFile, 'utf8').trim();
 const DEADMAN = 4, ACK = 0;  // the default mapping's buttons (input.js): left bumper, A
 const LEFT_Y = 1;            // the default reach axis: up is -1
+const STICK = 0.6;           // the stick's deflection: the keyboard's, which the live test drives with
 
 // Runs in the page before its scripts: the fake pad, at window.fakePad.
 function installFakeGamepad() {
@@ -70,14 +71,19 @@ async function driveUntil(page, fn, arg, what) {
   for (;;) {
     const r = await page.evaluate((f, a) => {
       const s = window.station.lastSample;
-      return { done: new Function('s', 'a', `return (${f})(s, a)`)(s, a), fault: s.fault, s };
+      return { done: new Function('s', 'a', `return (${f})(s, a)`)(s, a), fault: s.fault, s,
+        status: window.station.status, pad: window.fakePad };
     }, fn.toString(), arg);
     if (r.done) return r.s;
     if (r.fault !== 'none') {
       console.log(`   (fault ${r.fault} latched: acknowledging)`);
       await acknowledge(page);
     }
-    if (Date.now() > deadline) throw new Error(`timed out waiting for ${what}`);
+    if (Date.now() > deadline) {
+      const { cmd, teeth, status, ls, mode } = r.s, { command, deadman, sending } = r.status || {};
+      throw new Error(`timed out waiting for ${what}: last moment ${JSON.stringify({ cmd, teeth, status, ls, mode })}, arg ${JSON.stringify(arg)}, ` +
+        `station ${JSON.stringify({ command, deadman, sending })}, pad axes ${JSON.stringify(r.pad.axes)}`);
+    }
     await sleep(50);
   }
 }
@@ -109,14 +115,14 @@ async function startAll(cleanup) {
 
 async function deadManAndStickMove(page) {
   const start = await page.evaluate(() => window.station.lastSample.teeth);
-  await setPad(page, { axes: { [LEFT_Y]: -0.8 }, buttons: { [DEADMAN]: true } });
+  await setPad(page, { axes: { [LEFT_Y]: -STICK }, buttons: { [DEADMAN]: true } });
   const s = await driveUntil(page, (t, a) => t.cmd[0] > 0 &&
     Math.hypot(t.teeth[0] - a[0], t.teeth[1] - a[1], t.teeth[2] - a[2]) > 0.15, start,
   'the teeth to move 15 cm with the stick up and the dead-man held');
   assert.ok(s.teeth[0] > start[0], `reach out moved the teeth outwards (x ${start[0]} -> ${s.teeth[0]})`);
   assert.ok(Math.abs(s.cmd[3]) < 1e-9, `only reach was commanded, curl is ${s.cmd[3]}`);
   const status = await page.evaluate(() => window.station.status);
-  assert.ok(status.deadman && status.command[0] > 0.5, `the station got the pad's dead-man and reach: ` +
+  assert.ok(status.deadman && status.command[0] === STICK * 1000, `the station got the pad's dead-man and reach: ` +
     `${JSON.stringify({ deadman: status.deadman, command: status.command })}`);
 }
 
