@@ -89,6 +89,8 @@ if [ "$live" -eq 1 ]; then
   machine_id="$(od -An -tx4 -j16 -N4 "$out/paper-corner.img" | tr -d ' ')"  # the image header's machine id
   say "live: the operator link listens on TCP 127.0.0.1:$port (the board's UART1)"
   echo "   drive it with: stickslip-operator --tcp 127.0.0.1:$port"
+  echo "   or from the browser: stickslip-station --tables $out/paper-corner.img --tcp 127.0.0.1:$port \\"
+  echo "     --board-tlm $out/$board.log --site $ref/sites/paper-corner.json (docs/station.md)"
   echo "   (COBS-framed command frames, docs/link-format.md: source ID 0x$station_id, the run script's"
   echo "   station; destination ID 0x$machine_id, the tables' machine). The link is timed out until the"
   echo "   first good frame: acknowledge at neutral to start. The run lasts the scenario's duration;"
