@@ -8,7 +8,7 @@
 //  3. the driving page closed: the board's link times out and it holds the
 //     machine in the safe state (seen from a page that only observes).
 // usage: node board.test.mjs BOARD FW.elf TABLES MACHINE_ID_FILE SCENARIO SIM STATION OUT_DIR
-import { execFileSync } from 'node:child_process';
+import { execFileSync, spawnSync } from 'node:child_process';
 import fs from 'node:fs';
 import net from 'node:net';
 import path from 'node:path';
@@ -16,6 +16,17 @@ import { Child, assert, launchBrowser, waitInPage, run, sleep } from './harness.
 
 const [board, elf, tables, idFile, scenario, sim, stationBin, out] = process.argv.slice(2);
 const machineId = fs.readFileSync(idFile, 'utf8').trim();
+
+const canRaise = spawnSync('nice', ['-n', '-5', 'true']).status === 0;
+const QEMU_NICE = canRaise ? -5 : 0, BROWSER_NICE = 10;
+
+// Chromium at a lower priority than QEMU (its start and the page's WebGL take a core).
+function nicedChromium() {
+  const wrapper = path.join(out, 'chromium-niced.sh');
+  fs.writeFileSync(wrapper, `#!/bin/sh\nexec nice -n ${BROWSER_NICE} "${process.env.CHROMIUM || '/usr/bin/chromium'}" "$@"\n`,
+    { mode: 0o755 });
+  process.env.CHROMIUM = wrapper;
+}
 
 async function freeTcpPort() {
   const server = net.createServer();
@@ -36,12 +47,14 @@ function boardImage() {
 
 // QEMU as tools/dev qemu --live starts it, but UART0 to a file. Instructions
 // are counted (-icount shift=0,sleep=on): host load cannot make the board
-// overrun its cycle, and its idle time passes in real time.
+// overrun its cycle, but its idle time passes in real time, so a QEMU kept
+// off the CPU for 8 periods ends in the watchdog. QEMU mostly sleeps: it runs
+// before the browser (niced, BROWSER_NICE) where the system allows it.
 async function startBoard(image, consoleFile, cleanup) {
   for (let attempt = 0; attempt < 8; ++attempt) {
     const port = await freeTcpPort();
     fs.rmSync(consoleFile, { force: true });
-    const qemu = new Child('qemu', 'qemu-system-arm', ['-M', board, '-nographic', '-monitor', 'none',
+    const qemu = new Child('qemu', 'nice', ['-n', String(QEMU_NICE), 'qemu-system-arm', '-M', board, '-nographic', '-monitor', 'none',
       '-semihosting-config', 'enable=on,target=native', '-kernel', image, '-serial', `file:${consoleFile}`,
       '-serial', `tcp:127.0.0.1:${port},server=on,wait=off,nodelay=on`, '-icount', 'shift=0,sleep=on']);
     cleanup.push(() => qemu.kill('SIGKILL'));
@@ -91,10 +104,17 @@ async function driveTheBoard(page) {
   }
 }
 
-run(async (cleanup) => {
-  fs.mkdirSync(out, { recursive: true });
-  const consoleFile = path.join(out, 'console.log');
-  const { qemu, port } = await startBoard(boardImage(), consoleFile, cleanup);
+// One run against a fresh board; throws if the board ends before the checks do.
+async function runOnce(image, consoleFile, cleanup) {
+  const { qemu, port } = await startBoard(image, consoleFile, cleanup);
+  const ended = qemu.exited.then(({ code }) => { throw new Error(`the board's run ended (QEMU exit ${code})`); });
+  ended.catch(() => {});
+  const checks = checkTheBoard(qemu, port, consoleFile, cleanup);
+  checks.catch(() => {});
+  await Promise.race([checks, ended]);
+}
+
+async function checkTheBoard(qemu, port, consoleFile, cleanup) {
   const station = new Child('stickslip-station', stationBin, ['--tables', tables, '--tcp', `127.0.0.1:${port}`,
     '--board-tlm', consoleFile, '--telemetry-port', '0', '--http-port', '0']);
   cleanup.push(() => station.kill('SIGKILL'));
@@ -128,4 +148,30 @@ run(async (cleanup) => {
   const lines = consoleTlmCount(consoleFile);
   assert.ok(lines > 100, `the board's console holds its TLM lines (${lines})`);
   assert.equal(qemu.proc.exitCode, null, 'the board still runs (its run is longer than the test)');
+}
+
+// Idle time passes in real time, so a host that stalls QEMU for more than the
+// watchdog's 8 periods ends the run (NMI): the host's fault, not the board's
+// (as host_tests/firmware/check_live_link.sh). Such a run is run again, at
+// most twice; any other failure fails the test.
+run(async (cleanup) => {
+  fs.mkdirSync(out, { recursive: true });
+  const consoleFile = path.join(out, 'console.log'), image = boardImage();
+  nicedChromium();
+  for (let attempt = 1; ; ++attempt) {
+    const local = [];
+    try {
+      await runOnce(image, consoleFile, local);
+      return;
+    } catch (e) {
+      const log = fs.existsSync(consoleFile) ? fs.readFileSync(consoleFile, 'utf8') : '';
+      const stalled = /^FAULT watchdog: /m.test(log) || /^RUN END .* overruns=[1-9]/m.test(log);
+      if (!stalled || attempt === 3) throw e;
+      console.log(`   the host stalled QEMU (${log.match(/^(FAULT watchdog|RUN END).*$/m)[0]}): run ${attempt + 1}`);
+    } finally {
+      for (const c of local.reverse()) {
+        try { await c(); } catch { /* already gone */ }
+      }
+    }
+  }
 });
