@@ -60,10 +60,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const bool loaded = script.Load(bytes.data(), bytes.size()) == core::Status::kOk;
   fuzz::Require(loaded == (script.error()[0] == '\0'), "a refused script says why, an accepted one nothing");
   if (!loaded || script.settings().cycle_count > kMaxCycles) return 0;
-  // Every command of an accepted script is readable.
+  // Every command of an accepted script is readable, within its bounds.
   for (std::uint32_t i = 0; i < script.settings().cycle_count; ++i) {
-    core::OperatorCommand command{};
-    script.CommandAt(i, command);
+    hal::ScriptedCommand c{};
+    fuzz::Require(script.CommandAt(i, c), "an accepted script's cycle is readable");
+    fuzz::Require(static_cast<std::uint8_t>(c.link_fault) <= hal::kScriptLinkFaultMax, "a known link fault");
   }
 
   RunLoop(bytes);
