@@ -42,14 +42,42 @@ void PutF32Le(std::uint8_t* p, double v) {
   PutU32Le(p, bits);
 }
 
-bool InRange(const Vec3& v) {
-  return std::fabs(v.x) <= kMaxVertexCoordM && std::fabs(v.y) <= kMaxVertexCoordM && std::fabs(v.z) <= kMaxVertexCoordM;
+bool InRange(const Vec3& v, double limit_m) {
+  return std::fabs(v.x) <= limit_m && std::fabs(v.y) <= limit_m && std::fabs(v.z) <= limit_m;
 }
 
-std::string OutOfRange(double scale) {
-  return (scale == 1.0 ? std::string() : " (times scale " + Fmt(scale) + ")") + " is out of range: expected every " +
-         "coordinate within ±" + Fmt(kMaxVertexCoordM) + " m";
-}
+// File units to metres, then into the local frame: both in double, and
+// bounded before the subtraction so that it stays exact enough.
+class VertexPlacer {
+ public:
+  VertexPlacer(double scale, const Vec3& origin_m) : scale_(scale), origin_m_(origin_m) {}
+
+  // Puts the vertex, in metres and the local frame, in out; returns why it
+  // is out of range, or nothing.
+  std::string Place(double x, double y, double z, Vec3& out) {
+    const Vec3 file{x * scale_, y * scale_, z * scale_};
+    if (!InRange(file, kMaxFileCoordM)) return Reason(x, y, z, kMaxFileCoordM, "");
+    max_abs_m_ = std::max({max_abs_m_, std::fabs(file.x), std::fabs(file.y), std::fabs(file.z)});
+    out = file - origin_m_;
+    if (!InRange(out, kMaxVertexCoordM)) return Reason(x, y, z, kMaxVertexCoordM, " once shifted into the local frame");
+    return {};
+  }
+
+  // Strtod, the scale and the shift: three double roundings at most.
+  double ErrorM() const { return RoundingErrorM(max_abs_m_, 3 * kDoubleRoundoff); }
+
+ private:
+  std::string Reason(double x, double y, double z, double limit_m, const char* shifted) const {
+    const bool moved = origin_m_.x != 0 || origin_m_.y != 0 || origin_m_.z != 0;
+    return "vertex " + FormatPoint(Vec3{x, y, z}) +
+           (scale_ == 1.0 ? std::string() : " (times scale " + Fmt(scale_) + ")") +
+           " is out of range: expected every coordinate within ±" + Fmt(limit_m) + " m" + (moved ? shifted : "");
+  }
+
+  double scale_;
+  Vec3 origin_m_;
+  double max_abs_m_ = 0;
+};
 
 bool StartsWithSolid(const std::vector<std::uint8_t>& bytes) {
   std::size_t i = 0;
@@ -69,7 +97,7 @@ bool LooksLikeText(const std::vector<std::uint8_t>& bytes) {
   return true;
 }
 
-Mesh ParseBinary(const std::vector<std::uint8_t>& bytes, const std::string& source, double scale) {
+Mesh ParseBinary(const std::vector<std::uint8_t>& bytes, const std::string& source, VertexPlacer& placer) {
   const std::uint32_t n = ReadU32Le(bytes.data() + 80);
   const std::uint64_t expected = kBinaryHeaderBytes + std::uint64_t{n} * kBinaryTriangleBytes;
   if (bytes.size() < expected) {
@@ -101,14 +129,14 @@ Mesh ParseBinary(const std::vector<std::uint8_t>& bytes, const std::string& sour
         throw ToolError(source, "triangle " + std::to_string(t) + " (byte offset " + std::to_string(off) + ")",
                         "non-finite vertex coordinate");
       }
-      v[k] = Vec3{x * scale, y * scale, z * scale};
-      if (!InRange(v[k])) {
-        throw ToolError(source, "triangle " + std::to_string(t) + " (byte offset " + std::to_string(off) + ")",
-                        "vertex " + FormatPoint(Vec3{x, y, z}) + OutOfRange(scale));
+      const std::string wrong = placer.Place(x, y, z, v[k]);
+      if (!wrong.empty()) {
+        throw ToolError(source, "triangle " + std::to_string(t) + " (byte offset " + std::to_string(off) + ")", wrong);
       }
     }
     m.triangles.push_back({v[0], v[1], v[2]});
   }
+  m.coordinate_error_m = placer.ErrorM();
   return m;
 }
 
@@ -184,7 +212,7 @@ class AsciiTokens {
   std::size_t token_line_ = 1;
 };
 
-Mesh ParseAscii(const std::vector<std::uint8_t>& bytes, const std::string& source, double scale) {
+Mesh ParseAscii(const std::vector<std::uint8_t>& bytes, const std::string& source, VertexPlacer& placer) {
   Mesh m;
   m.source = source;
   AsciiTokens tok(bytes, source);
@@ -209,8 +237,8 @@ Mesh ParseAscii(const std::vector<std::uint8_t>& bytes, const std::string& sourc
         const double x = tok.Number("a vertex coordinate");
         const double y = tok.Number("a vertex coordinate");
         const double z = tok.Number("a vertex coordinate");
-        v[k] = Vec3{x * scale, y * scale, z * scale};
-        if (!InRange(v[k])) tok.Fail("vertex " + FormatPoint(Vec3{x, y, z}) + OutOfRange(scale));
+        const std::string wrong = placer.Place(x, y, z, v[k]);
+        if (!wrong.empty()) tok.Fail(wrong);
       }
       tok.Expect("endloop");
       tok.Expect("endfacet");
@@ -218,23 +246,25 @@ Mesh ParseAscii(const std::vector<std::uint8_t>& bytes, const std::string& sourc
     }
   }
   if (m.triangles.empty()) throw ToolError(source, "", "ASCII STL contains no triangles");
+  m.coordinate_error_m = placer.ErrorM();
   return m;
 }
 
 }  // namespace
 
-Mesh ParseStl(const std::vector<std::uint8_t>& bytes, const std::string& source, double scale) {
+Mesh ParseStl(const std::vector<std::uint8_t>& bytes, const std::string& source, double scale, const Vec3& origin_m) {
   if (!(scale > 0) || !std::isfinite(scale))
     throw ToolError(source, "", "STL scale must be positive, found " + Fmt(scale));
+  VertexPlacer placer(scale, origin_m);
   if (bytes.empty()) throw ToolError(source, "", "empty file: expected a binary or ASCII STL");
   if (bytes.size() >= kBinaryHeaderBytes) {
     const std::uint64_t n = ReadU32Le(bytes.data() + 80);
-    if (kBinaryHeaderBytes + n * kBinaryTriangleBytes == bytes.size()) return ParseBinary(bytes, source, scale);
+    if (kBinaryHeaderBytes + n * kBinaryTriangleBytes == bytes.size()) return ParseBinary(bytes, source, placer);
   }
   // Many binary writers start the header with "solid" too: text is ASCII
   // only if it really is text.
   const bool text = LooksLikeText(bytes);
-  if (StartsWithSolid(bytes) && text) return ParseAscii(bytes, source, scale);
+  if (StartsWithSolid(bytes) && text) return ParseAscii(bytes, source, placer);
   if (bytes.size() < kBinaryHeaderBytes) {
     if (text) {
       throw ToolError(source, "line 1",
@@ -248,10 +278,12 @@ Mesh ParseStl(const std::vector<std::uint8_t>& bytes, const std::string& source,
   if (text) {
     throw ToolError(source, "line 1", "malformed ASCII STL: expected \"solid\" at the start of the file");
   }
-  return ParseBinary(bytes, source, scale);  // reports the size mismatch
+  return ParseBinary(bytes, source, placer);  // reports the size mismatch
 }
 
-Mesh LoadStl(const std::string& path, double scale) { return ParseStl(ReadBinaryFile(path), path, scale); }
+Mesh LoadStl(const std::string& path, double scale, const Vec3& origin_m) {
+  return ParseStl(ReadBinaryFile(path), path, scale, origin_m);
+}
 
 std::vector<std::uint8_t> BinaryStl(const Mesh& mesh, const std::string& header) {
   std::vector<std::uint8_t> out(kBinaryHeaderBytes + mesh.triangles.size() * kBinaryTriangleBytes, 0);

@@ -14,11 +14,14 @@ namespace tools::mesh {
 // triangle index / byte offset (binary), for a missing, empty, malformed or
 // truncated file (a binary triangle count that disagrees with the size), or
 // non-finite or out-of-range coordinates. `scale` converts file units to
-// metres.
-Mesh LoadStl(const std::string& path, double scale = 1.0);
+// metres; `origin_m` (a survey origin, in the file's axes) is then
+// subtracted, in double precision, before the range check. The mesh's
+// coordinate_error_m bounds what those roundings moved.
+Mesh LoadStl(const std::string& path, double scale = 1.0, const Vec3& origin_m = {});
 
 // Parses STL bytes already in memory; `source` names them in messages.
-Mesh ParseStl(const std::vector<std::uint8_t>& bytes, const std::string& source, double scale = 1.0);
+Mesh ParseStl(const std::vector<std::uint8_t>& bytes, const std::string& source, double scale = 1.0,
+              const Vec3& origin_m = {});
 
 // Writers, for test data and for tools that export geometry. Binary STL
 // stores float32: coordinates that are not exactly representable move by up

@@ -45,6 +45,15 @@ Vec3 ToWorld(const aiVector3D& v, double scale, bool y_up) {
   return y_up ? Vec3{p.x, -p.z, p.y} : p;  // +90 degrees about x: file +y becomes +z
 }
 
+bool IsZero(const Vec3& v) { return v.x == 0 && v.y == 0 && v.z == 0; }
+
+// The world point (x, y, z) is the file's (x, z, -y) when the file is y up.
+Vec3 ToFileAxes(const Vec3& world, bool y_up) { return y_up ? Vec3{world.x, world.z, -world.y} : world; }
+
+std::string VertexPlace(const aiMesh& m, unsigned index, unsigned vertex) {
+  return MeshPlace(m, index) + ", vertex " + std::to_string(vertex) + " (counting from 0)";
+}
+
 std::size_t PlyTypeBytes(const std::string& type) {
   if (type == "char" || type == "uchar" || type == "int8" || type == "uint8") return 1;
   if (type == "short" || type == "ushort" || type == "int16" || type == "uint16") return 2;
@@ -137,21 +146,33 @@ void CheckCounts(const aiScene& scene, const std::string& path, double max_trian
   }
 }
 
-void AppendMesh(const aiMesh& m, unsigned index, const std::string& path, const MeshImportOptions& o, bool y_up,
-                mesh::Mesh& out) {
+// Returns the largest coordinate magnitude, in metres, before the shift.
+double AppendMesh(const aiMesh& m, unsigned index, const std::string& path, const MeshImportOptions& o, bool y_up,
+                  mesh::Mesh& out) {
   std::vector<Vec3> v(m.mNumVertices);
+  double max_abs_m = 0;
   for (unsigned i = 0; i < m.mNumVertices; ++i) {
     const aiVector3D& a = m.mVertices[i];
     if (!std::isfinite(a.x) || !std::isfinite(a.y) || !std::isfinite(a.z)) {
       throw ToolError(path, MeshPlace(m, index) + ", vertex " + std::to_string(i) + " (counting from 0)",
                       "non-finite vertex coordinate");
     }
-    v[i] = ToWorld(a, o.scale, y_up);
-    if (std::max({std::fabs(v[i].x), std::fabs(v[i].y), std::fabs(v[i].z)}) > mesh::kMaxVertexCoordM) {
-      throw ToolError(path, MeshPlace(m, index) + ", vertex " + std::to_string(i) + " (counting from 0)",
+    const Vec3 file = ToWorld(a, o.scale, y_up);
+    const double file_abs = std::max({std::fabs(file.x), std::fabs(file.y), std::fabs(file.z)});
+    if (file_abs > mesh::kMaxFileCoordM) {
+      throw ToolError(path, VertexPlace(m, index, i),
                       "vertex (" + Num(a.x) + ", " + Num(a.y) + ", " + Num(a.z) + ")" +
                           (o.scale == 1.0 ? "" : " times scale " + Num(o.scale)) +
-                          " is out of range: expected every coordinate within ±" + Num(mesh::kMaxVertexCoordM) + " m");
+                          " is out of range: expected every coordinate within ±" + Num(mesh::kMaxFileCoordM) + " m");
+    }
+    max_abs_m = std::max(max_abs_m, file_abs);
+    v[i] = file - o.survey_origin_m;
+    if (std::max({std::fabs(v[i].x), std::fabs(v[i].y), std::fabs(v[i].z)}) > mesh::kMaxVertexCoordM) {
+      throw ToolError(path, VertexPlace(m, index, i),
+                      "vertex (" + Num(a.x) + ", " + Num(a.y) + ", " + Num(a.z) + ")" +
+                          (o.scale == 1.0 ? "" : " times scale " + Num(o.scale)) +
+                          " is out of range: expected every coordinate within ±" + Num(mesh::kMaxVertexCoordM) + " m" +
+                          (IsZero(o.survey_origin_m) ? "" : " once shifted into the local frame"));
     }
   }
   for (unsigned f = 0; f < m.mNumFaces; ++f) {
@@ -170,6 +191,7 @@ void AppendMesh(const aiMesh& m, unsigned index, const std::string& path, const 
     }
     out.triangles.push_back({v[face.mIndices[0]], v[face.mIndices[1]], v[face.mIndices[2]]});
   }
+  return max_abs_m;
 }
 
 }  // namespace
@@ -194,7 +216,7 @@ mesh::Mesh LoadMeshFile(const std::string& path, const MeshImportOptions& o) {
   const bool auto_y = ext == ".gltf" || ext == ".glb" || ext == ".dxf" || ext == ".3ds" || ext == ".dae";
   const bool y_up = o.up == UpAxis::kY || (o.up == UpAxis::kAuto && auto_y);
   if (!ImportsThroughAssimp(path)) {
-    mesh::Mesh m = mesh::LoadStl(path, o.scale);
+    mesh::Mesh m = mesh::LoadStl(path, o.scale, ToFileAxes(o.survey_origin_m, y_up));
     if (static_cast<double>(m.triangles.size()) > o.max_triangles) {
       throw ToolError(path, "",
                       std::to_string(m.triangles.size()) + " triangles, more than the " + Num(o.max_triangles) +
@@ -213,7 +235,12 @@ mesh::Mesh LoadMeshFile(const std::string& path, const MeshImportOptions& o) {
   CheckCounts(*scene, path, o.max_triangles);
   mesh::Mesh out;
   out.source = path;
-  for (unsigned i = 0; i < scene->mNumMeshes; ++i) AppendMesh(*scene->mMeshes[i], i, path, o, y_up, out);
+  double max_abs_m = 0;
+  for (unsigned i = 0; i < scene->mNumMeshes; ++i) {
+    max_abs_m = std::max(max_abs_m, AppendMesh(*scene->mMeshes[i], i, path, o, y_up, out));
+  }
+  // assimp's own float for each coordinate, then the scale and the shift.
+  out.coordinate_error_m = mesh::RoundingErrorM(max_abs_m, mesh::kFloatRoundoff + 2 * mesh::kDoubleRoundoff);
   if (out.triangles.empty()) throw ToolError(path, "", "the file holds no triangles (points and lines bound nothing)");
   return out;
 }

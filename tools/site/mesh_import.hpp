@@ -17,6 +17,9 @@ enum class UpAxis { kAuto, kZ, kY };
 
 struct MeshImportOptions {
   double scale = 1.0;  // file units to metres
+  // A file in survey coordinates: the site frame's origin (world axes, z up),
+  // subtracted in double precision after the scale, before the range check.
+  Vec3 survey_origin_m{0, 0, 0};
   UpAxis up = UpAxis::kAuto;
   double max_triangles = 2e7;   // refuse more (before repair); the repair indexes vertices in 32 bits
   double max_file_bytes = 2e9;  // refuse a bigger file before reading it
@@ -27,7 +30,8 @@ struct MeshImportOptions {
 // index, for the rest) for an unreadable, empty, malformed or truncated
 // file, non-finite or out-of-range coordinates (±kMaxVertexCoordM once
 // scaled), or faces that are not triangles after triangulation. Point and
-// line primitives carry no surface and are skipped.
+// line primitives carry no surface and are skipped. assimp keeps 32-bit
+// floats, so the mesh's coordinate_error_m includes their rounding.
 mesh::Mesh LoadMeshFile(const std::string& path, const MeshImportOptions& options);
 
 // True when the file goes through assimp (anything but .stl).

@@ -11,6 +11,7 @@
 #include "tools/site/grid_files.hpp"
 #include "tools/site/mesh_import.hpp"
 #include "tools/site/mesh_repair.hpp"
+#include "tools/site/obstacle_common.hpp"
 #include "tools/site/obstacles.hpp"
 #include "tools/site/site.hpp"
 #include "tools/site/site_inputs.hpp"
@@ -28,6 +29,27 @@ Vec3 ReadVec(const JsonReader& r, const char* key, double min, double max) {
   double v[3];
   r.NumberArray(key, v, 3, min, max);
   return {v[0], v[1], v[2]};
+}
+
+// assimp keeps 32-bit floats: in survey coordinates (northings in the
+// millions) they are decimetres apart. Growing the obstacle by that much
+// would be conservative but useless, so such a file is refused.
+constexpr double kMaxCoordinateErrorM = 0.02;
+
+std::string Millimetres(double m) { return detail::Fmt(std::ceil(m * 1e4) / 10) + " mm"; }
+
+void RequireCoordinatePrecision(const mesh::Mesh& m, const std::string& file) {
+  if (m.coordinate_error_m <= kMaxCoordinateErrorM) return;
+  throw ToolError(file, "",
+                  "its coordinates lose up to " + Millimetres(m.coordinate_error_m) +
+                      " in the 32-bit floats the mesh reader keeps (at most " + Millimetres(kMaxCoordinateErrorM) +
+                      " allowed): export it in local coordinates (\"frame\": \"local\", placed with "
+                      "\"position\"), or as STL, which is read in double precision");
+}
+
+std::string CoordinateErrorNote(const mesh::Mesh& m) {
+  if (m.coordinate_error_m < 1e-5) return "";
+  return "; grown by " + Millimetres(m.coordinate_error_m) + " for the reader's coordinate rounding";
 }
 
 Pose ReadPose(const JsonReader& r, bool position_required) {
@@ -175,14 +197,23 @@ struct Loader {
     return o;
   }
 
+  // A mesh is in local coordinates unless it says "survey": a CAD model
+  // carries its own pose, and is rarely exported in survey coordinates.
+  Vec3 MeshSurveyOrigin(const JsonReader& r) const {
+    if (r.ChoiceOr("frame", "local", {"survey", "local"}) == "local") return {};
+    if (!frame->given) r.Fail("frame", "\"survey\" needs a site_frame at the top level (the survey origin)");
+    return frame->origin_m;
+  }
+
   // Any mesh format (mesh_import.hpp), repaired (mesh_repair.hpp), as a
   // solid or a sheet.
   std::unique_ptr<Obstacle> ReadMesh(const JsonReader& r) {
-    r.RequireKeys(
-        {"type", "name", "file", "scale", "up", "weld", "solid", "thickness", "position", "rpy_deg", "heading_deg"});
+    r.RequireKeys({"type", "name", "file", "scale", "up", "weld", "solid", "thickness", "position", "rpy_deg",
+                   "heading_deg", "frame"});
     const std::string file = ResolveFile(r, "file");
     MeshImportOptions import;
     import.scale = r.NumberOr("scale", 1.0, 1e-6, 1e6);
+    import.survey_origin_m = MeshSurveyOrigin(r);
     const std::string up = r.ChoiceOr("up", "auto", {"auto", "z", "y"});
     import.up = up == "z" ? UpAxis::kZ : up == "y" ? UpAxis::kY : UpAxis::kAuto;
     import.max_file_bytes = RemainingBytes();
@@ -201,10 +232,13 @@ struct Loader {
                           FormatBytes(RemainingBytes()) + "); simplify the mesh or raise --memory-budget");
     }
     data_bytes += memory;
+    RequireCoordinatePrecision(m, file);
     RepairedMesh repaired = RepairMesh(m, weld);
     shape.source = file;
-    shape.report = repaired.report.Summary();
-    shape.shift_m = repaired.report.weld_shift_m;
+    shape.report = repaired.report.Summary() + CoordinateErrorNote(m);
+    // Grown by what welding and reading moved, so it still holds the file's
+    // surface as written.
+    shape.shift_m = repaired.report.weld_shift_m + m.coordinate_error_m;
     for (auto* part : {&repaired.surface, &repaired.caps, &repaired.slivers}) {
       for (auto& t : *part) t = {pose.ToWorld(t.a), pose.ToWorld(t.b), pose.ToWorld(t.c)};
     }
