@@ -15,6 +15,27 @@ std::int64_t Increment(std::int64_t rate_per_s, std::int16_t deflection, std::ui
 
 std::int32_t MulQ30(std::int32_t a_um, std::int32_t q30) { return fx::MulShiftRound(a_um, q30, kQ30Bits); }
 
+enum class StepFit : std::uint8_t { kFits, kShortened, kRefused };
+
+// No tunnelling: the joint step from `reference` to q may carry no sphere
+// further than limit_um. A longer step is scaled by room / bound, keeping its
+// direction in joint space. The bound is a sum over joints of |Δθ_j| times a
+// reach, rounded up twice a joint, so scaling (towards zero) lets it grow
+// back by at most 2 µm a joint: room keeps that margin, and the re-check
+// passes by construction (it stays, as the proof's witness).
+StepFit FitStepBound(const ControllerState& state, std::int32_t limit_um, const JointAngles& reference,
+                     JointAngles& q) {
+  const std::int64_t bound = SphereStepBoundUm(state, reference, q);
+  if (bound <= limit_um) return StepFit::kFits;
+  const std::int64_t room = std::int64_t{limit_um} - 2 * std::int64_t{kJointCount};
+  if (room <= 0) return StepFit::kRefused;
+  for (std::uint32_t j = 0; j < kJointCount; ++j) {
+    const std::int64_t delta = SubWrap(q.q[j], reference.q[j]).raw;  // |delta| <= 2^31, room < 2^31
+    q.q[j] = AddWrap(reference.q[j], {static_cast<std::int32_t>(delta * room / bound)});
+  }
+  return SphereStepBoundUm(state, reference, q) <= limit_um ? StepFit::kShortened : StepFit::kRefused;
+}
+
 }  // namespace
 
 CartesianCommand CommandToCartesian(const ControllerConfig& config, const OperatorCommand& c, BinaryAngle arm_heading) {
@@ -109,9 +130,13 @@ bool MotionContext::operator()(const Vec3Um& translation_um, bool with_rotation,
       q.q[j] = AddWrap(reference.q[j], {static_cast<std::int32_t>(scaled)});
     }
   }
-  // No tunnelling: refuse any step that could carry a sphere further than
-  // the configured bound (<= k) in one cycle.
-  if (SphereStepBoundUm(*state, reference, q) > config->max_sphere_step_um) return false;
+  // No tunnelling: no step may carry a sphere further than the configured
+  // bound (<= k) in one cycle. A longer step (a long period, full stick) is
+  // shortened to fit, keeping its direction, rather than refused: refusing
+  // would freeze the machine at every full deflection.
+  const StepFit fit = FitStepBound(*state, config->max_sphere_step_um, reference, q);
+  if (fit == StepFit::kRefused) return false;
+  clipped = clipped || fit == StepFit::kShortened;
   last_poses = ForwardKinematics(*params, q);
   for (std::uint32_t l = 0; l < kExcavatorLinkCount; ++l) out[l] = last_poses.link[l];
   last_q = q;

@@ -272,6 +272,27 @@ TEST(Controller, StepBoundRefusesATunnellingStep) {
   EXPECT_GT(core::SphereStepBoundUm(h.state, h.joints, jump), h.config.max_sphere_step_um);
 }
 
+// A step that asks for more than the step bound allows (a long period, a
+// full stick) is shortened to fit, in the commanded direction, not refused.
+TEST(Controller, AStepBeyondTheBoundIsShortenedToFitNotRefused) {
+  Harness h(FreeTables());
+  h.config.max_sphere_step_um = 2000;  // full reach asks for 5 mm at the teeth
+  ASSERT_EQ(core::InitController(h.tables.view, h.config, h.state), core::Status::kOk);
+  for (int i = 0; i < 20; ++i) {
+    const core::JointAngles before = h.joints;
+    const auto teeth_before = core::ForwardKinematics(h.tables.view.kinematics, before).teeth_um;
+    const auto out = h.Cycle(Cmd(1000, 0, 0, 0));
+    ASSERT_EQ(out.telemetry.outcome, core::FilterOutcome::kFree) << "cycle " << i;
+    ASSERT_TRUE(out.motion_enabled);
+    EXPECT_LE(core::SphereStepBoundUm(h.state, before, h.joints), h.config.max_sphere_step_um);
+    const auto moved = core::Sub(core::ForwardKinematics(h.tables.view.kinematics, h.joints).teeth_um, teeth_before);
+    // Outwards along +x (swing 0), by less than the 2 mm bound, yet moving.
+    EXPECT_GT(moved.x, 200) << "cycle " << i;
+    EXPECT_LE(moved.x, 2000) << "cycle " << i;
+    EXPECT_LT(std::abs(moved.z), moved.x / 4) << "cycle " << i;
+  }
+}
+
 TEST(Controller, JointLimitIsReportedInStatus) {
   Harness h(FreeTables());
   // Curl the bucket in until the bucket joint reaches its limit.
