@@ -2,6 +2,7 @@
 add_library(stickslip_machine STATIC
   link_geometry.cpp
   triangle_clip.cpp
+  accuracy_regions.cpp
   cell_tree.cpp
   coverage_checks.cpp
   greedy_cover.cpp

@@ -38,7 +38,8 @@ double FarCorner2(const CellTree::Node& n, const Vec3& c) {
 
 }  // namespace
 
-CellTree::CellTree(const LinkGeometry& g, double h) : g_(g), h_(h) {
+CellTree::CellTree(const LinkGeometry& g, double h, const std::vector<AccuracyRegion>& regions)
+    : g_(g), h_(h), regions_(regions) {
   const mesh::Aabb b = g.Bounds();
   root_edge_ = h * (1 << kLevels);
   origin_ = b.min - Vec3{h * 0.5, h * 0.5, h * 0.5};
@@ -299,7 +300,7 @@ std::int32_t CellTree::Build(const Vec3& lo, double edge, const std::vector<std:
     if (TriBoxOverlap(tris_[t], lo, hi)) tris.push_back(t);
   }
   const Vec3 centre = lo + Vec3{edge, edge, edge} * 0.5;
-  const bool finest = edge <= h_ * 1.0001;
+  const bool finest = edge <= LocalCellEdgeM(regions_, lo, edge, h_) * 1.0001;
   if (tris.empty()) {
     // No surface in the cell: wholly inside or wholly outside.
     if (!g_.MaybeInsideOuter(centre)) return -1;

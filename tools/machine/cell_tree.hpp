@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "tools/machine/accuracy_regions.hpp"
 #include "tools/machine/link_geometry.hpp"
 #include "tools/machine/triangle_clip.hpp"
 
@@ -37,8 +38,9 @@ class CellTree {
     double reach = 0;             // distance from the centroid to the farthest point
   };
 
-  // Cells of edge h (m) at the surface of g's outer polyhedra.
-  CellTree(const LinkGeometry& g, double h);
+  // Cells of edge h (m) at the surface of g's outer polyhedra, finer near
+  // the accuracy regions (LocalCellEdgeM; the tree keeps a reference).
+  CellTree(const LinkGeometry& g, double h, const std::vector<AccuracyRegion>& regions = {});
 
   std::size_t leaf_count() const { return leaves_.size(); }
   std::size_t node_count() const { return nodes_.size(); }
@@ -97,6 +99,7 @@ class CellTree {
 
   const LinkGeometry& g_;
   double h_;
+  std::vector<AccuracyRegion> regions_;
   double root_edge_ = 0;
   Vec3 origin_;
   int nx_ = 1, ny_ = 1, nz_ = 1;

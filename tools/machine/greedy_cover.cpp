@@ -48,14 +48,25 @@ struct Lattice {
   int nx, ny, nz;
 };
 
+// How a candidate's radius follows from its centre and depth.
+struct RadiusRule {
+  double accuracy_m;
+  const std::vector<AccuracyRegion>& regions;
+  double margin_m;
+  double operator()(const Vec3& c, double d) const {
+    return std::min(d + AllowedExcessM(regions, c, d, accuracy_m, margin_m), kMaxRadiusM);
+  }
+};
+
 // Each lattice point's candidate radius; -1 outside the solid.
-std::vector<double> LatticeRadii(const LinkGeometry& g, const Lattice& l, double accuracy_m) {
+std::vector<double> LatticeRadii(const LinkGeometry& g, const Lattice& l, const RadiusRule& radius) {
   std::vector<double> rad(l.size(), -1.0);
   for (int z = 0; z < l.nz; ++z) {
     for (int y = 0; y < l.ny; ++y) {
       for (int x = 0; x < l.nx; ++x) {
-        const double d = g.Depth(l.Point(x, y, z));
-        if (d > 0) rad[l.At(x, y, z)] = std::min(d + accuracy_m, kMaxRadiusM);
+        const Vec3 p = l.Point(x, y, z);
+        const double d = g.Depth(p);
+        if (d > 0) rad[l.At(x, y, z)] = radius(p, d);
       }
     }
   }
@@ -81,23 +92,53 @@ bool Dominated(const Lattice& l, const std::vector<double>& rad, int x, int y, i
   return false;
 }
 
-}  // namespace
-
-std::vector<Candidate> CandidateCentres(const LinkGeometry& g, const CellTree& tree, double spacing_m,
-                                        double accuracy_m, double dominance_tolerance_m) {
-  std::vector<Candidate> cands;
-  const Lattice l(g.Bounds(), spacing_m);
-  const std::vector<double> rad = LatticeRadii(g, l, accuracy_m);
-  std::vector<char> has(l.size(), 0);
+// The undominated candidates of one lattice; `has` marks its points inside.
+void AddLatticeCandidates(const LinkGeometry& g, const Lattice& l, const RadiusRule& radius, double tol,
+                          std::vector<Candidate>& cands, std::vector<char>* has) {
+  const std::vector<double> rad = LatticeRadii(g, l, radius);
+  if (has != nullptr) has->assign(l.size(), 0);
   for (int z = 0; z < l.nz; ++z) {
     for (int y = 0; y < l.ny; ++y) {
       for (int x = 0; x < l.nx; ++x) {
         const double r = rad[l.At(x, y, z)];
         if (r <= 0) continue;
-        has[l.At(x, y, z)] = 1;
-        if (!Dominated(l, rad, x, y, z, dominance_tolerance_m)) cands.push_back({l.Point(x, y, z), r});
+        if (has != nullptr) (*has)[l.At(x, y, z)] = 1;
+        if (!Dominated(l, rad, x, y, z, tol)) cands.push_back({l.Point(x, y, z), r});
       }
     }
+  }
+}
+
+// Around a finer region: lattices of spacing accuracy/6, ×3 per level up to
+// the link's spacing, each over the region's box grown by 12 spacings (where
+// spheres of that size are still held back by the region).
+void AddRegionLattices(const LinkGeometry& g, const AccuracyRegion& region, double spacing_m, const RadiusRule& radius,
+                       double tol_fraction, std::vector<Candidate>& cands) {
+  const mesh::Aabb link = g.Bounds();
+  for (double s = region.accuracy_m / 6; s < spacing_m * 0.999; s *= 3) {
+    const mesh::Aabb rb = region.box.Bounds();
+    const Vec3 grow{12 * s, 12 * s, 12 * s};
+    mesh::Aabb b{rb.min - grow, rb.max + grow};
+    b.min = {std::max(b.min.x, link.min.x), std::max(b.min.y, link.min.y), std::max(b.min.z, link.min.z)};
+    b.max = {std::min(b.max.x, link.max.x), std::min(b.max.y, link.max.y), std::min(b.max.z, link.max.z)};
+    if (b.min.x >= b.max.x || b.min.y >= b.max.y || b.min.z >= b.max.z) continue;
+    AddLatticeCandidates(g, Lattice(b, s), radius, tol_fraction * s, cands, nullptr);
+  }
+}
+
+}  // namespace
+
+std::vector<Candidate> CandidateCentres(const LinkGeometry& g, const CellTree& tree, double spacing_m,
+                                        double accuracy_m, double dominance_tolerance_m,
+                                        const std::vector<AccuracyRegion>& regions, double margin_m) {
+  std::vector<Candidate> cands;
+  const RadiusRule radius{accuracy_m, regions, margin_m};
+  const Lattice l(g.Bounds(), spacing_m);
+  std::vector<char> has;
+  AddLatticeCandidates(g, l, radius, dominance_tolerance_m, cands, &has);
+  for (const AccuracyRegion& region : regions) {
+    if (region.accuracy_m >= accuracy_m) continue;
+    AddRegionLattices(g, region, spacing_m, radius, dominance_tolerance_m / spacing_m, cands);
   }
   // Thin parts the lattice misses: the surface cells' own centres.
   for (std::uint32_t i = 0; i < tree.leaf_count(); ++i) {
@@ -109,7 +150,7 @@ std::vector<Candidate> CandidateCentres(const LinkGeometry& g, const CellTree& t
     if (k < 0 || has[static_cast<std::size_t>(k)]) continue;
     const double d = g.Depth(c);
     if (d <= 0) continue;
-    cands.push_back({c, std::min(d + accuracy_m, kMaxRadiusM)});
+    cands.push_back({c, radius(c, d)});
     has[static_cast<std::size_t>(k)] = 1;
   }
   return cands;

@@ -33,12 +33,15 @@ struct Selection {
 };
 
 // Candidate centres: a lattice of the given spacing inside the solid, with
-// radius depth + accuracy (accuracy_m already less the rounding budget),
-// minus those dominated by a neighbour within dominance_tolerance_m; plus,
-// where the lattice misses a thin part, the centres of surface cells that
-// are inside.
+// radius depth + accuracy (accuracy_m already less the rounding budget;
+// near a finer region the excess AllowedExcessM keeps it clear, with
+// `margin_m`), minus those dominated by a neighbour within
+// dominance_tolerance_m; plus, where the lattice misses a thin part, the
+// centres of surface cells that are inside. Around each finer region, finer
+// lattices (spacing down to its accuracy / 3) supply the small spheres.
 std::vector<Candidate> CandidateCentres(const LinkGeometry& g, const CellTree& tree, double spacing_m,
-                                        double accuracy_m, double dominance_tolerance_m);
+                                        double accuracy_m, double dominance_tolerance_m,
+                                        const std::vector<AccuracyRegion>& regions = {}, double margin_m = 0);
 
 // Each candidate's cover, computed once, on up to 8 threads.
 CoverLists ListCovers(const CellTree& tree, const std::vector<Candidate>& candidates);

@@ -116,6 +116,36 @@ void ReadJointLimits(const JsonReader& k, core::ExcavatorParams& p) {
   }
 }
 
+// A link's accuracy regions (docs/machine-format.md): boxes in the link
+// frame whose spheres reach at most their own target β beyond the solid.
+std::vector<AccuracyRegion> ReadRegions(const JsonReader& link) {
+  std::vector<AccuracyRegion> out;
+  if (!link.Has("accuracy_regions")) return out;
+  const JsonReader list = link.Array("accuracy_regions");
+  if (list.Size() > kMaxAccuracyRegions) {
+    list.Fail("has " + std::to_string(list.Size()) + " regions; expected at most " +
+              std::to_string(kMaxAccuracyRegions));
+  }
+  for (std::size_t i = 0; i < list.Size(); ++i) {
+    const JsonReader item = list.At(i);
+    item.RequireKeys({"name", "centre_m", "size_m", "rpy_deg", "target_accuracy_m"});
+    AccuracyRegion r;
+    r.name = item.String("name");
+    if (r.name.empty() || r.name.size() > 24) {
+      item.Fail("name", "expected 1 to 24 bytes, found \"" + r.name + "\"");
+    }
+    for (const AccuracyRegion& other : out) {
+      if (other.name == r.name) item.Fail("name", "\"" + r.name + "\" names two regions of this link");
+    }
+    const Vec3 rpy = ReadVecOr(item, "rpy_deg", {}, -360, 360) * kDeg;
+    r.box =
+        Part::Box(ReadVec(item, "centre_m", -kMaxCoordM, kMaxCoordM), ReadVec(item, "size_m", 1e-3, kMaxSizeM), rpy);
+    r.accuracy_m = item.Number("target_accuracy_m", kMinRegionAccuracyM, kMaxAccuracyM);
+    out.push_back(r);
+  }
+  return out;
+}
+
 core::ExcavatorParams ReadKinematics(const JsonReader& k) {
   k.RequireKeys({"swing_height_m", "boom_foot_x_m", "boom_foot_z_m", "boom_length_m", "stick_length_m",
                  "bucket_length_m", "joint_limits_deg", "joint_rate_max_deg_per_s"});
@@ -174,7 +204,7 @@ MachineDescription ParseMachineDescription(const std::string& text, const std::s
   links.RequireKeys({kLinkNames[0], kLinkNames[1], kLinkNames[2], kLinkNames[3], kLinkNames[4]});
   for (std::uint32_t l = 0; l < core::kExcavatorLinkCount; ++l) {
     const JsonReader link = links.Object(kLinkNames[l]);
-    link.RequireKeys({"mode", "geometry"});
+    link.RequireKeys({"mode", "geometry", "accuracy_regions"});
     LinkDescription ld;
     ld.name = kLinkNames[l];
     // Method §4: only the bucket moves earth, so only it slides by default.
@@ -189,6 +219,7 @@ MachineDescription ParseMachineDescription(const std::string& text, const std::s
           "is empty; every link is checked for collisions and needs at least one part (docs/machine-format.md)");
     }
     for (std::size_t i = 0; i < geometry.Size(); ++i) ld.geometry.Add(ReadPart(geometry.At(i), base_dir));
+    ld.regions = ReadRegions(link);
     d.links.push_back(std::move(ld));
   }
   return d;
@@ -228,6 +259,7 @@ GeneratedMachine GenerateMachine(const MachineDescription& d, double accuracy_m,
     o.progress = progress;
     o.label = "links." + link.name;
     o.file = path;
+    o.regions = link.regions;
     const CoverResult c = CoverLink(link.geometry, o);
     if (c.spheres.empty()) {
       throw ToolError(path, "links." + link.name + ".geometry",
@@ -241,6 +273,15 @@ GeneratedMachine GenerateMachine(const MachineDescription& d, double accuracy_m,
                           "contain the link; no image written. This is a defect of the sphere cover, not of "
                           "the file: please report it with this machine file; a different "
                           "target_accuracy_m (or --accuracy) may avoid it meanwhile");
+    }
+    for (const RegionCheck& rc : c.regions) {
+      if (rc.violations == 0) continue;
+      throw ToolError(path, "links." + link.name + ".accuracy_regions",
+                      "region \"" + rc.name + "\": " + std::to_string(rc.violations) +
+                          " spheres meet it and reach beyond its target accuracy " + Fmt(rc.target_m) + " m (up to " +
+                          Fmt(rc.beta_bound_m) +
+                          " m); no image written. This is a defect of the sphere cover, not of the file: please "
+                          "report it with this machine file");
     }
     ImageLink il;
     il.name = link.name;
@@ -258,6 +299,7 @@ GeneratedMachine GenerateMachine(const MachineDescription& d, double accuracy_m,
     r.certificate_cells = c.certificate_cells;
     r.uncovered_cells = c.uncovered_cells;
     r.fallback_spheres = c.fallback_spheres;
+    r.regions = c.regions;
     g.beta_max_m = std::max(g.beta_max_m, r.beta_m);
     g.reports.push_back(r);
   }

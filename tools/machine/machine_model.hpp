@@ -10,6 +10,7 @@
 
 #include "core/kinematics/excavator_params.hpp"
 #include "core/model/sphere_model.hpp"
+#include "tools/machine/accuracy_regions.hpp"
 #include "tools/machine/link_geometry.hpp"
 #include "tools/tables/image_writer.hpp"
 
@@ -26,6 +27,7 @@ struct LinkReport {
   std::size_t uncovered_cells = 0;    // certificate cells no sphere contains (0 = coverage proven)
   std::size_t fallback_spheres = 0;   // spheres added for cells no candidate reached
   core::LinkMode mode = core::LinkMode::kSticky;
+  std::vector<RegionCheck> regions;  // per accuracy region: its β bound; every one holds (0 violations)
 };
 
 struct GeneratedMachine {
@@ -53,11 +55,16 @@ inline constexpr const char* kLinkNames[core::kExcavatorLinkCount] = {"tracks", 
 // than the controller holds; coarser is no model at all.
 inline constexpr double kMinAccuracyM = 0.02;
 inline constexpr double kMaxAccuracyM = 1.0;
+// An accuracy region may ask for less (it is small: its cells are few), and
+// a link has at most this many.
+inline constexpr double kMinRegionAccuracyM = 0.005;
+inline constexpr std::size_t kMaxAccuracyRegions = 8;
 
 struct LinkDescription {
   std::string name;
   core::LinkMode mode = core::LinkMode::kSticky;
   LinkGeometry geometry;
+  std::vector<AccuracyRegion> regions;  // "accuracy_regions": finer target β in parts of the link
 };
 
 // A parsed and validated description, before sphere generation.

@@ -47,6 +47,34 @@ void RefuseOversizedGeometry(const LinkGeometry& g, const CoverOptions& o, doubl
   }
 }
 
+// The finer lattices and cells around accuracy regions: at most about
+// (grown box / spacing)^3 points per level, and the link's surface inside the
+// grown box at the region's cell edge.
+void RefuseOversizedRegions(const LinkGeometry& g, const CoverOptions& o, double spacing) {
+  double area = 0;
+  for (const Part& p : g.parts()) area += p.SurfaceArea();
+  for (const AccuracyRegion& r : o.regions) {
+    if (r.accuracy_m >= o.accuracy_m) continue;
+    double lattice = 0;
+    const mesh::Aabb rb = r.box.Bounds();
+    for (double s = r.accuracy_m / 6; s < spacing * 0.999; s *= 3) {
+      const Vec3 e = rb.max - rb.min + Vec3{24 * s, 24 * s, 24 * s};
+      lattice += (e.x / s + 1) * (e.y / s + 1) * (e.z / s + 1);
+    }
+    const Vec3 e = rb.max - rb.min + Vec3{2 * o.accuracy_m, 2 * o.accuracy_m, 2 * o.accuracy_m};
+    const double near_area = std::min(area, 2 * (e.x * e.y + e.y * e.z + e.z * e.x));
+    const double cells = near_area / (r.accuracy_m * r.accuracy_m / 4);
+    if (cells > kMaxSurfaceCells || lattice > kMaxLatticePoints) {
+      char msg[256];
+      std::snprintf(msg, sizeof msg,
+                    "accuracy region \"%s\" (%.3f m) would need about %.3g cells and %.3g candidate points "
+                    "(limits %.3g and %.3g); use a smaller box or a coarser accuracy",
+                    r.name.c_str(), r.accuracy_m, cells, lattice, kMaxSurfaceCells, kMaxLatticePoints);
+      throw ToolError(o.file, o.label, msg);
+    }
+  }
+}
+
 // β and the independent coverage check on dense samples of the true
 // surface and interior.
 void Measure(const LinkGeometry& g, double h, double accuracy, CoverResult& result) {
@@ -68,15 +96,17 @@ CoverResult CoverLink(const LinkGeometry& g, const CoverOptions& o) {
   const double h = o.cell_m > 0 ? o.cell_m : accuracy / 2;
   const double spacing = o.candidate_m > 0 ? o.candidate_m : accuracy / 3;
   RefuseOversizedGeometry(g, o, h, spacing);
+  RefuseOversizedRegions(g, o, spacing);
 
   const auto t0 = Clock::now();
-  CellTree tree(g, h);
+  CellTree tree(g, h, o.regions);
   result.certificate_cells = tree.leaf_count();
   result.certificate_points = tree.point_count();
   Progress(o, "%.2f s: %.0f certificate cells", Seconds(t0), double(tree.leaf_count()));
 
   const double tol = o.dominance_tolerance_m >= 0 ? o.dominance_tolerance_m : 0.05 * spacing;
-  const std::vector<Candidate> cands = CandidateCentres(g, tree, spacing, accuracy - kRoundingBudgetM, tol);
+  const std::vector<Candidate> cands =
+      CandidateCentres(g, tree, spacing, accuracy - kRoundingBudgetM, tol, o.regions, kRoundingBudgetM);
   Progress(o, "%.2f s: %.0f candidate centres", Seconds(t0), double(cands.size()));
 
   // Weights from how many candidates cover each cell.
@@ -92,6 +122,7 @@ CoverResult CoverLink(const LinkGeometry& g, const CoverOptions& o) {
   // Round to µm (outwards) and re-check the certificate on what is emitted.
   for (const Candidate& c : chosen.spheres) result.spheres.push_back(RoundOutwards(c.c, c.r));
   result.uncovered_cells = UncoveredCertificateLeaves(tree, result.spheres);
+  result.regions = CheckRegions(g, o.regions, result.spheres);
   Progress(o, "%.2f s: pruned and certified", Seconds(t0));
 
   Measure(g, h, accuracy, result);

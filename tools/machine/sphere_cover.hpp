@@ -36,6 +36,7 @@
 #include <vector>
 
 #include "core/model/sphere_model.hpp"
+#include "tools/machine/accuracy_regions.hpp"
 #include "tools/machine/coverage_checks.hpp"
 #include "tools/machine/link_geometry.hpp"
 
@@ -50,6 +51,7 @@ struct CoverOptions {
   bool progress = false;              // progress lines on stderr
   std::string label;                  // names the link in progress lines and errors ("links.boom")
   std::string file;                   // the description file, for errors
+  std::vector<AccuracyRegion> regions;  // parts with a finer target β (accuracy_regions.hpp)
 };
 
 struct CoverResult {
@@ -62,6 +64,7 @@ struct CoverResult {
   std::size_t fallback_spheres = 0;  // cells no candidate could cover got a sphere of their own
   double coverage_gap_m = 0;         // largest distance of a sampled geometry point outside the union
   std::size_t samples = 0;           // geometry points (surface and interior) checked
+  std::vector<RegionCheck> regions;  // per accuracy region: β bound and violations (0: it holds)
 };
 
 // Throws ToolError (options.file, options.label) when the geometry is too

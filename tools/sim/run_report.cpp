@@ -82,8 +82,9 @@ void FormatDigText(const RunReport& r, std::ostringstream& o) {
     << " cm (tolerance k + rho*sqrt3 + delta + beta = " << Fixed(r.shape.tolerance_m * 100, 1) << " cm) over "
     << r.shape.cut_cells << " cells\n";
   o << "  teeth offset from the stencil while sliding: " << Fixed(r.shape.contact_offset_min_m * 100, 1) << " .. "
-    << Fixed(r.shape.contact_offset_max_m * 100, 1) << " cm, mean " << Fixed(r.shape.contact_offset_mean_m * 100, 1)
-    << " cm, p90 " << Fixed(r.shape.contact_offset_p90_m * 100, 1)
+    << Fixed(r.shape.contact_offset_max_m * 100, 1) << " cm, median " << Fixed(r.shape.contact_offset_median_m * 100, 1)
+    << " cm, mean " << Fixed(r.shape.contact_offset_mean_m * 100, 1) << " cm, p90 "
+    << Fixed(r.shape.contact_offset_p90_m * 100, 1)
     << " cm; shape within tolerance: " << (r.shape.WithinTolerance() ? "yes" : "NO") << "\n";
   o << "  deepest teeth point into the stencil: " << Fixed(r.max_teeth_penetration_m * 100, 2)
     << " cm (<= 0 means never inside)\n";
@@ -165,7 +166,8 @@ std::string RunJson(const RunResult& result, const RunReport& r) {
                   {"contact_samples", r.shape.contact_samples},
                   {"contact_offset_min_m", r.shape.contact_offset_min_m},
                   {"contact_offset_mean_m", r.shape.contact_offset_mean_m},
-                  {"contact_offset_max_m", r.shape.contact_offset_max_m}}}};
+                  {"contact_offset_max_m", r.shape.contact_offset_max_m},
+                  {"contact_offset_median_m", r.shape.contact_offset_median_m}}}};
   }
   j["passed"] = r.Passed();
   return j.dump(2) + "\n";

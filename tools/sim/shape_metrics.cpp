@@ -68,6 +68,7 @@ ShapeMetrics ComputeShapeMetrics(const RunTrace& trace, const site::Site& site, 
   if (!offsets.empty()) {
     std::sort(offsets.begin(), offsets.end());
     m.contact_offset_p90_m = offsets[static_cast<std::size_t>(0.9 * static_cast<double>(offsets.size() - 1))];
+    m.contact_offset_median_m = offsets[offsets.size() / 2];
   }
   m.contact_offset_mean_m = m.contact_samples ? sum / static_cast<double>(m.contact_samples) : 0;
   return m;

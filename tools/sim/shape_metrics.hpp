@@ -26,6 +26,7 @@ struct ShapeMetrics {
   double contact_offset_mean_m = 0;
   double contact_offset_max_m = 0;
   double contact_offset_p90_m = 0;
+  double contact_offset_median_m = 0;
   // The dug surface is within the clearance budget of the stencil in the
   // typical cut cell (median). The p90 and max residuals include the cells
   // at the edges of a lane that the bucket only grazed, and the teeth's

@@ -98,6 +98,11 @@ void PrintBuildSummary(const site::Site& site, const site::SiteMap& map, const m
     const double gap = i < m.reports.size() ? m.reports[i].coverage_gap_m : 0;
     std::printf("  link %-16s %-8s %5zu spheres  beta %.4f m  coverage gap %.4f m\n", l.name.c_str(),
                 l.mode == core::LinkMode::kSlippery ? "slippery" : "sticky", l.spheres.size(), beta, gap);
+    if (i >= m.reports.size()) continue;
+    for (const auto& r : m.reports[i].regions) {
+      std::printf("    region %-14s %5zu spheres meet it  beta %.4f m (target %.3f m)\n", r.name.c_str(),
+                  r.spheres_meeting, r.beta_bound_m, r.target_m);
+    }
   }
   std::printf("placement base (%.3f, %.3f, %.3f) m, heading %.2f deg\n", site.machine_position_m.x,
               site.machine_position_m.y, site.machine_position_m.z,

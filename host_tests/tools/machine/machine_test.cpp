@@ -55,6 +55,15 @@ TEST(ReferenceMachineTest, GeneratesWithinThePaperBudgetCoveredAndBounded) {
     EXPECT_LE(r.beta_sampled_m, r.beta_m + 1e-9);
   }
   EXPECT_LE(m.beta_max_m, 0.10 + 1e-9);
+  // The bucket's teeth row (its accuracy region) at 1 cm, the other links without regions.
+  const LinkReport& bucket = m.reports[core::kLinkBucket];
+  ASSERT_EQ(bucket.regions.size(), 1u);
+  EXPECT_EQ(bucket.regions[0].name, "teeth");
+  EXPECT_DOUBLE_EQ(bucket.regions[0].target_m, 0.01);
+  EXPECT_EQ(bucket.regions[0].violations, 0u);
+  EXPECT_GT(bucket.regions[0].spheres_meeting, 20u);
+  EXPECT_LE(bucket.regions[0].beta_bound_m, 0.01 + 1e-9);
+  for (std::uint32_t l = 0; l < core::kLinkBucket; ++l) EXPECT_TRUE(m.reports[l].regions.empty());
 
   // Links, names and modes (method §4: slippery bucket, sticky the rest).
   ASSERT_EQ(m.links.size(), core::kExcavatorLinkCount);
@@ -385,6 +394,32 @@ TEST(HostileMachineJsonTest, DuplicateKeyIsRefused) {
   const std::string msg = ErrorOf(Edited("\"boom_length_m\": 5.7", "\"boom_length_m\": 5.7, \"boom_length_m\": 57"));
   EXPECT_CONTAINS(msg, "edited.json: line ");
   EXPECT_CONTAINS(msg, "duplicate key \"boom_length_m\" in kinematics");
+}
+
+}  // namespace
+}  // namespace tools::machine
+
+namespace tools::machine {
+namespace {
+
+const std::string kTeeth =
+    R"({"name": "teeth", "centre_m": [1.5, 0, 0], "size_m": [0.02, 1.22, 0.02], "target_accuracy_m": 0.01})";
+
+TEST(BadMachineTest, AccuracyRegionIsReadWithItsKeysChecked) {
+  const MachineDescription d = ParseMachineDescription(ReadFile(kReference), kDir + "/edited.json");
+  ASSERT_EQ(d.links[core::kLinkBucket].regions.size(), 1u);
+  EXPECT_EQ(d.links[core::kLinkBucket].regions[0].name, "teeth");
+  EXPECT_DOUBLE_EQ(d.links[core::kLinkBucket].regions[0].accuracy_m, 0.01);
+  EXPECT_CONTAINS(ErrorOf(Edited("\"target_accuracy_m\": 0.01}", "\"target_accuracy_m\": 0.001}")),
+                  "links.bucket.accuracy_regions[0].target_accuracy_m");
+  EXPECT_CONTAINS(ErrorOf(Edited("\"target_accuracy_m\": 0.01}", "\"target_accuracy_m\": 0.01, \"colour\": 1}")),
+                  "links.bucket.accuracy_regions[0].colour: unknown key");
+  EXPECT_CONTAINS(ErrorOf(Edited(kTeeth, kTeeth + ", " + kTeeth)), "\"teeth\" names two regions of this link");
+  EXPECT_CONTAINS(ErrorOf(Edited("\"size_m\": [0.02, 1.22, 0.02]", "\"size_m\": [0.02, 0, 0.02]")),
+                  "links.bucket.accuracy_regions[0].size_m[1]");
+  EXPECT_CONTAINS(
+      ErrorOf(Edited(kTeeth, R"({"centre_m": [1.5, 0, 0], "size_m": [1, 1, 1], "target_accuracy_m": 0.01})")),
+      "links.bucket.accuracy_regions[0].name");
 }
 
 }  // namespace
