@@ -22,6 +22,7 @@ add_library(stickslip_core STATIC
   cycle/sensor_plausibility.cpp
   cycle/step_telemetry.cpp
   map/voxel_map.cpp
+  tables/brick_section.cpp
   tables/image_scrub.cpp
   tables/tables_view.cpp
 )

@@ -1,7 +1,9 @@
 // Conservative clearance of a point, a sphere, a link and the manipulator
 // (method §2, Table 1), in micrometres.
 //
-//   f_p(p) = V(p) * δ - ceil(ρ√3/2)
+//   f_p(p) = V(p) * δ - ceil(ρ√3/2), or, where a fine brick covers p (the
+//            coarse code within the band), max of that and
+//            V_f(p) * δ_f - ceil(ρ_f√3/2): both are lower bounds
 //   f_s(s) = f_p(c) - r
 //   f_m    = min over the link's spheres, f_r = min over links
 //
@@ -36,13 +38,23 @@ inline constexpr std::int32_t kOutsideMapClearanceUm = -(std::int32_t{1} << 30);
 // Counts voxel reads, so tests can prove the documented per-call bound.
 struct WorkCounter {
   std::uint32_t voxel_reads = 0;
+  // Brick lookups (voxel_map.hpp): at most one per voxel read of a sphere,
+  // only where the coarse code is within the band.
+  std::uint32_t brick_reads = 0;
 };
 
 inline std::int32_t PointClearanceUm(const VoxelMapView& map, const Vec3Um& p, WorkCounter& work) {
   VoxelIndex v{};
   if (!map.Locate(p, v)) return kOutsideMapClearanceUm;
   ++work.voxel_reads;
-  return std::int32_t{map.CodeAt(v)} * map.geometry().code_step_um - map.half_diagonal_um();
+  // Offsets from the voxel's min corner, in [0, ρ): Locate checked p >= origin.
+  const VoxelGridGeometry& g = map.geometry();
+  const std::uint32_t rho = static_cast<std::uint32_t>(g.voxel_um);
+  const auto local = [rho](std::int32_t p_a, std::int32_t o_a, std::uint32_t index) {
+    return static_cast<std::uint32_t>(std::int64_t{p_a} - o_a) - index * rho;
+  };
+  return map.PointUm(map.CodeAt(v), v.i, v.j, v.k, local(p.x, g.origin_um.x, v.i), local(p.y, g.origin_um.y, v.j),
+                     local(p.z, g.origin_um.z, v.k), work.brick_reads);
 }
 
 inline std::int32_t SphereClearanceUm(const VoxelMapView& map, const Vec3Um& centre_world_um, std::int32_t radius_um,

@@ -84,7 +84,7 @@ std::int32_t CulledLinkClearance(const VoxelMapView& map, const LinkModel& link,
       }
     }
     if (inv.usable) {
-      reads += (end - begin) - FastSpheres<kWide>(x, link.spheres, begin, end, link_min, sink);
+      reads += (end - begin) - FastSpheres<kWide>(x, link.spheres, begin, end, link_min, sink, work.brick_reads);
       continue;
     }
     for (std::uint32_t s = begin; s < end; ++s) {  // m == 2^32: the plain path, same values

@@ -207,11 +207,26 @@ struct FastContext {
   const std::uint8_t* codes;
   std::int32_t step;
   std::int32_t minus_hd;
+  const VoxelMapView* map;  // its bricks, read only within the band
+  std::int32_t band_limit;  // coarse codes above it have no brick; -1 without bricks
+  std::uint32_t rho;
 };
 
 [[maybe_unused]] FastContext MakeContext(const VoxelMapView& map, const FastLink& f, const Reciprocal& inv) {
   const VoxelGridGeometry& g = map.geometry();
-  return {f, inv, g.nx, g.ny, g.nz, std::uint32_t{g.nx} * g.ny, map.codes(), g.code_step_um, -map.half_diagonal_um()};
+  const std::int32_t band_limit = map.has_bricks() ? std::int32_t{map.bricks().band_max_code} : -1;
+  return {f,
+          inv,
+          g.nx,
+          g.ny,
+          g.nz,
+          std::uint32_t{g.nx} * g.ny,
+          map.codes(),
+          g.code_step_um,
+          -map.half_diagonal_um(),
+          &map,
+          band_limit,
+          static_cast<std::uint32_t>(g.voxel_um)};
 }
 
 // Spheres [begin, end) of a table by the fast path: calls sink(s, c) and
@@ -223,10 +238,12 @@ struct FastContext {
 template <bool kWide, typename Sink>
 [[gnu::always_inline]] inline std::uint32_t FastSpheres(const FastContext& x, const SphereUm* spheres,
                                                         std::uint32_t begin, std::uint32_t end,
-                                                        std::int32_t& link_min_out, Sink& sink) {
+                                                        std::int32_t& link_min_out, Sink& sink,
+                                                        std::uint32_t& brick_reads) {
   std::int32_t link_min = link_min_out;
   Sink local_sink = sink;                        // a local the loop can keep in registers
   std::uint32_t outside = 0;                     // reads = spheres - outside: no counter on the common path
+  std::uint32_t bricks = 0;                      // brick lookups, in a local for the same reason
   for (std::uint32_t s = begin; s < end; ++s) {  // bounded by the table, checked at load
     const SphereUm& sphere = spheres[s];
     const std::int32_t cx = sphere.centre_um.x, cy = sphere.centre_um.y, cz = sphere.centre_um.z;
@@ -242,7 +259,16 @@ template <bool kWide, typename Sink>
       const std::uint32_t k = VoxelIndex32<kWide>(x.inv, Offset32<kWide>(vz));
       if (i < x.nx && j < x.ny && k < x.nz) {
         // PointClearanceUm, then SphereClearanceUm's radius.
-        const std::int32_t point = std::int32_t{x.codes[k * x.stride_z + j * x.nx + i]} * x.step + x.minus_hd;
+        const std::uint8_t code = x.codes[k * x.stride_z + j * x.nx + i];
+        std::int32_t point = std::int32_t{code} * x.step + x.minus_hd;
+        if (std::int32_t{code} <= x.band_limit) [[unlikely]] {  // a surface near: the brick, if any
+          // The offsets are below the extent (the index is inside): 32 bits.
+          const std::uint32_t dx = static_cast<std::uint32_t>(Offset32<kWide>(vx)) - i * x.rho;
+          const std::uint32_t dy = static_cast<std::uint32_t>(Offset32<kWide>(vy)) - j * x.rho;
+          const std::uint32_t dz = static_cast<std::uint32_t>(Offset32<kWide>(vz)) - k * x.rho;
+          point = x.map->FinePointUm(point, x.map->BrickOf(i, j, k), dx, dy, dz);
+          ++bricks;
+        }
         c = SubSat32(point, sphere.radius_um);
         read = true;
       }
@@ -252,6 +278,7 @@ template <bool kWide, typename Sink>
     link_min = c < link_min ? c : link_min;
   }
   link_min_out = link_min;
+  brick_reads += bricks;
   return outside;
 }
 
@@ -273,7 +300,8 @@ std::int32_t LinkClearance(const VoxelMapView& map, const LinkModel& link, const
   }
   const FastContext x = MakeContext(map, f, inv);
   std::int32_t link_min = fx::kInt32Max;
-  const std::uint32_t outside = FastSpheres<kWide>(x, link.spheres, 0, link.sphere_count, link_min, sink);
+  const std::uint32_t outside =
+      FastSpheres<kWide>(x, link.spheres, 0, link.sphere_count, link_min, sink, work.brick_reads);
   work.voxel_reads += link.sphere_count - outside;
   return link_min;
 }

@@ -4,6 +4,21 @@
 
 namespace core {
 
+namespace {
+std::int32_t HalfDiagonalUm(std::int32_t edge_um) {
+  const std::uint64_t half_edge = (static_cast<std::uint64_t>(edge_um) + 1) / 2;
+  return static_cast<std::int32_t>(fx::IsqrtCeil64(3 * half_edge * half_edge));
+}
+
+bool EntriesBelow(const std::uint16_t* entries, std::uint32_t count, std::uint32_t limit) {
+  for (std::uint32_t e = 0; e < count; ++e) {  // bounded by the checked counts
+    if (entries[e] != kNoBrick && entries[e] >= limit) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
 Result<VoxelMapView> VoxelMapView::Create(const VoxelGridGeometry& geometry, const std::uint8_t* codes,
                                           std::size_t code_count) {
   if (codes == nullptr) return Status::kInvalidArgument;
@@ -31,8 +46,38 @@ Result<VoxelMapView> VoxelMapView::Create(const VoxelGridGeometry& geometry, con
   // A point is at most ceil(ρ/2) from the centre on each axis (the centre is
   // at floor(ρ/2)), so ceil(√3 * ceil(ρ/2)) bounds its distance; rounding up
   // keeps every clearance built on it safe.
-  const std::uint64_t half_edge = (static_cast<std::uint64_t>(geometry.voxel_um) + 1) / 2;
-  view.half_diagonal_um_ = static_cast<std::int32_t>(fx::IsqrtCeil64(3 * half_edge * half_edge));
+  view.half_diagonal_um_ = HalfDiagonalUm(geometry.voxel_um);
+  return view;
+}
+
+Result<VoxelMapView> VoxelMapView::WithBricks(const BrickGrid& b) const {
+  if (codes_ == nullptr) return Status::kInvalidArgument;
+  VoxelMapView view = *this;
+  if (b.brick_count == 0) {  // no bricks: the coarse map alone
+    view.bricks_ = BrickGrid{};
+    view.band_limit_ = -1;
+    return view;
+  }
+  if (b.subdivision < kMinBrickSubdivision || b.subdivision > kMaxBrickSubdivision) return Status::kInvalidArgument;
+  if (b.fine_voxel_um < kMinVoxelUm || std::int64_t{b.fine_voxel_um} * b.subdivision != geometry_.voxel_um) {
+    return Status::kInvalidArgument;
+  }
+  if (b.fine_code_step_um < kMinCodeStepUm || b.fine_code_step_um > kMaxCodeStepUm) return Status::kInvalidArgument;
+  if (b.directory == nullptr || b.tables == nullptr || b.codes == nullptr) return Status::kInvalidArgument;
+  if (b.brick_count > kMaxBricks || b.table_count > kMaxBrickTables || b.table_count == 0) return Status::kOutOfRange;
+  const std::uint32_t e = kBrickSuperblockEdge;
+  const std::uint32_t sx = (std::uint32_t{geometry_.nx} + e - 1) / e;
+  const std::uint32_t sy = (std::uint32_t{geometry_.ny} + e - 1) / e;
+  const std::uint32_t sz = (std::uint32_t{geometry_.nz} + e - 1) / e;
+  if (b.directory_count != sx * sy * sz) return Status::kOutOfRange;
+  if (!EntriesBelow(b.directory, b.directory_count, b.table_count)) return Status::kOutOfRange;
+  if (!EntriesBelow(b.tables, b.table_count * kBrickTableEntries, b.brick_count)) return Status::kOutOfRange;
+  view.bricks_ = b;
+  view.superblocks_x_ = sx;
+  view.superblocks_y_ = sy;
+  view.brick_bytes_ = b.subdivision * b.subdivision * b.subdivision;
+  view.fine_half_diagonal_um_ = HalfDiagonalUm(b.fine_voxel_um);
+  view.band_limit_ = b.band_max_code;
   return view;
 }
 

@@ -8,12 +8,19 @@
 //
 // Any point outside the map reads as code 0: no known clearance is treated as
 // in collision.
+//
+// Fine bricks (optional, brick_grid.hpp): some coarse voxels near surfaces
+// carry a brick of n^3 fine voxels of edge ρ / n with their own code step δ_f
+// and the same contract. A point's clearance is then the better of the two
+// lower bounds (PointUm), and the brick is looked up only when the coarse
+// code is within the band (code <= band_max_code).
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
 
 #include "core/fixed/length.hpp"
+#include "core/map/brick_grid.hpp"
 #include "core/status.hpp"
 
 namespace core {
@@ -130,10 +137,60 @@ class VoxelMapView {
   // Centre of a voxel, in µm.
   Vec3Um CentreOf(const VoxelIndex& v) const;
 
+  // The same view with fine bricks. Checks the brick geometry against this
+  // map (ρ divisible by n, ρ / n and δ_f within the map's bounds, the
+  // superblock grid's size) and every index of the two-level table against
+  // the counts (kInvalidArgument, kOutOfRange); codes need no check (any
+  // byte is a code).
+  Result<VoxelMapView> WithBricks(const BrickGrid& bricks) const;
+
+  bool has_bricks() const { return bricks_.brick_count != 0; }
+  const BrickGrid& bricks() const { return bricks_; }
+  std::int32_t fine_half_diagonal_um() const { return fine_half_diagonal_um_; }
+
+  // The brick of coarse voxel (i, j, k), or kNoBrick. The indices must be
+  // inside the map; every table entry was checked by WithBricks.
+  std::uint16_t BrickOf(std::uint32_t i, std::uint32_t j, std::uint32_t k) const {
+    const std::uint32_t e = kBrickSuperblockEdge;
+    const std::uint16_t t = bricks_.directory[((k / e) * superblocks_y_ + j / e) * superblocks_x_ + i / e];
+    if (t == kNoBrick) return kNoBrick;
+    return bricks_.tables[std::uint32_t{t} * kBrickTableEntries + ((k % e) * e + j % e) * e + i % e];
+  }
+
+  // The clearance of a point in coarse voxel (i, j, k) with code `code`, at
+  // offsets (lx, ly, lz) in [0, ρ) from the voxel's min corner:
+  // code * δ - hd, or the fine lower bound where a brick covers the point
+  // and it is larger. `brick_reads` counts the brick lookups.
+  std::int32_t PointUm(std::uint8_t code, std::uint32_t i, std::uint32_t j, std::uint32_t k, std::uint32_t lx,
+                       std::uint32_t ly, std::uint32_t lz, std::uint32_t& brick_reads) const {
+    const std::int32_t coarse = std::int32_t{code} * geometry_.code_step_um - half_diagonal_um_;
+    if (std::int32_t{code} > band_limit_) return coarse;  // -1 without bricks
+    ++brick_reads;
+    return FinePointUm(coarse, BrickOf(i, j, k), lx, ly, lz);
+  }
+
+  // max(coarse, the fine bound of brick b at local offsets), coarse when b
+  // is kNoBrick. lx, ly, lz < ρ = n ρ_f, so each fine index is below n.
+  std::int32_t FinePointUm(std::int32_t coarse, std::uint16_t b, std::uint32_t lx, std::uint32_t ly,
+                           std::uint32_t lz) const {
+    if (b == kNoBrick) return coarse;
+    const std::uint32_t rf = static_cast<std::uint32_t>(bricks_.fine_voxel_um);
+    const std::uint32_t n = bricks_.subdivision;
+    const std::uint32_t at = std::uint32_t{b} * brick_bytes_ + ((lz / rf) * n + ly / rf) * n + lx / rf;
+    const std::int32_t fine = std::int32_t{bricks_.codes[at]} * bricks_.fine_code_step_um - fine_half_diagonal_um_;
+    return fine > coarse ? fine : coarse;
+  }
+
  private:
   VoxelGridGeometry geometry_{};
   const std::uint8_t* codes_ = nullptr;
   std::int32_t half_diagonal_um_ = 0;
+  BrickGrid bricks_{};
+  std::uint32_t superblocks_x_ = 0;
+  std::uint32_t superblocks_y_ = 0;
+  std::uint32_t brick_bytes_ = 0;  // n^3
+  std::int32_t fine_half_diagonal_um_ = 0;
+  std::int32_t band_limit_ = -1;  // band_max_code, or -1 without bricks
 };
 
 }  // namespace core

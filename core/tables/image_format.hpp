@@ -1,10 +1,10 @@
-// The table image, version 1: one binary blob that the table tools write and
+// The table image, version 2: one binary blob that the table tools write and
 // both the firmware and the host HAL read. All fields are little-endian.
 //
 //   offset  size  field
 //   0       4     magic "SSLP" (0x504C5353)
-//   4       2     format version (1)
-//   6       2     header size in bytes (128)
+//   4       2     format version (2; version 1, without bricks, is refused)
+//   6       2     header size in bytes (160)
 //   8       4     image size in bytes, header included
 //   12      4     CRC-32 of the whole image, computed with these 4 bytes as 0
 //   16      4     machine id (hash of the machine description)
@@ -23,6 +23,24 @@
 //   116     4     sphere-model overapproximation β measured (i32 µm)
 //   120     4     site id (hash of the site description)
 //   124     4     reserved, 0
+//   128     8     fine bricks: offset, size (0, 0 without bricks)
+//   136     4     brick count B (<= kMaxBricks)
+//   140     4     brick table count T (<= kMaxBrickTables; 0 without bricks)
+//   144     1     n, fine voxels per coarse edge (2..16; 0 without bricks)
+//   145     1     band: coarse codes above it have no brick
+//   146     2     reserved, 0
+//   148     4     δ_f, fine code step (i32 µm); ρ_f = ρ / n exactly
+//   152     4     worst fine slack measured by the generator (i32 µm, <= 255 δ_f)
+//   156     4     reserved, 0
+//
+// Brick section (core/map/brick_grid.hpp), all little-endian:
+//   D u16 directory entries, D = ceil(nx/4) * ceil(ny/4) * ceil(nz/4), one
+//     per superblock of 4^3 coarse voxels (x fastest): a table number < T,
+//     or 0xFFFF (no brick in the superblock);
+//   T * 64 u16 table entries, one per coarse voxel of the superblock
+//     ((k % 4) * 16 + (j % 4) * 4 + i % 4): a brick number < B, or 0xFFFF;
+//   B * n^3 u8 fine codes, brick by brick, x fastest inside a brick;
+//   section size = 2 D + 128 T + B n^3 exactly.
 //
 // Link record: name[16], first sphere (u32), sphere count (u32), mode (u8:
 // 0 sticky, 1 slippery), 3 bytes 0, reserved u32 0.
@@ -37,8 +55,9 @@
 namespace core::image {
 
 inline constexpr std::uint32_t kMagic = 0x504C5353u;  // "SSLP" read as LE u32
-inline constexpr std::uint16_t kFormatVersion = 1;
-inline constexpr std::uint32_t kHeaderBytes = 128;
+inline constexpr std::uint16_t kFormatVersion = 2;
+inline constexpr std::uint16_t kFormatVersionWithoutBricks = 1;  // refused with its own fault
+inline constexpr std::uint32_t kHeaderBytes = 160;
 inline constexpr std::uint32_t kLinkRecordBytes = 32;
 inline constexpr std::uint32_t kSphereRecordBytes = 16;
 inline constexpr std::uint32_t kKinematicsBytes = 88;
@@ -77,6 +96,16 @@ inline constexpr std::size_t kMapSlackUm = 112;
 inline constexpr std::size_t kSphereBetaUm = 116;
 inline constexpr std::size_t kSiteId = 120;
 inline constexpr std::size_t kReserved124 = 124;
+inline constexpr std::size_t kBricksOffset = 128;
+inline constexpr std::size_t kBricksSize = 132;
+inline constexpr std::size_t kBrickCount = 136;
+inline constexpr std::size_t kBrickTableCount = 140;
+inline constexpr std::size_t kBrickSubdivision = 144;
+inline constexpr std::size_t kBrickBandCode = 145;
+inline constexpr std::size_t kReserved146 = 146;
+inline constexpr std::size_t kFineCodeStepUm = 148;
+inline constexpr std::size_t kFineSlackUm = 152;
+inline constexpr std::size_t kReserved156 = 156;
 }  // namespace offset
 
 namespace link_offset {

@@ -1,5 +1,6 @@
 #include "core/tables/tables_view.hpp"
 
+#include "core/tables/brick_section.hpp"
 #include "core/tables/crc32.hpp"
 
 namespace core {
@@ -111,6 +112,10 @@ const char* ImageFaultName(ImageFault fault) {
       return "kinematics_out_of_range: expected lengths 0 < L <= 30 m, offsets |v| <= 10 m, base |v| <= 1000 m";
     case ImageFault::kJointLimitsInverted: return "joint_limits_inverted: a joint's minimum lies above its maximum";
     case ImageFault::kJointRateOutOfRange: return "joint_rate_out_of_range: expected 0 < rate < 180 deg/s";
+    case ImageFault::kFormatVersion1:
+      return "table image format version 1 is no longer read; rebuild with stickslip-tables build";
+    case ImageFault::kBadBricks:
+      return "bad_bricks: brick subdivision, fine code step, fine slack, section size or a brick index out of range";
   }
   return "unknown";
 }
@@ -120,7 +125,8 @@ Status ImageFaultStatus(ImageFault fault) {
     case ImageFault::kNone: return Status::kOk;
     case ImageFault::kTruncated:
     case ImageFault::kBadCrc: return Status::kDataLoss;
-    case ImageFault::kBadVersion: return Status::kUnimplemented;
+    case ImageFault::kBadVersion:
+    case ImageFault::kFormatVersion1: return Status::kUnimplemented;
     case ImageFault::kWrongMachine: return Status::kPermissionDenied;
     case ImageFault::kCapacity: return Status::kResourceExhausted;
     case ImageFault::kSuggestedKOutOfRange:
@@ -141,6 +147,7 @@ Status ImageFaultStatus(ImageFault fault) {
     case ImageFault::kReservedNonzero:
     case ImageFault::kBadName:
     case ImageFault::kLinkWithoutSpheres:
+    case ImageFault::kBadBricks:
     case ImageFault::kJointLimitsInverted: return Status::kInvalidArgument;
   }
   return Status::kInvalidArgument;
@@ -156,6 +163,12 @@ Status CheckHeaderText(const std::uint8_t* img, const Refusal& r) {
   }
   if (ReadU32(img + image::offset::kReserved124) != 0) {
     return Fail(r, ImageFault::kReservedNonzero, image::offset::kReserved124);
+  }
+  if (ReadU16(img + image::offset::kReserved146) != 0) {
+    return Fail(r, ImageFault::kReservedNonzero, image::offset::kReserved146);
+  }
+  if (ReadU32(img + image::offset::kReserved156) != 0) {
+    return Fail(r, ImageFault::kReservedNonzero, image::offset::kReserved156);
   }
   if (!NameValid(img + image::offset::kMachineName, image::kMachineNameBytes)) {
     return Fail(r, ImageFault::kBadName, image::offset::kMachineName);
@@ -224,9 +237,11 @@ Status CheckFrame(const std::uint8_t* img, std::size_t available, std::uint32_t 
   if (img == nullptr || available < image::kHeaderBytes) return Fail(r, ImageFault::kTruncated);
   if (ReadU32(img + image::offset::kMagic) != image::kMagic)
     return Fail(r, ImageFault::kBadMagic, image::offset::kMagic);
-  if (ReadU16(img + image::offset::kVersion) != image::kFormatVersion) {
-    return Fail(r, ImageFault::kBadVersion, image::offset::kVersion);
+  const std::uint16_t version = ReadU16(img + image::offset::kVersion);
+  if (version == image::kFormatVersionWithoutBricks) {
+    return Fail(r, ImageFault::kFormatVersion1, image::offset::kVersion);
   }
+  if (version != image::kFormatVersion) return Fail(r, ImageFault::kBadVersion, image::offset::kVersion);
   if (ReadU16(img + image::offset::kHeaderSize) != image::kHeaderBytes) {
     return Fail(r, ImageFault::kBadHeaderSize, image::offset::kHeaderSize);
   }
@@ -251,12 +266,16 @@ void ReadInfo(const std::uint8_t* img, std::uint32_t size, TablesInfo& info) {
   info.suggested_k_um = ReadI32(img + image::offset::kSuggestedKUm);
   info.map_slack_um = ReadI32(img + image::offset::kMapSlackUm);
   info.sphere_beta_um = ReadI32(img + image::offset::kSphereBetaUm);
+  info.fine_slack_um = ReadI32(img + image::offset::kFineSlackUm);
+  info.brick_count = ReadU32(img + image::offset::kBrickCount);
+  info.brick_table_count = ReadU32(img + image::offset::kBrickTableCount);
+  info.brick_bytes = ReadU32(img + image::offset::kBricksSize);
 }
 
 // The four sections and their record counts, each inside the image, aligned
 // and disjoint.
 struct Sections {
-  Section codes, links, spheres, kinematics;
+  Section codes, links, spheres, kinematics, bricks;
   std::uint32_t link_count, sphere_count;
 };
 
@@ -269,14 +288,17 @@ Status ReadSections(const std::uint8_t* img, std::uint32_t size, Sections& s, co
   s.links = {ReadU32(img + image::offset::kLinksOffset), s.link_count * image::kLinkRecordBytes};
   s.spheres = {ReadU32(img + image::offset::kSpheresOffset), s.sphere_count * image::kSphereRecordBytes};
   s.kinematics = {ReadU32(img + image::offset::kKinematicsOffset), ReadU32(img + image::offset::kKinematicsSize)};
-  const Section all[4] = {s.codes, s.links, s.spheres, s.kinematics};
-  constexpr std::size_t kOffsetField[4] = {image::offset::kCodesOffset, image::offset::kLinksOffset,
-                                           image::offset::kSpheresOffset, image::offset::kKinematicsOffset};
-  for (int a = 0; a < 4; ++a) {
+  s.bricks = {ReadU32(img + image::offset::kBricksOffset), ReadU32(img + image::offset::kBricksSize)};
+  constexpr int kSections = 5;
+  const Section all[kSections] = {s.codes, s.links, s.spheres, s.kinematics, s.bricks};
+  constexpr std::size_t kOffsetField[kSections] = {image::offset::kCodesOffset, image::offset::kLinksOffset,
+                                                   image::offset::kSpheresOffset, image::offset::kKinematicsOffset,
+                                                   image::offset::kBricksOffset};
+  for (int a = 0; a < kSections; ++a) {
     // An empty section's offset is 0 or a place inside the image.
     const bool placed = all[a].size != 0 || all[a].offset != 0;
     if (placed && !SectionFits(all[a], size)) return Fail(r, ImageFault::kBadSection, kOffsetField[a]);
-    for (int b = a + 1; b < 4; ++b) {
+    for (int b = a + 1; b < kSections; ++b) {
       if (Overlap(all[a], all[b])) return Fail(r, ImageFault::kBadSection, kOffsetField[b]);
     }
   }
@@ -298,6 +320,12 @@ Status ReadMap(const std::uint8_t* img, const Section& codes, const TablesInfo& 
   if (!created.ok()) return Fail(r, ImageFault::kBadMapGeometry, image::offset::kNx);
   map = created.value();
   return CheckMeasured(info, g, r);
+}
+
+Status ReadBricks(const std::uint8_t* img, const Section& bricks, VoxelMapView& map, const Refusal& r) {
+  std::uint32_t at = 0;
+  const ImageFault why = ReadBrickSection(img, bricks.offset, bricks.size, map, at);
+  return why == ImageFault::kNone ? Status::kOk : Fail(r, why, at);
 }
 
 // The link records: names, reserved bytes, and a tiling of the sphere table
@@ -371,6 +399,7 @@ Status ParseInto(const std::uint8_t* img, std::size_t available, std::uint32_t e
   ReadInfo(img, size, out.info);
   if (const Status st = ReadSections(img, size, sections, r); st != Status::kOk) return st;
   if (const Status st = ReadMap(img, sections.codes, out.info, out.map, r); st != Status::kOk) return st;
+  if (const Status st = ReadBricks(img, sections.bricks, out.map, r); st != Status::kOk) return st;
   if (const Status st = ReadLinks(img, sections, out, r); st != Status::kOk) return st;
   if (const Status st = CheckSpheres(img, sections, r); st != Status::kOk) return st;
   return ReadKinematics(img, sections, out, r);

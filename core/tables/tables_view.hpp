@@ -43,8 +43,10 @@ enum class ImageFault : std::uint8_t {
   kKinematicsOutOfRange,  // a length, an offset or the base position
   kJointLimitsInverted,   // a joint's minimum above its maximum
   kJointRateOutOfRange,
+  kFormatVersion1,  // the previous format, without bricks: rebuild the image
+  kBadBricks,       // the brick section: n, δ_f, slack, sizes or an index out of range
 };
-inline constexpr ImageFault kLastImageFault = ImageFault::kJointRateOutOfRange;
+inline constexpr ImageFault kLastImageFault = ImageFault::kBadBricks;
 
 const char* ImageFaultName(ImageFault fault);
 Status ImageFaultStatus(ImageFault fault);
@@ -79,6 +81,10 @@ struct TablesInfo {
   std::int32_t suggested_k_um;
   std::int32_t map_slack_um;
   std::int32_t sphere_beta_um;
+  std::int32_t fine_slack_um;  // 0 without bricks
+  std::uint32_t brick_count;
+  std::uint32_t brick_table_count;
+  std::uint32_t brick_bytes;  // the brick section's size
 };
 
 struct TablesView {
@@ -92,12 +98,13 @@ struct TablesView {
 
 // Checks, in order: size, magic, version, header size, declared size, CRC,
 // machine identity, alignment, flags, reserved fields, names, sections, map
-// geometry, measured values (k, slack, β), links, spheres, kinematics. The
+// geometry, measured values (k, slack, β), bricks, links, spheres,
+// kinematics. The
 // view points into `image`, which must outlive it. On any fault `out` is
 // left default-constructed (no links, an empty map), and `fault_at` is the
 // byte offset in the image of the field that was refused (0 for a fault of
 // the whole image: truncation, CRC, alignment).
-// Cost: one CRC pass over the image plus O(links + spheres).
+// Cost: one CRC pass over the image plus O(links + spheres + brick index).
 Status ParseTablesImage(const std::uint8_t* image, std::size_t available_bytes, std::uint32_t expected_machine_id,
                         TablesView& out, ImageFault& fault, std::uint32_t& fault_at);
 // The same, without the offset.

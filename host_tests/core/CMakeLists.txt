@@ -6,7 +6,7 @@ stickslip_add_gtest(core_fixed_test
   SOURCES fixed/fixed_math_test.cpp fixed/angle_test.cpp fixed/rotation_test.cpp
   LIBS stickslip_core)
 
-stickslip_add_gtest(core_map_test SOURCES map/voxel_map_test.cpp LIBS stickslip_core)
+stickslip_add_gtest(core_map_test SOURCES map/voxel_map_test.cpp map/brick_map_test.cpp LIBS stickslip_core)
 
 stickslip_add_gtest(core_clearance_test
   SOURCES clearance/clearance_test.cpp clearance/tightness_test.cpp clearance/cluster_test.cpp clearance/fast_path_test.cpp
@@ -19,7 +19,7 @@ stickslip_add_gtest(core_filter_test
           filter/approach_band_test.cpp
   LIBS stickslip_core stickslip_reference)
 
-stickslip_add_gtest(core_tables_test SOURCES tables/tables_view_test.cpp tables/image_scrub_test.cpp LIBS stickslip_core stickslip_tool_common)
+stickslip_add_gtest(core_tables_test SOURCES tables/tables_view_test.cpp tables/image_scrub_test.cpp tables/brick_section_test.cpp LIBS stickslip_core stickslip_tool_common)
 
 stickslip_add_gtest(core_cycle_test SOURCES cycle/telemetry_codec_test.cpp cycle/sensor_plausibility_test.cpp
                     LIBS stickslip_core)

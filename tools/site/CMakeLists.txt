@@ -9,6 +9,7 @@ find_package(CGAL REQUIRED)
 add_library(stickslip_site STATIC
   box_cylinder_obstacles.cpp
   edt.cpp
+  fine_bricks.cpp
   geometry.cpp
   grid_files.cpp
   height_grid.cpp

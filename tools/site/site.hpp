@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/map/voxel_map.hpp"
+#include "tools/common/brick_data.hpp"
 #include "tools/common/mesh.hpp"
 #include "tools/common/vec3.hpp"
 #include "tools/site/pose.hpp"
@@ -23,7 +24,17 @@ struct Grid {
   Vec3 extent_m;               // size of the mapped box (rounded up to whole voxels)
   double voxel_m = 0.15;       // ρ
   double code_step_m = 0.016;  // δ: 255 codes saturate at 4.08 m
+  // Fine bricks (core/map/brick_grid.hpp): ρ_f = ρ / n, 0 for none; their
+  // code step δ_f; the band around stencils that gets them by default.
+  double fine_voxel_m = 0.025;
+  double fine_code_step_m = 0.002;
+  double fine_band_m = 0.3;
 };
+
+inline constexpr double kDefaultFineBandM = 0.3;
+// The largest ρ / n <= 2.5 cm with n in 2..16, or 0 when ρ / 2 is already
+// finer than that (no bricks by default).
+double DefaultFineVoxelM(double voxel_m);
 
 // The integer geometry the image stores: origin, ρ and δ rounded to µm,
 // n = ceil(extent / ρ) voxels per axis. Throws ToolError when it does not fit
@@ -100,6 +111,11 @@ class Obstacle {
   virtual std::vector<Primitive> Primitives() const { return {}; }
 
   virtual bool IsStencil() const { return false; }
+
+  // The band around this obstacle that gets fine bricks, in metres; < 0: the
+  // default (the grid's fine_band for a stencil, none otherwise).
+  double fine_band_m() const { return fine_band_m_; }
+  void set_fine_band_m(double band_m) { fine_band_m_ = band_m; }
   // Stencils only: is p inside the volume the stencil asks to dig (between
   // the stencil's surfaces and the initial soil surface, over its footprint)?
   virtual bool InDigVolume(const Vec3& /*p*/, const Soil& /*soil*/) const { return false; }
@@ -108,6 +124,7 @@ class Obstacle {
 
  private:
   std::string name_;
+  double fine_band_m_ = -1;
 };
 
 // The soil the bucket cuts: a heightfield of the initial ground surface.
@@ -182,7 +199,11 @@ struct SiteMap {
   double edt_seconds = 0;
   double refine_seconds = 0;
   double total_seconds = 0;
-  std::size_t peak_bytes = 0;  // working memory the generation used
+  std::size_t peak_bytes = 0;       // working memory the generation used
+  BrickData bricks;                 // fine bricks near the surfaces that ask for them
+  double fine_worst_slack_m = 0;    // max over fine voxels of (min(exact, 255 δ_f) - code * δ_f)
+  std::size_t fine_candidates = 0;  // coarse voxels within a band (before dropping solid ones)
+  double bricks_seconds = 0;
 };
 
 // Working memory GenerateSiteMap would need for this site at voxel_m, its

@@ -41,12 +41,16 @@ Pose ReadPose(const JsonReader& r, bool position_required) {
 }
 
 Grid ReadGrid(const JsonReader& g) {
-  g.RequireKeys({"origin", "extent", "voxel", "code_step"});
+  g.RequireKeys({"origin", "extent", "voxel", "code_step", "fine_voxel", "fine_code_step", "fine_band"});
   Grid grid;
   grid.origin_m = ReadVec(g, "origin", -kMaxCoordM, kMaxCoordM);
   grid.extent_m = ReadVec(g, "extent", 0.001, 2 * kMaxCoordM);
   grid.voxel_m = g.Number("voxel", 0.001, 10);
   grid.code_step_m = g.NumberOr("code_step", 0.016, 0.0001, 1);
+  // Fine bricks: ρ_f divides ρ (2 to 16 per edge); 0 turns them off.
+  grid.fine_voxel_m = g.NumberOr("fine_voxel", DefaultFineVoxelM(grid.voxel_m), 0.0, 5.0);
+  grid.fine_code_step_m = g.NumberOr("fine_code_step", 0.002, 0.0001, 1);
+  grid.fine_band_m = g.NumberOr("fine_band", kDefaultFineBandM, 0.0, 5.0);
   return grid;
 }
 
@@ -55,8 +59,8 @@ Grid ReadGrid(const JsonReader& g) {
 // thick.
 template <typename SlabParams>
 std::pair<Pose, SlabParams> ReadSlabStencil(const JsonReader& r, const char* wall_tops) {
-  r.RequireKeys(
-      {"type", "name", "position", "rpy_deg", "heading_deg", "length", "width", "depth", "height", "thickness"});
+  r.RequireKeys({"type", "name", "fine_band_m", "position", "rpy_deg", "heading_deg", "length", "width", "depth",
+                 "height", "thickness"});
   SlabParams p;
   const Pose pose = ReadPose(r, true);
   p.length_m = r.Number("length", 0.01, 1000);
@@ -69,8 +73,8 @@ std::pair<Pose, SlabParams> ReadSlabStencil(const JsonReader& r, const char* wal
 }
 
 std::unique_ptr<Obstacle> ReadWave(const JsonReader& r) {
-  r.RequireKeys({"type", "name", "position", "rpy_deg", "heading_deg", "length", "width", "depth", "amplitude",
-                 "wavelength", "phase_deg", "thickness"});
+  r.RequireKeys({"type", "name", "fine_band_m", "position", "rpy_deg", "heading_deg", "length", "width", "depth",
+                 "amplitude", "wavelength", "phase_deg", "thickness"});
   WaveParams p;
   const Pose pose = ReadPose(r, true);
   p.length_m = r.Number("length", 0.01, 1000);
@@ -142,10 +146,10 @@ struct Loader {
                                                "trench", "wave", "design_surface", "pipe"});
     std::unique_ptr<Obstacle> o;
     if (type == "box") {
-      r.RequireKeys({"type", "name", "position", "rpy_deg", "heading_deg", "size"});
+      r.RequireKeys({"type", "name", "fine_band_m", "position", "rpy_deg", "heading_deg", "size"});
       o = MakeBox(ReadPose(r, true), ReadVec(r, "size", 0.001, 4000));
     } else if (type == "cylinder") {
-      r.RequireKeys({"type", "name", "position", "rpy_deg", "heading_deg", "radius", "length"});
+      r.RequireKeys({"type", "name", "fine_band_m", "position", "rpy_deg", "heading_deg", "radius", "length"});
       const Pose pose = ReadPose(r, true);
       o = MakeCylinder(pose, r.Number("radius", 0.001, 1000), r.Number("length", 0.001, 4000));
     } else if (type == "mesh") {
@@ -161,25 +165,26 @@ struct Loader {
       const auto [pose, p] = ReadSlabStencil<TrenchParams>(r, "the wall tops");
       o = MakeTrench(pose, p);
     } else if (type == "design_surface") {
-      r.RequireKeys({"type", "name", "file", "surface", "thickness", "frame"});
+      r.RequireKeys({"type", "name", "fine_band_m", "file", "surface", "thickness", "frame"});
       const std::string file = ResolveFile(r, "file");
       o = ReadInput([&](auto& ctx) { return detail::ReadDesignSurface(r, file, ctx); });
     } else if (type == "pipe") {
-      r.RequireKeys({"type", "name", "points", "file", "radius", "frame"});
+      r.RequireKeys({"type", "name", "fine_band_m", "points", "file", "radius", "frame"});
       const std::string file = r.Has("file") ? ResolveFile(r, "file") : std::string();
       o = ReadInput([&](auto& ctx) { return detail::ReadPipe(r, file, ctx); });
     } else {
       o = ReadWave(r);
     }
     o->set_name(r.StringOr("name", ""));
+    if (r.Has("fine_band_m")) o->set_fine_band_m(r.Number("fine_band_m", 0.0, 5.0));
     return o;
   }
 
   // Any mesh format (mesh_import.hpp), repaired (mesh_repair.hpp), as a
   // solid or a sheet.
   std::unique_ptr<Obstacle> ReadMesh(const JsonReader& r) {
-    r.RequireKeys(
-        {"type", "name", "file", "scale", "up", "weld", "solid", "thickness", "position", "rpy_deg", "heading_deg"});
+    r.RequireKeys({"type", "name", "fine_band_m", "file", "scale", "up", "weld", "solid", "thickness", "position",
+                   "rpy_deg", "heading_deg"});
     const std::string file = ResolveFile(r, "file");
     MeshImportOptions import;
     import.scale = r.NumberOr("scale", 1.0, 1e-6, 1e6);
@@ -215,7 +220,7 @@ struct Loader {
   }
 
   std::unique_ptr<Obstacle> ReadHeightfield(const JsonReader& r) {
-    r.RequireKeys({"type", "name", "file", "position", "bottom_z", "frame", "nodata", "band"});
+    r.RequireKeys({"type", "name", "fine_band_m", "file", "position", "bottom_z", "frame", "nodata", "band"});
     const std::string file = ResolveFile(r, "file");
     const Vec3 shift = r.Has("position") ? ReadVec(r, "position", -kMaxCoordM, kMaxCoordM) : Vec3{};
     HeightGrid g = ReadInput([&](auto& ctx) { return detail::ReadSurfaceGrid(r, file, ctx); });
@@ -232,7 +237,8 @@ struct Loader {
   }
 
   std::unique_ptr<Obstacle> ReadPointCloud(const JsonReader& r) {
-    r.RequireKeys({"type", "name", "file", "radius", "scale", "position", "rpy_deg", "heading_deg", "frame"});
+    r.RequireKeys(
+        {"type", "name", "fine_band_m", "file", "radius", "scale", "position", "rpy_deg", "heading_deg", "frame"});
     const std::string file = ResolveFile(r, "file");
     const double radius = r.NumberOr("radius", 0.0, 0.0, 10.0);
     const double scale = r.NumberOr("scale", 1.0, 1e-6, 1e6);

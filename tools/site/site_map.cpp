@@ -31,6 +31,7 @@
 
 #include "tools/common/tool_error.hpp"
 #include "tools/site/edt.hpp"
+#include "tools/site/fine_bricks.hpp"
 #include "tools/site/geometry.hpp"
 #include "tools/site/map_layout.hpp"
 #include "tools/site/parallel.hpp"
@@ -338,6 +339,10 @@ SiteMap GenerateSiteMap(const Site& site, const MapOptions& options) {
   out.slack_checked = out.refined_voxels;
 
   RecheckSamples(site, l, boxes, options, out);
+  t = Clock::now();
+  // A benchmark's ρ override keeps the coarse map alone: ρ_f need not divide it.
+  if (options.voxel_override_m <= 0) detail::GenerateBricks(site, out.codes, threads, out);
+  out.bricks_seconds = Seconds(t);
   out.total_seconds = Seconds(t_start);
   return out;
 }

@@ -37,6 +37,7 @@ ImageContents ComposeImage(const site::Site& site, const site::SiteMap& map, con
   c.suggested_k_um = RoundUm(k_m);
   c.map_slack_um = CeilUm(map.worst_slack_m);
   c.sphere_beta_um = CeilUm(m.beta_max_m);
+  c.bricks = map.bricks;
   return c;
 }
 

@@ -40,7 +40,7 @@ void CheckCapacity(const ImageContents& c, std::uint64_t sphere_count) {
 // Where each section lies: header, codes, link records, sphere records,
 // kinematics, each aligned to kSectionAlign.
 struct ImageLayout {
-  std::uint32_t codes_offset, links_offset, spheres_offset, kin_offset, kin_size;
+  std::uint32_t codes_offset, links_offset, spheres_offset, kin_offset, kin_size, bricks_offset, bricks_size;
   std::uint64_t total;
 };
 
@@ -50,9 +50,18 @@ ImageLayout LayOut(const ImageContents& c, std::uint64_t voxels, std::uint64_t s
   const std::uint32_t spheres_offset = AlignUp(links_offset + c.links.size() * kLinkRecordBytes);
   const std::uint32_t kin_offset = AlignUp(spheres_offset + sphere_count * kSphereRecordBytes);
   const std::uint32_t kin_size = c.kinematics ? kKinematicsBytes : 0;
-  const std::uint64_t total = AlignUp(std::uint64_t{kin_offset} + kin_size);
+  const std::uint64_t bricks_size = c.bricks.SectionBytes();
+  const std::uint64_t bricks_offset = AlignUp(std::uint64_t{kin_offset} + kin_size);
+  const std::uint64_t total = AlignUp(bricks_offset + bricks_size);
   if (total > 0xFFFFFFFFull) throw ToolError("", "image", "image would exceed 4 GiB");
-  return {codes_offset, links_offset, spheres_offset, kin_offset, kin_size, total};
+  return {codes_offset,
+          links_offset,
+          spheres_offset,
+          kin_offset,
+          kin_size,
+          static_cast<std::uint32_t>(bricks_size ? bricks_offset : 0),
+          static_cast<std::uint32_t>(bricks_size),
+          total};
 }
 
 // Every header field but the CRC.
@@ -85,6 +94,37 @@ void WriteHeader(const ImageContents& c, const ImageLayout& layout, std::uint64_
   WriteI32(h + offset::kMapSlackUm, c.map_slack_um);
   WriteI32(h + offset::kSphereBetaUm, c.sphere_beta_um);
   WriteU32(h + offset::kSiteId, c.site_id);
+  if (layout.bricks_size == 0) return;  // every brick field 0
+  WriteU32(h + offset::kBricksOffset, layout.bricks_offset);
+  WriteU32(h + offset::kBricksSize, layout.bricks_size);
+  WriteU32(h + offset::kBrickCount, c.bricks.BrickCount());
+  WriteU32(h + offset::kBrickTableCount, c.bricks.TableCount());
+  h[offset::kBrickSubdivision] = static_cast<std::uint8_t>(c.bricks.subdivision);
+  h[offset::kBrickBandCode] = c.bricks.band_max_code;
+  WriteI32(h + offset::kFineCodeStepUm, c.bricks.fine_code_step_um);
+  WriteI32(h + offset::kFineSlackUm, c.bricks.fine_slack_um);
+}
+
+// The brick section: directory, tables, codes (image_format.hpp).
+void WriteBricks(const BrickData& b, std::uint8_t* dst) {
+  for (const std::uint16_t d : b.directory) {
+    WriteU16(dst, d);
+    dst += 2;
+  }
+  for (const std::uint16_t t : b.tables) {
+    WriteU16(dst, t);
+    dst += 2;
+  }
+  if (!b.codes.empty()) std::memcpy(dst, b.codes.data(), b.codes.size());
+}
+
+void CheckBricks(const BrickData& b) {
+  if (b.BrickCount() > core::kMaxBricks || b.TableCount() > core::kMaxBrickTables) {
+    throw ToolError("", "bricks",
+                    std::to_string(b.BrickCount()) + " bricks in " + std::to_string(b.TableCount()) +
+                        " tables exceed the controller's capacity of " + std::to_string(core::kMaxBricks) +
+                        "; use a narrower fine_band_m or a coarser fine_voxel");
+  }
 }
 
 // The link records and, per link, its spheres.
@@ -144,6 +184,7 @@ std::vector<std::uint8_t> BuildTablesImage(const ImageContents& c) {
   std::uint64_t sphere_count = 0;
   for (const auto& l : c.links) sphere_count += l.spheres.size();
   CheckCapacity(c, sphere_count);
+  CheckBricks(c.bricks);
   const ImageLayout layout = LayOut(c, voxels, sphere_count);
 
   std::vector<std::uint8_t> img(layout.total, 0);
@@ -152,6 +193,7 @@ std::vector<std::uint8_t> BuildTablesImage(const ImageContents& c) {
   std::memcpy(h + layout.codes_offset, c.codes.data(), c.codes.size());
   WriteLinksAndSpheres(c, layout, h);
   if (c.kinematics) WriteKinematics(*c.kinematics, h + layout.kin_offset);
+  if (layout.bricks_size != 0) WriteBricks(c.bricks, h + layout.bricks_offset);
   WriteU32(h + offset::kCrc, ComputeImageCrc(img.data(), img.size()));
   return img;
 }

@@ -10,6 +10,7 @@
 #include "core/kinematics/excavator_params.hpp"
 #include "core/map/voxel_map.hpp"
 #include "core/model/sphere_model.hpp"
+#include "tools/common/brick_data.hpp"
 
 namespace tools {
 
@@ -30,6 +31,7 @@ struct ImageContents {
   std::int32_t suggested_k_um = 0;
   std::int32_t map_slack_um = 0;
   std::int32_t sphere_beta_um = 0;
+  BrickData bricks;  // none by default
 };
 
 // Lays out and CRCs the image. Each link's spheres are written in

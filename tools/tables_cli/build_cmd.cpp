@@ -85,6 +85,14 @@ void PrintBuildSummary(const site::Site& site, const site::SiteMap& map, const m
               map.refined_voxels, map.padded_voxels);
   std::printf("slack     worst %.4f m over %zu voxels checked (code * delta <= exact distance)\n", map.worst_slack_m,
               map.slack_checked);
+  if (map.bricks.BrickCount() != 0) {
+    const std::uint32_t n = map.bricks.subdivision;
+    std::printf(
+        "bricks    %u of %zu candidate voxels, %u^3 at rho_f %.4f m, delta_f %.4f m, %llu bytes, fine slack "
+        "worst %.4f m, %.3f s\n",
+        map.bricks.BrickCount(), map.fine_candidates, n, g.voxel_um * 1e-6 / n, map.bricks.fine_code_step_um * 1e-6,
+        static_cast<unsigned long long>(map.bricks.SectionBytes()), map.fine_worst_slack_m, map.bricks_seconds);
+  }
   // What the mesh import repaired, so the user sees what the map is made of.
   for (const auto& o : site.obstacles) {
     if (o->Kind() == site::ObstacleKind::kMesh) std::printf("obstacle  %s\n", o->Describe().c_str());

@@ -86,6 +86,30 @@ void PrintHeader(const std::string& path, std::size_t file_bytes, const core::Ta
 }
 
 // Code statistics: min, max, mean and a histogram in 32-code bands.
+// Brick count and memory; bytes per voxel of the coarse map and of the map
+// as seen at the fine resolution (every coarse voxel split into n^3).
+void PrintBricks(const core::TablesView& view) {
+  const core::VoxelMapView& map = view.map;
+  const double coarse = static_cast<double>(map.voxel_count());
+  const double brick_bytes = view.info.brick_bytes;
+  if (!map.has_bricks()) {
+    std::printf("bricks        none; map %.0f bytes, 1.000 bytes per voxel\n", coarse);
+    return;
+  }
+  const core::BrickGrid& b = map.bricks();
+  const double fine_voxels = coarse * b.subdivision * b.subdivision * b.subdivision;
+  std::printf(
+      "bricks        %u bricks of %u^3 fine voxels, rho_f %.4f m, delta_f %.4f m, band code <= %u (%.3f m), "
+      "fine slack %.4f m\n",
+      b.brick_count, b.subdivision, Um(b.fine_voxel_um), Um(b.fine_code_step_um), b.band_max_code,
+      b.band_max_code * Um(map.geometry().code_step_um), Um(view.info.fine_slack_um));
+  std::printf("              %u tables, %u directory entries; section %.0f bytes (%.1f%% of the map)\n", b.table_count,
+              b.directory_count, brick_bytes, 100 * brick_bytes / (coarse + brick_bytes));
+  std::printf("              bytes per voxel: %.3f coarse, %.5f effective at rho_f (%.1f%% of a uniform rho_f map)\n",
+              (coarse + brick_bytes) / coarse, (coarse + brick_bytes) / fine_voxels,
+              100 * (coarse + brick_bytes) / fine_voxels);
+}
+
 void PrintCodeStatistics(const core::TablesView& view) {
   const core::VoxelGridGeometry& g = view.map.geometry();
   std::size_t hist[256] = {};
@@ -248,6 +272,7 @@ int RunInspect(int argc, char** argv) {
   }
   PrintHeader(path, bytes.size(), view);
   PrintCodeStatistics(view);
+  PrintBricks(view);
   PrintLinks(view);
   PrintKinematics(view);
   if (args.Has("--slices")) WriteSlices(args, view, axis, format);

@@ -56,8 +56,8 @@ TEST(ImageScrub, BoundsFollowFromTheSliceSize) {
 }
 
 TEST(ImageScrub, GoodImagePassesEveryTimeOverManyPasses) {
-  for (std::size_t bytes :
-       {std::size_t{128}, std::size_t{kImageScrubSliceBytes}, std::size_t{10 * kImageScrubSliceBytes + 77}}) {
+  for (std::size_t bytes : {std::size_t{core::image::kHeaderBytes}, std::size_t{kImageScrubSliceBytes},
+                            std::size_t{10 * kImageScrubSliceBytes + 77}}) {
     const auto img = RandomImage(bytes, static_cast<std::uint32_t>(bytes));
     core::ImageScrubState s{};
     core::StartImageScrub(s, img.data(), static_cast<std::uint32_t>(bytes), BootCrc(img));

@@ -216,10 +216,17 @@ TEST(TablesImage, HeaderIdentityFaults) {
   FixCrc(img);
   ExpectFault(img, ImageFault::kBadMagic, "magic");
   img = good;
-  SetU16(img, off::kVersion, 2);
+  SetU16(img, off::kVersion, 3);
   FixCrc(img);
-  ExpectFault(img, ImageFault::kBadVersion, "version 2");
+  ExpectFault(img, ImageFault::kBadVersion, "version 3");
   EXPECT_EQ(Parse(img).status, Status::kUnimplemented);
+  // Version 1 (no bricks) has its own fault, whose name says what to do.
+  img = good;
+  SetU16(img, off::kVersion, 1);
+  FixCrc(img);
+  ExpectFault(img, ImageFault::kFormatVersion1, "version 1");
+  EXPECT_STREQ(core::ImageFaultName(ImageFault::kFormatVersion1),
+               "table image format version 1 is no longer read; rebuild with stickslip-tables build");
   img = good;
   SetU16(img, off::kHeaderSize, 64);
   FixCrc(img);
@@ -440,6 +447,8 @@ TEST(TablesImageFields, HeaderFlagsReservedAndNames) {
       {"flags high bit", off::kFlags, 0x80000000ll, ImageFault::kFlagsNonzero},
       {"reserved bytes 54..55", off::kReserved54, 0x0100, ImageFault::kReservedNonzero, 2},
       {"reserved bytes 124..127", off::kReserved124, 7, ImageFault::kReservedNonzero},
+      {"reserved bytes 146..147", off::kReserved146, 0x0100, ImageFault::kReservedNonzero, 2},
+      {"reserved bytes 156..159", off::kReserved156, 9, ImageFault::kReservedNonzero},
       {"machine name: a control character", off::kMachineName + 3, '\n', ImageFault::kBadName, 1, off::kMachineName},
       {"machine name: a byte after its NUL padding", off::kMachineName + 22, 'x', ImageFault::kBadName, 1,
        off::kMachineName},

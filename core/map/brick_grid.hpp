@@ -1,0 +1,39 @@
+// Fine bricks of a voxel map (voxel_map.hpp): where a surface is near, a
+// coarse voxel of edge ρ is split into n^3 fine voxels of edge ρ_f = ρ / n,
+// each with its own u8 code, code * δ_f <= the exact distance from the fine
+// voxel's centre (origin of the coarse voxel + f * ρ_f + floor(ρ_f / 2)) to
+// the obstacles. x varies fastest inside a brick.
+//
+// The index is two-level, so that it costs almost nothing where there are no
+// bricks: one u16 per superblock of 4 x 4 x 4 coarse voxels (the directory)
+// names a table of 64 u16 brick numbers, one per coarse voxel of that
+// superblock, or kNoBrick. A lookup is two u16 reads and one byte read.
+#pragma once
+
+#include <cstdint>
+
+namespace core {
+
+inline constexpr std::uint16_t kNoBrick = 0xFFFF;
+inline constexpr std::uint32_t kBrickSuperblockEdge = 4;
+inline constexpr std::uint32_t kBrickTableEntries = 64;  // superblock edge^3
+// Compile-time capacities (u16 indices, kNoBrick excluded).
+inline constexpr std::uint32_t kMaxBricks = 0xFFFE;
+inline constexpr std::uint32_t kMaxBrickTables = 0xFFFE;
+inline constexpr std::uint32_t kMinBrickSubdivision = 2;
+inline constexpr std::uint32_t kMaxBrickSubdivision = 16;
+
+struct BrickGrid {
+  std::uint32_t subdivision = 0;       // n, fine voxels per coarse edge
+  std::int32_t fine_voxel_um = 0;      // ρ_f = ρ / n exactly
+  std::int32_t fine_code_step_um = 0;  // δ_f
+  std::uint8_t band_max_code = 0;      // coarse codes above this have no brick
+  std::uint32_t brick_count = 0;       // 0: no bricks
+  std::uint32_t table_count = 0;
+  std::uint32_t directory_count = 0;  // ceil(nx/4) * ceil(ny/4) * ceil(nz/4)
+  const std::uint16_t* directory = nullptr;
+  const std::uint16_t* tables = nullptr;  // table_count * 64
+  const std::uint8_t* codes = nullptr;    // brick_count * n^3
+};
+
+}  // namespace core

@@ -1,0 +1,207 @@
+#include "tools/site/fine_bricks.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "tools/common/tool_error.hpp"
+#include "tools/site/parallel.hpp"
+
+namespace tools::site {
+
+double DefaultFineVoxelM(double voxel_m) {
+  const auto rho_um = static_cast<std::int64_t>(std::llround(voxel_m * 1e6));
+  constexpr std::int64_t kTargetUm = 25000;  // 2.5 cm
+  for (std::int64_t n = std::max<std::int64_t>(2, (rho_um + kTargetUm - 1) / kTargetUm); n <= 16; ++n) {
+    if (rho_um % n == 0) return static_cast<double>(rho_um / n) * 1e-6;
+  }
+  return 0;
+}
+
+namespace detail {
+namespace {
+
+constexpr double kSafetyUm = 1;  // as the coarse codes: 1 µm below for rounding
+
+std::uint8_t QuantiseFine(double d_m, std::int32_t step_um) {
+  const double c = std::floor((d_m * 1e6 - kSafetyUm) / step_um);
+  if (!(c > 0)) return 0;  // also NaN
+  return c >= 255 ? std::uint8_t{255} : static_cast<std::uint8_t>(c);
+}
+
+struct Candidate {
+  std::uint32_t i, j, k;
+};
+
+// Coarse voxels whose centre lies within band_m + hd of any obstacle that
+// asks for a band, in index order (x fastest), each once.
+std::vector<Candidate> Candidates(const Site& site, const core::VoxelGridGeometry& g, unsigned threads) {
+  const double rho = g.voxel_um * 1e-6;
+  const double hd = std::sqrt(3.0) * 0.5 * rho + 1e-6;
+  std::vector<std::uint8_t> mark(std::size_t{g.nx} * g.ny * g.nz, 0);
+  for (std::size_t o = 0; o < site.obstacles.size(); ++o) {
+    const double band = FineBandM(site, o);
+    if (band <= 0) continue;
+    const Obstacle& ob = *site.obstacles[o];
+    const mesh::Aabb box = ob.Bounds();
+    const double reach = band + hd;
+    auto lo = [&](double v, double origin, std::uint16_t n) {
+      const double f = std::floor((v - reach - origin) / rho);
+      return static_cast<std::uint32_t>(std::clamp(f, 0.0, static_cast<double>(n)));
+    };
+    auto hi = [&](double v, double origin, std::uint16_t n) {
+      const double f = std::ceil((v + reach - origin) / rho) + 1;
+      return static_cast<std::uint32_t>(std::clamp(f, 0.0, static_cast<double>(n)));
+    };
+    const double ox = g.origin_um.x * 1e-6, oy = g.origin_um.y * 1e-6, oz = g.origin_um.z * 1e-6;
+    const std::uint32_t i0 = lo(box.min.x, ox, g.nx), i1 = hi(box.max.x, ox, g.nx);
+    const std::uint32_t j0 = lo(box.min.y, oy, g.ny), j1 = hi(box.max.y, oy, g.ny);
+    const std::uint32_t k0 = lo(box.min.z, oz, g.nz), k1 = hi(box.max.z, oz, g.nz);
+    if (i0 >= i1 || j0 >= j1 || k0 >= k1) continue;
+    ParallelFor(k1 - k0, threads, [&](std::size_t dk, unsigned) {
+      const std::uint32_t k = k0 + static_cast<std::uint32_t>(dk);
+      for (std::uint32_t j = j0; j < j1; ++j) {
+        for (std::uint32_t i = i0; i < i1; ++i) {
+          const std::size_t idx = (std::size_t{k} * g.ny + j) * g.nx + i;
+          if (mark[idx] != 0) continue;
+          if (ob.Query(VoxelCentre(g, i, j, k), reach * 2).distance_m <= reach) mark[idx] = 1;
+        }
+      }
+    });
+  }
+  std::vector<Candidate> out;
+  for (std::uint32_t k = 0; k < g.nz; ++k) {
+    for (std::uint32_t j = 0; j < g.ny; ++j) {
+      for (std::uint32_t i = 0; i < g.nx; ++i) {
+        if (mark[(std::size_t{k} * g.ny + j) * g.nx + i] != 0) out.push_back({i, j, k});
+      }
+    }
+  }
+  return out;
+}
+
+struct BrickCodes {
+  std::vector<std::uint8_t> codes;
+  double worst_slack_m = 0;
+  bool solid = true;       // every code 0
+  bool reachable = false;  // some fine centre above the soil or in a dig volume
+};
+
+// The n^3 fine codes of coarse voxel c: fine voxel f spans the coarse
+// voxel's min corner + [f, f + 1) ρ_f, centred at + floor(ρ_f / 2).
+BrickCodes FineCodes(const Site& site, const core::VoxelGridGeometry& g, const Candidate& c, std::uint32_t n,
+                     std::int32_t step_um) {
+  const std::int64_t rf = g.voxel_um / static_cast<std::int32_t>(n);
+  const std::int64_t x0 = g.origin_um.x + std::int64_t{c.i} * g.voxel_um + rf / 2;
+  const std::int64_t y0 = g.origin_um.y + std::int64_t{c.j} * g.voxel_um + rf / 2;
+  const std::int64_t z0 = g.origin_um.z + std::int64_t{c.k} * g.voxel_um + rf / 2;
+  BrickCodes b;
+  b.codes.resize(std::size_t{n} * n * n);
+  const double saturation = 255.0 * step_um * 1e-6;
+  std::size_t at = 0;
+  for (std::uint32_t fk = 0; fk < n; ++fk) {
+    for (std::uint32_t fj = 0; fj < n; ++fj) {
+      for (std::uint32_t fi = 0; fi < n; ++fi, ++at) {
+        const Vec3 p{static_cast<double>(x0 + fi * rf) * 1e-6, static_cast<double>(y0 + fj * rf) * 1e-6,
+                     static_cast<double>(z0 + fk * rf) * 1e-6};
+        const double d = site.Distance(p);
+        const std::uint8_t code = QuantiseFine(d, step_um);
+        b.codes[at] = code;
+        b.solid = b.solid && code == 0;
+        b.worst_slack_m = std::max(b.worst_slack_m, std::min(d, saturation) - code * step_um * 1e-6);
+        // Where the bucket can be: above the soil, or in soil it may dig.
+        // Behind a stencil (in the soil beyond it) a brick is never needed.
+        b.reachable = b.reachable || (code > 0 && (p.z > site.soil.SurfaceZ(p.x, p.y) || site.InDigVolume(p)));
+      }
+    }
+  }
+  return b;
+}
+
+// The two-level index of the kept bricks (brick_grid.hpp).
+void BuildIndex(const core::VoxelGridGeometry& g, const std::vector<Candidate>& kept, BrickData& out) {
+  const std::uint32_t e = core::kBrickSuperblockEdge;
+  const std::uint32_t sx = (g.nx + e - 1) / e, sy = (g.ny + e - 1) / e, sz = (g.nz + e - 1) / e;
+  out.directory.assign(std::size_t{sx} * sy * sz, core::kNoBrick);
+  out.tables.clear();
+  for (std::size_t b = 0; b < kept.size(); ++b) {
+    const Candidate& c = kept[b];
+    const std::size_t sb = (std::size_t{c.k / e} * sy + c.j / e) * sx + c.i / e;
+    if (out.directory[sb] == core::kNoBrick) {
+      const std::size_t table = out.tables.size() / core::kBrickTableEntries;
+      if (table >= core::kMaxBrickTables) {
+        throw ToolError("", "bricks",
+                        "more than " + std::to_string(core::kMaxBrickTables) +
+                            " brick tables; use a narrower fine_band_m or a coarser fine_voxel");
+      }
+      out.directory[sb] = static_cast<std::uint16_t>(table);
+      out.tables.resize(out.tables.size() + core::kBrickTableEntries, core::kNoBrick);
+    }
+    const std::size_t entry =
+        std::size_t{out.directory[sb]} * core::kBrickTableEntries + ((c.k % e) * e + c.j % e) * e + c.i % e;
+    out.tables[entry] = static_cast<std::uint16_t>(b);
+  }
+}
+
+}  // namespace
+
+std::uint32_t FineSubdivision(const Site& site, const core::VoxelGridGeometry& g) {
+  if (site.grid.fine_voxel_m <= 0) return 0;
+  bool wanted = false;
+  for (std::size_t o = 0; o < site.obstacles.size(); ++o) wanted = wanted || FineBandM(site, o) > 0;
+  if (!wanted) return 0;
+  const auto rf_um = static_cast<std::int64_t>(std::llround(site.grid.fine_voxel_m * 1e6));
+  if (rf_um <= 0 || g.voxel_um % rf_um != 0 || g.voxel_um / rf_um < core::kMinBrickSubdivision ||
+      g.voxel_um / rf_um > core::kMaxBrickSubdivision || rf_um < core::kMinVoxelUm) {
+    throw ToolError(site.path, "grid.fine_voxel",
+                    "ρ_f = " + std::to_string(site.grid.fine_voxel_m) +
+                        " m must divide ρ = " + std::to_string(g.voxel_um * 1e-6) +
+                        " m into 2 to 16 equal parts of at least 1 mm (µm exact), "
+                        "or be 0 for no bricks; " +
+                        std::to_string(DefaultFineVoxelM(g.voxel_um * 1e-6)) + " m would fit");
+  }
+  return static_cast<std::uint32_t>(g.voxel_um / rf_um);
+}
+
+double FineBandM(const Site& site, std::size_t o) {
+  const Obstacle& ob = *site.obstacles[o];
+  if (ob.fine_band_m() >= 0) return ob.fine_band_m();
+  return ob.IsStencil() ? site.grid.fine_band_m : 0;
+}
+
+void GenerateBricks(const Site& site, const std::vector<std::uint8_t>& codes, unsigned threads, SiteMap& out) {
+  const core::VoxelGridGeometry& g = out.geometry;
+  const std::uint32_t n = FineSubdivision(site, g);
+  if (n == 0) return;
+  const auto step_um = static_cast<std::int32_t>(std::llround(site.grid.fine_code_step_m * 1e6));
+  const std::vector<Candidate> candidates = Candidates(site, g, threads);
+  out.fine_candidates = candidates.size();
+  std::vector<BrickCodes> bricks(candidates.size());
+  ParallelFor(candidates.size(), threads,
+              [&](std::size_t c, unsigned) { bricks[c] = FineCodes(site, g, candidates[c], n, step_um); });
+  std::vector<Candidate> kept;
+  BrickData& b = out.bricks;
+  b.subdivision = n;
+  b.fine_code_step_um = step_um;
+  for (std::size_t c = 0; c < candidates.size(); ++c) {
+    if (bricks[c].solid || !bricks[c].reachable) continue;
+    if (kept.size() >= core::kMaxBricks) {
+      throw ToolError(site.path, "grid.fine_band",
+                      "more than " + std::to_string(core::kMaxBricks) +
+                          " fine bricks; use a narrower fine_band / fine_band_m or a coarser fine_voxel");
+    }
+    const Candidate& v = candidates[c];
+    b.band_max_code = std::max(b.band_max_code, codes[(std::size_t{v.k} * g.ny + v.j) * g.nx + v.i]);
+    kept.push_back(v);
+    b.codes.insert(b.codes.end(), bricks[c].codes.begin(), bricks[c].codes.end());
+    out.fine_worst_slack_m = std::max(out.fine_worst_slack_m, bricks[c].worst_slack_m);
+  }
+  if (kept.empty()) {
+    out.bricks = BrickData{};
+    return;
+  }
+  BuildIndex(g, kept, b);
+  b.fine_slack_um = static_cast<std::int32_t>(std::ceil(out.fine_worst_slack_m * 1e6));
+}
+
+}  // namespace detail
+}  // namespace tools::site
