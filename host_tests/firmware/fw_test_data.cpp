@@ -24,6 +24,7 @@
 // is modelled by a flat grid of spheres under the bucket frame, so that
 // with the bucket level a floor touches every bucket sphere at once: the
 // filter's worst case.
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
@@ -105,10 +106,74 @@ std::int32_t BucketGridHeightUm(const core::ExcavatorParams& p, const core::Join
   return core::Apply(poses.link[core::kLinkBucket], {Mm(850), 0, kBucketGridZUm}).z;
 }
 
+// Where the bucket grid's centre is at joints q, in world µm.
+core::Vec3Um BucketGridCentreUm(const core::ExcavatorParams& p, const core::JointAngles& q) {
+  const core::ExcavatorPoses poses = core::ForwardKinematics(p, q);
+  return core::Apply(poses.link[core::kLinkBucket], {Mm(850), 0, kBucketGridZUm});
+}
+
+// Fine bricks over a window of the floor (core/map/brick_grid.hpp): every
+// voxel of the window whose centre lies less than 45 cm above the floor
+// plane and whose voxel reaches above it, split n^3, each fine code the
+// exact distance of its centre to the plane rounded down.
+struct BrickWindow {
+  core::Vec3Um centre_um;  // the window's centre (x, y)
+  std::uint32_t half_i = 0, half_j = 0;
+  std::uint32_t subdivision = 0;  // 0: no bricks
+  std::int32_t fine_step_um = 2000;
+};
+
 struct Site {
   core::VoxelGridGeometry geometry;
   std::int32_t floor_z_um;  // obstacle: everything below this plane
+  BrickWindow bricks{};
 };
+
+std::uint32_t WindowStart(std::int32_t centre_um, std::int32_t origin_um, std::int32_t rho, std::uint32_t half,
+                          std::uint32_t n) {
+  const std::int64_t c = (std::int64_t{centre_um} - origin_um) / rho;
+  return static_cast<std::uint32_t>(std::clamp<std::int64_t>(c - half, 0, n));
+}
+
+tools::BrickData FloorBricks(const Site& s, const std::vector<std::uint8_t>& codes) {
+  tools::BrickData b;
+  const BrickWindow& w = s.bricks;
+  if (w.subdivision == 0) return b;
+  const auto& g = s.geometry;
+  const std::uint32_t n = w.subdivision;
+  const std::int32_t rf = g.voxel_um / static_cast<std::int32_t>(n);
+  b.subdivision = n;
+  b.fine_code_step_um = w.fine_step_um;
+  const std::uint32_t e = core::kBrickSuperblockEdge;
+  const std::uint32_t sx = (g.nx + e - 1) / e, sy = (g.ny + e - 1) / e, sz = (g.nz + e - 1) / e;
+  b.directory.assign(std::size_t{sx} * sy * sz, core::kNoBrick);
+  const std::uint32_t i0 = WindowStart(w.centre_um.x, g.origin_um.x, g.voxel_um, w.half_i, g.nx);
+  const std::uint32_t j0 = WindowStart(w.centre_um.y, g.origin_um.y, g.voxel_um, w.half_j, g.ny);
+  std::uint16_t count = 0;
+  for (std::uint32_t k = 0; k < g.nz; ++k) {
+    const std::int64_t base_z = std::int64_t{g.origin_um.z} + std::int64_t{k} * g.voxel_um;
+    const std::int64_t centre_d = base_z + g.voxel_um / 2 - s.floor_z_um;
+    if (base_z + g.voxel_um <= s.floor_z_um || centre_d >= 450000) continue;
+    for (std::uint32_t j = j0; j < std::min<std::uint32_t>(g.ny, j0 + 2 * w.half_j); ++j) {
+      for (std::uint32_t i = i0; i < std::min<std::uint32_t>(g.nx, i0 + 2 * w.half_i); ++i) {
+        std::uint16_t& t = b.directory[(std::size_t{k / e} * sy + j / e) * sx + i / e];
+        if (t == core::kNoBrick) {
+          t = static_cast<std::uint16_t>(b.tables.size() / core::kBrickTableEntries);
+          b.tables.resize(b.tables.size() + core::kBrickTableEntries, core::kNoBrick);
+        }
+        b.tables[std::size_t{t} * core::kBrickTableEntries + ((k % e) * e + j % e) * e + i % e] = count++;
+        b.band_max_code = std::max(b.band_max_code, codes[(std::size_t{k} * g.ny + j) * g.nx + i]);
+        for (std::uint32_t f = 0; f < n * n * n; ++f) {
+          const std::int64_t d = base_z + std::int64_t{f / (n * n)} * rf + rf / 2 - s.floor_z_um;
+          const std::int64_t code = d <= 0 ? 0 : std::min<std::int64_t>(core::kCodeMax, d / w.fine_step_um);
+          b.codes.push_back(static_cast<std::uint8_t>(code));
+        }
+      }
+    }
+  }
+  b.fine_slack_um = w.fine_step_um;
+  return b;
+}
 
 // Codes: the exact distance from each voxel centre to the floor plane,
 // rounded down to the code step (method §2: conservative), 0 below it.
@@ -132,6 +197,7 @@ std::vector<std::uint8_t> BuildImage(bool paper, std::uint32_t machine_id, const
   c.site_id = tools::Fnv1a32(paper ? "fw-test-paper-site" : "fw-test-demo-site");
   c.geometry = site.geometry;
   c.codes = FloorCodes(site);
+  c.bricks = FloorBricks(site, c.codes);
   c.links = MachineLinks(paper);
   c.kinematics = tools::BoardTestExcavatorParams();
   c.suggested_k_um = 100000;
@@ -204,6 +270,9 @@ void WriteDemo(const std::filesystem::path& dir) {
   // ρ = 20 cm, δ = 2 cm; the floor 0.6 m below the bucket grid at start.
   Site site{{70, 60, 40, {-3 * kUmPerM, -6 * kUmPerM, -3 * kUmPerM}, 200000, 20000}, 0};
   site.floor_z_um = BucketGridHeightUm(params, q0) - 600000;
+  // 5 cm bricks over 3.2 x 3.2 m of the floor under the bucket's start (the
+  // image stays small enough for the ROM test to see two passes in a run).
+  site.bricks = {BucketGridCentreUm(params, q0), 8, 8, 4, 2000};
   const std::vector<std::uint8_t> image = BuildImage(false, id, site);
   Write(dir / "demo.img", image);
   char id_text[16];
@@ -263,6 +332,9 @@ void WritePaper(const std::filesystem::path& dir) {
   // above it, so that the first commanded descent puts every bucket sphere
   // in slippery contact.
   site.floor_z_um = grid_z - (100000 + 129904 + kBucketSphereRadiusUm + 30000);
+  // 2.5 cm bricks over 3.6 x 2.4 m of the floor under the bucket: the worst
+  // case reads them for every bucket sphere.
+  site.bricks = {BucketGridCentreUm(params, q0), 12, 8, 6, 2000};
   const std::vector<std::uint8_t> image = BuildImage(true, id, site);
   Write(dir / "paper.img", image);
   // Nominal: up, out and swinging, away from every obstacle.

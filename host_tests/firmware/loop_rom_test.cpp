@@ -69,23 +69,24 @@ TEST(LoopRomTest, UntouchedImageRunsClean) {
   const LoopRun r = RunDemo(kNoFlip, 0);
   ASSERT_EQ(r.tlm.size(), 365u);
   EXPECT_TRUE(Logged(r,
-                     "rom test: 169120 bytes in slices of 2048, a pass every 83 cycles; "
-                     "a flipped bit is reported within 166 cycles"));
+                     "rom test: 230112 bytes in slices of 2048, a pass every 113 cycles; "
+                     "a flipped bit is reported within 226 cycles"));
   EXPECT_FALSE(Logged(r, "CORRUPTED"));
   EXPECT_EQ(FirstTablesFault(r), kNoFlip);
   EXPECT_EQ(r.exit_code, 0);
 }
 
 TEST(LoopRomTest, FlipBehindTheScanIsReportedByTheNextPass) {
-  // Cycle 100 checked slice 100 mod 83 = 17, bytes 34,816..36,863; a flip
-  // there is only seen when the next pass ends, at cycle 3 x 83 - 1 = 248.
+  // Slice 17 (bytes 34,816..36,863) was checked at cycle 17, and cycle 100
+  // is past it; a flip there is only seen when the next pass ends, at cycle
+  // 2 x 113 - 1 = 225.
   const LoopRun r = RunDemo(100, 17 * 2048 + 1024);
   EXPECT_TRUE(Logged(r, "TABLES CORRUPTED at run time")) << "no report";
-  EXPECT_TRUE(Logged(r, "(cycle 248, after 2 good passes)"));
+  EXPECT_TRUE(Logged(r, "(cycle 225, after 1 good passes)"));
   const std::uint32_t found = FirstTablesFault(r);
   ASSERT_NE(found, kNoFlip);
-  EXPECT_EQ(found, 248u);
-  EXPECT_LE(found - 100, core::ImageScrubDetectionBoundCycles(169120));
+  EXPECT_EQ(found, 225u);
+  EXPECT_LE(found - 100, core::ImageScrubDetectionBoundCycles(230112));
   for (const core::TelemetryRecord& t : r.tlm) {
     if (t.cycle < found) continue;
     EXPECT_EQ(t.fault, core::FaultCode::kTablesInvalid) << "cycle " << t.cycle;
@@ -97,8 +98,8 @@ TEST(LoopRomTest, FlipBehindTheScanIsReportedByTheNextPass) {
 TEST(LoopRomTest, FlipAheadOfTheScanIsReportedByThePassUnderWay) {
   // Cycle 20: the first pass has not reached byte 150,000 (slice 73) yet.
   const LoopRun r = RunDemo(20, 150000);
-  EXPECT_EQ(FirstTablesFault(r), 82u);
-  EXPECT_TRUE(Logged(r, "(cycle 82, after 0 good passes)"));
+  EXPECT_EQ(FirstTablesFault(r), 112u);
+  EXPECT_TRUE(Logged(r, "(cycle 112, after 0 good passes)"));
 }
 
 TEST(LoopRomTest, FlipInTheHeaderIsReported) {
@@ -106,7 +107,7 @@ TEST(LoopRomTest, FlipInTheHeaderIsReported) {
   const std::uint32_t found = FirstTablesFault(r);
   ASSERT_NE(found, kNoFlip);
   EXPECT_GT(found, 200u);
-  EXPECT_LE(found - 200, core::ImageScrubDetectionBoundCycles(169120));
+  EXPECT_LE(found - 200, core::ImageScrubDetectionBoundCycles(230112));
 }
 
 }  // namespace
