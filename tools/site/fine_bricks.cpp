@@ -30,7 +30,11 @@ std::uint8_t QuantiseFine(double d_m, std::int32_t step_um) {
 
 struct Candidate {
   std::uint32_t i, j, k;
+  bool asked;  // within the band of an obstacle with its own fine_band_m
 };
+
+constexpr std::uint8_t kStencilBand = 1;  // marks: within a stencil's default band
+constexpr std::uint8_t kAskedBand = 2;    // within an explicit fine_band_m
 
 // Coarse voxels whose centre lies within band_m + hd of any obstacle that
 // asks for a band, in index order (x fastest), each once.
@@ -42,6 +46,7 @@ std::vector<Candidate> Candidates(const Site& site, const core::VoxelGridGeometr
     const double band = FineBandM(site, o);
     if (band <= 0) continue;
     const Obstacle& ob = *site.obstacles[o];
+    const std::uint8_t why = ob.fine_band_m() >= 0 ? kAskedBand : kStencilBand;
     const mesh::Aabb box = ob.Bounds();
     const double reach = band + hd;
     auto lo = [&](double v, double origin, std::uint16_t n) {
@@ -62,8 +67,8 @@ std::vector<Candidate> Candidates(const Site& site, const core::VoxelGridGeometr
       for (std::uint32_t j = j0; j < j1; ++j) {
         for (std::uint32_t i = i0; i < i1; ++i) {
           const std::size_t idx = (std::size_t{k} * g.ny + j) * g.nx + i;
-          if (mark[idx] != 0) continue;
-          if (ob.Query(VoxelCentre(g, i, j, k), reach * 2).distance_m <= reach) mark[idx] = 1;
+          if ((mark[idx] & why) != 0) continue;
+          if (ob.Query(VoxelCentre(g, i, j, k), reach * 2).distance_m <= reach) mark[idx] |= why;
         }
       }
     });
@@ -72,7 +77,8 @@ std::vector<Candidate> Candidates(const Site& site, const core::VoxelGridGeometr
   for (std::uint32_t k = 0; k < g.nz; ++k) {
     for (std::uint32_t j = 0; j < g.ny; ++j) {
       for (std::uint32_t i = 0; i < g.nx; ++i) {
-        if (mark[(std::size_t{k} * g.ny + j) * g.nx + i] != 0) out.push_back({i, j, k});
+        const std::uint8_t m = mark[(std::size_t{k} * g.ny + j) * g.nx + i];
+        if (m != 0) out.push_back({i, j, k, (m & kAskedBand) != 0});
       }
     }
   }
@@ -183,7 +189,9 @@ void GenerateBricks(const Site& site, const std::vector<std::uint8_t>& codes, un
   b.subdivision = n;
   b.fine_code_step_um = step_um;
   for (std::size_t c = 0; c < candidates.size(); ++c) {
-    if (bricks[c].solid || !bricks[c].reachable) continue;
+    // Behind a stencil (no fine centre above the soil or in a dig volume) the
+    // bucket never comes: left out, unless an obstacle asked for the band.
+    if (bricks[c].solid || (!bricks[c].reachable && !candidates[c].asked)) continue;
     if (kept.size() >= core::kMaxBricks) {
       throw ToolError(site.path, "grid.fine_band",
                       "more than " + std::to_string(core::kMaxBricks) +

@@ -23,9 +23,10 @@ double FineBandM(const Site& site, std::size_t o);
 // Bricks for every coarse voxel whose centre lies within band + ρ√3/2 of an
 // obstacle that asks for a band (so that they cover every point within the
 // band), with codes min(255, floor((d - 1 µm) / δ_f)) of the exact distance
-// d from each fine centre. Bricks inside solid (all codes 0), and bricks
-// without a fine centre with a clearance above the soil or in a stencil's
-// dig volume (the soil behind a stencil, never reached), are dropped.
+// d from each fine centre. Bricks inside solid (all codes 0) are dropped,
+// and so are those of a stencil's default band without a fine centre with a
+// clearance above the soil or in a dig volume (the soil behind a stencil,
+// which the bucket never reaches); an explicit fine_band_m keeps them all.
 // Fills out.bricks, out.fine_worst_slack_m, out.fine_candidates.
 void GenerateBricks(const Site& site, const std::vector<std::uint8_t>& codes, unsigned threads, SiteMap& out);
 
