@@ -124,7 +124,7 @@ f 1 2 3" "cut.gltf:{\"asset\": {\"version\": \"2.0\"}, \"meshes\": [" "bad.glb:g
     run 1 "$tables" inspect flipped.img; has "CRC-32 mismatch"
     head -c $((size - 7)) good.img > short.img
     run 1 "$tables" inspect short.img; has "truncated"
-    printf 'not a table image at all, but long enough to hold a header of one hundred and twenty-eight bytes......................................' > text.img
+    printf 'not a table image at all, but long enough to hold a header of one hundred and sixty bytes, the size of the format version 2 header....................................' > text.img
     run 1 "$tables" inspect text.img; has "bad magic"
     run 1 "$tables" embed flipped.img -o flipped.S; has "refusing to embed an invalid image"
     [ ! -e flipped.S ] || fail "embed of a corrupt image wrote flipped.S"
