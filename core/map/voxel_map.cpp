@@ -69,7 +69,7 @@ Result<VoxelMapView> VoxelMapView::WithBricks(const BrickGrid& b) const {
   const std::uint32_t sx = (std::uint32_t{geometry_.nx} + e - 1) / e;
   const std::uint32_t sy = (std::uint32_t{geometry_.ny} + e - 1) / e;
   const std::uint32_t sz = (std::uint32_t{geometry_.nz} + e - 1) / e;
-  if (b.directory_count != sx * sy * sz) return Status::kOutOfRange;
+  if (std::uint64_t{b.directory_count} != std::uint64_t{sx} * sy * sz) return Status::kOutOfRange;
   if (!EntriesBelow(b.directory, b.directory_count, b.table_count)) return Status::kOutOfRange;
   if (!EntriesBelow(b.tables, b.table_count * kBrickTableEntries, b.brick_count)) return Status::kOutOfRange;
   view.bricks_ = b;

@@ -44,7 +44,11 @@ ImageFault ReadBrickSection(const std::uint8_t* img, std::uint32_t section_offse
     return Refuse(ImageFault::kBadBricks, image::offset::kFineSlackUm, at);
   const VoxelGridGeometry& g = map.geometry();
   const std::uint32_t e = kBrickSuperblockEdge;
-  const std::uint32_t directory = ((g.nx + e - 1) / e) * ((g.ny + e - 1) / e) * ((g.nz + e - 1) / e);
+  // In 64 bits: on no map does it reach 2^32 (nx ny nz < 2^32), but the
+  // size check below must not rest on that.
+  const std::uint64_t directory64 = std::uint64_t{(g.nx + e - 1) / e} * ((g.ny + e - 1) / e) * ((g.nz + e - 1) / e);
+  if (directory64 > section_size) return Refuse(ImageFault::kBadBricks, image::offset::kBricksSize, at);
+  const auto directory = static_cast<std::uint32_t>(directory64);
   const std::uint64_t expected =
       2 * std::uint64_t{directory} + 2 * std::uint64_t{kBrickTableEntries} * tables + std::uint64_t{count} * n * n * n;
   if (section_size != expected) return Refuse(ImageFault::kBadBricks, image::offset::kBricksSize, at);

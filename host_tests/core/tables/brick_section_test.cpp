@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <random>
 #include <vector>
 
 #include "core/clearance/clearance.hpp"
@@ -148,6 +149,36 @@ TEST(BrickSection, WithoutBricksEveryBrickFieldMustBeZero) {
     EXPECT_EQ(Refusal(good, at, 3, 1, fault_at), ImageFault::kBadBricks) << at;
     EXPECT_EQ(fault_at, off::kBrickCount);
   }
+}
+
+TEST(BrickSection, RandomCorruptionNeverReadsOutsideTheImage) {
+  // Random bytes of the brick header fields and the section, CRC fixed:
+  // every outcome is a status, and an accepted map is read at every voxel
+  // and every fine voxel without leaving the image (ASan watches).
+  const std::vector<std::uint8_t> good = tools::BuildTablesImage(Contents());
+  const std::uint32_t section = core::image::ReadU32(good.data() + off::kBricksOffset);
+  std::mt19937 rng(17);
+  int accepted = 0;
+  for (int n = 0; n < 1000; ++n) {
+    std::vector<std::uint8_t> img = good;
+    for (int f = 0; f < 1 + n % 3; ++f) {
+      const bool header = rng() % 2 == 0;
+      const std::size_t at = header ? off::kBricksOffset + rng() % 32 : section + rng() % (good.size() - section);
+      img[at] = static_cast<std::uint8_t>(rng());
+    }
+    FixCrc(img);
+    core::TablesView view{};
+    ImageFault fault{};
+    if (core::ParseTablesImage(img.data(), img.size(), kMachineId, view, fault) != core::Status::kOk) continue;
+    ++accepted;
+    core::WorkCounter work;
+    for (std::int32_t z = 0; z < 3 * 120000; z += 15013) {
+      for (std::int32_t y = 0; y < 5 * 120000; y += 15013) {
+        for (std::int32_t x = 0; x < 6 * 120000; x += 15013) (void)core::PointClearanceUm(view.map, {x, y, z}, work);
+      }
+    }
+  }
+  EXPECT_GT(accepted, 0);
 }
 
 }  // namespace
