@@ -4,6 +4,8 @@ add_library(stickslip_core STATIC
   clearance/cluster_bounds.cpp
   clearance/evaluator.cpp
   cycle/telemetry_codec.cpp
+  cycle/incursion_log.cpp
+  cycle/warning_zones.cpp
   filter/approach_band.cpp
   filter/filter.cpp
   filter/slippery_mask.cpp

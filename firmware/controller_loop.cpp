@@ -7,6 +7,7 @@
 #include "firmware/diagnostics.hpp"
 #include "firmware/operator_frames.hpp"
 #include "firmware/program_flow.hpp"
+#include "firmware/zone_output.hpp"
 #include "hal/common/text_line.hpp"
 #include "hal/hal.hpp"
 
@@ -22,6 +23,7 @@ ProgramFlow g_flow;
 OutputFailures g_failures;
 core::link::OperatorLink g_link;
 ReceivedFrames g_frames;
+core::IncursionLog g_incursions;
 std::uint32_t g_machine_id;  // the destination of the operator's frames, the source of the return frames
 
 void LogTables(const core::TablesView& t) {
@@ -123,11 +125,13 @@ void RunCycle(const core::ControllerConfig& config, std::uint64_t now_us, core::
   g_flow.Pass(Checkpoint::kRomSliceChecked);
   HoldAfterFlowError(g_flow, g_state);
   core::Step(g_tables, config, g_state, in, out);
+  core::RecordIncursions(g_incursions, out.telemetry);  // in the measured step: its cost is the cycle's
   g_flow.Pass(Checkpoint::kStepped);
   hal::StepCostEnd();
   WriteOutput(out, g_state, g_failures);
   g_flow.Pass(Checkpoint::kOutputWritten);
   SendTelemetryRecord(out.telemetry, g_failures);
+  SendZoneOutputs(out.telemetry, g_incursions, g_failures);
   SendReturnFrame(out.telemetry, g_machine_id, g_failures.return_frames_lost);
   g_flow.Pass(Checkpoint::kTelemetrySent);
   EndCycleAndKickWatchdog(g_flow, g_state);  // only after every checkpoint, in order
@@ -141,6 +145,7 @@ int RunController() {
   g_rom_test = core::ImageScrubState{};
   g_flow = ProgramFlow{};
   g_failures = OutputFailures{};
+  g_incursions = core::IncursionLog{};
   const core::ControllerConfig config = Boot();
 
   bool have_time = false;
@@ -157,6 +162,7 @@ int RunController() {
     last_time_us = now_us;
     RunCycle(config, now_us, out);
   }
+  FlushIncursionLog(g_incursions, g_failures);
   ReportTelemetryLoss(g_failures);
   return g_state.latched_fault == core::FaultCode::kNone ? 0 : 1;
 }

@@ -54,6 +54,9 @@ void ReportTelemetryLoss(const OutputFailures& failures) {
   if (failures.telemetry_lost != 0) {
     hal::Log(hal::TextLine().Text("telemetry lost: ").Dec(failures.telemetry_lost).Text(" records not sent").c_str());
   }
+  if (failures.incursions_lost != 0) {
+    hal::Log(hal::TextLine().Text("incursion lines lost: ").Dec(failures.incursions_lost).Text(" not sent").c_str());
+  }
   if (failures.return_frames_lost != 0) {
     hal::Log(hal::TextLine()
                  .Text("return frames lost: ")

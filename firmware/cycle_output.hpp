@@ -15,6 +15,7 @@ struct OutputFailures {
   bool setpoints_failed;             // a setpoint write failed: held to the end of the run
   std::uint32_t telemetry_lost;      // records that could not be sent (saturates)
   std::uint32_t return_frames_lost;  // return frames to the operator station that could not be sent (saturates)
+  std::uint32_t incursions_lost;     // incursion log lines that could not be sent (saturates)
 };
 
 // Before the step: after a failed setpoint write the machine stays held,

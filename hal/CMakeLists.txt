@@ -10,6 +10,7 @@ add_library(stickslip_hal_common STATIC
   common/plant_model.cpp
   common/run_script.cpp
   common/scripted_operator.cpp
+  common/zone_lines.cpp
   common/simulated_machine.cpp
 )
 target_include_directories(stickslip_hal_common PUBLIC ${PROJECT_SOURCE_DIR})

@@ -109,7 +109,7 @@ if [ "$compare" -eq 1 ]; then
   say "host simulation of the same run"
   "$bin/stickslip-sim" run --tables "$out/paper-corner.img" --scenario "$ref/scenarios/paper-corner.json" \
     --machine "$machine" --tlm "$out/host.tlm" --quiet >/dev/null
-  grep '^TLM ' "$out/$board.log" >"$out/$board.tlm" || true
+  grep '^\(TLM\|OUT\|INC\) ' "$out/$board.log" >"$out/$board.tlm" || true
   if cmp -s "$out/host.tlm" "$out/$board.tlm"; then
     echo "bit-identical: $(wc -l <"$out/host.tlm") cycles of telemetry, host and $board"
   else

@@ -121,8 +121,8 @@ std::uint32_t MonitorMeasuredClearance(const TablesView& tables, const Controlle
   }
   if (cycle::IsBootFault(state.latched_fault)) return 0;
   const ExcavatorPoses now = ForwardKinematics(tables.kinematics, in.measured);
-  // Culled: exact below the fault threshold and k (telemetry), lower bounds above.
-  state.clearance.Manipulator(now.link, fx::Max(config.k_um, config.clearance_fault_um), measured, monitor);
+  // Culled: exact below the fault threshold and k + w (telemetry, zones), lower bounds above.
+  state.clearance.Manipulator(now.link, fx::Max(ZoneThresholdUm(config), config.clearance_fault_um), measured, monitor);
   if (state.latched_fault == FaultCode::kNone && measured.manipulator_um < config.clearance_fault_um) {
     LatchFault(state, FaultCode::kClearanceLost);
   }
@@ -138,7 +138,7 @@ void HoldAtRest(const ControllerConfig& config, bool from_setpoint, const Excava
   if (from_setpoint) {
     f.current = state.last_setpoint_clearance;
   } else {
-    state.clearance.Manipulator(fk.link, config.k_um, f.current, work);
+    state.clearance.Manipulator(fk.link, ZoneThresholdUm(config), f.current, work);
     f.clearance_passes = 1;
   }
   f.accepted = f.current;
@@ -166,7 +166,8 @@ std::uint16_t SlowInApproachBand(const ControllerConfig& config, bool from_setpo
 FilterResult FilterMotion(const ControllerConfig& config, bool from_setpoint, const ExcavatorPoses& fk,
                           ControllerState& state, cycle::MotionContext& motion) {
   const PoseProvider provider(motion);
-  const FilterSettings settings{config.k_um, kLinkBucket, config.slide};  // every pass with threshold k
+  // Decisions at k; every pass exact below k + w, as the monitor's and the rest's.
+  const FilterSettings settings{config.k_um, kLinkBucket, config.slide, ZoneThresholdUm(config)};
   return from_setpoint ? FilterCommand(state.clearance, fk.link, state.last_setpoint_clearance, motion.command,
                                        settings, provider, state.workspace)
                        : FilterCommand(state.clearance, fk.link, motion.command, settings, provider, state.workspace);
@@ -204,6 +205,7 @@ void Step(const TablesView& tables, const ControllerConfig& config, ControllerSt
   if (state.latched_fault != FaultCode::kNone) {
     cycle::HoldInSafeState(p, config, in, measured, state, out);
     cycle::WriteHeldTelemetry(state, out, measured, monitor, monitor_passes, out.telemetry);
+    cycle::WriteZones(config, state, out.telemetry);
     return;
   }
 
@@ -225,6 +227,7 @@ void Step(const TablesView& tables, const ControllerConfig& config, ControllerSt
   CommitSetpoint(f, moved, motion, fk, state, out);
   cycle::WriteFilteredTelemetry(command.translation_um, f, out, monitor, monitor_passes, out.telemetry);
   out.telemetry.approach_scale = approach_scale;
+  cycle::WriteZones(config, state, out.telemetry);
 }
 
 }  // namespace core

@@ -20,6 +20,7 @@ ControllerConfig DefaultControllerConfig() {
   c.clearance_fault_um = 0;
   c.slide = SlideRule::kMaskThenTangent;
   c.approach_band_um = 0;  // today's behaviour unless a run asks for the band
+  c.warning_band_um = 0;   // zones stop and clear only unless a run asks for the band
   c.sensor = DefaultSensorPlausibilityConfig();
   return c;
 }
@@ -60,6 +61,7 @@ const char* ConfigFaultName(ConfigFault fault) {
     case ConfigFault::kBadLinkMode: return "link_mode_invalid: expected sticky or slippery";
     case ConfigFault::kBadSlideRule: return "slide_rule_invalid: expected paper or tangent";
     case ConfigFault::kApproachBandOutOfRange: return "approach_band_out_of_range: expected 0 .. 2 m";
+    case ConfigFault::kWarningBandOutOfRange: return "warning_band_out_of_range: expected 0 .. 2 m";
   }
   return "unknown";
 }
@@ -81,6 +83,7 @@ ConfigFault ValidateControllerConfig(const ControllerConfig& c) {
   }
   if (c.slide != SlideRule::kPaperMask && c.slide != SlideRule::kMaskThenTangent) return ConfigFault::kBadSlideRule;
   if (!in(c.approach_band_um, 0, kMaxApproachBandUm)) return ConfigFault::kApproachBandOutOfRange;
+  if (!in(c.warning_band_um, 0, kMaxWarningBandUm)) return ConfigFault::kWarningBandOutOfRange;
   return ConfigFault::kNone;
 }
 

@@ -6,6 +6,7 @@
 #include <cstdint>
 
 #include "core/cycle/sensor_plausibility.hpp"
+#include "core/cycle/warning_zones.hpp"
 #include "core/filter/approach_band.hpp"
 #include "core/filter/filter.hpp"
 #include "core/fixed/angle.hpp"
@@ -40,7 +41,15 @@ struct ControllerConfig {
   // Fractional λ: the band above k in which the commanded link slows
   // towards obstacles (core/filter/approach_band.hpp); 0: off.
   std::int32_t approach_band_um;
+  // Warning zones (core/cycle/warning_zones.hpp): the band above k reported
+  // as the warning zone; 0: stop and clear only.
+  std::int32_t warning_band_um;
 };
+
+// The threshold every clearance pass of the cycle is exact below: k + w, so
+// that the zones see per-sphere minima up to the warning boundary (k alone
+// when w = 0, today's passes). In range for a valid configuration.
+constexpr std::int32_t ZoneThresholdUm(const ControllerConfig& config) { return config.k_um + config.warning_band_um; }
 
 // The controller's own k when neither the run nor the image gives one.
 inline constexpr std::int32_t kDefaultKUm = 100000;  // 10 cm
@@ -85,8 +94,9 @@ enum class ConfigFault : std::uint8_t {
   kBadLinkMode,
   kBadSlideRule,
   kApproachBandOutOfRange,
+  kWarningBandOutOfRange,
 };
-inline constexpr ConfigFault kLastConfigFault = ConfigFault::kApproachBandOutOfRange;
+inline constexpr ConfigFault kLastConfigFault = ConfigFault::kWarningBandOutOfRange;
 const char* ConfigFaultName(ConfigFault fault);
 
 // Every field of `config` against its range; the first one out of range.

@@ -91,6 +91,8 @@ struct TelemetryRecord {
   // Fractional λ's s in thousandths (core/filter/approach_band.hpp): 1000
   // when nothing was slowed.
   std::uint16_t approach_scale;
+  // Each link's zone (core/cycle/warning_zones.hpp): link l in bits 2l .. 2l + 1.
+  std::uint16_t link_zones;
 };
 
 }  // namespace core

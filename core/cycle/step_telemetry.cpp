@@ -1,5 +1,8 @@
 #include "core/cycle/step_telemetry.hpp"
 
+#include "core/cycle/safe_state.hpp"
+#include "core/cycle/warning_zones.hpp"
+
 namespace core::cycle {
 namespace {
 
@@ -44,6 +47,11 @@ void WriteFilteredTelemetry(const Vec3Um& commanded_um, const FilterResult& f, c
   t.voxel_reads = f.voxel_reads + monitor.voxel_reads;
   t.contact_spheres = f.contact_spheres;
   t.clearance_passes = static_cast<std::uint8_t>(f.clearance_passes + monitor_passes);  // <= 6
+}
+
+void WriteZones(const ControllerConfig& config, const ControllerState& state, TelemetryRecord& t) {
+  t.link_zones = IsBootFault(state.latched_fault) ? kAllZonesUnknown
+                                                  : PackZones(t.link_clearance_um, config.k_um, config.warning_band_um);
 }
 
 }  // namespace core::cycle

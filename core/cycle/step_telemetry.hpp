@@ -24,4 +24,8 @@ void WriteHeldTelemetry(const ControllerState& state, const CycleOutput& out, co
 void WriteFilteredTelemetry(const Vec3Um& commanded_um, const FilterResult& f, const CycleOutput& out,
                             const WorkCounter& monitor, std::uint32_t monitor_passes, TelemetryRecord& t);
 
+// Every link's zone (core/cycle/warning_zones.hpp) from the clearances just
+// written; all unknown after a boot fault, which computed none.
+void WriteZones(const ControllerConfig& config, const ControllerState& state, TelemetryRecord& t);
+
 }  // namespace core::cycle

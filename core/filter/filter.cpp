@@ -15,8 +15,9 @@ void EvaluateWithContacts(ClearanceEvaluator& clearance, const PoseUm* poses, co
   for (auto& word : ws.contact_bits) word = 0;
   SphereMarks marks{settings.k_um, ws.contact_bits, 0};
   for (std::uint32_t l = 0; l < clearance.model().LinkCount(); ++l) {
-    const std::int32_t link_min = l == settings.commanded_link ? clearance.Link(l, poses[l], settings.k_um, work, marks)
-                                                               : clearance.Link(l, poses[l], settings.k_um, work);
+    const std::int32_t threshold = PassThresholdUm(settings);
+    const std::int32_t link_min = l == settings.commanded_link ? clearance.Link(l, poses[l], threshold, work, marks)
+                                                               : clearance.Link(l, poses[l], threshold, work);
     out.link_um[l] = link_min;
     out.manipulator_um = fx::Min(out.manipulator_um, link_min);
   }
@@ -82,7 +83,7 @@ FilterOutcome Recheck(ClearanceEvaluator& clearance, const Vec3Um& slid, const C
                       ClearanceReport& accepted, WorkCounter& work) {
   if (!poses_for(slid, false, ws.candidate)) return FilterOutcome::kUnreachable;
   ClearanceReport recheck{};
-  clearance.Manipulator(ws.candidate, settings.k_um, recheck, work);
+  clearance.Manipulator(ws.candidate, PassThresholdUm(settings), recheck, work);
   if (!Acceptable(recheck, current, settings.k_um)) return FilterOutcome::kRecheckFailed;
   accepted = recheck;
   return FilterOutcome::kSlid;
@@ -223,8 +224,8 @@ FilterResult Filter(ClearanceEvaluator& clearance, const PoseUm* current, const 
   if (known != nullptr) {
     r.current = *known;
   } else {
-    // With T = k too: the decisions below only compare values < k.
-    clearance.Manipulator(current, settings.k_um, r.current, work);
+    // With T >= k too: the decisions below only compare values < k.
+    clearance.Manipulator(current, PassThresholdUm(settings), r.current, work);
     ++passes;
   }
   if (!poses_for(command_um, true, ws.candidate)) return finish(Zero(r, FilterOutcome::kUnreachable));

@@ -71,7 +71,16 @@ struct FilterSettings {
   std::int32_t k_um;             // minimum allowable clearance
   std::uint32_t commanded_link;  // the link the translation command moves
   SlideRule slide = SlideRule::kPaperMask;
+  // Every pass is exact below max(k, this) (a culled evaluator's threshold):
+  // decisions compare with k only, so they are the same for any value; the
+  // reports are exact further up (the warning zones' k + w). 0: k.
+  std::int32_t exact_below_um = 0;
 };
+
+// The threshold of the filter's passes.
+constexpr std::int32_t PassThresholdUm(const FilterSettings& s) {
+  return s.exact_below_um > s.k_um ? s.exact_below_um : s.k_um;
+}
 
 struct FilterResult {
   Vec3Um command_um;     // ΔX: the filtered translation

@@ -67,8 +67,14 @@ const char* FilterSettingsError(const std::uint8_t* data, const RunSettings& s) 
   if (s.approach_band_um < 0 || s.approach_band_um > core::kMaxApproachBandUm) {
     return "run script approach band (byte 80) out of range: expected 0 (off) .. 2 m";
   }
-  for (std::size_t at = 84; at < 96; ++at) {
-    if (data[at] != 0) return "run script bytes 84..95 (reserved) are not 0";
+  for (std::size_t at = 84; at < 88; ++at) {
+    if (data[at] != 0) return "run script bytes 84..87 (reserved) are not 0";
+  }
+  if (s.warning_band_um < 0 || s.warning_band_um > core::kMaxWarningBandUm) {
+    return "run script warning band (byte 88) out of range: expected 0 (no warning zone) .. 2 m (2000000 um)";
+  }
+  for (std::size_t at = 92; at < 96; ++at) {
+    if (data[at] != 0) return "run script bytes 92..95 (reserved) are not 0";
   }
   return nullptr;
 }
@@ -130,6 +136,9 @@ core::Status RunScript::Load(const std::uint8_t* data, std::size_t size) {
   s.slide_rule = data[56];
   s.link = {ReadU32(data + 64), ReadU32(data + 68), ReadU32(data + 72), static_cast<RunOperatorSource>(data[76])};
   s.approach_band_um = ReadI32(data + 80);
+  const std::uint32_t warning_band_um = ReadU32(data + 88);  // -1 beyond 2 m: refused by FilterSettingsError
+  s.warning_band_um =
+      warning_band_um <= std::uint32_t{core::kMaxWarningBandUm} ? static_cast<std::int32_t>(warning_band_um) : -1;
   if (const char* reason = LoadPlantFault(data, s.plant.fault)) return refuse(core::Status::kOutOfRange, reason);
   if (const char* reason = SettingsError(data, s)) return refuse(core::Status::kOutOfRange, reason);
   if ((size - kRunScriptHeaderBytes) / kRunScriptCommandBytes < s.cycle_count) {
@@ -162,6 +171,7 @@ core::Status RunScript::Load(const std::uint8_t* data, std::size_t size) {
 void ApplyRunSettings(const RunSettings& rs, core::ControllerConfig& config) {
   config.period_us = rs.period_us;
   config.approach_band_um = rs.approach_band_um;
+  config.warning_band_um = rs.warning_band_um;
   if (rs.k_um > 0) config.k_um = rs.k_um;
   if (rs.slide_rule == static_cast<std::uint8_t>(RunSlideRule::kPaperMask)) config.slide = core::SlideRule::kPaperMask;
   if (rs.slide_rule == static_cast<std::uint8_t>(RunSlideRule::kMaskThenTangent)) {

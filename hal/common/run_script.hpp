@@ -29,7 +29,10 @@
 //          the host's OperatorTransport); the commands then only count the cycles
 //   77  3  reserved, 0
 //   80  4  approach band µm (fractional λ, core/filter/approach_band.hpp; 0: off; <= 2 m)
-//   84  12 reserved, 0
+//   84  4  reserved, 0
+//   88  4  warning band µm (u32; the warning zone above k, core/cycle/warning_zones.hpp;
+//          0: zones stop and clear only; <= 2 m)
+//   92  4  reserved, 0
 //   96  N * 9 commands: reach, swing, lift, curl (i16), flags (u8: bit 0 acknowledge,
 //        bit 1 no frame sent (the link lost), bits 2-4 the frame's injected link fault
 //        (ScriptLinkFault, 0: none), bits 5-7 zero)
@@ -102,6 +105,7 @@ struct RunSettings {
   std::uint8_t slide_rule;  // RunSlideRule: which slide the bucket uses
   RunLinkSettings link;
   std::int32_t approach_band_um;
+  std::int32_t warning_band_um;  // bytes 88..91 (read as u32, bounded to 2 m)
 };
 
 // Byte 56 of the header. kDefault keeps the controller's default rule.

@@ -53,6 +53,10 @@ struct HostRun {
   // true joints, so the simulator can log, cut soil and draw.
   std::function<void(const core::TelemetryRecord&, const core::JointAngles& actual)> on_cycle;
   std::function<void(const std::string&)> on_log;
+  // The warning output's and the incursion log's lines ("OUT ...", "INC ...",
+  // hal/common/zone_lines.hpp), exactly as a board prints them, in order
+  // after the cycle's on_cycle.
+  std::function<void(const std::string&)> on_zone_line;
   // Every return frame the controller sends, with its cycle.
   std::function<void(std::uint32_t cycle, const std::uint8_t (&frame)[core::link::kReturnFrameBytes])> on_return_frame;
 
@@ -77,6 +81,7 @@ struct HostRun {
   InjectedFailure fail_receive_operator;  // each receive call fails: the transport's fault
   InjectedFailure fail_write_setpoints;
   InjectedFailure fail_send_telemetry;
+  InjectedFailure fail_send_incursion;
 };
 
 // Must be called before firmware::RunController(). Not kOk when the run

@@ -5,12 +5,15 @@
 #include <memory>
 
 #include "core/tables/tables_view.hpp"
+#include "hal/common/zone_lines.hpp"
 #include "hal/hal.hpp"
 #include "hal/host/host_backend.hpp"
 #include "hal/host/real_time_pacer.hpp"
 
 namespace hal {
 namespace {
+
+constexpr std::uint32_t kLampNeverSet = 0xFFFFFFFFu;
 
 struct HostState {
   host::HostRun* run = nullptr;
@@ -20,6 +23,7 @@ struct HostState {
   core::ControllerConfig config{};
   core::KSource k_source = core::KSource::kDefault;
   core::TelemetryRecord last{};
+  std::uint32_t lamp_bits = kLampNeverSet;  // the warning output as last set
   host::RealTimePacer pacer;
   const char* configure_error = nullptr;  // a refusal of the run, not of the script's bytes
 };
@@ -167,6 +171,23 @@ core::Status SendTelemetry(const core::TelemetryRecord& record) {
   if (sent != core::Status::kOk) return sent;
   s.last = record;
   if (s.run != nullptr && s.run->on_cycle) s.run->on_cycle(record, s.machine.plant().actual());
+  return sent;
+}
+
+// The record of the output, as a board reads its LEDs back: a line on every change.
+void SetWarningOutput(core::Zone zone) {
+  HostState& s = State();
+  const std::uint32_t bits = WarningLampBits(zone);
+  if (bits == s.lamp_bits) return;
+  s.lamp_bits = bits;
+  if (s.run != nullptr && s.run->on_zone_line) s.run->on_zone_line(WarningOutputLine(zone, bits).c_str());
+}
+
+core::Status SendIncursion(const core::IncursionEntry& entry, std::uint32_t overflow) {
+  HostState& s = State();
+  const core::Status sent = Injected(&host::HostRun::fail_send_incursion, core::Status::kOk);
+  if (sent != core::Status::kOk) return sent;
+  if (s.run != nullptr && s.run->on_zone_line) s.run->on_zone_line(IncursionLine(entry, overflow).c_str());
   return sent;
 }
 

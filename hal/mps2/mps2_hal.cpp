@@ -19,7 +19,10 @@
 // - Console and telemetry: CMSDK UART0, one "TLM <hex>" line per cycle,
 //   then one "CST <ticks>" line: SysTick ticks spent in core::Step, between
 //   the loop's StepCostBegin and StepCostEnd. A UART that stays full past
-//   the console's bounded wait fails SendTelemetry.
+//   the console's bounded wait fails SendTelemetry. The warning output's
+//   changes ("OUT ...") and the incursion log ("INC ...") go there too.
+// - Warning output: the FPGA I/O's user LEDs (LED0 at 0x40028000), read
+//   back after each write; the OUT line shows what the register holds.
 // - Watchdog: CMSDK APB watchdog, 8 periods, NMI on expiry (a fault);
 //   windowed in software: the window opens when the loop has taken the
 //   cycle's period boundary (WaitForNextCycle), so a second kick within one
@@ -32,6 +35,7 @@
 #include "hal/common/simulated_machine.hpp"
 #include "hal/hal.hpp"
 #include "hal/common/text_line.hpp"
+#include "hal/common/zone_lines.hpp"
 #include "hal/mps2/board.hpp"
 #include "hal/mps2/link_uart.hpp"
 #include "hal/mps2/mps2_registers.hpp"
@@ -96,6 +100,8 @@ struct Board {
   std::uint32_t safe_state_holds;
   std::uint32_t overruns;
   bool summary_printed;
+  bool lamp_set;  // the warning output was set at least once
+  std::uint32_t lamp_bits;
   core::FaultCode cpu_fault;
   // The window: the boundaries WaitForNextCycle had consumed at the last kick.
   bool kicked;
@@ -328,6 +334,23 @@ core::Status SendTelemetry(const core::TelemetryRecord& record) {
   sent = mps2::ConsoleWriteLine(TextLine().Text("CST ").Dec(g_board.last_step_ticks).c_str()) && sent;
   g_board.last_step_ticks = 0;
   ++g_board.telemetry_lines;
+  return sent ? core::Status::kOk : core::Status::kResourceExhausted;
+}
+
+void SetWarningOutput(core::Zone zone) {
+  Board& b = g_board;
+  const std::uint32_t bits = WarningLampBits(zone);
+  Reg(mps2::fpgaio::kLed0) = bits;
+  // What the LEDs show, not what was meant: a line on every change of the register.
+  const std::uint32_t shown = Reg(mps2::fpgaio::kLed0) & mps2::fpgaio::kLedMask;
+  if (b.lamp_set && shown == b.lamp_bits) return;
+  b.lamp_set = true;
+  b.lamp_bits = shown;
+  mps2::ConsoleWriteLine(WarningOutputLine(zone, shown).c_str());
+}
+
+core::Status SendIncursion(const core::IncursionEntry& entry, std::uint32_t overflow) {
+  const bool sent = mps2::ConsoleWriteLine(IncursionLine(entry, overflow).c_str());
   return sent ? core::Status::kOk : core::Status::kResourceExhausted;
 }
 

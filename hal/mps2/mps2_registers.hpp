@@ -48,6 +48,15 @@ inline constexpr std::uint32_t kIntRx = 1u << 1;
 inline constexpr int kRxIrq = 2;
 }  // namespace uart1
 
+// FPGA I/O (AN385 and AN500 alike, at 0x40028000; QEMU's mps2-fpgaio with
+// its two user LEDs): the warning output. LED0 bits 0-1 hold the LEDs and
+// read back what was written.
+namespace fpgaio {
+inline constexpr std::uintptr_t kBase = 0x40028000;
+inline constexpr std::uintptr_t kLed0 = kBase + 0x00;
+inline constexpr std::uint32_t kLedMask = 3u;
+}  // namespace fpgaio
+
 // NVIC: enabling an external interrupt.
 namespace nvic {
 inline constexpr std::uintptr_t kIser0 = 0xE000E100;  // bit n: enable IRQ n (0..31)

@@ -23,6 +23,8 @@ stickslip_add_gtest(core_tables_test SOURCES tables/tables_view_test.cpp tables/
 
 stickslip_add_gtest(core_cycle_test SOURCES cycle/telemetry_codec_test.cpp cycle/sensor_plausibility_test.cpp
                     LIBS stickslip_core)
+stickslip_add_gtest(core_zones_test SOURCES cycle/warning_zones_test.cpp cycle/incursion_log_test.cpp
+                    LIBS stickslip_core stickslip_reference)
 
 # The operator link's safety layer: CRC, frames, monitor, COBS.
 stickslip_add_gtest(core_link_test

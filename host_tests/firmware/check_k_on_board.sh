@@ -26,7 +26,7 @@ bucket_min_clearance_um() {
     v=$((16#${hex:6:2}${hex:4:2}${hex:2:2}${hex:0:2}))
     [ "$v" -ge 2147483648 ] && v=$((v - 4294967296))
     [ "$v" -lt "$min" ] && min="$v"
-  done <"$1"
+  done < <(grep '^TLM ' "$1")
   echo "$min"
 }
 
@@ -47,7 +47,7 @@ run_case() {  # NAME K_ARGS... : compile, run on the board and in the simulator,
 expect_k=500000 expect_cm=50.0 run_case k05
 expect_k=100000 expect_cm=10.0 run_case k01 --k 0.1
 far=$(bucket_min_clearance_um "$work/k05.board.tlm") near=$(bucket_min_clearance_um "$work/k01.board.tlm")
-echo "$board: the bucket's least clearance on the way down: $far um at k = 0.5 m, $near um at k = 0.1 m ($(wc -l <"$work/k05.board.tlm") cycles each)"
+echo "$board: the bucket's least clearance on the way down: $far um at k = 0.5 m, $near um at k = 0.1 m ($(grep -c '^TLM ' "$work/k05.board.tlm") cycles each)"
 [ "$far" -ge 500000 ] || { echo "FAIL: at k = 0.5 m the bucket came within $far um"; exit 1; }
 [ "$near" -lt 400000 ] && [ "$near" -ge 100000 ] || { echo "FAIL: at k = 0.1 m the bucket stopped at $near um"; exit 1; }
 echo "PASS"

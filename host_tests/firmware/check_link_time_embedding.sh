@@ -13,6 +13,6 @@ cmake --preset "$board" -S "$src" -B "$work" -DSTICKSLIP_TABLE_IMAGE="$data/demo
 cmake --build "$work" --target stickslip-fw >"$work.build.log" 2>&1 || { tail -n 30 "$work.build.log"; exit 1; }
 bash "$here/qemu_run.sh" --board "$board" --elf "$work/firmware/board/stickslip-fw.elf" --exit 0 \
   --expect "tables ok: machine fw-test-demo" --expect "RUN END cycles=365 " --tlm "$work/embedded.tlm"
-"$host_tlm" "$data/demo.img" "$data/demo.run" | grep '^TLM ' >"$work/host.tlm" || true
+"$host_tlm" "$data/demo.img" "$data/demo.run" | grep '^\(TLM\|OUT\|INC\) ' >"$work/host.tlm" || true
 [ -s "$work/host.tlm" ] || { echo "FAIL: the host printed no telemetry"; exit 1; }
 cmp "$work/embedded.tlm" "$work/host.tlm" && echo "PASS: the embedded build's telemetry is the host's"

@@ -13,9 +13,10 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 work="${7:?WORKDIR}"
 bash "$here/compare_with_sim.sh" "$@"
 # "TLM " then 2 hex digits per byte: byte 116 starts at character 4 + 232 + 1.
-first=$(awk '{ if (substr($0, 237, 2) != "00") { print NR - 1; exit } }' "$work/sim.tlm")
+grep '^TLM ' "$work/sim.tlm" >"$work/sim.tlm-only"  # without the OUT and INC lines: a line per cycle
+first=$(awk '{ if (substr($0, 237, 2) != "00") { print NR - 1; exit } }' "$work/sim.tlm-only")
 if [ -z "$first" ]; then echo "FAIL: no fault latched"; exit 1; fi
-code=$(sed -n "$((first + 1))p" "$work/sim.tlm" | cut -c237-238)
+code=$(sed -n "$((first + 1))p" "$work/sim.tlm-only" | cut -c237-238)
 echo "first fault at cycle $first, code $code"
 [ "$code" = "02" ] || { echo "FAIL: expected sensor_fault (02)"; exit 1; }
 [ "$first" -ge "$from" ] || { echo "FAIL: latched before the fault was injected (cycle $from)"; exit 1; }

@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
       std::cout << "TLM " << hex << "\n";
     };
     run.on_log = [](const std::string& line) { std::cout << line << "\n"; };
+    run.on_zone_line = [](const std::string& line) { std::cout << line << "\n"; };
     if (hal::host::Configure(run) != core::Status::kOk) {
       std::cerr << argv[2] << ": " << hal::host::ConfigureError() << "\n";
       return 2;

@@ -9,7 +9,7 @@
 # and idle time between cycles is skipped (fast, deterministic).
 #
 #   qemu_run.sh --board B --elf E [--tables T.img] [--script S.run] [--log FILE]
-#               [--tlm FILE] [--exit N] [--expect TEXT]... [--reject TEXT]...
+#               [--tlm FILE (TLM, OUT and INC lines)] [--exit N] [--expect TEXT]... [--reject TEXT]...
 #               [--timeout SECONDS] [--realtime]
 set -euo pipefail
 
@@ -56,7 +56,8 @@ rc=$?
 set -e
 tr -d '\r' <"$out" >"$out.clean" && mv "$out.clean" "$out"
 [ -n "$log" ] && cp "$out" "$log"
-[ -n "$tlm" ] && { grep '^TLM ' "$out" >"$tlm" || true; }
+# The telemetry stream: TLM lines with the warning output's and the incursion log's (OUT, INC).
+[ -n "$tlm" ] && { grep '^\(TLM\|OUT\|INC\) ' "$out" >"$tlm" || true; }
 
 fail=0
 report() { echo "FAIL: $*"; fail=1; }

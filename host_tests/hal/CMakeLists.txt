@@ -1,4 +1,4 @@
-stickslip_add_gtest(hal_common_test SOURCES run_script_test.cpp LIBS stickslip_hal_common)
+stickslip_add_gtest(hal_common_test SOURCES run_script_test.cpp zone_lines_test.cpp LIBS stickslip_hal_common)
 stickslip_add_gtest(k_precedence_test SOURCES k_precedence_test.cpp LIBS stickslip_sim stickslip_test_support)
 stickslip_add_gtest(plant_fault_test SOURCES plant_fault_test.cpp LIBS stickslip_hal_common)
 stickslip_add_gtest(config_fault_test SOURCES config_fault_test.cpp LIBS stickslip_sim stickslip_test_support)

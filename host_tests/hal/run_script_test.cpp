@@ -104,8 +104,11 @@ TEST(RunScript, EveryHeaderFieldIsBounded) {
       {80, 2000000, 4, ""},
       {80, 2000001, 4, "approach band (byte 80) out of range"},
       {80, -1, 4, "approach band (byte 80) out of range"},
-      {84, 1, 4, "bytes 84..95 (reserved) are not 0"},
-      {92, 1, 4, "bytes 84..95 (reserved) are not 0"},
+      {84, 1, 4, "bytes 84..87 (reserved) are not 0"},
+      {88, 2000000, 4, ""},
+      {88, 2000001, 4, "warning band (byte 88) out of range"},
+      {88, -1, 4, "warning band (byte 88) out of range"},  // u32 0xFFFFFFFF
+      {92, 1, 4, "bytes 92..95 (reserved) are not 0"},
   };
   for (const Case& c : cases) {
     std::vector<std::uint8_t> bytes = Script(0, 0);
@@ -266,3 +269,20 @@ TEST(RunScript, RefusalsCarryAStatusAndAReason) {
 }
 
 }  // namespace
+
+TEST(RunScript, CarriesTheWarningBandToTheConfiguration) {
+  std::vector<std::uint8_t> bytes = Script(0, 0);
+  core::image::WriteU32(&bytes[88], 200000);  // 20 cm
+  hal::RunScript script;
+  ASSERT_EQ(script.Load(bytes.data(), bytes.size()), core::Status::kOk) << script.error();
+  EXPECT_EQ(script.settings().warning_band_um, 200000);
+  core::ControllerConfig config = core::DefaultControllerConfig();
+  EXPECT_EQ(config.warning_band_um, 0);  // no warning zone unless a run asks
+  hal::ApplyRunSettings(script.settings(), config);
+  EXPECT_EQ(config.warning_band_um, 200000);
+  EXPECT_EQ(core::ValidateControllerConfig(config), core::ConfigFault::kNone);
+  config.warning_band_um = core::kMaxWarningBandUm + 1;
+  EXPECT_EQ(core::ValidateControllerConfig(config), core::ConfigFault::kWarningBandOutOfRange);
+  config.warning_band_um = -1;
+  EXPECT_EQ(core::ValidateControllerConfig(config), core::ConfigFault::kWarningBandOutOfRange);
+}

@@ -33,6 +33,7 @@ struct RunTrace {
   double period_s = 0.01;
   double k_m = 0.1;
   double approach_band_m = 0;  // the controller's fractional-λ band (0: off)
+  double warning_band_m = 0;   // the warning zone above k (0: none)
   // From the table image: what bounds the clearance estimate's slack.
   double voxel_m = 0;      // ρ
   double code_step_m = 0;  // δ
@@ -44,6 +45,9 @@ struct RunTrace {
   std::vector<PhaseInfo> phases;
   std::vector<TraceSample> samples;
   std::vector<std::string> log;  // the controller's log lines
+  // The warning output's changes and the incursion log ("OUT ...", "INC ...",
+  // hal/common/zone_lines.hpp), as a board prints them.
+  std::vector<std::string> zone_lines;
 };
 
 }  // namespace tools::sim

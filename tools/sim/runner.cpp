@@ -95,11 +95,16 @@ RunResult RunSimulation(const RunInputs& in) {
     }
   };
   run.on_log = [&](const std::string& line) { trace.log.push_back(line); };
+  run.on_zone_line = [&](const std::string& line) {
+    trace.zone_lines.push_back(line);
+    if (in.collect_tlm) result.tlm_lines.push_back(line);  // in the board's order: after the cycle's TLM
+  };
   if (hal::host::Configure(run) != core::Status::kOk) throw ToolError("run script", "", hal::host::ConfigureError());
   trace.samples.reserve(in.script.cycle_count);
   result.controller_exit = firmware::RunController();
   trace.k_m = hal::host::EffectiveConfig().k_um * 1e-6;
   trace.approach_band_m = hal::host::EffectiveConfig().approach_band_um * 1e-6;
+  trace.warning_band_m = hal::host::EffectiveConfig().warning_band_um * 1e-6;
   if (!result.tables_valid) {
     // Fall back to what the controller itself said.
     for (const auto& line : trace.log) {

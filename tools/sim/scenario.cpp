@@ -108,7 +108,7 @@ Scenario LoadScenario(const std::string& path) {
   const nlohmann::json doc = JsonReader::ParseFile(path);
   const JsonReader r(doc, path, "");
   r.RequireKeys({"name", "description", "period_ms", "k_m", "initial_joints_deg", "plant", "operator_error", "phases",
-                 "slide", "min_target_removed", "link", "approach_band_m"});
+                 "slide", "min_target_removed", "link", "approach_band_m", "warning_band_m"});
   Scenario s;
   s.path = path;
   s.name = r.String("name");
@@ -116,6 +116,7 @@ Scenario LoadScenario(const std::string& path) {
   s.period_s = r.NumberOr("period_ms", 10, 1, 100) / 1000.0;
   s.k_m = r.NumberOr("k_m", 0, 0, 2);
   s.approach_band_m = r.NumberOr("approach_band_m", 0, 0, 2);
+  s.warning_band_m = r.NumberOr("warning_band_m", 0, 0, 2);
   s.min_target_fraction = r.NumberOr("min_target_removed", 0, 0, 1);
   if (r.Has("slide")) s.slide = ParseSlideRule(r.String("slide"), path, "slide");
   if (r.Has("initial_joints_deg")) {
@@ -226,6 +227,7 @@ void WriteScriptHeader(const Scenario& s, std::uint32_t cycle_count, std::uint32
   WriteU32(h + 72, static_cast<std::uint32_t>(std::llround(s.link.max_delay_s * 1e6)));
   h[76] = static_cast<std::uint8_t>(s.link.source);
   WriteI32(h + 80, static_cast<std::int32_t>(std::llround(s.approach_band_m * 1e6)));
+  WriteU32(h + 88, static_cast<std::uint32_t>(std::llround(s.warning_band_m * 1e6)));
 }
 
 // One command per cycle, from the first command byte c on. The operator's

@@ -63,6 +63,7 @@ struct Scenario {
   double period_s = 0.01;
   double k_m = 0;              // 0: the table image's suggestion, else the controller's default
   double approach_band_m = 0;  // fractional λ: the band above k where the bucket slows (0: off)
+  double warning_band_m = 0;   // the warning zone above k (core/cycle/warning_zones.hpp; 0: none)
   hal::RunSlideRule slide = hal::RunSlideRule::kDefault;  // "slide": "paper" or "tangent"
   double min_target_fraction = 0;                         // "min_target_removed": what the strategy must dig, 0..1
   double initial_joints_deg[4] = {0, 20, -100, -60};      // swing, boom, stick, bucket

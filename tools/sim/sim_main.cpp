@@ -38,6 +38,8 @@ usage:
       controller's default) adds the tangent slide for sloped stencils (docs/slides.md).
       --approach-band METRES overrides the scenario's approach_band_m: fractional λ, the band above k
       in which the bucket slows towards an obstacle (0: off; docs/slides.md). compile and sweep take it too.
+      --warning-band METRES overrides the scenario's warning_band_m: the warning zone above k, reported
+      per link in telemetry, on the warning output and in the incursion log (docs/simulation.md).
       --live [--port P] [--reply-port Q] [--duration-s D]: a live run in real time. The operator's
       command frames (docs/link-format.md) come as UDP datagrams to 127.0.0.1:P (default 47000), and
       each cycle's return frame goes back to the last sender (or to 127.0.0.1:Q). The scenario sets the
@@ -95,6 +97,7 @@ tools::sim::Scenario LoadScenarioWithOptions(const tools::CliArgs& args) {
   if (args.Has("--slide"))
     scenario.slide = tools::sim::ParseSlideRule(args.Value("--slide"), "command line", "--slide");
   if (args.Has("--approach-band")) scenario.approach_band_m = args.Number("--approach-band", 0, 0, 2);
+  if (args.Has("--warning-band")) scenario.warning_band_m = args.Number("--warning-band", 0, 0, 2);
   return scenario;
 }
 
@@ -255,24 +258,24 @@ int main(int argc, char** argv) {
       }
     }
     if (cmd == "run") {
-      return Run(tools::CliArgs(
-          argc, argv, 2,
-          {"--tables", "--scenario", "--machine", "--machine-id", "--site", "--out", "--seed", "--k", "--tlm",
-           "--slide", "--port", "--reply-port", "--duration-s", "--approach-band", "--telemetry-port"},
-          {"--quiet", "--check", "--check-safety", "--live"}));
+      return Run(tools::CliArgs(argc, argv, 2,
+                                {"--tables", "--scenario", "--machine", "--machine-id", "--site", "--out", "--seed",
+                                 "--k", "--tlm", "--slide", "--port", "--reply-port", "--duration-s", "--approach-band",
+                                 "--warning-band", "--telemetry-port"},
+                                {"--quiet", "--check", "--check-safety", "--live"}));
     }
     if (cmd == "compile") {
       return Compile(tools::CliArgs(argc, argv, 2,
                                     {"--scenario", "--machine", "--machine-id", "-o", "--seed", "--k", "--slide",
-                                     "--duration-s", "--approach-band"},
+                                     "--duration-s", "--approach-band", "--warning-band"},
                                     {"--live"}));
     }
     if (cmd == "sweep") {
-      return Sweep(
-          tools::CliArgs(argc, argv, 2,
-                         {"--tables", "--scenario", "--machine", "--machine-id", "--site", "--seeds", "--first-seed",
-                          "--direction-deg", "--magnitude", "--out", "--k", "--slide", "--approach-band"},
-                         {"--check", "--check-safety"}));
+      return Sweep(tools::CliArgs(
+          argc, argv, 2,
+          {"--tables", "--scenario", "--machine", "--machine-id", "--site", "--seeds", "--first-seed",
+           "--direction-deg", "--magnitude", "--out", "--k", "--slide", "--approach-band", "--warning-band"},
+          {"--check", "--check-safety"}));
     }
     throw tools::ToolError("command line", cmd, "unknown command; expected run, compile or sweep (see --help)");
   });

@@ -27,12 +27,15 @@
 //                  logs the first and the total at the end, and carries on:
 //                  telemetry is a diagnostic channel, not a safety function,
 //                  so the machine's motion never depends on it.
+//   SendIncursion  not kOk: the entry's line is lost; counted and reported
+//                  like telemetry (the log is a record, not a safety function).
 //   Init           not kOk: the backend is not as configured (a rejected run
 //                  script). The loop logs it and latches kConfigInvalid, a
 //                  boot fault: motion stays disabled until a restart.
 //
 // CommandSafeState has no failure to report: it is the last resort, which a
-// backend must make work without the path that may have failed.
+// backend must make work without the path that may have failed. Nor has
+// SetWarningOutput: a lamp register write (the boards) or a record (the host).
 #pragma once
 
 #include <cstddef>
@@ -40,6 +43,8 @@
 
 #include "core/cycle/controller_config.hpp"
 #include "core/cycle/cycle_types.hpp"
+#include "core/cycle/incursion_log.hpp"
+#include "core/cycle/warning_zones.hpp"
 #include "core/link/link_frame.hpp"
 #include "core/link/link_monitor.hpp"
 #include "core/link/operator_link.hpp"
@@ -107,6 +112,18 @@ void KickWatchdog();
 // The cycle's return frame to the operator station (the same transport as
 // the command frames; a scripted run keeps it for its log or drops it).
 [[nodiscard]] core::Status SendReturnFrame(const std::uint8_t (&frame)[core::link::kReturnFrameBytes]);
+
+// The warning output (a buzzer or lamp): the most severe zone of any link
+// this cycle (core/cycle/warning_zones.hpp), once per cycle after its
+// telemetry. The boards drive the FPGA's user LEDs (bit 0 warning, bit 1
+// stop) and print "OUT ..." when the output changes, as read back from the
+// register; the host records it the same way (hal/common/zone_lines.hpp).
+void SetWarningOutput(core::Zone zone);
+
+// One finished entry of the incursion log (core/cycle/incursion_log.hpp) as
+// an "INC ..." line beside the telemetry; `overflow` is the log's overflow
+// counter. The loop sends at most one a cycle, and the rest at the run's end.
+[[nodiscard]] core::Status SendIncursion(const core::IncursionEntry& entry, std::uint32_t overflow);
 
 // One line of human-readable text (the UART on a board, stderr on the host).
 void Log(const char* text);
