@@ -128,6 +128,15 @@ foreach(board mps2-an385 mps2-an500)
                      ${CMAKE_CURRENT_SOURCE_DIR}/data/fw_approach_band_scenario.json ${fw_data}/demo.machine_id
                      $<TARGET_FILE:stickslip-sim> ${CMAKE_CURRENT_BINARY_DIR}/approach-band-${board})
     set_tests_properties(fw_${board}_approach_band_bit_identical_to_simulator PROPERTIES LABELS target TIMEOUT 180)
+    # Warning zones on (a 20 cm band): the zones in telemetry, the warning
+    # output's OUT lines (the board's LED register read back) and the
+    # incursion log's INC lines bit-identical to the simulator, and the
+    # LEDs written as QEMU's FPGA I/O model saw it.
+    add_test(NAME fw_${board}_warning_zones_bit_identical_to_simulator
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_warning_zones.sh ${board} ${fw} ${fw_data}/demo.img
+                     ${CMAKE_CURRENT_SOURCE_DIR}/data/fw_warning_zones_scenario.json ${fw_data}/demo.machine_id
+                     $<TARGET_FILE:stickslip-sim> ${CMAKE_CURRENT_BINARY_DIR}/warning-zones-${board})
+    set_tests_properties(fw_${board}_warning_zones_bit_identical_to_simulator PROPERTIES LABELS target TIMEOUT 300)
     # An injected stuck boom encoder (from cycle 50) latches sensor_fault on
     # the board, bit-identically to the simulator (docs/reliability.md).
     add_test(NAME fw_${board}_sensor_fault_latches_bit_identical_to_simulator

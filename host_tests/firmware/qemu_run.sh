@@ -10,11 +10,11 @@
 #
 #   qemu_run.sh --board B --elf E [--tables T.img] [--script S.run] [--log FILE]
 #               [--tlm FILE (TLM, OUT and INC lines)] [--exit N] [--expect TEXT]... [--reject TEXT]...
-#               [--timeout SECONDS] [--realtime]
+#               [--timeout SECONDS] [--realtime] [--qemu-arg ARG]...
 set -euo pipefail
 
 board="" elf="" tables="" script="" log="" tlm="" want_exit="" timeout_s=60 realtime=0
-expects=() rejects=()
+expects=() rejects=() qemu_args=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --board) board="$2"; shift 2 ;;
@@ -28,6 +28,7 @@ while [ $# -gt 0 ]; do
     --reject) rejects+=("$2"); shift 2 ;;
     --timeout) timeout_s="$2"; shift 2 ;;
     --realtime) realtime=1; shift ;;
+    --qemu-arg) qemu_args+=("$2"); shift 2 ;;
     *) echo "qemu_run.sh: unknown option '$1'" >&2; exit 2 ;;
   esac
 done
@@ -48,6 +49,7 @@ fi
 
 qemu=(qemu-system-arm -M "$board" -nographic -semihosting-config enable=on,target=native -kernel "$image")
 [ "$realtime" -eq 1 ] || qemu+=(-icount shift=0,sleep=off)
+[ "${#qemu_args[@]}" -eq 0 ] || qemu+=("${qemu_args[@]}")
 
 out="$work/uart.log"
 set +e

@@ -89,6 +89,28 @@ void FormatDigText(const RunReport& r, std::ostringstream& o) {
     << " cm (<= 0 means never inside)\n";
 }
 
+// The incursion log's summary: how many, of which zone, the least clearance
+// and the longest, per link.
+void FormatIncursionText(const RunTrace& trace, const RunReport& r, std::ostringstream& o) {
+  std::size_t stop = 0;
+  double least_m = std::numeric_limits<double>::infinity(), longest_s = 0;
+  std::map<std::string, std::size_t> per_link;
+  for (const IncursionRecord& e : r.incursions) {
+    stop += e.zone == "stop" ? 1 : 0;
+    least_m = std::min(least_m, static_cast<double>(e.min_clearance_um) * 1e-6);
+    longest_s = std::max(longest_s, static_cast<double>(e.duration_us) * 1e-6);
+    ++per_link[e.link < trace.link_names.size() ? trace.link_names[e.link] : "link " + std::to_string(e.link)];
+  }
+  o << "  warning zones (w = " << Fixed(r.warning_band_m * 100, 1) << " cm): " << r.incursions.size() << " incursions ("
+    << r.incursions.size() - stop << " warning, " << stop << " stop)";
+  if (!r.incursions.empty()) {
+    o << ", least clearance " << Fixed(least_m * 100, 1) << " cm, longest " << Fixed(longest_s, 2) << " s, lost "
+      << r.incursions.back().lost << ";";
+    for (const auto& [name, n] : per_link) o << " " << name << " " << n;
+  }
+  o << "; warning output changed " << r.warning_output_changes << " times\n";
+}
+
 std::string FormatRunText(const RunResult& result, const std::vector<double>& link_min, const RunReport& r) {
   const RunTrace& trace = result.trace;
   std::ostringstream o;
@@ -112,6 +134,7 @@ std::string FormatRunText(const RunResult& result, const std::vector<double>& li
   }
   o << "  teeth jerk: RMS " << Fixed(r.motion.jerk_rms_m_per_s3, 1) << " m/s^3, max "
     << Fixed(r.motion.jerk_max_m_per_s3, 1) << " m/s^3\n";
+  FormatIncursionText(trace, r, o);
   o << "  slippery contact: " << Fixed(r.slippery_contact_s, 2) << " s\n  filter outcomes:";
   for (const auto& [name, n] : r.outcome_cycles) o << " " << name << "=" << n;
   o << "\n  filter work per cycle: mean " << Fixed(r.mean_voxel_reads, 0) << ", max " << r.max_voxel_reads
@@ -134,6 +157,23 @@ std::string RunJson(const RunResult& result, const RunReport& r) {
   j["sticky_min_clearance_m"] = std::isfinite(r.sticky_min_clearance_m) ? r.sticky_min_clearance_m : -1.0;
   j["slippery_contact_s"] = r.slippery_contact_s;
   j["outcome_cycles"] = r.outcome_cycles;
+  nlohmann::json incursions = nlohmann::json::array();
+  for (const IncursionRecord& e : r.incursions) {
+    incursions.push_back({{"seq", e.sequence},
+                          {"link", e.link},
+                          {"zone", e.zone},
+                          {"start_cycle", e.start_cycle},
+                          {"start_s", static_cast<double>(e.start_time_us) * 1e-6},
+                          {"duration_s", static_cast<double>(e.duration_us) * 1e-6},
+                          {"min_clearance_m", static_cast<double>(e.min_clearance_um) * 1e-6},
+                          {"min_cycle", e.min_cycle},
+                          {"min_outcome", e.min_outcome},
+                          {"open", e.open}});
+  }
+  j["warning_zones"] = {{"warning_band_m", r.warning_band_m},
+                        {"warning_output_changes", r.warning_output_changes},
+                        {"incursions_lost", r.incursions.empty() ? 0 : r.incursions.back().lost},
+                        {"incursions", incursions}};
   j["motion"] = {{"approach_band_m", r.approach_band_m},
                  {"first_contact_s", r.motion.first_contact_cycle ? r.motion.first_contact_s : -1.0},
                  {"approach_speed_m_per_s", r.motion.approach_speed_m_per_s},
@@ -198,6 +238,9 @@ RunReport ReportRun(const RunResult& result, const ReportOptions& options) {
   r.min_target_fraction = options.min_target_fraction;
   r.sticky_min_clearance_m = std::numeric_limits<double>::infinity();
   r.approach_band_m = trace.approach_band_m;
+  r.warning_band_m = trace.warning_band_m;
+  r.incursions = ParseIncursionLines(trace.zone_lines, "the controller's INC lines");
+  for (const std::string& line : trace.zone_lines) r.warning_output_changes += line.rfind("OUT ", 0) == 0 ? 1 : 0;
   r.motion = ComputeMotionMetrics(trace);
   const std::vector<double> link_min = SummariseTelemetry(trace, r);
   if (!trace.link_spheres.empty()) {

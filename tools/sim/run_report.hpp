@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "tools/common/incursion_line.hpp"
 #include "tools/sim/motion_metrics.hpp"
 #include "tools/sim/runner.hpp"
 #include "tools/sim/scenario.hpp"
@@ -49,6 +50,11 @@ struct RunReport {
   ShapeMetrics shape;
   MotionMetrics motion;
   double approach_band_m = 0;
+  // Warning zones: the band, the controller's incursion log (its INC lines)
+  // and how often the warning output changed (its OUT lines).
+  double warning_band_m = 0;
+  std::vector<IncursionRecord> incursions;
+  std::size_t warning_output_changes = 0;
   std::vector<std::string> files;
   // The safety claims, the shape within tolerance, and at least the
   // scenario's minimum of the target removed (a stalled dig fails).
