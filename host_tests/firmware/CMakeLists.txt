@@ -128,7 +128,7 @@ foreach(board mps2-an385 mps2-an500)
                      ${CMAKE_CURRENT_SOURCE_DIR}/data/fw_approach_band_scenario.json ${fw_data}/demo.machine_id
                      $<TARGET_FILE:stickslip-sim> ${CMAKE_CURRENT_BINARY_DIR}/approach-band-${board})
     set_tests_properties(fw_${board}_approach_band_bit_identical_to_simulator PROPERTIES LABELS target TIMEOUT 180)
-    # Warning zones on (a 20 cm band): the zones in telemetry, the warning
+    # Warning zones on (a 21 cm band, k on one of the demo map's levels): the zones in telemetry, the warning
     # output's OUT lines (the board's LED register read back) and the
     # incursion log's INC lines bit-identical to the simulator, and the
     # LEDs written as QEMU's FPGA I/O model saw it.

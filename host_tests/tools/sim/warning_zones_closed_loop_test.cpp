@@ -89,8 +89,11 @@ TEST(WarningZonesClosedLoop, TheIncursionLogMatchesTheTelemetryAndNoDecisionChan
       EXPECT_EQ(core::LinkZone(back.link_zones, e.link), core::Zone::kClear) << i;
       EXPECT_EQ(e.duration_us, back.time_us - samples[e.start_cycle].telemetry.time_us) << i;
     }
-    if (e.zone == "warning") EXPECT_GT(e.min_clearance_um, k_um) << i;
-    if (e.zone == "stop") EXPECT_LE(e.min_clearance_um, k_um) << i;
+    if (e.zone == "warning") {
+      EXPECT_GT(e.min_clearance_um, k_um) << i;
+    } else {
+      EXPECT_LE(e.min_clearance_um, k_um) << i;
+    }
   }
   EXPECT_TRUE(bucket) << "the bucket's approach is logged";
   // The lamp followed the worst zone: an OUT line for each change, and the first at cycle 0.
