@@ -14,7 +14,7 @@ bool Unsigned(const std::string& t, std::uint64_t max, std::uint64_t& out) {
   for (const char c : t) {
     if (c < '0' || c > '9') return false;
     const auto d = static_cast<std::uint64_t>(c - '0');
-    if (v > (max - d) / 10) return false;
+    if (d > max || v > (max - d) / 10) return false;
     v = v * 10 + d;
   }
   out = v;

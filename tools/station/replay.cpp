@@ -1,5 +1,6 @@
 #include "tools/station/replay.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -158,6 +159,14 @@ Recording ParseTlmLines(const std::string& text, const std::string& name, std::s
   std::size_t number = 0;
   while (std::getline(in, line)) {
     ++number;
+    if (line.rfind("INC ", 0) == 0) {  // an entry of the incursion log
+      IncursionRecord e;
+      const std::string error = ParseIncursionLine(line, e);
+      if (!error.empty()) throw ToolError(name, "line " + std::to_string(number), error);
+      if (r.incursions.size() >= kMaxReplayRows) throw ToolError(name, "", "too many INC lines to replay");
+      r.incursions.push_back(e);
+      continue;
+    }
     // A UART capture has the controller's log lines between the records.
     if (line.find("TLM ") == std::string::npos) continue;
     Telemetry t;
@@ -197,6 +206,49 @@ nlohmann::json ReplayEvents(const Recording& r) {
     fault = IsFault(s);
   }
   return events;
+}
+
+}  // namespace tools::station
+
+namespace tools::station {
+
+nlohmann::json ReplayIncursions(const Recording& r, const std::vector<std::string>& link_names) {
+  nlohmann::json list = nlohmann::json::array();
+  std::size_t stop = 0;
+  double least_mm = 0, longest_s = 0;
+  for (const IncursionRecord& e : r.incursions) {
+    // The sample where it began: the first of its cycle (samples are in cycle order).
+    long long at = -1;
+    for (std::size_t i = 0; i < r.samples.size(); ++i) {
+      if (r.samples[i].cycle == e.start_cycle) {
+        at = static_cast<long long>(i);
+        break;
+      }
+    }
+    const double min_mm = static_cast<double>(e.min_clearance_um) * 1e-3;
+    const double dur_s = static_cast<double>(e.duration_us) * 1e-6;
+    least_mm = list.empty() ? min_mm : std::min(least_mm, min_mm);
+    longest_s = std::max(longest_s, dur_s);
+    stop += e.zone == "stop" ? 1 : 0;
+    list.push_back({{"seq", e.sequence},
+                    {"link", e.link},
+                    {"name", e.link < link_names.size() ? link_names[e.link] : "link " + std::to_string(e.link)},
+                    {"zone", e.zone},
+                    {"t", static_cast<double>(e.start_time_us) * 1e-6},
+                    {"dur", dur_s},
+                    {"cycles", e.cycles},
+                    {"min_mm", min_mm},
+                    {"outcome", e.min_outcome},
+                    {"open", e.open},
+                    {"i", at}});
+  }
+  return {{"count", r.incursions.size()},
+          {"warning", r.incursions.size() - stop},
+          {"stop", stop},
+          {"lost", r.incursions.empty() ? 0 : r.incursions.back().lost},
+          {"least_mm", least_mm},
+          {"longest_s", longest_s},
+          {"list", list}};
 }
 
 }  // namespace tools::station

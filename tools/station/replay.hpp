@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "tools/common/incursion_line.hpp"
 #include "tools/station/machine_view.hpp"
 #include "tools/station/view_sample.hpp"
 
@@ -20,6 +21,9 @@ inline constexpr std::size_t kMaxReplayRows = 2'000'000;
 struct Recording {
   std::string name;  // the file's name
   std::vector<ViewSample> samples;
+  // The controller's incursion log: its INC lines, from a board's or the
+  // simulator's telemetry stream (a log.csv has none).
+  std::vector<IncursionRecord> incursions;
 };
 
 // Either format, told apart by the first line ("cycle,..." or a TLM line).
@@ -31,5 +35,10 @@ Recording ParseTlmLines(const std::string& text, const std::string& name, std::s
 
 // Where the contacts and faults begin: [{i, t, kind: "contact"|"fault", what}].
 nlohmann::json ReplayEvents(const Recording& r);
+
+// The incursion log for the page: {count, warning, stop, lost, least_mm,
+// longest_s, list: [{seq, link, name, zone, t, dur, cycles, min_mm, outcome,
+// open, i}]}, i the replay's sample at the incursion's start (-1: not in it).
+nlohmann::json ReplayIncursions(const Recording& r, const std::vector<std::string>& link_names);
 
 }  // namespace tools::station

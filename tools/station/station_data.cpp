@@ -39,7 +39,11 @@ std::string ReplayJson(const StationData& d, const std::string& path) {
   const std::size_t dir_slash = dir.find_last_of('/');
   const std::string name = (dir.empty() ? "" : dir.substr(dir_slash == std::string::npos ? 0 : dir_slash + 1) + "/") +
                            path.substr(slash == std::string::npos ? 0 : slash + 1);
-  nlohmann::json doc = {{"name", name}, {"samples", samples}, {"events", ReplayEvents(r)}, {"soil", soil}};
+  nlohmann::json doc = {{"name", name},
+                        {"samples", samples},
+                        {"events", ReplayEvents(r)},
+                        {"soil", soil},
+                        {"incursions", ReplayIncursions(r, d.machine.link_names())}};
   return doc.dump();
 }
 

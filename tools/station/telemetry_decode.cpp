@@ -86,6 +86,8 @@ bool DecodeTelemetry(const std::uint8_t* bytes, std::size_t size, Telemetry& out
                            &c.masquerade, &c.addressing}) {
     *v = r.U32();
   }
+  t.approach_scale = r.U16();
+  t.link_zones = r.U16();
   return true;
 }
 

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "core/cycle/warning_zones.hpp"
+
 namespace tools::station {
 namespace {
 
@@ -21,6 +23,7 @@ ViewSample FromTelemetry(const Telemetry& t, std::size_t link_count) {
   s.acknowledge = r.command.acknowledge;
   for (std::size_t l = 0; l < link_count && l < core::kMaxLinks; ++l) {
     s.clearance_mm.push_back(r.link_clearance_um[l] * 1e-3);
+    s.zones.emplace_back(core::ZoneName(core::LinkZone(r.link_zones, static_cast<std::uint32_t>(l))));
   }
   s.clearance_min_mm = r.manipulator_clearance_um * 1e-3;
   s.outcome = OutcomeName(t.outcome);
@@ -58,6 +61,7 @@ nlohmann::json SampleJson(const ViewSample& s, const MachineView& machine) {
   j["ls"] = s.link_state;
   j["age"] = s.link_age_ms ? nlohmann::json(Round3(*s.link_age_ms)) : nlohmann::json(nullptr);
   j["ctr"] = s.counters;
+  j["zones"] = s.zones;
   return j;
 }
 

@@ -32,6 +32,7 @@ struct ViewSample {
   std::string link_state = "timed_out";
   std::optional<double> link_age_ms;  // none before any good frame
   std::array<std::uint64_t, 9> counters{};
+  std::vector<std::string> zones;  // per link: clear, warning, stop or unknown (a TLM line's; none from a log.csv)
 };
 
 ViewSample FromTelemetry(const Telemetry& t, std::size_t link_count);
@@ -40,7 +41,7 @@ ViewSample FromTelemetry(const Telemetry& t, std::size_t link_count);
 bool IsContact(const ViewSample& s);
 bool IsFault(const ViewSample& s);
 
-// {t, cycle, q (deg), cmd, ack, cl (mm), cmin, mode, lam, status, fault, ls, age, ctr, L, teeth}.
+// {t, cycle, q (deg), cmd, ack, cl (mm), cmin, mode, lam, status, fault, ls, age, ctr, zones, L, teeth}.
 nlohmann::json SampleJson(const ViewSample& s, const MachineView& machine);
 
 }  // namespace tools::station

@@ -61,6 +61,19 @@ add_test(NAME station_browser_replay_demo
 set_tests_properties(station_browser_replay_demo PROPERTIES LABELS browser TIMEOUT 600 RUN_SERIAL TRUE
                      FIXTURES_REQUIRED station_demo_recording ENVIRONMENT CHROMIUM=${STICKSLIP_CHROMIUM})
 
+# A telemetry stream with the warning zones on (TLM, OUT and INC lines, as a
+# board prints them): the replay lists the incursion log.
+set(zones_scenario ${PROJECT_SOURCE_DIR}/host_tests/firmware/data/fw_warning_zones_scenario.json)
+add_test(NAME station_zones_recording
+         COMMAND sh -c "exec \"$0\" run --tables ${fw_data}/demo.img --machine-id \"$(cat ${fw_data}/demo.machine_id)\" \
+                 --scenario ${zones_scenario} --out ${out}/zones-run --tlm ${out}/zones-run/run.tlm --quiet" $<TARGET_FILE:stickslip-sim>)
+set_tests_properties(station_zones_recording PROPERTIES LABELS browser FIXTURES_SETUP station_zones_recording)
+add_test(NAME station_browser_replay_zones
+         COMMAND ${STICKSLIP_NODE} ${web}/test/replay.test.mjs $<TARGET_FILE:stickslip-station> ${fw_data}/demo.img
+                 ${out}/zones-run/run.tlm ${out}/replay-zones)
+set_tests_properties(station_browser_replay_zones PROPERTIES LABELS browser TIMEOUT 600 RUN_SERIAL TRUE
+                     FIXTURES_REQUIRED station_zones_recording ENVIRONMENT CHROMIUM=${STICKSLIP_CHROMIUM})
+
 # The corner dig of the paper on the reference tables, replayed with its site
 # (obstacles, stencil, soil): optimised builds only, like the dig itself
 # (host_tests/tools/sim: the tables take minutes under the sanitizers).

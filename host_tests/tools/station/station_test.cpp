@@ -42,6 +42,8 @@ core::TelemetryRecord RandomRecord(std::mt19937& rng) {
   r.link.last_good_age_us = 0xFFFFFFFFu;
   r.link.last_sequence = 99;
   r.link.counters = {1, 2, 3, 4, 5, 6, 7, 8, 9};
+  r.approach_scale = static_cast<std::uint16_t>(any(rng) & 0x3FF);
+  r.link_zones = static_cast<std::uint16_t>(any(rng));
   return r;
 }
 
@@ -82,6 +84,56 @@ TEST(StationTelemetry, ReadsTlmLinesAndSaysWhatIsWrongWithBadOnes) {
   bad[10] = 'g';
   EXPECT_NE(DecodeTelemetryLine(bad, t).find("not a hex digit at character 11"), std::string::npos);
   EXPECT_NE("", DecodeTelemetryLine("no record here", t));
+}
+
+TEST(StationReplay, ATelemetryStreamCarriesTheIncursionLogAndTheZones) {
+  core::TelemetryRecord r{};
+  r.cycle = 7;
+  r.link_zones = 2u << 8;  // link 4 stop
+  std::uint8_t bytes[core::kTelemetryBytes];
+  char hex[2 * core::kTelemetryBytes + 1];
+  core::EncodeTelemetry(r, bytes);
+  core::TelemetryToHex(bytes, hex);
+  const std::string inc =
+      "INC seq=0 link=4 zone=stop cycle=7 t_us=70000 dur_us=30000 cycles=3 min_um=99000 at=8 outcome=slid seen=8 "
+      "open=0 lost=0";
+  const std::string text = std::string("TLM ") + hex + "\nOUT zone=stop lamp=2\n" + inc + "\r\n";
+  const Recording rec = ParseTlmLines(text, "run.tlm", 5);
+  ASSERT_EQ(rec.samples.size(), 1u);
+  EXPECT_EQ(rec.samples[0].zones[4], "stop");
+  EXPECT_EQ(rec.samples[0].zones[0], "clear");
+  ASSERT_EQ(rec.incursions.size(), 1u);
+  EXPECT_EQ(rec.incursions[0].link, 4u);
+  EXPECT_EQ(rec.incursions[0].min_clearance_um, 99000);
+  const nlohmann::json log = ReplayIncursions(rec, {"tracks", "house", "boom", "stick", "bucket"});
+  EXPECT_EQ(log["count"], 1);
+  EXPECT_EQ(log["stop"], 1);
+  EXPECT_EQ(log["list"][0]["name"], "bucket");
+  EXPECT_EQ(log["list"][0]["i"], 0);  // the sample of cycle 7
+  // Hostile lines are refused with the line and the field.
+  for (
+      const auto& [line, why] : std::vector<std::pair<std::string, std::string>>{
+          {"INC seq=0", "expected the 13 fields"},
+          {inc + " extra=1", "expected the 13 fields"},
+          {"INC seq=0 link=9 zone=stop cycle=7 t_us=1 dur_us=1 cycles=1 min_um=1 at=1 outcome=slid seen=0 open=0 "
+           "lost=0",
+           "link: expected an integer 0 .. 7"},
+          {"INC seq=0 link=1 zone=red cycle=7 t_us=1 dur_us=1 cycles=1 min_um=1 at=1 outcome=slid seen=0 open=0 lost=0",
+           "zone: expected warning or stop"},
+          {"INC seq=0 link=1 zone=stop cycle=7 t_us=1 dur_us=1 cycles=1 min_um=-2147483649 at=1 outcome=slid seen=0 "
+           "open=0 lost=0",
+           "min_um: expected an integer"},
+          {"INC seq=0 seq=0 link=1 zone=stop cycle=7 t_us=1 dur_us=1 cycles=1 min_um=1 at=1 outcome=slid seen=0 open=0",
+           "given twice"},
+      }) {
+    try {
+      ParseTlmLines(std::string("TLM ") + hex + "\n" + line + "\n", "bad.tlm", 5);
+      ADD_FAILURE() << "accepted: " << line;
+    } catch (const tools::ToolError& e) {
+      EXPECT_NE(std::string(e.what()).find("line 2"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST(StationInput, PageMessagesAreCheckedAndOnlyTheDeadManMoves) {

@@ -1,5 +1,6 @@
 // The panels beside the view: filter outcome and Λ, status and fault, the
-// per-link clearance bars against k, the link's state, age and counters.
+// warning zone, the per-link clearance bars against k, the link's state, age
+// and counters.
 const COUNTERS = ['good', 'corruption', 'repetition', 'loss', 'wrong order', 'insertion', 'delay', 'masquerade',
   'addressing'];
 const $ = (id) => document.getElementById(id);
@@ -34,6 +35,15 @@ export class Panels {
     $('lambda').textContent = s.lam.join(' ');
     this.showState(s.status, s.fault, s.ls, s.age, s.ctr);
     this.showClearances(s.cl);
+    this.showZone(s.zones);
+  }
+
+  // The worst zone of any link, as the machine's warning lamp shows it (none from a log.csv).
+  showZone(zones) {
+    const order = ['clear', 'warning', 'stop', 'unknown'];
+    const worst = (zones || []).reduce((w, z) => (order.indexOf(z) > order.indexOf(w) ? z : w), 'clear');
+    $('zone').textContent = zones && zones.length ? worst : '–';
+    $('zone').className = worst;
   }
 
   // The machine's return frame (live), when no telemetry shows more.

@@ -1,6 +1,7 @@
 // Replay of a recorded run (the station's --replay: a simulator log.csv or
 // a board's TLM lines): a time slider, a speed, play/pause, and jumps to the
-// next contact or fault. The soil is replayed from the station's cut cells.
+// next contact or fault, and the controller's incursion log when the
+// recording has one. The soil is replayed from the station's cut cells.
 const $ = (id) => document.getElementById(id);
 
 export class Replay {
@@ -19,6 +20,25 @@ export class Replay {
     $('replay-play').addEventListener('click', () => (this.playing ? this.pause() : this.play()));
     $('replay-next-contact').addEventListener('click', () => this.next('contact'));
     $('replay-next-fault').addEventListener('click', () => this.next('fault'));
+    this.showIncursions(doc.incursions);
+  }
+
+  // The controller's incursion log (its INC lines): a summary and one entry
+  // a line; a click jumps to where the incursion began.
+  showIncursions(log) {
+    const list = $('incursion-list');
+    list.textContent = '';
+    if (!log || log.count === 0) return;
+    $('incursion-summary').textContent = `${log.count} (${log.warning} warning, ${log.stop} stop), least ` +
+      `${log.least_mm.toFixed(0)} mm, longest ${log.longest_s.toFixed(2)} s${log.lost ? `, ${log.lost} lost` : ''}`;
+    for (const e of log.list) {
+      const li = document.createElement('li');
+      li.className = e.zone;
+      li.textContent = `${e.t.toFixed(2)} s ${e.name}: ${e.zone}, ${e.dur.toFixed(2)} s, min ` +
+        `${e.min_mm.toFixed(0)} mm (${e.outcome})${e.open ? ', open at the end' : ''}`;
+      if (e.i >= 0) li.addEventListener('click', () => this.seek(e.i));
+      list.appendChild(li);
+    }
   }
 
   speed() { return Number($('replay-speed').value) || 1; }

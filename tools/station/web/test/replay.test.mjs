@@ -1,6 +1,7 @@
 // The replay of a recorded run in a real browser: the recording loads, plays
 // to its end at a high speed, the slider follows, the jump to the next
-// contact lands on a contact, and the soil is cut when a site is given.
+// contact lands on a contact, the incursion log of a telemetry stream is
+// listed entry by entry, and the soil is cut when a site is given.
 // usage: node replay.test.mjs STATION TABLES LOG [SITE] OUT_DIR
 import fs from 'node:fs';
 import path from 'node:path';
@@ -28,9 +29,38 @@ run(async (cleanup) => {
     events: window.station.replay.doc.events, soilSteps: window.station.replay.doc.soil.length,
   }));
   assert.equal(info.mode, 'replay', 'without a controller the page opens in replay');
-  const rows = fs.readFileSync(log, 'utf8').trim().split('\n').length - (log.endsWith('.csv') ? 1 : 0);
+  const lines = fs.readFileSync(log, 'utf8').trim().split('\n');
+  // A telemetry stream has the OUT and INC lines among its TLM lines.
+  const rows = log.endsWith('.csv') ? lines.length - 1 : lines.filter((l) => l.includes('TLM ')).length;
   assert.equal(info.n, rows, 'every recorded cycle is in the replay');
   console.log(`${info.n} moments, ${info.events.length} contact/fault starts, ${info.soilSteps} soil steps`);
+
+  // The incursion log: every INC line of the recording listed, and a click lands where it began.
+  const incLines = lines.filter((l) => l.startsWith('INC '));
+  const shown = await page.evaluate(() => ({
+    items: [...document.querySelectorAll('#incursion-list li')].map((li) => ({ text: li.textContent, zone: li.className })),
+    summary: document.getElementById('incursion-summary').textContent,
+    log: window.station.replay.doc.incursions,
+  }));
+  assert.equal(shown.items.length, incLines.length, 'the page lists every incursion of the recording');
+  if (incLines.length > 0) {
+    assert.ok(shown.summary.startsWith(`${incLines.length} (`), `the summary counts them: "${shown.summary}"`);
+    incLines.forEach((l, n) => {
+      const zone = / zone=(\w+)/.exec(l)[1];
+      assert.equal(shown.items[n].zone, zone, `incursion ${n} is shown with its zone`);
+      assert.equal(shown.log.list[n].cycles, Number(/ cycles=(\d+)/.exec(l)[1]), `incursion ${n}'s cycles`);
+    });
+    const first = shown.log.list[0];
+    const at = await page.evaluate(() => {
+      document.querySelector('#incursion-list li').click();
+      return { i: window.station.replay.index, cycle: window.station.replay.samples[window.station.replay.index].cycle,
+        zone: document.getElementById('zone').textContent };
+    });
+    assert.equal(at.i, first.i, 'a click on an incursion jumps to where it began');
+    assert.equal(at.cycle, Number(/ cycle=(\d+)/.exec(incLines[0])[1]), 'the cycle of its first line');
+    assert.notEqual(at.zone, 'clear', 'and the lamp shows a zone there');
+    console.log(`${incLines.length} incursions listed: ${shown.summary}`);
+  }
 
   const contact = info.events.find((e) => e.kind === 'contact');
   assert.ok(contact, 'the run has a contact to jump to');
