@@ -65,8 +65,9 @@ set_tests_properties(station_browser_replay_demo PROPERTIES LABELS browser TIMEO
 # board prints them): the replay lists the incursion log.
 set(zones_scenario ${PROJECT_SOURCE_DIR}/host_tests/firmware/data/fw_warning_zones_scenario.json)
 add_test(NAME station_zones_recording
-         COMMAND sh -c "exec \"$0\" run --tables ${fw_data}/demo.img --machine-id \"$(cat ${fw_data}/demo.machine_id)\" \
-                 --scenario ${zones_scenario} --out ${out}/zones-run --tlm ${out}/zones-run/run.tlm --quiet" $<TARGET_FILE:stickslip-sim>)
+         COMMAND sh -c "mkdir -p ${out}/zones-run && exec \"$0\" run --tables ${fw_data}/demo.img \
+                 --machine-id \"$(cat ${fw_data}/demo.machine_id)\" --scenario ${zones_scenario} \
+                 --tlm ${out}/zones-run/run.tlm --quiet" $<TARGET_FILE:stickslip-sim>)
 set_tests_properties(station_zones_recording PROPERTIES LABELS browser FIXTURES_SETUP station_zones_recording)
 add_test(NAME station_browser_replay_zones
          COMMAND ${STICKSLIP_NODE} ${web}/test/replay.test.mjs $<TARGET_FILE:stickslip-station> ${fw_data}/demo.img
