@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "core/cycle/telemetry_codec.hpp"
+#include "core/cycle/warning_zones.hpp"
 #include "core/kinematics/excavator_kinematics.hpp"
 #include "core/tables/tables_view.hpp"
 #include "firmware/controller_loop.hpp"
@@ -150,7 +151,9 @@ void WriteCycleCsv(const RunTrace& trace, const std::string& path) {
   o << ",clearance_min_mm,mode,lambda_x,lambda_y,lambda_z,status,fault,voxel_reads,contact_spheres,clearance_passes";
   o << ",teeth_x_m,teeth_y_m,teeth_z_m";
   o << ",link_state,link_age_ms,link_sequence,link_good,link_corruption,link_repetition,link_loss,link_wrong_order"
-       ",link_insertion,link_delay,link_masquerade,link_addressing\n";
+       ",link_insertion,link_delay,link_masquerade,link_addressing";
+  for (const auto& name : trace.link_names) o << ",zone_" << CsvField(name);
+  o << '\n';
   for (const TraceSample& s : trace.samples) {
     const core::TelemetryRecord& t = s.telemetry;
     o.precision(3);
@@ -179,6 +182,9 @@ void WriteCycleCsv(const RunTrace& trace, const std::string& path) {
          {l.counters.good, l.counters.corruption, l.counters.repetition, l.counters.loss, l.counters.wrong_order,
           l.counters.insertion, l.counters.delay, l.counters.masquerade, l.counters.addressing}) {
       o << ',' << n;
+    }
+    for (std::size_t z = 0; z < trace.link_names.size(); ++z) {
+      o << ',' << core::ZoneName(core::LinkZone(t.link_zones, static_cast<std::uint32_t>(z)));
     }
     o << '\n';
   }

@@ -87,6 +87,17 @@ const char* const kCounters[9] = {"link_good",  "link_corruption",  "link_repeti
                                   "link_loss",  "link_wrong_order", "link_insertion",
                                   "link_delay", "link_masquerade",  "link_addressing"};
 
+// The zone columns of a log.csv ("zone_<link>", the simulator's last columns), when it has them.
+void ZonesFromRow(const Row& row, const std::vector<std::string>& zone_columns, ViewSample& s) {
+  for (const std::string& c : zone_columns) {
+    const std::string& z = row.Text(c);
+    if (z != "clear" && z != "warning" && z != "stop" && z != "unknown") {
+      row.Fail(c, "expected clear, warning, stop or unknown, found \"" + z + "\"");
+    }
+    s.zones.push_back(z);
+  }
+}
+
 ViewSample SampleFromRow(const Row& row, const std::vector<std::string>& clearance_columns) {
   ViewSample s;
   s.cycle = static_cast<std::uint64_t>(row.Number("cycle", 0, 4294967295.0));
@@ -130,14 +141,17 @@ Recording ParseCycleCsv(const std::string& text, const std::string& name, std::s
   const std::vector<std::string> header = SplitCsv(line);
   std::map<std::string, std::size_t> columns;
   std::vector<std::string> clearance_columns;
+  std::vector<std::string> zone_columns;
   for (std::size_t i = 0; i < header.size(); ++i) {
     columns[header[i]] = i;
     const std::string& h = header[i];
+    if (h.rfind("zone_", 0) == 0) zone_columns.push_back(h);
     if (h.rfind("clearance_", 0) == 0 && h != "clearance_min_mm" && h != "clearance_passes") {
       clearance_columns.push_back(h);
     }
   }
   if (clearance_columns.size() > link_count) clearance_columns.resize(link_count);
+  if (zone_columns.size() > link_count) zone_columns.resize(link_count);
   Recording r;
   r.name = name;
   std::size_t number = 1;
@@ -145,7 +159,9 @@ Recording ParseCycleCsv(const std::string& text, const std::string& name, std::s
     ++number;
     if (line.empty() || line == "\r") continue;
     CheckRows(name, r.samples.size() + 1);
-    r.samples.push_back(SampleFromRow(Row(name, number, columns, SplitCsv(line)), clearance_columns));
+    const Row row(name, number, columns, SplitCsv(line));
+    r.samples.push_back(SampleFromRow(row, clearance_columns));
+    ZonesFromRow(row, zone_columns, r.samples.back());
   }
   CheckRows(name, r.samples.size());
   return r;

@@ -32,7 +32,7 @@ struct ViewSample {
   std::string link_state = "timed_out";
   std::optional<double> link_age_ms;  // none before any good frame
   std::array<std::uint64_t, 9> counters{};
-  std::vector<std::string> zones;  // per link: clear, warning, stop or unknown (a TLM line's; none from a log.csv)
+  std::vector<std::string> zones;  // per link: clear, warning, stop or unknown (none from an older log.csv)
 };
 
 ViewSample FromTelemetry(const Telemetry& t, std::size_t link_count);

@@ -226,6 +226,23 @@ TEST(StationReplay, ReadsTheSimulatorsLogAndFindsContactsAndFaults) {
   EXPECT_EQ(3, events[1]["i"]);
 }
 
+TEST(StationReplay, ALogsZoneColumnsAreReadAndChecked) {
+  std::string header = kHeader;
+  header.insert(header.size() - 1, ",zone_boom,zone_bucket");
+  std::string row = Row(0, "free", "none", "");
+  row.insert(row.size() - 1, ",clear,warning");
+  const Recording r = ParseCycleCsv(header + row, "log.csv", 5);
+  ASSERT_EQ(r.samples[0].zones, (std::vector<std::string>{"clear", "warning"}));
+  std::string bad = Row(0, "free", "none", "");
+  bad.insert(bad.size() - 1, ",clear,red");
+  try {
+    ParseCycleCsv(header + bad, "log.csv", 5);
+    ADD_FAILURE() << "accepted a zone \"red\"";
+  } catch (const tools::ToolError& e) {
+    EXPECT_NE(std::string(e.what()).find("line 2, column zone_bucket"), std::string::npos) << e.what();
+  }
+}
+
 TEST(StationReplay, HostileLogsAreRefusedNamingTheLineAndColumn) {
   const auto error = [](const std::string& text) {
     try {
