@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 #include <vector>
 
 #include "core/clearance/evaluator.hpp"
@@ -106,6 +107,57 @@ TEST(WarningZones, SweptOverAFloorAndABoxTheZonesAreConservativeAndExactAwayFrom
   EXPECT_GT(seen[0], 100);
   EXPECT_GT(seen[1], 100);
   EXPECT_GT(seen[2], 50);
+}
+
+}  // namespace
+
+namespace {
+
+// The filter with every pass exact below `exact_below_um` (0: k), culled as the cycle's passes are.
+core::FilterResult CulledFilter(filter_test::Rig& rig, std::uint32_t link, const core::Vec3Um& command_um,
+                                std::int32_t exact_below_um) {
+  const core::ManipulatorModel model = rig.Model();
+  const std::vector<core::PoseUm> poses = rig.Poses();
+  core::TranslateOneLink motion{poses.data(), model.link_count, link};
+  const core::PoseProvider provider(motion);
+  core::ClearanceEvaluator clearance(rig.map(), model, core::ClearancePath::kCulled);
+  const core::FilterSettings settings{kK, link, core::SlideRule::kMaskThenTangent, exact_below_um};
+  return core::FilterCommand(clearance, poses.data(), command_um, settings, provider, rig.workspace());
+}
+
+TEST(WarningZones, RaisingThePassesThresholdToKPlusWChangesNoDecisionOfTheFilter) {
+  ref::Scene scene;
+  scene.Add(ref::HalfSpace{{0, 0, -1}, -1.0e6});
+  scene.Add(ref::Box{{2.6e6, 0.0, 0.0}, {4.0e6, 4.0e6, 1.6e6}});
+  filter_test::Rig rig(ref::BuildMap(scene, FineGrid()));
+  std::vector<core::SphereUm> spheres;
+  for (int s = 0; s < 24; ++s) spheres.push_back({{M(0.03) * s, 0, 0}, kRadius});
+  const std::uint32_t link = rig.AddLink(spheres, core::LinkMode::kSlippery, PointM(1.0, 2.0, 1.5));
+  std::mt19937 rng(11);
+  std::uniform_int_distribution<std::int32_t> step(-60000, 60000);
+  int slid = 0, stuck_or_zero = 0, raised = 0;
+  for (int i = 0; i < 600; ++i) {
+    rig.links()[link].pose.translation_um = PointM(0.8 + 0.002 * (i % 500), 2.0, 1.12 + 0.0015 * (i % 300));
+    const core::Vec3Um command{step(rng), step(rng), step(rng) - 20000};
+    const core::FilterResult at_k = CulledFilter(rig, link, command, 0);
+    const core::FilterResult at_kw = CulledFilter(rig, link, command, kK + kBand);
+    ASSERT_EQ(at_k.outcome, at_kw.outcome) << i;
+    ASSERT_EQ(at_k.command_um, at_kw.command_um) << i;
+    ASSERT_EQ(at_k.contact_spheres, at_kw.contact_spheres) << i;
+    // The same value below k; above it the higher threshold's is never lower (more exact).
+    if (at_k.accepted.link_um[link] < kK) {
+      ASSERT_EQ(at_k.accepted.link_um[link], at_kw.accepted.link_um[link]) << i;
+    } else {
+      ASSERT_GE(at_kw.accepted.link_um[link], at_k.accepted.link_um[link]) << i;
+      raised += at_kw.accepted.link_um[link] > at_k.accepted.link_um[link] ? 1 : 0;
+    }
+    slid += core::IsSlide(at_k.outcome) ? 1 : 0;
+    stuck_or_zero += core::Moves(at_k.outcome) ? 0 : 1;
+  }
+  EXPECT_GT(slid, 30) << "the sweep slides along the floor";
+  EXPECT_GT(600 - slid - stuck_or_zero, 30) << "and moves freely above it";
+  // Culled at k, a link value in the warning band can be a cluster's loose bound; at k + w it is exact.
+  EXPECT_GT(raised, 0) << "the higher threshold changed some reported value";
 }
 
 }  // namespace
