@@ -8,9 +8,12 @@
 
 #include <algorithm>
 
+#include <nlohmann/json.hpp>
+
 #include "core/cycle/warning_zones.hpp"
 #include "test_tables.hpp"
 #include "tools/common/incursion_line.hpp"
+#include "tools/sim/run_report.hpp"
 #include "tools/sim/runner.hpp"
 #include "tools/sim/scenario.hpp"
 
@@ -96,6 +99,17 @@ TEST(WarningZonesClosedLoop, TheIncursionLogMatchesTheTelemetryAndNoDecisionChan
     }
   }
   EXPECT_TRUE(bucket) << "the bucket's approach is logged";
+  // The simulator's report summarises the same log.
+  tools::sim::ReportOptions options;
+  options.quiet = true;
+  const tools::sim::RunReport report = tools::sim::ReportRun(on, options);
+  EXPECT_EQ(report.incursions.size(), log.size());
+  EXPECT_NE(report.text.find("warning zones (w = 20.0 cm): " + std::to_string(log.size()) + " incursions"),
+            std::string::npos)
+      << report.text;
+  const nlohmann::json summary = nlohmann::json::parse(report.json);
+  EXPECT_EQ(summary["warning_zones"]["incursions"].size(), log.size());
+  EXPECT_EQ(summary["warning_zones"]["incursions"][0]["zone"], log[0].zone);
   // The lamp followed the worst zone: an OUT line for each change, and the first at cycle 0.
   std::size_t changes = 0;
   core::Zone last = core::Zone::kUnknown;
