@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "core/cycle/telemetry_codec.hpp"
+#include "core/cycle/warning_zones.hpp"
 #include "core/kinematics/excavator_kinematics.hpp"
 #include "core/tables/tables_view.hpp"
 #include "firmware/controller_loop.hpp"
@@ -95,11 +96,16 @@ RunResult RunSimulation(const RunInputs& in) {
     }
   };
   run.on_log = [&](const std::string& line) { trace.log.push_back(line); };
+  run.on_zone_line = [&](const std::string& line) {
+    trace.zone_lines.push_back(line);
+    if (in.collect_tlm) result.tlm_lines.push_back(line);  // in the board's order: after the cycle's TLM
+  };
   if (hal::host::Configure(run) != core::Status::kOk) throw ToolError("run script", "", hal::host::ConfigureError());
   trace.samples.reserve(in.script.cycle_count);
   result.controller_exit = firmware::RunController();
   trace.k_m = hal::host::EffectiveConfig().k_um * 1e-6;
   trace.approach_band_m = hal::host::EffectiveConfig().approach_band_um * 1e-6;
+  trace.warning_band_m = hal::host::EffectiveConfig().warning_band_um * 1e-6;
   if (!result.tables_valid) {
     // Fall back to what the controller itself said.
     for (const auto& line : trace.log) {
@@ -145,7 +151,9 @@ void WriteCycleCsv(const RunTrace& trace, const std::string& path) {
   o << ",clearance_min_mm,mode,lambda_x,lambda_y,lambda_z,status,fault,voxel_reads,contact_spheres,clearance_passes";
   o << ",teeth_x_m,teeth_y_m,teeth_z_m";
   o << ",link_state,link_age_ms,link_sequence,link_good,link_corruption,link_repetition,link_loss,link_wrong_order"
-       ",link_insertion,link_delay,link_masquerade,link_addressing\n";
+       ",link_insertion,link_delay,link_masquerade,link_addressing";
+  for (const auto& name : trace.link_names) o << ",zone_" << CsvField(name);
+  o << '\n';
   for (const TraceSample& s : trace.samples) {
     const core::TelemetryRecord& t = s.telemetry;
     o.precision(3);
@@ -174,6 +182,9 @@ void WriteCycleCsv(const RunTrace& trace, const std::string& path) {
          {l.counters.good, l.counters.corruption, l.counters.repetition, l.counters.loss, l.counters.wrong_order,
           l.counters.insertion, l.counters.delay, l.counters.masquerade, l.counters.addressing}) {
       o << ',' << n;
+    }
+    for (std::size_t z = 0; z < trace.link_names.size(); ++z) {
+      o << ',' << core::ZoneName(core::LinkZone(t.link_zones, static_cast<std::uint32_t>(z)));
     }
     o << '\n';
   }

@@ -1,5 +1,6 @@
 #include "tools/station/replay.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -86,6 +87,17 @@ const char* const kCounters[9] = {"link_good",  "link_corruption",  "link_repeti
                                   "link_loss",  "link_wrong_order", "link_insertion",
                                   "link_delay", "link_masquerade",  "link_addressing"};
 
+// The zone columns of a log.csv ("zone_<link>", the simulator's last columns), when it has them.
+void ZonesFromRow(const Row& row, const std::vector<std::string>& zone_columns, ViewSample& s) {
+  for (const std::string& c : zone_columns) {
+    const std::string& z = row.Text(c);
+    if (z != "clear" && z != "warning" && z != "stop" && z != "unknown") {
+      row.Fail(c, "expected clear, warning, stop or unknown, found \"" + z + "\"");
+    }
+    s.zones.push_back(z);
+  }
+}
+
 ViewSample SampleFromRow(const Row& row, const std::vector<std::string>& clearance_columns) {
   ViewSample s;
   s.cycle = static_cast<std::uint64_t>(row.Number("cycle", 0, 4294967295.0));
@@ -129,14 +141,17 @@ Recording ParseCycleCsv(const std::string& text, const std::string& name, std::s
   const std::vector<std::string> header = SplitCsv(line);
   std::map<std::string, std::size_t> columns;
   std::vector<std::string> clearance_columns;
+  std::vector<std::string> zone_columns;
   for (std::size_t i = 0; i < header.size(); ++i) {
     columns[header[i]] = i;
     const std::string& h = header[i];
+    if (h.rfind("zone_", 0) == 0) zone_columns.push_back(h);
     if (h.rfind("clearance_", 0) == 0 && h != "clearance_min_mm" && h != "clearance_passes") {
       clearance_columns.push_back(h);
     }
   }
   if (clearance_columns.size() > link_count) clearance_columns.resize(link_count);
+  if (zone_columns.size() > link_count) zone_columns.resize(link_count);
   Recording r;
   r.name = name;
   std::size_t number = 1;
@@ -144,7 +159,9 @@ Recording ParseCycleCsv(const std::string& text, const std::string& name, std::s
     ++number;
     if (line.empty() || line == "\r") continue;
     CheckRows(name, r.samples.size() + 1);
-    r.samples.push_back(SampleFromRow(Row(name, number, columns, SplitCsv(line)), clearance_columns));
+    const Row row(name, number, columns, SplitCsv(line));
+    r.samples.push_back(SampleFromRow(row, clearance_columns));
+    ZonesFromRow(row, zone_columns, r.samples.back());
   }
   CheckRows(name, r.samples.size());
   return r;
@@ -158,6 +175,14 @@ Recording ParseTlmLines(const std::string& text, const std::string& name, std::s
   std::size_t number = 0;
   while (std::getline(in, line)) {
     ++number;
+    if (line.rfind("INC ", 0) == 0) {  // an entry of the incursion log
+      IncursionRecord e;
+      const std::string error = ParseIncursionLine(line, e);
+      if (!error.empty()) throw ToolError(name, "line " + std::to_string(number), error);
+      if (r.incursions.size() >= kMaxReplayRows) throw ToolError(name, "", "too many INC lines to replay");
+      r.incursions.push_back(e);
+      continue;
+    }
     // A UART capture has the controller's log lines between the records.
     if (line.find("TLM ") == std::string::npos) continue;
     Telemetry t;
@@ -197,6 +222,49 @@ nlohmann::json ReplayEvents(const Recording& r) {
     fault = IsFault(s);
   }
   return events;
+}
+
+}  // namespace tools::station
+
+namespace tools::station {
+
+nlohmann::json ReplayIncursions(const Recording& r, const std::vector<std::string>& link_names) {
+  nlohmann::json list = nlohmann::json::array();
+  std::size_t stop = 0;
+  double least_mm = 0, longest_s = 0;
+  for (const IncursionRecord& e : r.incursions) {
+    // The sample where it began: the first of its cycle (samples are in cycle order).
+    long long at = -1;
+    for (std::size_t i = 0; i < r.samples.size(); ++i) {
+      if (r.samples[i].cycle == e.start_cycle) {
+        at = static_cast<long long>(i);
+        break;
+      }
+    }
+    const double min_mm = static_cast<double>(e.min_clearance_um) * 1e-3;
+    const double dur_s = static_cast<double>(e.duration_us) * 1e-6;
+    least_mm = list.empty() ? min_mm : std::min(least_mm, min_mm);
+    longest_s = std::max(longest_s, dur_s);
+    stop += e.zone == "stop" ? 1 : 0;
+    list.push_back({{"seq", e.sequence},
+                    {"link", e.link},
+                    {"name", e.link < link_names.size() ? link_names[e.link] : "link " + std::to_string(e.link)},
+                    {"zone", e.zone},
+                    {"t", static_cast<double>(e.start_time_us) * 1e-6},
+                    {"dur", dur_s},
+                    {"cycles", e.cycles},
+                    {"min_mm", min_mm},
+                    {"outcome", e.min_outcome},
+                    {"open", e.open},
+                    {"i", at}});
+  }
+  return {{"count", r.incursions.size()},
+          {"warning", r.incursions.size() - stop},
+          {"stop", stop},
+          {"lost", r.incursions.empty() ? 0 : r.incursions.back().lost},
+          {"least_mm", least_mm},
+          {"longest_s", longest_s},
+          {"list", list}};
 }
 
 }  // namespace tools::station
