@@ -65,3 +65,11 @@ stickslip_add_fuzzer(scenario SOURCE scenario_fuzz.cpp LIBS stickslip_sim MAX_LE
                            ${PROJECT_SOURCE_DIR}/host_tests/tools/sim/data)
 # The operator link's receive path: COBS deframer, frame decoders, monitor.
 stickslip_add_fuzzer(link SOURCE link_fuzz.cpp LIBS stickslip_core MAX_LEN 1024 RUNS 20000)
+# The survey readers: LAS scans, LandXML surfaces and pipe networks, pipe CSV,
+# seeded from the reference survey site's own files.
+stickslip_add_fuzzer(las SOURCE las_fuzz.cpp LIBS stickslip_site MAX_LEN 8192 RUNS 5000
+                     SEEDS ${reference}/sites/survey)
+stickslip_add_fuzzer(landxml SOURCE landxml_fuzz.cpp LIBS stickslip_site MAX_LEN 16384 RUNS 2000
+                     SEEDS ${reference}/sites/survey)
+stickslip_add_fuzzer(pipe_csv SOURCE pipe_csv_fuzz.cpp LIBS stickslip_site MAX_LEN 2048 RUNS 5000
+                     SEEDS ${reference}/sites/survey)
