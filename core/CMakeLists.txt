@@ -3,6 +3,7 @@ add_library(stickslip_core STATIC
   clearance/clearance.cpp
   clearance/cluster_bounds.cpp
   clearance/evaluator.cpp
+  clearance/self_clearance.cpp
   cycle/telemetry_codec.cpp
   filter/approach_band.cpp
   filter/filter.cpp

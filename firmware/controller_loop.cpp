@@ -83,7 +83,7 @@ core::ControllerConfig Boot() {
     if (g_state.latched_fault == core::FaultCode::kConfigInvalid) {
       hal::Log(hal::TextLine()
                    .Text("CONFIG REJECTED: ")
-                   .Text(core::ConfigFaultName(core::ValidateControllerConfig(config)))
+                   .Text(core::ConfigFaultName(core::ValidateConfigForTables(config, g_tables)))
                    .Text("; motion disabled")
                    .c_str());
     } else {

@@ -19,6 +19,8 @@ void EvaluateClearance(const VoxelMapView& map, const ManipulatorModel& model, c
                        ClearanceReport& out, WorkCounter& work) {
   out.manipulator_um = fx::kInt32Max;
   for (std::uint32_t l = 0; l < kMaxLinks; ++l) out.link_um[l] = fx::kInt32Max;
+  out.self_um = fx::kInt32Max;  // no self pairs on the plain pass (ClearanceEvaluator has them)
+  out.self_pair = 0xFF;
   const std::uint32_t links = model.LinkCount();
   for (std::uint32_t l = 0; l < links; ++l) {
     const std::int32_t link_min =

@@ -36,6 +36,7 @@ inline constexpr std::int32_t kOutsideMapClearanceUm = -(std::int32_t{1} << 30);
 // Counts voxel reads, so tests can prove the documented per-call bound.
 struct WorkCounter {
   std::uint32_t voxel_reads = 0;
+  std::uint32_t sphere_pair_tests = 0;  // self-collision (self_clearance.hpp): sphere-sphere tests, bounds included
 };
 
 inline std::int32_t PointClearanceUm(const VoxelMapView& map, const Vec3Um& p, WorkCounter& work) {
@@ -57,6 +58,10 @@ inline std::int32_t SphereClearanceUm(const VoxelMapView& map, const Vec3Um& cen
 struct ClearanceReport {
   std::int32_t manipulator_um;      // f_r
   std::int32_t link_um[kMaxLinks];  // f_m per link
+  // Self-collision (self_clearance.hpp): the minimum over the configured link
+  // pairs and its pair's triangular index; INT32_MAX and 0xFF with none.
+  std::int32_t self_um;
+  std::uint8_t self_pair;
 };
 
 // The marks a pass leaves on one link's spheres: bit s of bits[s / 32] is set

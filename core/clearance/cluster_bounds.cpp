@@ -4,12 +4,12 @@
 #include "core/fixed/fixed_math.hpp"
 
 namespace core {
-namespace {
 
 // One cluster's bound (cluster_bounds.hpp): the centre is the middle of the
 // members' box, clamped to the members' centres so it is an int32; false if
 // the members are too far apart for the 64-bit norm or the bound too large.
-bool BoundCluster(const SphereUm* members, std::uint32_t count, SphereUm& out) {
+bool BoundSphereSet(const SphereUm* members, std::uint32_t count, SphereUm& out) {
+  if (count == 0) return false;
   // count >= 1: start from member 0.
   const std::int64_t c0[3] = {members[0].centre_um.x, members[0].centre_um.y, members[0].centre_um.z};
   std::int64_t lo[3] = {c0[0], c0[1], c0[2]}, hi[3] = {c0[0], c0[1], c0[2]};
@@ -49,8 +49,6 @@ bool BoundCluster(const SphereUm* members, std::uint32_t count, SphereUm& out) {
   return true;
 }
 
-}  // namespace
-
 std::uint32_t BuildClusterBounds(const ManipulatorModel& model, ClusterBounds& out) {
   std::uint32_t used = 0;
   out.link_count = model.LinkCount();
@@ -67,7 +65,7 @@ std::uint32_t BuildClusterBounds(const ManipulatorModel& model, ClusterBounds& o
     for (std::uint32_t b = 0; b < n && ok; ++b) {  // n <= kMaxClusters
       const std::uint32_t begin = b * kClusterSize;
       const std::uint32_t left = link.sphere_count - begin;
-      ok = BoundCluster(link.spheres + begin, left < kClusterSize ? left : kClusterSize, out.bound[used + b]);
+      ok = BoundSphereSet(link.spheres + begin, left < kClusterSize ? left : kClusterSize, out.bound[used + b]);
     }
     if (!ok) continue;
     out.count[l] = n;

@@ -90,6 +90,12 @@ constexpr std::uint32_t ClusterCount(const ManipulatorModel& model) {
   return n;
 }
 
+// The bound of members[0 .. count) as one cluster's (the rule above, pose
+// slack included): false for count 0, members more than 2^30 µm apart or a
+// radius of 2^30 µm or more. Also bounds a link's cluster bounds
+// (self_clearance.hpp).
+bool BoundSphereSet(const SphereUm* members, std::uint32_t count, SphereUm& out);
+
 // Builds the bounds of every link at load time: bounded loops, no heap. A
 // link whose clusters would not fit (more than kMaxClusters in total, member
 // coordinates more than 2^30 µm apart, a bound radius of 2^30 µm or more)

@@ -13,6 +13,7 @@ void ClearanceEvaluator::Bind(const VoxelMapView& map, const ManipulatorModel& m
   } else {
     BuildClusterBounds(model_, clusters_);
   }
+  BuildSelfBounds(model_, clusters_, self_);
   memo_.Clear();
 }
 
@@ -52,6 +53,14 @@ void ClearanceEvaluator::Manipulator(const PoseUm* poses, std::int32_t exact_bel
     out.link_um[l] = link_min;
     out.manipulator_um = fx::Min(out.manipulator_um, link_min);
   }
+  const SelfClearance self = Self(poses, exact_below_um, work);
+  out.self_um = self.min_um;
+  out.self_pair = self.pair;
+}
+
+SelfClearance ClearanceEvaluator::Self(const PoseUm* poses, std::int32_t exact_below_um, WorkCounter& work) {
+  return EvaluateSelfClearance(model_, clusters_, self_, self_pairs_, poses, exact_below_um,
+                               path_ == ClearancePath::kExact, work);
 }
 
 Status ClearanceEvaluator::LocateContacts(std::uint32_t l, const PoseUm& pose, const std::uint32_t* bits,

@@ -11,6 +11,7 @@
 #include "core/clearance/clearance.hpp"
 #include "core/clearance/cluster_bounds.hpp"
 #include "core/clearance/link_memo.hpp"
+#include "core/clearance/self_clearance.hpp"
 #include "core/fixed/rotation.hpp"
 #include "core/map/voxel_map.hpp"
 #include "core/model/sphere_model.hpp"
@@ -40,6 +41,11 @@ class ClearanceEvaluator {
   // that no temporary copy of the bounds lands on the stack.
   void Bind(const VoxelMapView& map, const ManipulatorModel& model, ClearancePath path);
 
+  // The self-collision pairs (self_clearance.hpp: a mask in triangular
+  // order; 0, the default, none). Kept across Bind.
+  void SetSelfPairs(std::uint32_t pair_mask) { self_pairs_ = pair_mask; }
+  std::uint32_t self_pairs() const { return self_pairs_; }
+
   const VoxelMapView& map() const { return map_; }
   const ManipulatorModel& model() const { return model_; }
   ClearancePath path() const { return path_; }
@@ -56,8 +62,13 @@ class ClearanceEvaluator {
                     SphereMarks& marks);
 
   // Every link posed by poses[0 .. model().LinkCount()), and f_r: Link()
-  // per link; INT32_MAX for the rest of out.link_um.
+  // per link; INT32_MAX for the rest of out.link_um. And Self().
   void Manipulator(const PoseUm* poses, std::int32_t exact_below_um, ClearanceReport& out, WorkCounter& work);
+
+  // The self-clearance of the configured pairs at `poses`: exact below
+  // exact_below_um on the culled paths (at least it otherwise), exact on
+  // kExact. INT32_MAX and kNoSelfPair with no pairs.
+  SelfClearance Self(const PoseUm* poses, std::int32_t exact_below_um, WorkCounter& work);
 
   // LocateMarkedSpheres of link l (clearance.hpp): the voxels of the spheres
   // marked in `bits`, posed by `pose`, into out[0 .. located).
@@ -72,6 +83,8 @@ class ClearanceEvaluator {
   ClusterBounds clusters_{};  // built for model_ on the culled paths, covering no link on kExact
   LinkClearanceMemo memo_{};  // used on kCulledMemo only
   ClearancePath path_ = ClearancePath::kExact;
+  std::uint32_t self_pairs_ = 0;
+  SelfScratch self_{};  // the link bounds for Self() and one pass's posed centres
 };
 
 }  // namespace core

@@ -55,7 +55,7 @@ Status InitController(const TablesView& tables, const ControllerConfig& config, 
     state.status = CycleStatus::kSafeState;
     return Status::kFailedPrecondition;
   }
-  if (ValidateControllerConfig(config) != ConfigFault::kNone) {
+  if (ValidateConfigForTables(config, tables) != ConfigFault::kNone) {
     state.latched_fault = FaultCode::kConfigInvalid;
     state.status = CycleStatus::kSafeState;
     return Status::kInvalidArgument;
@@ -65,6 +65,7 @@ Status InitController(const TablesView& tables, const ControllerConfig& config, 
     for (std::uint32_t l = 0; l < kExcavatorLinkCount; ++l) model.links[l].mode = config.link_mode[l];
   }
   state.clearance.Bind(tables.map, model, ClearancePath::kCulledMemo);
+  state.clearance.SetSelfPairs(config.self_collision_pairs);
   const ExcavatorParams& p = tables.kinematics;
   const std::int32_t house = MaxSphereNormUm(tables.model.links[kLinkHouse]);
   const std::int32_t boom = MaxSphereNormUm(tables.model.links[kLinkBoom]);
@@ -106,7 +107,11 @@ bool MonitorProvenByLastSetpoint(const ControllerState& state, const ControllerC
                                  const JointAngles& measured) {
   if (!state.have_setpoint) return false;
   const std::int64_t moved_um = SphereStepBoundUm(state, state.last_setpoint, measured);
-  return std::int64_t{state.last_setpoint_clearance.manipulator_um} - moved_um >= config.clearance_fault_um;
+  const ClearanceReport& last = state.last_setpoint_clearance;
+  // A self pair's two spheres each move at most moved_um: their distance at
+  // most twice that.
+  return std::int64_t{last.manipulator_um} - moved_um >= config.clearance_fault_um &&
+         std::int64_t{last.self_um} - 2 * moved_um >= config.clearance_fault_um;
 }
 
 // The clearance at the measured joints, which latches kClearanceLost below
@@ -123,7 +128,8 @@ std::uint32_t MonitorMeasuredClearance(const TablesView& tables, const Controlle
   const ExcavatorPoses now = ForwardKinematics(tables.kinematics, in.measured);
   // Culled: exact below the fault threshold and k (telemetry), lower bounds above.
   state.clearance.Manipulator(now.link, fx::Max(config.k_um, config.clearance_fault_um), measured, monitor);
-  if (state.latched_fault == FaultCode::kNone && measured.manipulator_um < config.clearance_fault_um) {
+  const std::int32_t worst = fx::Min(measured.manipulator_um, measured.self_um);  // self-contact too
+  if (state.latched_fault == FaultCode::kNone && worst < config.clearance_fault_um) {
     LatchFault(state, FaultCode::kClearanceLost);
   }
   return 1;
@@ -198,6 +204,8 @@ void Step(const TablesView& tables, const ControllerConfig& config, ControllerSt
   if (!cycle::IsBootFault(state.latched_fault)) cycle::LatchInputFaults(p, config, in, state);
 
   ClearanceReport measured{};
+  measured.self_um = fx::kInt32Max;  // no self pair known until the monitor runs
+  measured.self_pair = kNoSelfPair;
   WorkCounter monitor;
   const std::uint32_t monitor_passes = MonitorMeasuredClearance(tables, config, in, state, measured, monitor);
   // Safe state: hold, until acknowledged with the joystick at neutral.

@@ -1,5 +1,6 @@
 #include "core/cycle/controller_config.hpp"
 
+#include "core/clearance/self_clearance.hpp"
 #include "core/kinematics/excavator_params.hpp"
 
 namespace core {
@@ -19,7 +20,8 @@ ControllerConfig DefaultControllerConfig() {
   c.tracking_window = AngleFromMillidegrees(1000);
   c.clearance_fault_um = 0;
   c.slide = SlideRule::kMaskThenTangent;
-  c.approach_band_um = 0;  // today's behaviour unless a run asks for the band
+  c.approach_band_um = 0;      // today's behaviour unless a run asks for the band
+  c.self_collision_pairs = 0;  // no self pairs unless a run configures them
   c.sensor = DefaultSensorPlausibilityConfig();
   return c;
 }
@@ -60,6 +62,8 @@ const char* ConfigFaultName(ConfigFault fault) {
     case ConfigFault::kBadLinkMode: return "link_mode_invalid: expected sticky or slippery";
     case ConfigFault::kBadSlideRule: return "slide_rule_invalid: expected paper or tangent";
     case ConfigFault::kApproachBandOutOfRange: return "approach_band_out_of_range: expected 0 .. 2 m";
+    case ConfigFault::kSelfPairsOutOfRange:
+      return "self_collision_pairs_out_of_range: expected pairs of the table image's links only";
   }
   return "unknown";
 }
@@ -81,6 +85,16 @@ ConfigFault ValidateControllerConfig(const ControllerConfig& c) {
   }
   if (c.slide != SlideRule::kPaperMask && c.slide != SlideRule::kMaskThenTangent) return ConfigFault::kBadSlideRule;
   if (!in(c.approach_band_um, 0, kMaxApproachBandUm)) return ConfigFault::kApproachBandOutOfRange;
+  if ((c.self_collision_pairs & ~SelfPairsAllowed(kMaxLinks)) != 0) return ConfigFault::kSelfPairsOutOfRange;
+  return ConfigFault::kNone;
+}
+
+ConfigFault ValidateConfigForTables(const ControllerConfig& c, const TablesView& tables) {
+  const ConfigFault fault = ValidateControllerConfig(c);
+  if (fault != ConfigFault::kNone) return fault;
+  if ((c.self_collision_pairs & ~SelfPairsAllowed(tables.model.LinkCount())) != 0) {
+    return ConfigFault::kSelfPairsOutOfRange;
+  }
   return ConfigFault::kNone;
 }
 

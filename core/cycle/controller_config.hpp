@@ -40,6 +40,11 @@ struct ControllerConfig {
   // Fractional λ: the band above k in which the commanded link slows
   // towards obstacles (core/filter/approach_band.hpp); 0: off.
   std::int32_t approach_band_um;
+  // Self-collision: the link pairs whose spheres are checked against each
+  // other (core/clearance/self_clearance.hpp, a mask in triangular order;
+  // 0: none). Self-contact is sticky: a command that brings a pair within k
+  // is stopped, whatever the links' modes.
+  std::uint32_t self_collision_pairs;
 };
 
 // The controller's own k when neither the run nor the image gives one.
@@ -85,11 +90,18 @@ enum class ConfigFault : std::uint8_t {
   kBadLinkMode,
   kBadSlideRule,
   kApproachBandOutOfRange,
+  kSelfPairsOutOfRange,  // a self-collision pair beyond the model's links
 };
-inline constexpr ConfigFault kLastConfigFault = ConfigFault::kApproachBandOutOfRange;
+inline constexpr ConfigFault kLastConfigFault = ConfigFault::kSelfPairsOutOfRange;
 const char* ConfigFaultName(ConfigFault fault);
 
 // Every field of `config` against its range; the first one out of range.
+// Self pairs are checked against kMaxLinks here, against the tables' links by
+// ValidateConfigForTables.
 ConfigFault ValidateControllerConfig(const ControllerConfig& config);
+
+// ValidateControllerConfig, then the self-collision pairs against the links
+// the tables' model has (InitController's check, and what the firmware names).
+ConfigFault ValidateConfigForTables(const ControllerConfig& config, const TablesView& tables);
 
 }  // namespace core

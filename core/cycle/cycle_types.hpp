@@ -91,6 +91,11 @@ struct TelemetryRecord {
   // Fractional λ's s in thousandths (core/filter/approach_band.hpp): 1000
   // when nothing was slowed.
   std::uint16_t approach_scale;
+  // Self-collision (core/clearance/self_clearance.hpp): the minimum over the
+  // configured link pairs of the reported configuration, and its pair's
+  // triangular index; INT32_MAX and 0xFF with no pairs.
+  std::int32_t self_clearance_um;
+  std::uint8_t self_pair;
 };
 
 }  // namespace core

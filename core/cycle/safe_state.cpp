@@ -47,7 +47,8 @@ void HoldInSafeState(const ExcavatorParams& p, const ControllerConfig& config, c
   state.status = CycleStatus::kSafeState;
   const bool clearable = !IsBootFault(state.latched_fault) && in.measured_valid &&
                          in.link.state == link::LinkState::kOk && CommandPlausible(in.command) &&
-                         JointsPlausible(p, in.measured) && measured.manipulator_um >= config.clearance_fault_um;
+                         JointsPlausible(p, in.measured) && measured.manipulator_um >= config.clearance_fault_um &&
+                         measured.self_um >= config.clearance_fault_um;
   if (clearable && in.command.acknowledge) {
     if (AtNeutral(in.command)) {
       state.latched_fault = FaultCode::kNone;

@@ -6,6 +6,8 @@ namespace {
 void FillClearances(TelemetryRecord& t, const ClearanceReport& c) {
   for (std::uint32_t l = 0; l < kMaxLinks; ++l) t.link_clearance_um[l] = c.link_um[l];
   t.manipulator_clearance_um = c.manipulator_um;
+  t.self_clearance_um = c.self_um;
+  t.self_pair = c.self_pair;
 }
 
 }  // namespace
@@ -17,6 +19,8 @@ void StartTelemetry(std::uint32_t cycle, const CycleInput& in, TelemetryRecord& 
   t.command = in.command;
   t.link = in.link;
   t.approach_scale = kApproachScaleFull;
+  t.self_clearance_um = 0x7FFFFFFF;  // no self pair
+  t.self_pair = 0xFF;
   t.outcome = FilterOutcome::kStuck;
   t.lambda = LambdaMask{};
 }

@@ -68,6 +68,8 @@ void EncodeTelemetry(const TelemetryRecord& r, std::uint8_t (&out)[kTelemetryByt
       c.good, c.corruption, c.repetition, c.loss, c.wrong_order, c.insertion, c.delay, c.masquerade, c.addressing};
   for (const std::uint32_t v : counters) w.U32(v);
   w.U16(r.approach_scale);
+  w.I32(r.self_clearance_um);
+  w.U8(r.self_pair);
 }
 
 void TelemetryToHex(const std::uint8_t (&bytes)[kTelemetryBytes], char (&out)[2 * kTelemetryBytes + 1]) {

@@ -14,7 +14,8 @@ namespace core {
 inline constexpr std::size_t kTelemetryBytes = 4 + 8 + 16 + 16 + 9 + 12 + 12 + 4 * kMaxLinks + 4 + 1 + 1 + 1 + 1 + 4 +
                                                4 + 1 +                                    //
                                                1 + 4 + 4 + 4 * link::kLinkCounterCount +  // the operator link
-                                               2;                                         // the approach band
+                                               2 +                                        // the approach band
+                                               4 + 1;                                     // self-collision
 
 void EncodeTelemetry(const TelemetryRecord& record, std::uint8_t (&out)[kTelemetryBytes]);
 

@@ -21,12 +21,28 @@ void EvaluateWithContacts(ClearanceEvaluator& clearance, const PoseUm* poses, co
     out.manipulator_um = fx::Min(out.manipulator_um, link_min);
   }
   contacts = marks.count;
+  const SelfClearance self = clearance.Self(poses, settings.k_um, work);
+  out.self_um = self.min_um;
+  out.self_pair = self.pair;
 }
 
-// Our acceptance rule: clear of k, or (back-out) not making things worse.
+// Our acceptance rule, for one clearance: clear of k, or (back-out) not
+// making things worse.
+bool AcceptableValue(std::int32_t candidate_um, std::int32_t current_um, std::int32_t k_um) {
+  if (candidate_um >= k_um) return true;
+  return current_um < k_um && candidate_um >= current_um;
+}
+
+// Self-contact (the configured link pairs) on its own: its rule is sticky.
+bool SelfAcceptable(const ClearanceReport& candidate, const ClearanceReport& current, std::int32_t k_um) {
+  return AcceptableValue(candidate.self_um, current.self_um, k_um);
+}
+
+// The rule for the obstacles and for self-contact alike: every candidate,
+// the slides' re-checks included, passes both.
 bool Acceptable(const ClearanceReport& candidate, const ClearanceReport& current, std::int32_t k_um) {
-  if (candidate.manipulator_um >= k_um) return true;
-  return current.manipulator_um < k_um && candidate.manipulator_um >= current.manipulator_um;
+  return AcceptableValue(candidate.manipulator_um, current.manipulator_um, k_um) &&
+         SelfAcceptable(candidate, current, k_um);
 }
 
 // The model against the compile-time capacities. The total is summed in 64
@@ -218,6 +234,8 @@ FilterResult Filter(ClearanceEvaluator& clearance, const PoseUm* current, const 
   if (!ModelFits(model, settings.commanded_link)) {
     r.current.manipulator_um = kOutsideMapClearanceUm;
     for (auto& c : r.current.link_um) c = kOutsideMapClearanceUm;
+    r.current.self_um = kOutsideMapClearanceUm;
+    r.current.self_pair = kNoSelfPair;
     return finish(Zero(r, FilterOutcome::kUnreachable));
   }
   if (known != nullptr) {
@@ -235,7 +253,8 @@ FilterResult Filter(ClearanceEvaluator& clearance, const PoseUm* current, const 
   if (Acceptable(candidate, r.current, settings.k_um)) {
     r.command_um = command_um;
     r.rotation_passed = true;
-    r.outcome = candidate.manipulator_um >= settings.k_um ? FilterOutcome::kFree : FilterOutcome::kBackOut;
+    const bool clear = candidate.manipulator_um >= settings.k_um && candidate.self_um >= settings.k_um;
+    r.outcome = clear ? FilterOutcome::kFree : FilterOutcome::kBackOut;
     r.accepted = candidate;
     return finish(r);
   }
@@ -243,7 +262,10 @@ FilterResult Filter(ClearanceEvaluator& clearance, const PoseUm* current, const 
   const LinkModel& moving = model.links[settings.commanded_link];
   // Sticky (method §3.1): the commanded link is sticky, or what collides is
   // another (sticky) link, so there is nothing to slide along.
-  if (moving.mode == LinkMode::kSticky || r.contact_spheres == 0) {
+  // Self-contact is sticky whatever the links' modes: there is no slide along
+  // the machine's own body.
+  if (moving.mode == LinkMode::kSticky || r.contact_spheres == 0 ||
+      !SelfAcceptable(candidate, r.current, settings.k_um)) {
     return finish(Zero(r, FilterOutcome::kStuck));
   }
 

@@ -1,5 +1,6 @@
 #include "hal/common/run_script.hpp"
 
+#include "core/clearance/self_clearance.hpp"
 #include "core/tables/image_format.hpp"
 
 namespace hal {
@@ -67,8 +68,12 @@ const char* FilterSettingsError(const std::uint8_t* data, const RunSettings& s) 
   if (s.approach_band_um < 0 || s.approach_band_um > core::kMaxApproachBandUm) {
     return "run script approach band (byte 80) out of range: expected 0 (off) .. 2 m";
   }
-  for (std::size_t at = 84; at < 96; ++at) {
-    if (data[at] != 0) return "run script bytes 84..95 (reserved) are not 0";
+  if ((s.self_collision_pairs >> core::kMaxLinkPairs) != 0) {
+    return "run script self-collision pairs (byte 84) use bits 28..31: expected a mask of the 28 link pairs a < b "
+           "(bit LinkPairIndex(a, b), core/clearance/self_clearance.hpp)";
+  }
+  for (std::size_t at = 88; at < 96; ++at) {
+    if (data[at] != 0) return "run script bytes 88..95 (reserved) are not 0";
   }
   return nullptr;
 }
@@ -130,6 +135,7 @@ core::Status RunScript::Load(const std::uint8_t* data, std::size_t size) {
   s.slide_rule = data[56];
   s.link = {ReadU32(data + 64), ReadU32(data + 68), ReadU32(data + 72), static_cast<RunOperatorSource>(data[76])};
   s.approach_band_um = ReadI32(data + 80);
+  s.self_collision_pairs = ReadU32(data + 84);
   if (const char* reason = LoadPlantFault(data, s.plant.fault)) return refuse(core::Status::kOutOfRange, reason);
   if (const char* reason = SettingsError(data, s)) return refuse(core::Status::kOutOfRange, reason);
   if ((size - kRunScriptHeaderBytes) / kRunScriptCommandBytes < s.cycle_count) {
@@ -162,6 +168,7 @@ core::Status RunScript::Load(const std::uint8_t* data, std::size_t size) {
 void ApplyRunSettings(const RunSettings& rs, core::ControllerConfig& config) {
   config.period_us = rs.period_us;
   config.approach_band_um = rs.approach_band_um;
+  config.self_collision_pairs = rs.self_collision_pairs;
   if (rs.k_um > 0) config.k_um = rs.k_um;
   if (rs.slide_rule == static_cast<std::uint8_t>(RunSlideRule::kPaperMask)) config.slide = core::SlideRule::kPaperMask;
   if (rs.slide_rule == static_cast<std::uint8_t>(RunSlideRule::kMaskThenTangent)) {

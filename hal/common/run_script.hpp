@@ -29,7 +29,11 @@
 //          the host's OperatorTransport); the commands then only count the cycles
 //   77  3  reserved, 0
 //   80  4  approach band µm (fractional λ, core/filter/approach_band.hpp; 0: off; <= 2 m)
-//   84  12 reserved, 0
+//   84  4  self-collision link pairs (u32 mask, bit LinkPairIndex(a, b) for the pair a < b in
+//          triangular order: (0,1) bit 0 .. (0,7) bit 6, (1,2) bit 7 .. (6,7) bit 27;
+//          core/clearance/self_clearance.hpp); bits 28-31 zero; 0: none. Pairs beyond the
+//          table image's links are refused when the controller starts (config_invalid)
+//   88  8  reserved, 0
 //   96  N * 9 commands: reach, swing, lift, curl (i16), flags (u8: bit 0 acknowledge,
 //        bit 1 no frame sent (the link lost), bits 2-4 the frame's injected link fault
 //        (ScriptLinkFault, 0: none), bits 5-7 zero)
@@ -102,6 +106,7 @@ struct RunSettings {
   std::uint8_t slide_rule;  // RunSlideRule: which slide the bucket uses
   RunLinkSettings link;
   std::int32_t approach_band_um;
+  std::uint32_t self_collision_pairs;  // byte 84: the self-collision pair mask
 };
 
 // Byte 56 of the header. kDefault keeps the controller's default rule.

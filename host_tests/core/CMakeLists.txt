@@ -13,6 +13,10 @@ stickslip_add_gtest(core_clearance_test
           clearance/memo_test.cpp clearance/evaluator_test.cpp clearance/narrow_forms.cpp
   LIBS stickslip_core stickslip_reference)
 
+# Self-collision: sphere pairs against exact geometry, a joint sweep against double precision.
+stickslip_add_gtest(core_self_clearance_test SOURCES clearance/self_clearance_test.cpp
+                    LIBS stickslip_core stickslip_test_support)
+
 stickslip_add_gtest(core_filter_test
   SOURCES filter/sticky_test.cpp filter/slippery_test.cpp filter/slippery_mask_test.cpp filter/filter_test.cpp
           filter/reference_comparison_test.cpp filter/cluster_filter_test.cpp filter/tangent_slide_test.cpp

@@ -4,6 +4,7 @@
 #include <cstring>
 #include <sstream>
 
+#include "core/clearance/self_clearance.hpp"
 #include "core/cycle/telemetry_codec.hpp"
 #include "core/kinematics/excavator_kinematics.hpp"
 #include "core/tables/tables_view.hpp"
@@ -130,6 +131,15 @@ std::string CsvField(const std::string& text) {
   return quoted + '"';
 }
 
+// "bucket/house" for a self pair's triangular index, "" for none.
+std::string SelfPairText(std::uint8_t index) {
+  static const char* const kNames[core::kMaxLinks] = {"tracks", "house",  "boom",   "stick",
+                                                      "bucket", "link 5", "link 6", "link 7"};
+  if (index >= core::kMaxLinkPairs) return "";
+  const core::LinkPair pair = core::LinkPairAt(index);
+  return std::string(kNames[pair.b]) + "/" + kNames[pair.a];
+}
+
 }  // namespace
 
 void WriteCycleCsv(const RunTrace& trace, const std::string& path) {
@@ -145,7 +155,8 @@ void WriteCycleCsv(const RunTrace& trace, const std::string& path) {
   o << ",clearance_min_mm,mode,lambda_x,lambda_y,lambda_z,status,fault,voxel_reads,contact_spheres,clearance_passes";
   o << ",teeth_x_m,teeth_y_m,teeth_z_m";
   o << ",link_state,link_age_ms,link_sequence,link_good,link_corruption,link_repetition,link_loss,link_wrong_order"
-       ",link_insertion,link_delay,link_masquerade,link_addressing\n";
+       ",link_insertion,link_delay,link_masquerade,link_addressing";
+  o << ",self_clearance_mm,self_pair\n";  // empty with no self-collision pair
   for (const TraceSample& s : trace.samples) {
     const core::TelemetryRecord& t = s.telemetry;
     o.precision(3);
@@ -175,7 +186,11 @@ void WriteCycleCsv(const RunTrace& trace, const std::string& path) {
           l.counters.insertion, l.counters.delay, l.counters.masquerade, l.counters.addressing}) {
       o << ',' << n;
     }
-    o << '\n';
+    o.precision(3);
+    const std::string pair = SelfPairText(t.self_pair);
+    o << ',';
+    if (!pair.empty()) o << t.self_clearance_um * 1e-3;
+    o << ',' << pair << '\n';
   }
   WriteFileAtomically(path, o.str());
 }

@@ -4,6 +4,7 @@
 #include <numbers>
 #include <random>
 
+#include "core/clearance/self_clearance.hpp"
 #include "core/fixed/angle.hpp"
 #include "core/tables/image_format.hpp"
 #include "hal/common/run_script.hpp"
@@ -104,11 +105,48 @@ hal::RunSlideRule ParseSlideRule(const std::string& name, const std::string& whe
       "expected \"paper\" (method §3.2's Λ only) or \"tangent\" (Λ, then the tangent slide), found \"" + name + "\"");
 }
 
+namespace {
+
+// The machine's links by name, in link order (docs/machine-format.md: every
+// machine has these five; tools/machine's kLinkNames).
+constexpr const char* kMachineLinkNames[] = {"tracks", "house", "boom", "stick", "bucket"};
+
+std::uint32_t MachineLink(const JsonReader& pair, std::size_t at) {
+  const JsonReader item = pair.At(at);
+  if (!item.node().is_string()) {
+    throw ToolError(item.file(), item.path(),
+                    "expected a link name: \"tracks\", \"house\", \"boom\", \"stick\" or \"bucket\"");
+  }
+  const std::string name = item.node().get<std::string>();
+  for (std::uint32_t l = 0; l < std::size(kMachineLinkNames); ++l) {
+    if (name == kMachineLinkNames[l]) return l;
+  }
+  throw ToolError(item.file(), item.path(),
+                  "no link \"" + name + "\" on the machine: expected tracks, house, boom, stick or bucket");
+}
+
+// "self_collision": [["bucket", "house"], ...]: the pair mask of the run script's byte 84.
+std::uint32_t SelfCollisionPairs(const JsonReader& list) {
+  std::uint32_t mask = 0;
+  for (std::size_t i = 0; i < list.Size(); ++i) {
+    const JsonReader pair = list.At(i);
+    if (!pair.node().is_array() || pair.Size() != 2) {
+      throw ToolError(pair.file(), pair.path(), "expected a pair of link names, for example [\"bucket\", \"house\"]");
+    }
+    const std::uint32_t a = MachineLink(pair, 0), b = MachineLink(pair, 1);
+    if (a == b) throw ToolError(pair.file(), pair.path(), "expected two different links, found one link twice");
+    mask |= core::LinkPairBit(a < b ? a : b, a < b ? b : a);
+  }
+  return mask;
+}
+
+}  // namespace
+
 Scenario LoadScenario(const std::string& path) {
   const nlohmann::json doc = JsonReader::ParseFile(path);
   const JsonReader r(doc, path, "");
   r.RequireKeys({"name", "description", "period_ms", "k_m", "initial_joints_deg", "plant", "operator_error", "phases",
-                 "slide", "min_target_removed", "link", "approach_band_m"});
+                 "slide", "min_target_removed", "link", "approach_band_m", "self_collision"});
   Scenario s;
   s.path = path;
   s.name = r.String("name");
@@ -116,6 +154,7 @@ Scenario LoadScenario(const std::string& path) {
   s.period_s = r.NumberOr("period_ms", 10, 1, 100) / 1000.0;
   s.k_m = r.NumberOr("k_m", 0, 0, 2);
   s.approach_band_m = r.NumberOr("approach_band_m", 0, 0, 2);
+  if (r.Has("self_collision")) s.self_collision_pairs = SelfCollisionPairs(r.Array("self_collision"));
   s.min_target_fraction = r.NumberOr("min_target_removed", 0, 0, 1);
   if (r.Has("slide")) s.slide = ParseSlideRule(r.String("slide"), path, "slide");
   if (r.Has("initial_joints_deg")) {
@@ -226,6 +265,7 @@ void WriteScriptHeader(const Scenario& s, std::uint32_t cycle_count, std::uint32
   WriteU32(h + 72, static_cast<std::uint32_t>(std::llround(s.link.max_delay_s * 1e6)));
   h[76] = static_cast<std::uint8_t>(s.link.source);
   WriteI32(h + 80, static_cast<std::int32_t>(std::llround(s.approach_band_m * 1e6)));
+  WriteU32(h + 84, s.self_collision_pairs);
 }
 
 // One command per cycle, from the first command byte c on. The operator's

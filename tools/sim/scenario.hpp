@@ -61,8 +61,9 @@ struct Scenario {
   std::string path;
   std::string description;
   double period_s = 0.01;
-  double k_m = 0;              // 0: the table image's suggestion, else the controller's default
-  double approach_band_m = 0;  // fractional λ: the band above k where the bucket slows (0: off)
+  double k_m = 0;                          // 0: the table image's suggestion, else the controller's default
+  double approach_band_m = 0;              // fractional λ: the band above k where the bucket slows (0: off)
+  std::uint32_t self_collision_pairs = 0;  // "self_collision": link pairs (core/clearance/self_clearance.hpp)
   hal::RunSlideRule slide = hal::RunSlideRule::kDefault;  // "slide": "paper" or "tangent"
   double min_target_fraction = 0;                         // "min_target_removed": what the strategy must dig, 0..1
   double initial_joints_deg[4] = {0, 20, -100, -60};      // swing, boom, stick, bucket

@@ -45,6 +45,7 @@ class Row {
       std::vector<std::string> fields)
       : name_(name), line_(line), columns_(columns), fields_(std::move(fields)) {}
 
+  bool Has(const std::string& column) const { return columns_.count(column) != 0; }
   const std::string& Text(const std::string& column) const {
     const auto it = columns_.find(column);
     if (it == columns_.end()) throw ToolError(name_, "header", "expected a column \"" + column + "\"");
@@ -106,6 +107,11 @@ ViewSample SampleFromRow(const Row& row, const std::vector<std::string>& clearan
   s.link_age_ms = row.OptionalNumber("link_age_ms", 0, 4294967.295);
   for (std::size_t c = 0; c < 9; ++c)
     s.counters[c] = static_cast<std::uint64_t>(row.Number(kCounters[c], 0, 4294967295.0));
+  if (row.Has("self_pair")) {  // logs written before self-collision have neither column
+    s.self_pair = row.Text("self_pair");
+    if (s.self_pair.size() > 40) row.Fail("self_pair", "expected a pair name of at most 40 characters");
+    if (!s.self_pair.empty()) s.self_clearance_mm = row.Number("self_clearance_mm", -1e7, 1e7);
+  }
   for (const std::string* text : {&s.outcome, &s.status, &s.fault, &s.link_state}) {
     if (text->empty() || text->size() > 40)
       row.Fail("mode/status/fault/link_state", "expected a name of 1 to 40 characters");

@@ -86,6 +86,9 @@ bool DecodeTelemetry(const std::uint8_t* bytes, std::size_t size, Telemetry& out
                            &c.masquerade, &c.addressing}) {
     *v = r.U32();
   }
+  t.approach_scale = r.U16();
+  t.self_clearance_um = r.I32();
+  t.self_pair = r.U8();
   return true;
 }
 

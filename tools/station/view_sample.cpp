@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "core/clearance/self_clearance.hpp"
+
 namespace tools::station {
 namespace {
 
@@ -10,6 +12,14 @@ constexpr double kDegPerBinary = 360.0 / 4294967296.0;
 double Round3(double v) { return std::round(v * 1e3) / 1e3; }
 
 }  // namespace
+
+std::string SelfPairName(std::uint8_t index) {
+  static const char* const kNames[core::kMaxLinks] = {"tracks", "house",  "boom",   "stick",
+                                                      "bucket", "link 5", "link 6", "link 7"};
+  if (index >= core::kMaxLinkPairs) return "";
+  const core::LinkPair pair = core::LinkPairAt(index);
+  return std::string(kNames[pair.b]) + "/" + kNames[pair.a];
+}
 
 ViewSample FromTelemetry(const Telemetry& t, std::size_t link_count) {
   const core::TelemetryRecord& r = t.record;
@@ -32,6 +42,8 @@ ViewSample FromTelemetry(const Telemetry& t, std::size_t link_count) {
   const core::link::LinkCounters& c = r.link.counters;
   s.counters = {c.good,      c.corruption, c.repetition, c.loss,      c.wrong_order,
                 c.insertion, c.delay,      c.masquerade, c.addressing};
+  s.self_pair = SelfPairName(r.self_pair);
+  if (!s.self_pair.empty()) s.self_clearance_mm = r.self_clearance_um * 1e-3;
   return s;
 }
 
@@ -58,6 +70,8 @@ nlohmann::json SampleJson(const ViewSample& s, const MachineView& machine) {
   j["ls"] = s.link_state;
   j["age"] = s.link_age_ms ? nlohmann::json(Round3(*s.link_age_ms)) : nlohmann::json(nullptr);
   j["ctr"] = s.counters;
+  j["self"] = s.self_clearance_mm ? nlohmann::json{{"mm", Round3(*s.self_clearance_mm)}, {"pair", s.self_pair}}
+                                  : nlohmann::json(nullptr);
   return j;
 }
 

@@ -32,7 +32,15 @@ struct ViewSample {
   std::string link_state = "timed_out";
   std::optional<double> link_age_ms;  // none before any good frame
   std::array<std::uint64_t, 9> counters{};
+  // Self-collision: the minimum over the configured link pairs and the pair
+  // ("bucket/house"); none when no pair is configured (or an older log).
+  std::optional<double> self_clearance_mm;
+  std::string self_pair;
 };
+
+// "bucket/house" for a pair's triangular index (core/clearance/self_clearance.hpp),
+// "" for 0xFF (no pair) or an index beyond the pairs.
+std::string SelfPairName(std::uint8_t index);
 
 ViewSample FromTelemetry(const Telemetry& t, std::size_t link_count);
 
@@ -40,7 +48,8 @@ ViewSample FromTelemetry(const Telemetry& t, std::size_t link_count);
 bool IsContact(const ViewSample& s);
 bool IsFault(const ViewSample& s);
 
-// {t, cycle, q (deg), cmd, ack, cl (mm), cmin, mode, lam, status, fault, ls, age, ctr, L, teeth}.
+// {t, cycle, q (deg), cmd, ack, cl (mm), cmin, mode, lam, status, fault, ls, age, ctr, self, L, teeth};
+// self is null or {mm, pair}.
 nlohmann::json SampleJson(const ViewSample& s, const MachineView& machine);
 
 }  // namespace tools::station

@@ -12,7 +12,8 @@
 //   121 contact_spheres u32 | 125 clearance_passes u8 | 126 link state u8 |
 //   127 last good age u32 | 131 last sequence u32 | 135 link counters 9 x u32
 //   (good, corruption, repetition, loss, wrong order, insertion, delay,
-//   masquerade, addressing) | 171 approach scale u16 | 173 end.
+//   masquerade, addressing) | 171 approach scale u16 | 173 self clearance i32 |
+//   177 self pair u8 | 178 end.
 #include "core/cycle/telemetry_codec.hpp"
 
 #include <gtest/gtest.h>
@@ -24,7 +25,7 @@ namespace {
 
 constexpr std::uint8_t kCanary = 0xA5;
 
-static_assert(core::kTelemetryBytes == 173);
+static_assert(core::kTelemetryBytes == 178);
 
 core::TelemetryRecord Sample() {
   core::TelemetryRecord r{};
@@ -52,6 +53,8 @@ core::TelemetryRecord Sample() {
   r.link.last_sequence = 0x80000001u;
   r.link.counters = {1, 2, 3, 4, 5, 6, 7, 8, 0xFFFFFFFEu};
   r.approach_scale = 0x0102;
+  r.self_clearance_um = -123456;
+  r.self_pair = 19;
   return r;
 }
 
@@ -121,6 +124,8 @@ TEST(TelemetryCodec, EveryFieldAtItsOffsetLittleEndian) {
   for (std::uint32_t i = 0; i < 8; ++i) EXPECT_EQ(U32(b + 135 + 4 * i), i + 1) << "counter " << i;
   EXPECT_EQ(U32(b + 167), 0xFFFFFFFEu);
   EXPECT_EQ(U16(b + 171), 0x0102);
+  EXPECT_EQ(I32(b + 173), -123456);
+  EXPECT_EQ(b[177], 19);
 }
 
 TEST(TelemetryCodec, LambdaBitsAndAcknowledge) {

@@ -42,6 +42,9 @@ core::TelemetryRecord RandomRecord(std::mt19937& rng) {
   r.link.last_good_age_us = 0xFFFFFFFFu;
   r.link.last_sequence = 99;
   r.link.counters = {1, 2, 3, 4, 5, 6, 7, 8, 9};
+  r.approach_scale = static_cast<std::uint16_t>(rng() % 1001);
+  r.self_clearance_um = static_cast<std::int32_t>(rng());  // the tail fields round-trip too
+  r.self_pair = static_cast<std::uint8_t>(rng());
   return r;
 }
 

@@ -34,6 +34,20 @@ export class Panels {
     $('lambda').textContent = s.lam.join(' ');
     this.showState(s.status, s.fault, s.ls, s.age, s.ctr);
     this.showClearances(s.cl);
+    this.showSelf(s.self);
+  }
+
+  // Self-collision: the closest configured link pair, against k.
+  showSelf(self) {
+    const cell = $('self');
+    if (!cell) return;
+    if (!self) {
+      cell.textContent = 'off';
+      cell.className = '';
+      return;
+    }
+    cell.textContent = `${self.pair} ${self.mm > 9999 ? '> 10 m' : `${self.mm.toFixed(0)} mm`}`;
+    cell.className = self.mm < this.k_mm ? 'safe' : 'ok';
   }
 
   // The machine's return frame (live), when no telemetry shows more.
