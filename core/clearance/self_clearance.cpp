@@ -35,6 +35,18 @@ bool PoseWithinSlack(const PoseUm& pose) {
   return true;
 }
 
+// A lower bound of the clearance of two posed bounds without a square root,
+// for telemetry when the link bounds alone clear the pair: |d| >= max |d_i|
+// and |d| >= (|d_x| + |d_y| + |d_z|) / √3, with 1/√3 rounded down to
+// 37837 / 2^16. |d_i| < 2^32, so the sum times 37837 stays below 2^50.
+std::int32_t CoarseValue(const Vec3Um& a, const SphereUm& ba, const Vec3Um& b, const SphereUm& bb) {
+  const std::int64_t dx = AbsDiff(a.x, b.x), dy = AbsDiff(a.y, b.y), dz = AbsDiff(a.z, b.z);
+  const std::int64_t most = dx > dy ? (dx > dz ? dx : dz) : (dy > dz ? dy : dz);
+  const std::int64_t l1 = ((dx + dy + dz) * 37837) >> 16;
+  const std::int64_t d = most > l1 ? most : l1;
+  return fx::SaturateToInt32(d - RadiusOrZero(ba.radius_um) - RadiusOrZero(bb.radius_um) - kSelfPoseSlackUm);
+}
+
 // The value of one posed member pair: the geometry less the pose slack.
 std::int32_t MemberValue(const Vec3Um& a, std::int32_t ra, const Vec3Um& b, std::int32_t rb) {
   return fx::SubSat(SphereSphereClearanceUm(a, ra, b, rb), kSelfPoseSlackUm);
@@ -83,7 +95,7 @@ class CulledPair {
     const Vec3Um ca = Apply(poses_[a], ba.centre_um);
     const Vec3Um cb = Apply(poses_[b], bb.centre_um);
     ++work_.sphere_pair_tests;
-    if (SpheresApart(ca, ba.radius_um, cb, bb.radius_um, margin_)) return t_;
+    if (SpheresApart(ca, ba.radius_um, cb, bb.radius_um, margin_)) return fx::Max(t_, CoarseValue(ca, ba, cb, bb));
     PoseBounds(a);
     PoseBounds(b);
     std::int32_t v = t_;

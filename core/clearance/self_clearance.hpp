@@ -16,9 +16,11 @@
 // member sphere lies inside its posed cluster bound, every posed bound inside
 // its link's bound (built the same way from the cluster bounds, with the same
 // pose slack), so two bounds at least r_A + r_B + T + slack apart prove that
-// every member pair is at least T clear. Such pairs report T: like the culled
-// environment passes, the value is exact below T and a lower bound (T)
-// otherwise. The proof needs the poses' spectral norm <= 1 + 2^-21 (checked
+// every member pair is at least T clear. Such pairs report T (a pair cleared
+// by its link bounds alone the larger of T and a coarse bound of the link
+// bounds' distance, max(|d|_inf, |d|_1 / √3), no square root): like the
+// culled environment passes, the value is exact below T and a lower bound
+// (at least T) otherwise. The proof needs the poses' spectral norm <= 1 + 2^-21 (checked
 // per pose); links or poses that fail it are evaluated without culling.
 //
 // Link pairs (a, b), a < b < kMaxLinks, are numbered in triangular order:

@@ -128,6 +128,12 @@ foreach(board mps2-an385 mps2-an500)
                      ${CMAKE_CURRENT_SOURCE_DIR}/data/fw_approach_band_scenario.json ${fw_data}/demo.machine_id
                      $<TARGET_FILE:stickslip-sim> ${CMAKE_CURRENT_BINARY_DIR}/approach-band-${board})
     set_tests_properties(fw_${board}_approach_band_bit_identical_to_simulator PROPERTIES LABELS target TIMEOUT 180)
+    # Self-collision on: the bucket pulled towards the body stops at k, bit-identical to the simulator.
+    add_test(NAME fw_${board}_self_collision_bit_identical_to_simulator
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_with_sim.sh ${board} ${fw} ${fw_data}/demo.img
+                     ${CMAKE_CURRENT_SOURCE_DIR}/data/fw_self_collision_scenario.json ${fw_data}/demo.machine_id
+                     $<TARGET_FILE:stickslip-sim> ${CMAKE_CURRENT_BINARY_DIR}/self-collision-${board})
+    set_tests_properties(fw_${board}_self_collision_bit_identical_to_simulator PROPERTIES LABELS target TIMEOUT 180)
     # An injected stuck boom encoder (from cycle 50) latches sensor_fault on
     # the board, bit-identically to the simulator (docs/reliability.md).
     add_test(NAME fw_${board}_sensor_fault_latches_bit_identical_to_simulator

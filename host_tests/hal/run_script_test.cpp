@@ -104,8 +104,12 @@ TEST(RunScript, EveryHeaderFieldIsBounded) {
       {80, 2000000, 4, ""},
       {80, 2000001, 4, "approach band (byte 80) out of range"},
       {80, -1, 4, "approach band (byte 80) out of range"},
-      {84, 1, 4, "bytes 84..95 (reserved) are not 0"},
-      {92, 1, 4, "bytes 84..95 (reserved) are not 0"},
+      {84, 1, 4, ""},           // self-collision pair (0, 1)
+      {84, 0x0FFFFFFF, 4, ""},  // all 28 pairs (the image's links are checked at start)
+      {84, 0x10000000, 4, "self-collision pairs (byte 84) use bits 28..31"},
+      {84, static_cast<std::int64_t>(0x80000000u), 4, "self-collision pairs (byte 84) use bits 28..31"},
+      {88, 1, 4, "bytes 88..95 (reserved) are not 0"},
+      {92, 1, 4, "bytes 88..95 (reserved) are not 0"},
   };
   for (const Case& c : cases) {
     std::vector<std::uint8_t> bytes = Script(0, 0);
@@ -266,3 +270,24 @@ TEST(RunScript, RefusalsCarryAStatusAndAReason) {
 }
 
 }  // namespace
+
+TEST(RunScript, TheSelfCollisionPairsReachTheConfiguration) {
+  std::vector<std::uint8_t> bytes = Script(0, 0);
+  hal::RunScript script;
+  ASSERT_EQ(script.Load(bytes.data(), bytes.size()), core::Status::kOk) << script.error();
+  core::ControllerConfig config = core::DefaultControllerConfig();
+  hal::ApplyRunSettings(script.settings(), config);
+  EXPECT_EQ(config.self_collision_pairs, 0u) << "none: today's behaviour";
+  const std::uint32_t pairs = (1u << 3) | (1u << 9);  // (0, 4) tracks-bucket and (1, 4) house-bucket
+  core::image::WriteU32(&bytes[84], pairs);
+  ASSERT_EQ(script.Load(bytes.data(), bytes.size()), core::Status::kOk) << script.error();
+  hal::ApplyRunSettings(script.settings(), config);
+  EXPECT_EQ(config.self_collision_pairs, pairs);
+  EXPECT_EQ(core::ValidateControllerConfig(config), core::ConfigFault::kNone);
+  config.self_collision_pairs = 1u << 27;  // (6, 7): fits kMaxLinks, not a five-link excavator
+  EXPECT_EQ(core::ValidateControllerConfig(config), core::ConfigFault::kNone);
+  config.self_collision_pairs = 1u << 28;
+  EXPECT_EQ(core::ValidateControllerConfig(config), core::ConfigFault::kSelfPairsOutOfRange);
+  EXPECT_NE(std::string(core::ConfigFaultName(core::ConfigFault::kSelfPairsOutOfRange)).find("self_collision"),
+            std::string::npos);
+}

@@ -252,7 +252,7 @@ TEST(SelfClearance, RandomJointsAgainstDoubleGeometry) {
       ASSERT_EQ(culled.pair, exact.pair) << i;
       contact += exact.min_um < 0;
     } else {
-      ASSERT_EQ(culled.min_um, threshold) << i;
+      ASSERT_GE(culled.min_um, threshold) << i;  // a lower bound, at least T
     }
     ASSERT_LE(work.sphere_pair_tests, exact_work.sphere_pair_tests + 1000) << "culling never costs much more";
   }

@@ -7,6 +7,7 @@
 #include <set>
 #include <string>
 
+#include "core/clearance/self_clearance.hpp"
 #include "core/cycle/controller.hpp"
 #include "core/kinematics/excavator_kinematics.hpp"
 #include "test_tables.hpp"
@@ -443,6 +444,19 @@ TEST(ControllerConfig, ABadConfigurationLatchesItsOwnForeverFault) {
     EXPECT_EQ(out.telemetry.fault, core::FaultCode::kConfigInvalid);
     EXPECT_EQ(out.status, core::CycleStatus::kSafeState);
   }
+}
+
+TEST(ControllerConfig, SelfPairsBeyondTheImagesLinksAreRefused) {
+  core::ControllerConfig config = core::DefaultControllerConfig();
+  config.self_collision_pairs = core::LinkPairBit(core::kLinkHouse, core::kLinkBucket);
+  core::ControllerState state{};
+  EXPECT_EQ(core::InitController(FreeTables().view, config, state), core::Status::kOk);
+  EXPECT_EQ(state.clearance.self_pairs(), config.self_collision_pairs);
+  config.self_collision_pairs |= core::LinkPairBit(core::kLinkBucket, 5);  // a sixth link the image has not
+  EXPECT_EQ(core::ValidateControllerConfig(config), core::ConfigFault::kNone) << "within kMaxLinks";
+  EXPECT_EQ(core::ValidateConfigForTables(config, FreeTables().view), core::ConfigFault::kSelfPairsOutOfRange);
+  EXPECT_EQ(core::InitController(FreeTables().view, config, state), core::Status::kInvalidArgument);
+  EXPECT_EQ(state.latched_fault, core::FaultCode::kConfigInvalid);
 }
 
 TEST(ControllerConfig, TheExtremesOfAnAcceptedImageCannotOverflowTheReachBound) {

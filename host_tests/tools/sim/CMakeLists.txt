@@ -20,6 +20,9 @@ target_compile_definitions(link_faults_test
 stickslip_add_gtest(approach_band_closed_loop_test SOURCES approach_band_closed_loop_test.cpp
                     LIBS stickslip_sim stickslip_test_support)
 target_compile_definitions(approach_band_closed_loop_test PRIVATE STICKSLIP_SIM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+stickslip_add_gtest(self_collision_closed_loop_test SOURCES self_collision_closed_loop_test.cpp
+                    LIBS stickslip_sim stickslip_test_support)
+target_compile_definitions(self_collision_closed_loop_test PRIVATE STICKSLIP_SIM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 stickslip_add_gtest(simulated_station_test SOURCES simulated_station_test.cpp LIBS stickslip_sim)
 stickslip_add_gtest(sim_cli_test SOURCES sim_cli_test.cpp LIBS stickslip_test_support)
 target_compile_definitions(sim_cli_test PRIVATE STICKSLIP_SIM_BIN="$<TARGET_FILE:stickslip-sim>")
