@@ -52,6 +52,18 @@ std::int32_t MemberValue(const Vec3Um& a, std::int32_t ra, const Vec3Um& b, std:
   return fx::SubSat(SphereSphereClearanceUm(a, ra, b, rb), kSelfPoseSlackUm);
 }
 
+// Link l at `pose`: within the slack, and its posed link bound's centre,
+// remembered for the pose.
+bool SeePose(SelfScratch& s, std::uint32_t l, const PoseUm& pose) {
+  if (!s.seen_valid[l] || !(s.seen_pose[l] == pose)) {
+    s.seen_pose[l] = pose;
+    s.seen_within_slack[l] = PoseWithinSlack(pose);
+    s.seen_link_centre[l] = Apply(pose, s.link_bound[l].centre_um);
+    s.seen_valid[l] = true;
+  }
+  return s.seen_within_slack[l];
+}
+
 void NextEpoch(SelfScratch& s) {
   if (++s.epoch != 0) return;
   for (auto& e : s.cluster_epoch) e = 0;  // wrapped: forget every pass (bounded, once in 2^32)
@@ -92,8 +104,8 @@ class CulledPair {
   std::int32_t Evaluate(std::uint32_t a, std::uint32_t b) {
     const SphereUm& ba = s_.link_bound[a];
     const SphereUm& bb = s_.link_bound[b];
-    const Vec3Um ca = Apply(poses_[a], ba.centre_um);
-    const Vec3Um cb = Apply(poses_[b], bb.centre_um);
+    const Vec3Um& ca = s_.seen_link_centre[a];  // SeePose ran for both
+    const Vec3Um& cb = s_.seen_link_centre[b];
     ++work_.sphere_pair_tests;
     if (SpheresApart(ca, ba.radius_um, cb, bb.radius_um, margin_)) return fx::Max(t_, CoarseValue(ca, ba, cb, bb));
     PoseBounds(a);
@@ -139,16 +151,24 @@ class CulledPair {
     s_.cluster_epoch[g] = s_.epoch;
   }
 
+  // Cluster i of a against cluster j of b: each member of i against j's
+  // bound first (16 tests instead of 256 when few members are near), then
+  // against j's members, which are posed only when one is needed.
   std::int32_t Members(std::uint32_t a, std::uint32_t i, std::uint32_t b, std::uint32_t j) {
     std::uint32_t a0 = 0, a1 = 0, b0 = 0, b1 = 0;
     Span(a, i, a0, a1);
-    Span(b, j, b0, b1);
+    const std::uint32_t h = clusters_.first[b] + j;
     const SphereUm* sa = model_.links[a].spheres;
     const SphereUm* sb = model_.links[b].spheres;
     const Vec3Um* pa = s_.posed_sphere + s_.sphere_offset[a];
     const Vec3Um* pb = s_.posed_sphere + s_.sphere_offset[b];
+    bool b_posed = false;
     std::int32_t v = t_;
     for (std::uint32_t m = a0; m < a1; ++m) {  // <= kClusterSize each
+      ++work_.sphere_pair_tests;
+      if (SpheresApart(pa[m], sa[m].radius_um, s_.posed_bound[h], clusters_.bound[h].radius_um, margin_)) continue;
+      if (!b_posed) Span(b, j, b0, b1);
+      b_posed = true;
       for (std::uint32_t n = b0; n < b1; ++n) {
         ++work_.sphere_pair_tests;
         if (SpheresApart(pa[m], sa[m].radius_um, pb[n], sb[n].radius_um, margin_)) continue;
@@ -201,6 +221,7 @@ void BuildSelfBounds(const ManipulatorModel& model, const ClusterBounds& cluster
   std::uint32_t offset = 0;
   for (std::uint32_t l = 0; l < kMaxLinks; ++l) {
     s.link_bound_ok[l] = false;
+    s.seen_valid[l] = false;
     s.sphere_offset[l] = 0;
     s.bound_epoch[l] = 0;
     if (l >= model.LinkCount() || l >= clusters.link_count || clusters.count[l] == 0) continue;
@@ -229,7 +250,7 @@ SelfClearance EvaluateSelfClearance(const ManipulatorModel& model, const Cluster
     for (std::uint32_t b = a + 1; b < kMaxLinks; ++b, ++index) {
       if (((mask >> index) & 1u) == 0) continue;
       const bool cull =
-          !exact && s.link_bound_ok[a] && s.link_bound_ok[b] && PoseWithinSlack(poses[a]) && PoseWithinSlack(poses[b]);
+          !exact && s.link_bound_ok[a] && s.link_bound_ok[b] && SeePose(s, a, poses[a]) && SeePose(s, b, poses[b]);
       const std::int32_t v =
           cull ? culled.Evaluate(a, b) : ExactPair(model.links[a], poses[a], model.links[b], poses[b], work);
       if (v < out.min_um) out = {v, static_cast<std::uint8_t>(index)};

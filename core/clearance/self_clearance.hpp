@@ -106,6 +106,13 @@ struct SelfScratch {
   std::uint32_t cluster_epoch[kMaxClusters];  // posed_sphere of the cluster's members is this pass's
   std::uint32_t bound_epoch[kMaxLinks];       // posed_bound of the link's clusters is this pass's
   std::uint32_t epoch;
+  // Per link, the last pose seen, whether it is within the slack and its
+  // posed link bound: a link whose pose did not change (the tracks always,
+  // the house while the swing holds) is not checked again.
+  PoseUm seen_pose[kMaxLinks];
+  bool seen_valid[kMaxLinks];
+  bool seen_within_slack[kMaxLinks];
+  Vec3Um seen_link_centre[kMaxLinks];
 };
 
 // The link bounds, from the clusters built for `model` (call after

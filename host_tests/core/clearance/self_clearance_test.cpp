@@ -257,7 +257,49 @@ TEST(SelfClearance, RandomJointsAgainstDoubleGeometry) {
     ASSERT_LE(work.sphere_pair_tests, exact_work.sphere_pair_tests + 1000) << "culling never costs much more";
   }
   EXPECT_GT(below, 60) << "the sweep reaches the near cases";
+  std::printf("sweep: %d of 1200 configurations below 1 m, %d in contact\n", below, contact);
   EXPECT_GT(contact, 10) << "and interpenetration";
+}
+
+// The work of one pass with T = k = 10 cm over the same sweep: how many
+// sphere-sphere tests (bounds included) culling leaves, for the cost figures
+// of docs/self-collision.md. Printed, and bounded by the exact path's count.
+TEST(SelfClearance, CulledWorkPerPass) {
+  std::mt19937_64 rng(21);
+  static Synthetic s = MakeSynthetic(rng);
+  static core::ClusterBounds clusters;
+  static core::SelfScratch scratch;
+  core::BuildClusterBounds(s.model, clusters);
+  core::BuildSelfBounds(s.model, clusters, scratch);
+  core::ExcavatorParams p = test_support::TestExcavatorParams();
+  const std::uint32_t mask = core::LinkPairBit(core::kLinkHouse, core::kLinkBucket) |
+                             core::LinkPairBit(core::kLinkTracks, core::kLinkBucket) |
+                             core::LinkPairBit(core::kLinkTracks, core::kLinkStick);
+  std::uint32_t most = 0, most_near = 0;
+  std::uint64_t total = 0;
+  int n = 0;
+  for (int i = 0; i < 3000; ++i) {
+    core::JointAngles q{};
+    for (std::uint32_t j = 0; j < 4; ++j) {
+      std::uniform_int_distribution<std::int64_t> d(p.joint_min[j].raw, p.joint_max[j].raw);
+      q.q[j] = {static_cast<std::int32_t>(d(rng))};
+    }
+    const core::ExcavatorPoses fk = core::ForwardKinematics(p, q);
+    core::WorkCounter work;
+    const core::SelfClearance c =
+        core::EvaluateSelfClearance(s.model, clusters, scratch, mask, fk.link, 100000, false, work);
+    most = std::max(most, work.sphere_pair_tests);
+    if (c.min_um < 300000) most_near = std::max(most_near, work.sphere_pair_tests);
+    total += work.sphere_pair_tests;
+    ++n;
+  }
+  const std::uint32_t all_pairs =
+      3 * 0 + static_cast<std::uint32_t>(s.spheres[core::kLinkBucket].size() * (s.spheres[core::kLinkHouse].size() +
+                                                                                s.spheres[core::kLinkTracks].size()) +
+                                         s.spheres[core::kLinkStick].size() * s.spheres[core::kLinkTracks].size());
+  std::printf("self pass, T = 10 cm, 3 pairs (%u sphere pairs): mean %.1f, max %u tests (max %u within 30 cm)\n",
+              all_pairs, static_cast<double>(total) / n, most, most_near);
+  EXPECT_LT(most, all_pairs) << "culling reads fewer pairs than all";
 }
 
 TEST(SelfClearance, NoPairsAndPairsBeyondTheModel) {
