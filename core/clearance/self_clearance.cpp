@@ -39,12 +39,12 @@ bool PoseWithinSlack(const PoseUm& pose) {
 // for telemetry when the link bounds alone clear the pair: |d| >= max |d_i|
 // and |d| >= (|d_x| + |d_y| + |d_z|) / √3, with 1/√3 rounded down to
 // 37837 / 2^16. |d_i| < 2^32, so the sum times 37837 stays below 2^50.
-std::int32_t CoarseValue(const Vec3Um& a, const SphereUm& ba, const Vec3Um& b, const SphereUm& bb) {
+std::int32_t CoarseValue(const Vec3Um& a, std::int32_t ra, const Vec3Um& b, std::int32_t rb) {
   const std::int64_t dx = AbsDiff(a.x, b.x), dy = AbsDiff(a.y, b.y), dz = AbsDiff(a.z, b.z);
   const std::int64_t most = dx > dy ? (dx > dz ? dx : dz) : (dy > dz ? dy : dz);
   const std::int64_t l1 = ((dx + dy + dz) * 37837) >> 16;
   const std::int64_t d = most > l1 ? most : l1;
-  return fx::SaturateToInt32(d - RadiusOrZero(ba.radius_um) - RadiusOrZero(bb.radius_um) - kSelfPoseSlackUm);
+  return fx::SaturateToInt32(d - RadiusOrZero(ra) - RadiusOrZero(rb) - kSelfPoseSlackUm);
 }
 
 // The value of one posed member pair: the geometry less the pose slack.
@@ -98,7 +98,7 @@ class CulledPair {
         s_(s),
         poses_(poses),
         t_(exact_below_um),
-        margin_(std::int64_t{exact_below_um} + kSelfPoseSlackUm),
+        best_(exact_below_um),
         work_(work) {}
 
   std::int32_t Evaluate(std::uint32_t a, std::uint32_t b) {
@@ -107,19 +107,24 @@ class CulledPair {
     const Vec3Um& ca = s_.seen_link_centre[a];  // SeePose ran for both
     const Vec3Um& cb = s_.seen_link_centre[b];
     ++work_.sphere_pair_tests;
-    if (SpheresApart(ca, ba.radius_um, cb, bb.radius_um, margin_)) return fx::Max(t_, CoarseValue(ca, ba, cb, bb));
+    if (SpheresApart(ca, ba.radius_um, cb, bb.radius_um, Margin())) return Floor(ca, ba.radius_um, cb, bb.radius_um);
     PoseBounds(a);
     PoseBounds(b);
-    std::int32_t v = t_;
+    std::int32_t v = fx::kInt32Max;
     for (std::uint32_t i = 0; i < clusters_.count[a]; ++i) {  // <= kMaxClusters in all
       const std::uint32_t g = clusters_.first[a] + i;
       ++work_.sphere_pair_tests;
-      if (SpheresApart(s_.posed_bound[g], clusters_.bound[g].radius_um, cb, bb.radius_um, margin_)) continue;
+      const std::int32_t rg = clusters_.bound[g].radius_um;
+      if (SpheresApart(s_.posed_bound[g], rg, cb, bb.radius_um, Margin())) {
+        v = fx::Min(v, Floor(s_.posed_bound[g], rg, cb, bb.radius_um));
+        continue;
+      }
       for (std::uint32_t j = 0; j < clusters_.count[b]; ++j) {
         const std::uint32_t h = clusters_.first[b] + j;
         ++work_.sphere_pair_tests;
-        if (SpheresApart(s_.posed_bound[g], clusters_.bound[g].radius_um, s_.posed_bound[h],
-                         clusters_.bound[h].radius_um, margin_)) {
+        const std::int32_t rh = clusters_.bound[h].radius_um;
+        if (SpheresApart(s_.posed_bound[g], rg, s_.posed_bound[h], rh, Margin())) {
+          v = fx::Min(v, Floor(s_.posed_bound[g], rg, s_.posed_bound[h], rh));
           continue;
         }
         v = fx::Min(v, Members(a, i, b, j));
@@ -129,6 +134,17 @@ class CulledPair {
   }
 
  private:
+  std::int64_t Margin() const { return std::int64_t{best_} + kSelfPoseSlackUm; }
+
+  // What two spheres proven Margin() apart contribute: at least best_; while
+  // nothing below T is found, the larger of T and their coarse bound, so
+  // that a clear pair reports more than "at least T" (telemetry, and the
+  // monitor's proof from the last setpoint). No square root.
+  std::int32_t Floor(const Vec3Um& a, std::int32_t ra, const Vec3Um& b, std::int32_t rb) const {
+    if (best_ < t_) return best_;
+    return fx::Max(t_, CoarseValue(a, ra, b, rb));
+  }
+
   void PoseBounds(std::uint32_t l) {
     if (s_.bound_epoch[l] == s_.epoch) return;
     for (std::uint32_t i = 0; i < clusters_.count[l]; ++i) {
@@ -163,16 +179,25 @@ class CulledPair {
     const Vec3Um* pa = s_.posed_sphere + s_.sphere_offset[a];
     const Vec3Um* pb = s_.posed_sphere + s_.sphere_offset[b];
     bool b_posed = false;
-    std::int32_t v = t_;
+    std::int32_t v = fx::kInt32Max;
     for (std::uint32_t m = a0; m < a1; ++m) {  // <= kClusterSize each
       ++work_.sphere_pair_tests;
-      if (SpheresApart(pa[m], sa[m].radius_um, s_.posed_bound[h], clusters_.bound[h].radius_um, margin_)) continue;
+      const std::int32_t rh = clusters_.bound[h].radius_um;
+      if (SpheresApart(pa[m], sa[m].radius_um, s_.posed_bound[h], rh, Margin())) {
+        v = fx::Min(v, Floor(pa[m], sa[m].radius_um, s_.posed_bound[h], rh));
+        continue;
+      }
       if (!b_posed) Span(b, j, b0, b1);
       b_posed = true;
       for (std::uint32_t n = b0; n < b1; ++n) {
         ++work_.sphere_pair_tests;
-        if (SpheresApart(pa[m], sa[m].radius_um, pb[n], sb[n].radius_um, margin_)) continue;
-        v = fx::Min(v, MemberValue(pa[m], sa[m].radius_um, pb[n], sb[n].radius_um));
+        if (SpheresApart(pa[m], sa[m].radius_um, pb[n], sb[n].radius_um, Margin())) {
+          v = fx::Min(v, Floor(pa[m], sa[m].radius_um, pb[n], sb[n].radius_um));
+          continue;
+        }
+        const std::int32_t value = MemberValue(pa[m], sa[m].radius_um, pb[n], sb[n].radius_um);
+        v = fx::Min(v, value);
+        best_ = fx::Min(best_, value);
       }
     }
     return v;
@@ -183,7 +208,10 @@ class CulledPair {
   SelfScratch& s_;
   const PoseUm* poses_;
   std::int32_t t_;
-  std::int64_t margin_;
+  // The least value found so far in this pass (T to start): a pair, cluster
+  // or member proven at least best_ + slack apart cannot lower the minimum,
+  // so it is skipped, and square roots are taken only for values that do.
+  std::int32_t best_;
   WorkCounter& work_;
 };
 

@@ -16,12 +16,14 @@
 // member sphere lies inside its posed cluster bound, every posed bound inside
 // its link's bound (built the same way from the cluster bounds, with the same
 // pose slack), so two bounds at least r_A + r_B + T + slack apart prove that
-// every member pair is at least T clear. Such pairs report T (a pair cleared
-// by its link bounds alone the larger of T and a coarse bound of the link
-// bounds' distance, max(|d|_inf, |d|_1 / √3), no square root): like the
-// culled environment passes, the value is exact below T and a lower bound
-// (at least T) otherwise. The proof needs the poses' spectral norm <= 1 + 2^-21 (checked
-// per pose); links or poses that fail it are evaluated without culling.
+// every member pair is at least T clear. Such spheres report the larger of T
+// and a coarse bound of their distance, max(|d|_inf, |d|_1 / √3), no square
+// root: like the culled environment passes, the value is exact below T and a
+// lower bound (at least T) otherwise. Within a pass the threshold falls to the
+// least value found so far: what cannot lower the minimum is skipped, and a
+// square root is taken only for a member pair that does. The proof needs the
+// poses' spectral norm <= 1 + 2^-21 (checked per pose); links or poses that
+// fail it are evaluated without culling.
 //
 // Link pairs (a, b), a < b < kMaxLinks, are numbered in triangular order:
 // (0,1) = 0, (0,2) = 1, ... (0,7) = 6, (1,2) = 7, ... (6,7) = 27. A set of
