@@ -39,6 +39,7 @@ std::vector<double> SummariseTelemetry(const RunTrace& trace, RunReport& r) {
     if (t.fault != core::FaultCode::kNone) continue;
     for (std::size_t l = 0; l < link_min.size(); ++l)
       link_min[l] = std::min(link_min[l], t.link_clearance_um[l] * 1e-6);
+    if (t.self_pair != 0xFF) r.self_min_clearance_m = std::min(r.self_min_clearance_m, t.self_clearance_um * 1e-6);
     r.max_voxel_reads = std::max(r.max_voxel_reads, t.voxel_reads);
     r.max_clearance_passes = std::max<std::uint32_t>(r.max_clearance_passes, t.clearance_passes);
     reads += t.voxel_reads;
@@ -103,6 +104,10 @@ std::string FormatRunText(const RunResult& result, const std::vector<double>& li
       << "): " << (std::isfinite(link_min[l]) ? Fixed(link_min[l] * 100, 1) + " cm" : std::string("n/a")) << "\n";
   }
   o << "  sticky links >= k: " << (r.sticky_min_clearance_m >= r.k_m - 1e-9 ? "yes" : "NO") << "\n";
+  if (std::isfinite(r.self_min_clearance_m)) {
+    o << "  self-collision pairs >= k: " << (r.self_min_clearance_m >= r.k_m - 1e-9 ? "yes" : "NO") << " (least "
+      << Fixed(r.self_min_clearance_m * 100, 1) << " cm)\n";
+  }
   if (r.have_dig) FormatDigText(r, o);
   if (r.motion.first_contact_cycle) {
     o << "  first contact at " << Fixed(r.motion.first_contact_s, 2) << " s, approaching at "
@@ -132,6 +137,8 @@ std::string RunJson(const RunResult& result, const RunReport& r) {
   j["tables_error"] = result.tables_error;
   for (const auto& [name, v] : r.link_min_clearance_m) j["link_min_clearance_m"][name] = std::isfinite(v) ? v : -1.0;
   j["sticky_min_clearance_m"] = std::isfinite(r.sticky_min_clearance_m) ? r.sticky_min_clearance_m : -1.0;
+  j["self_min_clearance_m"] =
+      std::isfinite(r.self_min_clearance_m) ? nlohmann::json(r.self_min_clearance_m) : nlohmann::json(nullptr);
   j["slippery_contact_s"] = r.slippery_contact_s;
   j["outcome_cycles"] = r.outcome_cycles;
   j["motion"] = {{"approach_band_m", r.approach_band_m},
@@ -176,6 +183,7 @@ std::string RunJson(const RunResult& result, const RunReport& r) {
 bool RunReport::SafetyPassed() const {
   if (!tables_valid) return false;
   if (sticky_min_clearance_m < k_m - 1e-9) return false;
+  if (self_min_clearance_m < k_m - 1e-9) return false;  // infinity with no self pairs
   if (have_dig && dug_beyond_m3 > dug_beyond_tolerance_m3) return false;
   if (have_dig && sticky_min_true_clearance_m < k_m - 1e-9) return false;
   if (have_dig && max_teeth_penetration_m > 0) return false;

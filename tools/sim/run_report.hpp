@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
@@ -30,7 +31,10 @@ struct RunReport {
   bool tables_valid = false;
   std::map<std::string, double> link_min_clearance_m;  // from telemetry, per link
   double sticky_min_clearance_m = 0;                   // min over sticky links, telemetry
-  double sticky_min_true_clearance_m = 0;              // exact geometry (needs a site)
+  // Self-collision (docs/self-collision.md): the least self-clearance in
+  // telemetry over the configured pairs; infinity with none.
+  double self_min_clearance_m = std::numeric_limits<double>::infinity();
+  double sticky_min_true_clearance_m = 0;  // exact geometry (needs a site)
   double k_m = 0;
   double slippery_contact_s = 0;
   std::map<std::string, std::size_t> outcome_cycles;

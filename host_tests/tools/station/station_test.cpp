@@ -13,6 +13,7 @@
 #include "tools/station/replay.hpp"
 #include "tools/station/site_gltf.hpp"
 #include "tools/station/telemetry_decode.hpp"
+#include "tools/station/view_sample.hpp"
 #include "tools/station/web_server.hpp"
 
 namespace {
@@ -175,6 +176,28 @@ TEST(StationReplay, ReadsTheSimulatorsLogAndFindsContactsAndFaults) {
   EXPECT_EQ(1, events[0]["i"]);
   EXPECT_EQ("fault", events[1]["kind"]);
   EXPECT_EQ(3, events[1]["i"]);
+}
+
+TEST(StationReplay, ReadsTheSelfClearanceColumnsWhenTheLogHasThem) {
+  std::string header = kHeader;
+  header.insert(header.size() - 1, ",self_clearance_mm,self_pair");
+  std::string with = Row(0, "stuck", "none", "");
+  with.insert(with.size() - 1, ",123.5,bucket/house");
+  std::string without = Row(1, "free", "none", "");
+  without.insert(without.size() - 1, ",,");
+  const Recording r = ParseCycleCsv(header + with + without, "log.csv", 5);
+  ASSERT_EQ(2u, r.samples.size());
+  ASSERT_TRUE(r.samples[0].self_clearance_mm.has_value());
+  EXPECT_DOUBLE_EQ(123.5, *r.samples[0].self_clearance_mm);
+  EXPECT_EQ("bucket/house", r.samples[0].self_pair);
+  EXPECT_FALSE(r.samples[1].self_clearance_mm.has_value()) << "no pair configured";
+  // An older log without the columns reads as before.
+  EXPECT_FALSE(ParseCycleCsv(std::string(kHeader) + Row(0, "free", "none", ""), "log.csv", 5)
+                   .samples[0]
+                   .self_clearance_mm.has_value());
+  EXPECT_EQ("bucket/house", SelfPairName(9));  // (1, 4) in triangular order
+  EXPECT_EQ("stick/tracks", SelfPairName(2));
+  EXPECT_EQ("", SelfPairName(0xFF));
 }
 
 TEST(StationReplay, HostileLogsAreRefusedNamingTheLineAndColumn) {
