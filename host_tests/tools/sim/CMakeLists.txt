@@ -54,6 +54,14 @@ if(CMAKE_BUILD_TYPE STREQUAL "Release")
                      --site ${site} --seeds 12 --direction-deg 30 --magnitude 0.5 --out ${out}/sweep-${stencil} ${check})
     set_tests_properties(sweep_${stencil} PROPERTIES FIXTURES_REQUIRED tables_${stencil} LABELS "closed_loop;long")
   endforeach()
+  # Self-collision (docs/self-collision.md): the bucket pulled in and down towards the cab on the
+  # corner site stops at k from the machine's own body. Not --check: it digs nothing.
+  add_test(NAME closed_loop_self_collision
+           COMMAND $<TARGET_FILE:stickslip-sim> run --tables ${out}/paper-corner.img
+                   --scenario ${ref}/scenarios/self-collision.json --machine ${machine}
+                   --site ${ref}/sites/paper-corner.json --out ${out}/run-self-collision)
+  set_tests_properties(closed_loop_self_collision PROPERTIES FIXTURES_REQUIRED tables_corner LABELS closed_loop
+                       PASS_REGULAR_EXPRESSION "sticky links >= k: yes.*self-collision pairs >= k: yes.*stuck=")
   # Why the tangent slide exists: with the paper's axis-aligned Λ alone the
   # wave's rising flanks stall the bucket (both "in" and "down" point into the
   # slope) and the dig stalls short of the scenario's minimum, while nothing
