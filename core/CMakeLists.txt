@@ -3,6 +3,7 @@ add_library(stickslip_core STATIC
   clearance/clearance.cpp
   clearance/cluster_bounds.cpp
   clearance/evaluator.cpp
+  clearance/self_clearance.cpp
   cycle/telemetry_codec.cpp
   cycle/incursion_log.cpp
   cycle/warning_zones.cpp

@@ -1,5 +1,6 @@
 #include "core/cycle/controller_config.hpp"
 
+#include "core/clearance/self_clearance.hpp"
 #include "core/kinematics/excavator_params.hpp"
 
 namespace core {
@@ -21,6 +22,7 @@ ControllerConfig DefaultControllerConfig() {
   c.slide = SlideRule::kMaskThenTangent;
   c.approach_band_um = 0;  // today's behaviour unless a run asks for the band
   c.warning_band_um = 0;   // zones stop and clear only unless a run asks for the band
+  c.self_collision_pairs = 0;  // no self pairs unless a run configures them
   c.sensor = DefaultSensorPlausibilityConfig();
   return c;
 }
@@ -62,6 +64,8 @@ const char* ConfigFaultName(ConfigFault fault) {
     case ConfigFault::kBadSlideRule: return "slide_rule_invalid: expected paper or tangent";
     case ConfigFault::kApproachBandOutOfRange: return "approach_band_out_of_range: expected 0 .. 2 m";
     case ConfigFault::kWarningBandOutOfRange: return "warning_band_out_of_range: expected 0 .. 2 m";
+    case ConfigFault::kSelfPairsOutOfRange:
+      return "self_collision_pairs_out_of_range: expected pairs of the table image's links only";
   }
   return "unknown";
 }
@@ -84,6 +88,16 @@ ConfigFault ValidateControllerConfig(const ControllerConfig& c) {
   if (c.slide != SlideRule::kPaperMask && c.slide != SlideRule::kMaskThenTangent) return ConfigFault::kBadSlideRule;
   if (!in(c.approach_band_um, 0, kMaxApproachBandUm)) return ConfigFault::kApproachBandOutOfRange;
   if (!in(c.warning_band_um, 0, kMaxWarningBandUm)) return ConfigFault::kWarningBandOutOfRange;
+  if ((c.self_collision_pairs & ~SelfPairsAllowed(kMaxLinks)) != 0) return ConfigFault::kSelfPairsOutOfRange;
+  return ConfigFault::kNone;
+}
+
+ConfigFault ValidateConfigForTables(const ControllerConfig& c, const TablesView& tables) {
+  const ConfigFault fault = ValidateControllerConfig(c);
+  if (fault != ConfigFault::kNone) return fault;
+  if ((c.self_collision_pairs & ~SelfPairsAllowed(tables.model.LinkCount())) != 0) {
+    return ConfigFault::kSelfPairsOutOfRange;
+  }
   return ConfigFault::kNone;
 }
 

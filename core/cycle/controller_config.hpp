@@ -44,6 +44,11 @@ struct ControllerConfig {
   // Warning zones (core/cycle/warning_zones.hpp): the band above k reported
   // as the warning zone; 0: stop and clear only.
   std::int32_t warning_band_um;
+  // Self-collision: the link pairs whose spheres are checked against each
+  // other (core/clearance/self_clearance.hpp, a mask in triangular order;
+  // 0: none). Self-contact is sticky: a command that brings a pair within k
+  // is stopped, whatever the links' modes.
+  std::uint32_t self_collision_pairs;
 };
 
 // The threshold every clearance pass of the cycle is exact below: k + w, so
@@ -95,11 +100,18 @@ enum class ConfigFault : std::uint8_t {
   kBadSlideRule,
   kApproachBandOutOfRange,
   kWarningBandOutOfRange,
+  kSelfPairsOutOfRange,  // a self-collision pair beyond the model's links
 };
-inline constexpr ConfigFault kLastConfigFault = ConfigFault::kWarningBandOutOfRange;
+inline constexpr ConfigFault kLastConfigFault = ConfigFault::kSelfPairsOutOfRange;
 const char* ConfigFaultName(ConfigFault fault);
 
 // Every field of `config` against its range; the first one out of range.
+// Self pairs are checked against kMaxLinks here, against the tables' links by
+// ValidateConfigForTables.
 ConfigFault ValidateControllerConfig(const ControllerConfig& config);
+
+// ValidateControllerConfig, then the self-collision pairs against the links
+// the tables' model has (InitController's check, and what the firmware names).
+ConfigFault ValidateConfigForTables(const ControllerConfig& config, const TablesView& tables);
 
 }  // namespace core

@@ -93,6 +93,11 @@ struct TelemetryRecord {
   std::uint16_t approach_scale;
   // Each link's zone (core/cycle/warning_zones.hpp): link l in bits 2l .. 2l + 1.
   std::uint16_t link_zones;
+  // Self-collision (core/clearance/self_clearance.hpp): the minimum over the
+  // configured link pairs of the reported configuration, and its pair's
+  // triangular index; INT32_MAX and 0xFF with no pairs.
+  std::int32_t self_clearance_um;
+  std::uint8_t self_pair;
 };
 
 }  // namespace core

@@ -69,6 +69,8 @@ void EncodeTelemetry(const TelemetryRecord& r, std::uint8_t (&out)[kTelemetryByt
   for (const std::uint32_t v : counters) w.U32(v);
   w.U16(r.approach_scale);
   w.U16(r.link_zones);
+  w.I32(r.self_clearance_um);
+  w.U8(r.self_pair);
 }
 
 void TelemetryToHex(const std::uint8_t (&bytes)[kTelemetryBytes], char (&out)[2 * kTelemetryBytes + 1]) {

@@ -29,7 +29,10 @@
 //          the host's OperatorTransport); the commands then only count the cycles
 //   77  3  reserved, 0
 //   80  4  approach band µm (fractional λ, core/filter/approach_band.hpp; 0: off; <= 2 m)
-//   84  4  reserved, 0
+//   84  4  self-collision link pairs (u32 mask, bit LinkPairIndex(a, b) for the pair a < b in
+//          triangular order: (0,1) bit 0 .. (0,7) bit 6, (1,2) bit 7 .. (6,7) bit 27;
+//          core/clearance/self_clearance.hpp); bits 28-31 zero; 0: none. Pairs beyond the
+//          table image's links are refused when the controller starts (config_invalid)
 //   88  4  warning band µm (u32; the warning zone above k, core/cycle/warning_zones.hpp;
 //          0: zones stop and clear only; <= 2 m)
 //   92  4  reserved, 0
@@ -106,6 +109,7 @@ struct RunSettings {
   RunLinkSettings link;
   std::int32_t approach_band_um;
   std::int32_t warning_band_um;  // bytes 88..91 (read as u32, bounded to 2 m)
+  std::uint32_t self_collision_pairs;  // byte 84: the self-collision pair mask
 };
 
 // Byte 56 of the header. kDefault keeps the controller's default rule.

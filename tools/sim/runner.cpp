@@ -4,6 +4,7 @@
 #include <cstring>
 #include <sstream>
 
+#include "core/clearance/self_clearance.hpp"
 #include "core/cycle/telemetry_codec.hpp"
 #include "core/cycle/warning_zones.hpp"
 #include "core/kinematics/excavator_kinematics.hpp"
@@ -136,6 +137,15 @@ std::string CsvField(const std::string& text) {
   return quoted + '"';
 }
 
+// "bucket/house" for a self pair's triangular index, "" for none.
+std::string SelfPairText(std::uint8_t index) {
+  static const char* const kNames[core::kMaxLinks] = {"tracks", "house",  "boom",   "stick",
+                                                      "bucket", "link 5", "link 6", "link 7"};
+  if (index >= core::kMaxLinkPairs) return "";
+  const core::LinkPair pair = core::LinkPairAt(index);
+  return std::string(kNames[pair.b]) + "/" + kNames[pair.a];
+}
+
 }  // namespace
 
 void WriteCycleCsv(const RunTrace& trace, const std::string& path) {
@@ -153,7 +163,7 @@ void WriteCycleCsv(const RunTrace& trace, const std::string& path) {
   o << ",link_state,link_age_ms,link_sequence,link_good,link_corruption,link_repetition,link_loss,link_wrong_order"
        ",link_insertion,link_delay,link_masquerade,link_addressing";
   for (const auto& name : trace.link_names) o << ",zone_" << CsvField(name);
-  o << '\n';
+  o << ",self_clearance_mm,self_pair\n";  // empty with no self-collision pair
   for (const TraceSample& s : trace.samples) {
     const core::TelemetryRecord& t = s.telemetry;
     o.precision(3);
@@ -186,7 +196,11 @@ void WriteCycleCsv(const RunTrace& trace, const std::string& path) {
     for (std::size_t z = 0; z < trace.link_names.size(); ++z) {
       o << ',' << core::ZoneName(core::LinkZone(t.link_zones, static_cast<std::uint32_t>(z)));
     }
-    o << '\n';
+    o.precision(3);
+    const std::string pair = SelfPairText(t.self_pair);
+    o << ',';
+    if (!pair.empty()) o << t.self_clearance_um * 1e-3;
+    o << ',' << pair << '\n';
   }
   WriteFileAtomically(path, o.str());
 }

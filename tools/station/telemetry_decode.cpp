@@ -88,6 +88,8 @@ bool DecodeTelemetry(const std::uint8_t* bytes, std::size_t size, Telemetry& out
   }
   t.approach_scale = r.U16();
   t.link_zones = r.U16();
+  t.self_clearance_um = r.I32();
+  t.self_pair = r.U8();
   return true;
 }
 

@@ -13,7 +13,7 @@
 //   127 last good age u32 | 131 last sequence u32 | 135 link counters 9 x u32
 //   (good, corruption, repetition, loss, wrong order, insertion, delay,
 //   masquerade, addressing) | 171 approach scale u16 | 173 link zones u16
-//   (link l in bits 2l .. 2l + 1) | 175 end.
+//   (link l in bits 2l .. 2l + 1) | 175 self clearance i32 | 179 self pair u8 | 180 end.
 #include "core/cycle/telemetry_codec.hpp"
 
 #include <gtest/gtest.h>
@@ -25,7 +25,7 @@ namespace {
 
 constexpr std::uint8_t kCanary = 0xA5;
 
-static_assert(core::kTelemetryBytes == 175);
+static_assert(core::kTelemetryBytes == 180);
 
 core::TelemetryRecord Sample() {
   core::TelemetryRecord r{};
@@ -54,6 +54,8 @@ core::TelemetryRecord Sample() {
   r.link.counters = {1, 2, 3, 4, 5, 6, 7, 8, 0xFFFFFFFEu};
   r.approach_scale = 0x0102;
   r.link_zones = 0xA4E1;
+  r.self_clearance_um = -123456;
+  r.self_pair = 19;
   return r;
 }
 
@@ -124,6 +126,8 @@ TEST(TelemetryCodec, EveryFieldAtItsOffsetLittleEndian) {
   EXPECT_EQ(U32(b + 167), 0xFFFFFFFEu);
   EXPECT_EQ(U16(b + 171), 0x0102);
   EXPECT_EQ(U16(b + 173), 0xA4E1);
+  EXPECT_EQ(I32(b + 175), -123456);
+  EXPECT_EQ(b[179], 19);
 }
 
 TEST(TelemetryCodec, LambdaBitsAndAcknowledge) {

@@ -36,6 +36,7 @@ export class Panels {
     this.showState(s.status, s.fault, s.ls, s.age, s.ctr);
     this.showClearances(s.cl);
     this.showZone(s.zones);
+    this.showSelf(s.self);
   }
 
   // The worst zone of any link, as the machine's warning lamp shows it (none from a log.csv).
@@ -44,6 +45,19 @@ export class Panels {
     const worst = (zones || []).reduce((w, z) => (order.indexOf(z) > order.indexOf(w) ? z : w), 'clear');
     $('zone').textContent = zones && zones.length ? worst : '–';
     $('zone').className = worst;
+  }
+
+  // Self-collision: the closest configured link pair, against k.
+  showSelf(self) {
+    const cell = $('self');
+    if (!cell) return;
+    if (!self) {
+      cell.textContent = 'off';
+      cell.className = '';
+      return;
+    }
+    cell.textContent = `${self.pair} ${self.mm > 9999 ? '> 10 m' : `${self.mm.toFixed(0)} mm`}`;
+    cell.className = self.mm < this.k_mm ? 'safe' : 'ok';
   }
 
   // The machine's return frame (live), when no telemetry shows more.
