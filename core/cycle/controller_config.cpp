@@ -20,8 +20,8 @@ ControllerConfig DefaultControllerConfig() {
   c.tracking_window = AngleFromMillidegrees(1000);
   c.clearance_fault_um = 0;
   c.slide = SlideRule::kMaskThenTangent;
-  c.approach_band_um = 0;  // today's behaviour unless a run asks for the band
-  c.warning_band_um = 0;   // zones stop and clear only unless a run asks for the band
+  c.approach_band_um = 0;      // today's behaviour unless a run asks for the band
+  c.warning_band_um = 0;       // zones stop and clear only unless a run asks for the band
   c.self_collision_pairs = 0;  // no self pairs unless a run configures them
   c.sensor = DefaultSensorPlausibilityConfig();
   return c;

@@ -108,7 +108,7 @@ struct RunSettings {
   std::uint8_t slide_rule;  // RunSlideRule: which slide the bucket uses
   RunLinkSettings link;
   std::int32_t approach_band_um;
-  std::int32_t warning_band_um;  // bytes 88..91 (read as u32, bounded to 2 m)
+  std::int32_t warning_band_um;        // bytes 88..91 (read as u32, bounded to 2 m)
   std::uint32_t self_collision_pairs;  // byte 84: the self-collision pair mask
 };
 
