@@ -21,6 +21,7 @@ add_library(stickslip_core STATIC
   cycle/controller_config.cpp
   cycle/cycle_types.cpp
   cycle/motion.cpp
+  cycle/work_budget.cpp
   cycle/safe_state.cpp
   cycle/sensor_plausibility.cpp
   cycle/step_telemetry.cpp

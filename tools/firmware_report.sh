@@ -54,6 +54,8 @@ declare -A cost
 for b in "${boards[@]}"; do
   cost[$b,nominal]="$(cost_run "$b" "$data/paper_nominal.run" 0)"
   cost[$b,worst]="$(cost_run "$b" "$data/paper_worst.run" 157)"
+  cost[$b,climb]="$(cost_run "$b" "$data/paper_climb.run" 0)"
+  cost[$b,climb_all_on]="$(cost_run "$b" "$data/paper_climb_all_on.run" 0)"
 done
 high_water() { grep -h '^STACK' "$out/$1-paper_worst.log" | sed -n 's/.*max_used=\([0-9]*\).*/\1/p'; }
 
@@ -131,7 +133,9 @@ high_water() { grep -h '^STACK' "$out/$1-paper_worst.log" | sed -n 's/.*max_used
   echo "Instructions spent in core::Step per 10 ms cycle (the HAL's SysTick stamps around it; tick x 40)."
   echo "Nominal: up, out and swinging, no obstacle within k. Worst case: down, out and swinging into the floor"
   echo "with the bucket level, so that all 157 bucket spheres are in slippery contact every cycle, the"
-  echo "slippery mask runs for each and the filtered command is re-checked over all 957 spheres."
+  echo "slippery mask runs for each and the filtered command is re-checked over all 957 spheres. Climb:"
+  echo "the same push from where it first needs all three re-checks of the tangent rule; climb all on: with"
+  echo "the approach band, three self-collision pairs and the warning zones. The target is the largest max."
   echo
   echo "| board | case | cycles | voxel reads / cycle | bucket spheres in contact | instructions / cycle, mean | max |"
   echo "| --- | --- | --- | --- | --- | --- | --- |"
@@ -140,7 +144,16 @@ high_water() { grep -h '^STACK' "$out/$1-paper_worst.log" | sed -n 's/.*max_used
     echo "| $b | nominal | $n | $reads | $contact | $(( mean * 40 )) | $(( max * 40 )) |"
     read -r n max mean contact reads <<<"${cost[$b,worst]}"
     echo "| $b | worst case | $n | $reads | $contact | $(( mean * 40 )) | $(( max * 40 )) |"
-    [ "$b" = mps2-an500 ] && m7_worst=$(( max * 40 ))
+    local_worst=$max
+    # The climb: where the long push needs all three re-checks, which the
+    # work budget spreads over cycles (docs/cycle-budget.md); alone and with
+    # the approach band, self-collision and warning zones on.
+    for c in climb climb_all_on; do
+      read -r n max mean contact reads <<<"${cost[$b,$c]}"
+      echo "| $b | ${c//_/ } | $n | $reads | $contact | $(( mean * 40 )) | $(( max * 40 )) |"
+      [ "$max" -gt "$local_worst" ] && local_worst=$max
+    done
+    [ "$b" = mps2-an500 ] && m7_worst=$(( local_worst * 40 ))
   done
   echo
   if [ "${m7_worst:-0}" -le 200000 ]; then

@@ -35,14 +35,73 @@ namespace core {
 // The clearance reported for a point outside the map: deeply in collision.
 inline constexpr std::int32_t kOutsideMapClearanceUm = -(std::int32_t{1} << 30);
 
-// Counts voxel reads, so tests can prove the documented per-call bound.
+// The work-unit weights of the cycle's work budget (core/cycle/work_budget.hpp):
+// upper bounds, in Cortex-M7 instructions measured in QEMU
+// (tools/firmware_profile.sh, docs/cycle-budget.md "The work budget"), of
+// each kind of work the clearance passes and the filter do.
+inline constexpr std::uint32_t kWorkPerSphereRead =
+    125;  // a sphere's voxel in a pass, its brick lookup and share of the pose
+inline constexpr std::uint32_t kWorkPerNeighbourRead =
+    90;                                                // Λ, the normals, the band's faces: a located voxel's neighbour
+inline constexpr std::uint32_t kWorkPerPose = 24000;   // one IK/FK evaluation (CORDIC) of a candidate configuration
+inline constexpr std::uint32_t kWorkPerPairTest = 40;  // one self-collision sphere-sphere test
+
+// Counts voxel reads, so tests can prove the documented per-call bound, and
+// the work the cycle's budget charges.
 struct WorkCounter {
   std::uint32_t voxel_reads = 0;
   // Brick lookups (voxel_map.hpp): at most one per voxel read of a sphere,
   // only where the coarse code is within the band.
   std::uint32_t brick_reads = 0;
   std::uint32_t sphere_pair_tests = 0;  // self-collision (self_clearance.hpp): sphere-sphere tests, bounds included
+  // Of voxel_reads, the reads of a located voxel's neighbours (Λ, the
+  // normals, the band's faces): cheaper than a sphere's read.
+  std::uint32_t neighbour_reads = 0;
+  std::uint32_t poses = 0;  // candidate configurations evaluated (IK and FK)
+  // The cycle's work budget, in work units: once the work reaches it, a
+  // pass starts no further cluster or link, a loop over contact spheres no
+  // further sphere, the filter no further pose, and `stopped` says that a
+  // result is partial. A partial result decides nothing: its caller defers
+  // (zero motion).
+  std::uint64_t work_limit = ~std::uint64_t{0};
+  bool stopped = false;
+
+  // The work done so far, with `extra_sphere_reads` not yet counted.
+  std::uint64_t Units(std::uint32_t extra_sphere_reads = 0) const {
+    const std::uint64_t sphere_reads = std::uint64_t{voxel_reads} - neighbour_reads + extra_sphere_reads;
+    return sphere_reads * kWorkPerSphereRead + std::uint64_t{neighbour_reads} * kWorkPerNeighbourRead +
+           std::uint64_t{poses} * kWorkPerPose + std::uint64_t{sphere_pair_tests} * kWorkPerPairTest;
+  }
+  // How many more reads of `units_each` fit the budget, as a cap on
+  // voxel_reads: checked with one compare per cluster or contact sphere,
+  // without the products of Units().
+  std::uint32_t ReadCap(std::uint32_t units_each) const {
+    const std::uint64_t done = Units();
+    const std::uint64_t left = done < work_limit ? (work_limit - done) / units_each : 0;
+    const std::uint64_t cap = std::uint64_t{voxel_reads} + left;
+    return cap < 0xFFFFFFFFU ? static_cast<std::uint32_t>(cap) : 0xFFFFFFFFU;
+  }
+  // True, and `stopped` set, when the budget allows no further unit of work
+  // costing `next_units`.
+  bool StopHere(std::uint64_t next_units = 0) {
+    const std::uint64_t done = Units();
+    if (done >= work_limit || next_units > work_limit - done) stopped = true;
+    return stopped;
+  }
 };
+
+// Runs `read_one(c)` for c in [0, count) while the budget allows a
+// neighbourhood of `reads_each` neighbour reads more (WorkCounter), counting
+// its reads as neighbour reads; sets work.stopped when it stops early.
+template <typename F>
+void ForNeighbourhoods(WorkCounter& work, std::uint32_t count, std::uint32_t reads_each, F read_one) {
+  const std::uint32_t before = work.voxel_reads;
+  const std::uint32_t cap = work.ReadCap(kWorkPerNeighbourRead);
+  std::uint32_t c = 0;
+  for (; c < count && work.voxel_reads < cap && cap - work.voxel_reads >= reads_each; ++c) read_one(c);
+  work.neighbour_reads += work.voxel_reads - before;
+  if (c < count) work.stopped = true;
+}
 
 inline std::int32_t PointClearanceUm(const VoxelMapView& map, const Vec3Um& p, WorkCounter& work) {
   VoxelIndex v{};

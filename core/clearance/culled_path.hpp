@@ -52,7 +52,13 @@ std::int32_t CulledLinkClearance(const VoxelMapView& map, const LinkModel& link,
   const std::int32_t cull_at = fx::SaturateToInt32(std::int64_t{exact_below_um} + 2 * hd + x.step + kCullSlackUm);
   std::int32_t link_min = fx::kInt32Max;
   std::uint32_t reads = 0;
-  for (std::uint32_t b = 0; b < cluster_count; ++b) {  // bounded by kMaxClusters, checked at build
+  const std::uint32_t read_cap = work.ReadCap(kWorkPerSphereRead);  // the cycle's work budget
+  for (std::uint32_t b = 0; b < cluster_count; ++b) {               // bounded by kMaxClusters, checked at build
+    // A partial link decides nothing (WorkCounter).
+    if (work.voxel_reads + reads >= read_cap) {
+      work.stopped = true;
+      break;
+    }
     const std::uint32_t begin = b * kClusterSize;
     const std::uint32_t end = begin + kClusterSize < link.sphere_count ? begin + kClusterSize : link.sphere_count;
     const SphereUm& bound = bounds[b];

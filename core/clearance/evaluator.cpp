@@ -30,6 +30,8 @@ std::int32_t ClearanceEvaluator::Link(std::uint32_t l, const PoseUm& pose, std::
   LinkClearanceMemo::Entry& e = memo_.link[l];
   if (e.Holds(pose, exact_below_um)) return e.value_um;
   e.value_um = EvaluateLinkClearanceCulled(map_, link, clusters_, l, pose, exact_below_um, work);
+  e.valid = !work.stopped;  // a link the budget stopped is partial: never remembered
+  if (work.stopped) return e.value_um;
   e.pose = pose;
   e.exact_below_um = exact_below_um;
   e.valid = true;
@@ -49,10 +51,12 @@ void ClearanceEvaluator::Manipulator(const PoseUm* poses, std::int32_t exact_bel
   out.manipulator_um = fx::kInt32Max;
   for (std::uint32_t l = 0; l < kMaxLinks; ++l) out.link_um[l] = fx::kInt32Max;
   for (std::uint32_t l = 0; l < model_.LinkCount(); ++l) {
+    if (work.StopHere()) return;  // partial: the caller decides nothing on it
     const std::int32_t link_min = Link(l, poses[l], exact_below_um, work);
     out.link_um[l] = link_min;
     out.manipulator_um = fx::Min(out.manipulator_um, link_min);
   }
+  if (work.stopped) return;  // the self pass belongs to the pass: not cut off once the links are whole
   const SelfClearance self = Self(poses, exact_below_um, work);
   out.self_um = self.min_um;
   out.self_pair = self.pair;

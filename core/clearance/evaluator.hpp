@@ -62,7 +62,9 @@ class ClearanceEvaluator {
                     SphereMarks& marks);
 
   // Every link posed by poses[0 .. model().LinkCount()), and f_r: Link()
-  // per link; INT32_MAX for the rest of out.link_um. And Self().
+  // per link; INT32_MAX for the rest of out.link_um. And Self(). When
+  // work.work_limit is reached it starts no further link (nor Self) and
+  // sets work.stopped: `out` is then partial and decides nothing.
   void Manipulator(const PoseUm* poses, std::int32_t exact_below_um, ClearanceReport& out, WorkCounter& work);
 
   // The self-clearance of the configured pairs at `poses`: exact below

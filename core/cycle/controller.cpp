@@ -65,6 +65,7 @@ Status InitController(const TablesView& tables, const ControllerConfig& config, 
     for (std::uint32_t l = 0; l < kExcavatorLinkCount; ++l) model.links[l].mode = config.link_mode[l];
   }
   state.clearance.Bind(tables.map, model, ClearancePath::kCulledMemo);
+  state.work_budget = CycleWorkBudget(config, model);
   state.clearance.SetSelfPairs(config.self_collision_pairs);
   const ExcavatorParams& p = tables.kinematics;
   const std::int32_t house = MaxSphereNormUm(tables.model.links[kLinkHouse]);
@@ -126,6 +127,7 @@ std::uint32_t MonitorMeasuredClearance(const TablesView& tables, const Controlle
   }
   if (cycle::IsBootFault(state.latched_fault)) return 0;
   const ExcavatorPoses now = ForwardKinematics(tables.kinematics, in.measured);
+  ++monitor.poses;
   // Culled: exact below the fault threshold and k + w (telemetry, zones), lower bounds above.
   state.clearance.Manipulator(now.link, fx::Max(ZoneThresholdUm(config), config.clearance_fault_um), measured, monitor);
   const std::int32_t worst = fx::Min(measured.manipulator_um, measured.self_um);  // self-contact too
@@ -168,15 +170,60 @@ std::uint16_t SlowInApproachBand(const ControllerConfig& config, bool from_setpo
 }
 
 // The sticky and slippery filter on the command from the reference's poses
-// `fk`, asking `motion` for candidate configurations.
+// `fk`, asking `motion` for candidate configurations, within `work_limit`
+// reads; it continues state.filter_progress.
 FilterResult FilterMotion(const ControllerConfig& config, bool from_setpoint, const ExcavatorPoses& fk,
-                          ControllerState& state, cycle::MotionContext& motion) {
+                          ControllerState& state, cycle::MotionContext& motion, std::uint64_t work_limit) {
   const PoseProvider provider(motion);
   // Decisions at k; every pass exact below k + w, as the monitor's and the rest's.
-  const FilterSettings settings{config.k_um, kLinkBucket, config.slide, ZoneThresholdUm(config)};
-  return from_setpoint ? FilterCommand(state.clearance, fk.link, state.last_setpoint_clearance, motion.command,
-                                       settings, provider, state.workspace)
-                       : FilterCommand(state.clearance, fk.link, motion.command, settings, provider, state.workspace);
+  const FilterSettings settings{config.k_um, kLinkBucket, config.slide, ZoneThresholdUm(config), work_limit};
+  const ClearanceReport* known = from_setpoint ? &state.last_setpoint_clearance : nullptr;
+  return FilterCommand(state.clearance, fk.link, known, motion.command, settings, provider, state.workspace,
+                       state.filter_progress);
+}
+
+// A decision the last cycle deferred continues only from the setpoint it
+// held, which the reference then is.
+bool ContinuesPending(const ControllerState& state, const cycle::Reference& reference) {
+  return state.pending.active && reference.from_setpoint && reference.q == state.pending.at_setpoint;
+}
+
+void DropPending(ControllerState& state) {
+  state.pending = PendingDecision{};
+  state.filter_progress = FilterProgress{};
+}
+
+// The band and the filter on a moving command, within the cycle's read
+// budget (core/cycle/work_budget.hpp). `cycle_work` holds the monitor's
+// reads so far, and takes the band's. A continued decision uses the
+// latched command, and the band's result when the band had finished.
+FilterResult FilterWithinBudget(const ControllerConfig& config, const cycle::Reference& reference,
+                                const ExcavatorPoses& fk, ControllerState& state, cycle::MotionContext& motion,
+                                WorkCounter& cycle_work, std::uint16_t& approach_scale) {
+  const bool continues = ContinuesPending(state, reference);
+  cycle_work.work_limit = state.work_budget;
+  if (continues && state.pending.band_done) {
+    motion.command = state.pending.banded_um;
+    approach_scale = state.pending.approach_scale;
+  } else {
+    approach_scale = SlowInApproachBand(config, reference.from_setpoint, fk, state, motion, cycle_work);
+  }
+  const bool band_done = !cycle_work.stopped;
+  const std::uint64_t used = cycle_work.Units();
+  // A band the budget stopped leaves the filter nothing: it only
+  // completes f_r (when unknown) and defers.
+  const std::uint64_t left = band_done && used < state.work_budget ? state.work_budget - used : 0;
+  const FilterResult f = FilterMotion(config, reference.from_setpoint, fk, state, motion, left);
+  if (f.outcome != FilterOutcome::kDeferred) {
+    DropPending(state);
+  } else if (!continues || !state.pending.band_done) {
+    state.pending.active = true;
+    state.pending.at_setpoint = reference.q;
+    state.pending.band_done = band_done;
+    state.pending.banded_um = motion.command;
+    state.pending.approach_scale = approach_scale;
+  }
+  return f;
 }
 
 // Drive to the filter's last candidate when the setpoint `moved`, else stay
@@ -220,19 +267,28 @@ void Step(const TablesView& tables, const ControllerConfig& config, ControllerSt
   const cycle::Reference reference = cycle::ChooseReference(config, state, in.measured);
   // FK at the reference: the last cycle computed it when that is its setpoint.
   const ExcavatorPoses fk = reference.from_setpoint ? state.last_setpoint_poses : ForwardKinematics(p, reference.q);
+  if (!reference.from_setpoint) ++monitor.poses;  // charged to the cycle's work budget
   const cycle::CartesianCommand command = cycle::CommandToCartesian(config, in.command, fk.arm_heading);
-  cycle::MotionContext motion = cycle::StartMotion(p, config, state, reference.q, fk, command);
+  // A deferred decision continues on the command that started it.
+  if (cycle::AtRest(command) || !ContinuesPending(state, reference)) DropPending(state);
+  const cycle::CartesianCommand latched =
+      state.pending.active ? cycle::CartesianCommand{state.pending.command_um, state.pending.curl_step} : command;
+  cycle::MotionContext motion = cycle::StartMotion(p, config, state, reference.q, fk, latched);
   FilterResult f{};
   bool moved = false;
   std::uint16_t approach_scale = kApproachScaleFull;
   if (cycle::AtRest(command)) {
     HoldAtRest(config, reference.from_setpoint, fk, state, f);
   } else {
-    approach_scale = SlowInApproachBand(config, reference.from_setpoint, fk, state, motion, monitor);
-    f = FilterMotion(config, reference.from_setpoint, fk, state, motion);
+    f = FilterWithinBudget(config, reference, fk, state, motion, monitor, approach_scale);
+    if (state.pending.active) {
+      state.pending.command_um = latched.translation_um;
+      state.pending.curl_step = latched.curl_step;
+    }
     moved = Moves(f.outcome);
   }
   CommitSetpoint(f, moved, motion, fk, state, out);
+  out.work_units = monitor.Units() + f.work_units;
   cycle::WriteFilteredTelemetry(command.translation_um, f, out, monitor, monitor_passes, out.telemetry);
   out.telemetry.approach_scale = approach_scale;
   cycle::WriteZones(config, state, out.telemetry);

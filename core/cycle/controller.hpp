@@ -9,6 +9,7 @@
 #include "core/clearance/evaluator.hpp"
 #include "core/cycle/controller_config.hpp"
 #include "core/cycle/cycle_types.hpp"
+#include "core/cycle/work_budget.hpp"
 #include "core/cycle/sensor_plausibility.hpp"
 #include "core/filter/filter.hpp"
 #include "core/kinematics/excavator_kinematics.hpp"
@@ -39,6 +40,11 @@ struct ControllerState {
   std::int32_t joint_reach_um[kJointCount];
   SensorPlausibilityState sensor;
   FilterWorkspace workspace;
+  // The cycle's work budget (core/cycle/work_budget.hpp), fixed at init, and
+  // a decision it deferred, continued by the next cycle.
+  std::uint32_t work_budget;
+  PendingDecision pending;
+  FilterProgress filter_progress;
 };
 
 // Documented worst case of voxel reads per cycle: the filter's bound plus
@@ -75,6 +81,9 @@ struct CycleOutput {
   bool motion_enabled;  // false: hold (safe state)
   CycleStatus status;
   TelemetryRecord telemetry;
+  // The cycle's work in the work budget's units (core/cycle/work_budget.hpp):
+  // the monitor, the band and the filter; not sent, for tests and benches.
+  std::uint64_t work_units;
 };
 
 // One control cycle. Worst-case work: see docs/cycle-budget.md and

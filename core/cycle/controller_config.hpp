@@ -49,6 +49,9 @@ struct ControllerConfig {
   // 0: none). Self-contact is sticky: a command that brings a pair within k
   // is stopped, whatever the links' modes.
   std::uint32_t self_collision_pairs;
+  // The cycle's work budget (core/cycle/work_budget.hpp), in work units;
+  // 0: kDefaultCycleWorkBudget. Raised to the tables' MinCycleWorkBudget.
+  std::uint32_t cycle_work_budget;
 };
 
 // The threshold every clearance pass of the cycle is exact below: k + w, so

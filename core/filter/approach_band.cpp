@@ -44,16 +44,16 @@ ApproachResult SlowTowardsObstacles(ClearanceEvaluator& clearance, const PoseUm*
   for (auto& word : ws.contact_bits) word = 0;
   SphereMarks marks{top_um, ws.contact_bits, 0};
   const std::int32_t d_um = clearance.Link(l, current[l], top_um, work, marks);
-  if (d_um >= top_um || d_um < settings.k_um) return r;
+  if (work.stopped || d_um >= top_um || d_um < settings.k_um) return r;
   std::uint32_t located = 0;
   const bool inside =
       clearance.LocateContacts(l, current[l], ws.contact_bits, ws.contact_voxels, kMaxSpheres, located) == Status::kOk;
   // A sphere outside the map: no direction is known to be clear, so every
   // component slows.
   LambdaMask towards = inside ? LambdaMask{} : LambdaMask{false, false, false};
-  for (std::uint32_t c = 0; c < located && inside; ++c) {
+  ForNeighbourhoods(work, inside ? located : 0, 4, [&](std::uint32_t c) {
     towards = And(towards, FacesTowards(clearance.map(), ws.contact_voxels[c], command_um, work));
-  }
+  });
   const std::int64_t above_k_um = std::int64_t{d_um} - settings.k_um;
   r.towards = towards;
   r.command_um = {towards.x ? command_um.x : Scaled(command_um.x, above_k_um, band_um),

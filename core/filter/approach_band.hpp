@@ -40,7 +40,8 @@ constexpr std::uint32_t MaxVoxelReadsPerApproachBand(std::uint32_t commanded_lin
 
 // The band on `command_um` at X_m (`current`), for the commanded link of
 // `settings`. band_um <= 0, a zero command, or the link at or below k, or at
-// or above k + b: the command unchanged.
+// or above k + b: the command unchanged. When work.work_limit stops it
+// (work.stopped) the result is partial and the caller defers.
 ApproachResult SlowTowardsObstacles(ClearanceEvaluator& clearance, const PoseUm* current, const Vec3Um& command_um,
                                     const FilterSettings& settings, std::int32_t band_um, FilterWorkspace& ws,
                                     WorkCounter& work);

@@ -15,6 +15,7 @@ void EvaluateWithContacts(ClearanceEvaluator& clearance, const PoseUm* poses, co
   for (auto& word : ws.contact_bits) word = 0;
   SphereMarks marks{settings.k_um, ws.contact_bits, 0};
   for (std::uint32_t l = 0; l < clearance.model().LinkCount(); ++l) {
+    if (work.StopHere()) return;  // partial: the caller defers
     const std::int32_t threshold = PassThresholdUm(settings);
     const std::int32_t link_min = l == settings.commanded_link ? clearance.Link(l, poses[l], threshold, work, marks)
                                                                : clearance.Link(l, poses[l], threshold, work);
@@ -22,6 +23,7 @@ void EvaluateWithContacts(ClearanceEvaluator& clearance, const PoseUm* poses, co
     out.manipulator_um = fx::Min(out.manipulator_um, link_min);
   }
   contacts = marks.count;
+  if (work.stopped) return;
   const SelfClearance self = clearance.Self(poses, settings.k_um, work);
   out.self_um = self.min_um;
   out.self_pair = self.pair;
@@ -85,6 +87,7 @@ const char* FilterOutcomeName(FilterOutcome outcome) {
     case FilterOutcome::kUnreachable: return "unreachable";
     case FilterOutcome::kSlidTangent: return "slid_tangent";
     case FilterOutcome::kClimbed: return "climbed";
+    case FilterOutcome::kDeferred: return "deferred";
   }
   return "unknown";
 }
@@ -93,42 +96,44 @@ namespace {
 
 // Re-checks the whole manipulator at `slid`, attitude held: safety never
 // rests on the voxel prediction alone. kSlid when acceptable, with its
-// report in *accepted.
+// report in *accepted; kDeferred when the budget stopped the pass.
 FilterOutcome Recheck(ClearanceEvaluator& clearance, const Vec3Um& slid, const ClearanceReport& current,
                       const FilterSettings& settings, const PoseProvider& poses_for, FilterWorkspace& ws,
                       ClearanceReport& accepted, WorkCounter& work) {
+  if (work.StopHere(kWorkPerPose)) return FilterOutcome::kDeferred;
+  ++work.poses;
   if (!poses_for(slid, false, ws.candidate)) return FilterOutcome::kUnreachable;
   ClearanceReport recheck{};
   clearance.Manipulator(ws.candidate, PassThresholdUm(settings), recheck, work);
+  if (work.stopped) return FilterOutcome::kDeferred;
   if (!Acceptable(recheck, current, settings.k_um)) return FilterOutcome::kRecheckFailed;
   accepted = recheck;
   return FilterOutcome::kSlid;
 }
 
-struct Candidate {
-  Vec3Um command_um;
-  FilterOutcome outcome;
-};
+enum class ListResult : std::uint8_t { kPassed, kExhausted, kDeferred };
 
-// Re-checks candidates[0 .. count) in order, skipping zero commands and
-// repeats of an earlier one. On the first that passes, fills r and returns
-// true; otherwise `failure` is the last re-check's outcome.
-bool TryCandidates(ClearanceEvaluator& clearance, const Candidate* candidates, std::uint32_t count, FilterResult& r,
-                   const FilterSettings& settings, const PoseProvider& poses_for, FilterWorkspace& ws,
-                   WorkCounter& work, std::uint32_t& passes, FilterOutcome& failure) {
-  for (std::uint32_t c = 0; c < count && c < 3; ++c) {
-    const Vec3Um& next = candidates[c].command_um;
+// Re-checks p.list[p.next .. p.count) in order, skipping zero commands and
+// repeats of an earlier one. On the first that passes fills r; when the
+// budget stops a re-check, p.next stays at it, to be re-checked first in
+// the next call; otherwise p.failure is the last re-check's outcome.
+ListResult TryList(ClearanceEvaluator& clearance, FilterProgress& p, FilterResult& r, const FilterSettings& settings,
+                   const PoseProvider& poses_for, FilterWorkspace& ws, WorkCounter& work, std::uint32_t& passes) {
+  for (; p.next < p.count && p.next < 3; ++p.next) {
+    const Vec3Um& next = p.list[p.next].command_um;
     bool repeat = false;
-    for (std::uint32_t e = 0; e < c; ++e) repeat = repeat || candidates[e].command_um == next;
+    for (std::uint32_t e = 0; e < p.next; ++e) repeat = repeat || p.list[e].command_um == next;
     if (IsZero(next) || repeat) continue;
-    failure = Recheck(clearance, next, r.current, settings, poses_for, ws, r.accepted, work);
+    const FilterOutcome outcome = Recheck(clearance, next, r.current, settings, poses_for, ws, r.accepted, work);
     ++passes;
-    if (failure == FilterOutcome::kSlid) {
-      r = Slid(r, next, candidates[c].outcome);
-      return true;
+    if (outcome == FilterOutcome::kDeferred) return ListResult::kDeferred;
+    p.failure = outcome;
+    if (outcome == FilterOutcome::kSlid) {
+      r = Slid(r, next, p.list[p.next].outcome);
+      return ListResult::kPassed;
     }
   }
-  return false;
+  return ListResult::kExhausted;
 }
 
 // How many commanded (non-zero) components the mask removed.
@@ -137,87 +142,123 @@ std::uint32_t RemovedComponents(const Vec3Um& command, const Vec3Um& masked) {
          std::uint32_t{command.z != 0 && masked.z == 0};
 }
 
+// The tangent rule tries Λ first where it removed at most one commanded
+// component, as on a floor or a wall, and reads no normals unless Λ fails.
+bool MaskFirst(const Vec3Um& command_um, const Vec3Um& masked) {
+  return !IsZero(masked) && RemovedComponents(command_um, masked) <= 1;
+}
+
 // Λ over the commanded link's spheres in contact (method §3.2: the minimum
-// of each λ), from their voxels at X_m.
+// of each λ), from their voxels at X_m; partial when the budget stops it.
 LambdaMask ContactLambda(const VoxelMapView& map, const VoxelIndex* voxels, std::uint32_t count,
                          const Vec3Um& command_um, WorkCounter& work) {
   LambdaMask lambda{};
-  for (std::uint32_t c = 0; c < count; ++c) lambda = And(lambda, SlipperyMask(map, voxels[c], command_um, work));
+  ForNeighbourhoods(work, count, kMaxReadsPerSlipperyMask,
+                    [&](std::uint32_t c) { lambda = And(lambda, SlipperyMask(map, voxels[c], command_um, work)); });
   return lambda;
 }
 
 // The outward surface normal for the tangent rule: the normalised sum of the
 // code gradients at the contact spheres' voxels. False when they are flat or
-// cancel.
+// cancel, or when the budget stopped the sum.
 bool ContactNormal(const VoxelMapView& map, const VoxelIndex* voxels, std::uint32_t count, DirectionQ14& normal,
                    WorkCounter& work) {
   GradientSum sum;
-  for (std::uint32_t c = 0; c < count; ++c) sum.Add(CodeGradient(map, voxels[c], work));
-  return sum.Direction(normal);
+  ForNeighbourhoods(work, count, kMaxReadsPerCodeGradient,
+                    [&](std::uint32_t c) { sum.Add(CodeGradient(map, voxels[c], work)); });
+  return !work.stopped && sum.Direction(normal);
 }
 
-// Slippery (method §3.2), once the command collided with the commanded
-// link in contact: Λ over the contact spheres, then the candidates in the
-// slide rule's order, each re-checked. True when one passed (r filled);
-// false with `failure` saying why none did.
-bool SlideAlongContact(ClearanceEvaluator& clearance, const PoseUm* current, const Vec3Um& command_um,
-                       const FilterSettings& settings, const PoseProvider& poses_for, FilterWorkspace& ws,
-                       FilterResult& r, WorkCounter& work, std::uint32_t& passes, FilterOutcome& failure) {
-  const VoxelMapView& map = clearance.map();
-  // Slippery (method §3.2): Λ is the minimum over the spheres in contact,
-  // each judged from the voxel at its centre at X_m.
+// Slippery (method §3.2): Λ is the minimum over the spheres in contact,
+// each judged from the voxel at its centre at X_m. Then the first list: Λ
+// alone under the paper's rule, and under the tangent rule where MaskFirst.
+// False when the budget stopped it (p unchanged).
+bool StartSlide(ClearanceEvaluator& clearance, const PoseUm* current, const Vec3Um& command_um,
+                const FilterSettings& settings, FilterWorkspace& ws, FilterProgress& p, WorkCounter& work) {
   std::uint32_t located = 0;
   const bool inside = clearance.LocateContacts(settings.commanded_link, current[settings.commanded_link],
                                                ws.contact_bits, ws.contact_voxels, kMaxSpheres, located) == Status::kOk;
-  LambdaMask lambda = ContactLambda(map, ws.contact_voxels, located, command_um, work);
+  LambdaMask lambda = ContactLambda(clearance.map(), ws.contact_voxels, located, command_um, work);
+  if (work.stopped) return false;
   if (!inside) lambda = {false, false, false};  // a sphere outside the map: no safe direction
-  r.lambda = lambda;
+  p.lambda = lambda;
+  p.located = located;
+  p.inside = inside;
   const Vec3Um masked = ApplyMask(lambda, command_um);
-
-  // The candidates, each re-checked over the whole manipulator in turn; the
-  // first that passes is taken (at most 3 re-checks). The paper's rule has Λ
-  // alone. The tangent rule (docs/slides.md) tries Λ first where it removed
-  // at most one commanded component, as on a floor or a wall, and reads no
-  // normals unless Λ fails there. Otherwise it compares what Λ and the
-  // tangent keep of the command: the larger first, and after a failed
-  // tangent the step out before Λ, since a tangent that fails on a slope has
-  // met the map's voxel steps, which stepping out crosses.
-  Candidate candidates[3] = {{masked, FilterOutcome::kSlid}, {}, {}};
-  std::uint32_t count = 1;
-  failure = FilterOutcome::kSlipBlocked;
   const bool tangent_rule = settings.slide == SlideRule::kMaskThenTangent && inside;
-  const bool mask_first = !IsZero(masked) && RemovedComponents(command_um, masked) <= 1;
-  if (!tangent_rule || mask_first) {
-    if (TryCandidates(clearance, candidates, 1, r, settings, poses_for, ws, work, passes, failure)) return true;
-    if (!tangent_rule) return false;
-  }
-  DirectionQ14 normal{};
-  if (!ContactNormal(map, ws.contact_voxels, located, normal, work)) return false;
-  std::uint64_t kept_um2 = 0;
-  const Candidate slide{TangentSlide(command_um, normal, &kept_um2), FilterOutcome::kSlidTangent};
-  const Candidate climb{Climb(command_um, normal), FilterOutcome::kClimbed};
-  if (mask_first) {  // Λ was tried
-    candidates[0] = slide;
-    candidates[1] = climb;
-    count = 2;
-  } else if (kept_um2 > NormSquaredUm2(masked)) {
-    candidates[0] = slide;
-    candidates[1] = climb;
-    candidates[2] = {masked, FilterOutcome::kSlid};
-    count = 3;
-  } else {
-    candidates[1] = slide;
-    candidates[2] = climb;
-    count = 3;
-  }
-  if (TryCandidates(clearance, candidates, count, r, settings, poses_for, ws, work, passes, failure)) return true;
-  return false;
+  p.count = 0;
+  if (!tangent_rule || MaskFirst(command_um, masked)) p.list[p.count++] = {masked, FilterOutcome::kSlid};
+  p.next = 0;
+  p.after_normal = false;
+  p.stage = FilterStage::kLambdaDone;
+  return true;
 }
 
-// Both public forms: `known` is f_r at `current` when the caller has it.
+// The tangent rule's list (docs/slides.md). Where Λ was tried: the tangent
+// slide, then the step out along the normal. Otherwise it compares what Λ
+// and the tangent keep of the command: the larger first, and after a failed
+// tangent the step out before Λ, since a tangent that fails on a slope has
+// met the map's voxel steps, which stepping out crosses. An empty list when
+// the normals are flat. False when the budget stopped the normals (p
+// unchanged).
+bool BuildTangentList(const VoxelMapView& map, const Vec3Um& command_um, const FilterWorkspace& ws, FilterProgress& p,
+                      WorkCounter& work) {
+  DirectionQ14 normal{};
+  const bool have_normal = ContactNormal(map, ws.contact_voxels, p.located, normal, work);
+  if (work.stopped) return false;
+  p.after_normal = true;
+  p.next = 0;
+  p.count = 0;
+  if (!have_normal) return true;
+  const Vec3Um masked = ApplyMask(p.lambda, command_um);
+  std::uint64_t kept_um2 = 0;
+  const SlideCandidate slide{TangentSlide(command_um, normal, &kept_um2), FilterOutcome::kSlidTangent};
+  const SlideCandidate climb{Climb(command_um, normal), FilterOutcome::kClimbed};
+  const SlideCandidate mask{masked, FilterOutcome::kSlid};
+  if (MaskFirst(command_um, masked)) {  // Λ was tried
+    p.list[0] = slide;
+    p.list[1] = climb;
+    p.count = 2;
+  } else if (kept_um2 > NormSquaredUm2(masked)) {
+    p.list[0] = slide;
+    p.list[1] = climb;
+    p.list[2] = mask;
+    p.count = 3;
+  } else {
+    p.list[0] = mask;
+    p.list[1] = slide;
+    p.list[2] = climb;
+    p.count = 3;
+  }
+  return true;
+}
+
+// Slippery, once the command collided with the commanded link in contact,
+// from wherever p stopped: Λ, then the candidates in the slide rule's order,
+// each re-checked over the whole manipulator (at most 3 re-checks). The
+// slide's outcome with r filled, kDeferred, or why none passed.
+FilterOutcome ContinueSlide(ClearanceEvaluator& clearance, const PoseUm* current, const Vec3Um& command_um,
+                            const FilterSettings& settings, const PoseProvider& poses_for, FilterWorkspace& ws,
+                            FilterResult& r, FilterProgress& p, WorkCounter& work, std::uint32_t& passes) {
+  if (p.stage == FilterStage::kCandidateDone && !StartSlide(clearance, current, command_um, settings, ws, p, work)) {
+    return FilterOutcome::kDeferred;
+  }
+  r.lambda = p.lambda;
+  const bool tangent_rule = settings.slide == SlideRule::kMaskThenTangent && p.inside;
+  for (std::uint32_t list = 0; list < 2; ++list) {  // the first list, then the tangent rule's
+    const ListResult tried = TryList(clearance, p, r, settings, poses_for, ws, work, passes);
+    if (tried == ListResult::kPassed) return r.outcome;
+    if (tried == ListResult::kDeferred) return FilterOutcome::kDeferred;
+    if (!tangent_rule || p.after_normal) break;
+    if (!BuildTangentList(clearance.map(), command_um, ws, p, work)) return FilterOutcome::kDeferred;
+  }
+  return p.failure;
+}
+
+// Every public form: `known` is f_r at `current` when the caller has it.
 FilterResult Filter(ClearanceEvaluator& clearance, const PoseUm* current, const ClearanceReport* known,
                     const Vec3Um& command_um, const FilterSettings& settings, const PoseProvider& poses_for,
-                    FilterWorkspace& ws) {
+                    FilterWorkspace& ws, FilterProgress& p) {
   const ManipulatorModel& model = clearance.model();
   WorkCounter work;
   FilterResult r{};
@@ -226,7 +267,9 @@ FilterResult Filter(ClearanceEvaluator& clearance, const PoseUm* current, const 
   std::uint32_t passes = 0;
   auto finish = [&](FilterResult res) {
     res.voxel_reads = work.voxel_reads;
+    res.work_units = work.Units();
     res.clearance_passes = passes;
+    if (res.outcome != FilterOutcome::kDeferred) p = FilterProgress{};
     return res;
   };
 
@@ -242,52 +285,67 @@ FilterResult Filter(ClearanceEvaluator& clearance, const PoseUm* current, const 
   if (known != nullptr) {
     r.current = *known;
   } else {
-    // With T >= k too: the decisions below only compare values < k.
+    // With T >= k too: the decisions below only compare values < k. Always
+    // whole: a deferral keeps it as the setpoint's clearance.
     clearance.Manipulator(current, PassThresholdUm(settings), r.current, work);
     ++passes;
   }
-  if (!poses_for(command_um, true, ws.candidate)) return finish(Zero(r, FilterOutcome::kUnreachable));
+  work.work_limit = settings.work_limit;
 
-  ClearanceReport candidate{};
-  EvaluateWithContacts(clearance, ws.candidate, settings, candidate, ws, r.contact_spheres, work);
-  ++passes;
-  if (Acceptable(candidate, r.current, settings.k_um)) {
-    r.command_um = command_um;
-    r.rotation_passed = true;
-    const bool clear = candidate.manipulator_um >= settings.k_um && candidate.self_um >= settings.k_um;
-    r.outcome = clear ? FilterOutcome::kFree : FilterOutcome::kBackOut;
-    r.accepted = candidate;
-    return finish(r);
+  if (p.stage == FilterStage::kStart) {
+    if (work.StopHere(kWorkPerPose)) return finish(Zero(r, FilterOutcome::kDeferred));
+    ++work.poses;
+    if (!poses_for(command_um, true, ws.candidate)) return finish(Zero(r, FilterOutcome::kUnreachable));
+    EvaluateWithContacts(clearance, ws.candidate, settings, p.candidate, ws, p.contact_spheres, work);
+    ++passes;
+    r.contact_spheres = p.contact_spheres;
+    if (work.stopped) return finish(Zero(r, FilterOutcome::kDeferred));
+    p.stage = FilterStage::kCandidateDone;
+    const ClearanceReport& candidate = p.candidate;
+    if (Acceptable(candidate, r.current, settings.k_um)) {
+      r.command_um = command_um;
+      r.rotation_passed = true;
+      const bool clear = candidate.manipulator_um >= settings.k_um && candidate.self_um >= settings.k_um;
+      r.outcome = clear ? FilterOutcome::kFree : FilterOutcome::kBackOut;
+      r.accepted = candidate;
+      return finish(r);
+    }
+    // Sticky (method §3.1): the commanded link is sticky, or what collides
+    // is another (sticky) link, so there is nothing to slide along.
+    // Self-contact is sticky whatever the links' modes: there is no slide
+    // along the machine's own body.
+    if (model.links[settings.commanded_link].mode == LinkMode::kSticky || p.contact_spheres == 0 ||
+        !SelfAcceptable(candidate, r.current, settings.k_um)) {
+      return finish(Zero(r, FilterOutcome::kStuck));
+    }
   }
-
-  const LinkModel& moving = model.links[settings.commanded_link];
-  // Sticky (method §3.1): the commanded link is sticky, or what collides is
-  // another (sticky) link, so there is nothing to slide along.
-  // Self-contact is sticky whatever the links' modes: there is no slide along
-  // the machine's own body.
-  if (moving.mode == LinkMode::kSticky || r.contact_spheres == 0 ||
-      !SelfAcceptable(candidate, r.current, settings.k_um)) {
-    return finish(Zero(r, FilterOutcome::kStuck));
-  }
-
-  FilterOutcome failure = FilterOutcome::kSlipBlocked;
-  if (SlideAlongContact(clearance, current, command_um, settings, poses_for, ws, r, work, passes, failure)) {
-    return finish(r);
-  }
-  return finish(Zero(r, failure));
+  // A continued call reaches here only after the checks above sent it to
+  // the slippery rule.
+  r.contact_spheres = p.contact_spheres;
+  const FilterOutcome slide =
+      ContinueSlide(clearance, current, command_um, settings, poses_for, ws, r, p, work, passes);
+  return finish(IsSlide(slide) ? r : Zero(r, slide));
 }
 
 }  // namespace
 
 FilterResult FilterCommand(ClearanceEvaluator& clearance, const PoseUm* current, const Vec3Um& command_um,
                            const FilterSettings& settings, const PoseProvider& poses_for, FilterWorkspace& workspace) {
-  return Filter(clearance, current, nullptr, command_um, settings, poses_for, workspace);
+  FilterProgress progress{};
+  return Filter(clearance, current, nullptr, command_um, settings, poses_for, workspace, progress);
 }
 
 FilterResult FilterCommand(ClearanceEvaluator& clearance, const PoseUm* current, const ClearanceReport& current_report,
                            const Vec3Um& command_um, const FilterSettings& settings, const PoseProvider& poses_for,
                            FilterWorkspace& workspace) {
-  return Filter(clearance, current, &current_report, command_um, settings, poses_for, workspace);
+  FilterProgress progress{};
+  return Filter(clearance, current, &current_report, command_um, settings, poses_for, workspace, progress);
+}
+
+FilterResult FilterCommand(ClearanceEvaluator& clearance, const PoseUm* current, const ClearanceReport* current_report,
+                           const Vec3Um& command_um, const FilterSettings& settings, const PoseProvider& poses_for,
+                           FilterWorkspace& workspace, FilterProgress& progress) {
+  return Filter(clearance, current, current_report, command_um, settings, poses_for, workspace, progress);
 }
 
 bool TranslateOneLink::operator()(const Vec3Um& translation_um, bool /*with_rotation*/, PoseUm* out) const {

@@ -25,6 +25,8 @@ enum class FilterOutcome : std::uint8_t {
   kUnreachable,    // the motion model could not realise the command; zero motion
   kSlidTangent,    // slippery, our extension: slid along the surface normal's tangent plane
   kClimbed,        // slippery, our extension: no slide passed; stepped out along the normal
+  kDeferred,       // the cycle's work budget ran out before a decision: zero motion; the next
+                   // cycle continues the same decision (FilterProgress)
 };
 
 const char* FilterOutcomeName(FilterOutcome outcome);
@@ -75,6 +77,10 @@ struct FilterSettings {
   // decisions compare with k only, so they are the same for any value; the
   // reports are exact further up (the warning zones' k + w). 0: k.
   std::int32_t exact_below_um = 0;
+  // The call's work budget in work units (core/cycle/work_budget.hpp): once
+  // its work reaches this, it stops at the next cluster, contact sphere or
+  // pose and defers. f_r at X_m, when the call computes it, always completes.
+  std::uint64_t work_limit = ~std::uint64_t{0};
 };
 
 // The threshold of the filter's passes.
@@ -91,6 +97,7 @@ struct FilterResult {
   ClearanceReport accepted;       // at X_m + ΔX (equals current when ΔX = 0)
   std::uint32_t contact_spheres;  // commanded-link spheres below k at X_m + ΔX_I
   std::uint32_t voxel_reads;
+  std::uint64_t work_units;        // the work the call did, in the cycle budget's units (WorkCounter::Units)
   std::uint32_t clearance_passes;  // whole-manipulator passes run: X_m (unless known), the candidate, re-checks
 };
 
@@ -105,6 +112,40 @@ constexpr std::uint32_t MaxVoxelReadsPerFilter(std::uint32_t total_spheres, std:
   if (slide == SlideRule::kPaperMask) return paper;
   return paper + 2 * total_spheres + kMaxReadsPerCodeGradient * commanded_link_spheres;
 }
+
+// One candidate of the slippery rule and the outcome it gives when its
+// re-check passes.
+struct SlideCandidate {
+  Vec3Um command_um;
+  FilterOutcome outcome;
+};
+
+// Where a deferred decision stopped, and what it had computed: the next call
+// with the same current poses, command and settings continues from here
+// instead of starting again, so each call completes at least one step (a
+// pass, Λ, the normals or one re-check) within a budget that fits the
+// largest of them (MinCycleWorkBudget). Every result kept is a pure function
+// of those inputs and the map, so the decision is the one an unbudgeted call
+// makes. kStart: nothing kept.
+enum class FilterStage : std::uint8_t {
+  kStart = 0,
+  kCandidateDone,  // `candidate` and `contact_spheres`: the pass at X_m + ΔX_I
+  kLambdaDone,     // and Λ, the located contact voxels (in FilterWorkspace) and the candidate list
+};
+
+struct FilterProgress {
+  FilterStage stage = FilterStage::kStart;
+  ClearanceReport candidate{};
+  std::uint32_t contact_spheres = 0;
+  LambdaMask lambda{};
+  std::uint32_t located = 0;  // FilterWorkspace::contact_voxels[0 .. located)
+  bool inside = false;        // every contact sphere inside the map
+  bool after_normal = false;  // the list is the tangent rule's, built from the normal
+  SlideCandidate list[3] = {};
+  std::uint32_t count = 0;                              // list[0 .. count)
+  std::uint32_t next = 0;                               // the first candidate not yet re-checked
+  FilterOutcome failure = FilterOutcome::kSlipBlocked;  // the last re-check's outcome
+};
 
 // Scratch memory for one call, owned by the caller (statically, on the target).
 struct FilterWorkspace {
@@ -131,6 +172,15 @@ FilterResult FilterCommand(ClearanceEvaluator& clearance, const PoseUm* current,
 FilterResult FilterCommand(ClearanceEvaluator& clearance, const PoseUm* current, const ClearanceReport& current_report,
                            const Vec3Um& command_um, const FilterSettings& settings, const PoseProvider& poses_for,
                            FilterWorkspace& workspace);
+
+// The budgeted form (settings.work_limit): `current_report` as above, or
+// null to compute it. A kDeferred result leaves in `progress` (and in
+// `workspace`) what the next call needs to continue; any other result resets
+// it. The caller passes the same poses, command and settings to continue,
+// and resets `progress` when any of them changes.
+FilterResult FilterCommand(ClearanceEvaluator& clearance, const PoseUm* current, const ClearanceReport* current_report,
+                           const Vec3Um& command_um, const FilterSettings& settings, const PoseProvider& poses_for,
+                           FilterWorkspace& workspace, FilterProgress& progress);
 
 // A pose provider for the simplest motion: one rigid link translates, the
 // rest stay. Used by tests and by tools that probe a single link.

@@ -64,7 +64,7 @@ const char* LinkSettingsError(const std::uint8_t* data, const RunSettings& s) {
 }
 
 // Bytes 80..95, the filter's extensions (null: all in range).
-const char* FilterSettingsError(const std::uint8_t* data, const RunSettings& s) {
+const char* FilterSettingsError(const RunSettings& s) {
   if (s.approach_band_um < 0 || s.approach_band_um > core::kMaxApproachBandUm) {
     return "run script approach band (byte 80) out of range: expected 0 (off) .. 2 m";
   }
@@ -75,8 +75,8 @@ const char* FilterSettingsError(const std::uint8_t* data, const RunSettings& s) 
   if (s.warning_band_um < 0 || s.warning_band_um > core::kMaxWarningBandUm) {
     return "run script warning band (byte 88) out of range: expected 0 (no warning zone) .. 2 m (2000000 um)";
   }
-  for (std::size_t at = 92; at < 96; ++at) {
-    if (data[at] != 0) return "run script bytes 92..95 (reserved) are not 0";
+  if (s.cycle_work_budget > kMaxRunWorkBudget) {
+    return "run script cycle work budget (byte 92) out of range: expected 0 (the default) .. 100000000 work units";
   }
   return nullptr;
 }
@@ -106,7 +106,7 @@ const char* SettingsError(const std::uint8_t* data, const RunSettings& s) {
     return "run script slide rule (byte 56) out of range: expected 0 (default), 1 (paper) or 2 (tangent)";
   }
   if (const char* link = LinkSettingsError(data, s)) return link;
-  return FilterSettingsError(data, s);
+  return FilterSettingsError(s);
 }
 
 }  // namespace
@@ -142,6 +142,7 @@ core::Status RunScript::Load(const std::uint8_t* data, std::size_t size) {
   s.warning_band_um =
       warning_band_um <= std::uint32_t{core::kMaxWarningBandUm} ? static_cast<std::int32_t>(warning_band_um) : -1;
   s.self_collision_pairs = ReadU32(data + 84);
+  s.cycle_work_budget = ReadU32(data + 92);
   if (const char* reason = LoadPlantFault(data, s.plant.fault)) return refuse(core::Status::kOutOfRange, reason);
   if (const char* reason = SettingsError(data, s)) return refuse(core::Status::kOutOfRange, reason);
   if ((size - kRunScriptHeaderBytes) / kRunScriptCommandBytes < s.cycle_count) {
@@ -176,6 +177,7 @@ void ApplyRunSettings(const RunSettings& rs, core::ControllerConfig& config) {
   config.approach_band_um = rs.approach_band_um;
   config.warning_band_um = rs.warning_band_um;
   config.self_collision_pairs = rs.self_collision_pairs;
+  config.cycle_work_budget = rs.cycle_work_budget;
   if (rs.k_um > 0) config.k_um = rs.k_um;
   if (rs.slide_rule == static_cast<std::uint8_t>(RunSlideRule::kPaperMask)) config.slide = core::SlideRule::kPaperMask;
   if (rs.slide_rule == static_cast<std::uint8_t>(RunSlideRule::kMaskThenTangent)) {

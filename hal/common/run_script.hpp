@@ -35,7 +35,8 @@
 //          table image's links are refused when the controller starts (config_invalid)
 //   88  4  warning band µm (u32; the warning zone above k, core/cycle/warning_zones.hpp;
 //          0: zones stop and clear only; <= 2 m)
-//   92  4  reserved, 0
+//   92  4  cycle work budget, work units (u32; core/cycle/work_budget.hpp; 0: the default;
+//          <= 100000000; raised to the tables' minimum when smaller)
 //   96  N * 9 commands: reach, swing, lift, curl (i16), flags (u8: bit 0 acknowledge,
 //        bit 1 no frame sent (the link lost), bits 2-4 the frame's injected link fault
 //        (ScriptLinkFault, 0: none), bits 5-7 zero)
@@ -110,7 +111,13 @@ struct RunSettings {
   std::int32_t approach_band_um;
   std::int32_t warning_band_um;        // bytes 88..91 (read as u32, bounded to 2 m)
   std::uint32_t self_collision_pairs;  // byte 84: the self-collision pair mask
+  std::uint32_t cycle_work_budget;     // bytes 92..95 (0: the default)
 };
+
+// The largest cycle work budget a run script may ask for: far above any
+// model's worst case (MaxVoxelReadsPerCycle of 2048 spheres), so larger values
+// can only be mistakes.
+inline constexpr std::uint32_t kMaxRunWorkBudget = 100000000;
 
 // Byte 56 of the header. kDefault keeps the controller's default rule.
 enum class RunSlideRule : std::uint8_t { kDefault = 0, kPaperMask = 1, kMaskThenTangent = 2 };

@@ -15,7 +15,8 @@
 //   demo.machine_id              demo.img's machine id, hex text
 // and with --paper the paper's configuration (method §6): 133x133x93 =
 // 1,645,077 voxels at 15 cm and 957 spheres, for the cost report:
-//   paper.img, paper_nominal.run (free motion), paper_worst.run (every
+//   paper.img, paper_nominal.run (free motion), paper_climb.run and
+//   paper_climb_all_on.run (the push where it climbs), paper_worst.run (every
 //   bucket sphere in slippery contact, each cycle re-checked), and
 //   paper_overrun.run (a 0.1 ms period the cycle cannot keep).
 //
@@ -342,6 +343,20 @@ void WritePaper(const std::filesystem::path& dir) {
   // Worst case: down, out and swinging at once (all three components, so
   // each contact sphere reads its 7 neighbours), sliding on the floor.
   Write(dir / "paper_worst.run", BuildScript({{5, 0, 0, 0, 0, 0}, {60, 400, 300, -1000, 0, 0}}, id, q0, 0));
+  // The same push from where, held for 370 cycles, it first climbs (all
+  // three re-checks of the tangent rule, the case the work budget exists
+  // for): the measured joints of that cycle at bca5147. And the same with
+  // every optional feature on: approach band b = 20 cm (bytes 80..83), the
+  // stick-tracks, bucket-tracks and bucket-house pairs (84..87) and warning
+  // band w = 20 cm (88..91).
+  const core::JointAngles before_climb{
+      {{0x0294a000}, {0x039dc000}, {static_cast<std::int32_t>(0xd535c000u)}, {0x272c6000}}};
+  std::vector<std::uint8_t> climb = BuildScript({{5, 0, 0, 0, 0, 0}, {25, 400, 300, -1000, 0, 0}}, id, before_climb, 0);
+  Write(dir / "paper_climb.run", climb);
+  core::image::WriteI32(&climb[80], 200000);
+  core::image::WriteU32(&climb[84], 0x20C);
+  core::image::WriteU32(&climb[88], 200000);
+  Write(dir / "paper_climb_all_on.run", climb);
   // A 20 µs period, the board's shortest: a moving cycle at this size needs
   // about four times that (QEMU runs one instruction per ns), so the board
   // overruns and the controller must latch kCycleOverrun.

@@ -111,7 +111,7 @@ TEST(RunScript, EveryHeaderFieldIsBounded) {
       {88, 2000000, 4, ""},
       {88, 2000001, 4, "warning band (byte 88) out of range"},
       {88, -1, 4, "warning band (byte 88) out of range"},  // u32 0xFFFFFFFF
-      {92, 1, 4, "bytes 92..95 (reserved) are not 0"},
+      {92, 100000001, 4, "cycle work budget (byte 92) out of range"},
   };
   for (const Case& c : cases) {
     std::vector<std::uint8_t> bytes = Script(0, 0);

@@ -146,7 +146,8 @@ Scenario LoadScenario(const std::string& path) {
   const nlohmann::json doc = JsonReader::ParseFile(path);
   const JsonReader r(doc, path, "");
   r.RequireKeys({"name", "description", "period_ms", "k_m", "initial_joints_deg", "plant", "operator_error", "phases",
-                 "slide", "min_target_removed", "link", "approach_band_m", "warning_band_m", "self_collision"});
+                 "slide", "min_target_removed", "link", "approach_band_m", "warning_band_m", "self_collision",
+                 "cycle_work_budget"});
   Scenario s;
   s.path = path;
   s.name = r.String("name");
@@ -155,6 +156,8 @@ Scenario LoadScenario(const std::string& path) {
   s.k_m = r.NumberOr("k_m", 0, 0, 2);
   s.approach_band_m = r.NumberOr("approach_band_m", 0, 0, 2);
   s.warning_band_m = r.NumberOr("warning_band_m", 0, 0, 2);
+  s.cycle_work_budget =
+      static_cast<std::uint32_t>(r.IntegerOr("cycle_work_budget", 0, 0, std::int64_t{hal::kMaxRunWorkBudget}));
   if (r.Has("self_collision")) s.self_collision_pairs = SelfCollisionPairs(r.Array("self_collision"));
   s.min_target_fraction = r.NumberOr("min_target_removed", 0, 0, 1);
   if (r.Has("slide")) s.slide = ParseSlideRule(r.String("slide"), path, "slide");
@@ -267,6 +270,7 @@ void WriteScriptHeader(const Scenario& s, std::uint32_t cycle_count, std::uint32
   h[76] = static_cast<std::uint8_t>(s.link.source);
   WriteI32(h + 80, static_cast<std::int32_t>(std::llround(s.approach_band_m * 1e6)));
   WriteU32(h + 88, static_cast<std::uint32_t>(std::llround(s.warning_band_m * 1e6)));
+  WriteU32(h + 92, s.cycle_work_budget);
   WriteU32(h + 84, s.self_collision_pairs);
 }
 

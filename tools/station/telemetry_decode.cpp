@@ -115,7 +115,7 @@ std::string DecodeTelemetryLine(const std::string& line, Telemetry& out) {
 }
 
 std::string OutcomeName(std::uint8_t code) {
-  constexpr auto count = static_cast<std::uint8_t>(core::FilterOutcome::kClimbed) + 1;
+  constexpr auto count = static_cast<std::uint8_t>(core::FilterOutcome::kDeferred) + 1;
   return Named(code, count,
                [](std::uint8_t c) { return core::FilterOutcomeName(static_cast<core::FilterOutcome>(c)); });
 }

@@ -2,11 +2,14 @@
 // acknowledgement, the no-tunnelling bound, joint limits, work bound.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <set>
 #include <string>
 
+#include "core/clearance/cluster_bounds.hpp"
 #include "core/clearance/self_clearance.hpp"
 #include "core/cycle/controller.hpp"
 #include "core/kinematics/excavator_kinematics.hpp"
@@ -373,6 +376,65 @@ TEST(Controller, VoxelReadsStayWithinTheDocumentedBound) {
     ASSERT_LE(out.telemetry.voxel_reads, bound);
   }
   EXPECT_GT(worst, 2 * h.state.clearance.model().TotalSpheres());  // contact cycles do more than the nominal 2N
+}
+
+// The cycle's work budget at its smallest (raised to the model's largest
+// step): every cycle that starts from its setpoint stays within it, less
+// than one cluster over; decisions that do not fit are deferred and
+// continued, and the bucket still slides along the corner.
+TEST(Controller, EveryCycleStaysWithinItsWorkBudgetAndStillSlides) {
+  auto run = [](std::uint32_t budget, std::uint32_t& over, std::uint32_t& deferred, std::uint32_t& slides) {
+    Harness h(CornerTables());
+    h.config.cycle_work_budget = budget;
+    EXPECT_EQ(core::InitController(h.tables.view, h.config, h.state), core::Status::kOk);
+    const core::ManipulatorModel& model = h.state.clearance.model();
+    const std::uint64_t pass =
+        (model.TotalSpheres() + core::ClusterCount(model)) * core::kWorkPerSphereRead + core::kWorkPerPose;
+    const std::uint64_t cluster = (1 + core::kClusterSize) * core::kWorkPerSphereRead;
+    EXPECT_EQ(h.state.work_budget, std::max(budget, core::MinCycleWorkBudget(model)));
+    over = deferred = slides = 0;
+    for (int i = 0; i < 3000; ++i) {
+      const core::CycleOutput out = h.Cycle(Cmd(700, 0, -700, 0));
+      const auto& t = out.telemetry;
+      // The monitor and f_r always complete: a cycle that needs both may
+      // pass the budget by them; any other stays within one cluster of it.
+      EXPECT_LE(out.work_units, std::max<std::uint64_t>(h.state.work_budget, 2 * pass) + cluster) << i;
+      over += out.work_units > h.state.work_budget + cluster ? 1 : 0;
+      deferred += t.outcome == core::FilterOutcome::kDeferred ? 1 : 0;
+      slides += core::IsSlide(t.outcome) ? 1 : 0;
+      EXPECT_EQ(h.state.pending.active, t.outcome == core::FilterOutcome::kDeferred) << i;
+    }
+  };
+  std::uint32_t over = 0, deferred = 0, slides = 0;
+  run(100000000, over, deferred, slides);  // a budget no cycle reaches
+  EXPECT_EQ(deferred, 0U);
+  const std::uint32_t unbudgeted_slides = slides;
+  run(1, over, deferred, slides);
+  std::printf("smallest budget: %u deferred, %u slides (unbudgeted %u), %u over\n", deferred, slides, unbudgeted_slides,
+              over);
+  EXPECT_GT(deferred, 10U);
+  EXPECT_LE(over, 30U);                      // the cycles that start from the measured joints: a handful
+  EXPECT_GT(3 * slides, unbudgeted_slides);  // slower, each slide split over about two cycles
+}
+
+// A deferred decision is dropped when the operator lets go: the machine
+// holds and nothing of the latched command survives.
+TEST(Controller, LettingGoDropsADeferredDecision) {
+  Harness h(CornerTables());
+  h.config.cycle_work_budget = 1;
+  ASSERT_EQ(core::InitController(h.tables.view, h.config, h.state), core::Status::kOk);
+  bool deferred = false;
+  for (int i = 0; i < 3000 && !deferred; ++i) {
+    deferred = h.Cycle(Cmd(700, 0, -700, 0)).telemetry.outcome == core::FilterOutcome::kDeferred;
+  }
+  ASSERT_TRUE(deferred);
+  ASSERT_TRUE(h.state.pending.active);
+  const core::JointAngles held = h.joints;
+  const core::CycleOutput out = h.Cycle(Cmd(0, 0, 0, 0));
+  EXPECT_EQ(out.telemetry.outcome, core::FilterOutcome::kFree);
+  EXPECT_FALSE(h.state.pending.active);
+  EXPECT_EQ(h.state.filter_progress.stage, core::FilterStage::kStart);
+  EXPECT_EQ(h.joints, held);
 }
 
 TEST(ControllerConfig, EveryFieldIsBounded) {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <random>
 #include <utility>
 #include <vector>
 
@@ -86,6 +87,35 @@ class Rig {
   core::FilterWorkspace workspace_{};
   core::SlideRule slide_ = core::SlideRule::kPaperMask;
 };
+
+// The random scenes of the property tests, on the standard grid: three
+// balls of 0.2 to 0.6 m anywhere in its middle 3 m.
+inline ref::Scene RandomBalls(std::mt19937_64& rng) {
+  ref::Scene scene;
+  for (int b = 0; b < 3; ++b) {
+    const double x = 0.5e6 + static_cast<double>(rng() % 3000000), y = 0.5e6 + static_cast<double>(rng() % 3000000),
+                 z = 0.5e6 + static_cast<double>(rng() % 3000000);
+    scene.Add(ref::Ball{{x, y, z}, 2.0e5 + static_cast<double>(rng() % 400000)});
+  }
+  return scene;
+}
+
+// 1 .. max_count spheres of 2 to 8 cm within 15 cm of a link's frame.
+inline std::vector<core::SphereUm> RandomSpheres(std::mt19937_64& rng, std::uint64_t max_count) {
+  std::vector<core::SphereUm> spheres(1 + rng() % max_count);
+  for (auto& s : spheres) {
+    s = {{static_cast<std::int32_t>(rng() % 300001) - 150000, static_cast<std::int32_t>(rng() % 300001) - 150000,
+          static_cast<std::int32_t>(rng() % 300001) - 150000},
+         static_cast<std::int32_t>(20000 + rng() % 60000)};
+  }
+  return spheres;
+}
+
+// A link frame anywhere in the grid's middle 3 m.
+inline core::Vec3Um RandomOrigin(std::mt19937_64& rng) {
+  return {static_cast<std::int32_t>(500000 + rng() % 3000000), static_cast<std::int32_t>(500000 + rng() % 3000000),
+          static_cast<std::int32_t>(500000 + rng() % 3000000)};
+}
 
 inline ref::OwnedMap HandBuiltMap(const core::VoxelGridGeometry& g, std::uint8_t fill) {
   return {g, std::vector<std::uint8_t>(std::size_t{g.nx} * g.ny * g.nz, fill)};

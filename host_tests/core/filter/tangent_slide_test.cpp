@@ -207,23 +207,10 @@ TEST(TangentSlide, RandomScenesStayWithinTheReadBoundAndTheAcceptanceRule) {
   std::mt19937_64 rng(0x7a5);
   std::map<FilterOutcome, int> outcomes;
   for (int trial = 0; trial < 200; ++trial) {
-    ref::Scene scene;
-    for (int b = 0; b < 3; ++b) {
-      const double x = 0.5e6 + static_cast<double>(rng() % 3000000), y = 0.5e6 + static_cast<double>(rng() % 3000000),
-                   z = 0.5e6 + static_cast<double>(rng() % 3000000);
-      scene.Add(ref::Ball{{x, y, z}, 2.0e5 + static_cast<double>(rng() % 400000)});
-    }
-    Rig rig(ref::BuildMap(scene, filter_test::StandardGrid()));
+    Rig rig(ref::BuildMap(filter_test::RandomBalls(rng), filter_test::StandardGrid()));
     rig.SetSlideRule(SlideRule::kMaskThenTangent);
-    std::vector<core::SphereUm> spheres(1 + rng() % 12);
-    for (auto& s : spheres) {
-      s = {{static_cast<std::int32_t>(rng() % 300001) - 150000, static_cast<std::int32_t>(rng() % 300001) - 150000,
-            static_cast<std::int32_t>(rng() % 300001) - 150000},
-           static_cast<std::int32_t>(20000 + rng() % 60000)};
-    }
-    const Vec3Um origin{static_cast<std::int32_t>(500000 + rng() % 3000000),
-                        static_cast<std::int32_t>(500000 + rng() % 3000000),
-                        static_cast<std::int32_t>(500000 + rng() % 3000000)};
+    const std::vector<core::SphereUm> spheres = filter_test::RandomSpheres(rng, 12);
+    const Vec3Um origin = filter_test::RandomOrigin(rng);
     const std::uint32_t link = rig.AddLink(spheres, LinkMode::kSlippery, origin);
     const core::ManipulatorModel model = rig.Model();
     const std::int32_t k = static_cast<std::int32_t>(50000 + rng() % 200000);
