@@ -20,15 +20,17 @@ std::int32_t MaxSphereNormUm(const LinkModel& link) {
 
 }  // namespace
 
-std::uint32_t MaxVoxelReadsPerCycle(const ManipulatorModel& model, SlideRule slide, bool approach_band) {
+std::uint32_t MaxVoxelReadsPerCycle(const ManipulatorModel& model, SlideRule slide, bool approach_band,
+                                    bool curl_in_contact) {
   const std::uint32_t bucket = model.link_count > kLinkBucket ? model.links[kLinkBucket].sphere_count : 0;
   // Culled passes (monitor, current, candidate, re-checks: one for Λ, three
   // under the tangent rule) may each read one voxel per cluster on top of
   // their spheres.
-  const std::uint32_t culled_passes = slide == SlideRule::kPaperMask ? 4 : 6;
+  const std::uint32_t rechecks = (slide == SlideRule::kPaperMask ? 1 : 3) * (curl_in_contact ? 2 : 1);
+  const std::uint32_t culled_passes = 3 + rechecks;
   // With an approach band, its pass over the bucket (one more culled pass).
   const std::uint32_t band = approach_band ? MaxVoxelReadsPerApproachBand(bucket) + ClusterCount(model) : 0;
-  return MaxVoxelReadsPerFilter(model.TotalSpheres(), bucket, slide) + model.TotalSpheres() +
+  return MaxVoxelReadsPerFilter(model.TotalSpheres(), bucket, slide, curl_in_contact) + model.TotalSpheres() +
          culled_passes * ClusterCount(model) + band;
 }
 
@@ -176,7 +178,8 @@ FilterResult FilterMotion(const ControllerConfig& config, bool from_setpoint, co
                           ControllerState& state, cycle::MotionContext& motion, std::uint64_t work_limit) {
   const PoseProvider provider(motion);
   // Decisions at k; every pass exact below k + w, as the monitor's and the rest's.
-  const FilterSettings settings{config.k_um, kLinkBucket, config.slide, ZoneThresholdUm(config), work_limit};
+  const bool curls = config.curl_in_contact && motion.curl_step.raw != 0;
+  const FilterSettings settings{config.k_um, kLinkBucket, config.slide, ZoneThresholdUm(config), work_limit, curls};
   const ClearanceReport* known = from_setpoint ? &state.last_setpoint_clearance : nullptr;
   return FilterCommand(state.clearance, fk.link, known, motion.command, settings, provider, state.workspace,
                        state.filter_progress);

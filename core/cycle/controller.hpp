@@ -50,9 +50,10 @@ struct ControllerState {
 // Documented worst case of voxel reads per cycle: the filter's bound plus
 // one read per sphere for the measured-configuration monitor.
 // The default rule's bound is the larger, so it holds for either rule.
-// An approach band (ControllerConfig::approach_band_um > 0) adds its pass.
+// An approach band (ControllerConfig::approach_band_um > 0) adds its pass;
+// curl in contact (ControllerConfig::curl_in_contact) doubles the re-checks.
 std::uint32_t MaxVoxelReadsPerCycle(const ManipulatorModel& model, SlideRule slide = SlideRule::kMaskThenTangent,
-                                    bool approach_band = false);
+                                    bool approach_band = false, bool curl_in_contact = false);
 
 // Upper bound on any sphere centre's displacement (µm) when the joints move
 // from `from` to `to`: sum over joints of |Δθ| (rad) * joint_reach_um.

@@ -22,6 +22,7 @@ ControllerConfig DefaultControllerConfig() {
   c.slide = SlideRule::kMaskThenTangent;
   c.approach_band_um = 0;      // today's behaviour unless a run asks for the band
   c.cycle_work_budget = 0;     // the default budget
+  c.curl_in_contact = false;   // the paper's rule unless a run asks for it
   c.warning_band_um = 0;       // zones stop and clear only unless a run asks for the band
   c.self_collision_pairs = 0;  // no self pairs unless a run configures them
   c.sensor = DefaultSensorPlausibilityConfig();

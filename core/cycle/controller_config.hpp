@@ -52,6 +52,11 @@ struct ControllerConfig {
   // The cycle's work budget (core/cycle/work_budget.hpp), in work units;
   // 0: kDefaultCycleWorkBudget. Raised to the tables' MinCycleWorkBudget.
   std::uint32_t cycle_work_budget;
+  // Curl in slippery contact (core/filter/filter.hpp, Attitude): a curl
+  // command in contact is kept when the curled bucket, its teeth slid along
+  // the surface, stays at least k clear; otherwise the curl alone is
+  // removed, as the paper does. false: always removed.
+  bool curl_in_contact;
 };
 
 // The threshold every clearance pass of the cycle is exact below: k + w, so

@@ -91,11 +91,15 @@ Vec3Um MotionContext::SlideBackOff(const Vec3Um& kept) const {
   return {axis(kept.x, command.x), axis(kept.y, command.y), axis(kept.z, command.z)};
 }
 
-bool MotionContext::operator()(const Vec3Um& translation_um, bool with_rotation, PoseUm* out) {
+bool MotionContext::operator()(const Vec3Um& translation_um, Attitude mode, PoseUm* out) {
   BinaryAngle att = attitude;
   Vec3Um target = Add(teeth_um, translation_um);
-  if (!with_rotation) target = Add(target, SlideBackOff(translation_um));
-  if (with_rotation && curl_step.raw != 0) {
+  // A slide's candidates, curled or not: the removed components back off.
+  if (mode != Attitude::kCommanded) target = Add(target, SlideBackOff(translation_um));
+  // Curled at the teeth: the IK holds the teeth on the slid target while
+  // the bucket turns, so the arm takes up the curl's swing of the teeth.
+  if (mode == Attitude::kCurledAtTeeth) att = AddWrap(attitude, curl_step);
+  if (mode == Attitude::kCommanded && curl_step.raw != 0) {
     // Curl turns the bucket about its pin: the teeth swing on a circle of
     // radius L3 in the arm plane while the pin stays.
     att = AddWrap(attitude, curl_step);

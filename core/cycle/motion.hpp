@@ -56,9 +56,9 @@ struct MotionContext {
   Vec3Um SlideBackOff(const Vec3Um& kept) const;
 
   // The filter's pose provider (core/filter/filter.hpp): the link poses for
-  // the teeth moved by `translation_um`, with the curl step when
-  // `with_rotation`; false when IK cannot reach it or the step could tunnel.
-  bool operator()(const Vec3Um& translation_um, bool with_rotation, PoseUm* out);
+  // the teeth moved by `translation_um`, with the curl step as `mode` says;
+  // false when IK cannot reach it or the step could tunnel.
+  bool operator()(const Vec3Um& translation_um, Attitude mode, PoseUm* out);
 };
 
 // The motion context at the reference, whose poses are `fk`, for `command`.

@@ -59,9 +59,9 @@ bool ModelFits(const ManipulatorModel& model, std::uint32_t commanded_link) {
   return total <= kMaxSpheres;
 }
 
-FilterResult Slid(FilterResult r, const Vec3Um& command_um, FilterOutcome outcome) {
+FilterResult Slid(FilterResult r, const Vec3Um& command_um, FilterOutcome outcome, bool rotation_passed) {
   r.command_um = command_um;
-  r.rotation_passed = false;
+  r.rotation_passed = rotation_passed;
   r.outcome = outcome;
   return r;
 }
@@ -94,15 +94,15 @@ const char* FilterOutcomeName(FilterOutcome outcome) {
 
 namespace {
 
-// Re-checks the whole manipulator at `slid`, attitude held: safety never
-// rests on the voxel prediction alone. kSlid when acceptable, with its
-// report in *accepted; kDeferred when the budget stopped the pass.
-FilterOutcome Recheck(ClearanceEvaluator& clearance, const Vec3Um& slid, const ClearanceReport& current,
+// Re-checks the whole manipulator at the candidate: safety never rests on
+// the voxel prediction alone. kSlid when acceptable, with its report in
+// *accepted; kDeferred when the budget stopped the pass.
+FilterOutcome Recheck(ClearanceEvaluator& clearance, const SlideCandidate& slid, const ClearanceReport& current,
                       const FilterSettings& settings, const PoseProvider& poses_for, FilterWorkspace& ws,
                       ClearanceReport& accepted, WorkCounter& work) {
   if (work.StopHere(kWorkPerPose)) return FilterOutcome::kDeferred;
   ++work.poses;
-  if (!poses_for(slid, false, ws.candidate)) return FilterOutcome::kUnreachable;
+  if (!poses_for(slid.command_um, slid.attitude, ws.candidate)) return FilterOutcome::kUnreachable;
   ClearanceReport recheck{};
   clearance.Manipulator(ws.candidate, PassThresholdUm(settings), recheck, work);
   if (work.stopped) return FilterOutcome::kDeferred;
@@ -119,17 +119,19 @@ enum class ListResult : std::uint8_t { kPassed, kExhausted, kDeferred };
 // the next call; otherwise p.failure is the last re-check's outcome.
 ListResult TryList(ClearanceEvaluator& clearance, FilterProgress& p, FilterResult& r, const FilterSettings& settings,
                    const PoseProvider& poses_for, FilterWorkspace& ws, WorkCounter& work, std::uint32_t& passes) {
-  for (; p.next < p.count && p.next < 3; ++p.next) {
-    const Vec3Um& next = p.list[p.next].command_um;
+  for (; p.next < p.count && p.next < kMaxSlideCandidates; ++p.next) {
+    const SlideCandidate& next = p.list[p.next];
     bool repeat = false;
-    for (std::uint32_t e = 0; e < p.next; ++e) repeat = repeat || p.list[e].command_um == next;
-    if (IsZero(next) || repeat) continue;
+    for (std::uint32_t e = 0; e < p.next; ++e) {
+      repeat = repeat || (p.list[e].command_um == next.command_um && p.list[e].attitude == next.attitude);
+    }
+    if (IsZero(next.command_um) || repeat) continue;
     const FilterOutcome outcome = Recheck(clearance, next, r.current, settings, poses_for, ws, r.accepted, work);
     ++passes;
     if (outcome == FilterOutcome::kDeferred) return ListResult::kDeferred;
     p.failure = outcome;
     if (outcome == FilterOutcome::kSlid) {
-      r = Slid(r, next, p.list[p.next].outcome);
+      r = Slid(r, next.command_um, next.outcome, next.attitude != Attitude::kHeld);
       return ListResult::kPassed;
     }
   }
@@ -169,6 +171,19 @@ bool ContactNormal(const VoxelMapView& map, const VoxelIndex* voxels, std::uint3
   return !work.stopped && sum.Direction(normal);
 }
 
+// Curl in contact: each candidate of p's list is tried first with the
+// command's curl, the teeth held on the slid path, then with the attitude
+// held (the curl alone removed), in the same order.
+void AddCurls(const FilterSettings& settings, FilterProgress& p) {
+  if (!settings.curl_in_contact) return;
+  const std::uint32_t n = p.count < kMaxSlideCandidates / 2 ? p.count : kMaxSlideCandidates / 2;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    p.list[n + i] = p.list[i];
+    p.list[i].attitude = Attitude::kCurledAtTeeth;
+  }
+  p.count = 2 * n;
+}
+
 // Slippery (method §3.2): Λ is the minimum over the spheres in contact,
 // each judged from the voxel at its centre at X_m. Then the first list: Λ
 // alone under the paper's rule, and under the tangent rule where MaskFirst.
@@ -188,6 +203,7 @@ bool StartSlide(ClearanceEvaluator& clearance, const PoseUm* current, const Vec3
   const bool tangent_rule = settings.slide == SlideRule::kMaskThenTangent && inside;
   p.count = 0;
   if (!tangent_rule || MaskFirst(command_um, masked)) p.list[p.count++] = {masked, FilterOutcome::kSlid};
+  AddCurls(settings, p);
   p.next = 0;
   p.after_normal = false;
   p.stage = FilterStage::kLambdaDone;
@@ -201,8 +217,8 @@ bool StartSlide(ClearanceEvaluator& clearance, const PoseUm* current, const Vec3
 // met the map's voxel steps, which stepping out crosses. An empty list when
 // the normals are flat. False when the budget stopped the normals (p
 // unchanged).
-bool BuildTangentList(const VoxelMapView& map, const Vec3Um& command_um, const FilterWorkspace& ws, FilterProgress& p,
-                      WorkCounter& work) {
+bool BuildTangentList(const VoxelMapView& map, const Vec3Um& command_um, const FilterSettings& settings,
+                      const FilterWorkspace& ws, FilterProgress& p, WorkCounter& work) {
   DirectionQ14 normal{};
   const bool have_normal = ContactNormal(map, ws.contact_voxels, p.located, normal, work);
   if (work.stopped) return false;
@@ -230,12 +246,14 @@ bool BuildTangentList(const VoxelMapView& map, const Vec3Um& command_um, const F
     p.list[2] = climb;
     p.count = 3;
   }
+  AddCurls(settings, p);
   return true;
 }
 
 // Slippery, once the command collided with the commanded link in contact,
 // from wherever p stopped: Λ, then the candidates in the slide rule's order,
-// each re-checked over the whole manipulator (at most 3 re-checks). The
+// each re-checked over the whole manipulator (at most 3 re-checks, 6 with
+// curl in contact). The
 // slide's outcome with r filled, kDeferred, or why none passed.
 FilterOutcome ContinueSlide(ClearanceEvaluator& clearance, const PoseUm* current, const Vec3Um& command_um,
                             const FilterSettings& settings, const PoseProvider& poses_for, FilterWorkspace& ws,
@@ -250,7 +268,7 @@ FilterOutcome ContinueSlide(ClearanceEvaluator& clearance, const PoseUm* current
     if (tried == ListResult::kPassed) return r.outcome;
     if (tried == ListResult::kDeferred) return FilterOutcome::kDeferred;
     if (!tangent_rule || p.after_normal) break;
-    if (!BuildTangentList(clearance.map(), command_um, ws, p, work)) return FilterOutcome::kDeferred;
+    if (!BuildTangentList(clearance.map(), command_um, settings, ws, p, work)) return FilterOutcome::kDeferred;
   }
   return p.failure;
 }
@@ -295,7 +313,7 @@ FilterResult Filter(ClearanceEvaluator& clearance, const PoseUm* current, const 
   if (p.stage == FilterStage::kStart) {
     if (work.StopHere(kWorkPerPose)) return finish(Zero(r, FilterOutcome::kDeferred));
     ++work.poses;
-    if (!poses_for(command_um, true, ws.candidate)) return finish(Zero(r, FilterOutcome::kUnreachable));
+    if (!poses_for(command_um, Attitude::kCommanded, ws.candidate)) return finish(Zero(r, FilterOutcome::kUnreachable));
     EvaluateWithContacts(clearance, ws.candidate, settings, p.candidate, ws, p.contact_spheres, work);
     ++passes;
     r.contact_spheres = p.contact_spheres;
@@ -348,7 +366,7 @@ FilterResult FilterCommand(ClearanceEvaluator& clearance, const PoseUm* current,
   return Filter(clearance, current, current_report, command_um, settings, poses_for, workspace, progress);
 }
 
-bool TranslateOneLink::operator()(const Vec3Um& translation_um, bool /*with_rotation*/, PoseUm* out) const {
+bool TranslateOneLink::operator()(const Vec3Um& translation_um, Attitude /*attitude*/, PoseUm* out) const {
   if (link >= link_count || link >= kMaxLinks) return false;  // no such link: unrealisable
   for (std::uint32_t l = 0; l < link_count && l < kMaxLinks; ++l) out[l] = current[l];
   out[link].translation_um = Add(current[link].translation_um, translation_um);

@@ -41,25 +41,32 @@ constexpr bool Moves(FilterOutcome o) {
   return o == FilterOutcome::kFree || o == FilterOutcome::kBackOut || IsSlide(o);
 }
 
-// Maps a Cartesian translation of the commanded link to the poses of every
-// link. with_rotation = false asks for the commanded link's attitude to be
-// held (method §4: in slippery contact only translations pass). Returns false
-// if the motion cannot be realised (for example, joint limits).
+// What a candidate does with the commanded link's attitude.
+enum class Attitude : std::uint8_t {
+  kHeld = 0,       // kept: method §4, in slippery contact only translations pass
+  kCommanded,      // the command's own rotation (the curl, about the bucket's pin)
+  kCurledAtTeeth,  // the commanded curl, with the teeth moved by the translation
+                   // alone: the arm compensates the swing the curl gives them
+};
+
+// Maps a Cartesian translation of the commanded link and an Attitude to the
+// poses of every link. Returns false if the motion cannot be realised (for
+// example, joint limits).
 // A non-owning callable reference: no heap, no virtual call.
 class PoseProvider {
  public:
   template <typename F>
   explicit PoseProvider(F& f)
       : context_(&f),
-        call_([](void* c, const Vec3Um& t, bool r, PoseUm* out) { return (*static_cast<F*>(c))(t, r, out); }) {}
+        call_([](void* c, const Vec3Um& t, Attitude a, PoseUm* out) { return (*static_cast<F*>(c))(t, a, out); }) {}
 
-  bool operator()(const Vec3Um& translation_um, bool with_rotation, PoseUm* out_poses) const {
-    return call_(context_, translation_um, with_rotation, out_poses);
+  bool operator()(const Vec3Um& translation_um, Attitude attitude, PoseUm* out_poses) const {
+    return call_(context_, translation_um, attitude, out_poses);
   }
 
  private:
   void* context_;
-  bool (*call_)(void*, const Vec3Um&, bool, PoseUm*);
+  bool (*call_)(void*, const Vec3Um&, Attitude, PoseUm*);
 };
 
 // How a slippery link slides when its command would collide.
@@ -81,6 +88,9 @@ struct FilterSettings {
   // its work reaches this, it stops at the next cluster, contact sphere or
   // pose and defers. f_r at X_m, when the call computes it, always completes.
   std::uint64_t work_limit = ~std::uint64_t{0};
+  // Curl in slippery contact: the command has a curl, and a slide may keep
+  // it (each candidate is tried curled at the teeth first, then held).
+  bool curl_in_contact = false;
 };
 
 // The threshold of the filter's passes.
@@ -106,18 +116,24 @@ struct FilterResult {
 // the Λ step reads at most 8 voxels per sphere of the commanded link. The
 // tangent rule adds two more re-checks (tangent, climb) and 6 reads per
 // commanded-link sphere.
+// Curl in contact re-checks each candidate once more, curled.
 constexpr std::uint32_t MaxVoxelReadsPerFilter(std::uint32_t total_spheres, std::uint32_t commanded_link_spheres,
-                                               SlideRule slide = SlideRule::kPaperMask) {
-  const std::uint32_t paper = 3 * total_spheres + kMaxReadsPerSlipperyMask * commanded_link_spheres;
-  if (slide == SlideRule::kPaperMask) return paper;
-  return paper + 2 * total_spheres + kMaxReadsPerCodeGradient * commanded_link_spheres;
+                                               SlideRule slide = SlideRule::kPaperMask, bool curl_in_contact = false) {
+  const std::uint32_t rechecks = (slide == SlideRule::kPaperMask ? 1 : 3) * (curl_in_contact ? 2 : 1);
+  const std::uint32_t normals = slide == SlideRule::kPaperMask ? 0 : kMaxReadsPerCodeGradient;
+  return (2 + rechecks) * total_spheres + (kMaxReadsPerSlipperyMask + normals) * commanded_link_spheres;
 }
+
+// The most re-checks one decision runs: three candidates, each also curled
+// when the command curls in contact (FilterSettings::curl_in_contact).
+inline constexpr std::uint32_t kMaxSlideCandidates = 6;
 
 // One candidate of the slippery rule and the outcome it gives when its
 // re-check passes.
 struct SlideCandidate {
   Vec3Um command_um;
   FilterOutcome outcome;
+  Attitude attitude = Attitude::kHeld;  // kCurledAtTeeth: the command's curl kept
 };
 
 // Where a deferred decision stopped, and what it had computed: the next call
@@ -141,7 +157,7 @@ struct FilterProgress {
   std::uint32_t located = 0;  // FilterWorkspace::contact_voxels[0 .. located)
   bool inside = false;        // every contact sphere inside the map
   bool after_normal = false;  // the list is the tangent rule's, built from the normal
-  SlideCandidate list[3] = {};
+  SlideCandidate list[kMaxSlideCandidates] = {};
   std::uint32_t count = 0;                              // list[0 .. count)
   std::uint32_t next = 0;                               // the first candidate not yet re-checked
   FilterOutcome failure = FilterOutcome::kSlipBlocked;  // the last re-check's outcome
@@ -191,7 +207,7 @@ struct TranslateOneLink {
 
   // Out of line: inlined into a caller with a short pose array, GCC's
   // -Warray-bounds (release builds) cannot see that link_count bounds the copy.
-  bool operator()(const Vec3Um& translation_um, bool with_rotation, PoseUm* out) const;
+  bool operator()(const Vec3Um& translation_um, Attitude attitude, PoseUm* out) const;
 };
 
 }  // namespace core

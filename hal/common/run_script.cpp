@@ -59,7 +59,9 @@ const char* LinkSettingsError(const std::uint8_t* data, const RunSettings& s) {
   if (data[76] > static_cast<std::uint8_t>(RunOperatorSource::kLive)) {
     return "run script operator source (byte 76) out of range: expected 0 (the script's operator) or 1 (live frames)";
   }
-  if ((ReadU32(data + 76) >> 8) != 0) return "run script bytes 77..79 (reserved) are not 0";
+  if ((data[77] & 0xFEU) != 0)
+    return "run script filter flags (byte 77) use bits 1..7: expected only bit 0 (curl in contact)";
+  if ((ReadU32(data + 76) >> 16) != 0) return "run script bytes 78..79 (reserved) are not 0";
   return nullptr;
 }
 
@@ -143,6 +145,7 @@ core::Status RunScript::Load(const std::uint8_t* data, std::size_t size) {
       warning_band_um <= std::uint32_t{core::kMaxWarningBandUm} ? static_cast<std::int32_t>(warning_band_um) : -1;
   s.self_collision_pairs = ReadU32(data + 84);
   s.cycle_work_budget = ReadU32(data + 92);
+  s.curl_in_contact = (data[77] & 1U) != 0;
   if (const char* reason = LoadPlantFault(data, s.plant.fault)) return refuse(core::Status::kOutOfRange, reason);
   if (const char* reason = SettingsError(data, s)) return refuse(core::Status::kOutOfRange, reason);
   if ((size - kRunScriptHeaderBytes) / kRunScriptCommandBytes < s.cycle_count) {
@@ -178,6 +181,7 @@ void ApplyRunSettings(const RunSettings& rs, core::ControllerConfig& config) {
   config.warning_band_um = rs.warning_band_um;
   config.self_collision_pairs = rs.self_collision_pairs;
   config.cycle_work_budget = rs.cycle_work_budget;
+  config.curl_in_contact = rs.curl_in_contact;
   if (rs.k_um > 0) config.k_um = rs.k_um;
   if (rs.slide_rule == static_cast<std::uint8_t>(RunSlideRule::kPaperMask)) config.slide = core::SlideRule::kPaperMask;
   if (rs.slide_rule == static_cast<std::uint8_t>(RunSlideRule::kMaskThenTangent)) {

@@ -27,7 +27,9 @@
 //   76  1  operator source (RunOperatorSource): 0 the script's operator (its commands
 //          below), 1 live frames from the backend's transport (the boards' link UART,
 //          the host's OperatorTransport); the commands then only count the cycles
-//   77  3  reserved, 0
+//   77  1  filter flags: bit 0 curl in slippery contact (core/filter/filter.hpp, Attitude);
+//          bits 1-7 zero
+//   78  2  reserved, 0
 //   80  4  approach band µm (fractional λ, core/filter/approach_band.hpp; 0: off; <= 2 m)
 //   84  4  self-collision link pairs (u32 mask, bit LinkPairIndex(a, b) for the pair a < b in
 //          triangular order: (0,1) bit 0 .. (0,7) bit 6, (1,2) bit 7 .. (6,7) bit 27;
@@ -112,6 +114,7 @@ struct RunSettings {
   std::int32_t warning_band_um;        // bytes 88..91 (read as u32, bounded to 2 m)
   std::uint32_t self_collision_pairs;  // byte 84: the self-collision pair mask
   std::uint32_t cycle_work_budget;     // bytes 92..95 (0: the default)
+  bool curl_in_contact;                // byte 77, bit 0
 };
 
 // The largest cycle work budget a run script may ask for: far above any

@@ -99,8 +99,8 @@ TEST(RunScript, EveryHeaderFieldIsBounded) {
       {72, 200001, 4, "link delay (byte 72) out of range"},
       {76, 1, 1, ""},  // live frames
       {76, 2, 1, "operator source (byte 76) out of range: expected 0 (the script's operator) or 1 (live frames)"},
-      {76, 0x100, 4, "bytes 77..79 (reserved) are not 0"},
-      {76, 0x01000001, 4, "bytes 77..79 (reserved) are not 0"},
+      {76, 0x200, 4, "filter flags (byte 77) use bits 1..7"},
+      {76, 0x01000001, 4, "bytes 78..79 (reserved) are not 0"},
       {80, 2000000, 4, ""},
       {80, 2000001, 4, "approach band (byte 80) out of range"},
       {80, -1, 4, "approach band (byte 80) out of range"},

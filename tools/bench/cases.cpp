@@ -202,6 +202,10 @@ Cases FindCases(const Scene& scene) {
   core::ControllerConfig base = core::DefaultControllerConfig();
   base.k_um = static_cast<std::int32_t>(std::lround(scene.k_m * 1e6));
   base.max_sphere_step_um = std::min(base.max_sphere_step_um, base.k_um);
+  // Each case measures one whole decision in one step, as the algorithm's
+  // cost: no work budget splits it (the budget's own figures come from the
+  // boards, docs/cycle-budget.md "The work budget").
+  base.cycle_work_budget = 0xFFFFFFFFU;
 
   const std::size_t tries = std::min<std::size_t>(starts.size(), 40);
   for (std::size_t t = 0; t < tries; ++t) {

@@ -147,7 +147,7 @@ Scenario LoadScenario(const std::string& path) {
   const JsonReader r(doc, path, "");
   r.RequireKeys({"name", "description", "period_ms", "k_m", "initial_joints_deg", "plant", "operator_error", "phases",
                  "slide", "min_target_removed", "link", "approach_band_m", "warning_band_m", "self_collision",
-                 "cycle_work_budget"});
+                 "cycle_work_budget", "curl_in_contact"});
   Scenario s;
   s.path = path;
   s.name = r.String("name");
@@ -156,6 +156,7 @@ Scenario LoadScenario(const std::string& path) {
   s.k_m = r.NumberOr("k_m", 0, 0, 2);
   s.approach_band_m = r.NumberOr("approach_band_m", 0, 0, 2);
   s.warning_band_m = r.NumberOr("warning_band_m", 0, 0, 2);
+  s.curl_in_contact = r.BoolOr("curl_in_contact", false);
   s.cycle_work_budget =
       static_cast<std::uint32_t>(r.IntegerOr("cycle_work_budget", 0, 0, std::int64_t{hal::kMaxRunWorkBudget}));
   if (r.Has("self_collision")) s.self_collision_pairs = SelfCollisionPairs(r.Array("self_collision"));
@@ -271,6 +272,7 @@ void WriteScriptHeader(const Scenario& s, std::uint32_t cycle_count, std::uint32
   WriteI32(h + 80, static_cast<std::int32_t>(std::llround(s.approach_band_m * 1e6)));
   WriteU32(h + 88, static_cast<std::uint32_t>(std::llround(s.warning_band_m * 1e6)));
   WriteU32(h + 92, s.cycle_work_budget);
+  h[77] = s.curl_in_contact ? 1 : 0;
   WriteU32(h + 84, s.self_collision_pairs);
 }
 

@@ -65,6 +65,7 @@ struct Scenario {
   double approach_band_m = 0;              // fractional λ: the band above k where the bucket slows (0: off)
   double warning_band_m = 0;               // the warning zone above k (core/cycle/warning_zones.hpp; 0: none)
   std::uint32_t cycle_work_budget = 0;     // work units (core/cycle/work_budget.hpp; 0: the default)
+  bool curl_in_contact = false;            // keep a curl in slippery contact when the curled bucket is clear
   std::uint32_t self_collision_pairs = 0;  // "self_collision": link pairs (core/clearance/self_clearance.hpp)
   hal::RunSlideRule slide = hal::RunSlideRule::kDefault;  // "slide": "paper" or "tangent"
   double min_target_fraction = 0;                         // "min_target_removed": what the strategy must dig, 0..1

@@ -198,10 +198,10 @@ TEST(FilterBadInput, APoseProviderThatFailsOnTheRecheckGivesZero) {
   model.link_count = 1;
   const core::PoseUm current[1] = {{core::kIdentityQ30, PointM(2.75, 2.05, 2.05)}};
   int calls = 0;
-  auto fails_without_rotation = [&](const Vec3Um& t, bool with_rotation, core::PoseUm* out) {
+  auto fails_without_rotation = [&](const Vec3Um& t, core::Attitude attitude, core::PoseUm* out) {
     ++calls;
     out[0] = {current[0].rotation, core::Add(current[0].translation_um, t)};
-    return with_rotation;  // the attitude cannot be held
+    return attitude != core::Attitude::kHeld;  // the attitude cannot be held
   };
   core::PoseProvider provider(fails_without_rotation);
   core::FilterWorkspace ws{};

@@ -156,7 +156,8 @@ TEST(ReferenceComparison, SameDecisionsOutsideTheBand) {
       // is clear of k in truth (exact distances at the core's centres).
       if (got.command_um != Vec3Um{0, 0, 0} && got.accepted.manipulator_um >= t.k_um) {
         std::vector<core::PoseUm> after(core::kMaxLinks);
-        motion(got.command_um, got.outcome == FilterOutcome::kFree, after.data());
+        motion(got.command_um, got.outcome == FilterOutcome::kFree ? core::Attitude::kCommanded : core::Attitude::kHeld,
+               after.data());
         if (TrueClearance(scene, t, after) < t.k_um) ++unsafe;
       }
 

@@ -245,7 +245,7 @@ TEST(Slippery, RecheckCoversStickyLinksThatMoveWithTheCommand) {
   model.link_count = 2;
   const core::PoseUm current[2] = {{core::kIdentityQ30, PointM(2.05, 2.05, 0.75)},
                                    {core::kIdentityQ30, PointM(2.75, 2.05, 2.05)}};
-  auto both_move = [&](const Vec3Um& t, bool, core::PoseUm* out) {
+  auto both_move = [&](const Vec3Um& t, core::Attitude, core::PoseUm* out) {
     for (int l = 0; l < 2; ++l) out[l] = {current[l].rotation, core::Add(current[l].translation_um, t)};
     return true;
   };

@@ -23,6 +23,9 @@ target_compile_definitions(approach_band_closed_loop_test PRIVATE STICKSLIP_SIM_
 stickslip_add_gtest(warning_zones_closed_loop_test SOURCES warning_zones_closed_loop_test.cpp
                     LIBS stickslip_sim stickslip_test_support)
 target_compile_definitions(warning_zones_closed_loop_test PRIVATE STICKSLIP_SIM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+stickslip_add_gtest(curl_in_contact_closed_loop_test SOURCES curl_in_contact_closed_loop_test.cpp
+                    LIBS stickslip_sim stickslip_test_support)
+target_compile_definitions(curl_in_contact_closed_loop_test PRIVATE STICKSLIP_SIM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 stickslip_add_gtest(self_collision_closed_loop_test SOURCES self_collision_closed_loop_test.cpp
                     LIBS stickslip_sim stickslip_test_support)
 target_compile_definitions(self_collision_closed_loop_test PRIVATE STICKSLIP_SIM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")

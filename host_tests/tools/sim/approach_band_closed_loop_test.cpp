@@ -5,36 +5,14 @@
 // run without the band's minimum by more than noise.
 #include <gtest/gtest.h>
 
-#include "test_tables.hpp"
+#include "host_tests/tools/sim/closed_loop_dig.hpp"
 #include "tools/sim/motion_metrics.hpp"
-#include "tools/sim/runner.hpp"
-#include "tools/sim/scenario.hpp"
 
 namespace {
 
-const test_support::TestTables& CornerTables() {
-  static const auto t =
-      test_support::MakeTables(test_support::TestContents({}, test_support::CornerStencil(8.0, -1.8, 4.0)));
-  return t;
-}
-
 tools::sim::RunResult Dig(double band_m) {
-  tools::sim::Scenario s = tools::sim::LoadScenario(STICKSLIP_SIM_TEST_DATA "/corner_test.json");
-  s.approach_band_m = band_m;
-  tools::sim::RunInputs in;
-  in.image = CornerTables().Bytes();
-  in.script = tools::sim::CompileRunScript(s, test_support::kTestMachineId, 0, 1);
-  in.scenario_name = s.name;
-  in.period_s = s.period_s;
-  return tools::sim::RunSimulation(in);
-}
-
-std::int32_t MinSticky(const tools::sim::RunResult& r) {
-  std::int32_t m = INT32_MAX;
-  for (const auto& s : r.trace.samples) {
-    for (std::uint32_t l = 0; l < core::kLinkBucket; ++l) m = std::min(m, s.telemetry.link_clearance_um[l]);
-  }
-  return m;
+  return closed_loop::Run(closed_loop::CornerTables(), "corner_test.json",
+                          [&](tools::sim::Scenario& s) { s.approach_band_m = band_m; });
 }
 
 TEST(ApproachBandClosedLoop, TheBandSlowsTheApproachAndKeepsTheGuarantees) {
@@ -51,7 +29,7 @@ TEST(ApproachBandClosedLoop, TheBandSlowsTheApproachAndKeepsTheGuarantees) {
   EXPECT_GT(*m_on.first_contact_cycle, *m_off.first_contact_cycle) << "and later";
   // Nothing latched, and the sticky links' clearance never below k.
   for (const auto& s : on.trace.samples) ASSERT_EQ(s.telemetry.fault, core::FaultCode::kNone) << s.telemetry.cycle;
-  EXPECT_GE(MinSticky(on), 100000);
+  EXPECT_GE(closed_loop::MinSticky(on), 100000);
   // Every cycle's scale in [0, 1000], and 1000 whenever no band is set.
   for (const auto& s : on.trace.samples) ASSERT_LE(s.telemetry.approach_scale, core::kApproachScaleFull);
   for (const auto& s : off.trace.samples) ASSERT_EQ(s.telemetry.approach_scale, core::kApproachScaleFull);

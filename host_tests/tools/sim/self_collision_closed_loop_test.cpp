@@ -12,31 +12,19 @@
 
 #include "core/clearance/self_clearance.hpp"
 #include "core/kinematics/excavator_kinematics.hpp"
+#include "host_tests/tools/sim/closed_loop_dig.hpp"
 #include "test_tables.hpp"
 #include "tools/sim/runner.hpp"
 #include "tools/sim/scenario.hpp"
 
 namespace {
 
-const test_support::TestTables& FreeTables() {
-  static const auto t = test_support::MakeTables(
-      test_support::TestContents({}, [](double, double, double z) { return z + 20.0; }));  // ground 20 m down
-  return t;
-}
-
 tools::sim::RunResult RunPull(bool pairs) {
-  tools::sim::Scenario s = tools::sim::LoadScenario(STICKSLIP_SIM_TEST_DATA "/self_collision_test.json");
-  if (!pairs) s.self_collision_pairs = 0;
-  tools::sim::RunInputs in;
-  in.image = FreeTables().Bytes();
-  in.script = tools::sim::CompileRunScript(s, test_support::kTestMachineId, 0, 1);
-  in.scenario_name = s.name;
-  in.period_s = s.period_s;
-  return tools::sim::RunSimulation(in);
+  return closed_loop::Run(closed_loop::FreeTables(), "self_collision_test.json", [&](tools::sim::Scenario& s) {
+    if (!pairs) s.self_collision_pairs = 0;
+  });
 }
 
-// The exact self-clearance of the three pairs at measured joints q, from the
-// image's spheres posed by the core's FK (double-precision distances).
 double ExactSelf(const core::TablesView& t, const core::JointAngles& q) {
   const core::ExcavatorPoses fk = core::ForwardKinematics(t.kinematics, q);
   const std::uint32_t pairs[3][2] = {{core::kLinkHouse, core::kLinkBucket},
@@ -72,7 +60,7 @@ TEST(SelfCollisionClosedLoop, PullingTheBucketInStopsAtK) {
     ASSERT_EQ(t.fault, core::FaultCode::kNone) << t.cycle;
     ASSERT_NE(t.self_pair, core::kNoSelfPair) << "the self-clearance is in every record";
     min_self = std::min(min_self, t.self_clearance_um);
-    min_exact = std::min(min_exact, ExactSelf(FreeTables().view, t.setpoint));
+    min_exact = std::min(min_exact, ExactSelf(closed_loop::FreeTables().view, t.setpoint));
     stuck_by_self += t.outcome == core::FilterOutcome::kStuck && t.self_clearance_um < k + 20000;
   }
   std::printf("self-clearance: telemetry min %d um, exact min at the setpoints %.0f um, %zu cycles stopped\n", min_self,
@@ -87,7 +75,7 @@ TEST(SelfCollisionClosedLoop, PullingTheBucketInStopsAtK) {
   for (const auto& s : off.trace.samples) {
     EXPECT_EQ(s.telemetry.self_pair, core::kNoSelfPair);
     EXPECT_EQ(s.telemetry.self_clearance_um, INT32_MAX);
-    min_off = std::min(min_off, ExactSelf(FreeTables().view, s.telemetry.setpoint));
+    min_off = std::min(min_off, ExactSelf(closed_loop::FreeTables().view, s.telemetry.setpoint));
   }
   EXPECT_LT(min_off, k) << "without the pairs the same pull goes within k of the machine";
 }

@@ -13,27 +13,16 @@
 #include "core/cycle/warning_zones.hpp"
 #include "test_tables.hpp"
 #include "tools/common/incursion_line.hpp"
+#include "host_tests/tools/sim/closed_loop_dig.hpp"
 #include "tools/sim/run_report.hpp"
 #include "tools/sim/runner.hpp"
 #include "tools/sim/scenario.hpp"
 
 namespace {
 
-const test_support::TestTables& CornerTables() {
-  static const auto t =
-      test_support::MakeTables(test_support::TestContents({}, test_support::CornerStencil(8.0, -1.8, 4.0)));
-  return t;
-}
-
 tools::sim::RunResult Dig(double band_m) {
-  tools::sim::Scenario s = tools::sim::LoadScenario(STICKSLIP_SIM_TEST_DATA "/corner_test.json");
-  s.warning_band_m = band_m;
-  tools::sim::RunInputs in;
-  in.image = CornerTables().Bytes();
-  in.script = tools::sim::CompileRunScript(s, test_support::kTestMachineId, 0, 1);
-  in.scenario_name = s.name;
-  in.period_s = s.period_s;
-  return tools::sim::RunSimulation(in);
+  return closed_loop::Run(closed_loop::CornerTables(), "corner_test.json",
+                          [&](tools::sim::Scenario& s) { s.warning_band_m = band_m; });
 }
 
 TEST(WarningZonesClosedLoop, TheIncursionLogMatchesTheTelemetryAndNoDecisionChanges) {

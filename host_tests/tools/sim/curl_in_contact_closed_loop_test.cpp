@@ -1,0 +1,81 @@
+// Curl in slippery contact in closed loop: at the end of the floor pass the
+// operator curls the bucket in to fill it while still pulling along the
+// floor. With the paper's rule the curl is removed in contact and the fill
+// stalls; with curl in contact the curled bucket, its teeth slid along the
+// stencil, is re-checked over the whole machine and kept, and the
+// guarantees do not move.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "host_tests/tools/sim/closed_loop_dig.hpp"
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr std::int32_t kKUm = 100000;
+
+tools::sim::RunResult Fill(bool curl_in_contact) {
+  return closed_loop::Run(closed_loop::CornerTables(), "corner_fill_test.json",
+                          [&](tools::sim::Scenario& s) { s.curl_in_contact = curl_in_contact; });
+}
+
+struct FillMetrics {
+  double fill_curl_deg = 0;        // the bucket's attitude change over the fill phase
+  double curl_in_contact_deg = 0;  // the part of it made in slippery contact
+  bool starts_in_contact = false;  // the fill's first cycle slides
+  std::int32_t bucket_min_um = INT32_MAX;
+};
+
+double Deg(double rad) { return rad * 180.0 / kPi; }
+
+FillMetrics Measure(const tools::sim::RunResult& r) {
+  FillMetrics m;
+  const std::size_t fill_phase = r.trace.phases.size() - 1;
+  double first_rad = 0, last_rad = 0;
+  bool seen = false;
+  for (std::size_t i = 1; i < r.trace.samples.size(); ++i) {
+    const auto& s = r.trace.samples[i];
+    m.bucket_min_um = std::min(m.bucket_min_um, s.telemetry.link_clearance_um[core::kLinkBucket]);
+    if (s.phase != fill_phase) continue;
+    if (!seen) {
+      first_rad = r.trace.samples[i - 1].attitude_rad;
+      m.starts_in_contact = core::IsSlide(s.telemetry.outcome);
+      seen = true;
+    }
+    last_rad = s.attitude_rad;
+    if (core::IsSlide(s.telemetry.outcome)) {
+      m.curl_in_contact_deg += Deg(std::fabs(s.attitude_rad - r.trace.samples[i - 1].attitude_rad));
+    }
+  }
+  m.fill_curl_deg = Deg(std::fabs(last_rad - first_rad));
+  return m;
+}
+
+TEST(CurlInContactClosedLoop, TheFillCurlCompletesInsteadOfStallingAndKeepsTheGuarantees) {
+  const tools::sim::RunResult off = Fill(false);
+  const tools::sim::RunResult on = Fill(true);
+  ASSERT_TRUE(on.tables_valid) << on.tables_error;
+  const FillMetrics m_off = Measure(off);
+  const FillMetrics m_on = Measure(on);
+  std::printf("fill: curl %.1f deg, %.1f of it in contact (paper's rule: %.1f deg, %.1f in contact)\n",
+              m_on.fill_curl_deg, m_on.curl_in_contact_deg, m_off.fill_curl_deg, m_off.curl_in_contact_deg);
+  // Both fills start with the bucket sliding on the floor.
+  ASSERT_TRUE(m_off.starts_in_contact);
+  ASSERT_TRUE(m_on.starts_in_contact);
+  // The paper's rule removes the curl in contact for the whole phase: the
+  // fill stalls. Curl in contact turns the bucket while it slides, until it
+  // curls clear of the floor, and then the command passes whole.
+  EXPECT_LT(m_off.fill_curl_deg, 5.0);
+  EXPECT_GT(m_on.curl_in_contact_deg, 1.0);
+  EXPECT_GT(m_on.fill_curl_deg, 30.0);
+  // The guarantees: nothing latched, the sticky links and the bucket at or
+  // above k at every accepted setpoint.
+  for (const auto& s : on.trace.samples) ASSERT_EQ(s.telemetry.fault, core::FaultCode::kNone) << s.telemetry.cycle;
+  EXPECT_GE(closed_loop::MinSticky(on), kKUm);
+  EXPECT_GE(m_on.bucket_min_um, kKUm);
+  EXPECT_GE(m_off.bucket_min_um, kKUm);
+}
+
+}  // namespace
