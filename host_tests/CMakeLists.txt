@@ -14,6 +14,14 @@ function(stickslip_add_gtest name)
   gtest_discover_tests(${name} PROPERTIES LABELS "${ARG_LABELS}" DISCOVERY_TIMEOUT 60)
 endfunction()
 
+# What CI's gcc release tree builds (tools/dev test) before it runs the tests
+# labelled closed_loop and campaign: the programs those tests run. Each block
+# that registers such a test adds them here, next to the test; the rest of the
+# tree gets gcc's warnings from tools/ci/gcc_syntax_check.py, and
+# tools/ci/release_programs_built.py fails when a test names a program this
+# target did not build.
+add_custom_target(stickslip_release_checks)
+
 add_subdirectory(reference)
 
 # Synthetic tables shared by the kinematics, cycle and simulation tests.

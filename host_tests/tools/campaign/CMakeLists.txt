@@ -6,6 +6,8 @@ target_compile_definitions(campaign_dig_test PRIVATE STICKSLIP_REFERENCE_DIR="${
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
   set(tables ${CMAKE_BINARY_DIR}/reference)
   set(campaign ${PROJECT_SOURCE_DIR}/tools/campaign/campaign.sh)
+  # campaign.sh and report.sh run these from ${CMAKE_BINARY_DIR}/bin.
+  add_dependencies(stickslip_release_checks stickslip-tables stickslip-campaign)
   # What CI runs: a sample of 50 digs; fails on a stencil violation, a sticky
   # link below k, or a dig that failed to run.
   add_test(NAME campaign_sample_50

@@ -8,6 +8,7 @@ stickslip_add_gtest(link_measure_test SOURCES link_measure_test.cpp LIBS sticksl
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
   set(tables ${CMAKE_BINARY_DIR}/reference)
   set(ref ${PROJECT_SOURCE_DIR}/tools/reference)
+  add_dependencies(stickslip_release_checks stickslip-link-campaign)
   add_test(NAME link_campaign_loss_phases_50
            COMMAND $<TARGET_FILE:stickslip-link-campaign> loss-phases --tables ${tables}/paper-corner.img
                    --scenario ${ref}/scenarios/paper-corner.json --runs 50 --out ${CMAKE_BINARY_DIR}/link-sample)

@@ -81,6 +81,7 @@ set_tests_properties(station_browser_replay_zones PROPERTIES LABELS browser TIME
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
   set(ref ${PROJECT_SOURCE_DIR}/tools/reference)
   set(image ${CMAKE_BINARY_DIR}/reference/paper-corner.img)
+  add_dependencies(stickslip_release_checks stickslip-sim stickslip-station)
   add_test(NAME station_corner_recording
            COMMAND $<TARGET_FILE:stickslip-sim> run --tables ${image} --scenario ${ref}/scenarios/paper-corner.json
                    --machine ${ref}/machines/excavator-20t.json --out ${out}/corner-run --quiet)
