@@ -27,6 +27,7 @@ import os
 import shlex
 import subprocess
 import sys
+import time
 
 SOURCES = ('.c', '.cc', '.cpp', '.cxx')
 
@@ -72,8 +73,9 @@ def units(build, stamp_mtime):
 
 def check(unit):
     source, directory, command = unit
+    start = time.monotonic()
     run = subprocess.run(command, cwd=directory, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    return source, command, run.returncode, run.stdout
+    return source, command, run.returncode, run.stdout, time.monotonic() - start
 
 
 def main():
@@ -84,13 +86,16 @@ def main():
     a = p.parse_args()
     stamp = os.path.getmtime(a.built_after) if a.built_after else None
     todo, skipped = units(a.build, stamp)
-    failed = 0
+    failed, seconds = 0, []
     with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, a.jobs)) as pool:
-        for source, command, code, output in pool.map(check, todo):
+        for source, command, code, output, took_s in pool.map(check, todo):
+            seconds.append((took_s, os.path.relpath(source)))
             if code != 0 or output:
                 failed += 1
                 print(f'--- {source} (exit {code}):\n{shlex.join(command)}\n{output}', file=sys.stderr)
     print(f'gcc -fsyntax-only: {len(todo)} units checked, {skipped} skipped (compiled fully), {failed} failed')
+    slowest = sorted(seconds, reverse=True)[:5]
+    print('slowest: ' + ', '.join(f'{name} {took_s:.1f} s' for took_s, name in slowest))
     return 1 if failed else 0
 
 
