@@ -144,6 +144,12 @@ foreach(board mps2-an385 mps2-an500)
                      ${CMAKE_CURRENT_SOURCE_DIR}/data/fw_curl_in_contact_scenario.json ${fw_data}/demo.machine_id
                      $<TARGET_FILE:stickslip-sim> ${CMAKE_CURRENT_BINARY_DIR}/curl-in-contact-${board})
     set_tests_properties(fw_${board}_curl_in_contact_bit_identical_to_simulator PROPERTIES LABELS target TIMEOUT 180)
+    # Every optional feature of the filter on at once, bit-identical to the simulator.
+    add_test(NAME fw_${board}_all_features_bit_identical_to_simulator
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_with_sim.sh ${board} ${fw} ${fw_data}/demo.img
+                     ${CMAKE_CURRENT_SOURCE_DIR}/data/fw_all_features_scenario.json ${fw_data}/demo.machine_id
+                     $<TARGET_FILE:stickslip-sim> ${CMAKE_CURRENT_BINARY_DIR}/all-features-${board})
+    set_tests_properties(fw_${board}_all_features_bit_identical_to_simulator PROPERTIES LABELS target TIMEOUT 180)
     # Self-collision on: the bucket pulled towards the body stops at k, bit-identical to the simulator.
     add_test(NAME fw_${board}_self_collision_bit_identical_to_simulator
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_with_sim.sh ${board} ${fw} ${fw_data}/demo.img

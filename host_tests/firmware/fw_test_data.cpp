@@ -346,17 +346,20 @@ void WritePaper(const std::filesystem::path& dir) {
   // The same push from where, held for 370 cycles, it first climbs (all
   // three re-checks of the tangent rule, the case the work budget exists
   // for): the measured joints of that cycle at bca5147. And the same with
-  // every optional feature on: approach band b = 20 cm (bytes 80..83), the
-  // stick-tracks, bucket-tracks and bucket-house pairs (84..87) and warning
-  // band w = 20 cm (88..91).
+  // every optional feature on and a curl in the command: approach band
+  // b = 20 cm (bytes 80..83), the stick-tracks, bucket-tracks and
+  // bucket-house pairs (84..87), warning band w = 20 cm (88..91) and curl in
+  // contact (byte 77), which doubles the re-checks.
   const core::JointAngles before_climb{
       {{0x0294a000}, {0x039dc000}, {static_cast<std::int32_t>(0xd535c000u)}, {0x272c6000}}};
-  std::vector<std::uint8_t> climb = BuildScript({{5, 0, 0, 0, 0, 0}, {25, 400, 300, -1000, 0, 0}}, id, before_climb, 0);
-  Write(dir / "paper_climb.run", climb);
-  core::image::WriteI32(&climb[80], 200000);
-  core::image::WriteU32(&climb[84], 0x20C);
-  core::image::WriteU32(&climb[88], 200000);
-  Write(dir / "paper_climb_all_on.run", climb);
+  Write(dir / "paper_climb.run", BuildScript({{5, 0, 0, 0, 0, 0}, {25, 400, 300, -1000, 0, 0}}, id, before_climb, 0));
+  std::vector<std::uint8_t> all_on =
+      BuildScript({{5, 0, 0, 0, 0, 0}, {25, 400, 300, -1000, -300, 0}}, id, before_climb, 0);
+  all_on[77] = 1;
+  core::image::WriteI32(&all_on[80], 200000);
+  core::image::WriteU32(&all_on[84], 0x20C);
+  core::image::WriteU32(&all_on[88], 200000);
+  Write(dir / "paper_climb_all_on.run", all_on);
   // A 20 µs period, the board's shortest: a moving cycle at this size needs
   // about four times that (QEMU runs one instruction per ns), so the board
   // overruns and the controller must latch kCycleOverrun.

@@ -3,10 +3,12 @@
 //
 //   stickslip-fuzz-seeds OUTDIR SOURCE_DIR
 //
-//   OUTDIR/image/       small table images: valid, without kinematics, all
-//                       links sticky, and one with a broken CRC
+//   OUTDIR/image/       small table images: valid, with two fine bricks,
+//                       without kinematics, all links sticky, and one with
+//                       a broken CRC
 //   OUTDIR/run_script/  the reference and test scenarios compiled, cut to
 //                       their first 40 cycles
+#include <algorithm>
 #include <cstdint>
 #include <exception>
 #include <filesystem>
@@ -15,7 +17,9 @@
 #include <string>
 #include <vector>
 
+#include "core/map/brick_grid.hpp"
 #include "core/tables/image_format.hpp"
+#include "core/tables/tables_view.hpp"
 #include "fuzz_tables.hpp"
 #include "hal/common/run_script.hpp"
 #include "tools/sim/scenario.hpp"
@@ -46,6 +50,34 @@ void WriteImages(const fs::path& dir) {
   tools::ImageContents sticky = valid;
   for (tools::ImageLink& l : sticky.links) l.mode = core::LinkMode::kSticky;
   Write(dir / "all-sticky.img", tools::BuildTablesImage(sticky));
+
+  // Two fine bricks (2^3 fine voxels each) in the first superblock, so the
+  // fuzzer starts from a valid brick section (core/tables/brick_section).
+  tools::ImageContents bricks = valid;
+  tools::BrickData& b = bricks.bricks;
+  b.subdivision = 2;
+  b.fine_code_step_um = valid.geometry.code_step_um / 2;
+  b.fine_slack_um = b.fine_code_step_um;
+  const std::uint32_t e = core::kBrickSuperblockEdge;
+  const std::uint32_t sx = (valid.geometry.nx + e - 1) / e, sy = (valid.geometry.ny + e - 1) / e,
+                      sz = (valid.geometry.nz + e - 1) / e;
+  b.directory.assign(std::size_t{sx} * sy * sz, core::kNoBrick);
+  b.directory[0] = 0;
+  b.tables.assign(core::kBrickTableEntries, core::kNoBrick);
+  for (std::uint16_t v = 0; v < 2; ++v) {
+    b.tables[v] = v;  // voxels (0, 0, 0) and (1, 0, 0)
+    const std::uint8_t coarse = valid.codes[v];
+    b.band_max_code = std::max(b.band_max_code, coarse);
+    for (int f = 0; f < 8; ++f) b.codes.push_back(static_cast<std::uint8_t>(std::min(255, 2 * coarse)));
+  }
+  const std::vector<std::uint8_t> with_bricks = tools::BuildTablesImage(bricks);
+  core::TablesView view;
+  core::ImageFault fault = core::ImageFault::kNone;
+  if (core::ParseTablesImage(with_bricks.data(), with_bricks.size(), bricks.machine_id, view, fault) !=
+      core::Status::kOk) {
+    throw std::runtime_error("the bricks seed image is refused: " + std::string(core::ImageFaultName(fault)));
+  }
+  Write(dir / "bricks.img", with_bricks);
 
   std::vector<std::uint8_t> bad_crc = tools::BuildTablesImage(valid);
   bad_crc[core::image::offset::kCrc] ^= 0x01;

@@ -69,6 +69,15 @@ if(CMAKE_BUILD_TYPE STREQUAL "Release")
                    --site ${ref}/sites/paper-corner.json --out ${out}/run-self-collision)
   set_tests_properties(closed_loop_self_collision PROPERTIES FIXTURES_REQUIRED tables_corner LABELS closed_loop
                        PASS_REGULAR_EXPRESSION "sticky links >= k: yes.*self-collision pairs >= k: yes.*stuck=")
+  # Curl in slippery contact: the corner strategy with a fill curl at the
+  # end of each floor pass digs the stencil as the plain corner does, and
+  # nothing beyond it (the pass expression and --check decide).
+  add_test(NAME closed_loop_corner_fill
+           COMMAND $<TARGET_FILE:stickslip-sim> run --tables ${out}/paper-corner.img
+                   --scenario ${ref}/scenarios/paper-corner-fill.json --machine ${machine}
+                   --site ${ref}/sites/paper-corner.json --out ${out}/run-corner-fill --check)
+  set_tests_properties(closed_loop_corner_fill PROPERTIES FIXTURES_REQUIRED tables_corner LABELS closed_loop
+                       PASS_REGULAR_EXPRESSION "sticky links >= k: yes.*dug beyond the stencil: 0.00 L")
   # Why the tangent slide exists: with the paper's axis-aligned Λ alone the
   # wave's rising flanks stall the bucket (both "in" and "down" point into the
   # slope) and the dig stalls short of the scenario's minimum, while nothing
