@@ -378,6 +378,36 @@ TEST(Controller, VoxelReadsStayWithinTheDocumentedBound) {
   EXPECT_GT(worst, 2 * h.state.clearance.model().TotalSpheres());  // contact cycles do more than the nominal 2N
 }
 
+// With every optional feature on (approach band, warning band, three
+// self-collision pairs, curl in contact), the reads stay within the bound
+// that counts them, over contact pushes with a curl and random commands.
+TEST(Controller, VoxelReadsStayWithinTheDocumentedBoundWithEveryFeatureOn) {
+  Harness h(CornerTables());
+  h.config.approach_band_um = 300000;
+  h.config.warning_band_um = 200000;
+  h.config.self_collision_pairs = (1U << core::LinkPairIndex(core::kLinkHouse, core::kLinkBucket)) |
+                                  (1U << core::LinkPairIndex(core::kLinkTracks, core::kLinkBucket)) |
+                                  (1U << core::LinkPairIndex(core::kLinkTracks, core::kLinkStick));
+  h.config.curl_in_contact = true;
+  ASSERT_EQ(core::InitController(h.tables.view, h.config, h.state), core::Status::kOk);
+  const std::uint32_t bound =
+      core::MaxVoxelReadsPerCycle(h.state.clearance.model(), core::SlideRule::kMaskThenTangent, true, true);
+  EXPECT_GT(bound, core::MaxVoxelReadsPerCycle(h.state.clearance.model()));
+  std::uint32_t worst = 0, curled = 0;
+  std::mt19937_64 rng(23);
+  std::uniform_int_distribution<int> axis(-1000, 1000);
+  for (int i = 0; i < 3000; ++i) {
+    // The corner push, curling in and out by turns, then random commands.
+    const int curl = (i / 100) % 2 == 0 ? -300 : 300;
+    const auto out = h.Cycle(i < 1500 ? Cmd(700, 0, -700, curl) : Cmd(axis(rng), axis(rng), axis(rng), axis(rng)));
+    worst = std::max(worst, out.telemetry.voxel_reads);
+    ASSERT_LE(out.telemetry.voxel_reads, bound) << i;
+    curled += core::IsSlide(out.telemetry.outcome) && out.telemetry.command.curl != 0 ? 1 : 0;
+  }
+  EXPECT_GT(curled, 10U);  // slides with a curl command happened
+  EXPECT_GT(worst, 2 * h.state.clearance.model().TotalSpheres());
+}
+
 // The cycle's work budget at its smallest (raised to the model's largest
 // step): every cycle that starts from its setpoint stays within it, less
 // than one cluster over; decisions that do not fit are deferred and

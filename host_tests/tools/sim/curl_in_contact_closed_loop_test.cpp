@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/kinematics/excavator_kinematics.hpp"
 #include "host_tests/tools/sim/closed_loop_dig.hpp"
 
 namespace {
@@ -19,6 +20,21 @@ constexpr std::int32_t kKUm = 100000;
 tools::sim::RunResult Fill(bool curl_in_contact) {
   return closed_loop::Run(closed_loop::CornerTables(), "corner_fill_test.json",
                           [&](tools::sim::Scenario& s) { s.curl_in_contact = curl_in_contact; });
+}
+
+// The bucket's exact clearance at joints q: every bucket sphere against the
+// corner stencil the test tables were built from, in double precision.
+double ExactBucketClearanceM(const core::JointAngles& q) {
+  const core::TablesView& t = closed_loop::CornerTables().view;
+  const core::ExcavatorPoses fk = core::ForwardKinematics(t.kinematics, q);
+  const test_support::DistanceFn stencil = test_support::CornerStencil(8.0, -1.8, 4.0);
+  const core::LinkModel& bucket = t.model.links[core::kLinkBucket];
+  double best = 1e300;
+  for (std::uint32_t i = 0; i < bucket.sphere_count; ++i) {
+    const core::Vec3Um c = core::Apply(fk.link[core::kLinkBucket], bucket.spheres[i].centre_um);
+    best = std::min(best, stencil(c.x * 1e-6, c.y * 1e-6, c.z * 1e-6) - bucket.spheres[i].radius_um * 1e-6);
+  }
+  return best;
 }
 
 struct FillMetrics {
@@ -76,6 +92,13 @@ TEST(CurlInContactClosedLoop, TheFillCurlCompletesInsteadOfStallingAndKeepsTheGu
   EXPECT_GE(closed_loop::MinSticky(on), kKUm);
   EXPECT_GE(m_on.bucket_min_um, kKUm);
   EXPECT_GE(m_off.bucket_min_um, kKUm);
+  // And in exact geometry: the curled bucket never came within k of the
+  // stencil at any setpoint (the map's clearance is conservative).
+  double exact_min_m = 1e300;
+  for (const auto& smp : on.trace.samples)
+    exact_min_m = std::min(exact_min_m, ExactBucketClearanceM(smp.telemetry.setpoint));
+  std::printf("bucket's exact clearance, minimum over the run: %.4f m\n", exact_min_m);
+  EXPECT_GE(exact_min_m, kKUm * 1e-6);
 }
 
 }  // namespace
