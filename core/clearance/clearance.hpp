@@ -81,6 +81,12 @@ struct WorkCounter {
     const std::uint64_t cap = std::uint64_t{voxel_reads} + left;
     return cap < 0xFFFFFFFFU ? static_cast<std::uint32_t>(cap) : 0xFFFFFFFFU;
   }
+  // True, and `stopped` set, when voxel_reads plus `pending` reads not yet
+  // counted reach a ReadCap.
+  bool StopAtReadCap(std::uint32_t pending, std::uint32_t cap) {
+    if (voxel_reads + pending >= cap) stopped = true;
+    return stopped;
+  }
   // True, and `stopped` set, when the budget allows no further unit of work
   // costing `next_units`.
   bool StopHere(std::uint64_t next_units = 0) {

@@ -31,6 +31,37 @@ namespace {
   return true;
 }
 
+// A cluster's bounding sphere B from the voxel at its centre, when B lies
+// inside the map on every axis (then so does every member's centre, and the
+// offsets are in [0, 2^32), so the reciprocal index is exact): true with
+// *bound_um set, after one voxel read; false when B is not inside.
+template <bool kWide>
+bool ClusterBoundClearance(const FastContext& x, const FastLink& f, const VoxelGridGeometry& g,
+                           const std::int64_t (&extent_um)[3], const SphereUm& bound, std::int32_t& bound_um) {
+  const std::int32_t cx = bound.centre_um.x, cy = bound.centre_um.y, cz = bound.centre_um.z;
+  const std::uint64_t vx = AxisSum<kWide>(f.r[0], f.k[0], cx, cy, cz);
+  const std::uint64_t vy = AxisSum<kWide>(f.r[1], f.k[1], cx, cy, cz);
+  const std::uint64_t vz = AxisSum<kWide>(f.r[2], f.k[2], cx, cy, cz);
+  const std::int32_t rb = bound.radius_um;  // in [0, 2^30) as built; any rb >= 0 is handled alike
+  if (!OffsetsFit32(vx, vy, vz)) return false;
+  const std::uint32_t dx = static_cast<std::uint32_t>(Offset32<kWide>(vx));
+  const std::uint32_t dy = static_cast<std::uint32_t>(Offset32<kWide>(vy));
+  const std::uint32_t dz = static_cast<std::uint32_t>(Offset32<kWide>(vz));
+  if (std::int64_t{dx} < rb || std::int64_t{dy} < rb || std::int64_t{dz} < rb ||
+      std::int64_t{dx} + rb >= extent_um[0] || std::int64_t{dy} + rb >= extent_um[1] ||
+      std::int64_t{dz} + rb >= extent_um[2]) {
+    return false;
+  }
+  // 32-bit divisions, exact (and one per cluster): no reciprocal needed.
+  const std::uint32_t rho = static_cast<std::uint32_t>(g.voxel_um);
+  const std::uint32_t i = dx / rho, j = dy / rho, k = dz / rho;
+  // Saturated like the sphere values: the minimum and the comparison
+  // (cull_at > INT32_MIN) are those of the unsaturated value.
+  const std::int32_t point = std::int32_t{x.codes[k * x.stride_z + j * x.nx + i]} * x.step + x.minus_hd;
+  bound_um = SubSat32(point, rb);
+  return true;
+}
+
 // The culled form of LinkClearance (cluster_bounds.hpp, "Cluster culling"): sink
 // is called only for the members of clusters that are not culled. `bounds`
 // holds ceil(sphere_count / kClusterSize) clusters.
@@ -43,9 +74,8 @@ std::int32_t CulledLinkClearance(const VoxelMapView& map, const LinkModel& link,
   const Reciprocal inv = MakeReciprocal<kWide>(g);
   if (!f.usable || !inv.culls || !NormWithinClusterSlack(f)) return LinkClearance<kWide>(map, link, pose, work, sink);
   const FastContext x = MakeContext(map, f, inv);
-  const std::int64_t extent_x = std::int64_t{g.nx} * g.voxel_um;
-  const std::int64_t extent_y = std::int64_t{g.ny} * g.voxel_um;
-  const std::int64_t extent_z = std::int64_t{g.nz} * g.voxel_um;
+  const std::int64_t extent_um[3] = {std::int64_t{g.nx} * g.voxel_um, std::int64_t{g.ny} * g.voxel_um,
+                                     std::int64_t{g.nz} * g.voxel_um};
   // T + 2 hd + δ + slack, clamped to int32: f(B) < 2^28 never reaches a
   // larger threshold, so clamping keeps every decision.
   const std::int64_t hd = map.half_diagonal_um();
@@ -54,39 +84,15 @@ std::int32_t CulledLinkClearance(const VoxelMapView& map, const LinkModel& link,
   std::uint32_t reads = 0;
   const std::uint32_t read_cap = work.ReadCap(kWorkPerSphereRead);  // the cycle's work budget
   for (std::uint32_t b = 0; b < cluster_count; ++b) {               // bounded by kMaxClusters, checked at build
-    // A partial link decides nothing (WorkCounter).
-    if (work.voxel_reads + reads >= read_cap) {
-      work.stopped = true;
-      break;
-    }
+    if (work.StopAtReadCap(reads, read_cap)) break;                 // a partial link decides nothing (WorkCounter)
     const std::uint32_t begin = b * kClusterSize;
     const std::uint32_t end = begin + kClusterSize < link.sphere_count ? begin + kClusterSize : link.sphere_count;
-    const SphereUm& bound = bounds[b];
-    const std::int32_t cx = bound.centre_um.x, cy = bound.centre_um.y, cz = bound.centre_um.z;
-    const std::uint64_t vx = AxisSum<kWide>(f.r[0], f.k[0], cx, cy, cz);
-    const std::uint64_t vy = AxisSum<kWide>(f.r[1], f.k[1], cx, cy, cz);
-    const std::uint64_t vz = AxisSum<kWide>(f.r[2], f.k[2], cx, cy, cz);
-    const std::int32_t rb = bound.radius_um;  // in [0, 2^30) as built; any rb >= 0 is handled alike
-    // B inside the map on every axis: then so is every member's centre, and
-    // the offsets are in [0, 2^32), so the reciprocal index is exact.
-    if (OffsetsFit32(vx, vy, vz)) {
-      const std::uint32_t dx = static_cast<std::uint32_t>(Offset32<kWide>(vx));
-      const std::uint32_t dy = static_cast<std::uint32_t>(Offset32<kWide>(vy));
-      const std::uint32_t dz = static_cast<std::uint32_t>(Offset32<kWide>(vz));
-      if (std::int64_t{dx} >= rb && std::int64_t{dy} >= rb && std::int64_t{dz} >= rb &&
-          std::int64_t{dx} + rb < extent_x && std::int64_t{dy} + rb < extent_y && std::int64_t{dz} + rb < extent_z) {
-        // 32-bit divisions, exact (and one per cluster): no reciprocal needed.
-        const std::uint32_t rho = static_cast<std::uint32_t>(g.voxel_um);
-        const std::uint32_t i = dx / rho, j = dy / rho, k = dz / rho;
-        ++reads;
-        // Saturated like the sphere values: the minimum and the comparison
-        // (cull_at > INT32_MIN) are those of the unsaturated value.
-        const std::int32_t point = std::int32_t{x.codes[k * x.stride_z + j * x.nx + i]} * x.step + x.minus_hd;
-        const std::int32_t fb = SubSat32(point, rb);
-        if (fb >= cull_at) {
-          link_min = fb < link_min ? fb : link_min;
-          continue;
-        }
+    std::int32_t fb = 0;
+    if (ClusterBoundClearance<kWide>(x, f, g, extent_um, bounds[b], fb)) {
+      ++reads;
+      if (fb >= cull_at) {
+        link_min = fb < link_min ? fb : link_min;
+        continue;
       }
     }
     if (inv.usable) {

@@ -113,8 +113,8 @@ FilterOutcome Recheck(ClearanceEvaluator& clearance, const SlideCandidate& slid,
 
 enum class ListResult : std::uint8_t { kPassed, kExhausted, kDeferred };
 
-// Re-checks p.list[p.next .. p.count) in order, skipping zero commands and
-// repeats of an earlier one. On the first that passes fills r; when the
+// Re-checks p.list[p.next .. p.count) in order, skipping held candidates that
+// do not move and repeats of an earlier one. On the first that passes fills r; when the
 // budget stops a re-check, p.next stays at it, to be re-checked first in
 // the next call; otherwise p.failure is the last re-check's outcome.
 ListResult TryList(ClearanceEvaluator& clearance, FilterProgress& p, FilterResult& r, const FilterSettings& settings,
@@ -125,7 +125,8 @@ ListResult TryList(ClearanceEvaluator& clearance, FilterProgress& p, FilterResul
     for (std::uint32_t e = 0; e < p.next; ++e) {
       repeat = repeat || (p.list[e].command_um == next.command_um && p.list[e].attitude == next.attitude);
     }
-    if (IsZero(next.command_um) || repeat) continue;
+    // A held candidate that does not move does nothing; a curled one still turns the bucket.
+    if ((IsZero(next.command_um) && next.attitude == Attitude::kHeld) || repeat) continue;
     const FilterOutcome outcome = Recheck(clearance, next, r.current, settings, poses_for, ws, r.accepted, work);
     ++passes;
     if (outcome == FilterOutcome::kDeferred) return ListResult::kDeferred;
@@ -171,17 +172,16 @@ bool ContactNormal(const VoxelMapView& map, const VoxelIndex* voxels, std::uint3
   return !work.stopped && sum.Direction(normal);
 }
 
-// Curl in contact: each candidate of p's list is tried first with the
-// command's curl, the teeth held on the slid path, then with the attitude
-// held (the curl alone removed), in the same order.
+// Curl in contact, once per decision (the first list that has candidates):
+// its first candidate is tried with the command's curl, the teeth held on the
+// slid path, and then the list with the attitude held (the curl alone
+// removed), in its order.
 void AddCurls(const FilterSettings& settings, FilterProgress& p) {
-  if (!settings.curl_in_contact) return;
-  const std::uint32_t n = p.count < kMaxSlideCandidates / 2 ? p.count : kMaxSlideCandidates / 2;
-  for (std::uint32_t i = 0; i < n; ++i) {
-    p.list[n + i] = p.list[i];
-    p.list[i].attitude = Attitude::kCurledAtTeeth;
-  }
-  p.count = 2 * n;
+  if (!settings.curl_in_contact || p.curls_added || p.count == 0 || p.count >= kMaxSlideCandidates) return;
+  for (std::uint32_t i = p.count; i > 0; --i) p.list[i] = p.list[i - 1];
+  p.list[0].attitude = Attitude::kCurledAtTeeth;
+  ++p.count;
+  p.curls_added = true;
 }
 
 // Slippery (method §3.2): Λ is the minimum over the spheres in contact,
@@ -273,15 +273,47 @@ FilterOutcome ContinueSlide(ClearanceEvaluator& clearance, const PoseUm* current
   return p.failure;
 }
 
+// The candidate X_m + ΔX_I (method §3): its pass, and the decisions it
+// settles: free, back-out, sticky. kDeferred when the budget stopped it;
+// kSlid (a marker, nothing executed) when the slippery rule must go on.
+FilterOutcome DecideOnCandidate(ClearanceEvaluator& clearance, const Vec3Um& command_um, const FilterSettings& settings,
+                                const PoseProvider& poses_for, FilterWorkspace& ws, FilterProgress& p, FilterResult& r,
+                                WorkCounter& work, std::uint32_t& passes) {
+  if (work.StopHere(kWorkPerPose)) return FilterOutcome::kDeferred;
+  ++work.poses;
+  if (!poses_for(command_um, Attitude::kCommanded, ws.candidate)) return FilterOutcome::kUnreachable;
+  EvaluateWithContacts(clearance, ws.candidate, settings, p.candidate, ws, p.contact_spheres, work);
+  ++passes;
+  r.contact_spheres = p.contact_spheres;
+  if (work.stopped) return FilterOutcome::kDeferred;
+  p.stage = FilterStage::kCandidateDone;
+  const ClearanceReport& candidate = p.candidate;
+  if (Acceptable(candidate, r.current, settings.k_um)) {
+    r.command_um = command_um;
+    r.rotation_passed = true;
+    const bool clear = candidate.manipulator_um >= settings.k_um && candidate.self_um >= settings.k_um;
+    r.outcome = clear ? FilterOutcome::kFree : FilterOutcome::kBackOut;
+    r.accepted = candidate;
+    return r.outcome;
+  }
+  // Sticky (method §3.1): the commanded link is sticky, or what collides is
+  // another (sticky) link, so there is nothing to slide along. Self-contact
+  // is sticky whatever the links' modes: there is no slide along the
+  // machine's own body.
+  if (clearance.model().links[settings.commanded_link].mode == LinkMode::kSticky || p.contact_spheres == 0 ||
+      !SelfAcceptable(candidate, r.current, settings.k_um)) {
+    return FilterOutcome::kStuck;
+  }
+  return FilterOutcome::kSlid;
+}
+
 // Every public form: `known` is f_r at `current` when the caller has it.
 FilterResult Filter(ClearanceEvaluator& clearance, const PoseUm* current, const ClearanceReport* known,
                     const Vec3Um& command_um, const FilterSettings& settings, const PoseProvider& poses_for,
                     FilterWorkspace& ws, FilterProgress& p) {
-  const ManipulatorModel& model = clearance.model();
   WorkCounter work;
   FilterResult r{};
   r.lambda = LambdaMask{};
-
   std::uint32_t passes = 0;
   auto finish = [&](FilterResult res) {
     res.voxel_reads = work.voxel_reads;
@@ -293,7 +325,7 @@ FilterResult Filter(ClearanceEvaluator& clearance, const PoseUm* current, const 
 
   // Checked before anything is read, so a malformed model costs no work and
   // cannot overrun the workspace; its clearance is unknown.
-  if (!ModelFits(model, settings.commanded_link)) {
+  if (!ModelFits(clearance.model(), settings.commanded_link)) {
     r.current.manipulator_um = kOutsideMapClearanceUm;
     for (auto& c : r.current.link_um) c = kOutsideMapClearanceUm;
     r.current.self_um = kOutsideMapClearanceUm;
@@ -309,36 +341,13 @@ FilterResult Filter(ClearanceEvaluator& clearance, const PoseUm* current, const 
     ++passes;
   }
   work.work_limit = settings.work_limit;
-
   if (p.stage == FilterStage::kStart) {
-    if (work.StopHere(kWorkPerPose)) return finish(Zero(r, FilterOutcome::kDeferred));
-    ++work.poses;
-    if (!poses_for(command_um, Attitude::kCommanded, ws.candidate)) return finish(Zero(r, FilterOutcome::kUnreachable));
-    EvaluateWithContacts(clearance, ws.candidate, settings, p.candidate, ws, p.contact_spheres, work);
-    ++passes;
-    r.contact_spheres = p.contact_spheres;
-    if (work.stopped) return finish(Zero(r, FilterOutcome::kDeferred));
-    p.stage = FilterStage::kCandidateDone;
-    const ClearanceReport& candidate = p.candidate;
-    if (Acceptable(candidate, r.current, settings.k_um)) {
-      r.command_um = command_um;
-      r.rotation_passed = true;
-      const bool clear = candidate.manipulator_um >= settings.k_um && candidate.self_um >= settings.k_um;
-      r.outcome = clear ? FilterOutcome::kFree : FilterOutcome::kBackOut;
-      r.accepted = candidate;
-      return finish(r);
-    }
-    // Sticky (method §3.1): the commanded link is sticky, or what collides
-    // is another (sticky) link, so there is nothing to slide along.
-    // Self-contact is sticky whatever the links' modes: there is no slide
-    // along the machine's own body.
-    if (model.links[settings.commanded_link].mode == LinkMode::kSticky || p.contact_spheres == 0 ||
-        !SelfAcceptable(candidate, r.current, settings.k_um)) {
-      return finish(Zero(r, FilterOutcome::kStuck));
-    }
+    const FilterOutcome decided = DecideOnCandidate(clearance, command_um, settings, poses_for, ws, p, r, work, passes);
+    if (decided == FilterOutcome::kFree || decided == FilterOutcome::kBackOut) return finish(r);
+    if (decided != FilterOutcome::kSlid) return finish(Zero(r, decided));
   }
-  // A continued call reaches here only after the checks above sent it to
-  // the slippery rule.
+  // A continued call reaches here only after the candidate sent it to the
+  // slippery rule.
   r.contact_spheres = p.contact_spheres;
   const FilterOutcome slide =
       ContinueSlide(clearance, current, command_um, settings, poses_for, ws, r, p, work, passes);

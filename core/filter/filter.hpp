@@ -89,7 +89,8 @@ struct FilterSettings {
   // pose and defers. f_r at X_m, when the call computes it, always completes.
   std::uint64_t work_limit = ~std::uint64_t{0};
   // Curl in slippery contact: the command has a curl, and a slide may keep
-  // it (each candidate is tried curled at the teeth first, then held).
+  // it (the best candidate is tried curled at the teeth first, then the
+  // candidates with the attitude held).
   bool curl_in_contact = false;
 };
 
@@ -116,17 +117,17 @@ struct FilterResult {
 // the Λ step reads at most 8 voxels per sphere of the commanded link. The
 // tangent rule adds two more re-checks (tangent, climb) and 6 reads per
 // commanded-link sphere.
-// Curl in contact re-checks each candidate once more, curled.
+// Curl in contact re-checks the best candidate once more, curled.
 constexpr std::uint32_t MaxVoxelReadsPerFilter(std::uint32_t total_spheres, std::uint32_t commanded_link_spheres,
                                                SlideRule slide = SlideRule::kPaperMask, bool curl_in_contact = false) {
-  const std::uint32_t rechecks = (slide == SlideRule::kPaperMask ? 1 : 3) * (curl_in_contact ? 2 : 1);
+  const std::uint32_t rechecks = (slide == SlideRule::kPaperMask ? 1 : 3) + (curl_in_contact ? 1 : 0);
   const std::uint32_t normals = slide == SlideRule::kPaperMask ? 0 : kMaxReadsPerCodeGradient;
   return (2 + rechecks) * total_spheres + (kMaxReadsPerSlipperyMask + normals) * commanded_link_spheres;
 }
 
-// The most re-checks one decision runs: three candidates, each also curled
-// when the command curls in contact (FilterSettings::curl_in_contact).
-inline constexpr std::uint32_t kMaxSlideCandidates = 6;
+// The most candidates one list holds: three, and the first of them once more,
+// curled, when the command curls in contact (FilterSettings::curl_in_contact).
+inline constexpr std::uint32_t kMaxSlideCandidates = 4;
 
 // One candidate of the slippery rule and the outcome it gives when its
 // re-check passes.
@@ -154,10 +155,11 @@ struct FilterProgress {
   ClearanceReport candidate{};
   std::uint32_t contact_spheres = 0;
   LambdaMask lambda{};
-  std::uint32_t located = 0;  // FilterWorkspace::contact_voxels[0 .. located)
-  bool inside = false;        // every contact sphere inside the map
-  bool after_normal = false;  // the list is the tangent rule's, built from the normal
-  SlideCandidate list[kMaxSlideCandidates] = {};
+  std::uint32_t located = 0;                            // FilterWorkspace::contact_voxels[0 .. located)
+  bool inside = false;                                  // every contact sphere inside the map
+  bool after_normal = false;                            // the list is the tangent rule's, built from the normal
+  bool curls_added = false;                             // curl in contact: the curled candidates were listed once
+  SlideCandidate list[kMaxSlideCandidates] = {};        // one list: the first, or the tangent rule's
   std::uint32_t count = 0;                              // list[0 .. count)
   std::uint32_t next = 0;                               // the first candidate not yet re-checked
   FilterOutcome failure = FilterOutcome::kSlipBlocked;  // the last re-check's outcome

@@ -1,7 +1,8 @@
-// Curl in slippery contact (FilterSettings::curl_in_contact): each slide
-// candidate is re-checked first with the command's curl (Attitude::kCurledAtTeeth),
-// then with the attitude held, so the curl is kept exactly when the curled
-// machine passes the re-check, and removed alone otherwise.
+// Curl in slippery contact (FilterSettings::curl_in_contact): the best slide
+// candidate is re-checked first with the command's curl, the teeth held on
+// the slide (Attitude::kCurledAtTeeth), then the candidates with the
+// attitude held, so the curl is kept exactly when the curled machine passes
+// the re-check, and removed alone otherwise.
 #include <gtest/gtest.h>
 
 #include <vector>
@@ -20,7 +21,9 @@ constexpr std::int32_t kRadius = 50000;
 
 struct Curl {
   bool curl_in_contact;
-  Vec3Um heel_offset_um;  // where the curl moves the second link (the bucket's heel)
+  Vec3Um heel_offset_um;                     // where the curl moves the second link (the bucket's heel)
+  Vec3Um command_um = {100000, 0, -150000};  // down and out
+  Vec3Um pin_swing_um = {0, 0, 0};           // how the curl about the pin moves the teeth
 };
 
 struct Outcome {
@@ -30,7 +33,7 @@ struct Outcome {
 
 // Two links over a floor at z = 1 m: the teeth (link 0, commanded, in
 // contact after a step down) and the heel (link 1), which only the curl
-// moves. A command down and out, with a curl.
+// moves. The command has a curl.
 Outcome FilterWithCurl(const Curl& c) {
   ref::Scene scene;
   scene.Add(ref::HalfSpace{{0, 0, -1}, -1.0e6});  // solid where z <= 1 m
@@ -52,6 +55,7 @@ Outcome FilterWithCurl(const Curl& c) {
     p[0].translation_um = core::Add(current[0].translation_um, t);
     p[1].translation_um = core::Add(current[1].translation_um, t);
     if (attitude != Attitude::kHeld) p[1].translation_um = core::Add(p[1].translation_um, c.heel_offset_um);
+    if (attitude == Attitude::kCommanded) p[0].translation_um = core::Add(p[0].translation_um, c.pin_swing_um);
     return true;
   };
   const core::PoseProvider provider(poses);
@@ -60,8 +64,7 @@ Outcome FilterWithCurl(const Curl& c) {
   core::FilterProgress progress{};
   core::FilterSettings settings{kK, 0, core::SlideRule::kMaskThenTangent};
   settings.curl_in_contact = c.curl_in_contact;
-  out.result = core::FilterCommand(clearance, current.data(), nullptr, Vec3Um{100000, 0, -150000}, settings, provider,
-                                   ws, progress);
+  out.result = core::FilterCommand(clearance, current.data(), nullptr, c.command_um, settings, provider, ws, progress);
   return out;
 }
 
@@ -85,6 +88,23 @@ TEST(CurlInContact, ACurledSlideThatCollidesRemovesTheCurlAlone) {
   EXPECT_EQ(o.asked[1], Attitude::kCurledAtTeeth);
   EXPECT_EQ(o.asked[2], Attitude::kHeld);
   EXPECT_GE(o.result.accepted.manipulator_um, kK);
+}
+
+// A curl alone, no translation: about the pin it would swing the teeth into
+// the floor, so the command does not pass; curled at the teeth it does, and
+// the slide keeps the curl without moving the teeth.
+TEST(CurlInContact, APureCurlInContactTurnsTheBucketWithoutMovingTheTeeth) {
+  Curl c{true, PointM(0, 0, 0.1)};
+  c.command_um = {0, 0, 0};
+  c.pin_swing_um = PointM(0, 0, -0.2);
+  const Outcome o = FilterWithCurl(c);
+  EXPECT_TRUE(core::IsSlide(o.result.outcome)) << core::FilterOutcomeName(o.result.outcome);
+  EXPECT_EQ(o.result.command_um, (Vec3Um{0, 0, 0}));
+  EXPECT_TRUE(o.result.rotation_passed);
+  ASSERT_GE(o.asked.size(), 2u);
+  EXPECT_EQ(o.asked.back(), Attitude::kCurledAtTeeth);
+  c.curl_in_contact = false;  // the paper's rule: nothing to slide, the curl removed
+  EXPECT_FALSE(core::Moves(FilterWithCurl(c).result.outcome));
 }
 
 TEST(CurlInContact, OffTheCurlIsRemovedInContactAsThePaperDoes) {
