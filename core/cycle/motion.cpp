@@ -91,6 +91,29 @@ Vec3Um MotionContext::SlideBackOff(const Vec3Um& kept) const {
   return {axis(kept.x, command.x), axis(kept.y, command.y), axis(kept.z, command.z)};
 }
 
+// Turning the bucket about its teeth by Δφ moves each of its spheres by at
+// most |Δφ| times its distance from the teeth, which is at most the bucket's
+// reach from its pin plus L3. In contact that can press the bucket's back
+// into the surface it slides on (a fill curl at the end of a floor pass
+// rolls the bucket onto its back), so the curled candidate lifts the teeth
+// by that much away from the surface: against each commanded component the
+// slide removed, or straight up for a curl alone. Bounded: reach < 2^28 µm
+// (InitController) and |Δφ| <= 2^31, as in SphereStepBoundUm.
+Vec3Um MotionContext::CurlLift(const Vec3Um& kept) const {
+  const std::uint64_t turn = fx::AbsU32(curl_step.raw);
+  const std::uint64_t reach = static_cast<std::uint64_t>(state->joint_reach_um[kBucket]) +
+                              static_cast<std::uint64_t>(fx::Max(0, params->bucket_length_um));
+  const std::uint64_t arc = ((turn * reach + 0xFFFF) >> 16) * 6434;  // 2π rounded up to 6434 / 1024
+  const std::uint64_t lift_um = (arc + (std::uint64_t{1} << 26) - 1) >> 26;
+  const std::int32_t lift = lift_um < 1000000 ? static_cast<std::int32_t>(lift_um) : 1000000;  // 1 m: a far bound
+  auto axis = [lift](std::int32_t kept_c, std::int32_t commanded_c) {
+    if (kept_c != 0 || commanded_c == 0) return std::int32_t{0};
+    return commanded_c > 0 ? -lift : lift;
+  };
+  const Vec3Um away{axis(kept.x, command.x), axis(kept.y, command.y), axis(kept.z, command.z)};
+  return IsZero(away) ? Vec3Um{0, 0, lift} : away;
+}
+
 bool MotionContext::operator()(const Vec3Um& translation_um, Attitude mode, PoseUm* out) {
   BinaryAngle att = attitude;
   Vec3Um target = Add(teeth_um, translation_um);
@@ -98,7 +121,10 @@ bool MotionContext::operator()(const Vec3Um& translation_um, Attitude mode, Pose
   if (mode != Attitude::kCommanded) target = Add(target, SlideBackOff(translation_um));
   // Curled at the teeth: the IK holds the teeth on the slid target while
   // the bucket turns, so the arm takes up the curl's swing of the teeth.
-  if (mode == Attitude::kCurledAtTeeth) att = AddWrap(attitude, curl_step);
+  if (mode == Attitude::kCurledAtTeeth) {
+    att = AddWrap(attitude, curl_step);
+    target = Add(target, CurlLift(translation_um));
+  }
   if (mode == Attitude::kCommanded && curl_step.raw != 0) {
     // Curl turns the bucket about its pin: the teeth swing on a circle of
     // radius L3 in the arm plane while the pin stays.

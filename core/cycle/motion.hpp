@@ -54,6 +54,9 @@ struct MotionContext {
   // In a slide, a component the filter removed becomes a back-off away from
   // the obstacle instead of an exact 0 (motion.cpp says why).
   Vec3Um SlideBackOff(const Vec3Um& kept) const;
+  // Curled at the teeth in contact, the teeth also move off the surface by
+  // the most the curl can carry any bucket sphere towards it (motion.cpp).
+  Vec3Um CurlLift(const Vec3Um& kept) const;
 
   // The filter's pose provider (core/filter/filter.hpp): the link poses for
   // the teeth moved by `translation_um`, with the curl step as `mode` says;

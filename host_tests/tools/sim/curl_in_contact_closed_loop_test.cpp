@@ -39,12 +39,18 @@ double ExactBucketClearanceM(const core::JointAngles& q) {
 
 struct FillMetrics {
   double fill_curl_deg = 0;        // the bucket's attitude change over the fill phase
-  double curl_in_contact_deg = 0;  // the part of it made in slippery contact
+  double curl_in_contact_deg = 0;  // the setpoints' turn in the slides that kept the curl
   bool starts_in_contact = false;  // the fill's first cycle slides
   std::int32_t bucket_min_um = INT32_MAX;
 };
 
 double Deg(double rad) { return rad * 180.0 / kPi; }
+
+// The bucket's attitude at a setpoint: boom + stick + bucket, degrees.
+double SetpointAttitudeDeg(const core::JointAngles& q) {
+  const std::int64_t raw = std::int64_t{q.q[core::kBoom].raw} + q.q[core::kStick].raw + q.q[core::kBucket].raw;
+  return static_cast<double>(raw) * 360.0 / 4294967296.0;
+}
 
 FillMetrics Measure(const tools::sim::RunResult& r) {
   FillMetrics m;
@@ -61,8 +67,9 @@ FillMetrics Measure(const tools::sim::RunResult& r) {
       seen = true;
     }
     last_rad = s.attitude_rad;
-    if (core::IsSlide(s.telemetry.outcome)) {
-      m.curl_in_contact_deg += Deg(std::fabs(s.attitude_rad - r.trace.samples[i - 1].attitude_rad));
+    if (core::IsSlide(s.telemetry.outcome)) {  // the setpoint's turn in a slide: the curl kept in contact
+      m.curl_in_contact_deg += std::fabs(SetpointAttitudeDeg(s.telemetry.setpoint) -
+                                         SetpointAttitudeDeg(r.trace.samples[i - 1].telemetry.setpoint));
     }
   }
   m.fill_curl_deg = Deg(std::fabs(last_rad - first_rad));
@@ -81,10 +88,12 @@ TEST(CurlInContactClosedLoop, TheFillCurlCompletesInsteadOfStallingAndKeepsTheGu
   ASSERT_TRUE(m_off.starts_in_contact);
   ASSERT_TRUE(m_on.starts_in_contact);
   // The paper's rule removes the curl in contact for the whole phase: the
-  // fill stalls. Curl in contact turns the bucket while it slides, until it
-  // curls clear of the floor, and then the command passes whole.
+  // fill stalls. Curl in contact turns the bucket while it slides, lifting
+  // it by the curl's reach, until it is clear of the floor, and then the
+  // command passes whole.
   EXPECT_LT(m_off.fill_curl_deg, 5.0);
-  EXPECT_GT(m_on.curl_in_contact_deg, 1.0);
+  EXPECT_LT(m_off.curl_in_contact_deg, 0.01);  // no slide kept a curl
+  EXPECT_GT(m_on.curl_in_contact_deg, 0.1);    // at least one slide kept the curl, and lifted the bucket clear
   EXPECT_GT(m_on.fill_curl_deg, 30.0);
   // The guarantees: nothing latched, the sticky links and the bucket at or
   // above k at every accepted setpoint.
