@@ -174,13 +174,16 @@ bool ContactNormal(const VoxelMapView& map, const VoxelIndex* voxels, std::uint3
 
 // Curl in contact, once per decision (the first list that has candidates):
 // its first candidate is tried with the command's curl, the teeth held on the
-// slid path, and then the list with the attitude held (the curl alone
-// removed), in its order.
+// slid path, then the curl in place (the translation removed: a bucket wedged
+// at the end of a pass can still turn), and then the list with the attitude
+// held (the curl alone removed), in its order.
 void AddCurls(const FilterSettings& settings, FilterProgress& p) {
-  if (!settings.curl_in_contact || p.curls_added || p.count == 0 || p.count >= kMaxSlideCandidates) return;
-  for (std::uint32_t i = p.count; i > 0; --i) p.list[i] = p.list[i - 1];
+  if (!settings.curl_in_contact || p.curls_added || p.count == 0 || p.count > kMaxSlideCandidates - 2) return;
+  for (std::uint32_t i = p.count; i > 0; --i) p.list[i + 1] = p.list[i - 1];
+  p.list[0] = p.list[2];
   p.list[0].attitude = Attitude::kCurledAtTeeth;
-  ++p.count;
+  p.list[1] = {{0, 0, 0}, p.list[2].outcome, Attitude::kCurledAtTeeth};
+  p.count += 2;
   p.curls_added = true;
 }
 

@@ -89,8 +89,8 @@ struct FilterSettings {
   // pose and defers. f_r at X_m, when the call computes it, always completes.
   std::uint64_t work_limit = ~std::uint64_t{0};
   // Curl in slippery contact: the command has a curl, and a slide may keep
-  // it (the best candidate is tried curled at the teeth first, then the
-  // candidates with the attitude held).
+  // it (the best candidate is tried curled at the teeth, then the curl in
+  // place, then the candidates with the attitude held).
   bool curl_in_contact = false;
 };
 
@@ -117,17 +117,17 @@ struct FilterResult {
 // the Λ step reads at most 8 voxels per sphere of the commanded link. The
 // tangent rule adds two more re-checks (tangent, climb) and 6 reads per
 // commanded-link sphere.
-// Curl in contact re-checks the best candidate once more, curled.
+// Curl in contact re-checks two more candidates, curled.
 constexpr std::uint32_t MaxVoxelReadsPerFilter(std::uint32_t total_spheres, std::uint32_t commanded_link_spheres,
                                                SlideRule slide = SlideRule::kPaperMask, bool curl_in_contact = false) {
-  const std::uint32_t rechecks = (slide == SlideRule::kPaperMask ? 1 : 3) + (curl_in_contact ? 1 : 0);
+  const std::uint32_t rechecks = (slide == SlideRule::kPaperMask ? 1 : 3) + (curl_in_contact ? 2 : 0);
   const std::uint32_t normals = slide == SlideRule::kPaperMask ? 0 : kMaxReadsPerCodeGradient;
   return (2 + rechecks) * total_spheres + (kMaxReadsPerSlipperyMask + normals) * commanded_link_spheres;
 }
 
-// The most candidates one list holds: three, and the first of them once more,
-// curled, when the command curls in contact (FilterSettings::curl_in_contact).
-inline constexpr std::uint32_t kMaxSlideCandidates = 4;
+// The most candidates one list holds: three, and two curled ones when the
+// command curls in contact (FilterSettings::curl_in_contact).
+inline constexpr std::uint32_t kMaxSlideCandidates = 5;
 
 // One candidate of the slippery rule and the outcome it gives when its
 // re-check passes.

@@ -1,8 +1,8 @@
 // Curl in slippery contact (FilterSettings::curl_in_contact): the best slide
 // candidate is re-checked first with the command's curl, the teeth held on
-// the slide (Attitude::kCurledAtTeeth), then the candidates with the
-// attitude held, so the curl is kept exactly when the curled machine passes
-// the re-check, and removed alone otherwise.
+// the slide (Attitude::kCurledAtTeeth), then curled in place, then the
+// candidates with the attitude held, so the curl is kept exactly when a
+// curled machine passes the re-check, and removed alone otherwise.
 #include <gtest/gtest.h>
 
 #include <vector>
@@ -84,9 +84,10 @@ TEST(CurlInContact, ACurledSlideThatCollidesRemovesTheCurlAlone) {
   EXPECT_EQ(o.result.outcome, FilterOutcome::kSlid);
   EXPECT_EQ(o.result.command_um, (Vec3Um{100000, 0, 0}));  // the translation kept
   EXPECT_FALSE(o.result.rotation_passed);
-  ASSERT_EQ(o.asked.size(), 3u);
-  EXPECT_EQ(o.asked[1], Attitude::kCurledAtTeeth);
-  EXPECT_EQ(o.asked[2], Attitude::kHeld);
+  ASSERT_EQ(o.asked.size(), 4u);
+  EXPECT_EQ(o.asked[1], Attitude::kCurledAtTeeth);  // on the slide
+  EXPECT_EQ(o.asked[2], Attitude::kCurledAtTeeth);  // in place
+  EXPECT_EQ(o.asked[3], Attitude::kHeld);
   EXPECT_GE(o.result.accepted.manipulator_um, kK);
 }
 
