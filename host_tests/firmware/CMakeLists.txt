@@ -22,6 +22,17 @@ target_link_libraries(stickslip-fw-live-check PRIVATE stickslip_hal_host sticksl
                       stickslip_warnings)
 
 set(fw_data ${CMAKE_CURRENT_BINARY_DIR}/data)
+
+# A board's telemetry for a scenario on the demo tables, bit-identical to the
+# simulator's (compare_with_sim.sh): fw_<board>_<what>_bit_identical_to_simulator.
+# Uses the caller's `board` and `fw`.
+function(fw_compare_with_sim what scenario work)
+  add_test(NAME fw_${board}_${what}_bit_identical_to_simulator
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_with_sim.sh ${board} ${fw} ${fw_data}/demo.img
+                   ${CMAKE_CURRENT_SOURCE_DIR}/data/${scenario}.json ${fw_data}/demo.machine_id
+                   $<TARGET_FILE:stickslip-sim> ${CMAKE_CURRENT_BINARY_DIR}/${work}-${board})
+  set_tests_properties(fw_${board}_${what}_bit_identical_to_simulator PROPERTIES LABELS target TIMEOUT 180)
+endfunction()
 add_custom_command(OUTPUT ${fw_data}/demo.img ${fw_data}/demo.run ${fw_data}/paper.img
   COMMAND stickslip-fw-testdata ${fw_data} --paper
   DEPENDS stickslip-fw-testdata
@@ -109,25 +120,13 @@ foreach(board mps2-an385 mps2-an500)
   if(TARGET stickslip-sim)
     # The same against the simulator itself: it compiles the scenario (with
     # seeded operator error) into the run script the board embeds.
-    add_test(NAME fw_${board}_telemetry_bit_identical_to_simulator
-             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_with_sim.sh ${board} ${fw} ${fw_data}/demo.img
-                     ${CMAKE_CURRENT_SOURCE_DIR}/data/fw_demo_scenario.json ${fw_data}/demo.machine_id
-                     $<TARGET_FILE:stickslip-sim> ${CMAKE_CURRENT_BINARY_DIR}/sim-compare-${board})
-    set_tests_properties(fw_${board}_telemetry_bit_identical_to_simulator PROPERTIES LABELS target TIMEOUT 180)
+    fw_compare_with_sim(telemetry fw_demo_scenario sim-compare)
     # Every error class of the operator link, played by the scripted station
     # into the board's decoder: the counters, the degraded link and the
     # timeout bit-identical to the simulator (host_tests/tools/sim/link_faults_test.cpp).
-    add_test(NAME fw_${board}_link_faults_bit_identical_to_simulator
-             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_with_sim.sh ${board} ${fw} ${fw_data}/demo.img
-                     ${CMAKE_CURRENT_SOURCE_DIR}/data/fw_link_faults_scenario.json ${fw_data}/demo.machine_id
-                     $<TARGET_FILE:stickslip-sim> ${CMAKE_CURRENT_BINARY_DIR}/link-faults-${board})
-    set_tests_properties(fw_${board}_link_faults_bit_identical_to_simulator PROPERTIES LABELS target TIMEOUT 180)
+    fw_compare_with_sim(link_faults fw_link_faults_scenario link-faults)
     # Fractional λ on: the approach band's slowing, bit-identical to the simulator.
-    add_test(NAME fw_${board}_approach_band_bit_identical_to_simulator
-             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_with_sim.sh ${board} ${fw} ${fw_data}/demo.img
-                     ${CMAKE_CURRENT_SOURCE_DIR}/data/fw_approach_band_scenario.json ${fw_data}/demo.machine_id
-                     $<TARGET_FILE:stickslip-sim> ${CMAKE_CURRENT_BINARY_DIR}/approach-band-${board})
-    set_tests_properties(fw_${board}_approach_band_bit_identical_to_simulator PROPERTIES LABELS target TIMEOUT 180)
+    fw_compare_with_sim(approach_band fw_approach_band_scenario approach-band)
     # Warning zones on (a 21 cm band, k on one of the demo map's levels): the zones in telemetry, the warning
     # output's OUT lines (the board's LED register read back) and the
     # incursion log's INC lines bit-identical to the simulator, and the
@@ -139,23 +138,11 @@ foreach(board mps2-an385 mps2-an500)
     set_tests_properties(fw_${board}_warning_zones_bit_identical_to_simulator PROPERTIES LABELS target TIMEOUT 300)
     # Curl in contact on, with a small work budget: curled slides and deferred
     # decisions, bit-identical to the simulator.
-    add_test(NAME fw_${board}_curl_in_contact_bit_identical_to_simulator
-             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_with_sim.sh ${board} ${fw} ${fw_data}/demo.img
-                     ${CMAKE_CURRENT_SOURCE_DIR}/data/fw_curl_in_contact_scenario.json ${fw_data}/demo.machine_id
-                     $<TARGET_FILE:stickslip-sim> ${CMAKE_CURRENT_BINARY_DIR}/curl-in-contact-${board})
-    set_tests_properties(fw_${board}_curl_in_contact_bit_identical_to_simulator PROPERTIES LABELS target TIMEOUT 180)
+    fw_compare_with_sim(curl_in_contact fw_curl_in_contact_scenario curl-in-contact)
     # Every optional feature of the filter on at once, bit-identical to the simulator.
-    add_test(NAME fw_${board}_all_features_bit_identical_to_simulator
-             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_with_sim.sh ${board} ${fw} ${fw_data}/demo.img
-                     ${CMAKE_CURRENT_SOURCE_DIR}/data/fw_all_features_scenario.json ${fw_data}/demo.machine_id
-                     $<TARGET_FILE:stickslip-sim> ${CMAKE_CURRENT_BINARY_DIR}/all-features-${board})
-    set_tests_properties(fw_${board}_all_features_bit_identical_to_simulator PROPERTIES LABELS target TIMEOUT 180)
+    fw_compare_with_sim(all_features fw_all_features_scenario all-features)
     # Self-collision on: the bucket pulled towards the body stops at k, bit-identical to the simulator.
-    add_test(NAME fw_${board}_self_collision_bit_identical_to_simulator
-             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_with_sim.sh ${board} ${fw} ${fw_data}/demo.img
-                     ${CMAKE_CURRENT_SOURCE_DIR}/data/fw_self_collision_scenario.json ${fw_data}/demo.machine_id
-                     $<TARGET_FILE:stickslip-sim> ${CMAKE_CURRENT_BINARY_DIR}/self-collision-${board})
-    set_tests_properties(fw_${board}_self_collision_bit_identical_to_simulator PROPERTIES LABELS target TIMEOUT 180)
+    fw_compare_with_sim(self_collision fw_self_collision_scenario self-collision)
     # An injected stuck boom encoder (from cycle 50) latches sensor_fault on
     # the board, bit-identically to the simulator (docs/reliability.md).
     add_test(NAME fw_${board}_sensor_fault_latches_bit_identical_to_simulator

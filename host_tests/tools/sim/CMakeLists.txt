@@ -9,26 +9,21 @@ stickslip_add_gtest(sim_output_test
 
 # The closed loop: the firmware's loop against the simulated plant, the
 # simulator's command line, and the paper's digs on the reference tables.
-stickslip_add_gtest(closed_loop_test SOURCES closed_loop_test.cpp LIBS stickslip_sim stickslip_test_support)
-target_compile_definitions(closed_loop_test PRIVATE STICKSLIP_SIM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
-stickslip_add_gtest(sensor_fault_test SOURCES sensor_fault_test.cpp LIBS stickslip_sim stickslip_test_support)
-target_compile_definitions(sensor_fault_test PRIVATE STICKSLIP_SIM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+# A GoogleTest of the simulator library that reads the scenarios in data/.
+function(sim_data_gtest name source)
+  stickslip_add_gtest(${name} SOURCES ${source} LIBS stickslip_sim stickslip_test_support)
+  target_compile_definitions(${name} PRIVATE STICKSLIP_SIM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+endfunction()
+sim_data_gtest(closed_loop_test closed_loop_test.cpp)
+sim_data_gtest(sensor_fault_test sensor_fault_test.cpp)
 stickslip_add_gtest(link_faults_test SOURCES link_faults_test.cpp LIBS stickslip_sim stickslip_test_support)
 target_compile_definitions(link_faults_test
                            PRIVATE STICKSLIP_FW_DATA_SOURCE="${PROJECT_SOURCE_DIR}/host_tests/firmware/data"
                                    STICKSLIP_SIM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
-stickslip_add_gtest(approach_band_closed_loop_test SOURCES approach_band_closed_loop_test.cpp
-                    LIBS stickslip_sim stickslip_test_support)
-target_compile_definitions(approach_band_closed_loop_test PRIVATE STICKSLIP_SIM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
-stickslip_add_gtest(warning_zones_closed_loop_test SOURCES warning_zones_closed_loop_test.cpp
-                    LIBS stickslip_sim stickslip_test_support)
-target_compile_definitions(warning_zones_closed_loop_test PRIVATE STICKSLIP_SIM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
-stickslip_add_gtest(curl_in_contact_closed_loop_test SOURCES curl_in_contact_closed_loop_test.cpp
-                    LIBS stickslip_sim stickslip_test_support)
-target_compile_definitions(curl_in_contact_closed_loop_test PRIVATE STICKSLIP_SIM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
-stickslip_add_gtest(self_collision_closed_loop_test SOURCES self_collision_closed_loop_test.cpp
-                    LIBS stickslip_sim stickslip_test_support)
-target_compile_definitions(self_collision_closed_loop_test PRIVATE STICKSLIP_SIM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+sim_data_gtest(approach_band_closed_loop_test approach_band_closed_loop_test.cpp)
+sim_data_gtest(warning_zones_closed_loop_test warning_zones_closed_loop_test.cpp)
+sim_data_gtest(curl_in_contact_closed_loop_test curl_in_contact_closed_loop_test.cpp)
+sim_data_gtest(self_collision_closed_loop_test self_collision_closed_loop_test.cpp)
 stickslip_add_gtest(simulated_station_test SOURCES simulated_station_test.cpp LIBS stickslip_sim)
 stickslip_add_gtest(sim_cli_test SOURCES sim_cli_test.cpp LIBS stickslip_test_support)
 target_compile_definitions(sim_cli_test PRIVATE STICKSLIP_SIM_BIN="$<TARGET_FILE:stickslip-sim>")
