@@ -10,7 +10,7 @@
 // usage: node live.test.mjs SIM STATION TABLES MACHINE_ID_FILE SCENARIO OUT_DIR
 import fs from 'node:fs';
 import path from 'node:path';
-import { Child, assert, freeUdpPort, launchBrowser, waitInPage, readCsv, run, sleep, pixelsAt } from './harness.mjs';
+import { Child, GENEROUS_MS, assert, freeUdpPort, launchBrowser, waitInPage, readCsv, run, sleep, pixelsAt } from './harness.mjs';
 
 const [sim, stationBin, tables, idFile, scenario, out] = process.argv.slice(2);
 const machineId = fs.readFileSync(idFile, 'utf8').trim();
@@ -84,29 +84,75 @@ async function checkSpheresInScreenshot(page) {
   console.log(`   ${probes.length} links found at their telemetry positions`);
 }
 
+// A model, in the page, of the keys it should hold: pressed and not let go
+// since it last lost the focus or was hidden. The page (tools/station/web/app)
+// forgets its held keys then, as it must (a key let go elsewhere sends it no
+// keyup), and the browser repeats none of them when the focus comes back: a
+// key still wanted is pressed again, as an operator would.
+function modelHeldKeys() {
+  const held = (window.modelKeys = new Set());
+  window.addEventListener('keydown', (e) => held.add(e.code));
+  window.addEventListener('keyup', (e) => held.delete(e.code));
+  const lost = () => held.clear();
+  window.addEventListener('blur', lost);
+  window.addEventListener('pagehide', lost);
+  document.addEventListener('visibilitychange', () => { if (document.visibilityState !== 'visible') lost(); });
+}
+
+// The keys the page holds and those the model says it should.
+const heldKeys = (page) => page.evaluate(() => ({
+  page: [...window.station.live.input.keys].sort(), model: [...window.modelKeys].sort() }));
+
+// The page in front, with the focus: what the operator sees and types into.
+async function toFront(page) {
+  await page.bringToFront();
+  await waitInPage(page, () => document.visibilityState === 'visible' && document.hasFocus(), null,
+    'the page to be visible with the focus');
+}
+
+// Presses keys afresh (up then down: a press, not a repeat) and waits for the page to hold them.
+async function press(page, keys) {
+  for (const k of keys) {
+    await page.keyboard.up(k);
+    await page.keyboard.down(k);
+  }
+  await waitInPage(page, (ks) => ks.every((k) => window.station.live.input.keys.has(k)), keys,
+    `the page to hold ${keys.join(', ')}`);
+}
+
 // Clears a latched fault the way an operator does: keys released, acknowledge at neutral.
 // (A loaded machine can overrun a cycle of the sanitized simulator: that latches cycle_overrun.)
 async function acknowledge(page, held) {
+  await toFront(page);
   for (const k of held) await page.keyboard.up(k);
   await page.keyboard.down('Enter');
   await waitInPage(page, () => window.station.lastSample.fault === 'none' &&
     window.station.lastSample.status === 'running', null, 'the acknowledged machine to run');
   await page.keyboard.up('Enter');
-  for (const k of held) await page.keyboard.down(k);
+  await press(page, held);
 }
 
-// Waits for fn(sample, arg) in the page, acknowledging any fault that latches meanwhile.
+// Waits for fn(sample, arg) in the page with the keys held, acknowledging any
+// fault that latches meanwhile, and pressing again the keys the page forgot
+// when it lost the focus. The page must hold exactly the keys of the model.
 async function driveUntil(page, fn, arg, held, what) {
-  const deadline = Date.now() + 120000;
+  const deadline = Date.now() + GENEROUS_MS;
   for (;;) {
     const r = await page.evaluate((f, a) => {
       const s = window.station.lastSample;
-      return { done: new Function('s', 'a', `return (${f})(s, a)`)(s, a), fault: s.fault, s };
+      return { done: new Function('s', 'a', `return (${f})(s, a)`)(s, a), fault: s.fault, s,
+        keys: [...window.station.live.input.keys].sort(), model: [...window.modelKeys].sort() };
     }, fn.toString(), arg);
+    assert.deepEqual(r.keys, r.model, 'the page holds the keys pressed since it last had the focus, no more, no fewer');
     if (r.done) return r.s;
+    const forgotten = held.filter((k) => !r.keys.includes(k));
     if (r.fault !== 'none') {
       console.log(`   (fault ${r.fault} latched: acknowledging)`);
       await acknowledge(page, held);
+    } else if (forgotten.length > 0) {
+      console.log(`   (the page lost the focus and forgot ${forgotten.join(', ')}: pressing again)`);
+      await toFront(page);
+      await press(page, held);
     }
     if (Date.now() > deadline) throw new Error(`timed out waiting for ${what}`);
     await sleep(50);
@@ -130,18 +176,24 @@ async function startAll(cleanup) {
   const url = `http://127.0.0.1:${(await station.waitFor(/page at http:\/\/127\.0\.0\.1:(\d+)\//))[1]}/`;
   const browser = await launchBrowser();
   cleanup.push(() => browser.close());
+  const page = await openDrivingPage(browser, url);
+  return { simulator, station, browser, page, url };
+}
+
+// A page that drives, in front with the focus, with the model of its held keys.
+async function openDrivingPage(browser, url) {
   const page = await browser.newPage();
   page.on('console', (m) => console.log(`page: ${m.text()}`));
   page.on('pageerror', (e) => console.log(`page error: ${e}`));
+  await page.evaluateOnNewDocument(modelHeldKeys);
   await page.goto(url);
-  await page.bringToFront();
-  return { simulator, station, browser, page, url };
+  await toFront(page);
+  return page;
 }
 
 async function deadManMoves(page) {
   const start = await page.evaluate(() => window.station.lastSample.teeth);
-  await page.keyboard.down('Space');
-  await page.keyboard.down('KeyW');
+  await press(page, ['Space', 'KeyW']);
   const movedTo = (await driveUntil(page, (t, s) =>
     t.cmd[0] > 0 && Math.hypot(t.teeth[0] - s[0], t.teeth[1] - s[1], t.teeth[2] - s[2]) > 0.15,
   start, ['Space', 'KeyW'], 'the teeth to move 15 cm with reach held')).teeth;
@@ -151,15 +203,23 @@ async function deadManMoves(page) {
 async function releasedDeadManStops(page) {
   await page.keyboard.up('Space');
   await waitInPage(page, () => window.station.lastSample.cmd.every((v) => v === 0), null, 'a neutral command');
-  // Stopped by the released dead-man, not by a fault: a window with a fault is tried again.
+  // Stopped by the released dead-man, with reach held, not by a fault: a window
+  // with a fault (a loaded machine overruns a cycle every few seconds), with no
+  // new moment, or in which the page lost the focus (and forgot reach) is tried again.
+  const deadline = Date.now() + GENEROUS_MS;
   for (let attempt = 1; ; ++attempt) {
     await sleep(1000);  // the plant's lag settles
     const held = await page.evaluate(() => window.station.lastSample);
     await sleep(1000);
     const after = await page.evaluate(() => ({ s: window.station.lastSample, status: window.station.status }));
-    if (held.fault !== 'none' || after.s.fault !== 'none' || held.cycle === after.s.cycle) {
-      assert.ok(attempt < 4, 'three tries without a fault-free second');
+    const keys = await heldKeys(page);
+    assert.deepEqual(keys.page, keys.model, 'the page holds the keys pressed since it last had the focus');
+    // The model forgets reach at any loss of the focus: still in it, reach was held all the window.
+    const reachHeld = keys.page.includes('KeyW');
+    if (held.fault !== 'none' || after.s.fault !== 'none' || held.cycle === after.s.cycle || !reachHeld) {
+      assert.ok(Date.now() < deadline, `${attempt} tries without a fault-free second with reach held`);
       if (after.s.fault !== 'none') await acknowledge(page, ['KeyW']);
+      else if (!reachHeld) await acknowledge(page, ['KeyW']);
       continue;
     }
     const d = moved(held.teeth, after.s.teeth);
@@ -175,25 +235,27 @@ async function closingThePageStops(browser, page, url) {
   const observer = await browser.newPage();
   await observer.goto(`${url}?observe`);
   await waitInPage(observer, () => window.station.ready && window.station.lastSample, null, 'the observer page');
-  await page.bringToFront();
-  await page.keyboard.down('Space');
+  // The browser gives the new page the focus: the driving page, behind, forgot its keys.
+  const behind = await heldKeys(page);
+  assert.deepEqual(behind.page, behind.model, 'the page behind the observer holds only the keys it should');
+  console.log(`   behind the observer the driving page holds [${behind.page}] (reach was held)`);
+  await toFront(page);
+  await press(page, ['Space', 'KeyW']);
   await driveUntil(page, (t) => t.cmd[0] > 0, null, ['Space', 'KeyW'], 'reach commanded again');
   await page.close();
   const stopped = await waitInPage(observer, () => window.station.lastSample.ls === 'timed_out' &&
     window.station.status && !window.station.status.sending && window.station.lastSample, null,
   'the link to time out after the page closed');
   assert.equal(stopped.status, 'safe_state', 'the timed-out link holds the machine in the safe state');
-  const next = await browser.newPage();
-  await next.goto(url);
+  const next = await openDrivingPage(browser, url);
   await waitInPage(next, () => window.station.ready && window.station.live.connected && window.station.lastSample,
     null, 'a new driving page');
-  await next.keyboard.down('KeyW');
   await acknowledge(next, ['KeyW']);
   return next;
 }
 
 async function killingTheStationStops(page, station, simulator) {
-  await page.keyboard.down('Space');
+  await press(page, ['Space']);
   await driveUntil(page, (t) => t.cmd[0] > 0, null, ['Space', 'KeyW'], 'reach commanded again');
   await sleep(300);
   station.kill('SIGKILL');
