@@ -10,7 +10,9 @@
 // usage: node live.test.mjs SIM STATION TABLES MACHINE_ID_FILE SCENARIO OUT_DIR
 import fs from 'node:fs';
 import path from 'node:path';
-import { Child, GENEROUS_MS, assert, freeUdpPort, launchBrowser, waitInPage, readCsv, run, sleep, pixelsAt } from './harness.mjs';
+import {
+  Child, GENEROUS_MS, assert, freeUdpPort, launchBrowser, waitInPage, readCsv, run, sleep, pixelsAt,
+} from './harness.mjs';
 
 const [sim, stationBin, tables, idFile, scenario, out] = process.argv.slice(2);
 const machineId = fs.readFileSync(idFile, 'utf8').trim();
@@ -218,8 +220,12 @@ async function releasedDeadManStops(page) {
     const reachHeld = keys.page.includes('KeyW');
     if (held.fault !== 'none' || after.s.fault !== 'none' || held.cycle === after.s.cycle || !reachHeld) {
       assert.ok(Date.now() < deadline, `${attempt} tries without a fault-free second with reach held`);
-      if (after.s.fault !== 'none') await acknowledge(page, ['KeyW']);
-      else if (!reachHeld) await acknowledge(page, ['KeyW']);
+      if (after.s.fault !== 'none') {
+        await acknowledge(page, ['KeyW']);
+      } else if (!reachHeld) {
+        await toFront(page);
+        await press(page, ['KeyW']);
+      }
       continue;
     }
     const d = moved(held.teeth, after.s.teeth);
@@ -238,7 +244,7 @@ async function closingThePageStops(browser, page, url) {
   // The browser gives the new page the focus: the driving page, behind, forgot its keys.
   const behind = await heldKeys(page);
   assert.deepEqual(behind.page, behind.model, 'the page behind the observer holds only the keys it should');
-  console.log(`   behind the observer the driving page holds [${behind.page}] (reach was held)`);
+  console.log(`   behind the observer the driving page holds [${behind.page}] (it held KeyW before)`);
   await toFront(page);
   await press(page, ['Space', 'KeyW']);
   await driveUntil(page, (t) => t.cmd[0] > 0, null, ['Space', 'KeyW'], 'reach commanded again');
