@@ -220,6 +220,9 @@ async function releasedDeadManStops(page) {
     const reachHeld = keys.page.includes('KeyW');
     if (held.fault !== 'none' || after.s.fault !== 'none' || held.cycle === after.s.cycle || !reachHeld) {
       assert.ok(Date.now() < deadline, `${attempt} tries without a fault-free second with reach held`);
+      const why = after.s.fault !== 'none' ? `fault ${after.s.fault}` : held.fault !== 'none' ? `fault ${held.fault}`
+        : !reachHeld ? 'reach forgotten' : 'no new moment';
+      console.log(`   (window ${attempt} tried again: ${why})`);
       if (after.s.fault !== 'none') {
         await acknowledge(page, ['KeyW']);
       } else if (!reachHeld) {
@@ -279,8 +282,21 @@ async function killingTheStationStops(page, station, simulator) {
   // The state, not the fault's name: a fault latched just before (an overrun) keeps its name.
   const timedOut = rows.findIndex((r, i) => i > lastGood && r.link_state === 'timed_out');
   assert.ok(timedOut > lastGood, 'the link timed out after the last good frame');
-  const ms = (Number(rows[timedOut].time_s) - Number(rows[lastGood].time_s)) * 1000;
-  assert.ok(ms <= TIMEOUT_MS + PERIOD_MS + 0.5, `safe state ${ms} ms after the last good frame`);
+  // The controller looks at the link once a cycle: it must stop at the first cycle past the timeout, one
+  // period after the last within it. On a loaded machine that cycle can start late (the simulator was off
+  // the CPU; a cycle over 1.5 periods late latches cycle_overrun): the bound is then that cycle's own length.
+  // (The log's times are whole ms: rounded, the difference is exact.)
+  const msAfterGood = (i) => Math.round((Number(rows[i].time_s) - Number(rows[lastGood].time_s)) * 1000);
+  for (let i = lastGood + 1; i < timedOut; ++i) {
+    assert.ok(msAfterGood(i) < TIMEOUT_MS, `cycle ${rows[i].cycle}, ${msAfterGood(i)} ms after the last good ` +
+      `frame, past the timeout, still ran with the link ${rows[i].link_state}`);
+  }
+  const ms = msAfterGood(timedOut), lastCycleMs = ms - msAfterGood(timedOut - 1);
+  assert.ok(ms <= TIMEOUT_MS + Math.max(PERIOD_MS, lastCycleMs),
+    `safe state ${ms} ms after the last good frame (its cycle ${lastCycleMs} ms after the one before)`);
+  if (lastCycleMs > PERIOD_MS) {
+    console.log(`   (the cycle that stopped started ${lastCycleMs.toFixed(0)} ms after the one before)`);
+  }
   const frozen = rows.slice(timedOut);
   const joints = ['swing', 'boom', 'stick', 'bucket'].map((j) => `setpoint_${j}_deg`);
   for (const r of frozen) {
