@@ -5,6 +5,8 @@
 //  4. releasing the dead-man stops it;
 //  5. closing the page stops the commands, and the link timeout the machine
 //     (seen from a second page that only observes);
+// and all along the driving page holds just the keys pressed since it last
+// had the focus (it forgets them when it loses it: they are pressed again);
 //  6. killing the station stops the machine within the link timeout plus one
 //     cycle (the simulator's log.csv: last good frame to link_timeout).
 // usage: node live.test.mjs SIM STATION TABLES MACHINE_ID_FILE SCENARIO OUT_DIR
