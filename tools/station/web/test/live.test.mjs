@@ -5,10 +5,10 @@
 //  4. releasing the dead-man stops it;
 //  5. closing the page stops the commands, and the link timeout the machine
 //     (seen from a second page that only observes);
-// and all along the driving page holds just the keys pressed since it last
-// had the focus (it forgets them when it loses it: they are pressed again);
 //  6. killing the station stops the machine within the link timeout plus one
-//     cycle (the simulator's log.csv: last good frame to link_timeout).
+//     cycle (the simulator's log.csv: last good frame to link_timeout);
+// and all along, the driving page holds just the keys pressed since it last
+// had the focus (it forgets them when it loses it: they are pressed again).
 // usage: node live.test.mjs SIM STATION TABLES MACHINE_ID_FILE SCENARIO OUT_DIR
 import fs from 'node:fs';
 import path from 'node:path';
