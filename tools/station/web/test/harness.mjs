@@ -1,7 +1,8 @@
 // What the browser tests share: child processes whose output is read line by
 // line, free ports, the system Chromium through puppeteer-core (it downloads
-// nothing), the simulator's log.csv, and waits with generous timeouts (the
-// machines are shared and noisy: the tests assert on content, never on time).
+// nothing), the page's focus and held keys, the simulator's log.csv, and waits
+// with generous timeouts (the machines are shared and noisy: the tests assert
+// on content, never on time).
 import { spawn } from 'node:child_process';
 import dgram from 'node:dgram';
 import fs from 'node:fs';
@@ -76,6 +77,63 @@ export async function launchBrowser() {
 export async function waitInPage(page, fn, arg, what, ms = GENEROUS_MS) {
   return withTimeout(page.waitForFunction(fn, { polling: 50, timeout: 0 }, arg).then((h) => h.jsonValue()), ms,
     `timed out waiting for ${what}`);
+}
+
+// A model, in the page, of what it should hold: the keys pressed and not let
+// go since it last lost the focus or was hidden (window.modelKeys), and how
+// often it lost it (window.focusLosses). The page (tools/station/web/app)
+// forgets its held keys then, as it must (a key let go elsewhere sends it no
+// keyup), and the browser repeats none of them when the focus comes back: a
+// key still wanted is pressed again, as an operator would. Without the focus
+// the page sends no input at all, not even a gamepad's.
+export function modelFocus() {
+  const held = (window.modelKeys = new Set());
+  window.focusLosses = 0;
+  window.addEventListener('keydown', (e) => held.add(e.code));
+  window.addEventListener('keyup', (e) => held.delete(e.code));
+  const lost = () => { held.clear(); ++window.focusLosses; };
+  window.addEventListener('blur', lost);
+  window.addEventListener('pagehide', lost);
+  document.addEventListener('visibilitychange', () => { if (document.visibilityState !== 'visible') lost(); });
+}
+
+// The page in front, with the focus: what the operator sees and types into.
+export async function toFront(page) {
+  await page.bringToFront();
+  await waitInPage(page, () => document.visibilityState === 'visible' && document.hasFocus(), null,
+    'the page to be visible with the focus');
+}
+
+// The moments at both ends of a second, after one for the plant's lag to
+// settle, with no fault latched, a new moment at its end, and the operator's
+// input held all through it. A window that fails any of these is tried again
+// (a loaded machine overruns a cycle of the sanitized simulator every few
+// seconds) until the generous deadline, saying why. The test says, of its input:
+//   held: what it is, for the messages ('reach held');
+//   mark(): read just before the window (optional), given to
+//   lost(mark): read after it, null if the input was held all through, or why not;
+//   acknowledge(): clears a fault latched at its end;
+//   holdAgain(): holds the input again when it was lost.
+export async function faultFreeSecond(page, { held: what, mark, lost, acknowledge, holdAgain }) {
+  const deadline = Date.now() + GENEROUS_MS;
+  for (let attempt = 1; ; ++attempt) {
+    await sleep(1000);  // the plant's lag settles
+    const marked = mark ? await mark() : undefined;
+    const held = await page.evaluate(() => window.station.lastSample);
+    await sleep(1000);
+    const after = await page.evaluate(() => ({ s: window.station.lastSample, status: window.station.status }));
+    const lostWhy = await lost(marked);
+    if (held.fault !== 'none' || after.s.fault !== 'none' || held.cycle === after.s.cycle || lostWhy) {
+      assert.ok(Date.now() < deadline, `${attempt} tries without a fault-free second with ${what}`);
+      const why = after.s.fault !== 'none' ? `fault ${after.s.fault}` : held.fault !== 'none' ? `fault ${held.fault}`
+        : lostWhy || 'no new moment';
+      console.log(`   (window ${attempt} tried again: ${why})`);
+      if (after.s.fault !== 'none') await acknowledge();
+      else if (lostWhy) await holdAgain();
+      continue;
+    }
+    return { held, after };
+  }
 }
 
 export function readCsv(path) {

@@ -13,7 +13,8 @@
 import fs from 'node:fs';
 import path from 'node:path';
 import {
-  Child, GENEROUS_MS, assert, freeUdpPort, launchBrowser, waitInPage, readCsv, run, sleep, pixelsAt,
+  Child, GENEROUS_MS, assert, faultFreeSecond, freeUdpPort, launchBrowser, modelFocus, toFront, waitInPage, readCsv,
+  run, sleep, pixelsAt,
 } from './harness.mjs';
 
 const [sim, stationBin, tables, idFile, scenario, out] = process.argv.slice(2);
@@ -88,31 +89,9 @@ async function checkSpheresInScreenshot(page) {
   console.log(`   ${probes.length} links found at their telemetry positions`);
 }
 
-// A model, in the page, of the keys it should hold: pressed and not let go
-// since it last lost the focus or was hidden. The page (tools/station/web/app)
-// forgets its held keys then, as it must (a key let go elsewhere sends it no
-// keyup), and the browser repeats none of them when the focus comes back: a
-// key still wanted is pressed again, as an operator would.
-function modelHeldKeys() {
-  const held = (window.modelKeys = new Set());
-  window.addEventListener('keydown', (e) => held.add(e.code));
-  window.addEventListener('keyup', (e) => held.delete(e.code));
-  const lost = () => held.clear();
-  window.addEventListener('blur', lost);
-  window.addEventListener('pagehide', lost);
-  document.addEventListener('visibilitychange', () => { if (document.visibilityState !== 'visible') lost(); });
-}
-
-// The keys the page holds and those the model says it should.
+// The keys the page holds and those the model (harness.mjs, modelFocus) says it should.
 const heldKeys = (page) => page.evaluate(() => ({
   page: [...window.station.live.input.keys].sort(), model: [...window.modelKeys].sort() }));
-
-// The page in front, with the focus: what the operator sees and types into.
-async function toFront(page) {
-  await page.bringToFront();
-  await waitInPage(page, () => document.visibilityState === 'visible' && document.hasFocus(), null,
-    'the page to be visible with the focus');
-}
 
 // Presses keys afresh (up then down: a press, not a repeat) and waits for the page to hold them.
 async function press(page, keys) {
@@ -189,7 +168,7 @@ async function openDrivingPage(browser, url) {
   const page = await browser.newPage();
   page.on('console', (m) => console.log(`page: ${m.text()}`));
   page.on('pageerror', (e) => console.log(`page error: ${e}`));
-  await page.evaluateOnNewDocument(modelHeldKeys);
+  await page.evaluateOnNewDocument(modelFocus);
   await page.goto(url);
   await toFront(page);
   return page;
@@ -208,37 +187,25 @@ async function releasedDeadManStops(page) {
   await page.keyboard.up('Space');
   await waitInPage(page, () => window.station.lastSample.cmd.every((v) => v === 0), null, 'a neutral command');
   // Stopped by the released dead-man, with reach held, not by a fault: a window
-  // with a fault (a loaded machine overruns a cycle every few seconds), with no
-  // new moment, or in which the page lost the focus (and forgot reach) is tried again.
-  const deadline = Date.now() + GENEROUS_MS;
-  for (let attempt = 1; ; ++attempt) {
-    await sleep(1000);  // the plant's lag settles
-    const held = await page.evaluate(() => window.station.lastSample);
-    await sleep(1000);
-    const after = await page.evaluate(() => ({ s: window.station.lastSample, status: window.station.status }));
-    const keys = await heldKeys(page);
-    assert.deepEqual(keys.page, keys.model, 'the page holds the keys pressed since it last had the focus');
-    // The model forgets reach at any loss of the focus: still in it, reach was held all the window.
-    const reachHeld = keys.page.includes('KeyW');
-    if (held.fault !== 'none' || after.s.fault !== 'none' || held.cycle === after.s.cycle || !reachHeld) {
-      assert.ok(Date.now() < deadline, `${attempt} tries without a fault-free second with reach held`);
-      const why = after.s.fault !== 'none' ? `fault ${after.s.fault}` : held.fault !== 'none' ? `fault ${held.fault}`
-        : !reachHeld ? 'reach forgotten' : 'no new moment';
-      console.log(`   (window ${attempt} tried again: ${why})`);
-      if (after.s.fault !== 'none') {
-        await acknowledge(page, ['KeyW']);
-      } else if (!reachHeld) {
-        await toFront(page);
-        await press(page, ['KeyW']);
-      }
-      continue;
-    }
-    const d = moved(held.teeth, after.s.teeth);
-    assert.ok(d < 0.002, `the machine stopped: moved ${d} m in 1 s`);
-    assert.ok(after.s.cmd.every((v) => v === 0), 'the command stayed neutral with reach held');
-    assert.ok(after.status.sending, 'the station still sends (neutral) frames: the link stays up');
-    return;
-  }
+  // in which the page lost the focus (and forgot reach) is tried again.
+  const { held, after } = await faultFreeSecond(page, {
+    held: 'reach held',
+    lost: async () => {
+      const keys = await heldKeys(page);
+      assert.deepEqual(keys.page, keys.model, 'the page holds the keys pressed since it last had the focus');
+      // The model forgets reach at any loss of the focus: still in it, reach was held all the window.
+      return keys.page.includes('KeyW') ? null : 'reach forgotten';
+    },
+    acknowledge: () => acknowledge(page, ['KeyW']),
+    holdAgain: async () => {
+      await toFront(page);
+      await press(page, ['KeyW']);
+    },
+  });
+  const d = moved(held.teeth, after.s.teeth);
+  assert.ok(d < 0.002, `the machine stopped: moved ${d} m in 1 s`);
+  assert.ok(after.s.cmd.every((v) => v === 0), 'the command stayed neutral with reach held');
+  assert.ok(after.status.sending, 'the station still sends (neutral) frames: the link stays up');
 }
 
 // Returns the new driving page.
