@@ -6,11 +6,15 @@
 //  2. the dead-man button held and the left stick up move the machine out (reach);
 //  3. releasing the dead-man stops it (stick still deflected);
 //  4. with reach and curl swapped in the page's mapping, the same stick curls
-//     and reach stays at 0.
+//     and reach stays at 0;
+// and all along the page is brought back to the front when it lost the focus
+// (without it, it sends no input: the machine's link times out).
 // usage: node gamepad.test.mjs SIM STATION TABLES MACHINE_ID_FILE SCENARIO OUT_DIR
 import fs from 'node:fs';
 import path from 'node:path';
-import { Child, assert, freeUdpPort, launchBrowser, waitInPage, run, sleep } from './harness.mjs';
+import {
+  Child, GENEROUS_MS, assert, faultFreeSecond, freeUdpPort, launchBrowser, modelFocus, toFront, waitInPage, run, sleep,
+} from './harness.mjs';
 
 const [sim, stationBin, tables, idFile, scenario, out] = process.argv.slice(2);
 const machineId = fs.readFileSync(idFile, 'utf8').trim();
@@ -53,8 +57,9 @@ async function setPad(page, { axes = {}, buttons = {} }) {
 
 // Clears a latched fault with the pad: everything released, acknowledge at neutral,
 // then the previous axes and buttons again. (A loaded machine can overrun a cycle of
-// the sanitized simulator: that latches cycle_overrun.)
+// the sanitized simulator: that latches cycle_overrun.) The page sends only with the focus.
 async function acknowledge(page) {
+  await toFront(page);
   const before = await page.evaluate(() => ({ axes: [...window.fakePad.axes],
     buttons: window.fakePad.buttons.map((b) => b.pressed) }));
   await setPad(page, { axes: { 0: 0, 1: 0, 2: 0, 3: 0 }, buttons: { [DEADMAN]: false } });
@@ -65,19 +70,23 @@ async function acknowledge(page) {
   await setPad(page, { axes: { ...before.axes }, buttons: { [DEADMAN]: before.buttons[DEADMAN] } });
 }
 
-// Waits for fn(sample, arg) in the page, acknowledging any fault that latches meanwhile.
+// Waits for fn(sample, arg) in the page, acknowledging any fault that latches
+// meanwhile, and bringing the page back to the front when it lost the focus.
 async function driveUntil(page, fn, arg, what) {
-  const deadline = Date.now() + 120000;
+  const deadline = Date.now() + GENEROUS_MS;
   for (;;) {
     const r = await page.evaluate((f, a) => {
       const s = window.station.lastSample;
       return { done: new Function('s', 'a', `return (${f})(s, a)`)(s, a), fault: s.fault, s,
-        status: window.station.status, pad: window.fakePad };
+        status: window.station.status, pad: window.fakePad, focused: window.station.live.focused() };
     }, fn.toString(), arg);
     if (r.done) return r.s;
     if (r.fault !== 'none') {
       console.log(`   (fault ${r.fault} latched: acknowledging)`);
       await acknowledge(page);
+    } else if (!r.focused) {
+      console.log('   (the page lost the focus: bringing it to the front)');
+      await toFront(page);
     }
     if (Date.now() > deadline) {
       const { cmd, teeth, status, ls, mode } = r.s, { command, deadman, sending } = r.status || {};
@@ -108,8 +117,9 @@ async function startAll(cleanup) {
   page.on('console', (m) => console.log(`page: ${m.text()}`));
   page.on('pageerror', (e) => console.log(`page error: ${e}`));
   await page.evaluateOnNewDocument(installFakeGamepad);
+  await page.evaluateOnNewDocument(modelFocus);
   await page.goto(url);
-  await page.bringToFront();
+  await toFront(page);
   return { page };
 }
 
@@ -129,24 +139,34 @@ async function deadManAndStickMove(page) {
 async function releasedDeadManStops(page) {
   await setPad(page, { buttons: { [DEADMAN]: false } });
   await waitInPage(page, () => window.station.lastSample.cmd.every((v) => v === 0), null, 'a neutral command');
-  // Stopped by the released dead-man, not by a fault: a window with a fault is tried again.
-  for (let attempt = 1; ; ++attempt) {
-    await sleep(1000);  // the plant's lag settles
-    const held = await page.evaluate(() => window.station.lastSample);
-    await sleep(1000);
-    const after = await page.evaluate(() => ({ s: window.station.lastSample, status: window.station.status }));
-    if (held.fault !== 'none' || after.s.fault !== 'none' || held.cycle === after.s.cycle) {
-      assert.ok(attempt < 4, 'three tries without a fault-free second');
-      if (after.s.fault !== 'none') await acknowledge(page);
-      continue;
-    }
-    const d = moved(held.teeth, after.s.teeth);
-    assert.ok(d < 0.002, `the machine stopped: moved ${d} m in 1 s`);
-    assert.ok(after.s.cmd.every((v) => v === 0), 'the command stayed neutral with the stick deflected');
-    assert.ok(after.status.sending && !after.status.deadman, 'the station sends neutral frames, dead-man released');
-    return;
-  }
+  // Stopped by the released dead-man, with the stick deflected, not by a fault: a
+  // window in which the page lost the focus (and sent nothing) is tried again.
+  const { held, after } = await faultFreeSecond(page, {
+    held: 'the stick deflected',
+    mark: () => padHeld(page),
+    lost: async (before) => {
+      const now = await padHeld(page);
+      // The page read the stick at both ends, and kept the focus between them.
+      for (const [end, p] of [['start', before], ['end', now]]) {
+        if (!p.focused) return `no focus at the ${end}`;
+        if (p.reach !== STICK || p.deadman) return `reach ${p.reach}, dead-man ${p.deadman} read at the ${end}`;
+      }
+      return now.losses === before.losses ? null : 'the page lost the focus';
+    },
+    acknowledge: () => acknowledge(page),
+    holdAgain: () => toFront(page),
+  });
+  const d = moved(held.teeth, after.s.teeth);
+  assert.ok(d < 0.002, `the machine stopped: moved ${d} m in 1 s`);
+  assert.ok(after.s.cmd.every((v) => v === 0), 'the command stayed neutral with the stick deflected');
+  assert.ok(after.status.sending && !after.status.deadman, 'the station sends neutral frames, dead-man released');
 }
+
+// What the page reads from the pad, whether it has the focus to send it, and how often it lost it.
+const padHeld = (page) => page.evaluate(() => {
+  const i = window.station.live.input.read();
+  return { reach: i.axes[0], deadman: i.deadman, focused: window.station.live.focused(), losses: window.focusLosses };
+});
 
 // The operator's mapping panel: reach on the right stick's x (2), curl on the left stick's y (1).
 async function swappedMappingCurls(page) {
@@ -158,7 +178,7 @@ async function swappedMappingCurls(page) {
     return document.getElementById('mapping-error').textContent;
   });
   assert.equal(saved, 'saved', 'the swapped mapping was accepted');
-  await page.bringToFront();
+  await toFront(page);
   const start = await page.evaluate(() => window.station.lastSample.q);
   await setPad(page, { axes: { [LEFT_Y]: -0.8 }, buttons: { [DEADMAN]: true } });
   const s = await driveUntil(page, (t, q0) => t.cmd[3] !== 0 && Math.abs(t.q[3] - q0[3]) > 5, start,
