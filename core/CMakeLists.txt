@@ -4,6 +4,7 @@ add_library(stickslip_core STATIC
   clearance/cluster_bounds.cpp
   clearance/evaluator.cpp
   clearance/self_clearance.cpp
+  clearance/utility_clearance.cpp
   cycle/telemetry_codec.cpp
   cycle/incursion_log.cpp
   cycle/warning_zones.cpp

@@ -21,6 +21,8 @@ void EvaluateClearance(const VoxelMapView& map, const ManipulatorModel& model, c
   for (std::uint32_t l = 0; l < kMaxLinks; ++l) out.link_um[l] = fx::kInt32Max;
   out.self_um = fx::kInt32Max;  // no self pairs on the plain pass (ClearanceEvaluator has them)
   out.self_pair = 0xFF;
+  out.utility_um = fx::kInt32Max;  // nor utilities
+  out.utility_capsule = 0xFF;
   const std::uint32_t links = model.LinkCount();
   for (std::uint32_t l = 0; l < links; ++l) {
     const std::int32_t link_min =

@@ -45,6 +45,14 @@ inline constexpr std::uint32_t kWorkPerNeighbourRead =
     90;                                                // Λ, the normals, the band's faces: a located voxel's neighbour
 inline constexpr std::uint32_t kWorkPerPose = 24000;   // one IK/FK evaluation (CORDIC) of a candidate configuration
 inline constexpr std::uint32_t kWorkPerPairTest = 40;  // one self-collision sphere-sphere test
+// Utilities (utility_clearance.hpp): a pass's set-up (each link's pose
+// checked and its bound posed), a capsule's box against the machine's, a
+// closest point with a sphere-apart test (a bound or a member, posed), and
+// the square root of a member's value on top of its test.
+inline constexpr std::uint32_t kWorkPerUtilityPass = 3000;
+inline constexpr std::uint32_t kWorkPerCapsuleBoxTest = 20;
+inline constexpr std::uint32_t kWorkPerCapsuleTest = 400;
+inline constexpr std::uint32_t kWorkPerCapsuleValue = 800;
 
 // Counts voxel reads, so tests can prove the documented per-call bound, and
 // the work the cycle's budget charges.
@@ -57,7 +65,11 @@ struct WorkCounter {
   // Of voxel_reads, the reads of a located voxel's neighbours (Λ, the
   // normals, the band's faces): cheaper than a sphere's read.
   std::uint32_t neighbour_reads = 0;
-  std::uint32_t poses = 0;  // candidate configurations evaluated (IK and FK)
+  std::uint32_t poses = 0;              // candidate configurations evaluated (IK and FK)
+  std::uint32_t utility_passes = 0;     // utilities: passes with at least one capsule
+  std::uint32_t capsule_box_tests = 0;  // utilities: capsule boxes against the machine's box
+  std::uint32_t capsule_tests = 0;      // utilities: bounds and spheres against capsules
+  std::uint32_t capsule_values = 0;     // utilities: the square roots of members' values
   // The cycle's work budget, in work units: once the work reaches it, a
   // pass starts no further cluster or link, a loop over contact spheres no
   // further sphere, the filter no further pose, and `stopped` says that a
@@ -70,7 +82,10 @@ struct WorkCounter {
   std::uint64_t Units(std::uint32_t extra_sphere_reads = 0) const {
     const std::uint64_t sphere_reads = std::uint64_t{voxel_reads} - neighbour_reads + extra_sphere_reads;
     return sphere_reads * kWorkPerSphereRead + std::uint64_t{neighbour_reads} * kWorkPerNeighbourRead +
-           std::uint64_t{poses} * kWorkPerPose + std::uint64_t{sphere_pair_tests} * kWorkPerPairTest;
+           std::uint64_t{poses} * kWorkPerPose + std::uint64_t{sphere_pair_tests} * kWorkPerPairTest +
+           std::uint64_t{utility_passes} * kWorkPerUtilityPass +
+           std::uint64_t{capsule_box_tests} * kWorkPerCapsuleBoxTest +
+           std::uint64_t{capsule_tests} * kWorkPerCapsuleTest + std::uint64_t{capsule_values} * kWorkPerCapsuleValue;
   }
   // How many more reads of `units_each` fit the budget, as a cap on
   // voxel_reads: checked with one compare per cluster or contact sphere,
@@ -139,6 +154,11 @@ struct ClearanceReport {
   // pairs and its pair's triangular index; INT32_MAX and 0xFF with none.
   std::int32_t self_um;
   std::uint8_t self_pair;
+  // Utilities (utility_clearance.hpp), sticky for every link: the minimum
+  // over the links and its capsule; INT32_MAX and 0xFF with none. Also
+  // folded into link_um and manipulator_um, which cover every obstacle.
+  std::int32_t utility_um;
+  std::uint8_t utility_capsule;
 };
 
 // The marks a pass leaves on one link's spheres: bit s of bits[s / 32] is set

@@ -60,6 +60,26 @@ void ClearanceEvaluator::Manipulator(const PoseUm* poses, std::int32_t exact_bel
   const SelfClearance self = Self(poses, exact_below_um, work);
   out.self_um = self.min_um;
   out.self_pair = self.pair;
+  FoldUtilities(poses, exact_below_um, out, work);
+}
+
+bool ClearanceEvaluator::AddUtility(const CapsuleUm& capsule) {
+  if (utilities_.count >= kMaxUtilityCapsules) return false;
+  if (!PrepareCapsule(capsule, utilities_.capsule[utilities_.count])) return false;
+  ++utilities_.count;
+  return true;
+}
+
+void ClearanceEvaluator::FoldUtilities(const PoseUm* poses, std::int32_t exact_below_um, ClearanceReport& out,
+                                       WorkCounter& work) {
+  const UtilityClearance u = EvaluateUtilityClearance(model_, clusters_, self_, utilities_, poses, exact_below_um,
+                                                      path_ == ClearancePath::kExact, work);
+  out.utility_um = u.min_um;
+  out.utility_capsule = u.capsule;
+  for (std::uint32_t l = 0; l < kMaxLinks; ++l) {
+    out.link_um[l] = fx::Min(out.link_um[l], u.link_um[l]);
+    out.manipulator_um = fx::Min(out.manipulator_um, u.link_um[l]);
+  }
 }
 
 SelfClearance ClearanceEvaluator::Self(const PoseUm* poses, std::int32_t exact_below_um, WorkCounter& work) {

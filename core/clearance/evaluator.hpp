@@ -12,6 +12,7 @@
 #include "core/clearance/cluster_bounds.hpp"
 #include "core/clearance/link_memo.hpp"
 #include "core/clearance/self_clearance.hpp"
+#include "core/clearance/utility_clearance.hpp"
 #include "core/fixed/rotation.hpp"
 #include "core/map/voxel_map.hpp"
 #include "core/model/sphere_model.hpp"
@@ -46,6 +47,13 @@ class ClearanceEvaluator {
   void SetSelfPairs(std::uint32_t pair_mask) { self_pairs_ = pair_mask; }
   std::uint32_t self_pairs() const { return self_pairs_; }
 
+  // The buried utilities (utility_clearance.hpp), sticky for every link.
+  // Kept across Bind. AddUtility refuses (false, nothing added) a capsule
+  // out of range or beyond kMaxUtilityCapsules.
+  void ClearUtilities() { utilities_.count = 0; }
+  bool AddUtility(const CapsuleUm& capsule);
+  const UtilitySet& utilities() const { return utilities_; }
+
   const VoxelMapView& map() const { return map_; }
   const ManipulatorModel& model() const { return model_; }
   ClearancePath path() const { return path_; }
@@ -62,7 +70,8 @@ class ClearanceEvaluator {
                     SphereMarks& marks);
 
   // Every link posed by poses[0 .. model().LinkCount()), and f_r: Link()
-  // per link; INT32_MAX for the rest of out.link_um. And Self(). When
+  // per link; INT32_MAX for the rest of out.link_um. And Self() and
+  // FoldUtilities(). When
   // work.work_limit is reached it starts no further link (nor Self) and
   // sets work.stopped: `out` is then partial and decides nothing.
   void Manipulator(const PoseUm* poses, std::int32_t exact_below_um, ClearanceReport& out, WorkCounter& work);
@@ -71,6 +80,12 @@ class ClearanceEvaluator {
   // exact_below_um on the culled paths (at least it otherwise), exact on
   // kExact. INT32_MAX and kNoSelfPair with no pairs.
   SelfClearance Self(const PoseUm* poses, std::int32_t exact_below_um, WorkCounter& work);
+
+  // The utilities' pass at `poses` (exact below exact_below_um on the culled
+  // paths, exact on kExact): out.utility_um and utility_capsule, and each
+  // link's value folded into out.link_um and out.manipulator_um, so that
+  // they cover every obstacle. Sets them to none without utilities.
+  void FoldUtilities(const PoseUm* poses, std::int32_t exact_below_um, ClearanceReport& out, WorkCounter& work);
 
   // LocateMarkedSpheres of link l (clearance.hpp): the voxels of the spheres
   // marked in `bits`, posed by `pose`, into out[0 .. located).
@@ -87,6 +102,7 @@ class ClearanceEvaluator {
   ClearancePath path_ = ClearancePath::kExact;
   std::uint32_t self_pairs_ = 0;
   SelfScratch self_{};  // the link bounds for Self() and one pass's posed centres
+  UtilitySet utilities_{};
 };
 
 }  // namespace core

@@ -10,41 +10,10 @@ constexpr std::int64_t kExactAxisLimit = std::int64_t{1} << 31;
 std::int64_t RadiusOrZero(std::int32_t r) { return r > 0 ? r : 0; }
 std::int64_t AbsDiff(std::int32_t a, std::int32_t b) { return fx::Abs64(std::int64_t{a} - b); }
 
-// ||R^T R||_inf <= 1 + 2^-20 (Q60): spectral norm <= 1 + 2^-21, what the
-// bounds' pose slack assumes (as the culled environment pass checks it).
-// Entries first: |R_ij| <= 1.25 * 2^30, so each |G_ij| < 4.7 * 2^60 and the
-// row sum, checked after every term, stays below 6 * 2^60 < 2^63.
-bool PoseWithinSlack(const PoseUm& pose) {
-  constexpr std::uint32_t kEntryLimit = (1u << 30) + (1u << 28);
-  const auto& r = pose.rotation.m;
-  for (const auto& row : r) {
-    for (const std::int32_t v : row) {
-      if (fx::AbsU32(v) > kEntryLimit) return false;
-    }
-  }
-  constexpr std::int64_t kLimit = (std::int64_t{1} << 60) + (std::int64_t{1} << 40);
-  for (int i = 0; i < 3; ++i) {
-    std::int64_t row = 0;
-    for (int j = 0; j < 3; ++j) {
-      const std::int64_t g =
-          std::int64_t{r[0][i]} * r[0][j] + std::int64_t{r[1][i]} * r[1][j] + std::int64_t{r[2][i]} * r[2][j];
-      row += fx::Abs64(g);
-      if (row > kLimit) return false;
-    }
-  }
-  return true;
-}
-
 // A lower bound of the clearance of two posed bounds without a square root,
-// for telemetry when the link bounds alone clear the pair: |d| >= max |d_i|
-// and |d| >= (|d_x| + |d_y| + |d_z|) / √3, with 1/√3 rounded down to
-// 37837 / 2^16. |d_i| < 2^32, so the sum times 37837 stays below 2^50.
+// for telemetry when the link bounds alone clear the pair.
 std::int32_t CoarseValue(const Vec3Um& a, std::int32_t ra, const Vec3Um& b, std::int32_t rb) {
-  const std::int64_t dx = AbsDiff(a.x, b.x), dy = AbsDiff(a.y, b.y), dz = AbsDiff(a.z, b.z);
-  const std::int64_t most = dx > dy ? (dx > dz ? dx : dz) : (dy > dz ? dy : dz);
-  const std::int64_t l1 = ((dx + dy + dz) * 37837) >> 16;
-  const std::int64_t d = most > l1 ? most : l1;
-  return fx::SaturateToInt32(d - RadiusOrZero(ra) - RadiusOrZero(rb) - kSelfPoseSlackUm);
+  return fx::SaturateToInt32(CoarseDistanceUm(a, b) - RadiusOrZero(ra) - RadiusOrZero(rb) - kSelfPoseSlackUm);
 }
 
 // The value of one posed member pair: the geometry less the pose slack.
@@ -216,6 +185,36 @@ class CulledPair {
 };
 
 }  // namespace
+
+// Entries first: |R_ij| <= 1.25 * 2^30, so each |G_ij| < 4.7 * 2^60 and the
+// row sum, checked after every term, stays below 6 * 2^60 < 2^63.
+bool PoseWithinSlack(const PoseUm& pose) {
+  constexpr std::uint32_t kEntryLimit = (1u << 30) + (1u << 28);
+  const auto& r = pose.rotation.m;
+  for (const auto& row : r) {
+    for (const std::int32_t v : row) {
+      if (fx::AbsU32(v) > kEntryLimit) return false;
+    }
+  }
+  constexpr std::int64_t kLimit = (std::int64_t{1} << 60) + (std::int64_t{1} << 40);
+  for (int i = 0; i < 3; ++i) {
+    std::int64_t row = 0;
+    for (int j = 0; j < 3; ++j) {
+      const std::int64_t g =
+          std::int64_t{r[0][i]} * r[0][j] + std::int64_t{r[1][i]} * r[1][j] + std::int64_t{r[2][i]} * r[2][j];
+      row += fx::Abs64(g);
+      if (row > kLimit) return false;
+    }
+  }
+  return true;
+}
+
+std::int64_t CoarseDistanceUm(const Vec3Um& a, const Vec3Um& b) {
+  const std::int64_t dx = AbsDiff(a.x, b.x), dy = AbsDiff(a.y, b.y), dz = AbsDiff(a.z, b.z);
+  const std::int64_t most = dx > dy ? (dx > dz ? dx : dz) : (dy > dz ? dy : dz);
+  const std::int64_t l1 = ((dx + dy + dz) * 37837) >> 16;
+  return most > l1 ? most : l1;
+}
 
 std::int32_t SphereSphereClearanceUm(const Vec3Um& a, std::int32_t ra, const Vec3Um& b, std::int32_t rb) {
   const std::int64_t dx = AbsDiff(a.x, b.x), dy = AbsDiff(a.y, b.y), dz = AbsDiff(a.z, b.z);

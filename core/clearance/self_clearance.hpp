@@ -90,6 +90,15 @@ std::int32_t SphereSphereClearanceUm(const Vec3Um& a, std::int32_t ra, const Vec
 // too); false (not proven) otherwise.
 bool SpheresApart(const Vec3Um& a, std::int32_t ra, const Vec3Um& b, std::int32_t rb, std::int64_t margin_um);
 
+// A lower bound of |a - b| without a square root: |d| >= max |d_i| and
+// |d| >= (|d_x| + |d_y| + |d_z|) / √3, with 1/√3 rounded down to
+// 37837 / 2^16. |d_i| < 2^32, so the sum times 37837 stays below 2^50.
+std::int64_t CoarseDistanceUm(const Vec3Um& a, const Vec3Um& b);
+
+// ||R^T R||_inf <= 1 + 2^-20 (Q60): spectral norm <= 1 + 2^-21, what the
+// bounds' pose slack assumes (as the culled environment pass checks it).
+bool PoseWithinSlack(const PoseUm& pose);
+
 // The minimum over the configured pairs and the pair that has it
 // (kNoSelfPair and INT32_MAX with none).
 struct SelfClearance {

@@ -67,6 +67,15 @@ Status InitController(const TablesView& tables, const ControllerConfig& config, 
     for (std::uint32_t l = 0; l < kExcavatorLinkCount; ++l) model.links[l].mode = config.link_mode[l];
   }
   state.clearance.Bind(tables.map, model, ClearancePath::kCulledMemo);
+  state.clearance.ClearUtilities();
+  for (std::uint32_t i = 0; i < tables.info.utility_count; ++i) {  // <= kMaxUtilityCapsules: the parser's limit
+    if (!state.clearance.AddUtility(UtilityCapsuleAt(tables, i))) {
+      state.clearance.ClearUtilities();
+      state.latched_fault = FaultCode::kTablesInvalid;
+      state.status = CycleStatus::kSafeState;
+      return Status::kFailedPrecondition;
+    }
+  }
   state.work_budget = CycleWorkBudget(config, model);
   state.clearance.SetSelfPairs(config.self_collision_pairs);
   const ExcavatorParams& p = tables.kinematics;
@@ -257,6 +266,8 @@ void Step(const TablesView& tables, const ControllerConfig& config, ControllerSt
   ClearanceReport measured{};
   measured.self_um = fx::kInt32Max;  // no self pair known until the monitor runs
   measured.self_pair = kNoSelfPair;
+  measured.utility_um = fx::kInt32Max;  // nor utility
+  measured.utility_capsule = kNoUtility;
   WorkCounter monitor;
   const std::uint32_t monitor_passes = MonitorMeasuredClearance(tables, config, in, state, measured, monitor);
   // Safe state: hold, until acknowledged with the joystick at neutral.

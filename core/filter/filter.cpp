@@ -27,6 +27,7 @@ void EvaluateWithContacts(ClearanceEvaluator& clearance, const PoseUm* poses, co
   const SelfClearance self = clearance.Self(poses, settings.k_um, work);
   out.self_um = self.min_um;
   out.self_pair = self.pair;
+  clearance.FoldUtilities(poses, PassThresholdUm(settings), out, work);
 }
 
 // Our acceptance rule, for one clearance: clear of k, or (back-out) not
@@ -36,16 +37,18 @@ bool AcceptableValue(std::int32_t candidate_um, std::int32_t current_um, std::in
   return current_um < k_um && candidate_um >= current_um;
 }
 
-// Self-contact (the configured link pairs) on its own: its rule is sticky.
-bool SelfAcceptable(const ClearanceReport& candidate, const ClearanceReport& current, std::int32_t k_um) {
-  return AcceptableValue(candidate.self_um, current.self_um, k_um);
+// Self-contact (the configured link pairs) and the utilities, each on its
+// own: their rule is sticky for every link.
+bool StickyAcceptable(const ClearanceReport& candidate, const ClearanceReport& current, std::int32_t k_um) {
+  return AcceptableValue(candidate.self_um, current.self_um, k_um) &&
+         AcceptableValue(candidate.utility_um, current.utility_um, k_um);
 }
 
-// The rule for the obstacles and for self-contact alike: every candidate,
-// the slides' re-checks included, passes both.
+// The rule for the obstacles, self-contact and the utilities alike: every
+// candidate, the slides' re-checks included, passes them all.
 bool Acceptable(const ClearanceReport& candidate, const ClearanceReport& current, std::int32_t k_um) {
   return AcceptableValue(candidate.manipulator_um, current.manipulator_um, k_um) &&
-         SelfAcceptable(candidate, current, k_um);
+         StickyAcceptable(candidate, current, k_um);
 }
 
 // The model against the compile-time capacities. The total is summed in 64
@@ -294,17 +297,18 @@ FilterOutcome DecideOnCandidate(ClearanceEvaluator& clearance, const Vec3Um& com
   if (Acceptable(candidate, r.current, settings.k_um)) {
     r.command_um = command_um;
     r.rotation_passed = true;
-    const bool clear = candidate.manipulator_um >= settings.k_um && candidate.self_um >= settings.k_um;
+    const bool clear = candidate.manipulator_um >= settings.k_um && candidate.self_um >= settings.k_um &&
+                       candidate.utility_um >= settings.k_um;
     r.outcome = clear ? FilterOutcome::kFree : FilterOutcome::kBackOut;
     r.accepted = candidate;
     return r.outcome;
   }
   // Sticky (method §3.1): the commanded link is sticky, or what collides is
   // another (sticky) link, so there is nothing to slide along. Self-contact
-  // is sticky whatever the links' modes: there is no slide along the
-  // machine's own body.
+  // and the utilities are sticky whatever the links' modes: there is no
+  // slide along the machine's own body, nor along a pipe.
   if (clearance.model().links[settings.commanded_link].mode == LinkMode::kSticky || p.contact_spheres == 0 ||
-      !SelfAcceptable(candidate, r.current, settings.k_um)) {
+      !StickyAcceptable(candidate, r.current, settings.k_um)) {
     return FilterOutcome::kStuck;
   }
   return FilterOutcome::kSlid;
@@ -333,6 +337,8 @@ FilterResult Filter(ClearanceEvaluator& clearance, const PoseUm* current, const 
     for (auto& c : r.current.link_um) c = kOutsideMapClearanceUm;
     r.current.self_um = kOutsideMapClearanceUm;
     r.current.self_pair = kNoSelfPair;
+    r.current.utility_um = kOutsideMapClearanceUm;
+    r.current.utility_capsule = kNoUtility;
     return finish(Zero(r, FilterOutcome::kUnreachable));
   }
   if (known != nullptr) {

@@ -1,9 +1,10 @@
-// The table image, version 2: one binary blob that the table tools write and
+// The table image, version 3: one binary blob that the table tools write and
 // both the firmware and the host HAL read. All fields are little-endian.
 //
 //   offset  size  field
 //   0       4     magic "SSLP" (0x504C5353)
-//   4       2     format version (2; version 1, without bricks, is refused)
+//   4       2     format version (3; version 2, without the utilities
+//                 section, and version 1, without bricks, are refused)
 //   6       2     header size in bytes (160)
 //   8       4     image size in bytes, header included
 //   12      4     CRC-32 of the whole image, computed with these 4 bytes as 0
@@ -22,7 +23,7 @@
 //   112     4     worst map slack measured by the generator (i32 µm)
 //   116     4     sphere-model overapproximation β measured (i32 µm)
 //   120     4     site id (hash of the site description)
-//   124     4     reserved, 0
+//   124     4     utilities: offset (0 without utilities)
 //   128     8     fine bricks: offset, size (0, 0 without bricks)
 //   136     4     brick count B (<= kMaxBricks)
 //   140     4     brick table count T (<= kMaxBrickTables; 0 without bricks)
@@ -31,7 +32,7 @@
 //   146     2     reserved, 0
 //   148     4     δ_f, fine code step (i32 µm); ρ_f = ρ / n exactly
 //   152     4     worst fine slack measured by the generator (i32 µm, <= 255 δ_f)
-//   156     4     reserved, 0
+//   156     4     utility count U (<= kMaxUtilityCapsules, 64); section size 32 U
 //
 // Brick section (core/map/brick_grid.hpp), all little-endian:
 //   D u16 directory entries, D = ceil(nx/4) * ceil(ny/4) * ceil(nz/4), one
@@ -41,6 +42,11 @@
 //     ((k % 4) * 16 + (j % 4) * 4 + i % 4): a brick number < B, or 0xFFFF;
 //   B * n^3 u8 fine codes, brick by brick, x fastest inside a brick;
 //   section size = 2 D + 128 T + B n^3 exactly.
+//
+// Utility record (core/clearance/utility_clearance.hpp), one capsule: ends
+// a and b (x, y, z each, i32 µm, map frame, |v| <= 2^28), radius (i32 µm,
+// 0 < r <= 10 m), reserved u32 0. Utilities are not in the voxel codes: the
+// controller computes their clearance exactly, sticky for every link.
 //
 // Link record: name[16], first sphere (u32), sphere count (u32), mode (u8:
 // 0 sticky, 1 slippery), 3 bytes 0, reserved u32 0.
@@ -55,8 +61,10 @@
 namespace core::image {
 
 inline constexpr std::uint32_t kMagic = 0x504C5353u;  // "SSLP" read as LE u32
-inline constexpr std::uint16_t kFormatVersion = 2;
-inline constexpr std::uint16_t kFormatVersionWithoutBricks = 1;  // refused with its own fault
+inline constexpr std::uint16_t kFormatVersion = 3;
+inline constexpr std::uint16_t kFormatVersionWithoutBricks = 1;     // refused with its own fault
+inline constexpr std::uint16_t kFormatVersionWithoutUtilities = 2;  // refused with its own fault
+inline constexpr std::uint32_t kUtilityRecordBytes = 32;
 inline constexpr std::uint32_t kHeaderBytes = 160;
 inline constexpr std::uint32_t kLinkRecordBytes = 32;
 inline constexpr std::uint32_t kSphereRecordBytes = 16;
@@ -95,7 +103,7 @@ inline constexpr std::size_t kSuggestedKUm = 108;
 inline constexpr std::size_t kMapSlackUm = 112;
 inline constexpr std::size_t kSphereBetaUm = 116;
 inline constexpr std::size_t kSiteId = 120;
-inline constexpr std::size_t kReserved124 = 124;
+inline constexpr std::size_t kUtilitiesOffset = 124;
 inline constexpr std::size_t kBricksOffset = 128;
 inline constexpr std::size_t kBricksSize = 132;
 inline constexpr std::size_t kBrickCount = 136;
@@ -105,7 +113,7 @@ inline constexpr std::size_t kBrickBandCode = 145;
 inline constexpr std::size_t kReserved146 = 146;
 inline constexpr std::size_t kFineCodeStepUm = 148;
 inline constexpr std::size_t kFineSlackUm = 152;
-inline constexpr std::size_t kReserved156 = 156;
+inline constexpr std::size_t kUtilityCount = 156;
 }  // namespace offset
 
 namespace link_offset {

@@ -116,6 +116,12 @@ const char* ImageFaultName(ImageFault fault) {
       return "table image format version 1 is no longer read; rebuild with stickslip-tables build";
     case ImageFault::kBadBricks:
       return "bad_bricks: brick subdivision, fine code step, fine slack, section size or a brick index out of range";
+    case ImageFault::kFormatVersion2:
+      return "table image format version 2 (pipes in the voxel map, not sticky) is no longer read; rebuild with "
+             "stickslip-tables build";
+    case ImageFault::kBadUtility:
+      return "bad_utility: a utility capsule needs ends within +-268 m, a radius of 0 < r <= 10 m and its reserved "
+             "word 0, and at most 64 capsules";
   }
   return "unknown";
 }
@@ -126,7 +132,8 @@ Status ImageFaultStatus(ImageFault fault) {
     case ImageFault::kTruncated:
     case ImageFault::kBadCrc: return Status::kDataLoss;
     case ImageFault::kBadVersion:
-    case ImageFault::kFormatVersion1: return Status::kUnimplemented;
+    case ImageFault::kFormatVersion1:
+    case ImageFault::kFormatVersion2: return Status::kUnimplemented;
     case ImageFault::kWrongMachine: return Status::kPermissionDenied;
     case ImageFault::kCapacity: return Status::kResourceExhausted;
     case ImageFault::kSuggestedKOutOfRange:
@@ -148,6 +155,7 @@ Status ImageFaultStatus(ImageFault fault) {
     case ImageFault::kBadName:
     case ImageFault::kLinkWithoutSpheres:
     case ImageFault::kBadBricks:
+    case ImageFault::kBadUtility:
     case ImageFault::kJointLimitsInverted: return Status::kInvalidArgument;
   }
   return Status::kInvalidArgument;
@@ -161,14 +169,8 @@ Status CheckHeaderText(const std::uint8_t* img, const Refusal& r) {
   if (ReadU16(img + image::offset::kReserved54) != 0) {
     return Fail(r, ImageFault::kReservedNonzero, image::offset::kReserved54);
   }
-  if (ReadU32(img + image::offset::kReserved124) != 0) {
-    return Fail(r, ImageFault::kReservedNonzero, image::offset::kReserved124);
-  }
   if (ReadU16(img + image::offset::kReserved146) != 0) {
     return Fail(r, ImageFault::kReservedNonzero, image::offset::kReserved146);
-  }
-  if (ReadU32(img + image::offset::kReserved156) != 0) {
-    return Fail(r, ImageFault::kReservedNonzero, image::offset::kReserved156);
   }
   if (!NameValid(img + image::offset::kMachineName, image::kMachineNameBytes)) {
     return Fail(r, ImageFault::kBadName, image::offset::kMachineName);
@@ -241,6 +243,9 @@ Status CheckFrame(const std::uint8_t* img, std::size_t available, std::uint32_t 
   if (version == image::kFormatVersionWithoutBricks) {
     return Fail(r, ImageFault::kFormatVersion1, image::offset::kVersion);
   }
+  if (version == image::kFormatVersionWithoutUtilities) {
+    return Fail(r, ImageFault::kFormatVersion2, image::offset::kVersion);
+  }
   if (version != image::kFormatVersion) return Fail(r, ImageFault::kBadVersion, image::offset::kVersion);
   if (ReadU16(img + image::offset::kHeaderSize) != image::kHeaderBytes) {
     return Fail(r, ImageFault::kBadHeaderSize, image::offset::kHeaderSize);
@@ -270,13 +275,14 @@ void ReadInfo(const std::uint8_t* img, std::uint32_t size, TablesInfo& info) {
   info.brick_count = ReadU32(img + image::offset::kBrickCount);
   info.brick_table_count = ReadU32(img + image::offset::kBrickTableCount);
   info.brick_bytes = ReadU32(img + image::offset::kBricksSize);
+  info.utility_count = ReadU32(img + image::offset::kUtilityCount);
 }
 
 // The four sections and their record counts, each inside the image, aligned
 // and disjoint.
 struct Sections {
-  Section codes, links, spheres, kinematics, bricks;
-  std::uint32_t link_count, sphere_count;
+  Section codes, links, spheres, kinematics, bricks, utilities;
+  std::uint32_t link_count, sphere_count, utility_count;
 };
 
 Status ReadSections(const std::uint8_t* img, std::uint32_t size, Sections& s, const Refusal& r) {
@@ -285,15 +291,18 @@ Status ReadSections(const std::uint8_t* img, std::uint32_t size, Sections& s, co
   s.sphere_count = ReadU32(img + image::offset::kSphereCount);
   if (s.link_count > kMaxLinks) return Fail(r, ImageFault::kCapacity, image::offset::kLinkCount);
   if (s.sphere_count > kMaxSpheres) return Fail(r, ImageFault::kCapacity, image::offset::kSphereCount);
+  s.utility_count = ReadU32(img + image::offset::kUtilityCount);
+  if (s.utility_count > kMaxUtilityCapsules) return Fail(r, ImageFault::kBadUtility, image::offset::kUtilityCount);
   s.links = {ReadU32(img + image::offset::kLinksOffset), s.link_count * image::kLinkRecordBytes};
   s.spheres = {ReadU32(img + image::offset::kSpheresOffset), s.sphere_count * image::kSphereRecordBytes};
   s.kinematics = {ReadU32(img + image::offset::kKinematicsOffset), ReadU32(img + image::offset::kKinematicsSize)};
   s.bricks = {ReadU32(img + image::offset::kBricksOffset), ReadU32(img + image::offset::kBricksSize)};
-  constexpr int kSections = 5;
-  const Section all[kSections] = {s.codes, s.links, s.spheres, s.kinematics, s.bricks};
-  constexpr std::size_t kOffsetField[kSections] = {image::offset::kCodesOffset, image::offset::kLinksOffset,
+  s.utilities = {ReadU32(img + image::offset::kUtilitiesOffset), s.utility_count * image::kUtilityRecordBytes};
+  constexpr int kSections = 6;
+  const Section all[kSections] = {s.codes, s.links, s.spheres, s.kinematics, s.bricks, s.utilities};
+  constexpr std::size_t kOffsetField[kSections] = {image::offset::kCodesOffset,   image::offset::kLinksOffset,
                                                    image::offset::kSpheresOffset, image::offset::kKinematicsOffset,
-                                                   image::offset::kBricksOffset};
+                                                   image::offset::kBricksOffset,  image::offset::kUtilitiesOffset};
   for (int a = 0; a < kSections; ++a) {
     // An empty section's offset is 0 or a place inside the image.
     const bool placed = all[a].size != 0 || all[a].offset != 0;
@@ -388,6 +397,23 @@ Status ReadKinematics(const std::uint8_t* img, const Sections& s, TablesView& ou
   return st;
 }
 
+CapsuleUm DecodeCapsule(const std::uint8_t* rec) {
+  return {{ReadI32(rec), ReadI32(rec + 4), ReadI32(rec + 8)},
+          {ReadI32(rec + 12), ReadI32(rec + 16), ReadI32(rec + 20)},
+          ReadI32(rec + 24)};
+}
+
+// Every record in range, its reserved word 0.
+Status ReadUtilities(const std::uint8_t* img, const Sections& s, TablesView& out, const Refusal& r) {
+  for (std::uint32_t i = 0; i < s.utility_count; ++i) {
+    const std::uint32_t at = s.utilities.offset + i * image::kUtilityRecordBytes;
+    if (!CapsuleInRange(DecodeCapsule(img + at))) return Fail(r, ImageFault::kBadUtility, at);
+    if (ReadU32(img + at + 28) != 0) return Fail(r, ImageFault::kBadUtility, at + 28);
+  }
+  out.utility_records = s.utility_count != 0 ? img + s.utilities.offset : nullptr;
+  return Status::kOk;
+}
+
 Status ParseInto(const std::uint8_t* img, std::size_t available, std::uint32_t expected_machine_id, TablesView& out,
                  const Refusal& r) {
   r.fault = ImageFault::kNone;
@@ -402,10 +428,16 @@ Status ParseInto(const std::uint8_t* img, std::size_t available, std::uint32_t e
   if (const Status st = ReadBricks(img, sections.bricks, out.map, r); st != Status::kOk) return st;
   if (const Status st = ReadLinks(img, sections, out, r); st != Status::kOk) return st;
   if (const Status st = CheckSpheres(img, sections, r); st != Status::kOk) return st;
-  return ReadKinematics(img, sections, out, r);
+  if (const Status st = ReadKinematics(img, sections, out, r); st != Status::kOk) return st;
+  return ReadUtilities(img, sections, out, r);
 }
 
 }  // namespace
+
+CapsuleUm UtilityCapsuleAt(const TablesView& view, std::uint32_t i) {
+  if (view.utility_records == nullptr || i >= view.info.utility_count) return {};
+  return DecodeCapsule(view.utility_records + std::size_t{i} * image::kUtilityRecordBytes);
+}
 
 Status ParseTablesImage(const std::uint8_t* img, std::size_t available, std::uint32_t expected_machine_id,
                         TablesView& out, ImageFault& fault, std::uint32_t& fault_at) {

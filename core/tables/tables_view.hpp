@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "core/clearance/utility_clearance.hpp"
 #include "core/kinematics/excavator_params.hpp"
 #include "core/map/voxel_map.hpp"
 #include "core/model/sphere_model.hpp"
@@ -45,8 +46,10 @@ enum class ImageFault : std::uint8_t {
   kJointRateOutOfRange,
   kFormatVersion1,  // the previous format, without bricks: rebuild the image
   kBadBricks,       // the brick section: n, δ_f, slack, sizes or an index out of range
+  kFormatVersion2,  // the previous format, without the utilities section: rebuild the image
+  kBadUtility,      // a utility record: an end beyond ±2^28 µm, a radius out of 0 < r <= 10 m, reserved bytes
 };
-inline constexpr ImageFault kLastImageFault = ImageFault::kBadBricks;
+inline constexpr ImageFault kLastImageFault = ImageFault::kBadUtility;
 
 const char* ImageFaultName(ImageFault fault);
 Status ImageFaultStatus(ImageFault fault);
@@ -85,6 +88,7 @@ struct TablesInfo {
   std::uint32_t brick_count;
   std::uint32_t brick_table_count;
   std::uint32_t brick_bytes;  // the brick section's size
+  std::uint32_t utility_count;
 };
 
 struct TablesView {
@@ -94,12 +98,16 @@ struct TablesView {
   char link_names[kMaxLinks][image::kLinkNameBytes + 1];
   ExcavatorParams kinematics;
   bool has_kinematics;
+  const std::uint8_t* utility_records;  // info.utility_count records of kUtilityRecordBytes, validated
 };
+
+// Utility i (< info.utility_count) of a parsed view, decoded.
+CapsuleUm UtilityCapsuleAt(const TablesView& view, std::uint32_t i);
 
 // Checks, in order: size, magic, version, header size, declared size, CRC,
 // machine identity, alignment, flags, reserved fields, names, sections, map
 // geometry, measured values (k, slack, β), bricks, links, spheres,
-// kinematics. The
+// kinematics, utilities. The
 // view points into `image`, which must outlive it. On any fault `out` is
 // left default-constructed (no links, an empty map), and `fault_at` is the
 // byte offset in the image of the field that was refused (0 for a fault of

@@ -25,15 +25,20 @@ set(fw_data ${CMAKE_CURRENT_BINARY_DIR}/data)
 
 # A board's telemetry for a scenario on the demo tables, bit-identical to the
 # simulator's (compare_with_sim.sh): fw_<board>_<what>_bit_identical_to_simulator.
-# Uses the caller's `board` and `fw`.
+# Uses the caller's `board` and `fw`; an optional fourth argument names other
+# tables of the test data (default demo.img).
 function(fw_compare_with_sim what scenario work)
+  set(tables demo.img)
+  if(ARGC GREATER 3)
+    set(tables ${ARGV3})
+  endif()
   add_test(NAME fw_${board}_${what}_bit_identical_to_simulator
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_with_sim.sh ${board} ${fw} ${fw_data}/demo.img
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_with_sim.sh ${board} ${fw} ${fw_data}/${tables}
                    ${CMAKE_CURRENT_SOURCE_DIR}/data/${scenario}.json ${fw_data}/demo.machine_id
                    $<TARGET_FILE:stickslip-sim> ${CMAKE_CURRENT_BINARY_DIR}/${work}-${board})
   set_tests_properties(fw_${board}_${what}_bit_identical_to_simulator PROPERTIES LABELS target TIMEOUT 180)
 endfunction()
-add_custom_command(OUTPUT ${fw_data}/demo.img ${fw_data}/demo.run ${fw_data}/paper.img
+add_custom_command(OUTPUT ${fw_data}/demo.img ${fw_data}/demo.run ${fw_data}/paper.img ${fw_data}/demo_pipe.img
   COMMAND stickslip-fw-testdata ${fw_data} --paper
   DEPENDS stickslip-fw-testdata
   COMMENT "Firmware test data: tables and run scripts")
@@ -143,6 +148,8 @@ foreach(board mps2-an385 mps2-an500)
     fw_compare_with_sim(all_features fw_all_features_scenario all-features)
     # Self-collision on: the bucket pulled towards the body stops at k, bit-identical to the simulator.
     fw_compare_with_sim(self_collision fw_self_collision_scenario self-collision)
+    # A buried pipe across the floor: the sliding bucket stops at k from it, bit-identical to the simulator.
+    fw_compare_with_sim(utility fw_utility_scenario utility demo_pipe.img)
     # An injected stuck boom encoder (from cycle 50) latches sensor_fault on
     # the board, bit-identically to the simulator (docs/reliability.md).
     add_test(NAME fw_${board}_sensor_fault_latches_bit_identical_to_simulator

@@ -13,6 +13,7 @@
 //                                demo.img with exactly one check broken
 //   other_machine.run            demo.run, but for another machine id
 //   demo.machine_id              demo.img's machine id, hex text
+//   demo_pipe.img                demo.img with a pipe across the bucket's path
 // and with --paper the paper's configuration (method §6): 133x133x93 =
 // 1,645,077 voxels at 15 cm and 957 spheres, for the cost report:
 //   paper.img, paper_nominal.run (free motion), paper_climb.run and
@@ -191,7 +192,8 @@ std::vector<std::uint8_t> FloorCodes(const Site& s) {
   return codes;
 }
 
-std::vector<std::uint8_t> BuildImage(bool paper, std::uint32_t machine_id, const Site& site) {
+std::vector<std::uint8_t> BuildImage(bool paper, std::uint32_t machine_id, const Site& site,
+                                     const std::vector<core::CapsuleUm>& utilities = {}) {
   tools::ImageContents c;
   c.machine_id = machine_id;
   c.machine_name = paper ? "fw-test-paper" : "fw-test-demo";
@@ -204,6 +206,7 @@ std::vector<std::uint8_t> BuildImage(bool paper, std::uint32_t machine_id, const
   c.suggested_k_um = 100000;
   c.map_slack_um = (site.geometry.voxel_um * 866 + 999) / 1000 + site.geometry.code_step_um;
   c.sphere_beta_um = 0;
+  c.utilities = utilities;
   return tools::BuildTablesImage(c);
 }
 
@@ -276,6 +279,12 @@ void WriteDemo(const std::filesystem::path& dir) {
   site.bricks = {BucketGridCentreUm(params, q0), 8, 8, 4, 2000};
   const std::vector<std::uint8_t> image = BuildImage(false, id, site);
   Write(dir / "demo.img", image);
+  // The same tables with a pipe (a utility, sticky for every link) across
+  // the bucket's path at its height, 1.8 m ahead of its start.
+  const core::Vec3Um ahead = BucketGridCentreUm(params, q0);
+  const core::CapsuleUm pipe{
+      {ahead.x + 1800000, ahead.y - 3000000, ahead.z}, {ahead.x + 1800000, ahead.y + 3000000, ahead.z}, 150000};
+  Write(dir / "demo_pipe.img", BuildImage(false, id, site, {pipe}));
   char id_text[16];
   std::snprintf(id_text, sizeof id_text, "0x%08x\n", id);
   tools::WriteFileAtomically((dir / "demo.machine_id").string(), id_text);

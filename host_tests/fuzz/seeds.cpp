@@ -4,7 +4,7 @@
 //   stickslip-fuzz-seeds OUTDIR SOURCE_DIR
 //
 //   OUTDIR/image/       small table images: valid, with two fine bricks,
-//                       without kinematics, all links sticky, and one with
+//                       with two buried pipes, without kinematics, all links sticky, and one with
 //                       a broken CRC
 //   OUTDIR/run_script/  the reference and test scenarios compiled, cut to
 //                       their first 40 cycles
@@ -78,6 +78,17 @@ void WriteImages(const fs::path& dir) {
     throw std::runtime_error("the bricks seed image is refused: " + std::string(core::ImageFaultName(fault)));
   }
   Write(dir / "bricks.img", with_bricks);
+
+  // Two buried utilities near the map, so that mutations reach the utility
+  // records and the controller's utility pass.
+  tools::ImageContents pipes = valid;
+  pipes.utilities = {{{100000, -200000, 50000}, {900000, 300000, 50000}, 80000}, {{0, 0, 0}, {0, 0, 0}, 1}};
+  const std::vector<std::uint8_t> with_pipes = tools::BuildTablesImage(pipes);
+  if (core::ParseTablesImage(with_pipes.data(), with_pipes.size(), pipes.machine_id, view, fault) !=
+      core::Status::kOk) {
+    throw std::runtime_error("the pipes seed image is refused: " + std::string(core::ImageFaultName(fault)));
+  }
+  Write(dir / "pipes.img", with_pipes);
 
   std::vector<std::uint8_t> bad_crc = tools::BuildTablesImage(valid);
   bad_crc[core::image::offset::kCrc] ^= 0x01;

@@ -236,8 +236,10 @@ void CheckExactClearances(const RunTrace& trace, const site::Site& site, const M
   for (std::size_t i = 0; i < n; i += every) check[i] = true;
   check[n - 1] = true;
   for (const LinkClearance& lc : m.links) check[lc.telemetry_min_sample] = true;
+  // Utilities too: the map leaves them out, the controller checks them exactly.
+  const std::vector<const site::Obstacle*> obstacles = site.AllObstacles();
   std::vector<mesh::Aabb> bounds;
-  for (const auto& o : site.obstacles) {
+  for (const site::Obstacle* o : obstacles) {
     if (!o) throw ToolError(SiteName(site), "obstacles", "null obstacle");
     bounds.push_back(o->Bounds());
   }
@@ -248,12 +250,12 @@ void CheckExactClearances(const RunTrace& trace, const site::Site& site, const M
     for (std::size_t l = 0; l < m.links.size(); ++l) {
       LinkClearance& lc = m.links[l];
       for (const WorldSphere& s : spheres[l]) {
-        for (std::size_t o = 0; o < site.obstacles.size(); ++o) {
+        for (std::size_t o = 0; o < obstacles.size(); ++o) {
           // Skip obstacles whose box is already farther than this link's minimum.
           if (BoxDistance(bounds[o], s.centre_m) - s.radius_m >= lc.true_min_m) continue;
           // Capped: the query may stop once it cannot beat this link's minimum.
           const double cap = lc.true_min_m + s.radius_m;
-          const double c = site.obstacles[o]->Query(s.centre_m, cap).distance_m - s.radius_m;
+          const double c = obstacles[o]->Query(s.centre_m, cap).distance_m - s.radius_m;
           if (c < lc.true_min_m) {
             lc.true_min_m = c;
             lc.true_min_sample = i;

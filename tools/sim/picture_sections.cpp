@@ -4,8 +4,9 @@
 
 namespace tools::sim::picture {
 
-Classifier::Classifier(const site::Site& site, const SoilModel& soil) : site_(site), soil_(soil) {
-  for (const auto& o : site.obstacles) {
+Classifier::Classifier(const site::Site& site, const SoilModel& soil)
+    : site_(site), soil_(soil), obstacles_(site.AllObstacles()) {
+  for (const site::Obstacle* o : obstacles_) {
     if (!o) throw ToolError(site.path, "obstacles", "null obstacle");
     bounds_.push_back(o->Bounds());
   }
@@ -20,8 +21,8 @@ Cell Classifier::At(const Vec3& p) const {
         p.z < b.min.z - kPad || p.z > b.max.z + kPad) {
       continue;
     }
-    if (!site_.obstacles[i]->Inside(p)) continue;
-    if (site_.obstacles[i]->IsStencil()) return Dug(p) ? kBeyond : kStencil;
+    if (!obstacles_[i]->Inside(p)) continue;
+    if (obstacles_[i]->IsStencil()) return Dug(p) ? kBeyond : kStencil;
     other = true;
   }
   if (other) return kOther;

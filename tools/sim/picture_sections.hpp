@@ -34,6 +34,7 @@ class Classifier {
 
   const site::Site& site_;
   const SoilModel& soil_;
+  std::vector<const site::Obstacle*> obstacles_;  // the utilities too
   std::vector<mesh::Aabb> bounds_;
 };
 

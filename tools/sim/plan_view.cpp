@@ -118,7 +118,7 @@ void DrawFootprintTriangles(Document& doc, const Frame& f, const std::vector<mes
 
 // Obstacle footprints: their triangles projected on x-y.
 void DrawFootprints(Document& doc, const Frame& f, const PlanWindowM& w, const site::Site& site) {
-  for (const auto& o : site.obstacles) {
+  for (const site::Obstacle* o : site.AllObstacles()) {
     const std::string style =
         o->IsStencil() ? std::string("fill=\"") + picture::kStencilColour + "\" fill-opacity=\"0.5\" stroke=\"none\""
                        : std::string("fill=\"") + picture::kOtherColour + "\" fill-opacity=\"0.8\" stroke=\"none\"";

@@ -77,6 +77,11 @@ class PipeObstacle final : public Obstacle {
                        [&p](const Capsule& c) { return SegmentDistance(p, c.a, c.b) <= c.radius; });
   }
   mesh::Aabb Bounds() const override { return bounds_; }
+  std::vector<CapsuleM> Capsules() const override {
+    std::vector<CapsuleM> out;
+    for (const auto& c : capsules_) out.push_back({c.a, c.b, c.radius});
+    return out;
+  }
   std::vector<mesh::Triangle> Triangulate() const override {
     // A closed octagonal prism per segment, for pictures.
     constexpr int kSides = 8;

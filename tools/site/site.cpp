@@ -80,6 +80,48 @@ double Site::Distance(const Vec3& p) const {
   return best;
 }
 
+double Site::UtilityDistance(const Vec3& p) const {
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& o : utilities) best = std::min(best, o->Query(p, best).distance_m);
+  return best;
+}
+
+std::vector<const Obstacle*> Site::AllObstacles() const {
+  std::vector<const Obstacle*> all;
+  for (const auto& o : obstacles) all.push_back(o.get());
+  for (const auto& o : utilities) all.push_back(o.get());
+  return all;
+}
+
+namespace {
+std::int32_t RoundToUm(double m) { return static_cast<std::int32_t>(std::llround(m * 1e6)); }
+std::int32_t CeilToUm(double m) { return static_cast<std::int32_t>(std::ceil(m * 1e6)); }
+}  // namespace
+
+// The ends rounded to the nearest µm move by at most √3/2 µm, which the
+// radius, rounded up, grows by 1 µm to cover.
+std::vector<core::CapsuleUm> UtilityCapsulesUm(const Site& site) {
+  constexpr double kLimitM = core::kMaxUtilityCoordUm * 1e-6;
+  std::vector<core::CapsuleUm> out;
+  for (const auto& u : site.utilities) {
+    const std::vector<CapsuleM> capsules = u->Capsules();
+    for (std::size_t i = 0; i < capsules.size(); ++i) {
+      const CapsuleM& c = capsules[i];
+      for (const Vec3& v : {c.a, c.b}) {
+        if (!(std::fabs(v.x) <= kLimitM && std::fabs(v.y) <= kLimitM && std::fabs(v.z) <= kLimitM)) {
+          throw ToolError(site.path, "pipe \"" + u->name() + "\" segment " + std::to_string(i),
+                          "an end lies beyond 268 m of the site's local origin; the controller keeps pipes "
+                          "within +-268 m (move the site frame's origin nearer)");
+        }
+      }
+      out.push_back({{RoundToUm(c.a.x), RoundToUm(c.a.y), RoundToUm(c.a.z)},
+                     {RoundToUm(c.b.x), RoundToUm(c.b.y), RoundToUm(c.b.z)},
+                     CeilToUm(c.radius_m) + 1});
+    }
+  }
+  return out;
+}
+
 bool Site::InsideAnyObstacle(const Vec3& p) const {
   return std::any_of(obstacles.begin(), obstacles.end(), [&p](const auto& o) { return o->Inside(p); });
 }

@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/clearance/utility_clearance.hpp"
 #include "core/map/voxel_map.hpp"
 #include "tools/common/brick_data.hpp"
 #include "tools/common/mesh.hpp"
@@ -72,6 +73,12 @@ struct Primitive {
 
 struct Soil;
 
+// A segment a-b swept by a ball: one segment of a buried utility.
+struct CapsuleM {
+  Vec3 a, b;
+  double radius_m = 0;
+};
+
 // Result of one geometric query of an obstacle (see Obstacle::Query).
 struct Probe {
   double distance_m = 0;  // min(exact distance to the solid, cap); 0 inside
@@ -109,6 +116,9 @@ class Obstacle {
   // The analytic pieces, when the obstacle is a union of boxes/cylinders;
   // empty otherwise (use Triangulate()).
   virtual std::vector<Primitive> Primitives() const { return {}; }
+  // Buried utilities (pipes) only: their capsules, which the table image
+  // keeps exactly instead of in the voxel map (Site::utilities).
+  virtual std::vector<CapsuleM> Capsules() const { return {}; }
 
   virtual bool IsStencil() const { return false; }
 
@@ -151,7 +161,10 @@ struct Site {
   bool has_suggested_k = false;  // false: the machine's default applies
   SiteFrame frame;               // survey origin and CRS; not given: files are in the local frame
   Soil soil;
-  std::vector<std::unique_ptr<Obstacle>> obstacles;
+  std::vector<std::unique_ptr<Obstacle>> obstacles;  // in the voxel map
+  // Buried utilities (pipes): not in the voxel map. The image keeps their
+  // capsules, which the controller checks exactly, sticky for every link.
+  std::vector<std::unique_ptr<Obstacle>> utilities;
   // What the loader did with imperfect data (NODATA filled, the CRS a file
   // had), one line each, for the tools to show the user.
   std::vector<std::string> data_notes;
@@ -159,12 +172,21 @@ struct Site {
   // costs); it counts against the map's memory budget.
   double data_bytes = 0;
 
-  double Distance(const Vec3& p) const;  // min over obstacles; +inf without any
+  double Distance(const Vec3& p) const;         // min over obstacles (the map's); +inf without any
+  double UtilityDistance(const Vec3& p) const;  // min over utilities; +inf without any
+  // Every obstacle and utility: what the machine must not hit, for exact
+  // checks and pictures.
+  std::vector<const Obstacle*> AllObstacles() const;
   bool InsideAnyObstacle(const Vec3& p) const;
   bool InsideStencilSolid(const Vec3& p) const;
   bool InDigVolume(const Vec3& p) const;  // any stencil's dig volume
   mesh::Aabb DigBounds() const;           // union of the stencils' dig boxes
 };
+
+// The utilities' capsules in µm for the table image, each never smaller than
+// the one given. Throws ToolError naming the pipe and segment for an end
+// beyond ±268 m of the local origin (the controller's range).
+std::vector<core::CapsuleUm> UtilityCapsulesUm(const Site& site);
 
 inline constexpr double kDefaultMemoryBudgetBytes = 2.0e9;
 

@@ -323,7 +323,10 @@ Site ParseSite(const std::string& text, const std::string& path, const std::stri
 
   if (top.Has("obstacles")) {
     const JsonReader list = top.Array("obstacles");
-    for (std::size_t i = 0; i < list.Size(); ++i) site.obstacles.push_back(loader.ReadObstacle(list.At(i)));
+    for (std::size_t i = 0; i < list.Size(); ++i) {
+      std::unique_ptr<Obstacle> o = loader.ReadObstacle(list.At(i));
+      (o->Kind() == ObstacleKind::kPipe ? site.utilities : site.obstacles).push_back(std::move(o));
+    }
   }
   site.site_id = Fnv1a32(doc.dump() + loader.hashed);
   site.data_bytes = loader.data_bytes;

@@ -112,7 +112,7 @@ void AddObstacle(const site::Site& site, const site::Obstacle& obstacle, GltfPar
 
 nlohmann::json SiteGltf(const site::Site& site) {
   GltfParts g;
-  for (const auto& obstacle : site.obstacles) AddObstacle(site, *obstacle, g);
+  for (const site::Obstacle* obstacle : site.AllObstacles()) AddObstacle(site, *obstacle, g);
   nlohmann::json scene_nodes = nlohmann::json::array();
   for (std::size_t i = 0; i < g.nodes.size(); ++i) scene_nodes.push_back(i);
   // The same colours as the SVG pictures: stencils pale blue, other obstacles grey.

@@ -57,7 +57,7 @@ std::unique_ptr<StationData> LoadStationData(const StationOptions& options) {
   if (!options.site_path.empty()) {
     d->site.emplace(site::LoadSite(options.site_path));
     config["site"] = d->site->name;
-    if (!d->site->obstacles.empty()) d->site_gltf = SiteGltf(*d->site).dump();
+    if (!d->site->AllObstacles().empty()) d->site_gltf = SiteGltf(*d->site).dump();
     try {
       config["soil"] = SoilView(*d->site, d->machine).InitialJson();
     } catch (const ToolError& e) {

@@ -38,6 +38,7 @@ ImageContents ComposeImage(const site::Site& site, const site::SiteMap& map, con
   c.map_slack_um = CeilUm(map.worst_slack_m);
   c.sphere_beta_um = CeilUm(m.beta_max_m);
   c.bricks = map.bricks;
+  c.utilities = site::UtilityCapsulesUm(site);
   return c;
 }
 

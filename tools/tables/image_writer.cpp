@@ -41,6 +41,7 @@ void CheckCapacity(const ImageContents& c, std::uint64_t sphere_count) {
 // kinematics, each aligned to kSectionAlign.
 struct ImageLayout {
   std::uint32_t codes_offset, links_offset, spheres_offset, kin_offset, kin_size, bricks_offset, bricks_size;
+  std::uint32_t utilities_offset;
   std::uint64_t total;
 };
 
@@ -52,7 +53,9 @@ ImageLayout LayOut(const ImageContents& c, std::uint64_t voxels, std::uint64_t s
   const std::uint32_t kin_size = c.kinematics ? kKinematicsBytes : 0;
   const std::uint64_t bricks_size = c.bricks.SectionBytes();
   const std::uint64_t bricks_offset = AlignUp(std::uint64_t{kin_offset} + kin_size);
-  const std::uint64_t total = AlignUp(bricks_offset + bricks_size);
+  const std::uint64_t utilities_offset = AlignUp(bricks_offset + bricks_size);
+  const std::uint64_t utilities_size = c.utilities.size() * std::uint64_t{kUtilityRecordBytes};
+  const std::uint64_t total = AlignUp(utilities_offset + utilities_size);
   if (total > 0xFFFFFFFFull) throw ToolError("", "image", "image would exceed 4 GiB");
   return {codes_offset,
           links_offset,
@@ -61,6 +64,7 @@ ImageLayout LayOut(const ImageContents& c, std::uint64_t voxels, std::uint64_t s
           kin_size,
           static_cast<std::uint32_t>(bricks_size ? bricks_offset : 0),
           static_cast<std::uint32_t>(bricks_size),
+          static_cast<std::uint32_t>(utilities_size ? utilities_offset : 0),
           total};
 }
 
@@ -94,6 +98,8 @@ void WriteHeader(const ImageContents& c, const ImageLayout& layout, std::uint64_
   WriteI32(h + offset::kMapSlackUm, c.map_slack_um);
   WriteI32(h + offset::kSphereBetaUm, c.sphere_beta_um);
   WriteU32(h + offset::kSiteId, c.site_id);
+  WriteU32(h + offset::kUtilitiesOffset, layout.utilities_offset);
+  WriteU32(h + offset::kUtilityCount, static_cast<std::uint32_t>(c.utilities.size()));
   if (layout.bricks_size == 0) return;  // every brick field 0
   WriteU32(h + offset::kBricksOffset, layout.bricks_offset);
   WriteU32(h + offset::kBricksSize, layout.bricks_size);
@@ -163,6 +169,32 @@ void WriteKinematics(const core::ExcavatorParams& p, std::uint8_t* dst) {
   for (std::uint32_t i = 0; i < kKinematicsBytes / 4; ++i) WriteI32(dst + 4 * i, f[i]);
 }
 
+// The utility records (image_format.hpp); every capsule within the core's
+// ranges, at most its capacity.
+void CheckUtilities(const std::vector<core::CapsuleUm>& utilities) {
+  if (utilities.size() > core::kMaxUtilityCapsules) {
+    throw ToolError("", "pipes",
+                    std::to_string(utilities.size()) + " pipe segments exceed the controller's capacity of " +
+                        std::to_string(core::kMaxUtilityCapsules) + "; merge collinear segments or split the site");
+  }
+  for (std::size_t i = 0; i < utilities.size(); ++i) {
+    if (!core::CapsuleInRange(utilities[i])) {
+      throw ToolError("", "pipes",
+                      "pipe segment " + std::to_string(i) +
+                          " is out of range: expected ends within 268 m of the map frame's origin and a radius of "
+                          "0 < r <= 10 m");
+    }
+  }
+}
+
+void WriteUtilities(const std::vector<core::CapsuleUm>& utilities, std::uint8_t* dst) {
+  for (const core::CapsuleUm& c : utilities) {
+    const std::int32_t f[7] = {c.a_um.x, c.a_um.y, c.a_um.z, c.b_um.x, c.b_um.y, c.b_um.z, c.radius_um};
+    for (std::uint32_t i = 0; i < 7; ++i) WriteI32(dst + 4 * i, f[i]);
+    dst += kUtilityRecordBytes;  // the reserved word stays 0
+  }
+}
+
 }  // namespace
 
 std::uint32_t Fnv1a32(const std::string& text) {
@@ -185,6 +217,7 @@ std::vector<std::uint8_t> BuildTablesImage(const ImageContents& c) {
   for (const auto& l : c.links) sphere_count += l.spheres.size();
   CheckCapacity(c, sphere_count);
   CheckBricks(c.bricks);
+  CheckUtilities(c.utilities);
   const ImageLayout layout = LayOut(c, voxels, sphere_count);
 
   std::vector<std::uint8_t> img(layout.total, 0);
@@ -194,6 +227,7 @@ std::vector<std::uint8_t> BuildTablesImage(const ImageContents& c) {
   WriteLinksAndSpheres(c, layout, h);
   if (c.kinematics) WriteKinematics(*c.kinematics, h + layout.kin_offset);
   if (layout.bricks_size != 0) WriteBricks(c.bricks, h + layout.bricks_offset);
+  if (!c.utilities.empty()) WriteUtilities(c.utilities, h + layout.utilities_offset);
   WriteU32(h + offset::kCrc, ComputeImageCrc(img.data(), img.size()));
   return img;
 }

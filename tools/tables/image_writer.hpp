@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "core/clearance/utility_clearance.hpp"
 #include "core/kinematics/excavator_params.hpp"
 #include "core/map/voxel_map.hpp"
 #include "core/model/sphere_model.hpp"
@@ -32,6 +33,9 @@ struct ImageContents {
   std::int32_t map_slack_um = 0;
   std::int32_t sphere_beta_um = 0;
   BrickData bricks;  // none by default
+  // Buried utilities, map frame (core/clearance/utility_clearance.hpp): not
+  // in the codes; the controller treats them as sticky for every link.
+  std::vector<core::CapsuleUm> utilities;
 };
 
 // Lays out and CRCs the image. Each link's spheres are written in

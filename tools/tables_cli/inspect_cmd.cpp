@@ -151,6 +151,21 @@ void PrintLinks(const core::TablesView& view) {
   }
 }
 
+// The buried utilities, sticky for every link: one line per capsule.
+void PrintUtilities(const core::TablesView& view) {
+  const std::uint32_t n = view.info.utility_count;
+  if (n == 0) {
+    std::printf("utilities     none\n");
+    return;
+  }
+  std::printf("utilities     %u pipe segment(s), sticky for every link, not in the map\n", n);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const core::CapsuleUm c = core::UtilityCapsuleAt(view, i);
+    std::printf("  %2u  (%.3f, %.3f, %.3f) to (%.3f, %.3f, %.3f) m, radius %.3f m\n", i, Um(c.a_um.x), Um(c.a_um.y),
+                Um(c.a_um.z), Um(c.b_um.x), Um(c.b_um.y), Um(c.b_um.z), Um(c.radius_um));
+  }
+}
+
 void PrintKinematics(const core::TablesView& view) {
   if (view.has_kinematics) {
     const core::ExcavatorParams& k = view.kinematics;
@@ -274,6 +289,7 @@ int RunInspect(int argc, char** argv) {
   PrintCodeStatistics(view);
   PrintBricks(view);
   PrintLinks(view);
+  PrintUtilities(view);
   PrintKinematics(view);
   if (args.Has("--slices")) WriteSlices(args, view, axis, format);
   return 0;

@@ -65,8 +65,12 @@ class Rig {
     core::TranslateOneLink motion{poses.data(), model.link_count, link};
     core::PoseProvider provider(motion);
     core::ClearanceEvaluator clearance(view_, model, core::ClearancePath::kExact);
+    for (const core::CapsuleUm& c : utilities_) clearance.AddUtility(c);
     return core::FilterCommand(clearance, poses.data(), command_um, {k_um, link, slide_}, provider, workspace_);
   }
+
+  // A buried utility, sticky for every link, for later Filter() calls.
+  void AddUtility(const core::CapsuleUm& capsule) { utilities_.push_back(capsule); }
 
   // The slide rule of later Filter() calls (the paper's Λ by default).
   void SetSlideRule(core::SlideRule slide) { slide_ = slide; }
@@ -86,6 +90,7 @@ class Rig {
   std::vector<Link> links_;
   core::FilterWorkspace workspace_{};
   core::SlideRule slide_ = core::SlideRule::kPaperMask;
+  std::vector<core::CapsuleUm> utilities_;
 };
 
 // The random scenes of the property tests, on the standard grid: three

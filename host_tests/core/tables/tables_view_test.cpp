@@ -216,9 +216,9 @@ TEST(TablesImage, HeaderIdentityFaults) {
   FixCrc(img);
   ExpectFault(img, ImageFault::kBadMagic, "magic");
   img = good;
-  SetU16(img, off::kVersion, 3);
+  SetU16(img, off::kVersion, 4);
   FixCrc(img);
-  ExpectFault(img, ImageFault::kBadVersion, "version 3");
+  ExpectFault(img, ImageFault::kBadVersion, "version 4");
   EXPECT_EQ(Parse(img).status, Status::kUnimplemented);
   // Version 1 (no bricks) has its own fault, whose name says what to do.
   img = good;
@@ -227,6 +227,13 @@ TEST(TablesImage, HeaderIdentityFaults) {
   ExpectFault(img, ImageFault::kFormatVersion1, "version 1");
   EXPECT_STREQ(core::ImageFaultName(ImageFault::kFormatVersion1),
                "table image format version 1 is no longer read; rebuild with stickslip-tables build");
+  // Version 2 (pipes in the voxel map) too.
+  img = good;
+  SetU16(img, off::kVersion, 2);
+  FixCrc(img);
+  ExpectFault(img, ImageFault::kFormatVersion2, "version 2");
+  EXPECT_NE(std::string(core::ImageFaultName(ImageFault::kFormatVersion2)).find("rebuild with stickslip-tables build"),
+            std::string::npos);
   img = good;
   SetU16(img, off::kHeaderSize, 64);
   FixCrc(img);
@@ -446,9 +453,7 @@ TEST(TablesImageFields, HeaderFlagsReservedAndNames) {
       {"flags 1", off::kFlags, 1, ImageFault::kFlagsNonzero},
       {"flags high bit", off::kFlags, 0x80000000ll, ImageFault::kFlagsNonzero},
       {"reserved bytes 54..55", off::kReserved54, 0x0100, ImageFault::kReservedNonzero, 2},
-      {"reserved bytes 124..127", off::kReserved124, 7, ImageFault::kReservedNonzero},
       {"reserved bytes 146..147", off::kReserved146, 0x0100, ImageFault::kReservedNonzero, 2},
-      {"reserved bytes 156..159", off::kReserved156, 9, ImageFault::kReservedNonzero},
       {"machine name: a control character", off::kMachineName + 3, '\n', ImageFault::kBadName, 1, off::kMachineName},
       {"machine name: a byte after its NUL padding", off::kMachineName + 22, 'x', ImageFault::kBadName, 1,
        off::kMachineName},
@@ -459,6 +464,44 @@ TEST(TablesImageFields, HeaderFlagsReservedAndNames) {
       {"link reserved u32", link1 + 28, 0x01000000, ImageFault::kReservedNonzero, 4, link1 + 25},
   };
   for (const FieldCase& c : cases) ExpectFieldRefused(good, c);
+}
+
+// The utilities' section: records decoded as written, every field in range.
+TEST(TablesImageFields, UtilityRecords) {
+  tools::ImageContents c = Contents();
+  c.utilities = {{{1000, -2000, 3000}, {4000000, 5000, -600000}, 150000},
+                 {{-268435456, 0, 0}, {0, 268435456, -1}, 10000000}};
+  const std::vector<std::uint8_t> good = tools::BuildTablesImage(c);
+  const Parsed p = Parse(good);
+  ASSERT_EQ(p.status, Status::kOk) << core::ImageFaultName(p.fault);
+  ASSERT_EQ(p.view.info.utility_count, 2u);
+  for (std::uint32_t i = 0; i < 2; ++i) {
+    const core::CapsuleUm got = core::UtilityCapsuleAt(p.view, i);
+    EXPECT_EQ(got.a_um, c.utilities[i].a_um);
+    EXPECT_EQ(got.b_um, c.utilities[i].b_um);
+    EXPECT_EQ(got.radius_um, c.utilities[i].radius_um);
+  }
+  const std::size_t rec = U32(good, off::kUtilitiesOffset);
+  ASSERT_GT(rec, 0u);
+  EXPECT_EQ(rec % core::image::kSectionAlign, 0u);
+  const FieldCase cases[] = {
+      {"an end beyond 2^28 um", rec + 4, 268435457, ImageFault::kBadUtility, 4, rec},
+      {"an end below -2^28 um", rec + 32 + 20, -268435457, ImageFault::kBadUtility, 4, rec + 32},
+      {"radius 0", rec + 24, 0, ImageFault::kBadUtility, 4, rec},
+      {"radius negative", rec + 24, -1, ImageFault::kBadUtility, 4, rec},
+      {"radius above 10 m", rec + 32 + 24, 10000001, ImageFault::kBadUtility, 4, rec + 32},
+      {"reserved word", rec + 28, 1, ImageFault::kBadUtility, 4, rec + 28},
+      {"count above 64", off::kUtilityCount, 65, ImageFault::kBadUtility},
+      {"count beyond the image", off::kUtilityCount, 60, ImageFault::kBadSection, 4, off::kUtilitiesOffset},
+      {"unaligned section", off::kUtilitiesOffset, static_cast<std::int64_t>(rec + 4), ImageFault::kBadSection},
+      {"section over the codes", off::kUtilitiesOffset, core::image::kHeaderBytes, ImageFault::kBadSection},
+  };
+  for (const FieldCase& fc : cases) ExpectFieldRefused(good, fc);
+  // Without utilities both fields are 0 and the view has none.
+  const Parsed none = Parse(tools::BuildTablesImage(Contents()));
+  EXPECT_EQ(none.view.info.utility_count, 0u);
+  EXPECT_EQ(none.view.utility_records, nullptr);
+  EXPECT_EQ(core::UtilityCapsuleAt(none.view, 0).radius_um, 0);
 }
 
 TEST(TablesImageFields, EmptySectionOffsets) {

@@ -24,6 +24,7 @@ sim_data_gtest(approach_band_closed_loop_test approach_band_closed_loop_test.cpp
 sim_data_gtest(warning_zones_closed_loop_test warning_zones_closed_loop_test.cpp)
 sim_data_gtest(curl_in_contact_closed_loop_test curl_in_contact_closed_loop_test.cpp)
 sim_data_gtest(self_collision_closed_loop_test self_collision_closed_loop_test.cpp)
+sim_data_gtest(utility_closed_loop_test utility_closed_loop_test.cpp)
 stickslip_add_gtest(simulated_station_test SOURCES simulated_station_test.cpp LIBS stickslip_sim)
 stickslip_add_gtest(sim_cli_test SOURCES sim_cli_test.cpp LIBS stickslip_test_support)
 target_compile_definitions(sim_cli_test PRIVATE STICKSLIP_SIM_BIN="$<TARGET_FILE:stickslip-sim>")

@@ -187,7 +187,9 @@ TEST(ReferenceSurveySite, LoadsWithItsDesignTrenchInFrontOfTheMachine) {
   const auto site =
       tools::site::LoadSite(std::string(STICKSLIP_SOURCE_DIR) + "/tools/reference/sites/survey/site.json");
   EXPECT_EQ(site.name, "survey-trench");
-  ASSERT_EQ(site.obstacles.size(), 5u);
+  ASSERT_EQ(site.obstacles.size(), 4u);
+  ASSERT_EQ(site.utilities.size(), 1u) << "the pipes' CSV: utilities, not in the map";
+  EXPECT_EQ(tools::site::UtilityCapsulesUm(site).size(), 3u) << "two runs, three segments";
   int stencils = 0;
   for (const auto& o : site.obstacles) stencils += o->IsStencil() ? 1 : 0;
   EXPECT_EQ(stencils, 1);

@@ -13,7 +13,9 @@ namespace {
 using namespace site_test;
 using tools::site::ParseSite;
 
-TEST(Pipe, MapIsConservativeForPipesFromJsonAndCsv) {
+// Pipes are utilities: not in the map, but capsules in µm that the
+// controller checks exactly. Both never above the closed-form distance.
+TEST(Pipe, PipesFromJsonAndCsvAreUtilitiesOutsideTheMap) {
   const TempDir dir;
   // A run from the CSV (survey coordinates, per-row radius) and one in the JSON.
   dir.Write("pipes.csv",
@@ -22,9 +24,11 @@ TEST(Pipe, MapIsConservativeForPipesFromJsonAndCsv) {
             "water,500123.75,5401235.25,311.25,0.15\n"
             "water,500124.75,5401236.25,312.0,0.15\n");
   const auto site = ParseSite(SurveySite(R"({"type": "pipe", "name": "water", "file": "pipes.csv"},
-    {"type": "pipe", "name": "gas", "radius": 0.08, "frame": "local", "points": [[-2, 1.5, -0.6], [2, -1.5, -0.4]]})"),
+    {"type": "pipe", "name": "gas", "radius": 0.08, "frame": "local", "points": [[-2, 1.5, -0.6], [2, -1.5, -0.4]]},
+    {"type": "box", "name": "kerb", "position": [0, 0, 1.8], "size": [0.5, 0.5, 0.5]})"),
                               dir.dir() + "/s.json", dir.dir());
-  ASSERT_EQ(site.obstacles.size(), 2u);
+  ASSERT_EQ(site.utilities.size(), 2u);
+  ASSERT_EQ(site.obstacles.size(), 1u) << "only the kerb is in the map";
   const std::vector<std::array<Vec3, 2>> water = {{Vec3{-2, -1, -1}, Vec3{0.5, 0.5, -1.25}},
                                                   {Vec3{0.5, 0.5, -1.25}, Vec3{1.5, 1.5, -0.5}}};
   auto exact = [&](const Vec3& p) {
@@ -35,16 +39,52 @@ TEST(Pipe, MapIsConservativeForPipesFromJsonAndCsv) {
   tools::site::MapOptions opt;
   opt.slack_samples = 0;
   const auto map = tools::site::GenerateSiteMap(site, opt);
-  const auto v = MapViolations(map, exact);
-  EXPECT_EQ(v.count, 0u) << v.worst;
-  EXPECT_GT(v.zero_codes, 0u);
+  // The map holds the kerb alone: inside the gas pipe its code is far from 0.
+  const auto& g = map.geometry;
+  const auto at = [&](const Vec3& p) {
+    const auto idx = [&](double v, std::int32_t o, std::uint16_t n) {
+      return std::min<std::size_t>(n - 1, static_cast<std::size_t>((v * 1e6 - o) / g.voxel_um));
+    };
+    return map.codes[(idx(p.z, g.origin_um.z, g.nz) * g.ny + idx(p.y, g.origin_um.y, g.ny)) * g.nx +
+                     idx(p.x, g.origin_um.x, g.nx)];
+  };
+  EXPECT_GT(at({0, 0, -0.5}) * g.code_step_um * 1e-6, 1.5) << "the pipe's centre is 2 m from the kerb";
+  const std::vector<core::CapsuleUm> capsules = tools::site::UtilityCapsulesUm(site);
+  ASSERT_EQ(capsules.size(), 3u);
+  std::vector<core::PreparedCapsule> prepared(capsules.size());
+  for (std::size_t i = 0; i < capsules.size(); ++i) ASSERT_TRUE(core::PrepareCapsule(capsules[i], prepared[i]));
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> u(-3, 3);
-  for (int i = 0; i < 1000; ++i) {
+  int near = 0;
+  for (int i = 0; i < 3000; ++i) {
     const Vec3 p{u(rng), u(rng), u(rng) / 2 - 0.8};
-    ASSERT_NEAR(site.Distance(p), exact(p), 1e-9);
-    ASSERT_EQ(site.InsideAnyObstacle(p), exact(p) == 0);
+    const double truth = exact(p);
+    ASSERT_NEAR(site.UtilityDistance(p), truth, 1e-9);
+    const core::Vec3Um pu{static_cast<std::int32_t>(std::lround(p.x * 1e6)),
+                          static_cast<std::int32_t>(std::lround(p.y * 1e6)),
+                          static_cast<std::int32_t>(std::lround(p.z * 1e6))};
+    std::int32_t got = INT32_MAX;
+    for (const auto& c : prepared) got = std::min(got, core::SphereCapsuleClearanceUm(pu, 0, c));
+    // Never above the truth (the point rounded to µm moves it by 0.87 µm at most); tight to 0.1 mm.
+    const double truth_um = std::max(truth * 1e6, 0.0);
+    if (truth > 0) {
+      ASSERT_LE(got, truth_um + 0.87) << i;
+      ASSERT_GE(got, truth_um - 100) << i;
+      near += truth < 0.3;
+    } else {
+      ASSERT_LE(got, 1) << i << " inside a pipe";
+    }
   }
+  EXPECT_GT(near, 100);
+}
+
+// Ends beyond the controller's ±268 m are refused, naming the pipe.
+TEST(Pipe, EndsBeyondTheControllersRangeAreRefused) {
+  const auto site = ParseSite(SurveySite(R"({"type": "pipe", "name": "long main", "radius": 0.2, "frame": "local",
+    "points": [[0, 0, -1], [300, 0, -1]]})"),
+                              "/tmp/s.json", "/tmp");
+  EXPECT_HAS(ErrorOf([&] { (void)tools::site::UtilityCapsulesUm(site); }),
+             "pipe \"long main\" segment 0: an end lies beyond 268 m");
 }
 
 // A LandXML gravity network: two pipes between three manholes, inverts per
@@ -76,7 +116,7 @@ TEST(Pipe, LandXmlNetworksRunBetweenTheirStructuresInverts) {
   for (int i = 0; i < 500; ++i) {
     const Vec3 p{u(rng), u(rng), u(rng) / 2 - 2};
     const double exact = std::min(CapsuleDistance(p, mh1, mh2a, 0.2), CapsuleDistance(p, mh2b, mh3, 0.15));
-    ASSERT_NEAR(site.Distance(p), exact, 1e-9);
+    ASSERT_NEAR(site.UtilityDistance(p), exact, 1e-9);
   }
   auto err = [&](const std::string& xml) {
     return ErrorOf([&] { (void)tools::site::ParseLandXmlPipes(xml, "n.xml", {kE0, kN0, kZ0}); });
