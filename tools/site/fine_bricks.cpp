@@ -86,40 +86,84 @@ std::vector<Candidate> Candidates(const Site& site, const core::VoxelGridGeometr
 }
 
 struct BrickCodes {
-  std::vector<std::uint8_t> codes;
+  std::vector<std::uint8_t> codes;  // empty for a dropped brick
   double worst_slack_m = 0;
-  bool solid = true;       // every code 0
-  bool reachable = false;  // some fine centre above the soil or in a dig volume
+  bool kept = false;
 };
 
-// The n^3 fine codes of coarse voxel c: fine voxel f spans the coarse
-// voxel's min corner + [f, f + 1) ρ_f, centred at + floor(ρ_f / 2).
+// Where fine voxel f of coarse voxel c is centred: the coarse voxel's min
+// corner + [f, f + 1) ρ_f, centred at + floor(ρ_f / 2), in µm.
+struct FineLattice {
+  std::int64_t x0, y0, z0, rf;
+  std::uint32_t n;
+  Vec3 Centre(std::uint32_t fi, std::uint32_t fj, std::uint32_t fk) const {
+    return {static_cast<double>(x0 + fi * rf) * 1e-6, static_cast<double>(y0 + fj * rf) * 1e-6,
+            static_cast<double>(z0 + fk * rf) * 1e-6};
+  }
+  // The middle of the n^3 centres, and a bound on their distance from it.
+  Vec3 Middle() const {
+    const double half = static_cast<double>((n - 1) * rf) * 0.5;
+    return {(static_cast<double>(x0) + half) * 1e-6, (static_cast<double>(y0) + half) * 1e-6,
+            (static_cast<double>(z0) + half) * 1e-6};
+  }
+  double SpanRadiusM() const { return std::sqrt(3.0) * static_cast<double>((n - 1) * rf) * 0.5e-6 + 1e-9; }
+};
+
+FineLattice LatticeOf(const core::VoxelGridGeometry& g, const Candidate& c, std::uint32_t n) {
+  const std::int64_t rf = g.voxel_um / static_cast<std::int32_t>(n);
+  return {g.origin_um.x + std::int64_t{c.i} * g.voxel_um + rf / 2,
+          g.origin_um.y + std::int64_t{c.j} * g.voxel_um + rf / 2,
+          g.origin_um.z + std::int64_t{c.k} * g.voxel_um + rf / 2, rf, n};
+}
+
+// The codes min(255, floor((d - 1 µm) / δ_f)) of the brick's n^3 fine
+// centres, x fastest, and whether it is kept: not solid (some code above 0)
+// and, unless an obstacle asked for the band, some fine centre with a
+// clearance where the bucket can be (above the soil or in a dig volume;
+// behind a stencil, in the soil beyond it, a brick is never needed). The
+// drops are decided before any exact distance where they can be, and the
+// distances are capped just above the codes' saturation: neither changes a
+// code, only what they cost.
 BrickCodes FineCodes(const Site& site, const core::VoxelGridGeometry& g, const Candidate& c, std::uint32_t n,
                      std::int32_t step_um) {
-  const std::int64_t rf = g.voxel_um / static_cast<std::int32_t>(n);
-  const std::int64_t x0 = g.origin_um.x + std::int64_t{c.i} * g.voxel_um + rf / 2;
-  const std::int64_t y0 = g.origin_um.y + std::int64_t{c.j} * g.voxel_um + rf / 2;
-  const std::int64_t z0 = g.origin_um.z + std::int64_t{c.k} * g.voxel_um + rf / 2;
+  const FineLattice f = LatticeOf(g, c, n);
   BrickCodes b;
-  b.codes.resize(std::size_t{n} * n * n);
-  const double saturation = 255.0 * step_um * 1e-6;
+  // Deep in a solid (the rasteriser's test): every code is 0, dropped.
+  if (site.SolidAround(f.Middle(), f.SpanRadiusM())) return b;
+  std::vector<std::uint8_t> open(std::size_t{n} * n * n);
+  bool any_open = false;
   std::size_t at = 0;
   for (std::uint32_t fk = 0; fk < n; ++fk) {
     for (std::uint32_t fj = 0; fj < n; ++fj) {
       for (std::uint32_t fi = 0; fi < n; ++fi, ++at) {
-        const Vec3 p{static_cast<double>(x0 + fi * rf) * 1e-6, static_cast<double>(y0 + fj * rf) * 1e-6,
-                     static_cast<double>(z0 + fk * rf) * 1e-6};
-        const double d = site.Distance(p);
-        const std::uint8_t code = QuantiseFine(d, step_um);
-        b.codes[at] = code;
-        b.solid = b.solid && code == 0;
-        b.worst_slack_m = std::max(b.worst_slack_m, std::min(d, saturation) - code * step_um * 1e-6);
-        // Where the bucket can be: above the soil, or in soil it may dig.
-        // Behind a stencil (in the soil beyond it) a brick is never needed.
-        b.reachable = b.reachable || (code > 0 && (p.z > site.soil.SurfaceZ(p.x, p.y) || site.InDigVolume(p)));
+        const Vec3 p = f.Centre(fi, fj, fk);
+        open[at] = p.z > site.soil.SurfaceZ(p.x, p.y) || site.InDigVolume(p);
+        any_open = any_open || open[at] != 0;
       }
     }
   }
+  if (!any_open && !c.asked) return b;  // behind a stencil whatever the codes
+  // Codes saturate from (255 δ_f + 1 µm) on; half a µm above that, no
+  // value the cap cuts (nor one a few rounding steps below it) changes one.
+  const double saturation = 255.0 * step_um * 1e-6;
+  const double cap = (255.0 * step_um + kSafetyUm + 0.5) * 1e-6;
+  b.codes.resize(open.size());
+  bool solid = true, reachable = false;
+  at = 0;
+  for (std::uint32_t fk = 0; fk < n; ++fk) {
+    for (std::uint32_t fj = 0; fj < n; ++fj) {
+      for (std::uint32_t fi = 0; fi < n; ++fi, ++at) {
+        const double d = site.DistanceBelow(f.Centre(fi, fj, fk), cap);
+        const std::uint8_t code = QuantiseFine(d, step_um);
+        b.codes[at] = code;
+        solid = solid && code == 0;
+        reachable = reachable || (code > 0 && open[at] != 0);
+        b.worst_slack_m = std::max(b.worst_slack_m, std::min(d, saturation) - code * step_um * 1e-6);
+      }
+    }
+  }
+  b.kept = !solid && (reachable || c.asked);
+  if (!b.kept) b.codes = {};
   return b;
 }
 
@@ -189,9 +233,7 @@ void GenerateBricks(const Site& site, const std::vector<std::uint8_t>& codes, un
   b.subdivision = n;
   b.fine_code_step_um = step_um;
   for (std::size_t c = 0; c < candidates.size(); ++c) {
-    // Behind a stencil (no fine centre above the soil or in a dig volume) the
-    // bucket never comes: left out, unless an obstacle asked for the band.
-    if (bricks[c].solid || (!bricks[c].reachable && !candidates[c].asked)) continue;
+    if (!bricks[c].kept) continue;
     if (kept.size() >= core::kMaxBricks) {
       throw ToolError(site.path, "grid.fine_band",
                       "more than " + std::to_string(core::kMaxBricks) +

@@ -74,10 +74,18 @@ Vec3 VoxelCentre(const core::VoxelGridGeometry& g, std::int64_t i, std::int64_t 
           static_cast<double>(g.origin_um.z + k * g.voxel_um + half) * 1e-6};
 }
 
-double Site::Distance(const Vec3& p) const {
-  double best = std::numeric_limits<double>::infinity();
+double Site::Distance(const Vec3& p) const { return DistanceBelow(p, std::numeric_limits<double>::infinity()); }
+
+double Site::DistanceBelow(const Vec3& p, double cap_m) const {
+  double best = cap_m;
   for (const auto& o : obstacles) best = std::min(best, o->Query(p, best).distance_m);
   return best;
+}
+
+bool Site::SolidAround(const Vec3& p, double r_m) const {
+  // A cap above r_m: a depth bound of at least r_m is never cut below it.
+  return std::any_of(obstacles.begin(), obstacles.end(),
+                     [&](const auto& o) { return o->Query(p, 2 * r_m + 1e-6).depth_m >= r_m; });
 }
 
 bool Site::InsideAnyObstacle(const Vec3& p) const {

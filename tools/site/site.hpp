@@ -160,6 +160,13 @@ struct Site {
   double data_bytes = 0;
 
   double Distance(const Vec3& p) const;  // min over obstacles; +inf without any
+  // min(Distance(p), cap_m), bit for bit below the cap (to within a few
+  // rounding steps of it the value may sit just under cap_m): each obstacle
+  // stops once it is known to be no nearer, so a small cap is cheap.
+  double DistanceBelow(const Vec3& p, double cap_m) const;
+  // Some obstacle's depth bound at p is at least r_m: every point within r_m
+  // of p is inside a solid (distance 0).
+  bool SolidAround(const Vec3& p, double r_m) const;
   bool InsideAnyObstacle(const Vec3& p) const;
   bool InsideStencilSolid(const Vec3& p) const;
   bool InDigVolume(const Vec3& p) const;  // any stencil's dig volume

@@ -12,6 +12,8 @@
 
 #include "core/clearance/clearance.hpp"
 #include "core/map/voxel_map.hpp"
+#include "site_test_support.hpp"
+#include "tools/common/mesh_stl_io.hpp"
 #include "tools/common/tool_error.hpp"
 #include "tools/site/site.hpp"
 
@@ -47,8 +49,7 @@ struct Generated {
   core::VoxelMapView view;
 };
 
-Generated Generate(const std::string& json) {
-  const tools::site::Site site = ParseSite(json, "bricks.json", ".");
+Generated GenerateFor(const tools::site::Site& site) {
   Generated g{GenerateSiteMap(site, MapOptions{}), {}};
   const auto coarse = core::VoxelMapView::Create(g.map.geometry, g.map.codes.data(), g.map.codes.size());
   EXPECT_TRUE(coarse.ok());
@@ -71,6 +72,8 @@ Generated Generate(const std::string& json) {
   g.view = with.value();
   return g;
 }
+
+Generated Generate(const std::string& json) { return GenerateFor(ParseSite(json, "bricks.json", ".")); }
 
 double PointM(const core::VoxelMapView& map, double x, double y, double z) {
   core::WorkCounter work;
@@ -144,6 +147,136 @@ TEST(FineBricks, KeysDecideWhereBricksGo) {
   } catch (const tools::ToolError& e) {
     EXPECT_NE(std::string(e.what()).find("fine_band_m"), std::string::npos) << e.what();
   }
+}
+
+// A trench stencil (default band) with a meshed block floating 15 cm above
+// its floor, a pole 8 cm above one wall's top and a heightfield (its own
+// band, all below the soil) just before its open end: near every surface
+// another one lies just beyond it, so the nearest obstacle changes within
+// bricks. δ_f = 1 mm saturates the fine codes at 0.255 m, inside the band.
+std::string MixedSiteJson() {
+  return R"({"format": "stickslip-site/1", "name": "mixed", "grid": {"origin": [-0.953, -1.047, -1.102],
+    "extent": [2.6, 2.1, 1.6], "voxel": 0.1, "code_step": 0.016, "fine_code_step": 0.001, "fine_band": 0.2},
+    "machine": {"position": [0, 0, 0]}, "soil": {"surface_z": 0}, "obstacles": [
+    {"type": "trench", "position": [0, 0, 0], "length": 1.2, "width": 1.0, "depth": 0.6, "thickness": 0.25},
+    {"type": "mesh", "file": "block.stl"},
+    {"type": "cylinder", "position": [0.6, 0.62, 0.12], "rpy_deg": [0, 90, 0], "radius": 0.04, "length": 0.9},
+    {"type": "heightfield", "file": "patch.asc", "bottom_z": -1.0, "fine_band_m": 0.12}]})";
+}
+
+void WriteMixedSiteFiles(const site_test::TempDir& dir) {
+  tools::mesh::Mesh block = site_test::BoxMesh({0.5, -0.15, -0.45}, {0.8, 0.15, -0.3}, site_test::RefPose{});
+  dir.WriteBytes("block.stl", tools::mesh::BinaryStl(block));
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> h(-0.5, -0.25);
+  std::string text = "ncols 5\nnrows 7\nxllcorner -0.95\nyllcorner -0.7\ncellsize 0.2\nNODATA_value -9999\n";
+  for (int r = 0; r < 7; ++r) {
+    for (int c = 0; c < 5; ++c) text += std::to_string(h(rng)) + (c < 4 ? " " : "\n");
+  }
+  dir.Write("patch.asc", text);
+}
+
+// What fine_bricks.hpp promises, computed the plain way: one exact
+// Site::Distance per fine centre of every coarse voxel within band + ρ√3/2
+// of an obstacle that asks for a band.
+struct PlainBrick {
+  bool candidate = false, kept = false;
+  std::vector<std::uint8_t> codes;
+  double worst_slack_m = 0;
+  bool nearest_changes = false;  // not the same nearest obstacle at every fine centre outside the solids
+};
+
+PlainBrick PlainBrickAt(const tools::site::Site& site, const core::VoxelGridGeometry& g, std::uint32_t i,
+                        std::uint32_t j, std::uint32_t k) {
+  PlainBrick b;
+  const double hd = std::sqrt(3.0) * 0.5 * g.voxel_um * 1e-6 + 1e-6;
+  const tools::Vec3 c = tools::site::VoxelCentre(g, i, j, k);
+  bool asked = false;
+  for (const auto& o : site.obstacles) {
+    const double band = o->fine_band_m() >= 0 ? o->fine_band_m() : (o->IsStencil() ? site.grid.fine_band_m : 0);
+    if (band <= 0 || o->Distance(c) > band + hd) continue;
+    b.candidate = true;
+    asked = asked || o->fine_band_m() >= 0;
+  }
+  if (!b.candidate) return b;
+  const std::int64_t n = 4, rf = g.voxel_um / n, step_um = 1000;
+  const std::int64_t x0 = g.origin_um.x + std::int64_t{i} * g.voxel_um + rf / 2;
+  const std::int64_t y0 = g.origin_um.y + std::int64_t{j} * g.voxel_um + rf / 2;
+  const std::int64_t z0 = g.origin_um.z + std::int64_t{k} * g.voxel_um + rf / 2;
+  bool solid = true, reachable = false;
+  std::size_t first_nearest = site.obstacles.size();
+  for (std::int64_t fk = 0; fk < n; ++fk) {
+    for (std::int64_t fj = 0; fj < n; ++fj) {
+      for (std::int64_t fi = 0; fi < n; ++fi) {
+        const tools::Vec3 p{static_cast<double>(x0 + fi * rf) * 1e-6, static_cast<double>(y0 + fj * rf) * 1e-6,
+                            static_cast<double>(z0 + fk * rf) * 1e-6};
+        const double d = site.Distance(p);
+        const double q = std::floor((d * 1e6 - 1) / static_cast<double>(step_um));
+        const auto code = static_cast<std::uint8_t>(q > 0 ? std::min(q, 255.0) : 0.0);
+        b.codes.push_back(code);
+        solid = solid && code == 0;
+        reachable = reachable || (code > 0 && (p.z > site.soil.SurfaceZ(p.x, p.y) || site.InDigVolume(p)));
+        b.worst_slack_m = std::max(b.worst_slack_m, std::min(d, 255.0 * step_um * 1e-6) - code * step_um * 1e-6);
+        if (code == 0) continue;
+        std::size_t nearest = 0;
+        for (std::size_t o = 1; o < site.obstacles.size(); ++o) {
+          if (site.obstacles[o]->Distance(p) < site.obstacles[nearest]->Distance(p)) nearest = o;
+        }
+        if (first_nearest == site.obstacles.size()) first_nearest = nearest;
+        b.nearest_changes = b.nearest_changes || nearest != first_nearest;
+      }
+    }
+  }
+  b.kept = !solid && (reachable || asked);
+  return b;
+}
+
+TEST(FineBricks, CodesAreThoseOfOneExactDistancePerFineCentre) {
+  const site_test::TempDir dir;
+  WriteMixedSiteFiles(dir);
+  const tools::site::Site site = ParseSite(MixedSiteJson(), dir.dir() + "/mixed.json", dir.dir());
+  const Generated gen = GenerateFor(site);
+  const core::VoxelGridGeometry& g = gen.map.geometry;
+  ASSERT_EQ(gen.map.bricks.subdivision, 4u);
+  std::size_t candidates = 0, kept = 0, dropped_solid = 0, dropped_behind = 0, asked_closed = 0;
+  std::size_t switching = 0, saturated = 0, near_cap = 0;
+  double worst_slack = 0;
+  for (std::uint32_t k = 0; k < g.nz; ++k) {
+    for (std::uint32_t j = 0; j < g.ny; ++j) {
+      for (std::uint32_t i = 0; i < g.nx; ++i) {
+        const PlainBrick want = PlainBrickAt(site, g, i, j, k);
+        const std::uint16_t got = gen.view.BrickOf(i, j, k);
+        ASSERT_EQ(got != core::kNoBrick, want.kept) << "coarse voxel " << i << "," << j << "," << k;
+        candidates += want.candidate;
+        const bool all_zero =
+            want.candidate && std::all_of(want.codes.begin(), want.codes.end(), [](std::uint8_t c) { return c == 0; });
+        dropped_solid += all_zero;
+        dropped_behind += want.candidate && !all_zero && !want.kept;
+        if (!want.kept) continue;
+        ++kept;
+        const std::uint8_t* codes = gen.map.bricks.codes.data() + std::size_t{got} * 64;
+        for (std::size_t f = 0; f < 64; ++f) {
+          ASSERT_EQ(codes[f], want.codes[f]) << "fine centre " << f << " of coarse voxel " << i << "," << j << "," << k;
+          saturated += want.codes[f] == 255;
+          near_cap += want.codes[f] >= 250 && want.codes[f] < 255;
+        }
+        worst_slack = std::max(worst_slack, want.worst_slack_m);
+        switching += want.nearest_changes;
+        const tools::Vec3 c = tools::site::VoxelCentre(g, i, j, k);
+        asked_closed += c.z < -0.3 && c.x < -0.1;  // beside the heightfield, below the soil
+      }
+    }
+  }
+  EXPECT_EQ(gen.map.fine_candidates, candidates);
+  EXPECT_EQ(gen.map.bricks.BrickCount(), kept);
+  EXPECT_EQ(gen.map.fine_worst_slack_m, worst_slack);
+  // Every way a brick is decided occurs, and the codes reach the cap.
+  EXPECT_GT(dropped_solid, 10u);
+  EXPECT_GT(dropped_behind, 10u);
+  EXPECT_GT(asked_closed, 10u);
+  EXPECT_GT(switching, 20u);
+  EXPECT_GT(saturated, 100u);
+  EXPECT_GT(near_cap, 20u);
 }
 
 }  // namespace
