@@ -35,10 +35,11 @@ sum_sections() {  # elf section...
 # le32 FIELD_BYTE_OFFSET of a TLM hex string.
 tlm_u32() { local h="${1:$(( 2 * $2 )):8}"; echo $(( 16#${h:6:2}${h:4:2}${h:2:2}${h:0:2} )); }
 
-cost_run() {  # board script -> "cycles max_ticks mean_ticks contact_max reads_max" over the cycles of interest
-  local board="$1" script="$2" log="$out/$1-$(basename "$2" .run).log"
+cost_run() {  # board script [min_contact] [tables] -> "cycles max_ticks mean_ticks contact_max reads_max" over the cycles of interest
+  local board="$1" script="$2" tables="${4:-$data/paper.img}"
+  local log="$out/$1-$(basename "$2" .run)-$(basename "$tables" .img).log"
   bash "$root/host_tests/firmware/qemu_run.sh" --board "$board" --elf "$boards_dir/$board/firmware/board/stickslip-fw.elf" \
-    --tables "$data/paper.img" --script "$script" --log "$log" --exit 0 --timeout 300 >/dev/null
+    --tables "$tables" --script "$script" --log "$log" --exit 0 --timeout 300 >/dev/null
   # Pair each TLM line with the CST line after it; keep the moving cycles
   # (the scripts start with 5 cycles at rest) and, for the worst case, those
   # with every bucket sphere in contact.
@@ -56,8 +57,9 @@ for b in "${boards[@]}"; do
   cost[$b,worst]="$(cost_run "$b" "$data/paper_worst.run" 157)"
   cost[$b,climb]="$(cost_run "$b" "$data/paper_climb.run" 0)"
   cost[$b,climb_all_on]="$(cost_run "$b" "$data/paper_climb_all_on.run" 0)"
+  cost[$b,pipe]="$(cost_run "$b" "$data/paper_worst.run" 0 "$data/paper_pipe.img")"
 done
-high_water() { grep -h '^STACK' "$out/$1-paper_worst.log" | sed -n 's/.*max_used=\([0-9]*\).*/\1/p'; }
+high_water() { grep -h '^STACK' "$out/$1-paper_worst-paper.log" | sed -n 's/.*max_used=\([0-9]*\).*/\1/p'; }
 
 {
   echo "# Firmware footprint and cost"
@@ -135,7 +137,8 @@ high_water() { grep -h '^STACK' "$out/$1-paper_worst.log" | sed -n 's/.*max_used
   echo "with the bucket level, so that all 157 bucket spheres are in slippery contact every cycle, the"
   echo "slippery mask runs for each and the filtered command is re-checked over all 957 spheres. Climb:"
   echo "the same push from where it first needs all three re-checks of the tangent rule; climb all on: with"
-  echo "the approach band, three self-collision pairs and the warning zones. The target is the largest max."
+  echo "the approach band, three self-collision pairs and the warning zones; pipe: the worst case's push on"
+  echo "paper_pipe.img, with a buried pipe on the floor 1.3 m ahead. The target is the largest max."
   echo
   echo "| board | case | cycles | voxel reads / cycle | bucket spheres in contact | instructions / cycle, mean | max |"
   echo "| --- | --- | --- | --- | --- | --- | --- |"
@@ -148,7 +151,9 @@ high_water() { grep -h '^STACK' "$out/$1-paper_worst.log" | sed -n 's/.*max_used
     # The climb: where the long push needs all three re-checks, which the
     # work budget spreads over cycles (docs/cycle-budget.md); alone and with
     # the approach band, self-collision and warning zones on.
-    for c in climb climb_all_on; do
+    # And the worst case's push with a buried pipe 1.3 m ahead on the floor
+    # (paper_pipe.img): the utilities' pass in every pass (docs/cycle-budget.md).
+    for c in climb climb_all_on pipe; do
       read -r n max mean contact reads <<<"${cost[$b,$c]}"
       echo "| $b | ${c//_/ } | $n | $reads | $contact | $(( mean * 40 )) | $(( max * 40 )) |"
       [ "$max" -gt "$local_worst" ] && local_worst=$max

@@ -100,6 +100,7 @@ class UtilityPass {
   void PoseLinks(std::uint32_t links, bool exact) {
     exact_ = exact;
     boxed_ = !exact;
+    for (auto& b : best_) b = t_;
     for (std::uint32_t l = 0; l < links; ++l) {
       culled_[l] = !exact && bounds_.link_bound_ok[l] && clusters_.count[l] != 0 && PoseWithinSlack(poses_[l]);
       if (!culled_[l]) {
@@ -122,31 +123,33 @@ class UtilityPass {
                                   Gap(box_min_.y, box_max_.y, c.box_min_um.y, c.box_max_um.y),
                                   Gap(box_min_.z, box_max_.z, c.box_min_um.z, c.box_max_um.z));
     const std::int64_t value = gap - kUtilityPoseSlackUm;
-    return value >= Margin() ? fx::SaturateToInt32(value) : fx::kInt32Min;
+    return value >= std::int64_t{t_} + kCapsuleCullMarginUm ? fx::SaturateToInt32(value) : fx::kInt32Min;
   }
 
   std::int32_t Link(std::uint32_t l, const PreparedCapsule& c) {
     const LinkModel& link = model_.links[l];
-    if (!culled_[l]) return Members(link, poses_[l], 0, link.sphere_count, c);
-    const std::int32_t whole = BoundValue(centre_[l], bounds_.link_bound[l].radius_um, c);
+    if (!culled_[l]) return Members(l, 0, link.sphere_count, c);
+    const std::int32_t whole = BoundValue(l, centre_[l], bounds_.link_bound[l].radius_um, c);
     if (whole != fx::kInt32Min) return whole;
     std::int32_t v = fx::kInt32Max;
     for (std::uint32_t i = 0; i < clusters_.count[l]; ++i) {  // <= kMaxClusters in all
       const SphereUm& b = clusters_.bound[clusters_.first[l] + i];
-      const std::int32_t bound = BoundValue(Apply(poses_[l], b.centre_um), b.radius_um, c);
+      const std::int32_t bound = BoundValue(l, Apply(poses_[l], b.centre_um), b.radius_um, c);
       if (bound != fx::kInt32Min) {
         v = fx::Min(v, bound);
         continue;
       }
       const std::uint32_t begin = i * kClusterSize;
       const std::uint32_t end = begin + kClusterSize < link.sphere_count ? begin + kClusterSize : link.sphere_count;
-      v = fx::Min(v, Members(link, poses_[l], begin, end, c));
+      v = fx::Min(v, Members(l, begin, end, c));
     }
     return v;
   }
 
  private:
-  std::int64_t Margin() const { return std::int64_t{t_} + kCapsuleCullMarginUm; }
+  // What proves a bound cannot lower link l's value: T, or the least value
+  // found for the link so far, plus the approximations' margin.
+  std::int64_t Margin(std::uint32_t l) const { return std::int64_t{best_[l]} + kCapsuleCullMarginUm; }
 
   static void Grow(Vec3Um& box, const Vec3Um& centre, std::int32_t r, bool first) {
     const Vec3Um v{fx::AddSat(centre.x, r), fx::AddSat(centre.y, r), fx::AddSat(centre.z, r)};
@@ -167,36 +170,38 @@ class UtilityPass {
     return 0;
   }
 
-  // A bound (centre p, radius R) against c, no square root: a value of at
-  // least T when it proves every member at least T clear; INT32_MIN
-  // otherwise.
-  std::int32_t BoundValue(const Vec3Um& p, std::int32_t radius_um, const PreparedCapsule& c) {
+  // A bound (centre p, radius R) of link l against c, no square root: when
+  // it proves every member at least Margin(l) clear, a value that cannot
+  // lower the link's (the least found so far once one is below T, else at
+  // least T), so that a value below T is always a member's (the exact
+  // path's); INT32_MIN otherwise.
+  std::int32_t BoundValue(std::uint32_t l, const Vec3Um& p, std::int32_t radius_um, const PreparedCapsule& c) {
     ++work_.capsule_tests;
     Vec3Um q{};
     const std::int64_t slack = kCapsuleClosestSlackUm + kUtilityPoseSlackUm;
     if (!NearestPoint(p, c, q)) {
       const std::int32_t far = fx::SubSat(FarValue(p, radius_um, c), kUtilityPoseSlackUm);
-      return far >= Margin() ? far : fx::kInt32Min;
+      return far >= Margin(l) ? far : fx::kInt32Min;
     }
-    if (!SpheresApart(p, radius_um, q, c.capsule.radius_um, Margin() + slack)) return fx::kInt32Min;
-    // Proven at least T clear: the coarse value, but never below T, so that
-    // a value below T is always a member's (the exact path's).
+    if (!SpheresApart(p, radius_um, q, c.capsule.radius_um, Margin(l) + slack)) return fx::kInt32Min;
+    if (best_[l] < t_) return best_[l];
     return fx::Max(t_,
                    fx::SaturateToInt32(CoarseDistanceUm(p, q) - RadiusOrZero(radius_um) - c.capsule.radius_um - slack));
   }
 
-  // Spheres [begin, end) of `link` against c: on the culled path each one
-  // proven at least T clear without a root stands at max(T, its coarse
-  // value); the others are valued with their root.
-  std::int32_t Members(const LinkModel& link, const PoseUm& pose, std::uint32_t begin, std::uint32_t end,
-                       const PreparedCapsule& c) {
+  // Spheres [begin, end) of link l against c: on the culled path each one
+  // that BoundValue proves cannot lower the link's value stands at its
+  // value; the others are valued with their root.
+  std::int32_t Members(std::uint32_t l, std::uint32_t begin, std::uint32_t end, const PreparedCapsule& c) {
+    const LinkModel& link = model_.links[l];
+    const PoseUm& pose = poses_[l];
     std::int32_t v = fx::kInt32Max;
     if (link.spheres == nullptr) return v;
     for (std::uint32_t m = begin; m < end; ++m) {  // <= the link's spheres
       const SphereUm& s = link.spheres[m];
       const Vec3Um p = Apply(pose, s.centre_um);
       if (!exact_) {  // a root only for a sphere that may be below T
-        const std::int32_t clear = BoundValue(p, s.radius_um, c);
+        const std::int32_t clear = BoundValue(l, p, s.radius_um, c);
         if (clear != fx::kInt32Min) {
           v = fx::Min(v, clear);
           continue;
@@ -204,7 +209,9 @@ class UtilityPass {
       }
       ++work_.capsule_tests;
       ++work_.capsule_values;
-      v = fx::Min(v, fx::SubSat(SphereCapsuleClearanceUm(p, s.radius_um, c), kUtilityPoseSlackUm));
+      const std::int32_t value = fx::SubSat(SphereCapsuleClearanceUm(p, s.radius_um, c), kUtilityPoseSlackUm);
+      v = fx::Min(v, value);
+      best_[l] = fx::Min(best_[l], value);
     }
     return v;
   }
@@ -218,6 +225,10 @@ class UtilityPass {
   bool culled_[kMaxLinks] = {};
   Vec3Um centre_[kMaxLinks] = {};
   bool exact_ = false;  // every sphere valued, nothing culled
+  // Per link, the least member value found in this pass, T to start: what
+  // cannot go below it is skipped, so roots are taken only for values that
+  // lower a link's value.
+  std::int32_t best_[kMaxLinks] = {};
   bool boxed_ = false;  // every link culled: the machine's box holds every sphere
   Vec3Um box_min_{};
   Vec3Um box_max_{};

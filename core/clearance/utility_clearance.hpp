@@ -26,7 +26,8 @@
 // whole manipulator's posed link bounds (compares only), then, per link, the
 // capsule against the posed link bound, its cluster bounds, and only then
 // the members (cluster_bounds.hpp: every posed member lies inside its posed
-// bound), each with a square root only where it may lie below T. A bound whose value is at least T + kCapsuleCullMarginUm proves
+// bound), each with a square root only where it may lower its link's value
+// (below T, and below the least value the pass found for the link so far). A bound whose value is at least T + kCapsuleCullMarginUm proves
 // every member's value >= T (each value is within 2 * 32 + 8 µm of the exact
 // distance, and a member's exact distance is at least its bound's), and
 // stands for them: like the culled map passes, values are exact below T and

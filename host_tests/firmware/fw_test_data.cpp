@@ -19,7 +19,8 @@
 //   paper.img, paper_nominal.run (free motion), paper_climb.run and
 //   paper_climb_all_on.run (the push where it climbs), paper_worst.run (every
 //   bucket sphere in slippery contact, each cycle re-checked), and
-//   paper_overrun.run (a 0.1 ms period the cycle cannot keep).
+//   paper_overrun.run (a 0.1 ms period the cycle cannot keep),
+//   paper_pipe.img (paper.img with a pipe on the floor across the slide).
 //
 // The machine is the shared synthetic excavator's chain (boom 5.7 m, stick
 // 2.9 m, bucket 1.5 m) with its own mounting and joint ranges. Its bucket
@@ -347,6 +348,14 @@ void WritePaper(const std::filesystem::path& dir) {
   site.bricks = {BucketGridCentreUm(params, q0), 12, 8, 6, 2000};
   const std::vector<std::uint8_t> image = BuildImage(true, id, site);
   Write(dir / "paper.img", image);
+  // The same with a pipe of 20 cm lying on the floor across the bucket's
+  // slide, 1.3 m ahead: the worst case of the utilities' pass, with the
+  // bucket's spheres stopped against it (tools/firmware_report.sh).
+  const core::Vec3Um under = BucketGridCentreUm(params, q0);
+  const core::CapsuleUm pipe{{under.x + 1300000, under.y - 5000000, site.floor_z_um + 200000},
+                             {under.x + 1300000, under.y + 5000000, site.floor_z_um + 200000},
+                             200000};
+  Write(dir / "paper_pipe.img", BuildImage(true, id, site, {pipe}));
   // Nominal: up, out and swinging, away from every obstacle.
   Write(dir / "paper_nominal.run", BuildScript({{5, 0, 0, 0, 0, 0}, {60, 500, 400, 600, 0, 0}}, id, q0, 0));
   // Worst case: down, out and swinging at once (all three components, so
