@@ -30,6 +30,7 @@ add_library(stickslip_core STATIC
   tables/brick_section.cpp
   tables/image_scrub.cpp
   tables/tables_view.cpp
+  tables/utility_section.cpp
 )
 # Include paths begin with the folder: "core/...".
 target_include_directories(stickslip_core PUBLIC ${PROJECT_SOURCE_DIR})

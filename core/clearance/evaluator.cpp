@@ -72,6 +72,9 @@ bool ClearanceEvaluator::AddUtility(const CapsuleUm& capsule) {
 
 void ClearanceEvaluator::FoldUtilities(const PoseUm* poses, std::int32_t exact_below_um, ClearanceReport& out,
                                        WorkCounter& work) {
+  out.utility_capsule = kNoUtility;
+  out.utility_um = fx::kInt32Max;
+  if (utilities_.count == 0) return;  // nothing to fold: the passes without pipes pay nothing more
   const UtilityClearance u = EvaluateUtilityClearance(model_, clusters_, self_, utilities_, poses, exact_below_um,
                                                       path_ == ClearancePath::kExact, work);
   out.utility_um = u.min_um;

@@ -1,6 +1,7 @@
 #include "core/tables/tables_view.hpp"
 
 #include "core/tables/brick_section.hpp"
+#include "core/tables/utility_section.hpp"
 #include "core/tables/crc32.hpp"
 
 namespace core {
@@ -397,19 +398,10 @@ Status ReadKinematics(const std::uint8_t* img, const Sections& s, TablesView& ou
   return st;
 }
 
-CapsuleUm DecodeCapsule(const std::uint8_t* rec) {
-  return {{ReadI32(rec), ReadI32(rec + 4), ReadI32(rec + 8)},
-          {ReadI32(rec + 12), ReadI32(rec + 16), ReadI32(rec + 20)},
-          ReadI32(rec + 24)};
-}
-
-// Every record in range, its reserved word 0.
 Status ReadUtilities(const std::uint8_t* img, const Sections& s, TablesView& out, const Refusal& r) {
-  for (std::uint32_t i = 0; i < s.utility_count; ++i) {
-    const std::uint32_t at = s.utilities.offset + i * image::kUtilityRecordBytes;
-    if (!CapsuleInRange(DecodeCapsule(img + at))) return Fail(r, ImageFault::kBadUtility, at);
-    if (ReadU32(img + at + 28) != 0) return Fail(r, ImageFault::kBadUtility, at + 28);
-  }
+  std::uint32_t at = 0;
+  const ImageFault why = ReadUtilitySection(img, s.utilities.offset, s.utility_count, at);
+  if (why != ImageFault::kNone) return Fail(r, why, at);
   out.utility_records = s.utility_count != 0 ? img + s.utilities.offset : nullptr;
   return Status::kOk;
 }
@@ -436,7 +428,7 @@ Status ParseInto(const std::uint8_t* img, std::size_t available, std::uint32_t e
 
 CapsuleUm UtilityCapsuleAt(const TablesView& view, std::uint32_t i) {
   if (view.utility_records == nullptr || i >= view.info.utility_count) return {};
-  return DecodeCapsule(view.utility_records + std::size_t{i} * image::kUtilityRecordBytes);
+  return DecodeUtilityRecord(view.utility_records + std::size_t{i} * image::kUtilityRecordBytes);
 }
 
 Status ParseTablesImage(const std::uint8_t* img, std::size_t available, std::uint32_t expected_machine_id,
