@@ -8,6 +8,9 @@
 // bricks: one u16 per superblock of 4 x 4 x 4 coarse voxels (the directory)
 // names a table of 64 u16 brick numbers, one per coarse voxel of that
 // superblock, or kNoBrick. A lookup is two u16 reads and one byte read.
+// Voxels with identical bricks may name the same brick, and superblocks with
+// identical tables the same table, which is how a plane face's many bricks
+// fit in a small section.
 #pragma once
 
 #include <cstdint>

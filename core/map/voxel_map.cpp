@@ -4,11 +4,12 @@
 
 namespace core {
 
-namespace {
 std::int32_t HalfDiagonalUm(std::int32_t edge_um) {
   const std::uint64_t half_edge = (static_cast<std::uint64_t>(edge_um) + 1) / 2;
   return static_cast<std::int32_t>(fx::IsqrtCeil64(3 * half_edge * half_edge));
 }
+
+namespace {
 
 bool EntriesBelow(const std::uint16_t* entries, std::uint32_t count, std::uint32_t limit) {
   for (std::uint32_t e = 0; e < count; ++e) {  // bounded by the checked counts

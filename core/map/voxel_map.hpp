@@ -44,6 +44,10 @@ inline constexpr std::int32_t kMaxCodeStepUm = 1000000;  // 1 m
 // The map must stay inside ±2000 m so that every index computation fits.
 inline constexpr std::int64_t kMaxMapExtentUm = 2000LL * kUmPerM;
 
+// ceil(√3 · ceil(edge / 2)): the farthest a µm point of a voxel of that edge
+// can be from its centre (at floor(edge / 2) on each axis).
+std::int32_t HalfDiagonalUm(std::int32_t edge_um);
+
 struct VoxelIndex {
   std::uint32_t i;
   std::uint32_t j;

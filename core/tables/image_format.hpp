@@ -37,9 +37,11 @@
 // Brick section (core/map/brick_grid.hpp), all little-endian:
 //   D u16 directory entries, D = ceil(nx/4) * ceil(ny/4) * ceil(nz/4), one
 //     per superblock of 4^3 coarse voxels (x fastest): a table number < T,
-//     or 0xFFFF (no brick in the superblock);
+//     or 0xFFFF (no brick in the superblock; superblocks whose tables are
+//     identical may name the same one);
 //   T * 64 u16 table entries, one per coarse voxel of the superblock
-//     ((k % 4) * 16 + (j % 4) * 4 + i % 4): a brick number < B, or 0xFFFF;
+//     ((k % 4) * 16 + (j % 4) * 4 + i % 4): a brick number < B, or 0xFFFF
+//     (voxels whose bricks are identical may name the same one);
 //   B * n^3 u8 fine codes, brick by brick, x fastest inside a brick;
 //   section size = 2 D + 128 T + B n^3 exactly.
 //

@@ -2,6 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+#include <unordered_map>
+#include <utility>
+#include <vector>
 
 #include "tools/common/tool_error.hpp"
 #include "tools/site/parallel.hpp"
@@ -167,8 +171,35 @@ BrickCodes FineCodes(const Site& site, const core::VoxelGridGeometry& g, const C
   return b;
 }
 
-// The two-level index of the kept bricks (brick_grid.hpp).
-void BuildIndex(const core::VoxelGridGeometry& g, const std::vector<Candidate>& kept, BrickData& out) {
+// Superblocks whose 64 entries are the same (along a plane face, at the
+// same depth) share one table: the directory may name a table many times.
+void ShareIdenticalTables(BrickData& out) {
+  const std::size_t e = core::kBrickTableEntries;
+  std::unordered_map<std::string, std::uint16_t> stored;
+  std::vector<std::uint16_t> renumber(out.tables.size() / e);
+  std::vector<std::uint16_t> shared;
+  for (std::size_t t = 0; t < renumber.size(); ++t) {
+    const auto first = out.tables.begin() + static_cast<std::ptrdiff_t>(t * e);
+    const std::string key(reinterpret_cast<const char*>(out.tables.data() + t * e), e * sizeof(std::uint16_t));
+    const auto found = stored.find(key);
+    if (found != stored.end()) {
+      renumber[t] = found->second;
+      continue;
+    }
+    renumber[t] = static_cast<std::uint16_t>(stored.size());
+    stored.emplace(key, renumber[t]);
+    shared.insert(shared.end(), first, first + static_cast<std::ptrdiff_t>(e));
+  }
+  for (std::uint16_t& d : out.directory) {
+    if (d != core::kNoBrick) d = renumber[d];
+  }
+  out.tables = std::move(shared);
+}
+
+// The two-level index of the kept voxels (brick_grid.hpp): voxel v names
+// brick number brick_of[v].
+void BuildIndex(const core::VoxelGridGeometry& g, const std::vector<Candidate>& kept,
+                const std::vector<std::uint16_t>& brick_of, BrickData& out) {
   const std::uint32_t e = core::kBrickSuperblockEdge;
   const std::uint32_t sx = (g.nx + e - 1) / e, sy = (g.ny + e - 1) / e, sz = (g.nz + e - 1) / e;
   out.directory.assign(std::size_t{sx} * sy * sz, core::kNoBrick);
@@ -188,8 +219,9 @@ void BuildIndex(const core::VoxelGridGeometry& g, const std::vector<Candidate>& 
     }
     const std::size_t entry =
         std::size_t{out.directory[sb]} * core::kBrickTableEntries + ((c.k % e) * e + c.j % e) * e + c.i % e;
-    out.tables[entry] = static_cast<std::uint16_t>(b);
+    out.tables[entry] = brick_of[b];
   }
+  ShareIdenticalTables(out);
 }
 
 }  // namespace
@@ -229,27 +261,50 @@ void GenerateBricks(const Site& site, const std::vector<std::uint8_t>& codes, un
   ParallelFor(candidates.size(), threads,
               [&](std::size_t c, unsigned) { bricks[c] = FineCodes(site, g, candidates[c], n, step_um); });
   std::vector<Candidate> kept;
+  std::vector<std::uint16_t> brick_of;  // per kept voxel
+  // Bricks with identical codes are stored once: along a plane face every
+  // voxel at the same depth has the same brick, and the index may name one
+  // brick from many voxels (brick_grid.hpp).
+  std::unordered_map<std::string, std::uint16_t> stored;
   BrickData& b = out.bricks;
   b.subdivision = n;
   b.fine_code_step_um = step_um;
+  const std::int32_t hd_um = core::HalfDiagonalUm(g.voxel_um);
+  const std::int32_t fine_hd_um = core::HalfDiagonalUm(g.voxel_um / static_cast<std::int32_t>(n));
   for (std::size_t c = 0; c < candidates.size(); ++c) {
     if (!bricks[c].kept) continue;
-    if (kept.size() >= core::kMaxBricks) {
+    const Candidate& v = candidates[c];
+    const std::uint8_t coarse = codes[(std::size_t{v.k} * g.ny + v.j) * g.nx + v.i];
+    // The core takes the better of the coarse and the fine bound
+    // (VoxelMapView::FinePointUm): a brick that never beats the coarse one
+    // changes no value, and only costs bytes and a read.
+    const std::uint8_t best = *std::max_element(bricks[c].codes.begin(), bricks[c].codes.end());
+    if (std::int64_t{best} * step_um - fine_hd_um <= std::int64_t{coarse} * g.code_step_um - hd_um) continue;
+    b.band_max_code = std::max(b.band_max_code, coarse);
+    out.fine_worst_slack_m = std::max(out.fine_worst_slack_m, bricks[c].worst_slack_m);
+    kept.push_back(v);
+    const std::string key(bricks[c].codes.begin(), bricks[c].codes.end());
+    const auto found = stored.find(key);
+    if (found != stored.end()) {
+      brick_of.push_back(found->second);
+      continue;
+    }
+    if (stored.size() >= core::kMaxBricks) {
       throw ToolError(site.path, "grid.fine_band",
                       "more than " + std::to_string(core::kMaxBricks) +
-                          " fine bricks; use a narrower fine_band / fine_band_m or a coarser fine_voxel");
+                          " distinct fine bricks; use a narrower fine_band / fine_band_m or a coarser fine_voxel");
     }
-    const Candidate& v = candidates[c];
-    b.band_max_code = std::max(b.band_max_code, codes[(std::size_t{v.k} * g.ny + v.j) * g.nx + v.i]);
-    kept.push_back(v);
+    const auto number = static_cast<std::uint16_t>(stored.size());
+    stored.emplace(key, number);
+    brick_of.push_back(number);
     b.codes.insert(b.codes.end(), bricks[c].codes.begin(), bricks[c].codes.end());
-    out.fine_worst_slack_m = std::max(out.fine_worst_slack_m, bricks[c].worst_slack_m);
   }
+  out.brick_voxels = kept.size();
   if (kept.empty()) {
     out.bricks = BrickData{};
     return;
   }
-  BuildIndex(g, kept, b);
+  BuildIndex(g, kept, brick_of, b);
   b.fine_slack_um = static_cast<std::int32_t>(std::ceil(out.fine_worst_slack_m * 1e6));
 }
 

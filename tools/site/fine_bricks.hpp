@@ -26,8 +26,12 @@ double FineBandM(const Site& site, std::size_t o);
 // d from each fine centre. Bricks inside solid (all codes 0) are dropped,
 // and so are those of a stencil's default band without a fine centre with a
 // clearance above the soil or in a dig volume (the soil behind a stencil,
-// which the bucket never reaches); an explicit fine_band_m keeps them all.
-// Fills out.bricks, out.fine_worst_slack_m, out.fine_candidates.
+// which the bucket never reaches; an explicit fine_band_m keeps those), and
+// so are those whose best fine bound (code δ_f - ρ_f√3/2) never beats the
+// coarse one (code δ - ρ√3/2): the core takes the better of the two, so
+// dropping them changes no value. Identical bricks are stored once, and
+// identical tables of the index too. Fills out.bricks,
+// out.fine_worst_slack_m, out.fine_candidates and out.brick_voxels.
 void GenerateBricks(const Site& site, const std::vector<std::uint8_t>& codes, unsigned threads, SiteMap& out);
 
 }  // namespace tools::site::detail

@@ -232,6 +232,7 @@ struct SiteMap {
   BrickData bricks;                 // fine bricks near the surfaces that ask for them
   double fine_worst_slack_m = 0;    // max over fine voxels of (min(exact, 255 δ_f) - code * δ_f)
   std::size_t fine_candidates = 0;  // coarse voxels within a band (before dropping solid ones)
+  std::size_t brick_voxels = 0;     // coarse voxels with a brick (bricks.BrickCount() distinct ones)
   double bricks_seconds = 0;
 };
 

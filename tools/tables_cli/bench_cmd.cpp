@@ -69,7 +69,8 @@ void PrintBenchJson(const std::string& label, const site::Site& site, const site
   j["edt_s"] = map.edt_seconds;
   j["refine_s"] = map.refine_seconds;
   j["bricks_s"] = map.bricks_seconds;
-  j["bricks"] = map.bricks.BrickCount();
+  j["bricks"] = map.brick_voxels;
+  j["distinct_bricks"] = map.bricks.BrickCount();
   j["worst_slack_m"] = map.worst_slack_m;
   j["slack_checked"] = map.slack_checked;
   j["working_bytes"] = map.peak_bytes;
@@ -90,7 +91,8 @@ void PrintBenchText(const site::Site& site, const site::SiteMap& map, const Benc
   std::printf("  rasterise   %.3f s (%zu voxels occupied)\n", map.raster_seconds, map.occupied_voxels);
   std::printf("  EDT         %.3f s\n", map.edt_seconds);
   std::printf("  refine      %.3f s (%zu voxels exact)\n", map.refine_seconds, map.refined_voxels);
-  std::printf("  bricks      %.3f s (%u fine bricks)\n", map.bricks_seconds, map.bricks.BrickCount());
+  std::printf("  bricks      %.3f s (%zu voxels with a fine brick, %u distinct)\n", map.bricks_seconds,
+              map.brick_voxels, map.bricks.BrickCount());
   std::printf("worst slack   %.4f m over %zu voxels\n", map.worst_slack_m, map.slack_checked);
   std::printf("memory        %.1f MB working (estimate), peak RSS %.1f MB\n", static_cast<double>(map.peak_bytes) / 1e6,
               static_cast<double>(measured.peak_rss_bytes) / 1e6);

@@ -88,10 +88,11 @@ void PrintBuildSummary(const site::Site& site, const site::SiteMap& map, const m
   if (map.bricks.BrickCount() != 0) {
     const std::uint32_t n = map.bricks.subdivision;
     std::printf(
-        "bricks    %u of %zu candidate voxels, %u^3 at rho_f %.4f m, delta_f %.4f m, %llu bytes, fine slack "
-        "worst %.4f m, %.3f s\n",
-        map.bricks.BrickCount(), map.fine_candidates, n, g.voxel_um * 1e-6 / n, map.bricks.fine_code_step_um * 1e-6,
-        static_cast<unsigned long long>(map.bricks.SectionBytes()), map.fine_worst_slack_m, map.bricks_seconds);
+        "bricks    %zu of %zu candidate voxels (%u distinct bricks), %u^3 at rho_f %.4f m, delta_f %.4f m, %llu "
+        "bytes, fine slack worst %.4f m, %.3f s\n",
+        map.brick_voxels, map.fine_candidates, map.bricks.BrickCount(), n, g.voxel_um * 1e-6 / n,
+        map.bricks.fine_code_step_um * 1e-6, static_cast<unsigned long long>(map.bricks.SectionBytes()),
+        map.fine_worst_slack_m, map.bricks_seconds);
   }
   // What the mesh import repaired, so the user sees what the map is made of.
   for (const auto& o : site.obstacles) {

@@ -98,10 +98,16 @@ void PrintBricks(const core::TablesView& view) {
   }
   const core::BrickGrid& b = map.bricks();
   const double fine_voxels = coarse * b.subdivision * b.subdivision * b.subdivision;
+  std::size_t voxels_with_brick = 0;  // voxels may share a brick, and superblocks a table
+  for (std::uint32_t d = 0; d < b.directory_count; ++d) {
+    if (b.directory[d] == core::kNoBrick) continue;
+    const std::uint16_t* table = b.tables + std::size_t{b.directory[d]} * core::kBrickTableEntries;
+    for (std::uint32_t e = 0; e < core::kBrickTableEntries; ++e) voxels_with_brick += table[e] != core::kNoBrick;
+  }
   std::printf(
-      "bricks        %u bricks of %u^3 fine voxels, rho_f %.4f m, delta_f %.4f m, band code <= %u (%.3f m), "
-      "fine slack %.4f m\n",
-      b.brick_count, b.subdivision, Um(b.fine_voxel_um), Um(b.fine_code_step_um), b.band_max_code,
+      "bricks        %u distinct bricks in %zu voxels, %u^3 fine voxels, rho_f %.4f m, delta_f %.4f m, band code <= "
+      "%u (%.3f m), fine slack %.4f m\n",
+      b.brick_count, voxels_with_brick, b.subdivision, Um(b.fine_voxel_um), Um(b.fine_code_step_um), b.band_max_code,
       b.band_max_code * Um(map.geometry().code_step_um), Um(view.info.fine_slack_um));
   std::printf("              %u tables, %u directory entries; section %.0f bytes (%.1f%% of the map)\n", b.table_count,
               b.directory_count, brick_bytes, 100 * brick_bytes / (coarse + brick_bytes));

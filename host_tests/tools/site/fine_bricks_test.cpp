@@ -8,7 +8,9 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <set>
 #include <string>
+#include <vector>
 
 #include "core/clearance/clearance.hpp"
 #include "core/map/voxel_map.hpp"
@@ -84,7 +86,7 @@ double PointM(const core::VoxelMapView& map, double x, double y, double z) {
 
 TEST(FineBricks, GeneratedBricksAreConservativeAndTightInTheBand) {
   const Generated g = Generate(SiteJson("", R"(, "fine_band_m": 0.3)"));
-  ASSERT_GT(g.map.bricks.BrickCount(), 500u);
+  ASSERT_GT(g.map.brick_voxels, 500u);
   EXPECT_EQ(g.map.bricks.subdivision, 6u);  // 2.5 cm by default in 15 cm voxels
   EXPECT_LE(g.map.fine_worst_slack_m, 0.002 + 1e-6);
   std::mt19937 rng(5);
@@ -147,6 +149,101 @@ TEST(FineBricks, KeysDecideWhereBricksGo) {
   } catch (const tools::ToolError& e) {
     EXPECT_NE(std::string(e.what()).find("fine_band_m"), std::string::npos) << e.what();
   }
+}
+
+TEST(FineBricks, IdenticalBricksAreStoredOnceAndEveryVoxelReadsItsOwn) {
+  // The box's faces are planes: voxels at the same depth along a face have
+  // identical bricks, which the section stores once.
+  const Generated g = Generate(SiteJson("", R"(, "fine_band_m": 0.3)"));
+  const tools::BrickData& b = g.map.bricks;
+  ASSERT_GT(g.map.brick_voxels, 500u);
+  EXPECT_LT(b.BrickCount() * 3, g.map.brick_voxels) << "a box's bricks should mostly repeat";
+  const std::size_t per = std::size_t{b.subdivision} * b.subdivision * b.subdivision;
+  std::set<std::string> distinct;
+  for (std::uint32_t n = 0; n < b.BrickCount(); ++n) {
+    distinct.emplace(b.codes.begin() + static_cast<std::ptrdiff_t>(n * per),
+                     b.codes.begin() + static_cast<std::ptrdiff_t>((n + 1) * per));
+  }
+  EXPECT_EQ(distinct.size(), b.BrickCount()) << "two stored bricks have the same codes";
+  std::set<std::vector<std::uint16_t>> tables;
+  for (std::uint32_t t = 0; t < b.TableCount(); ++t) {
+    tables.emplace(b.tables.begin() + static_cast<std::ptrdiff_t>(t * 64),
+                   b.tables.begin() + static_cast<std::ptrdiff_t>((t + 1) * 64));
+  }
+  EXPECT_EQ(tables.size(), b.TableCount()) << "two stored tables have the same entries";
+  // Every voxel with a brick names one whose codes are those of its own
+  // fine centres, against the box's exact distance.
+  const core::VoxelGridGeometry& geo = g.map.geometry;
+  const std::int64_t rf = geo.voxel_um / static_cast<std::int32_t>(b.subdivision);
+  std::size_t voxels = 0;
+  for (std::uint32_t k = 0; k < geo.nz; ++k) {
+    for (std::uint32_t j = 0; j < geo.ny; ++j) {
+      for (std::uint32_t i = 0; i < geo.nx; ++i) {
+        const std::uint16_t brick = g.view.BrickOf(i, j, k);
+        if (brick == core::kNoBrick) continue;
+        ++voxels;
+        const std::uint8_t* codes = b.codes.data() + std::size_t{brick} * per;
+        for (std::uint32_t f = 0; f < per; ++f) {
+          const std::uint32_t fi = f % b.subdivision, fj = f / b.subdivision % b.subdivision,
+                              fk = f / (b.subdivision * b.subdivision);
+          const double x =
+              static_cast<double>(geo.origin_um.x + std::int64_t{i} * geo.voxel_um + fi * rf + rf / 2) * 1e-6;
+          const double y =
+              static_cast<double>(geo.origin_um.y + std::int64_t{j} * geo.voxel_um + fj * rf + rf / 2) * 1e-6;
+          const double z =
+              static_cast<double>(geo.origin_um.z + std::int64_t{k} * geo.voxel_um + fk * rf + rf / 2) * 1e-6;
+          const double exact = BoxDistanceM(x, y, z);
+          const double coded = codes[f] * b.fine_code_step_um * 1e-6;
+          ASSERT_LE(coded, exact + 1e-9) << "voxel " << i << "," << j << "," << k << " fine " << f;
+          if (exact < 0.5) {  // below the codes' saturation, 255 δ_f = 0.51 m
+            ASSERT_GT(coded, exact - 0.002 - 2e-6) << "voxel " << i << "," << j << "," << k << " fine " << f;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_EQ(voxels, g.map.brick_voxels);
+}
+
+TEST(FineBricks, ABrickThatNeverBeatsTheCoarseBoundIsLeftOut) {
+  // A 0.9 m band: past the fine codes' saturation (255 δ_f = 0.51 m) the
+  // coarse bound wins at every fine centre, and those voxels get no brick.
+  const Generated g = Generate(SiteJson("", R"(, "fine_band_m": 0.9)"));
+  const core::VoxelGridGeometry& geo = g.map.geometry;
+  const double hd = std::sqrt(3.0) * 0.5 * geo.voxel_um * 1e-6, fine_hd = hd / 6;
+  const std::int64_t rf = geo.voxel_um / 6;
+  std::size_t left_out = 0, kept = 0;
+  for (std::uint32_t k = 0; k < geo.nz; ++k) {
+    for (std::uint32_t j = 0; j < geo.ny; ++j) {
+      for (std::uint32_t i = 0; i < geo.nx; ++i) {
+        const tools::Vec3 c = tools::site::VoxelCentre(geo, i, j, k);
+        const double centre = BoxDistanceM(c.x, c.y, c.z);
+        if (centre <= 0.0 || centre > 0.9) continue;  // inside the box, or beyond the band
+        if (g.view.BrickOf(i, j, k) != core::kNoBrick) {
+          ++kept;
+          continue;
+        }
+        ++left_out;
+        // What a brick would have given at each fine centre, from the exact
+        // distance: never above the coarse bound, so leaving it out changes
+        // no value.
+        const double coarse = g.map.codes[(std::size_t{k} * geo.ny + j) * geo.nx + i] * 0.016 - hd;
+        for (std::int64_t f = 0; f < 216; ++f) {
+          const double x =
+              static_cast<double>(geo.origin_um.x + std::int64_t{i} * geo.voxel_um + (f % 6) * rf + rf / 2) * 1e-6;
+          const double y =
+              static_cast<double>(geo.origin_um.y + std::int64_t{j} * geo.voxel_um + (f / 6 % 6) * rf + rf / 2) * 1e-6;
+          const double z =
+              static_cast<double>(geo.origin_um.z + std::int64_t{k} * geo.voxel_um + (f / 36) * rf + rf / 2) * 1e-6;
+          const double code = std::min(255.0, std::floor((BoxDistanceM(x, y, z) * 1e6 - 1) / 2000));
+          ASSERT_LE(code * 0.002 - fine_hd, coarse + 2e-6) << "voxel " << i << "," << j << "," << k << " fine " << f;
+        }
+      }
+    }
+  }
+  EXPECT_GT(kept, 500u);
+  EXPECT_GT(left_out, 100u) << "the band's outer voxels should have been left out";
+  EXPECT_LE(g.view.bricks().band_max_code * 0.016, 0.51 + hd + 0.016) << "the band ends where the bricks stop paying";
 }
 
 // A trench stencil (default band) with a meshed block floating 15 cm above
@@ -231,6 +328,19 @@ PlainBrick PlainBrickAt(const tools::site::Site& site, const core::VoxelGridGeom
   return b;
 }
 
+// How far the brick's best fine bound lies above its voxel's coarse bound,
+// in metres: the generator keeps no brick whose margin is not positive (it
+// would change no value).
+double MarginOverTheCoarseBoundM(const PlainBrick& b, const tools::site::SiteMap& map, std::uint32_t i, std::uint32_t j,
+                                 std::uint32_t k) {
+  const core::VoxelGridGeometry& g = map.geometry;
+  const std::uint8_t coarse = map.codes[(std::size_t{k} * g.ny + j) * g.nx + i];
+  const std::uint8_t best = *std::max_element(b.codes.begin(), b.codes.end());
+  const double fine_m = best * 1e-3 - std::sqrt(3.0) * 0.5 * (g.voxel_um / 4) * 1e-6;
+  const double coarse_m = coarse * g.code_step_um * 1e-6 - std::sqrt(3.0) * 0.5 * g.voxel_um * 1e-6;
+  return fine_m - coarse_m;
+}
+
 TEST(FineBricks, CodesAreThoseOfOneExactDistancePerFineCentre) {
   const site_test::TempDir dir;
   WriteMixedSiteFiles(dir);
@@ -246,6 +356,15 @@ TEST(FineBricks, CodesAreThoseOfOneExactDistancePerFineCentre) {
       for (std::uint32_t i = 0; i < g.nx; ++i) {
         const PlainBrick want = PlainBrickAt(site, g, i, j, k);
         const std::uint16_t got = gen.view.BrickOf(i, j, k);
+        if (want.kept) {
+          // The core's half-diagonals are rounded up to the µm: within 2 µm
+          // either way is right.
+          const double margin = MarginOverTheCoarseBoundM(want, gen.map, i, j, k);
+          if (margin <= 2e-6) {
+            ASSERT_TRUE(got == core::kNoBrick || margin > -2e-6) << "coarse voxel " << i << "," << j << "," << k;
+            if (got == core::kNoBrick) continue;
+          }
+        }
         ASSERT_EQ(got != core::kNoBrick, want.kept) << "coarse voxel " << i << "," << j << "," << k;
         candidates += want.candidate;
         const bool all_zero =
@@ -268,7 +387,8 @@ TEST(FineBricks, CodesAreThoseOfOneExactDistancePerFineCentre) {
     }
   }
   EXPECT_EQ(gen.map.fine_candidates, candidates);
-  EXPECT_EQ(gen.map.bricks.BrickCount(), kept);
+  EXPECT_EQ(gen.map.brick_voxels, kept);
+  EXPECT_LE(gen.map.bricks.BrickCount(), kept);
   EXPECT_EQ(gen.map.fine_worst_slack_m, worst_slack);
   // Every way a brick is decided occurs, and the codes reach the cap.
   EXPECT_GT(dropped_solid, 10u);
