@@ -29,10 +29,10 @@ struct Grid {
   // code step δ_f; the band around stencils that gets them by default.
   double fine_voxel_m = 0.025;
   double fine_code_step_m = 0.002;
-  double fine_band_m = 0.45;
+  double fine_band_m = 0.7;
 };
 
-inline constexpr double kDefaultFineBandM = 0.45;
+inline constexpr double kDefaultFineBandM = 0.7;
 // The largest ρ / n <= 2.5 cm with n in 2..16, or 0 when ρ / 2 is already
 // finer than that (no bricks by default).
 double DefaultFineVoxelM(double voxel_m);

@@ -47,6 +47,12 @@ if(CMAKE_BUILD_TYPE STREQUAL "Release")
     add_test(NAME reference_tables_${stencil}
              COMMAND $<TARGET_FILE:stickslip-tables> build --site ${site} --machine ${machine} -o ${image})
     set_tests_properties(reference_tables_${stencil} PROPERTIES FIXTURES_SETUP tables_${stencil} LABELS closed_loop)
+    # With its 2.5 cm bricks the reference image still fits the boards' 2 MiB table slot.
+    add_test(NAME reference_tables_${stencil}_fit_the_board_slot
+             COMMAND ${CMAKE_COMMAND} -DIMAGE=${image} -DSLOT_BYTES=2097152
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/image_fits_slot.cmake)
+    set_tests_properties(reference_tables_${stencil}_fit_the_board_slot
+                         PROPERTIES FIXTURES_REQUIRED tables_${stencil} LABELS closed_loop)
     set(check --check)
     add_test(NAME closed_loop_${stencil}
              COMMAND $<TARGET_FILE:stickslip-sim> run --tables ${image} --scenario ${scenario} --machine ${machine}
