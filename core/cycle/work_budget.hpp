@@ -32,8 +32,9 @@ struct ControllerConfig;
 // units. With the cycle's fixed work (the ROM test's slice, the link's
 // frames, the sensor checks, telemetry: about 25,000 M7 instructions) it
 // keeps the Cortex-M7 cycle within 200,000 instructions (docs/cycle-budget.md,
-// "The work budget", measured on the boards' paper-size model).
-inline constexpr std::uint32_t kDefaultCycleWorkBudget = 165000;
+// "The work budget", measured on the boards' paper-size model and on the
+// three reference digs, whose wide brick bands make a sphere's read dearer).
+inline constexpr std::uint32_t kDefaultCycleWorkBudget = 155000;
 
 // The largest single step a continued decision must fit: one whole culled
 // pass with its pose, Λ over every bucket sphere, or the approach band. A
