@@ -171,57 +171,63 @@ BrickCodes FineCodes(const Site& site, const core::VoxelGridGeometry& g, const C
   return b;
 }
 
-// Superblocks whose 64 entries are the same (along a plane face, at the
-// same depth) share one table: the directory may name a table many times.
-void ShareIdenticalTables(BrickData& out) {
-  const std::size_t e = core::kBrickTableEntries;
-  std::unordered_map<std::string, std::uint16_t> stored;
-  std::vector<std::uint16_t> renumber(out.tables.size() / e);
-  std::vector<std::uint16_t> shared;
-  for (std::size_t t = 0; t < renumber.size(); ++t) {
-    const auto first = out.tables.begin() + static_cast<std::ptrdiff_t>(t * e);
-    const std::string key(reinterpret_cast<const char*>(out.tables.data() + t * e), e * sizeof(std::uint16_t));
-    const auto found = stored.find(key);
-    if (found != stored.end()) {
-      renumber[t] = found->second;
-      continue;
-    }
-    renumber[t] = static_cast<std::uint16_t>(stored.size());
-    stored.emplace(key, renumber[t]);
-    shared.insert(shared.end(), first, first + static_cast<std::ptrdiff_t>(e));
+// Numbers distinct runs of values in the order they first appear; a run
+// met again gets the number it had. Along a plane face every voxel at the
+// same depth has the same brick and every superblock the same table, and the
+// index may name one of either many times (brick_grid.hpp).
+template <typename T>
+class DistinctRuns {
+ public:
+  // The run's number, and whether it is new.
+  std::pair<std::size_t, bool> Add(const T* run, std::size_t length) {
+    std::string key(reinterpret_cast<const char*>(run), length * sizeof(T));
+    const auto [at, added] = numbers_.emplace(std::move(key), numbers_.size());
+    return {at->second, added};
   }
-  for (std::uint16_t& d : out.directory) {
-    if (d != core::kNoBrick) d = renumber[d];
-  }
-  out.tables = std::move(shared);
-}
+  std::size_t size() const { return numbers_.size(); }
+
+ private:
+  std::unordered_map<std::string, std::size_t> numbers_;
+};
 
 // The two-level index of the kept voxels (brick_grid.hpp): voxel v names
-// brick number brick_of[v].
+// brick number brick_of[v], and superblocks with the same entries share a
+// table. The table limit applies to the shared tables.
 void BuildIndex(const core::VoxelGridGeometry& g, const std::vector<Candidate>& kept,
                 const std::vector<std::uint16_t>& brick_of, BrickData& out) {
   const std::uint32_t e = core::kBrickSuperblockEdge;
+  const std::size_t entries = core::kBrickTableEntries;
   const std::uint32_t sx = (g.nx + e - 1) / e, sy = (g.ny + e - 1) / e, sz = (g.nz + e - 1) / e;
-  out.directory.assign(std::size_t{sx} * sy * sz, core::kNoBrick);
-  out.tables.clear();
+  constexpr std::size_t kNone = ~std::size_t{0};
+  std::vector<std::size_t> own_table(std::size_t{sx} * sy * sz, kNone);  // per superblock, before sharing
+  std::vector<std::uint16_t> own_tables;
   for (std::size_t b = 0; b < kept.size(); ++b) {
     const Candidate& c = kept[b];
-    const std::size_t sb = (std::size_t{c.k / e} * sy + c.j / e) * sx + c.i / e;
-    if (out.directory[sb] == core::kNoBrick) {
-      const std::size_t table = out.tables.size() / core::kBrickTableEntries;
-      if (table >= core::kMaxBrickTables) {
-        throw ToolError("", "bricks",
-                        "more than " + std::to_string(core::kMaxBrickTables) +
-                            " brick tables; use a narrower fine_band_m or a coarser fine_voxel");
-      }
-      out.directory[sb] = static_cast<std::uint16_t>(table);
-      out.tables.resize(out.tables.size() + core::kBrickTableEntries, core::kNoBrick);
+    std::size_t& t = own_table[(std::size_t{c.k / e} * sy + c.j / e) * sx + c.i / e];
+    if (t == kNone) {
+      t = own_tables.size() / entries;
+      own_tables.resize(own_tables.size() + entries, core::kNoBrick);
     }
-    const std::size_t entry =
-        std::size_t{out.directory[sb]} * core::kBrickTableEntries + ((c.k % e) * e + c.j % e) * e + c.i % e;
-    out.tables[entry] = brick_of[b];
+    own_tables[t * entries + ((c.k % e) * e + c.j % e) * e + c.i % e] = brick_of[b];
   }
-  ShareIdenticalTables(out);
+  DistinctRuns<std::uint16_t> tables;
+  std::vector<std::size_t> shared(own_tables.size() / entries);
+  out.tables.clear();
+  for (std::size_t t = 0; t < shared.size(); ++t) {
+    const auto run = own_tables.begin() + static_cast<std::ptrdiff_t>(t * entries);
+    const auto [number, added] = tables.Add(&*run, entries);
+    shared[t] = number;
+    if (added) out.tables.insert(out.tables.end(), run, run + static_cast<std::ptrdiff_t>(entries));
+  }
+  if (tables.size() > core::kMaxBrickTables) {
+    throw ToolError("", "bricks",
+                    std::to_string(tables.size()) + " distinct brick tables, more than " +
+                        std::to_string(core::kMaxBrickTables) + "; use a narrower fine_band_m or a coarser fine_voxel");
+  }
+  out.directory.resize(own_table.size());
+  for (std::size_t sb = 0; sb < own_table.size(); ++sb) {
+    out.directory[sb] = own_table[sb] == kNone ? core::kNoBrick : static_cast<std::uint16_t>(shared[own_table[sb]]);
+  }
 }
 
 }  // namespace
@@ -262,10 +268,7 @@ void GenerateBricks(const Site& site, const std::vector<std::uint8_t>& codes, un
               [&](std::size_t c, unsigned) { bricks[c] = FineCodes(site, g, candidates[c], n, step_um); });
   std::vector<Candidate> kept;
   std::vector<std::uint16_t> brick_of;  // per kept voxel
-  // Bricks with identical codes are stored once: along a plane face every
-  // voxel at the same depth has the same brick, and the index may name one
-  // brick from many voxels (brick_grid.hpp).
-  std::unordered_map<std::string, std::uint16_t> stored;
+  DistinctRuns<std::uint8_t> stored;    // identical bricks are stored once
   BrickData& b = out.bricks;
   b.subdivision = n;
   b.fine_code_step_um = step_um;
@@ -283,21 +286,14 @@ void GenerateBricks(const Site& site, const std::vector<std::uint8_t>& codes, un
     b.band_max_code = std::max(b.band_max_code, coarse);
     out.fine_worst_slack_m = std::max(out.fine_worst_slack_m, bricks[c].worst_slack_m);
     kept.push_back(v);
-    const std::string key(bricks[c].codes.begin(), bricks[c].codes.end());
-    const auto found = stored.find(key);
-    if (found != stored.end()) {
-      brick_of.push_back(found->second);
-      continue;
-    }
-    if (stored.size() >= core::kMaxBricks) {
+    const auto [number, added] = stored.Add(bricks[c].codes.data(), bricks[c].codes.size());
+    if (number >= core::kMaxBricks) {
       throw ToolError(site.path, "grid.fine_band",
                       "more than " + std::to_string(core::kMaxBricks) +
                           " distinct fine bricks; use a narrower fine_band / fine_band_m or a coarser fine_voxel");
     }
-    const auto number = static_cast<std::uint16_t>(stored.size());
-    stored.emplace(key, number);
-    brick_of.push_back(number);
-    b.codes.insert(b.codes.end(), bricks[c].codes.begin(), bricks[c].codes.end());
+    brick_of.push_back(static_cast<std::uint16_t>(number));
+    if (added) b.codes.insert(b.codes.end(), bricks[c].codes.begin(), bricks[c].codes.end());
   }
   out.brick_voxels = kept.size();
   if (kept.empty()) {
