@@ -27,15 +27,18 @@ set(fw_data ${CMAKE_CURRENT_BINARY_DIR}/data)
 # simulator's (compare_with_sim.sh): fw_<board>_<what>_bit_identical_to_simulator.
 # Uses the caller's `board` and `fw`; an optional fourth argument names other
 # tables of the test data (default demo.img).
+# OUTCOMES: the filter outcomes the run must reach (compare_with_sim.sh).
 function(fw_compare_with_sim what scenario work)
+  cmake_parse_arguments(ARG "" "TABLES" "OUTCOMES" ${ARGN})
   set(tables demo.img)
-  if(ARGC GREATER 3)
-    set(tables ${ARGV3})
+  if(ARG_TABLES)
+    set(tables ${ARG_TABLES})
   endif()
+  list(JOIN ARG_OUTCOMES "," outcomes)
   add_test(NAME fw_${board}_${what}_bit_identical_to_simulator
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_with_sim.sh ${board} ${fw} ${fw_data}/${tables}
                    ${CMAKE_CURRENT_SOURCE_DIR}/data/${scenario}.json ${fw_data}/demo.machine_id
-                   $<TARGET_FILE:stickslip-sim> ${CMAKE_CURRENT_BINARY_DIR}/${work}-${board})
+                   $<TARGET_FILE:stickslip-sim> ${CMAKE_CURRENT_BINARY_DIR}/${work}-${board} "${outcomes}")
   set_tests_properties(fw_${board}_${what}_bit_identical_to_simulator PROPERTIES LABELS target TIMEOUT 180)
 endfunction()
 add_custom_command(OUTPUT ${fw_data}/demo.img ${fw_data}/demo.run ${fw_data}/paper.img ${fw_data}/demo_pipe.img
@@ -125,11 +128,11 @@ foreach(board mps2-an385 mps2-an500)
   if(TARGET stickslip-sim)
     # The same against the simulator itself: it compiles the scenario (with
     # seeded operator error) into the run script the board embeds.
-    fw_compare_with_sim(telemetry fw_demo_scenario sim-compare)
+    fw_compare_with_sim(telemetry fw_demo_scenario sim-compare OUTCOMES slid safe_state)
     # Every error class of the operator link, played by the scripted station
     # into the board's decoder: the counters, the degraded link and the
     # timeout bit-identical to the simulator (host_tests/tools/sim/link_faults_test.cpp).
-    fw_compare_with_sim(link_faults fw_link_faults_scenario link-faults)
+    fw_compare_with_sim(link_faults fw_link_faults_scenario link-faults OUTCOMES safe_state)
     # Fractional λ on: the approach band's slowing, bit-identical to the simulator.
     fw_compare_with_sim(approach_band fw_approach_band_scenario approach-band)
     # Warning zones on (a 21 cm band, k on one of the demo map's levels): the zones in telemetry, the warning
@@ -143,13 +146,13 @@ foreach(board mps2-an385 mps2-an500)
     set_tests_properties(fw_${board}_warning_zones_bit_identical_to_simulator PROPERTIES LABELS target TIMEOUT 300)
     # Curl in contact on, with a small work budget: curled slides and deferred
     # decisions, bit-identical to the simulator.
-    fw_compare_with_sim(curl_in_contact fw_curl_in_contact_scenario curl-in-contact)
+    fw_compare_with_sim(curl_in_contact fw_curl_in_contact_scenario curl-in-contact OUTCOMES slid deferred)
     # Every optional feature of the filter on at once, bit-identical to the simulator.
-    fw_compare_with_sim(all_features fw_all_features_scenario all-features)
+    fw_compare_with_sim(all_features fw_all_features_scenario all-features OUTCOMES slid deferred)
     # Self-collision on: the bucket pulled towards the body stops at k, bit-identical to the simulator.
     fw_compare_with_sim(self_collision fw_self_collision_scenario self-collision)
     # A buried pipe across the floor: the sliding bucket stops at k from it, bit-identical to the simulator.
-    fw_compare_with_sim(utility fw_utility_scenario utility demo_pipe.img)
+    fw_compare_with_sim(utility fw_utility_scenario utility TABLES demo_pipe.img OUTCOMES stuck)
     # An injected stuck boom encoder (from cycle 50) latches sensor_fault on
     # the board, bit-identically to the simulator (docs/reliability.md).
     add_test(NAME fw_${board}_sensor_fault_latches_bit_identical_to_simulator
