@@ -1,6 +1,7 @@
 #include "core/cycle/motion.hpp"
 
 #include "core/fixed/fixed_math.hpp"
+#include "core/kinematics/joint_range.hpp"
 
 namespace core::cycle {
 namespace {
@@ -23,14 +24,15 @@ enum class StepFit : std::uint8_t { kFits, kShortened, kRefused };
 // reach, rounded up twice a joint, so scaling (towards zero) lets it grow
 // back by at most 2 µm a joint: room keeps that margin, and the re-check
 // passes by construction (it stays, as the proof's witness).
-StepFit FitStepBound(const ControllerState& state, std::int32_t limit_um, const JointAngles& reference,
-                     JointAngles& q) {
+StepFit FitStepBound(const ExcavatorParams& p, const ControllerState& state, std::int32_t limit_um,
+                     const JointAngles& reference, JointAngles& q) {
   const std::int64_t bound = SphereStepBoundUm(state, reference, q);
   if (bound <= limit_um) return StepFit::kFits;
   const std::int64_t room = std::int64_t{limit_um} - 2 * std::int64_t{kJointCount};
   if (room <= 0) return StepFit::kRefused;
   for (std::uint32_t j = 0; j < kJointCount; ++j) {
-    const std::int64_t delta = SubWrap(q.q[j], reference.q[j]).raw;  // |delta| <= 2^31, room < 2^31
+    // |delta| <= the joint's rate step < 2^31 (the caller's rate limit), room < 2^31.
+    const std::int64_t delta = JointStep(RangeOf(p, j), reference.q[j], q.q[j]);
     q.q[j] = AddWrap(reference.q[j], {static_cast<std::int32_t>(delta * room / bound)});
   }
   return SphereStepBoundUm(state, reference, q) <= limit_um ? StepFit::kShortened : StepFit::kRefused;
@@ -145,7 +147,7 @@ bool MotionContext::operator()(const Vec3Um& translation_um, Attitude mode, Pose
   std::int64_t delta[kJointCount];
   std::int64_t worst_num = 1, worst_den = 1;  // largest |Δθ| / limit, as a fraction
   for (std::uint32_t j = 0; j < kJointCount; ++j) {
-    delta[j] = SubWrap(q.q[j], reference.q[j]).raw;
+    delta[j] = JointStep(RangeOf(*params, j), reference.q[j], q.q[j]);  // along the range: |delta| < 2^32
     const std::int64_t limit = fx::Max(
         1, static_cast<std::int32_t>(Increment(params->joint_rate_max_per_s[j].raw, kStickFull, config->period_us)));
     if (fx::Abs64(delta[j]) * worst_den > limit * worst_num) {
@@ -164,7 +166,7 @@ bool MotionContext::operator()(const Vec3Um& translation_um, Attitude mode, Pose
   // bound (<= k) in one cycle. A longer step (a long period, full stick) is
   // shortened to fit, keeping its direction, rather than refused: refusing
   // would freeze the machine at every full deflection.
-  const StepFit fit = FitStepBound(*state, config->max_sphere_step_um, reference, q);
+  const StepFit fit = FitStepBound(*params, *state, config->max_sphere_step_um, reference, q);
   if (fit == StepFit::kRefused) return false;
   clipped = clipped || fit == StepFit::kShortened;
   last_poses = ForwardKinematics(*params, q);

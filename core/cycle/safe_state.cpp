@@ -1,5 +1,7 @@
 #include "core/cycle/safe_state.hpp"
 
+#include "core/kinematics/joint_range.hpp"
+
 namespace core::cycle {
 namespace {
 
@@ -9,12 +11,16 @@ bool CommandPlausible(const OperatorCommand& c) {
   return InRange(c.reach) && InRange(c.swing) && InRange(c.lift) && InRange(c.curl);
 }
 
-// Measured joints must lie inside the limits, with a margin for sensor noise.
+// Measured joints must lie inside the limits, with a margin for sensor noise,
+// along each range (joint_range.hpp): a bucket read a hair past -180° is
+// just past its limit, not at +179.9°.
 bool JointsPlausible(const ExcavatorParams& p, const JointAngles& q) {
   constexpr std::int64_t kMargin = std::int64_t{1} << 24;  // 1.4°
   for (std::uint32_t j = 0; j < kJointCount; ++j) {
-    if (q.q[j].raw < std::int64_t{p.joint_min[j].raw} - kMargin) return false;
-    if (q.q[j].raw > std::int64_t{p.joint_max[j].raw} + kMargin) return false;
+    const JointRange r = RangeOf(p, j);
+    if (r.whole_turn) continue;
+    const std::int64_t u = OffsetInRange(r, q.q[j]);
+    if (u < r.lo_offset - kMargin || u > r.hi_offset + kMargin) return false;
   }
   return true;
 }

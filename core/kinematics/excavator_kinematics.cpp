@@ -1,6 +1,7 @@
 #include "core/kinematics/excavator_kinematics.hpp"
 
 #include "core/fixed/fixed_math.hpp"
+#include "core/kinematics/joint_range.hpp"
 
 namespace core {
 namespace {
@@ -12,19 +13,6 @@ PoseUm Yaw(BinaryAngle a) { return {RotationZ(SinCos(a)), {0, 0, 0}}; }
 PoseUm Pitch(BinaryAngle a) { return {RotationPitchUp(SinCos(a)), {0, 0, 0}}; }
 
 std::int32_t MulQ30(std::int32_t a_um, std::int32_t q30) { return fx::MulShiftRound(a_um, q30, kQ30Bits); }
-
-// Clamp a joint into [min, max], comparing as signed angles.
-BinaryAngle Clamp(BinaryAngle v, BinaryAngle lo, BinaryAngle hi, bool& clipped) {
-  if (v.raw < lo.raw) {
-    clipped = true;
-    return lo;
-  }
-  if (v.raw > hi.raw) {
-    clipped = true;
-    return hi;
-  }
-  return v;
-}
 
 }  // namespace
 
@@ -149,10 +137,13 @@ IkResult InverseKinematics(const ExcavatorParams& p, const Vec3Um& teeth_um, Bin
   const BinaryAngle theta3 = SubWrap(SubWrap(attitude, theta1), theta2);
 
   bool clipped = false;
-  r.q.q[kSwing] = Clamp(teeth.swing, p.joint_min[kSwing], p.joint_max[kSwing], clipped);
-  r.q.q[kBoom] = Clamp(theta1, p.joint_min[kBoom], p.joint_max[kBoom], clipped);
-  r.q.q[kStick] = Clamp(theta2, p.joint_min[kStick], p.joint_max[kStick], clipped);
-  r.q.q[kBucket] = Clamp(theta3, p.joint_min[kBucket], p.joint_max[kBucket], clipped);
+  // From the hint, the short way, stopping at a limit (joint_range.hpp): an
+  // angle past a limit goes to that limit, also where a range reaches the
+  // wrap at ±180°.
+  r.q.q[kSwing] = StepWithinRange(RangeOf(p, kSwing), hint.q[kSwing], teeth.swing, clipped);
+  r.q.q[kBoom] = StepWithinRange(RangeOf(p, kBoom), hint.q[kBoom], theta1, clipped);
+  r.q.q[kStick] = StepWithinRange(RangeOf(p, kStick), hint.q[kStick], theta2, clipped);
+  r.q.q[kBucket] = StepWithinRange(RangeOf(p, kBucket), hint.q[kBucket], theta3, clipped);
   if (clipped) r.status = IkStatus::kClipped;
   return r;
 }

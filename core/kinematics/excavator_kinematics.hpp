@@ -58,6 +58,8 @@ struct IkResult {
 // Joints that put the teeth at `teeth_um` with attitude φ. The elbow
 // solution is the excavator's (stick folded under the boom: stick angle
 // <= 0). Swing keeps `hint`'s value when the point is on the swing axis.
+// Each joint moves from `hint` the short way and stops at the limit it
+// meets (joint_range.hpp, StepWithinRange): kClipped then.
 IkResult InverseKinematics(const ExcavatorParams& p, const Vec3Um& teeth_um, BinaryAngle attitude,
                            const JointAngles& hint);
 

@@ -39,5 +39,5 @@ stickslip_add_gtest(core_link_test
   SOURCES link/safety_crc_test.cpp link/link_frame_test.cpp link/link_monitor_test.cpp link/cobs_test.cpp
   LIBS stickslip_core)
 
-stickslip_add_gtest(kinematics_test SOURCES kinematics/kinematics_test.cpp LIBS stickslip_core stickslip_test_support)
+stickslip_add_gtest(kinematics_test SOURCES kinematics/kinematics_test.cpp kinematics/joint_range_test.cpp LIBS stickslip_core stickslip_test_support)
 stickslip_add_gtest(controller_test SOURCES cycle/controller_test.cpp LIBS stickslip_core stickslip_test_support)

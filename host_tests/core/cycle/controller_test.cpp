@@ -160,6 +160,32 @@ TEST(Controller, ImplausibleJointsLatchSensorFault) {
   EXPECT_EQ(out.telemetry.fault, core::FaultCode::kSensorFault);
 }
 
+// A bucket whose range reaches -180° (the reference machine's, -180° to 30°):
+// a reading a hair past the limit is noise at the limit, not an implausible
+// +179.98°, and no command takes the setpoint past it into the arc the joint
+// cannot reach (joint_range.hpp).
+TEST(Controller, ABucketAtItsMinus180LimitStaysPlausibleAndInsideItsRange) {
+  static const auto tables = [] {
+    tools::ImageContents c = test_support::TestContents({}, [](double, double, double z) { return z + 4.9; });
+    c.kinematics->joint_min[core::kBucket] = {INT32_MIN};  // -180°
+    return test_support::MakeTables(c);
+  }();
+  Harness h(tables);
+  const core::BinaryAngle hi = tables.view.kinematics.joint_max[core::kBucket];
+  h.joints.q[core::kBucket] = Deg(-180.02);  // +179.98° as a binary angle
+  EXPECT_EQ(h.Cycle(Cmd(0, 0, 0, 0)).telemetry.fault, core::FaultCode::kNone);
+  int limited = 0;
+  for (const int curl : {-1000, 1000, -1000}) {
+    for (int i = 0; i < 60; ++i) {
+      const core::CycleOutput out = h.Cycle(Cmd(0, 0, 0, curl));
+      ASSERT_EQ(out.telemetry.fault, core::FaultCode::kNone) << "curl " << curl << " cycle " << i;
+      EXPECT_LE(out.setpoint.q[core::kBucket].raw, hi.raw) << "past -180° into the unreachable arc, cycle " << i;
+      limited += out.telemetry.status == core::CycleStatus::kJointLimited;
+    }
+  }
+  EXPECT_GT(limited, 0);  // the run reached the -180° limit
+}
+
 TEST(Controller, InvalidTablesLatchAForeverSafeState) {
   test_support::TestTables broken = FreeTables();
   broken.view.has_kinematics = false;

@@ -90,7 +90,10 @@ TEST(InverseKinematics, RoundTripsForwardKinematicsOverJointRange) {
     if (std::abs(std::cos(Rad(q.q[2]))) > 0.999) continue;
     const auto fk = core::ForwardKinematics(p, q);
     core::JointAngles hint = q;
-    hint.q[0] = core::AddWrap(q.q[0], core::AngleFromMillidegrees(5000));  // swing comes from the point itself
+    // Swing comes from the point itself; the hint stays 5° away inside the
+    // range (this range stops 0.01° short of a whole turn, and IK steps from
+    // the hint without crossing that gap).
+    hint.q[0] = core::AddWrap(q.q[0], core::AngleFromMillidegrees(q.q[0].raw > 0 ? -5000 : 5000));
     const core::IkResult ik = core::InverseKinematics(p, fk.teeth_um, fk.attitude, hint);
     ASSERT_NE(ik.status, core::IkStatus::kUnreachable) << "i=" << i;
     for (int j = 0; j < 4; ++j) worst = std::max<std::int64_t>(worst, std::abs(core::SubWrap(ik.q.q[j], q.q[j]).raw));
