@@ -97,7 +97,9 @@ std::vector<tools::ImageLink> MachineLinks(bool paper) {
     Row(links[core::kLinkTracks].spheres, 3, Mm(-2000), Mm(2000), Mm(500), Mm(500), 2, Mm(2800));
     Row(links[core::kLinkHouse].spheres, 3, Mm(-1500), Mm(1500), Mm(-400), Mm(500), 2, Mm(2000));
     Row(links[core::kLinkBoom].spheres, 8, Mm(0), Mm(5700), 0, Mm(400));
-    Row(links[core::kLinkStick].spheres, 6, Mm(0), Mm(2400), 0, Mm(300));  // ends 0.5 m short of the bucket pin, so the bucket reaches the floor first
+    // The stick's row ends 0.5 m short of the bucket pin, so that the
+    // bucket, not the sticky stick, reaches the floor first.
+    Row(links[core::kLinkStick].spheres, 6, Mm(0), Mm(2400), 0, Mm(300));
     Row(links[core::kLinkBucket].spheres, 5, Mm(200), Mm(1500), kBucketGridZUm, kBucketSphereRadiusUm, 4, Mm(1000));
   }
   return links;
