@@ -8,6 +8,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 # the one rotation type.
 add_library(stickslip_tool_common STATIC
   common/atomic_file.cpp
+  common/brick_data.cpp
   common/incursion_line.cpp
   common/json_reader.cpp
   common/mesh_geometry.cpp

@@ -7,7 +7,10 @@
 // The index is two-level, so that it costs almost nothing where there are no
 // bricks: one u16 per superblock of 4 x 4 x 4 coarse voxels (the directory)
 // names a table of 64 u16 brick numbers, one per coarse voxel of that
-// superblock, or kNoBrick. A lookup is two u16 reads and one byte read.
+// superblock, or kNoBrick. A lookup is two u16 reads and one byte read. The
+// directory covers only the box of superblocks that hold bricks: outside it
+// no voxel has one, and a site's bricks near its stencils leave most of a
+// large map without a directory entry.
 // Voxels with identical bricks may name the same brick, and superblocks with
 // identical tables the same table, which is how a plane face's many bricks
 // fit in a small section.
@@ -33,7 +36,11 @@ struct BrickGrid {
   std::uint8_t band_max_code = 0;      // coarse codes above this have no brick
   std::uint32_t brick_count = 0;       // 0: no bricks
   std::uint32_t table_count = 0;
-  std::uint32_t directory_count = 0;  // ceil(nx/4) * ceil(ny/4) * ceil(nz/4)
+  // The directory's box, in superblocks: the first one on each axis and how
+  // many (each >= 1); directory_count = box_count[0] * box_count[1] * box_count[2].
+  std::uint32_t box_first[3] = {0, 0, 0};
+  std::uint32_t box_count[3] = {0, 0, 0};
+  std::uint32_t directory_count = 0;
   const std::uint16_t* directory = nullptr;
   const std::uint16_t* tables = nullptr;  // table_count * 64
   const std::uint8_t* codes = nullptr;    // brick_count * n^3

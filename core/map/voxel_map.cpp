@@ -67,15 +67,20 @@ Result<VoxelMapView> VoxelMapView::WithBricks(const BrickGrid& b) const {
   if (b.directory == nullptr || b.tables == nullptr || b.codes == nullptr) return Status::kInvalidArgument;
   if (b.brick_count > kMaxBricks || b.table_count > kMaxBrickTables || b.table_count == 0) return Status::kOutOfRange;
   const std::uint32_t e = kBrickSuperblockEdge;
-  const std::uint32_t sx = (std::uint32_t{geometry_.nx} + e - 1) / e;
-  const std::uint32_t sy = (std::uint32_t{geometry_.ny} + e - 1) / e;
-  const std::uint32_t sz = (std::uint32_t{geometry_.nz} + e - 1) / e;
-  if (std::uint64_t{b.directory_count} != std::uint64_t{sx} * sy * sz) return Status::kOutOfRange;
+  const std::uint32_t superblocks[3] = {(std::uint32_t{geometry_.nx} + e - 1) / e,
+                                        (std::uint32_t{geometry_.ny} + e - 1) / e,
+                                        (std::uint32_t{geometry_.nz} + e - 1) / e};
+  std::uint64_t box_entries = 1;
+  for (int a = 0; a < 3; ++a) {  // in 64 bits: first + count must not wrap
+    if (b.box_count[a] == 0 || std::uint64_t{b.box_first[a]} + b.box_count[a] > superblocks[a]) {
+      return Status::kOutOfRange;
+    }
+    box_entries *= b.box_count[a];
+  }
+  if (std::uint64_t{b.directory_count} != box_entries) return Status::kOutOfRange;
   if (!EntriesBelow(b.directory, b.directory_count, b.table_count)) return Status::kOutOfRange;
   if (!EntriesBelow(b.tables, b.table_count * kBrickTableEntries, b.brick_count)) return Status::kOutOfRange;
   view.bricks_ = b;
-  view.superblocks_x_ = sx;
-  view.superblocks_y_ = sy;
   view.brick_bytes_ = b.subdivision * b.subdivision * b.subdivision;
   view.fine_half_diagonal_um_ = HalfDiagonalUm(b.fine_voxel_um);
   view.band_limit_ = b.band_max_code;

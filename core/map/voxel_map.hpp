@@ -143,7 +143,7 @@ class VoxelMapView {
 
   // The same view with fine bricks. Checks the brick geometry against this
   // map (ρ divisible by n, ρ / n and δ_f within the map's bounds, the
-  // superblock grid's size) and every index of the two-level table against
+  // directory's box within the superblock grid) and every index of the two-level table against
   // the counts (kInvalidArgument, kOutOfRange); codes need no check (any
   // byte is a code).
   Result<VoxelMapView> WithBricks(const BrickGrid& bricks) const;
@@ -153,10 +153,15 @@ class VoxelMapView {
   std::int32_t fine_half_diagonal_um() const { return fine_half_diagonal_um_; }
 
   // The brick of coarse voxel (i, j, k), or kNoBrick. The indices must be
-  // inside the map; every table entry was checked by WithBricks.
+  // inside the map; every table entry was checked by WithBricks. A
+  // superblock before the box wraps to a large offset and reads as outside.
   std::uint16_t BrickOf(std::uint32_t i, std::uint32_t j, std::uint32_t k) const {
     const std::uint32_t e = kBrickSuperblockEdge;
-    const std::uint16_t t = bricks_.directory[((k / e) * superblocks_y_ + j / e) * superblocks_x_ + i / e];
+    const std::uint32_t bx = i / e - bricks_.box_first[0];
+    const std::uint32_t by = j / e - bricks_.box_first[1];
+    const std::uint32_t bz = k / e - bricks_.box_first[2];
+    if (bx >= bricks_.box_count[0] || by >= bricks_.box_count[1] || bz >= bricks_.box_count[2]) return kNoBrick;
+    const std::uint16_t t = bricks_.directory[(bz * bricks_.box_count[1] + by) * bricks_.box_count[0] + bx];
     if (t == kNoBrick) return kNoBrick;
     return bricks_.tables[std::uint32_t{t} * kBrickTableEntries + ((k % e) * e + j % e) * e + i % e];
   }
@@ -190,8 +195,6 @@ class VoxelMapView {
   const std::uint8_t* codes_ = nullptr;
   std::int32_t half_diagonal_um_ = 0;
   BrickGrid bricks_{};
-  std::uint32_t superblocks_x_ = 0;
-  std::uint32_t superblocks_y_ = 0;
   std::uint32_t brick_bytes_ = 0;  // n^3
   std::int32_t fine_half_diagonal_um_ = 0;
   std::int32_t band_limit_ = -1;  // band_max_code, or -1 without bricks

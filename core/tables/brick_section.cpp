@@ -6,6 +6,7 @@ namespace core {
 namespace {
 
 using image::ReadI32;
+using image::ReadU16;
 using image::ReadU32;
 
 ImageFault Refuse(ImageFault why, std::size_t field, std::uint32_t& at) {
@@ -42,20 +43,29 @@ ImageFault ReadBrickSection(const std::uint8_t* img, std::uint32_t section_offse
   }
   if (!InRange(fine_slack, 0, kCodeMax * fine_step))
     return Refuse(ImageFault::kBadBricks, image::offset::kFineSlackUm, at);
-  const VoxelGridGeometry& g = map.geometry();
-  const std::uint32_t e = kBrickSuperblockEdge;
-  // In 64 bits: on no map does it reach 2^32 (nx ny nz < 2^32), but the
-  // size check below must not rest on that.
-  const std::uint64_t directory64 = std::uint64_t{(g.nx + e - 1) / e} * ((g.ny + e - 1) / e) * ((g.nz + e - 1) / e);
+  if (section_size < image::kBrickBoxBytes) return Refuse(ImageFault::kBadBricks, image::offset::kBricksSize, at);
+  const std::uint8_t* box = img + section_offset;
+  if (ReadU32(box + image::brick_box_offset::kReserved) != 0) {
+    return Refuse(ImageFault::kReservedNonzero, section_offset + image::brick_box_offset::kReserved, at);
+  }
+  BrickGrid grid;
+  // Each u16: the product stays below 2^48, and the box's bounds against the
+  // map are WithBricks' to check.
+  std::uint64_t directory64 = 1;
+  for (std::size_t a = 0; a < 3; ++a) {
+    grid.box_first[a] = ReadU16(box + image::brick_box_offset::kFirst + 2 * a);
+    grid.box_count[a] = ReadU16(box + image::brick_box_offset::kCount + 2 * a);
+    directory64 *= grid.box_count[a];
+  }
   if (directory64 > section_size) return Refuse(ImageFault::kBadBricks, image::offset::kBricksSize, at);
   const auto directory = static_cast<std::uint32_t>(directory64);
-  const std::uint64_t expected =
-      2 * std::uint64_t{directory} + 2 * std::uint64_t{kBrickTableEntries} * tables + std::uint64_t{count} * n * n * n;
+  const std::uint64_t expected = image::kBrickBoxBytes + 2 * std::uint64_t{directory} +
+                                 2 * std::uint64_t{kBrickTableEntries} * tables + std::uint64_t{count} * n * n * n;
   if (section_size != expected) return Refuse(ImageFault::kBadBricks, image::offset::kBricksSize, at);
-  // Two-byte entries at a 16-byte aligned offset: aligned u16 reads on the
-  // little-endian targets we build for, as the sphere records are.
-  const auto* dir = reinterpret_cast<const std::uint16_t*>(img + section_offset);
-  BrickGrid grid;
+  // Two-byte entries 16 bytes after a 16-byte aligned offset: aligned u16
+  // reads on the little-endian targets we build for, as the sphere records are.
+  const auto* dir = reinterpret_cast<const std::uint16_t*>(img + section_offset + image::kBrickBoxBytes);
+  const VoxelGridGeometry& g = map.geometry();
   grid.subdivision = n;
   grid.fine_voxel_um = g.voxel_um / static_cast<std::int32_t>(n);
   grid.fine_code_step_um = fine_step;
@@ -65,7 +75,8 @@ ImageFault ReadBrickSection(const std::uint8_t* img, std::uint32_t section_offse
   grid.directory_count = directory;
   grid.directory = dir;
   grid.tables = dir + directory;
-  grid.codes = img + section_offset + 2 * std::size_t{directory} + 2 * std::size_t{kBrickTableEntries} * tables;
+  grid.codes = img + section_offset + image::kBrickBoxBytes + 2 * std::size_t{directory} +
+               2 * std::size_t{kBrickTableEntries} * tables;
   const Result<VoxelMapView> with = map.WithBricks(grid);
   if (!with.ok()) return Refuse(ImageFault::kBadBricks, image::offset::kBricksOffset, at);
   map = with.value();

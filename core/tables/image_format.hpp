@@ -1,9 +1,10 @@
-// The table image, version 3: one binary blob that the table tools write and
+// The table image, version 4: one binary blob that the table tools write and
 // both the firmware and the host HAL read. All fields are little-endian.
 //
 //   offset  size  field
 //   0       4     magic "SSLP" (0x504C5353)
-//   4       2     format version (3; version 2, without the utilities
+//   4       2     format version (4; version 3, with a brick directory
+//                 over the whole map, version 2, without the utilities
 //                 section, and version 1, without bricks, are refused)
 //   6       2     header size in bytes (160)
 //   8       4     image size in bytes, header included
@@ -35,15 +36,19 @@
 //   156     4     utility count U (<= kMaxUtilityCapsules, 64); section size 32 U
 //
 // Brick section (core/map/brick_grid.hpp), all little-endian:
-//   D u16 directory entries, D = ceil(nx/4) * ceil(ny/4) * ceil(nz/4), one
-//     per superblock of 4^3 coarse voxels (x fastest): a table number < T,
-//     or 0xFFFF (no brick in the superblock; superblocks whose tables are
-//     identical may name the same one);
+//   the directory's box, 16 bytes: the first superblock (of 4^3 coarse
+//     voxels) x0, y0, z0 and the box's size in superblocks bx, by, bz (u16
+//     each; each size >= 1 and x0 + bx <= ceil(nx/4), alike on y and z),
+//     then a reserved u32, 0;
+//   D u16 directory entries, D = bx * by * bz, one per superblock of the box
+//     (x fastest): a table number < T, or 0xFFFF (no brick in the
+//     superblock; superblocks whose tables are identical may name the same
+//     one); no voxel outside the box has a brick;
 //   T * 64 u16 table entries, one per coarse voxel of the superblock
 //     ((k % 4) * 16 + (j % 4) * 4 + i % 4): a brick number < B, or 0xFFFF
 //     (voxels whose bricks are identical may name the same one);
 //   B * n^3 u8 fine codes, brick by brick, x fastest inside a brick;
-//   section size = 2 D + 128 T + B n^3 exactly.
+//   section size = 16 + 2 D + 128 T + B n^3 exactly.
 //
 // Utility record (core/clearance/utility_clearance.hpp), one capsule: ends
 // a and b (x, y, z each, i32 µm, map frame, |v| <= 2^28), radius (i32 µm,
@@ -63,9 +68,11 @@
 namespace core::image {
 
 inline constexpr std::uint32_t kMagic = 0x504C5353u;  // "SSLP" read as LE u32
-inline constexpr std::uint16_t kFormatVersion = 3;
+inline constexpr std::uint16_t kFormatVersion = 4;
 inline constexpr std::uint16_t kFormatVersionWithoutBricks = 1;     // refused with its own fault
 inline constexpr std::uint16_t kFormatVersionWithoutUtilities = 2;  // refused with its own fault
+inline constexpr std::uint16_t kFormatVersionWholeDirectory = 3;    // refused with its own fault
+inline constexpr std::uint32_t kBrickBoxBytes = 16;                 // the brick section's first record
 inline constexpr std::uint32_t kUtilityRecordBytes = 32;
 inline constexpr std::uint32_t kHeaderBytes = 160;
 inline constexpr std::uint32_t kLinkRecordBytes = 32;
@@ -117,6 +124,13 @@ inline constexpr std::size_t kFineCodeStepUm = 148;
 inline constexpr std::size_t kFineSlackUm = 152;
 inline constexpr std::size_t kUtilityCount = 156;
 }  // namespace offset
+
+// The brick section's box record, from the section's start.
+namespace brick_box_offset {
+inline constexpr std::size_t kFirst = 0;      // x0, y0, z0 (u16 each)
+inline constexpr std::size_t kCount = 6;      // bx, by, bz (u16 each)
+inline constexpr std::size_t kReserved = 12;  // u32, 0
+}  // namespace brick_box_offset
 
 namespace link_offset {
 inline constexpr std::size_t kName = 0;

@@ -116,13 +116,17 @@ const char* ImageFaultName(ImageFault fault) {
     case ImageFault::kFormatVersion1:
       return "table image format version 1 is no longer read; rebuild with stickslip-tables build";
     case ImageFault::kBadBricks:
-      return "bad_bricks: brick subdivision, fine code step, fine slack, section size or a brick index out of range";
+      return "bad_bricks: brick subdivision, fine code step, fine slack, directory box, section size or a brick "
+             "index out of range";
     case ImageFault::kFormatVersion2:
       return "table image format version 2 (pipes in the voxel map, not sticky) is no longer read; rebuild with "
              "stickslip-tables build";
     case ImageFault::kBadUtility:
       return "bad_utility: a utility capsule needs ends within +-268 m, a radius of 0 < r <= 10 m and its reserved "
              "word 0, and at most 64 capsules";
+    case ImageFault::kFormatVersion3:
+      return "table image format version 3 (a brick directory over the whole map) is no longer read; rebuild with "
+             "stickslip-tables build";
   }
   return "unknown";
 }
@@ -134,7 +138,8 @@ Status ImageFaultStatus(ImageFault fault) {
     case ImageFault::kBadCrc: return Status::kDataLoss;
     case ImageFault::kBadVersion:
     case ImageFault::kFormatVersion1:
-    case ImageFault::kFormatVersion2: return Status::kUnimplemented;
+    case ImageFault::kFormatVersion2:
+    case ImageFault::kFormatVersion3: return Status::kUnimplemented;
     case ImageFault::kWrongMachine: return Status::kPermissionDenied;
     case ImageFault::kCapacity: return Status::kResourceExhausted;
     case ImageFault::kSuggestedKOutOfRange:
@@ -246,6 +251,9 @@ Status CheckFrame(const std::uint8_t* img, std::size_t available, std::uint32_t 
   }
   if (version == image::kFormatVersionWithoutUtilities) {
     return Fail(r, ImageFault::kFormatVersion2, image::offset::kVersion);
+  }
+  if (version == image::kFormatVersionWholeDirectory) {
+    return Fail(r, ImageFault::kFormatVersion3, image::offset::kVersion);
   }
   if (version != image::kFormatVersion) return Fail(r, ImageFault::kBadVersion, image::offset::kVersion);
   if (ReadU16(img + image::offset::kHeaderSize) != image::kHeaderBytes) {

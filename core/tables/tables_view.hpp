@@ -48,8 +48,9 @@ enum class ImageFault : std::uint8_t {
   kBadBricks,       // the brick section: n, δ_f, slack, sizes or an index out of range
   kFormatVersion2,  // the previous format, without the utilities section: rebuild the image
   kBadUtility,      // a utility record: an end beyond ±2^28 µm, a radius out of 0 < r <= 10 m, reserved bytes
+  kFormatVersion3,  // the previous format, with a brick directory over the whole map: rebuild the image
 };
-inline constexpr ImageFault kLastImageFault = ImageFault::kBadUtility;
+inline constexpr ImageFault kLastImageFault = ImageFault::kFormatVersion3;
 
 const char* ImageFaultName(ImageFault fault);
 Status ImageFaultStatus(ImageFault fault);

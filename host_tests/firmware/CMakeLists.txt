@@ -119,7 +119,7 @@ foreach(board mps2-an385 mps2-an500)
            COMMAND ${qemu_run} --board ${board} --elf ${fw} ${demo} --exit 0
                    --expect "stickslip firmware on ${board}: boot" --expect "tables ok: machine fw-test-demo"
                    --expect "RUN END cycles=365 " --reject "REJECTED" --reject "FAULT" --expect "overruns=0 "
-                   --expect "rom test: 230112 bytes in slices of 2048" --reject "CORRUPTED")
+                   --expect "rom test: 224832 bytes in slices of 2048" --reject "CORRUPTED")
   add_test(NAME fw_${board}_telemetry_bit_identical_to_host
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_tlm.sh ${board} ${fw} ${fw_data}/demo.img
                    ${fw_data}/demo.run ${CMAKE_CURRENT_BINARY_DIR}/compare-${board}

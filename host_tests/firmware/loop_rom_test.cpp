@@ -69,8 +69,8 @@ TEST(LoopRomTest, UntouchedImageRunsClean) {
   const LoopRun r = RunDemo(kNoFlip, 0);
   ASSERT_EQ(r.tlm.size(), 365u);
   EXPECT_TRUE(Logged(r,
-                     "rom test: 230112 bytes in slices of 2048, a pass every 113 cycles; "
-                     "a flipped bit is reported within 226 cycles"));
+                     "rom test: 224832 bytes in slices of 2048, a pass every 110 cycles; "
+                     "a flipped bit is reported within 220 cycles"));
   EXPECT_FALSE(Logged(r, "CORRUPTED"));
   EXPECT_EQ(FirstTablesFault(r), kNoFlip);
   EXPECT_EQ(r.exit_code, 0);
@@ -79,14 +79,14 @@ TEST(LoopRomTest, UntouchedImageRunsClean) {
 TEST(LoopRomTest, FlipBehindTheScanIsReportedByTheNextPass) {
   // Slice 17 (bytes 34,816..36,863) was checked at cycle 17, and cycle 100
   // is past it; a flip there is only seen when the next pass ends, at cycle
-  // 2 x 113 - 1 = 225.
+  // 2 x 110 - 1 = 219.
   const LoopRun r = RunDemo(100, 17 * 2048 + 1024);
   EXPECT_TRUE(Logged(r, "TABLES CORRUPTED at run time")) << "no report";
-  EXPECT_TRUE(Logged(r, "(cycle 225, after 1 good passes)"));
+  EXPECT_TRUE(Logged(r, "(cycle 219, after 1 good passes)"));
   const std::uint32_t found = FirstTablesFault(r);
   ASSERT_NE(found, kNoFlip);
-  EXPECT_EQ(found, 225u);
-  EXPECT_LE(found - 100, core::ImageScrubDetectionBoundCycles(230112));
+  EXPECT_EQ(found, 219u);
+  EXPECT_LE(found - 100, core::ImageScrubDetectionBoundCycles(224832));
   for (const core::TelemetryRecord& t : r.tlm) {
     if (t.cycle < found) continue;
     EXPECT_EQ(t.fault, core::FaultCode::kTablesInvalid) << "cycle " << t.cycle;
@@ -98,8 +98,8 @@ TEST(LoopRomTest, FlipBehindTheScanIsReportedByTheNextPass) {
 TEST(LoopRomTest, FlipAheadOfTheScanIsReportedByThePassUnderWay) {
   // Cycle 20: the first pass has not reached byte 150,000 (slice 73) yet.
   const LoopRun r = RunDemo(20, 150000);
-  EXPECT_EQ(FirstTablesFault(r), 112u);
-  EXPECT_TRUE(Logged(r, "(cycle 112, after 0 good passes)"));
+  EXPECT_EQ(FirstTablesFault(r), 109u);
+  EXPECT_TRUE(Logged(r, "(cycle 109, after 0 good passes)"));
 }
 
 TEST(LoopRomTest, FlipInTheHeaderIsReported) {
@@ -107,7 +107,7 @@ TEST(LoopRomTest, FlipInTheHeaderIsReported) {
   const std::uint32_t found = FirstTablesFault(r);
   ASSERT_NE(found, kNoFlip);
   EXPECT_GT(found, 200u);
-  EXPECT_LE(found - 200, core::ImageScrubDetectionBoundCycles(230112));
+  EXPECT_LE(found - 200, core::ImageScrubDetectionBoundCycles(224832));
 }
 
 }  // namespace

@@ -51,7 +51,7 @@ ImageLayout LayOut(const ImageContents& c, std::uint64_t voxels, std::uint64_t s
   const std::uint32_t spheres_offset = AlignUp(links_offset + c.links.size() * kLinkRecordBytes);
   const std::uint32_t kin_offset = AlignUp(spheres_offset + sphere_count * kSphereRecordBytes);
   const std::uint32_t kin_size = c.kinematics ? kKinematicsBytes : 0;
-  const std::uint64_t bricks_size = c.bricks.SectionBytes();
+  const std::uint64_t bricks_size = c.bricks.SectionBytes(c.geometry.nx, c.geometry.ny, c.geometry.nz);
   const std::uint64_t bricks_offset = AlignUp(std::uint64_t{kin_offset} + kin_size);
   const std::uint64_t utilities_offset = AlignUp(bricks_offset + bricks_size);
   const std::uint64_t utilities_size = c.utilities.size() * std::uint64_t{kUtilityRecordBytes};
@@ -111,9 +111,15 @@ void WriteHeader(const ImageContents& c, const ImageLayout& layout, std::uint64_
   WriteI32(h + offset::kFineSlackUm, c.bricks.fine_slack_um);
 }
 
-// The brick section: directory, tables, codes (image_format.hpp).
-void WriteBricks(const BrickData& b, std::uint8_t* dst) {
-  for (const std::uint16_t d : b.directory) {
+// The brick section: the directory's box, the directory, tables, codes
+// (image_format.hpp).
+void WriteBricks(const BrickData& b, const BrickDirectoryBox& box, std::uint8_t* dst) {
+  for (int a = 0; a < 3; ++a) {
+    WriteU16(dst + brick_box_offset::kFirst + 2 * a, static_cast<std::uint16_t>(box.first[a]));
+    WriteU16(dst + brick_box_offset::kCount + 2 * a, static_cast<std::uint16_t>(box.count[a]));
+  }
+  dst += kBrickBoxBytes;  // the reserved word stays 0
+  for (const std::uint16_t d : box.entries) {
     WriteU16(dst, d);
     dst += 2;
   }
@@ -124,12 +130,16 @@ void WriteBricks(const BrickData& b, std::uint8_t* dst) {
   if (!b.codes.empty()) std::memcpy(dst, b.codes.data(), b.codes.size());
 }
 
-void CheckBricks(const BrickData& b) {
+void CheckBricks(const BrickData& b, const BrickDirectoryBox& box) {
   if (b.BrickCount() > core::kMaxBricks || b.TableCount() > core::kMaxBrickTables) {
     throw ToolError("", "bricks",
                     std::to_string(b.BrickCount()) + " bricks in " + std::to_string(b.TableCount()) +
                         " tables exceed the controller's capacity of " + std::to_string(core::kMaxBricks) +
                         "; use a narrower fine_band_m or a coarser fine_voxel");
+  }
+  if (b.BrickCount() != 0 && box.entries.empty()) {
+    throw ToolError("", "bricks",
+                    std::to_string(b.BrickCount()) + " bricks, but no directory entry names a table of them");
   }
 }
 
@@ -216,7 +226,8 @@ std::vector<std::uint8_t> BuildTablesImage(const ImageContents& c) {
   std::uint64_t sphere_count = 0;
   for (const auto& l : c.links) sphere_count += l.spheres.size();
   CheckCapacity(c, sphere_count);
-  CheckBricks(c.bricks);
+  const BrickDirectoryBox box = c.bricks.Box(g.nx, g.ny, g.nz);
+  CheckBricks(c.bricks, box);
   CheckUtilities(c.utilities);
   const ImageLayout layout = LayOut(c, voxels, sphere_count);
 
@@ -226,7 +237,7 @@ std::vector<std::uint8_t> BuildTablesImage(const ImageContents& c) {
   std::memcpy(h + layout.codes_offset, c.codes.data(), c.codes.size());
   WriteLinksAndSpheres(c, layout, h);
   if (c.kinematics) WriteKinematics(*c.kinematics, h + layout.kin_offset);
-  if (layout.bricks_size != 0) WriteBricks(c.bricks, h + layout.bricks_offset);
+  if (layout.bricks_size != 0) WriteBricks(c.bricks, box, h + layout.bricks_offset);
   if (!c.utilities.empty()) WriteUtilities(c.utilities, h + layout.utilities_offset);
   WriteU32(h + offset::kCrc, ComputeImageCrc(img.data(), img.size()));
   return img;

@@ -109,8 +109,13 @@ void PrintBricks(const core::TablesView& view) {
       "%u (%.3f m), fine slack %.4f m\n",
       b.brick_count, voxels_with_brick, b.subdivision, Um(b.fine_voxel_um), Um(b.fine_code_step_um), b.band_max_code,
       b.band_max_code * Um(map.geometry().code_step_um), Um(view.info.fine_slack_um));
-  std::printf("              %u tables, %u directory entries; section %.0f bytes (%.1f%% of the map)\n", b.table_count,
-              b.directory_count, brick_bytes, 100 * brick_bytes / (coarse + brick_bytes));
+  constexpr std::uint32_t e = core::kBrickSuperblockEdge;
+  std::printf(
+      "              %u tables, %u directory entries over voxels [%u, %u) x [%u, %u) x [%u, %u); section %.0f bytes "
+      "(%.1f%% of the map)\n",
+      b.table_count, b.directory_count, e * b.box_first[0], e * (b.box_first[0] + b.box_count[0]), e * b.box_first[1],
+      e * (b.box_first[1] + b.box_count[1]), e * b.box_first[2], e * (b.box_first[2] + b.box_count[2]), brick_bytes,
+      100 * brick_bytes / (coarse + brick_bytes));
   std::printf("              bytes per voxel: %.3f coarse, %.5f effective at rho_f (%.1f%% of a uniform rho_f map)\n",
               (coarse + brick_bytes) / coarse, (coarse + brick_bytes) / fine_voxels,
               100 * (coarse + brick_bytes) / fine_voxels);

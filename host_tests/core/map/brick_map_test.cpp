@@ -99,6 +99,10 @@ struct BrickScene {
     b.band_max_code = kBandCode;
     b.brick_count = bricks;
     b.table_count = static_cast<std::uint32_t>(tables.size() / 64);
+    // The directory over the whole superblock grid: a box that covers it.
+    b.box_count[0] = 4;
+    b.box_count[1] = 3;
+    b.box_count[2] = 3;
     b.directory_count = static_cast<std::uint32_t>(directory.size());
     b.directory = directory.data();
     b.tables = tables.data();
@@ -221,6 +225,44 @@ TEST(BrickMap, TheFastPathAgreesWithThePlainOneBitForBit) {
   EXPECT_LE(fast_work.brick_reads, fast_work.voxel_reads);
 }
 
+// The image stores the directory only over the box of superblocks that name
+// a table: inside the box every voxel names the brick the whole directory
+// gives it, and outside no voxel has one.
+TEST(BrickMap, TheDirectoryBoxKeepsEveryBrickInsideItAndNoneOutside) {
+  BrickScene s;
+  const std::uint32_t first[3] = {1, 0, 1}, count[3] = {2, 3, 2};  // of 4 x 3 x 3 superblocks
+  std::vector<std::uint16_t> boxed;
+  for (std::uint32_t z = first[2]; z < first[2] + count[2]; ++z) {
+    for (std::uint32_t y = first[1]; y < first[1] + count[1]; ++y) {
+      for (std::uint32_t x = first[0]; x < first[0] + count[0]; ++x) boxed.push_back(s.directory[(z * 3 + y) * 4 + x]);
+    }
+  }
+  BrickGrid b = s.Grid();
+  for (int a = 0; a < 3; ++a) {
+    b.box_first[a] = first[a];
+    b.box_count[a] = count[a];
+  }
+  b.directory = boxed.data();
+  b.directory_count = static_cast<std::uint32_t>(boxed.size());
+  const auto cropped = s.coarse.WithBricks(b);
+  ASSERT_TRUE(cropped.ok()) << core::StatusName(cropped.status());
+  std::uint32_t inside_with_brick = 0, outside_with_brick = 0;
+  for (std::uint32_t k = 0; k < s.g.nz; ++k) {
+    for (std::uint32_t j = 0; j < s.g.ny; ++j) {
+      for (std::uint32_t i = 0; i < s.g.nx; ++i) {
+        const std::uint32_t v[3] = {i / 4, j / 4, k / 4};
+        bool inside = true;
+        for (int a = 0; a < 3; ++a) inside = inside && v[a] >= first[a] && v[a] < first[a] + count[a];
+        const std::uint16_t whole = s.map.BrickOf(i, j, k);
+        EXPECT_EQ(cropped.value().BrickOf(i, j, k), inside ? whole : core::kNoBrick) << i << " " << j << " " << k;
+        (inside ? inside_with_brick : outside_with_brick) += whole != core::kNoBrick;
+      }
+    }
+  }
+  EXPECT_GT(inside_with_brick, 0u);
+  EXPECT_GT(outside_with_brick, 0u);  // the crop removed bricks: the test sees both sides
+}
+
 TEST(BrickMap, WithBricksRefusesIndicesAndGeometryOutOfRange) {
   BrickScene s;
   BrickGrid ok = s.Grid();
@@ -238,6 +280,17 @@ TEST(BrickMap, WithBricksRefusesIndicesAndGeometryOutOfRange) {
   b = ok;
   b.directory_count -= 1;
   EXPECT_FALSE(s.coarse.WithBricks(b).ok());
+  // The directory's box beyond the superblock grid, or empty on an axis.
+  b = ok;
+  b.box_first[0] = 1;  // x superblocks 1..4 of 0..3
+  EXPECT_EQ(s.coarse.WithBricks(b).status(), core::Status::kOutOfRange);
+  b = ok;
+  b.box_first[2] = 0xFFFFFFFFu;  // first + count wraps in 32 bits
+  EXPECT_EQ(s.coarse.WithBricks(b).status(), core::Status::kOutOfRange);
+  b = ok;
+  b.box_count[1] = 0;
+  b.directory_count = 0;
+  EXPECT_EQ(s.coarse.WithBricks(b).status(), core::Status::kOutOfRange);
   b = ok;
   b.brick_count = core::kMaxBricks + 1;
   EXPECT_FALSE(s.coarse.WithBricks(b).ok());

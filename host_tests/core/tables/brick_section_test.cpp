@@ -6,10 +6,12 @@
 
 #include <cstdint>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "core/clearance/clearance.hpp"
 #include "core/tables/tables_view.hpp"
+#include "tools/common/tool_error.hpp"
 #include "tools/tables/image_writer.hpp"
 
 namespace {
@@ -98,6 +100,36 @@ TEST(BrickSection, AnImageWithBricksParsesAndItsMapReadsThem) {
   EXPECT_EQ(work.brick_reads, 1u);
 }
 
+// The writer stores the directory only over the box of superblocks that
+// name a table; the parsed map reads the same bricks.
+TEST(BrickSection, TheDirectoryIsStoredOnlyOverTheSuperblocksWithBricks) {
+  tools::ImageContents c = Contents();
+  c.bricks.directory[0] = core::kNoBrick;  // only superblock (1, 1, 0) keeps its table
+  const std::vector<std::uint8_t> img = tools::BuildTablesImage(c);
+  const std::uint32_t section = core::image::ReadU32(img.data() + off::kBricksOffset);
+  const std::uint8_t* box = img.data() + section;
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_EQ(core::image::ReadU16(box + 2 * a), a < 2 ? 1u : 0u) << a;  // first superblock (1, 1, 0)
+    EXPECT_EQ(core::image::ReadU16(box + 6 + 2 * a), 1u) << a;           // one superblock
+  }
+  EXPECT_EQ(core::image::ReadU32(img.data() + off::kBricksSize), 16u + 2 * 1 + 2 * 128 + 54);
+  core::TablesView view{};
+  ImageFault fault{};
+  ASSERT_EQ(core::ParseTablesImage(img.data(), img.size(), kMachineId, view, fault), core::Status::kOk)
+      << core::ImageFaultName(fault);
+  EXPECT_EQ(view.map.BrickOf(5, 4, 1), 1u);
+  EXPECT_EQ(view.map.BrickOf(0, 0, 0), core::kNoBrick);
+  EXPECT_EQ(view.map.BrickOf(3, 3, 2), core::kNoBrick);  // superblock (0, 0, 0), before the box on x and y
+  // Bricks that no directory entry names are refused by the writer, with a reason.
+  c.bricks.directory[3] = core::kNoBrick;
+  try {
+    (void)tools::BuildTablesImage(c);
+    ADD_FAILURE() << "an image whose bricks no directory entry names was written";
+  } catch (const tools::ToolError& e) {
+    EXPECT_NE(std::string(e.what()).find("no directory entry names a table"), std::string::npos) << e.what();
+  }
+}
+
 TEST(BrickSection, EachFieldOutOfRangeIsRefusedAtItsOffset) {
   const std::vector<std::uint8_t> good = tools::BuildTablesImage(Contents());
   const std::uint32_t section = core::image::ReadU32(good.data() + off::kBricksOffset);
@@ -122,9 +154,13 @@ TEST(BrickSection, EachFieldOutOfRangeIsRefusedAtItsOffset) {
       {"fine code step 0", off::kFineCodeStepUm, 0, 4, ImageFault::kBadBricks, off::kFineCodeStepUm},
       {"fine slack negative", off::kFineSlackUm, 0xFFFFFFFFu, 4, ImageFault::kBadBricks, off::kFineSlackUm},
       {"fine slack above 255 steps", off::kFineSlackUm, 255 * 1000 + 1, 4, ImageFault::kBadBricks, off::kFineSlackUm},
-      {"section size", off::kBricksSize, 2 * 4 + 2 * 128 + 54 - 1, 4, ImageFault::kBadBricks, off::kBricksSize},
-      {"directory entry past the tables", section + 2, 2, 2, ImageFault::kBadBricks, off::kBricksOffset},
-      {"table entry past the bricks", section + 8 + 2 * 5, 2, 2, ImageFault::kBadBricks, off::kBricksOffset},
+      {"section size", off::kBricksSize, 16 + 2 * 4 + 2 * 128 + 54 - 1, 4, ImageFault::kBadBricks, off::kBricksSize},
+      {"directory box beyond the superblock grid", section + 0, 1, 2, ImageFault::kBadBricks, off::kBricksOffset},
+      {"directory box empty on z", section + 10, 0, 2, ImageFault::kBadBricks, off::kBricksSize},
+      {"directory box larger than the section", section + 6, 0xFFFF, 2, ImageFault::kBadBricks, off::kBricksSize},
+      {"directory box's reserved word", section + 12, 1, 4, ImageFault::kReservedNonzero, section + 12},
+      {"directory entry past the tables", section + 16 + 2, 2, 2, ImageFault::kBadBricks, off::kBricksOffset},
+      {"table entry past the bricks", section + 16 + 8 + 2 * 5, 2, 2, ImageFault::kBadBricks, off::kBricksOffset},
   };
   for (const Case& c : cases) {
     std::uint32_t at = 0;

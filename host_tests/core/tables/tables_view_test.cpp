@@ -216,9 +216,9 @@ TEST(TablesImage, HeaderIdentityFaults) {
   FixCrc(img);
   ExpectFault(img, ImageFault::kBadMagic, "magic");
   img = good;
-  SetU16(img, off::kVersion, 4);
+  SetU16(img, off::kVersion, 5);
   FixCrc(img);
-  ExpectFault(img, ImageFault::kBadVersion, "version 4");
+  ExpectFault(img, ImageFault::kBadVersion, "version 5");
   EXPECT_EQ(Parse(img).status, Status::kUnimplemented);
   // Version 1 (no bricks) has its own fault, whose name says what to do.
   img = good;
@@ -234,6 +234,15 @@ TEST(TablesImage, HeaderIdentityFaults) {
   ExpectFault(img, ImageFault::kFormatVersion2, "version 2");
   EXPECT_NE(std::string(core::ImageFaultName(ImageFault::kFormatVersion2)).find("rebuild with stickslip-tables build"),
             std::string::npos);
+  // Version 3 (the brick directory over the whole map) too.
+  img = good;
+  SetU16(img, off::kVersion, 3);
+  FixCrc(img);
+  ExpectFault(img, ImageFault::kFormatVersion3, "version 3");
+  EXPECT_EQ(Parse(img).status, Status::kUnimplemented);
+  EXPECT_EQ(std::string(core::ImageFaultName(ImageFault::kFormatVersion3)),
+            "table image format version 3 (a brick directory over the whole map) is no longer read; rebuild with "
+            "stickslip-tables build");
   img = good;
   SetU16(img, off::kHeaderSize, 64);
   FixCrc(img);

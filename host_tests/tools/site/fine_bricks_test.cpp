@@ -48,11 +48,12 @@ std::string SiteJson(const std::string& grid_extra, const std::string& obstacle_
 
 struct Generated {
   tools::site::SiteMap map;
+  tools::BrickDirectoryBox box;  // the directory as the image stores it
   core::VoxelMapView view;
 };
 
 Generated GenerateFor(const tools::site::Site& site) {
-  Generated g{GenerateSiteMap(site, MapOptions{}), {}};
+  Generated g{GenerateSiteMap(site, MapOptions{}), {}, {}};
   const auto coarse = core::VoxelMapView::Create(g.map.geometry, g.map.codes.data(), g.map.codes.size());
   EXPECT_TRUE(coarse.ok());
   const tools::BrickData& b = g.map.bricks;
@@ -64,8 +65,13 @@ Generated GenerateFor(const tools::site::Site& site) {
     grid.band_max_code = b.band_max_code;
     grid.brick_count = b.BrickCount();
     grid.table_count = b.TableCount();
-    grid.directory_count = static_cast<std::uint32_t>(b.directory.size());
-    grid.directory = b.directory.data();
+    g.box = b.Box(g.map.geometry.nx, g.map.geometry.ny, g.map.geometry.nz);
+    for (int a = 0; a < 3; ++a) {
+      grid.box_first[a] = g.box.first[a];
+      grid.box_count[a] = g.box.count[a];
+    }
+    grid.directory_count = static_cast<std::uint32_t>(g.box.entries.size());
+    grid.directory = g.box.entries.data();
     grid.tables = b.tables.data();
     grid.codes = b.codes.data();
   }
