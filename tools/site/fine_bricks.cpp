@@ -34,11 +34,7 @@ std::uint8_t QuantiseFine(double d_m, std::int32_t step_um) {
 
 struct Candidate {
   std::uint32_t i, j, k;
-  bool asked;  // within the band of an obstacle with its own fine_band_m
 };
-
-constexpr std::uint8_t kStencilBand = 1;  // marks: within a stencil's default band
-constexpr std::uint8_t kAskedBand = 2;    // within an explicit fine_band_m
 
 // Coarse voxels whose centre lies within band_m + hd of any obstacle that
 // asks for a band, in index order (x fastest), each once.
@@ -50,7 +46,6 @@ std::vector<Candidate> Candidates(const Site& site, const core::VoxelGridGeometr
     const double band = FineBandM(site, o);
     if (band <= 0) continue;
     const Obstacle& ob = *site.obstacles[o];
-    const std::uint8_t why = ob.fine_band_m() >= 0 ? kAskedBand : kStencilBand;
     const mesh::Aabb box = ob.Bounds();
     const double reach = band + hd;
     auto lo = [&](double v, double origin, std::uint16_t n) {
@@ -71,8 +66,8 @@ std::vector<Candidate> Candidates(const Site& site, const core::VoxelGridGeometr
       for (std::uint32_t j = j0; j < j1; ++j) {
         for (std::uint32_t i = i0; i < i1; ++i) {
           const std::size_t idx = (std::size_t{k} * g.ny + j) * g.nx + i;
-          if ((mark[idx] & why) != 0) continue;
-          if (ob.Query(VoxelCentre(g, i, j, k), reach * 2).distance_m <= reach) mark[idx] |= why;
+          if (mark[idx] != 0) continue;
+          if (ob.Query(VoxelCentre(g, i, j, k), reach * 2).distance_m <= reach) mark[idx] = 1;
         }
       }
     });
@@ -82,7 +77,7 @@ std::vector<Candidate> Candidates(const Site& site, const core::VoxelGridGeometr
     for (std::uint32_t j = 0; j < g.ny; ++j) {
       for (std::uint32_t i = 0; i < g.nx; ++i) {
         const std::uint8_t m = mark[(std::size_t{k} * g.ny + j) * g.nx + i];
-        if (m != 0) out.push_back({i, j, k, (m & kAskedBand) != 0});
+        if (m != 0) out.push_back({i, j, k});
       }
     }
   }
@@ -121,39 +116,27 @@ FineLattice LatticeOf(const core::VoxelGridGeometry& g, const Candidate& c, std:
 }
 
 // The codes min(255, floor((d - 1 µm) / δ_f)) of the brick's n^3 fine
-// centres, x fastest, and whether it is kept: not solid (some code above 0)
-// and, unless an obstacle asked for the band, some fine centre with a
-// clearance where the bucket can be (above the soil or in a dig volume;
-// behind a stencil, in the soil beyond it, a brick is never needed). The
-// drops are decided before any exact distance where they can be, and the
-// distances are capped just above the codes' saturation: neither changes a
-// code, only what they cost.
+// centres, x fastest, and whether it is kept: not solid (some code above 0).
+// Soil is no obstacle: the bucket digs wherever the map lets it, past a dig
+// volume's open ends and sides too, so every voxel of the band outside the
+// solids gets its brick. Where one had none, a sphere moving into it from a
+// voxel with one lost up to ρ√3/2 - ρ_f√3/2 (11 cm at 15 / 2.5 cm) of its
+// bound at once, the re-check failed and the slide froze. Solid voxels are
+// decided before any exact distance, and the distances are capped just above
+// the codes' saturation: neither changes a code, only what they cost.
 BrickCodes FineCodes(const Site& site, const core::VoxelGridGeometry& g, const Candidate& c, std::uint32_t n,
                      std::int32_t step_um) {
   const FineLattice f = LatticeOf(g, c, n);
   BrickCodes b;
   // Deep in a solid (the rasteriser's test): every code is 0, dropped.
   if (site.SolidAround(f.Middle(), f.SpanRadiusM())) return b;
-  std::vector<std::uint8_t> open(std::size_t{n} * n * n);
-  bool any_open = false;
-  std::size_t at = 0;
-  for (std::uint32_t fk = 0; fk < n; ++fk) {
-    for (std::uint32_t fj = 0; fj < n; ++fj) {
-      for (std::uint32_t fi = 0; fi < n; ++fi, ++at) {
-        const Vec3 p = f.Centre(fi, fj, fk);
-        open[at] = p.z > site.soil.SurfaceZ(p.x, p.y) || site.InDigVolume(p);
-        any_open = any_open || open[at] != 0;
-      }
-    }
-  }
-  if (!any_open && !c.asked) return b;  // behind a stencil whatever the codes
   // Codes saturate from (255 δ_f + 1 µm) on; half a µm above that, no
   // value the cap cuts (nor one a few rounding steps below it) changes one.
   const double saturation = 255.0 * step_um * 1e-6;
   const double cap = (255.0 * step_um + kSafetyUm + 0.5) * 1e-6;
-  b.codes.resize(open.size());
-  bool solid = true, reachable = false;
-  at = 0;
+  b.codes.resize(std::size_t{n} * n * n);
+  bool solid = true;
+  std::size_t at = 0;
   for (std::uint32_t fk = 0; fk < n; ++fk) {
     for (std::uint32_t fj = 0; fj < n; ++fj) {
       for (std::uint32_t fi = 0; fi < n; ++fi, ++at) {
@@ -161,12 +144,11 @@ BrickCodes FineCodes(const Site& site, const core::VoxelGridGeometry& g, const C
         const std::uint8_t code = QuantiseFine(d, step_um);
         b.codes[at] = code;
         solid = solid && code == 0;
-        reachable = reachable || (code > 0 && open[at] != 0);
         b.worst_slack_m = std::max(b.worst_slack_m, std::min(d, saturation) - code * step_um * 1e-6);
       }
     }
   }
-  b.kept = !solid && (reachable || c.asked);
+  b.kept = !solid;
   if (!b.kept) b.codes = {};
   return b;
 }

@@ -157,6 +157,34 @@ TEST(FineBricks, KeysDecideWhereBricksGo) {
   }
 }
 
+// Soil is no obstacle, so the bucket can pass a dig volume's open ends: the
+// soil beyond a trench's start and end, underground and outside the dig
+// volume, has bricks like the trench itself, and only the walls' solid
+// voxels have none. A voxel there without a brick would read the coarse
+// bound, 11 cm below its neighbour's fine one, and freeze the slide.
+TEST(FineBricks, TheSoilBeyondAnOpenEndOfTheDigVolumeHasBricks) {
+  const Generated g = Generate(
+      R"({"format": "stickslip-site/1", "name": "ends", "grid": {"origin": [-1, -2.5, -2.5], "extent": [5, 5, 3], )"
+      R"("voxel": 0.15, "code_step": 0.016}, "machine": {"position": [0, 0, 0]}, "soil": {"surface_z": 0}, )"
+      R"("obstacles": [{"type": "trench", "name": "t", "position": [1, 0, 0], "heading_deg": 0, "length": 2, )"
+      R"("width": 1.5, "depth": 1, "height": 0, "thickness": 0.45}]})");
+  ASSERT_GT(g.map.brick_voxels, 0u);
+  auto has_brick = [&](double x, double y, double z) {
+    core::VoxelIndex v{};
+    EXPECT_TRUE(
+        g.view.Locate({static_cast<std::int32_t>(std::lround(x * 1e6)), static_cast<std::int32_t>(std::lround(y * 1e6)),
+                       static_cast<std::int32_t>(std::lround(z * 1e6))},
+                      v));
+    return g.view.BrickOf(v.i, v.j, v.k) != core::kNoBrick;
+  };
+  // 0.2 m above the trench's floor (at -1 m), mid-width: in the trench, and
+  // in the soil 0.1, 0.3 and 0.5 m before its start (x = 1 m) and past its end (x = 3 m).
+  EXPECT_TRUE(has_brick(2.0, 0.0, -0.8));
+  for (const double x : {0.9, 0.7, 0.5, 3.1, 3.3}) EXPECT_TRUE(has_brick(x, 0.0, -0.8)) << "x " << x;
+  // Inside the side wall (y from 0.75 to 1.2 m): solid, no brick.
+  EXPECT_FALSE(has_brick(2.0, 1.0, -0.8));
+}
+
 TEST(FineBricks, IdenticalBricksAreStoredOnceAndEveryVoxelReadsItsOwn) {
   // The box's faces are planes: voxels at the same depth along a face have
   // identical bricks, which the section stores once.
@@ -294,19 +322,17 @@ PlainBrick PlainBrickAt(const tools::site::Site& site, const core::VoxelGridGeom
   PlainBrick b;
   const double hd = std::sqrt(3.0) * 0.5 * g.voxel_um * 1e-6 + 1e-6;
   const tools::Vec3 c = tools::site::VoxelCentre(g, i, j, k);
-  bool asked = false;
   for (const auto& o : site.obstacles) {
     const double band = o->fine_band_m() >= 0 ? o->fine_band_m() : (o->IsStencil() ? site.grid.fine_band_m : 0);
     if (band <= 0 || o->Distance(c) > band + hd) continue;
     b.candidate = true;
-    asked = asked || o->fine_band_m() >= 0;
   }
   if (!b.candidate) return b;
   const std::int64_t n = 4, rf = g.voxel_um / n, step_um = 1000;
   const std::int64_t x0 = g.origin_um.x + std::int64_t{i} * g.voxel_um + rf / 2;
   const std::int64_t y0 = g.origin_um.y + std::int64_t{j} * g.voxel_um + rf / 2;
   const std::int64_t z0 = g.origin_um.z + std::int64_t{k} * g.voxel_um + rf / 2;
-  bool solid = true, reachable = false;
+  bool solid = true;
   std::size_t first_nearest = site.obstacles.size();
   for (std::int64_t fk = 0; fk < n; ++fk) {
     for (std::int64_t fj = 0; fj < n; ++fj) {
@@ -318,7 +344,6 @@ PlainBrick PlainBrickAt(const tools::site::Site& site, const core::VoxelGridGeom
         const auto code = static_cast<std::uint8_t>(q > 0 ? std::min(q, 255.0) : 0.0);
         b.codes.push_back(code);
         solid = solid && code == 0;
-        reachable = reachable || (code > 0 && (p.z > site.soil.SurfaceZ(p.x, p.y) || site.InDigVolume(p)));
         b.worst_slack_m = std::max(b.worst_slack_m, std::min(d, 255.0 * step_um * 1e-6) - code * step_um * 1e-6);
         if (code == 0) continue;
         std::size_t nearest = 0;
@@ -330,7 +355,7 @@ PlainBrick PlainBrickAt(const tools::site::Site& site, const core::VoxelGridGeom
       }
     }
   }
-  b.kept = !solid && (reachable || asked);
+  b.kept = !solid;  // soil is no obstacle: every brick outside the solids
   return b;
 }
 
@@ -354,7 +379,7 @@ TEST(FineBricks, CodesAreThoseOfOneExactDistancePerFineCentre) {
   const Generated gen = GenerateFor(site);
   const core::VoxelGridGeometry& g = gen.map.geometry;
   ASSERT_EQ(gen.map.bricks.subdivision, 4u);
-  std::size_t candidates = 0, kept = 0, dropped_solid = 0, dropped_behind = 0, asked_closed = 0;
+  std::size_t candidates = 0, kept = 0, dropped_solid = 0, dropped_other = 0, closed = 0;
   std::size_t switching = 0, saturated = 0, near_cap = 0;
   double worst_slack = 0;
   for (std::uint32_t k = 0; k < g.nz; ++k) {
@@ -376,7 +401,7 @@ TEST(FineBricks, CodesAreThoseOfOneExactDistancePerFineCentre) {
         const bool all_zero =
             want.candidate && std::all_of(want.codes.begin(), want.codes.end(), [](std::uint8_t c) { return c == 0; });
         dropped_solid += all_zero;
-        dropped_behind += want.candidate && !all_zero && !want.kept;
+        dropped_other += want.candidate && !all_zero && !want.kept;
         if (!want.kept) continue;
         ++kept;
         const std::uint8_t* codes = gen.map.bricks.codes.data() + std::size_t{got} * 64;
@@ -388,7 +413,7 @@ TEST(FineBricks, CodesAreThoseOfOneExactDistancePerFineCentre) {
         worst_slack = std::max(worst_slack, want.worst_slack_m);
         switching += want.nearest_changes;
         const tools::Vec3 c = tools::site::VoxelCentre(g, i, j, k);
-        asked_closed += c.z < -0.3 && c.x < -0.1;  // beside the heightfield, below the soil
+        closed += c.z < -0.3 && c.x < -0.1;  // beside the heightfield, below the soil
       }
     }
   }
@@ -398,8 +423,8 @@ TEST(FineBricks, CodesAreThoseOfOneExactDistancePerFineCentre) {
   EXPECT_EQ(gen.map.fine_worst_slack_m, worst_slack);
   // Every way a brick is decided occurs, and the codes reach the cap.
   EXPECT_GT(dropped_solid, 10u);
-  EXPECT_GT(dropped_behind, 10u);
-  EXPECT_GT(asked_closed, 10u);
+  EXPECT_EQ(dropped_other, 0u);  // only solid voxels go without a brick
+  EXPECT_GT(closed, 10u);        // in the soil, outside any dig volume, bricks too
   EXPECT_GT(switching, 20u);
   EXPECT_GT(saturated, 100u);
   EXPECT_GT(near_cap, 20u);
