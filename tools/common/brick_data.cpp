@@ -50,10 +50,10 @@ BrickDirectoryBox BrickData::Box(std::uint32_t nx, std::uint32_t ny, std::uint32
   return box;
 }
 
-std::uint64_t BrickData::SectionBytes(std::uint32_t nx, std::uint32_t ny, std::uint32_t nz) const {
+std::uint64_t BrickData::SectionBytes(const BrickDirectoryBox& box) const {
   if (BrickCount() == 0) return 0;
-  return core::image::kBrickBoxBytes + 2 * std::uint64_t{Box(nx, ny, nz).entries.size()} +
-         2 * std::uint64_t{tables.size()} + codes.size();
+  return core::image::kBrickBoxBytes + 2 * std::uint64_t{box.entries.size()} + 2 * std::uint64_t{tables.size()} +
+         codes.size();
 }
 
 }  // namespace tools

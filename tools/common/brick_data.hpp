@@ -32,8 +32,9 @@ struct BrickData {
   // coarse voxels (empty without a directory); throws ToolError if the
   // directory does not match that map.
   BrickDirectoryBox Box(std::uint32_t nx, std::uint32_t ny, std::uint32_t nz) const;
-  // The image's brick section: box record, boxed directory, tables, codes.
-  std::uint64_t SectionBytes(std::uint32_t nx, std::uint32_t ny, std::uint32_t nz) const;
+  // The image's brick section with that box: box record, boxed directory,
+  // tables, codes.
+  std::uint64_t SectionBytes(const BrickDirectoryBox& box) const;
 };
 
 }  // namespace tools

@@ -45,13 +45,14 @@ struct ImageLayout {
   std::uint64_t total;
 };
 
-ImageLayout LayOut(const ImageContents& c, std::uint64_t voxels, std::uint64_t sphere_count) {
+ImageLayout LayOut(const ImageContents& c, const BrickDirectoryBox& box, std::uint64_t voxels,
+                   std::uint64_t sphere_count) {
   const std::uint32_t codes_offset = kHeaderBytes;
   const std::uint32_t links_offset = AlignUp(codes_offset + voxels);
   const std::uint32_t spheres_offset = AlignUp(links_offset + c.links.size() * kLinkRecordBytes);
   const std::uint32_t kin_offset = AlignUp(spheres_offset + sphere_count * kSphereRecordBytes);
   const std::uint32_t kin_size = c.kinematics ? kKinematicsBytes : 0;
-  const std::uint64_t bricks_size = c.bricks.SectionBytes(c.geometry.nx, c.geometry.ny, c.geometry.nz);
+  const std::uint64_t bricks_size = c.bricks.SectionBytes(box);
   const std::uint64_t bricks_offset = AlignUp(std::uint64_t{kin_offset} + kin_size);
   const std::uint64_t utilities_offset = AlignUp(bricks_offset + bricks_size);
   const std::uint64_t utilities_size = c.utilities.size() * std::uint64_t{kUtilityRecordBytes};
@@ -229,7 +230,7 @@ std::vector<std::uint8_t> BuildTablesImage(const ImageContents& c) {
   const BrickDirectoryBox box = c.bricks.Box(g.nx, g.ny, g.nz);
   CheckBricks(c.bricks, box);
   CheckUtilities(c.utilities);
-  const ImageLayout layout = LayOut(c, voxels, sphere_count);
+  const ImageLayout layout = LayOut(c, box, voxels, sphere_count);
 
   std::vector<std::uint8_t> img(layout.total, 0);
   std::uint8_t* h = img.data();

@@ -91,7 +91,8 @@ void PrintBuildSummary(const site::Site& site, const site::SiteMap& map, const m
         "bricks    %zu of %zu candidate voxels (%u distinct bricks), %u^3 at rho_f %.4f m, delta_f %.4f m, %llu "
         "bytes, fine slack worst %.4f m, %.3f s\n",
         map.brick_voxels, map.fine_candidates, map.bricks.BrickCount(), n, g.voxel_um * 1e-6 / n,
-        map.bricks.fine_code_step_um * 1e-6, static_cast<unsigned long long>(map.bricks.SectionBytes(g.nx, g.ny, g.nz)),
+        map.bricks.fine_code_step_um * 1e-6,
+        static_cast<unsigned long long>(map.bricks.SectionBytes(map.bricks.Box(g.nx, g.ny, g.nz))),
         map.fine_worst_slack_m, map.bricks_seconds);
   }
   // What the mesh import repaired, so the user sees what the map is made of.
