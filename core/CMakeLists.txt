@@ -9,6 +9,7 @@ add_library(stickslip_core STATIC
   cycle/incursion_log.cpp
   cycle/warning_zones.cpp
   filter/approach_band.cpp
+  filter/contact_voxels.cpp
   filter/filter.cpp
   filter/slippery_mask.cpp
   filter/tangent_slide.cpp

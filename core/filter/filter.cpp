@@ -154,27 +154,6 @@ bool MaskFirst(const Vec3Um& command_um, const Vec3Um& masked) {
   return !IsZero(masked) && RemovedComponents(command_um, masked) <= 1;
 }
 
-// Λ over the commanded link's spheres in contact (method §3.2: the minimum
-// of each λ), from their voxels at X_m; partial when the budget stops it.
-LambdaMask ContactLambda(const VoxelMapView& map, const VoxelIndex* voxels, std::uint32_t count,
-                         const Vec3Um& command_um, WorkCounter& work) {
-  LambdaMask lambda{};
-  ForNeighbourhoods(work, count, kMaxReadsPerSlipperyMask,
-                    [&](std::uint32_t c) { lambda = And(lambda, SlipperyMask(map, voxels[c], command_um, work)); });
-  return lambda;
-}
-
-// The outward surface normal for the tangent rule: the normalised sum of the
-// code gradients at the contact spheres' voxels. False when they are flat or
-// cancel, or when the budget stopped the sum.
-bool ContactNormal(const VoxelMapView& map, const VoxelIndex* voxels, std::uint32_t count, DirectionQ14& normal,
-                   WorkCounter& work) {
-  GradientSum sum;
-  ForNeighbourhoods(work, count, kMaxReadsPerCodeGradient,
-                    [&](std::uint32_t c) { sum.Add(CodeGradient(map, voxels[c], work)); });
-  return !work.stopped && sum.Direction(normal);
-}
-
 // Curl in contact, once per decision (the first list that has candidates):
 // its first candidate is tried with the command's curl, the teeth held on the
 // slid path, then the curl in place (the translation removed: a bucket wedged
@@ -199,7 +178,8 @@ bool StartSlide(ClearanceEvaluator& clearance, const PoseUm* current, const Vec3
   std::uint32_t located = 0;
   const bool inside = clearance.LocateContacts(settings.commanded_link, current[settings.commanded_link],
                                                ws.contact_bits, ws.contact_voxels, kMaxSpheres, located) == Status::kOk;
-  LambdaMask lambda = ContactLambda(clearance.map(), ws.contact_voxels, located, command_um, work);
+  FindContactRepeats(ws.contact_voxels, located, ws.contact_repeats);
+  LambdaMask lambda = ContactLambda(clearance.map(), ws.contact_voxels, ws.contact_repeats, located, command_um, work);
   if (work.stopped) return false;
   if (!inside) lambda = {false, false, false};  // a sphere outside the map: no safe direction
   p.lambda = lambda;
@@ -226,7 +206,7 @@ bool StartSlide(ClearanceEvaluator& clearance, const PoseUm* current, const Vec3
 bool BuildTangentList(const VoxelMapView& map, const Vec3Um& command_um, const FilterSettings& settings,
                       const FilterWorkspace& ws, FilterProgress& p, WorkCounter& work) {
   DirectionQ14 normal{};
-  const bool have_normal = ContactNormal(map, ws.contact_voxels, p.located, normal, work);
+  const bool have_normal = ContactNormal(map, ws.contact_voxels, ws.contact_repeats, p.located, normal, work);
   if (work.stopped) return false;
   p.after_normal = true;
   p.next = 0;

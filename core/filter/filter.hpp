@@ -7,6 +7,7 @@
 
 #include "core/clearance/clearance.hpp"
 #include "core/clearance/evaluator.hpp"
+#include "core/filter/contact_voxels.hpp"
 #include "core/filter/slippery_mask.hpp"
 #include "core/filter/tangent_slide.hpp"
 #include "core/fixed/rotation.hpp"
@@ -170,6 +171,7 @@ struct FilterWorkspace {
   PoseUm candidate[kMaxLinks];
   std::uint32_t contact_bits[kMaxSpheres / 32];
   VoxelIndex contact_voxels[kMaxSpheres];  // at X_m, located once for Λ and the normals
+  ContactRepeats contact_repeats;          // which of them share a voxel
 };
 
 // Filters one translation command on the map and the model `clearance` is

@@ -51,10 +51,11 @@ struct GradientSum {
   std::int64_t y = 0;
   std::int64_t z = 0;
 
-  void Add(const CodeGradientSteps& g) {
-    x += g.x;
-    y += g.y;
-    z += g.z;
+  // g at `copies` contact spheres (in one voxel).
+  void Add(const CodeGradientSteps& g, std::int64_t copies = 1) {
+    x += g.x * copies;
+    y += g.y * copies;
+    z += g.z * copies;
   }
   // The outward unit normal; false when the sum is zero (flat, or opposed
   // gradients that cancel: no surface to slide along).

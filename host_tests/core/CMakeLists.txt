@@ -24,7 +24,7 @@ stickslip_add_gtest(core_filter_test
   SOURCES filter/sticky_test.cpp filter/slippery_test.cpp filter/slippery_mask_test.cpp filter/filter_test.cpp
           filter/reference_comparison_test.cpp filter/cluster_filter_test.cpp filter/tangent_slide_test.cpp
           filter/approach_band_test.cpp filter/work_budget_test.cpp filter/curl_in_contact_test.cpp
-          filter/utility_sticky_test.cpp
+          filter/utility_sticky_test.cpp filter/contact_voxels_test.cpp
   LIBS stickslip_core stickslip_reference)
 
 stickslip_add_gtest(core_tables_test SOURCES tables/tables_view_test.cpp tables/image_scrub_test.cpp tables/brick_section_test.cpp LIBS stickslip_core stickslip_tool_common)
