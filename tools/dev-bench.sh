@@ -4,7 +4,13 @@
 # single cycles under callgrind, and out/bench/report.md (docs/performance.md
 # explains every figure).
 #
-#   tools/dev bench [--synthetic] [Google Benchmark flags, e.g. --benchmark_min_time=2]
+#   tools/dev bench [--synthetic] [--baseline REV] [Google Benchmark flags, e.g. --benchmark_min_time=2]
+#
+# --baseline REV (a commit of this repository, e.g. cdf0dc6): also builds that
+# commit's own stickslip-bench (out/bench/baseline-REV/, kept for the next
+# run) and times both worst-case slippery cycles in turn, in this one run, each
+# on its own commit's reference scene: on a shared, noisy machine only a ratio
+# measured side by side means anything.
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -20,13 +26,25 @@ die() { printf 'dev-bench: %s\n' "$*" >&2; exit 1; }
 
 scene=(--site "$site" --machine "$machine")
 bench_flags=()
-for a in "$@"; do
-  case "$a" in
+baseline=""
+while [ $# -gt 0 ]; do
+  case "$1" in
     --synthetic) scene=(--synthetic) ;;
-    --benchmark_*) bench_flags+=("$a") ;;
-    *) die "unknown option $a (expected --synthetic or --benchmark_... flags)" ;;
+    --baseline)
+      [ $# -ge 2 ] || die "--baseline needs a commit (for example --baseline cdf0dc6)"
+      baseline="$2"
+      shift
+      ;;
+    --benchmark_*) bench_flags+=("$1") ;;
+    *) die "unknown option $1 (expected --synthetic, --baseline REV or --benchmark_... flags)" ;;
   esac
+  shift
 done
+if [ -n "$baseline" ]; then
+  baseline_rev="$(git rev-parse --verify --quiet "$baseline^{commit}")" ||
+    die "--baseline $baseline: no such commit in this repository"
+  baseline_rev="${baseline_rev:0:12}"
+fi
 
 say "release build"
 cmake --preset host-release >/dev/null
@@ -65,6 +83,61 @@ commit="$(git rev-parse --short=12 HEAD 2>/dev/null || echo unknown)"
 git diff --quiet HEAD -- 2>/dev/null || commit="$commit (with uncommitted changes)"
 cpu="$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ *//')"
 [ -n "$cpu" ] || cpu="unknown"
+
+# The worst-case slippery cycle of this tree and of the baseline, timed in
+# turn (rounds x repetitions each), each binary on its own commit's scene.
+if [ -n "$baseline" ]; then
+  base_dir="$out/baseline-$baseline_rev"
+  if [ ! -x "$base_dir/build/bin/stickslip-bench" ]; then
+    say "baseline $baseline_rev: its own release build of stickslip-bench ($base_dir)"
+    rm -rf "$base_dir"
+    mkdir -p "$base_dir/src"
+    git archive "$baseline_rev" | tar -x -C "$base_dir/src"
+    cmake -S "$base_dir/src" -B "$base_dir/build" -DCMAKE_BUILD_TYPE=Release >/dev/null
+    cmake --build "$base_dir/build" -j"$jobs" --target stickslip-bench
+  fi
+  say "side by side: the worst-case slippery cycle here and at $baseline_rev, in turn"
+  rounds=5
+  for r in $(seq 1 "$rounds"); do
+    for who in here base; do
+      src="$root"
+      b="$bin/stickslip-bench"
+      if [ "$who" = base ]; then
+        src="$base_dir/src"
+        b="$base_dir/build/bin/stickslip-bench"
+      fi
+      (cd "$src" && "$b" --site "$site" --machine "$machine" --benchmark_filter='^ours/cycle_worst_case_slippery$' \
+        --benchmark_repetitions=5 --benchmark_out="$tmp/side.$who.$r.json" --benchmark_out_format=json >/dev/null) ||
+        die "the $who run of the side-by-side timing failed"
+    done
+  done
+  python3 - "$tmp" "$rounds" "$baseline_rev" "$commit" >"$tmp/baseline.md" <<'PY'
+import json, statistics, sys
+tmp, rounds, base, here = sys.argv[1], int(sys.argv[2]), sys.argv[3], sys.argv[4]
+def times(who, key):
+    out = []
+    for r in range(1, rounds + 1):
+        with open(f"{tmp}/side.{who}.{r}.json") as f:
+            for b in json.load(f)["benchmarks"]:
+                if b.get("run_type") == "iteration":
+                    out.append(b[key] * {"us": 1.0, "ns": 1e-3, "ms": 1e3}[b["time_unit"]])
+    return out
+rows = {who: (times(who, "cpu_time"), times(who, "real_time")) for who in ("here", "base")}
+print("## Side by side with a baseline commit\n")
+print(f"The worst-case slippery cycle (`ours/cycle_worst_case_slippery`), {rounds} rounds in turn, "
+      f"{len(rows['here'][0]) // rounds} repetitions each, each commit's binary on its own reference scene (µs):\n")
+print("| commit | CPU time: median | min | max | wall clock: median |")
+print("|---|---|---|---|---|")
+for who, name in (("here", f"{here} (this tree)"), ("base", f"{base} (baseline)")):
+    cpu, real = rows[who]
+    print(f"| {name} | {statistics.median(cpu):.2f} | {min(cpu):.2f} | {max(cpu):.2f} | {statistics.median(real):.2f} |")
+ratio = statistics.median(rows["here"][0]) / statistics.median(rows["base"][0])
+fastest = min(rows["here"][0]) / min(rows["base"][0])
+print(f"\nThis tree's worst case takes **{ratio:.2f}×** the baseline's CPU time (medians; {fastest:.2f}× between the "
+      "fastest repetitions, which a busy machine disturbs least; the target is within 1.20×).")
+PY
+  cat "$tmp/baseline.md"
+fi
 
 {
   echo "# Stickslip benchmarks against FCL"
@@ -108,6 +181,10 @@ cpu="$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ *//')"
   echo '```'
   cat "$tmp/profile.worst.txt"
   echo '```'
+  if [ -f "$tmp/baseline.md" ]; then
+    echo
+    cat "$tmp/baseline.md"
+  fi
 } >"$tmp/report.md"
 
 # Publish whole: the report and its raw data appear together or not at all.
