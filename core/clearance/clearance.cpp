@@ -1,5 +1,7 @@
 #include "core/clearance/clearance.hpp"
 
+#include <bit>
+
 #include "core/clearance/fast_path.hpp"
 #include "core/fixed/fixed_math.hpp"
 
@@ -51,27 +53,32 @@ Status LocateMarkedSpheres(const VoxelMapView& map, const LinkModel& link, const
   const FastLink f = PrepareLink(map, pose);
   const Reciprocal inv = MakeReciprocal<kWideHost>(map.geometry());
   const VoxelGridGeometry& g = map.geometry();
-  for (std::uint32_t s = 0; s < link.sphere_count; ++s) {  // bounded by the table, checked at load
-    if ((bits[s / 32] & (std::uint32_t{1} << (s % 32))) == 0) continue;
-    if (located >= capacity) return Status::kResourceExhausted;
-    const Vec3Um& c = link.spheres[s].centre_um;
-    VoxelIndex v{};
-    bool inside = false;
-    if (f.usable && inv.usable) {
-      const std::uint64_t vx = AxisSum<kWideHost>(f.r[0], f.k[0], c.x, c.y, c.z);
-      const std::uint64_t vy = AxisSum<kWideHost>(f.r[1], f.k[1], c.x, c.y, c.z);
-      const std::uint64_t vz = AxisSum<kWideHost>(f.r[2], f.k[2], c.x, c.y, c.z);
-      if (OffsetsFit32(vx, vy, vz)) {
-        v = {VoxelIndex32<kWideHost>(inv, Offset32<kWideHost>(vx)),
-             VoxelIndex32<kWideHost>(inv, Offset32<kWideHost>(vy)),
-             VoxelIndex32<kWideHost>(inv, Offset32<kWideHost>(vz))};
-        inside = v.i < g.nx && v.j < g.ny && v.k < g.nz;
+  // The marked spheres only, in order: a slide marks a few of the bucket's.
+  const std::uint32_t words = (link.sphere_count + 31) / 32;  // bounded by the table, checked at load
+  for (std::uint32_t w = 0; w < words; ++w) {
+    for (std::uint32_t left = bits[w]; left != 0; left &= left - 1) {  // at most 32 steps
+      const std::uint32_t s = w * 32 + static_cast<std::uint32_t>(std::countr_zero(left));
+      if (s >= link.sphere_count) break;
+      if (located >= capacity) return Status::kResourceExhausted;
+      const Vec3Um& c = link.spheres[s].centre_um;
+      VoxelIndex v{};
+      bool inside = false;
+      if (f.usable && inv.usable) {
+        const std::uint64_t vx = AxisSum<kWideHost>(f.r[0], f.k[0], c.x, c.y, c.z);
+        const std::uint64_t vy = AxisSum<kWideHost>(f.r[1], f.k[1], c.x, c.y, c.z);
+        const std::uint64_t vz = AxisSum<kWideHost>(f.r[2], f.k[2], c.x, c.y, c.z);
+        if (OffsetsFit32(vx, vy, vz)) {
+          v = {VoxelIndex32<kWideHost>(inv, Offset32<kWideHost>(vx)),
+               VoxelIndex32<kWideHost>(inv, Offset32<kWideHost>(vy)),
+               VoxelIndex32<kWideHost>(inv, Offset32<kWideHost>(vz))};
+          inside = v.i < g.nx && v.j < g.ny && v.k < g.nz;
+        }
+      } else {
+        inside = map.Locate(Apply(pose, c), v);
       }
-    } else {
-      inside = map.Locate(Apply(pose, c), v);
+      if (!inside) return Status::kOutOfRange;
+      out[located++] = v;
     }
-    if (!inside) return Status::kOutOfRange;
-    out[located++] = v;
   }
   return Status::kOk;
 }

@@ -127,6 +127,32 @@ TEST(ClearanceEvaluator, LocatesContactsOrSaysWhyNot) {
   EXPECT_EQ(located, 2u);
 }
 
+TEST(ClearanceEvaluator, LocatesTheMarksOfEveryWordInOrderAndNoneBeyondTheLink) {
+  // 70 spheres, sphere s in voxel (s % 8, s / 8 % 8, 0): three words of marks.
+  std::vector<std::uint8_t> codes(8 * 8 * 2, 100);
+  const auto map = core::VoxelMapView::Create({8, 8, 2, {0, 0, 0}, 100000, 10000}, codes.data(), codes.size());
+  ASSERT_TRUE(map.ok());
+  std::vector<core::SphereUm> spheres;
+  for (std::int32_t s = 0; s < 70; ++s)
+    spheres.push_back({{50000 + 100000 * (s % 8), 50000 + 100000 * (s / 8 % 8), 50000}, 1000});
+  core::ManipulatorModel model{};
+  model.links[0] = {spheres.data(), 70, core::LinkMode::kSlippery};
+  model.link_count = 1;
+  const ClearanceEvaluator e(map.value(), model, ClearancePath::kExact);
+  const std::uint32_t marked[] = {0, 31, 32, 45, 64, 69};
+  std::uint32_t bits[3] = {0, 0, 0};
+  for (const std::uint32_t s : marked) bits[s / 32] |= std::uint32_t{1} << (s % 32);
+  bits[2] |= std::uint32_t{1} << 6;  // sphere 70: past the link's end, never located
+  core::VoxelIndex out[8];
+  std::uint32_t located = 0;
+  ASSERT_EQ(e.LocateContacts(0, core::kIdentityPose, bits, out, 8, located), core::Status::kOk);
+  ASSERT_EQ(located, 6u);
+  for (std::uint32_t n = 0; n < 6; ++n) {
+    EXPECT_EQ(out[n].i, marked[n] % 8) << n;
+    EXPECT_EQ(out[n].j, marked[n] / 8 % 8) << n;
+  }
+}
+
 TEST(ManipulatorModel, LinkCountNeverExceedsTheArrays) {
   std::vector<std::uint8_t> codes(4 * 4 * 4, 100);
   const auto map = core::VoxelMapView::Create({4, 4, 4, {0, 0, 0}, 100000, 10000}, codes.data(), codes.size());
