@@ -13,8 +13,8 @@ std::uint32_t SlotBits(std::uint32_t count) {
   return bits;
 }
 
-// Spreads neighbouring voxels over the slots: odd multipliers per axis, and
-// the top bits of the sum taken.
+// Spreads neighbouring voxels over the slots: an odd multiplier per axis,
+// the products xored, and the top bits taken.
 std::uint32_t SlotOf(const VoxelIndex& v, std::uint32_t bits) {
   const std::uint32_t h = v.i * 0x9E3779B1U ^ v.j * 0x85EBCA77U ^ v.k * 0xC2B2AE3DU;
   return h >> (32 - bits);
