@@ -2,8 +2,9 @@
 //
 // An angle is an int32 where a full turn is 2^32, so wrap-around at ±180° is
 // plain two's-complement overflow (done in uint32 to stay defined). sin and cos
-// come from a 30-step CORDIC in Q2.30; atan2 and hypot from the same CORDIC
-// in vectoring mode. Both loops run a fixed number of steps.
+// in Q2.30 come from a 513-entry quarter-sine table and a two-term Taylor step
+// from the nearest entry (a few multiplies, no loop); atan2 and hypot from a
+// 30-step CORDIC in vectoring mode, a loop of fixed length.
 #pragma once
 
 #include <cstdint>
@@ -45,8 +46,8 @@ struct SinCosQ30 {
   std::int32_t cos_q30;
 };
 
-// |error| <= 24 LSB of Q30 (2.2e-8) on each output; measured maximum 19.7
-// LSB over 1e8 random angles (host_tests/core/fixed/angle_test.cpp).
+// |error| <= 1.01 LSB of Q30 (9.4e-10) on each output; measured maximum
+// 0.9987 LSB (host_tests/core/fixed/angle_test.cpp).
 SinCosQ30 SinCos(BinaryAngle angle);
 
 struct PolarResult {
@@ -54,8 +55,13 @@ struct PolarResult {
   std::uint32_t magnitude;  // round(sqrt(x^2 + y^2)), same unit as x and y
 };
 
-// atan2 and hypot of an integer vector. Angle error <= ~2e-8 rad for inputs
-// of magnitude >= 1000 units; the magnitude is exact to 1 unit.
+// atan2(y, x) of an integer vector; 0 for (0, 0). |error| <= 2.5e-9 rad (1.7
+// binary-angle units) for any vector; mirror images give exactly mirrored
+// angles (host_tests/core/fixed/angle_test.cpp).
+BinaryAngle PolarAngle(std::int32_t x, std::int32_t y);
+
+// atan2 and hypot: PolarAngle, and the magnitude rounded to the nearest unit
+// (an integer square root, which PolarAngle alone does not pay for).
 PolarResult ToPolar(std::int32_t x, std::int32_t y);
 
 }  // namespace core

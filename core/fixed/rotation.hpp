@@ -3,7 +3,7 @@
 // Rotating a micrometre vector widens each product to int64, sums the row
 // (|sum| < 3 * 2^61, no overflow), then rounds half away from zero and
 // saturates to int32. The rounding error is <= 0.5 µm per component plus the
-// matrix entries' own error (SinCos: <= 24 LSB of Q30 each, so < 7e-8 of the
+// matrix entries' own error (SinCos: <= 1.01 LSB of Q30 each, so < 3e-9 of the
 // vector's length per component; host_tests/core/fixed/rotation_test.cpp).
 #pragma once
 

@@ -103,13 +103,13 @@ bool BoomAndStickAngles(const ExcavatorParams& p, std::int64_t u, std::int64_t w
   const std::uint64_t one2 = std::uint64_t{1} << 60;
   const auto sin2_mag = static_cast<std::int32_t>(fx::Isqrt64(one2 - static_cast<std::uint64_t>(cos2 * cos2)));
   // Elbow down: the stick folds under the boom, θ2 = -acos(cos2).
-  theta2 = {-ToPolar(static_cast<std::int32_t>(cos2), sin2_mag).angle.raw};
+  theta2 = {-PolarAngle(static_cast<std::int32_t>(cos2), sin2_mag).raw};
   const SinCosQ30 t2 = SinCos(theta2);
   // θ1 = atan2(w, u) - atan2(l2 sin θ2, l1 + l2 cos θ2).
-  const BinaryAngle to_pin = ToPolar(static_cast<std::int32_t>(u), static_cast<std::int32_t>(w)).angle;
+  const BinaryAngle to_pin = PolarAngle(static_cast<std::int32_t>(u), static_cast<std::int32_t>(w));
   const std::int32_t k1 = static_cast<std::int32_t>(l1 + MulQ30(static_cast<std::int32_t>(l2), t2.cos_q30));
   const std::int32_t k2 = MulQ30(static_cast<std::int32_t>(l2), t2.sin_q30);
-  theta1 = SubWrap(to_pin, ToPolar(k1, k2).angle);
+  theta1 = SubWrap(to_pin, PolarAngle(k1, k2));
   return true;
 }
 

@@ -1,18 +1,20 @@
-// Binary angles and the CORDIC trigonometry (core/fixed/angle.hpp) against a
+// Binary angles and the integer trigonometry (core/fixed/angle.hpp) against a
 // long-double reference.
 //
-// Measured error bounds (seeded sweeps below, 4e5 random angles plus the
-// quadrant edges), asserted with a margin:
-//   SinCos: |error| <= kSinCosMaxErrorLsb = 24 LSB of Q30 (2.2e-8) on each of
-//     sin and cos; the measured maximum is 19.7 LSB over 1e8 random angles.
-//     The error comes from the truncating shifts and the 2^32-per-turn atan
-//     table; 16 guard bits on x, y and z with 34 steps would bring it to 0.6
-//     LSB if that is ever needed (at 10 m, 20 LSB is 0.2 µm).
-//   ToPolar angle: <= kPolarAngleMaxErrorRad for |(x, y)| >= 1000 units,
-//     <= kPolarAngleSmallErrorRad for any non-zero vector (the angle of a
-//     short integer vector is itself coarse, but CORDIC stays accurate).
+// Error bounds (seeded sweeps below, 4e5 random angles plus the quadrant
+// edges and every seam between table steps):
+//   SinCos: |error| <= kSinCosMaxErrorLsb = 1.01 LSB of Q30 on each of sin and
+//     cos: half an LSB from the table entry, half from the final rounding, and
+//     the Taylor terms left out (below 0.001 LSB). Measured maximum 0.9987
+//     LSB over 2e7 random angles and the seams.
+//   ToPolar angle: <= kPolarAngleMaxErrorRad (1.7 binary-angle units) for
+//     any non-zero vector: half a unit from the table entry, half from the
+//     final rounding, 0.64 from the ratio's 2^-30, and the Taylor remainder.
+//     Measured maximum 2.04e-9 rad over 1e7 random vectors of every size.
 //   ToPolar magnitude: exactly round(sqrt(x^2 + y^2)).
 #include "core/fixed/angle.hpp"
+#include "core/fixed/atan_table.hpp"
+#include "core/fixed/quarter_sine_table.hpp"
 
 #include <gtest/gtest.h>
 
@@ -34,9 +36,8 @@ constexpr long double kPi = 3.141592653589793238462643383279502884L;
 constexpr long double kQ30 = 1073741824.0L;
 constexpr long double kRadPerLsb = kPi / 2147483648.0L;  // 2 pi / 2^32
 
-constexpr double kSinCosMaxErrorLsb = 24.0;  // measured max 19.7 LSB over 1e8 angles
-constexpr double kPolarAngleMaxErrorRad = 2e-8;
-constexpr double kPolarAngleSmallErrorRad = 1e-7;
+constexpr double kSinCosMaxErrorLsb = 1.01;  // measured max 0.9987 LSB over 2e7 angles
+constexpr double kPolarAngleMaxErrorRad = 2.5e-9;
 
 long double Radians(BinaryAngle a) { return static_cast<long double>(a.raw) * kRadPerLsb; }
 
@@ -160,15 +161,52 @@ TEST(Angle, SinCosQuadrantEdges) {
   EXPECT_NEAR(core::SinCos({std::numeric_limits<std::int32_t>::max()}).cos_q30, -core::kQ30One, kSinCosMaxErrorLsb);
 }
 
-TEST(Angle, SinCosKnownWorstAngles) {
-  // Regression cases: the angles that broke the first (8 LSB) bound, and the
-  // worst one of a 1e8-angle sweep (19.7 LSB).
-  SinCosStats stats;
-  for (const std::int32_t raw : {-1370579392, 266, -548457550}) {
-    CheckSinCos({raw}, stats);
-    if (HasFatalFailure()) return;
+TEST(Angle, QuarterSineTableIsTheRoundedSine) {
+  for (unsigned i = 0; i <= core::kQuarterSineSteps; ++i) {
+    const long double exact = std::sin(kPi * static_cast<long double>(i) / (2 * core::kQuarterSineSteps)) * kQ30;
+    ASSERT_LE(std::fabs(static_cast<long double>(core::kQuarterSineQ30[i]) - exact), 0.5L) << "entry " << i;
   }
-  EXPECT_GT(std::max(stats.max_sin_lsb, stats.max_cos_lsb), 8.0);  // the bound is not loose by design
+  EXPECT_EQ(core::kQuarterSineQ30[0], 0);
+  EXPECT_EQ(core::kQuarterSineQ30[core::kQuarterSineSteps], core::kQ30One);
+}
+
+TEST(Angle, AtanTablesAreTheRoundedAtanAndItsTaylorCoefficients) {
+  const long double units_per_rad = 2147483648.0L / kPi;  // 2^32 / 2pi
+  for (unsigned i = 0; i <= core::kAtanSteps; ++i) {
+    const long double t = static_cast<long double>(i) / core::kAtanSteps;
+    const long double d = 1 / (1 + t * t);
+    const long double exact[4] = {std::atan(t) * units_per_rad, d * units_per_rad * 2, t * d * d * units_per_rad * 4,
+                                  (3 * t * t - 1) / 3 * d * d * d * units_per_rad * 4};
+    const std::int32_t stored[4] = {core::kAtanStep[i], core::kAtanSlope[i], core::kAtanCurve[i], core::kAtanCubic[i]};
+    for (int k = 0; k < 4; ++k) {
+      ASSERT_LE(std::fabs(static_cast<long double>(stored[k]) - exact[k]), 0.5L) << "table " << k << " entry " << i;
+    }
+  }
+  EXPECT_EQ(core::kAtanStep[core::kAtanSteps], std::int32_t{1} << 29);  // 45 degrees
+}
+
+TEST(Angle, SinCosHasNoSeamBetweenTableSteps) {
+  // On each side of the point where the nearest table step changes, the
+  // remainder flips from +half a step to -half a step: both sides must agree
+  // with the sine within the bound, and with each other within 2 bounds plus
+  // what one binary-angle unit moves them (1.6 LSB).
+  SinCosStats stats;
+  const std::int64_t half_step = std::int64_t{1} << 20;
+  for (std::int64_t seam = -(std::int64_t{1} << 31) + half_step; seam < (std::int64_t{1} << 31);
+       seam += 2 * half_step) {
+    const auto below = static_cast<std::int32_t>(seam - 1);
+    const auto above = static_cast<std::int32_t>(seam);
+    CheckSinCos({below}, stats);
+    CheckSinCos({above}, stats);
+    if (HasFatalFailure()) return;
+    const auto a = core::SinCos({below});
+    const auto b = core::SinCos({above});
+    ASSERT_LE(std::abs(a.sin_q30 - b.sin_q30), 2 * kSinCosMaxErrorLsb + 1.6) << seam;
+    ASSERT_LE(std::abs(a.cos_q30 - b.cos_q30), 2 * kSinCosMaxErrorLsb + 1.6) << seam;
+  }
+  std::printf("SinCos at the table seams: max |error| sin %.2f LSB, cos %.2f LSB (Q30)\n", stats.max_sin_lsb,
+              stats.max_cos_lsb);
+  EXPECT_GT(std::max(stats.max_sin_lsb, stats.max_cos_lsb), 0.9);  // the bound is not loose by design
 }
 
 TEST(Angle, SinCosIsOddAndEvenWithinTheBound) {
@@ -190,6 +228,7 @@ struct PolarStats {
 
 void CheckPolar(std::int32_t x, std::int32_t y, PolarStats& stats) {
   const core::PolarResult p = core::ToPolar(x, y);
+  ASSERT_EQ(core::PolarAngle(x, y).raw, p.angle.raw) << x << "," << y;  // the angle without the root
   // Magnitude: exactly the nearest integer to sqrt(n) (never a tie).
   const unsigned __int128 n =
       static_cast<unsigned __int128>(static_cast<__int128>(x) * x + static_cast<__int128>(y) * y);
@@ -208,7 +247,7 @@ void CheckPolar(std::int32_t x, std::int32_t y, PolarStats& stats) {
     ASSERT_LE(err, kPolarAngleMaxErrorRad) << x << "," << y;
   } else {
     stats.max_err_small = std::max(stats.max_err_small, err);
-    ASSERT_LE(err, kPolarAngleSmallErrorRad) << x << "," << y;
+    ASSERT_LE(err, kPolarAngleMaxErrorRad) << x << "," << y;
   }
 }
 
@@ -241,13 +280,32 @@ TEST(Angle, ToPolarAngleAndMagnitude) {
   }
   std::printf("ToPolar: max angle error %.3g rad (|v| >= 1000), %.3g rad (|v| < 1000)\n", stats.max_err_large,
               stats.max_err_small);
-  // The axes come out within a few binary-angle LSB (1 LSB = 1.46e-9 rad).
-  EXPECT_NEAR(core::ToPolar(0, 5).angle.raw, core::kAngle90.raw, 16);
-  EXPECT_NEAR(core::ToPolar(0, -5).angle.raw, core::kAngleMinus90.raw, 16);
-  EXPECT_LE(std::fabs(static_cast<double>(AngleDiff(Radians(core::ToPolar(-5, 0).angle), kPi))), 3e-8);  // +-180
-  EXPECT_NEAR(core::ToPolar(5, 0).angle.raw, 0, 16);
+  // The axes are exact.
+  EXPECT_EQ(core::ToPolar(0, 5).angle.raw, core::kAngle90.raw);
+  EXPECT_EQ(core::ToPolar(0, -5).angle.raw, core::kAngleMinus90.raw);
+  EXPECT_EQ(core::ToPolar(-5, 0).angle.raw, kMin);  // +-180
+  EXPECT_EQ(core::ToPolar(5, 0).angle.raw, 0);
+  EXPECT_EQ(core::ToPolar(kMin, kMin).angle.raw, -(3 << 29));  // -135
   EXPECT_EQ(core::ToPolar(3, 4).magnitude, 5u);
   EXPECT_EQ(core::ToPolar(kMin, kMin).magnitude, 3037000500u);  // 2^31 * sqrt(2), rounded
+}
+
+TEST(Angle, ToPolarIsExactlySymmetricAcrossTheAxesAndTheDiagonal) {
+  // The folds into the first octant are exact, so mirror images give exactly
+  // mirrored angles: (y, x) is 90 degrees minus (x, y), (x, -y) is -(x, y)
+  // and (-x, y) is 180 degrees minus (x, y).
+  std::mt19937_64 rng(0x17u);
+  for (int n = 0; n < 100000; ++n) {
+    const unsigned shift = static_cast<unsigned>(rng() % 31);
+    const auto x = static_cast<std::int32_t>(rng() >> 34 >> shift);  // positive, < 2^30
+    const auto y = static_cast<std::int32_t>(rng() >> 34 >> shift);
+    if (x == 0 || y == 0) continue;
+    const auto a = static_cast<std::uint32_t>(core::ToPolar(x, y).angle.raw);
+    EXPECT_EQ(static_cast<std::uint32_t>(core::ToPolar(y, x).angle.raw), (1u << 30) - a) << x << "," << y;
+    EXPECT_EQ(static_cast<std::uint32_t>(core::ToPolar(x, -y).angle.raw), 0u - a) << x << "," << y;
+    EXPECT_EQ(static_cast<std::uint32_t>(core::ToPolar(-x, y).angle.raw), (1u << 31) - a) << x << "," << y;
+    if (HasFailure()) return;
+  }
 }
 
 TEST(Angle, SinCosAndToPolarRoundTrip) {
@@ -256,7 +314,7 @@ TEST(Angle, SinCosAndToPolarRoundTrip) {
     const BinaryAngle a{static_cast<std::int32_t>(rng())};
     const auto sc = core::SinCos(a);
     const core::PolarResult p = core::ToPolar(sc.cos_q30, sc.sin_q30);
-    ASSERT_LE(std::fabs(static_cast<double>(AngleDiff(Radians(p.angle), Radians(a)))), 2e-8) << a.raw;
+    ASSERT_LE(std::fabs(static_cast<double>(AngleDiff(Radians(p.angle), Radians(a)))), 4e-9) << a.raw;
     ASSERT_NEAR(static_cast<double>(p.magnitude), static_cast<double>(core::kQ30One), 2 * kSinCosMaxErrorLsb);
   }
 }

@@ -7,7 +7,7 @@
 //   Against a true rotation by the same angle (double), Rotate of a vector
 //   of length L µm is within 0.5 + 3 * L * kSinCosMaxErrorLsb / 2^30 µm per
 //   component: the matrix entries carry SinCos's error. Poses composed from
-//   up to four CORDIC rotations stay within kComposeMaxErrorUm of the double
+//   up to four SinCos rotations stay within kComposeMaxErrorUm of the double
 //   composition for vectors up to 20 m.
 #include "core/fixed/rotation.hpp"
 
@@ -26,7 +26,7 @@ using core::PoseUm;
 using core::Vec3Um;
 
 constexpr double kQ30 = 1073741824.0;
-constexpr double kSinCosMaxErrorLsb = 8.0;  // see angle_test.cpp
+constexpr double kSinCosMaxErrorLsb = 1.01;  // see angle_test.cpp
 constexpr double kComposeMaxErrorUm = 3.0;
 
 using i128 = __int128;
