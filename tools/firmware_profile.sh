@@ -12,6 +12,12 @@
 # CYCLES (default 20) shortens the run script to keep the log small (about
 # 20 MB a cycle at the paper's size). Prints the top functions (PROFILE_TOP,
 # default 15) with their share and instructions per cycle.
+#
+# PROFILE_CALLS=NAME also prints, for the function whose symbol contains NAME
+# (for example MotionContextclE, the filter's pose provider), how many times
+# it was called and the instructions of each call with everything it calls:
+# a shadow stack of the return addresses of the bl/blx the run executes
+# closes each call where it returns to its caller.
 set -euo pipefail
 board="$1" elf="$2" tables="$3" script="$4" cycles="${5:-20}"
 work="$(mktemp -d)"
@@ -36,7 +42,7 @@ ran=$(grep -c '^TLM ' "$work/uart.log" || true)
 # address; on each "Trace" line add that block's count to its symbol.
 awk -v cycles="$ran" '
   /^IN:/ { block = ""; next }
-  /^0x[0-9a-f]+:/ { a = substr($1, 3, 8); if (block == "") block = a; size[block]++; next }
+  /^0x[0-9a-f]+:/ { a = substr($1, 3, 8); if (block == "") { block = a; size[block] = 0 }; size[block]++; next }
   /^$/ { block = ""; next }
   /^Trace/ {
     split($4, f, "/"); pc = f[2]; sym = $NF
@@ -54,3 +60,34 @@ grep -v ' TOTAL$' "$work/profile.txt" | sed -n "1,${PROFILE_TOP:-15}p" | while r
   printf '%12d  %5s%%  %10d/cycle  %s\n' "$n" "$(awk -v n="$n" -v a="$all" 'BEGIN {printf "%.1f", 100 * n / a}')" \
     "$(( n / (ran > 0 ? ran : 1) ))" "$(echo "$sym" | arm-none-eabi-c++filt | cut -c1-90)"
 done
+
+[ -n "${PROFILE_CALLS:-}" ] || exit 0
+start=$(arm-none-eabi-nm "$work/fw.elf" | awk -v name="$PROFILE_CALLS" '$3 ~ name && ($2 == "T" || $2 == "t") {print $1; exit}')
+[ -n "$start" ] || { echo "PROFILE_CALLS=$PROFILE_CALLS: no such function in $elf" >&2; exit 1; }
+awk -v target="$start" '
+  function hex(s,   i, v) { v = 0; s = tolower(s); for (i = 1; i <= length(s); i++) v = v * 16 + index("0123456789abcdef", substr(s, i, 1)) - 1; return v }
+  BEGIN { t = hex(target); t -= t % 2 }  # a Thumb symbol has bit 0 set
+  /^IN:/ { block = ""; next }
+  /^0x[0-9a-f]+:/ {
+    a = hex(substr($1, 3, 8)); if (block == "") { block = a; size[block] = 0 }; size[block]++
+    # The halfwords of the encoding, then the mnemonic: a bl/blx returns after itself.
+    bytes = 0; for (i = 2; i <= NF && $i ~ /^[0-9a-f][0-9a-f][0-9a-f][0-9a-f]$/; i++) bytes += 2
+    ret[block] = ($i == "bl" || $i == "blx") ? a + bytes : -1
+    next
+  }
+  /^$/ { block = ""; next }
+  /^Trace/ {
+    split($4, f, "/"); pc = hex(f[2])
+    if (depth > 0 && stack[depth] == pc) {
+      depth--
+      if (inside && depth < entry) { inside = 0; cost[++calls] = spent }
+    }
+    if (!inside && pc == t) { inside = 1; entry = depth; spent = 0 }
+    if (inside) spent += size[pc]
+    if (ret[pc] >= 0 && pc in ret) stack[++depth] = ret[pc]
+  }
+  END {
+    if (calls == 0) { print "no completed call"; exit }
+    for (i = 1; i <= calls; i++) for (j = i + 1; j <= calls; j++) if (cost[j] < cost[i]) { x = cost[i]; cost[i] = cost[j]; cost[j] = x }
+    printf "%d calls, instructions per call with its callees: min %d, median %d, max %d\n", calls, cost[1], cost[int((calls + 1) / 2)], cost[calls]
+  }' "$work/qemu.log" | sed "s/^/$PROFILE_CALLS: /"
