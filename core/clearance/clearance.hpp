@@ -43,7 +43,7 @@ inline constexpr std::uint32_t kWorkPerSphereRead =
     125;  // a sphere's voxel in a pass, its brick lookup and share of the pose
 inline constexpr std::uint32_t kWorkPerNeighbourRead =
     90;                                                // Λ, the normals, the band's faces: a located voxel's neighbour
-inline constexpr std::uint32_t kWorkPerPose = 24000;   // one IK/FK evaluation of a candidate configuration
+inline constexpr std::uint32_t kWorkPerPose = 10000;   // one IK/FK evaluation of a candidate configuration
 inline constexpr std::uint32_t kWorkPerPairTest = 40;  // one self-collision sphere-sphere test
 // Utilities (utility_clearance.hpp): a pass's set-up (each link's pose
 // checked and its bound posed), a capsule's box against the machine's, a
