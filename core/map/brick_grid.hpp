@@ -1,8 +1,13 @@
 // Fine bricks of a voxel map (voxel_map.hpp): where a surface is near, a
 // coarse voxel of edge ρ is split into n^3 fine voxels of edge ρ_f = ρ / n,
-// each with its own u8 code, code * δ_f <= the exact distance from the fine
-// voxel's centre (origin of the coarse voxel + f * ρ_f + floor(ρ_f / 2)) to
-// the obstacles. x varies fastest inside a brick.
+// each with its own u8 code. What a lookup relies on: code * δ_f - hd_f
+// (hd_f = HalfDiagonalUm(ρ_f)) never exceeds the distance from any point of
+// the fine voxel ([f ρ_f, (f + 1) ρ_f) from the coarse voxel's min corner)
+// to the obstacles. The generator stores the gap from the fine voxel's cube
+// to the obstacles plus hd_f, where it knows the obstacle's shape, and
+// otherwise the distance from the voxel's centre (origin of the coarse voxel
+// + f * ρ_f + floor(ρ_f / 2)); both keep that promise. x varies fastest
+// inside a brick.
 //
 // The index is two-level, so that it costs almost nothing where there are no
 // bricks: one u16 per superblock of 4 x 4 x 4 coarse voxels (the directory)

@@ -27,6 +27,9 @@ class BoxObstacle final : public Obstacle {
     const geo::BoxProbe b = geo::ProbeCentredBox(pose_.ToLocal(p), half_);
     return {std::min(b.distance, cap), b.depth};
   }
+  double CubeDistanceBelow(const Vec3& centre, double half_m, double cap) const override {
+    return std::min(cap, geo::CubeToBoxGap(pose_.rotation, pose_.ToLocal(centre), half_, half_m));
+  }
   bool Inside(const Vec3& p) const override {
     const Vec3 l = pose_.ToLocal(p);
     return std::fabs(l.x) <= half_.x && std::fabs(l.y) <= half_.y && std::fabs(l.z) <= half_.z;

@@ -115,8 +115,16 @@ FineLattice LatticeOf(const core::VoxelGridGeometry& g, const Candidate& c, std:
           g.origin_um.z + std::int64_t{c.k} * g.voxel_um + rf / 2, rf, n};
 }
 
-// The codes min(255, floor((d - 1 µm) / δ_f)) of the brick's n^3 fine
-// centres, x fastest, and whether it is kept: not solid (some code above 0).
+// The codes of the brick's n^3 fine voxels, x fastest, and whether it is
+// kept: not solid (some code above 0). A code stores m + hd_f, where m is a
+// lower bound on the distance from every point of its fine voxel to the
+// solids (Site::CubeDistanceBelow over the cube centre ± ceil(ρ_f / 2),
+// which holds the voxel), and hd_f the half-diagonal that the core
+// subtracts (core::HalfDiagonalUm): min(255, floor((m + hd_f - 1 µm) /
+// δ_f)). The core's bound code δ_f - hd_f is then at most m - 1 µm. Where
+// the kind knows only its distance at the centre, m = d - √3 ρ_f / 2 and
+// the code is the centre's, as in the coarse map. A fine voxel centred
+// inside a solid gets code 0.
 // Soil is no obstacle: the bucket digs wherever the map lets it, past a dig
 // volume's open ends and sides too, so every voxel of the band outside the
 // solids gets its brick. Where one had none, a sphere moving into it from a
@@ -133,14 +141,18 @@ BrickCodes FineCodes(const Site& site, const core::VoxelGridGeometry& g, const C
   // Codes saturate from (255 δ_f + 1 µm) on; half a µm above that, no
   // value the cap cuts (nor one a few rounding steps below it) changes one.
   const double saturation = 255.0 * step_um * 1e-6;
-  const double cap = (255.0 * step_um + kSafetyUm + 0.5) * 1e-6;
+  const double hd = core::HalfDiagonalUm(static_cast<std::int32_t>(f.rf)) * 1e-6;
+  const double half = static_cast<double>((f.rf + 1) / 2) * 1e-6;
+  const double cap = (255.0 * step_um + kSafetyUm + 0.5) * 1e-6 - hd;
   b.codes.resize(std::size_t{n} * n * n);
   bool solid = true;
   std::size_t at = 0;
   for (std::uint32_t fk = 0; fk < n; ++fk) {
     for (std::uint32_t fj = 0; fj < n; ++fj) {
       for (std::uint32_t fi = 0; fi < n; ++fi, ++at) {
-        const double d = site.DistanceBelow(f.Centre(fi, fj, fk), cap);
+        // A fine voxel centred inside a solid keeps code 0.
+        const double m = site.CubeDistanceBelow(f.Centre(fi, fj, fk), half, cap);
+        const double d = m >= 0 ? m + hd : 0;
         const std::uint8_t code = QuantiseFine(d, step_um);
         b.codes[at] = code;
         solid = solid && code == 0;

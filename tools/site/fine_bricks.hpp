@@ -22,8 +22,10 @@ double FineBandM(const Site& site, std::size_t o);
 
 // Bricks for every coarse voxel whose centre lies within band + ρ√3/2 of an
 // obstacle that asks for a band (so that they cover every point within the
-// band), with codes min(255, floor((d - 1 µm) / δ_f)) of the exact distance
-// d from each fine centre. Bricks inside solid (all codes 0) are dropped,
+// band), with codes min(255, floor((m + hd_f - 1 µm) / δ_f)) for a lower
+// bound m on the distance from every point of each fine voxel
+// (Site::CubeDistanceBelow) and the half-diagonal hd_f the core subtracts;
+// 0 where a fine voxel's centre is inside a solid. Bricks inside solid (all codes 0) are dropped,
 // and so are those of a stencil's default band without a fine centre with a
 // clearance above the soil or in a dig volume (the soil behind a stencil,
 // which the bucket never reaches; an explicit fine_band_m keeps those), and

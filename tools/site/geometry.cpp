@@ -43,6 +43,27 @@ BoxProbe ProbeCentredBox(const Vec3& p, const Vec3& half) {
   return r;
 }
 
+double CubeToBoxGap(const Rot3& rotation, const Vec3& local_centre, const Vec3& box_half, double cube_half) {
+  const double l[3] = {local_centre.x, local_centre.y, local_centre.z};
+  const double h[3] = {box_half.x, box_half.y, box_half.z};
+  double bounding_sq = 0, nearest_sq = 0;
+  double off[3];  // local_centre minus its nearest point of the box
+  for (int a = 0; a < 3; ++a) {
+    // The cube's half extent along local axis a: the world axes' components.
+    const double reach =
+        cube_half * (std::fabs(rotation.m[0][a]) + std::fabs(rotation.m[1][a]) + std::fabs(rotation.m[2][a]));
+    const double gap = std::max(std::fabs(l[a]) - h[a] - reach, 0.0);
+    bounding_sq += gap * gap;
+    off[a] = l[a] - std::clamp(l[a], -h[a], h[a]);
+    nearest_sq += off[a] * off[a];
+  }
+  if (nearest_sq <= 0) return -1;
+  const double d = std::sqrt(nearest_sq);
+  const Vec3 normal = rotation.Apply(Vec3{off[0] / d, off[1] / d, off[2] / d});
+  const double across_plane = d - cube_half * (std::fabs(normal.x) + std::fabs(normal.y) + std::fabs(normal.z));
+  return std::max({std::sqrt(bounding_sq), across_plane, 0.0});
+}
+
 namespace {
 
 Vec3 ClosestOnSegment(const Vec3& p, const Vec3& a, const Vec3& b) {

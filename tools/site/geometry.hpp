@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "tools/common/mesh.hpp"
+#include "tools/common/rotation.hpp"
 #include "tools/common/vec3.hpp"
 
 namespace tools::site::geo {
@@ -29,6 +30,16 @@ struct BoxProbe {
   double depth = 0;
 };
 BoxProbe ProbeCentredBox(const Vec3& p, const Vec3& half);
+
+// A lower bound on the distance between a world-aligned cube (half edge
+// cube_half) and a solid box of half extents box_half, centred at the
+// origin of a frame whose axes are rotation's columns; local_centre is the
+// cube's centre in that frame. The better of two gaps, each a lower bound:
+// to the cube's bounding box in the box's frame (exact when the frames are
+// aligned), and across the box's supporting plane at its point nearest the
+// centre (the box is convex, so it lies behind that plane). -1 when the
+// centre is inside.
+double CubeToBoxGap(const Rot3& rotation, const Vec3& local_centre, const Vec3& box_half, double cube_half);
 
 // The 12 triangles of a box, outward-facing (counter-clockwise seen from
 // outside), local corners min..max transformed by `to_world`.

@@ -82,6 +82,18 @@ double Site::DistanceBelow(const Vec3& p, double cap_m) const {
   return best;
 }
 
+double Site::CubeDistanceBelow(const Vec3& centre, double half_m, double cap_m) const {
+  double best = cap_m;
+  for (const auto& o : obstacles) best = std::min(best, o->CubeDistanceBelow(centre, half_m, best));
+  return best;
+}
+
+double Obstacle::CubeDistanceBelow(const Vec3& centre, double half_m, double cap_m) const {
+  const double reach = std::sqrt(3.0) * half_m;
+  const double d = Query(centre, cap_m + reach).distance_m;
+  return d > 0 ? std::clamp(d - reach, 0.0, cap_m) : -1.0;
+}
+
 double Site::UtilityDistance(const Vec3& p) const {
   double best = std::numeric_limits<double>::infinity();
   for (const auto& o : utilities) best = std::min(best, o->Query(p, best).distance_m);

@@ -101,6 +101,13 @@ class Obstacle {
   // 2 * WaveSagBoundM (< 0.5 mm). Queries stop early once the distance is
   // known to be >= cap_m.
   virtual Probe Query(const Vec3& p, double cap_m) const = 0;
+  // A lower bound on the distance from any point of the world-aligned cube
+  // centre ± half_m to the solid, min cap_m, or -1 when the centre lies
+  // inside the solid: what a fine code stores. The default follows from the
+  // distance being 1-Lipschitz, Query(centre) - √3 half_m; kinds that know
+  // their shape override it with the cube-to-solid gap, which gains up to
+  // (√3 - 1) half_m where a face is axis-aligned.
+  virtual double CubeDistanceBelow(const Vec3& centre, double half_m, double cap_m) const;
   // Exact Euclidean distance from p to the obstacle's solid (0 inside).
   double Distance(const Vec3& p) const { return Query(p, std::numeric_limits<double>::infinity()).distance_m; }
   virtual bool Inside(const Vec3& p) const = 0;
@@ -181,6 +188,9 @@ struct Site {
   // rounding steps of it the value may sit just under cap_m): each obstacle
   // stops once it is known to be no nearer, so a small cap is cheap.
   double DistanceBelow(const Vec3& p, double cap_m) const;
+  // min over the obstacles of Obstacle::CubeDistanceBelow: -1 when the
+  // centre is inside any of them.
+  double CubeDistanceBelow(const Vec3& centre, double half_m, double cap_m) const;
   // Some obstacle's depth bound at p is at least r_m: every point within r_m
   // of p is inside a solid (distance 0).
   bool SolidAround(const Vec3& p, double r_m) const;

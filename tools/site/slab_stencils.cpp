@@ -43,6 +43,14 @@ class SlabStencil final : public Obstacle {
     r.distance_m = std::min(r.distance_m, cap);
     return r;
   }
+  double CubeDistanceBelow(const Vec3& centre, double half_m, double cap) const override {
+    const Vec3 l = pose_.ToLocal(centre);
+    double best = cap;
+    for (const auto& b : parts_) {
+      best = std::min(best, geo::CubeToBoxGap(pose_.rotation, l - (b.lo + b.hi) * 0.5, (b.hi - b.lo) * 0.5, half_m));
+    }
+    return best;
+  }
   bool Inside(const Vec3& p) const override {
     const Vec3 l = pose_.ToLocal(p);
     for (const auto& b : parts_) {

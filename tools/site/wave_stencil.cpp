@@ -70,6 +70,25 @@ class WaveStencil final : public Obstacle {
     const double d2 = inside_poly ? 0.0 : lower;
     return {std::min(cap, std::sqrt(d2 * d2 + dy * dy)), 0};
   }
+  // The solid is R x [-w/2, w/2], so a box's gap to it is the hypot of its
+  // (x, z) rectangle's gap to R and its y gap; the cube's bounding box in
+  // the local frame is such a box. R lies within the chord sag of the
+  // polyline's polygon. The Lipschitz bound from the centre stays when it is
+  // better (a turned pose's bounding box is larger than the cube).
+  double CubeDistanceBelow(const Vec3& centre, double half_m, double cap) const override {
+    const double reach = std::sqrt(3.0) * half_m;
+    const double at_centre = Query(centre, cap + reach).distance_m;
+    if (at_centre <= 0) return -1;
+    const double lipschitz = std::clamp(at_centre - reach, 0.0, cap);
+    const Vec3 l = pose_.ToLocal(centre);
+    const Rot3& r = pose_.rotation;
+    auto extent = [&](int a) { return half_m * (std::fabs(r.m[0][a]) + std::fabs(r.m[1][a]) + std::fabs(r.m[2][a])); };
+    const double gap_y = std::max(std::fabs(l.y) - p_.width_m / 2 - extent(1), 0.0);
+    // The centre's (x, z) distance to the polygon is at most at_centre + sag:
+    // no segment farther than that can be the nearest.
+    const double gap_xz = std::max(RectGap(l.x, l.z, extent(0), extent(2), at_centre + sag_) - sag_, 0.0);
+    return std::max(lipschitz, std::min(cap, std::hypot(gap_xz, gap_y)));
+  }
   bool Inside(const Vec3& p) const override {
     const Vec3 l = pose_.ToLocal(p);
     return std::fabs(l.y) <= p_.width_m / 2 && l.x >= 0 && l.x <= p_.length_m && l.z >= bottom_ && l.z <= Floor(l.x);
@@ -127,6 +146,45 @@ class WaveStencil final : public Obstacle {
     const double len_sq = ex * ex + ez * ez;
     const double t = len_sq > 0 ? std::clamp(((px - ax) * ex + (pz - az) * ez) / len_sq, 0.0, 1.0) : 0.0;
     return std::hypot(px - (ax + t * ex), pz - (az + t * ez));
+  }
+  // Distance in (x, z) from the rectangle (cx, cz) ± (hx, hz) to the polyline
+  // polygon {0 <= x <= L, bottom <= z <= poly(x)}, exact when below `upper`,
+  // otherwise `upper`. Disjoint from the polygon, the rectangle's nearest
+  // point pair has a vertex of the rectangle or of a boundary edge.
+  double RectGap(double cx, double cz, double hx, double hz, double upper) const {
+    const double x0 = cx - hx, x1 = cx + hx, z0 = cz - hz, z1 = cz + hz, len = p_.length_m;
+    const double xa = std::max(x0, 0.0), xb = std::min(x1, len);
+    if (xa <= xb && z1 >= bottom_) {
+      double top = std::max(PolyAt(xa), PolyAt(xb));
+      const std::size_t first = VertexAtOrAbove(xa), last = VertexAtOrAbove(xb);
+      for (std::size_t i = first; i < last && i <= segments_; ++i) top = std::max(top, poly_[i]);
+      if (z0 <= top) return 0;  // they overlap
+    }
+    auto point_gap = [&](double px, double pz) {
+      return std::hypot(std::max(std::fabs(px - cx) - hx, 0.0), std::max(std::fabs(pz - cz) - hz, 0.0));
+    };
+    auto edge_gap = [&](double ax, double az, double bx, double bz) {
+      double g = std::min(point_gap(ax, az), point_gap(bx, bz));
+      for (const double qx : {x0, x1}) {
+        for (const double qz : {z0, z1}) g = std::min(g, SegmentDistance(qx, qz, ax, az, bx, bz));
+      }
+      return g;
+    };
+    double best = std::min(upper, edge_gap(0, bottom_, len, bottom_));
+    best = std::min(best, edge_gap(0, bottom_, 0, poly_[0]));
+    best = std::min(best, edge_gap(len, bottom_, len, poly_[segments_]));
+    // Only segments whose x range comes within `best` of the rectangle's.
+    const std::size_t from = VertexAtOrAbove(x0 - best), to = std::min(segments_, VertexAtOrAbove(x1 + best));
+    for (std::size_t i = from == 0 ? 0 : from - 1; i < to; ++i) {
+      best = std::min(
+          best, edge_gap(static_cast<double>(i) * step_, poly_[i], static_cast<double>(i + 1) * step_, poly_[i + 1]));
+    }
+    return best;
+  }
+  // The first polyline vertex at x or beyond (segments_ + 1 past the end).
+  std::size_t VertexAtOrAbove(double x) const {
+    const double u = std::ceil(std::clamp(x / step_, 0.0, static_cast<double>(segments_) + 1));
+    return static_cast<std::size_t>(u);
   }
   // Distance in (x, z) to the boundary of the polyline polygon, exact when
   // below `cap`, otherwise some value >= cap.

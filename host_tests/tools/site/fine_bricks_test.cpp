@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <set>
 #include <string>
@@ -37,6 +38,32 @@ double BoxDistanceM(double x, double y, double z) {
     sq += d * d;
   }
   return std::sqrt(sq);
+}
+
+// The exact distance between the box lo..hi and the cube centred at p with
+// half edge `half`, both axis-aligned.
+double CubeToAabbM(const double p[3], double half, const double lo[3], const double hi[3]) {
+  double sq = 0;
+  for (int a = 0; a < 3; ++a) {
+    const double d = std::max({lo[a] - (p[a] + half), 0.0, (p[a] - half) - hi[a]});
+    sq += d * d;
+  }
+  return std::sqrt(sq);
+}
+
+double CubeToBoxM(double x, double y, double z, double half) {
+  const double p[3] = {x, y, z};
+  return CubeToAabbM(p, half, kLo, kHi);
+}
+
+// What a fine code of step step_um stores for a fine voxel whose cube lies
+// m from the solids (fine_bricks.hpp): m plus the half-diagonal the core
+// subtracts, 0 where its centre is inside a solid (m < 0).
+std::uint8_t FineCodeFor(double m, std::int32_t fine_voxel_um, std::int32_t step_um) {
+  if (m < 0) return 0;
+  const double stored_um = m * 1e6 + core::HalfDiagonalUm(fine_voxel_um);
+  const double q = std::floor((stored_um - 1) / step_um);
+  return static_cast<std::uint8_t>(std::clamp(q, 0.0, 255.0));
 }
 
 std::string SiteJson(const std::string& grid_extra, const std::string& obstacle_extra) {
@@ -97,7 +124,7 @@ TEST(FineBricks, GeneratedBricksAreConservativeAndTightInTheBand) {
   EXPECT_LE(g.map.fine_worst_slack_m, 0.002 + 1e-6);
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> x(-2.0, 2.45), y(-1.98, 2.2), z(-1.5, 1.79);
-  int in_band = 0;
+  int in_band = 0, facing = 0;
   for (int n = 0; n < 100000; ++n) {
     const double px = x(rng), py = y(rng), pz = z(rng);
     const double exact = BoxDistanceM(px, py, pz);
@@ -107,9 +134,25 @@ TEST(FineBricks, GeneratedBricksAreConservativeAndTightInTheBand) {
       ++in_band;
       // Every point within the band is covered: ρ_f√3 + δ_f + rounding.
       ASSERT_GE(got, exact - (0.025 * std::sqrt(3.0) + 0.002 + 2e-6)) << px << "," << py << "," << pz;
+      // Facing an axis-aligned face (a fine voxel's width from its edges),
+      // the code holds the cube's gap to the face: within ρ_f + δ_f, where a
+      // code of the centre's distance alone was up to ρ_f√3 + δ_f below.
+      const double pq[3] = {px, py, pz};
+      int outside = 0;
+      bool near_edge = false;
+      for (int a = 0; a < 3; ++a) {
+        outside += pq[a] < kLo[a] || pq[a] > kHi[a];
+        near_edge = near_edge || (pq[a] > kLo[a] - 0.03 && pq[a] < kLo[a] + 0.03) ||
+                    (pq[a] > kHi[a] - 0.03 && pq[a] < kHi[a] + 0.03);
+      }
+      if (outside == 1 && !near_edge && exact > 0.03) {  // the fine voxel clear of the face
+        ++facing;
+        ASSERT_GE(got, exact - (0.025 + 0.002 + 3e-6)) << px << "," << py << "," << pz;
+      }
     }
   }
   EXPECT_GT(in_band, 1000);
+  EXPECT_GT(facing, 500);
 }
 
 TEST(FineBricks, BrickBordersAndTheEdgeOfTheCoverageStayConservative) {
@@ -206,7 +249,8 @@ TEST(FineBricks, IdenticalBricksAreStoredOnceAndEveryVoxelReadsItsOwn) {
   }
   EXPECT_EQ(tables.size(), b.TableCount()) << "two stored tables have the same entries";
   // Every voxel with a brick names one whose codes are those of its own
-  // fine centres, against the box's exact distance.
+  // fine voxels, against the exact distance from each fine voxel's cube to
+  // the box.
   const core::VoxelGridGeometry& geo = g.map.geometry;
   const std::int64_t rf = geo.voxel_um / static_cast<std::int32_t>(b.subdivision);
   std::size_t voxels = 0;
@@ -226,11 +270,16 @@ TEST(FineBricks, IdenticalBricksAreStoredOnceAndEveryVoxelReadsItsOwn) {
               static_cast<double>(geo.origin_um.y + std::int64_t{j} * geo.voxel_um + fj * rf + rf / 2) * 1e-6;
           const double z =
               static_cast<double>(geo.origin_um.z + std::int64_t{k} * geo.voxel_um + fk * rf + rf / 2) * 1e-6;
-          const double exact = BoxDistanceM(x, y, z);
-          const double coded = codes[f] * b.fine_code_step_um * 1e-6;
-          ASSERT_LE(coded, exact + 1e-9) << "voxel " << i << "," << j << "," << k << " fine " << f;
-          if (exact < 0.5) {  // below the codes' saturation, 255 δ_f = 0.51 m
-            ASSERT_GT(coded, exact - 0.002 - 2e-6) << "voxel " << i << "," << j << "," << k << " fine " << f;
+          const double gap = CubeToBoxM(x, y, z, static_cast<double>((rf + 1) / 2) * 1e-6);
+          const bool inside = BoxDistanceM(x, y, z) <= 0;
+          ASSERT_EQ(codes[f], FineCodeFor(inside ? -1 : gap, static_cast<std::int32_t>(rf), b.fine_code_step_um))
+              << "voxel " << i << "," << j << "," << k << " fine " << f;
+          // The core's bound never exceeds the gap, and is within δ_f of it.
+          const double bound =
+              (codes[f] * b.fine_code_step_um - core::HalfDiagonalUm(static_cast<std::int32_t>(rf))) * 1e-6;
+          ASSERT_LE(bound, gap - 1e-6 + 1e-9) << "voxel " << i << "," << j << "," << k << " fine " << f;
+          if (!inside && gap < 0.48) {  // below the codes' saturation, 255 δ_f = 0.51 m
+            ASSERT_GT(bound, gap - 0.002 - 2e-6) << "voxel " << i << "," << j << "," << k << " fine " << f;
           }
         }
       }
@@ -258,9 +307,9 @@ TEST(FineBricks, ABrickThatNeverBeatsTheCoarseBoundIsLeftOut) {
           continue;
         }
         ++left_out;
-        // What a brick would have given at each fine centre, from the exact
-        // distance: never above the coarse bound, so leaving it out changes
-        // no value.
+        // What a brick would have given at each fine voxel, from the exact
+        // gap of its cube: never above the coarse bound, so leaving it out
+        // changes no value.
         const double coarse = g.map.codes[(std::size_t{k} * geo.ny + j) * geo.nx + i] * 0.016 - hd;
         for (std::int64_t f = 0; f < 216; ++f) {
           const double x =
@@ -269,7 +318,8 @@ TEST(FineBricks, ABrickThatNeverBeatsTheCoarseBoundIsLeftOut) {
               static_cast<double>(geo.origin_um.y + std::int64_t{j} * geo.voxel_um + (f / 6 % 6) * rf + rf / 2) * 1e-6;
           const double z =
               static_cast<double>(geo.origin_um.z + std::int64_t{k} * geo.voxel_um + (f / 36) * rf + rf / 2) * 1e-6;
-          const double code = std::min(255.0, std::floor((BoxDistanceM(x, y, z) * 1e6 - 1) / 2000));
+          const double gap = CubeToBoxM(x, y, z, static_cast<double>((rf + 1) / 2) * 1e-6);
+          const double code = FineCodeFor(BoxDistanceM(x, y, z) <= 0 ? -1 : gap, static_cast<std::int32_t>(rf), 2000);
           ASSERT_LE(code * 0.002 - fine_hd, coarse + 2e-6) << "voxel " << i << "," << j << "," << k << " fine " << f;
         }
       }
@@ -307,9 +357,35 @@ void WriteMixedSiteFiles(const site_test::TempDir& dir) {
   dir.Write("patch.asc", text);
 }
 
-// What fine_bricks.hpp promises, computed the plain way: one exact
-// Site::Distance per fine centre of every coarse voxel within band + ρ√3/2
-// of an obstacle that asks for a band.
+// The trench of MixedSiteJson as the three slabs behind its floor and walls
+// (obstacles.hpp: TrenchParams), in the world frame.
+constexpr double kTrenchSlabs[3][2][3] = {
+    {{0, -0.75, -0.85}, {1.2, 0.75, -0.6}},  // below the floor
+    {{0, 0.5, -0.85}, {1.2, 0.75, 0}},       // behind the left wall
+    {{0, -0.75, -0.85}, {1.2, -0.5, 0}},     // behind the right wall
+};
+
+// A lower bound on the distance from the fine voxel's cube (centre p, half
+// edge `half`) to the solids, as fine_bricks.hpp promises it: the exact gap
+// to the trench's slabs, and for the kinds without a gap of their own the
+// distance at the centre less √3 half; -1 when the centre is inside one.
+double PlainCubeGapM(const tools::site::Site& site, const tools::Vec3& p, double half) {
+  if (site.Distance(p) <= 0) return -1;
+  double best = std::numeric_limits<double>::infinity();
+  const double c[3] = {p.x, p.y, p.z};
+  for (const auto& o : site.obstacles) {
+    if (o->Kind() == tools::site::ObstacleKind::kTrench) {
+      for (const auto& slab : kTrenchSlabs) best = std::min(best, CubeToAabbM(c, half, slab[0], slab[1]));
+    } else {
+      best = std::min(best, o->Distance(p) - std::sqrt(3.0) * half);
+    }
+  }
+  return std::max(best, 0.0);
+}
+
+// What fine_bricks.hpp promises, computed the plain way: one code per fine
+// voxel (PlainCubeGapM) of every coarse voxel within band + ρ√3/2 of an
+// obstacle that asks for a band.
 struct PlainBrick {
   bool candidate = false, kept = false;
   std::vector<std::uint8_t> codes;
@@ -339,12 +415,12 @@ PlainBrick PlainBrickAt(const tools::site::Site& site, const core::VoxelGridGeom
       for (std::int64_t fi = 0; fi < n; ++fi) {
         const tools::Vec3 p{static_cast<double>(x0 + fi * rf) * 1e-6, static_cast<double>(y0 + fj * rf) * 1e-6,
                             static_cast<double>(z0 + fk * rf) * 1e-6};
-        const double d = site.Distance(p);
-        const double q = std::floor((d * 1e6 - 1) / static_cast<double>(step_um));
-        const auto code = static_cast<std::uint8_t>(q > 0 ? std::min(q, 255.0) : 0.0);
+        const double gap = PlainCubeGapM(site, p, static_cast<double>((rf + 1) / 2) * 1e-6);
+        const std::uint8_t code = FineCodeFor(gap, static_cast<std::int32_t>(rf), static_cast<std::int32_t>(step_um));
         b.codes.push_back(code);
         solid = solid && code == 0;
-        b.worst_slack_m = std::max(b.worst_slack_m, std::min(d, 255.0 * step_um * 1e-6) - code * step_um * 1e-6);
+        const double stored = gap >= 0 ? gap + core::HalfDiagonalUm(static_cast<std::int32_t>(rf)) * 1e-6 : 0;
+        b.worst_slack_m = std::max(b.worst_slack_m, std::min(stored, 255.0 * step_um * 1e-6) - code * step_um * 1e-6);
         if (code == 0) continue;
         std::size_t nearest = 0;
         for (std::size_t o = 1; o < site.obstacles.size(); ++o) {
@@ -372,7 +448,7 @@ double MarginOverTheCoarseBoundM(const PlainBrick& b, const tools::site::SiteMap
   return fine_m - coarse_m;
 }
 
-TEST(FineBricks, CodesAreThoseOfOneExactDistancePerFineCentre) {
+TEST(FineBricks, CodesAreThoseOfOneExactGapPerFineVoxel) {
   const site_test::TempDir dir;
   WriteMixedSiteFiles(dir);
   const tools::site::Site site = ParseSite(MixedSiteJson(), dir.dir() + "/mixed.json", dir.dir());
@@ -420,7 +496,7 @@ TEST(FineBricks, CodesAreThoseOfOneExactDistancePerFineCentre) {
   EXPECT_EQ(gen.map.fine_candidates, candidates);
   EXPECT_EQ(gen.map.brick_voxels, kept);
   EXPECT_LE(gen.map.bricks.BrickCount(), kept);
-  EXPECT_EQ(gen.map.fine_worst_slack_m, worst_slack);
+  EXPECT_NEAR(gen.map.fine_worst_slack_m, worst_slack, 1e-12);
   // Every way a brick is decided occurs, and the codes reach the cap.
   EXPECT_GT(dropped_solid, 10u);
   EXPECT_EQ(dropped_other, 0u);  // only solid voxels go without a brick

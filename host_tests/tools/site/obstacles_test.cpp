@@ -27,6 +27,33 @@ std::vector<Vec3> Points(const tools::mesh::Aabb& b, int n, std::uint32_t seed) 
   return pts;
 }
 
+// The lower bound a fine code stores for a cube (Obstacle::CubeDistanceBelow)
+// never exceeds the reference distance anywhere in the cube (7^3 points of
+// it, its corners among them), is -1 exactly where the centre is inside,
+// and is never worse than the Lipschitz bound from the centre.
+void ExpectCubeBoundsHold(const Obstacle& o, const std::function<double(const Vec3&)>& ref, double tolerance_below,
+                          std::uint32_t seed) {
+  const std::vector<Vec3> centres = Points(o.Bounds(), 200, seed + 100);
+  for (const double half : {0.0125, 0.06}) {
+    for (const Vec3& c : centres) {
+      const double bound = o.CubeDistanceBelow(c, half, 1e9);
+      const double at_centre = ref(c);
+      if (at_centre <= 0) {
+        ASSERT_EQ(bound, -1.0) << o.Describe() << " inside at " << c.x << " " << c.y << " " << c.z;
+        continue;
+      }
+      ASSERT_GE(bound, std::max(0.0, at_centre - tolerance_below - std::sqrt(3.0) * half) - 1e-9) << o.Describe();
+      double nearest = at_centre;
+      for (int i = 0; i < 343; ++i) {
+        const Vec3 q = c + Vec3{(i % 7 - 3) / 3.0, (i / 7 % 7 - 3) / 3.0, (i / 49 - 3) / 3.0} * half;
+        nearest = std::min(nearest, ref(q));
+      }
+      ASSERT_LE(bound, nearest + 1e-9) << o.Describe() << " cube " << half << " at " << c.x << " " << c.y << " " << c.z;
+      ASSERT_LE(o.CubeDistanceBelow(c, half, 0.05), 0.05) << o.Describe();
+    }
+  }
+}
+
 void ExpectMatches(const Obstacle& o, const std::function<double(const Vec3&)>& ref, double tolerance_below,
                    std::uint32_t seed) {
   for (const Vec3& p : Points(o.Bounds(), 3000, seed)) {
@@ -54,6 +81,7 @@ void ExpectMatches(const Obstacle& o, const std::function<double(const Vec3&)>& 
       ASSERT_LE(want, 1e-9);
     }
   }
+  ExpectCubeBoundsHold(o, ref, tolerance_below, seed);
 }
 
 TEST(Obstacles, BoxIsExact) {
@@ -64,6 +92,35 @@ TEST(Obstacles, BoxIsExact) {
       *box, [&](const Vec3& p) { return MeshDistance(tris, p); }, 0, 1);
   ASSERT_EQ(box->Primitives().size(), 1u);
   EXPECT_EQ(box->Triangulate().size(), 12u);
+}
+
+// Facing an axis-aligned face, a box's cube bound is the cube's exact gap:
+// the distance at the centre less the half edge, where the Lipschitz bound
+// would take √3 times that.
+TEST(Obstacles, ABoxGivesTheExactGapOfACubeFacingItsFace) {
+  auto box = MakeBox(Pose::FromRpy({0, 0, 0}, {1, 2, 3}), {2, 1, 0.5});
+  EXPECT_NEAR(box->CubeDistanceBelow({1.3, 2.2, 3.25 + 0.1}, 0.0125, 1e9), 0.1 - 0.0125, 1e-12);
+  EXPECT_NEAR(box->CubeDistanceBelow({2.0 + 0.2, 2.1, 3.0}, 0.05, 1e9), 0.2 - 0.05, 1e-12);
+  // Off a corner, along the diagonal, the gap is the corner's distance to the cube's.
+  EXPECT_NEAR(box->CubeDistanceBelow({2.1, 2.6, 3.35}, 0.05, 1e9), std::sqrt(3 * 0.05 * 0.05), 1e-12);
+  // A quarter turn about z keeps the faces axis-aligned.
+  auto turned = MakeBox(Pose::FromRpy({0, 0, 90 * kDeg}, {1, 2, 3}), {2, 1, 0.5});
+  EXPECT_NEAR(turned->CubeDistanceBelow({1.0 + 0.5 + 0.1, 2.3, 3.0}, 0.0125, 1e9), 0.1 - 0.0125, 1e-12);
+  EXPECT_EQ(box->CubeDistanceBelow({1, 2, 3}, 0.0125, 1e9), -1.0);
+}
+
+// Above the wave's crest the cube's gap is the height less the half edge,
+// within the chord sag; the Lipschitz bound would lose √3 times the half edge.
+TEST(Obstacles, AWaveGivesTheGapOfACubeAboveItsCrest) {
+  const WaveParams w{5, 2, 1.2, 0.4, 1.7, 0, 0.5};
+  auto wave = MakeWave(Pose::FromRpy({0, 0, 0}, {0, 0, 0}), w);
+  const double crest_x = 1.7 / 4, crest_z = -1.2 + 0.4, sag = WaveSagBoundM(w);
+  const double bound = wave->CubeDistanceBelow({crest_x, 0.3, crest_z + 0.1}, 0.0125, 1e9);
+  EXPECT_LE(bound, 0.1 - 0.0125 + 1e-9);
+  EXPECT_GE(bound, 0.1 - 0.0125 - 2 * sag - 1e-9);
+  // Beside the wave's side face (y = 1), level with the floor's mean.
+  EXPECT_NEAR(wave->CubeDistanceBelow({2.0, 1.2, -1.5}, 0.0125, 1e9), 0.2 - 0.0125, 1e-9);
+  EXPECT_EQ(wave->CubeDistanceBelow({crest_x, 0, crest_z - 0.1}, 0.0125, 1e9), -1.0);
 }
 
 TEST(Obstacles, CylinderIsExact) {
