@@ -66,6 +66,17 @@ class CylinderObstacle final : public Obstacle {
     const double orr = std::max(radial, 0.0), oa = std::max(axial, 0.0);
     return {std::min(cap, std::sqrt(orr * orr + oa * oa)), std::max(0.0, -std::max(radial, axial))};
   }
+  // The cylinder is convex: the gap across its supporting plane at the
+  // point nearest the cube's centre.
+  double CubeDistanceBelow(const Vec3& centre, double half_m, double cap) const override {
+    const Vec3 l = pose_.ToLocal(centre);
+    const double rho = std::hypot(l.x, l.y);
+    const double scale = rho > radius_ ? radius_ / rho : 1.0;
+    const Vec3 nearest{l.x * scale, l.y * scale, std::clamp(l.z, -half_length_, half_length_)};
+    const Vec3 offset = l - nearest;
+    if (Dot(offset, offset) <= 0) return -1;
+    return std::clamp(geo::GapAcrossSupportPlane(pose_.rotation, offset, half_m), 0.0, cap);
+  }
   bool Inside(const Vec3& p) const override {
     const Vec3 l = pose_.ToLocal(p);
     return std::hypot(l.x, l.y) <= radius_ && std::fabs(l.z) <= half_length_;

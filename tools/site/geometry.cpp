@@ -58,10 +58,14 @@ double CubeToBoxGap(const Rot3& rotation, const Vec3& local_centre, const Vec3& 
     nearest_sq += off[a] * off[a];
   }
   if (nearest_sq <= 0) return -1;
-  const double d = std::sqrt(nearest_sq);
-  const Vec3 normal = rotation.Apply(Vec3{off[0] / d, off[1] / d, off[2] / d});
-  const double across_plane = d - cube_half * (std::fabs(normal.x) + std::fabs(normal.y) + std::fabs(normal.z));
+  const double across_plane = GapAcrossSupportPlane(rotation, Vec3{off[0], off[1], off[2]}, cube_half);
   return std::max({std::sqrt(bounding_sq), across_plane, 0.0});
+}
+
+double GapAcrossSupportPlane(const Rot3& rotation, const Vec3& offset, double cube_half) {
+  const double d = Norm(offset);
+  const Vec3 normal = rotation.Apply(offset * (1 / d));
+  return d - cube_half * (std::fabs(normal.x) + std::fabs(normal.y) + std::fabs(normal.z));
 }
 
 namespace {

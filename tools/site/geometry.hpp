@@ -41,6 +41,13 @@ BoxProbe ProbeCentredBox(const Vec3& p, const Vec3& half);
 // centre is inside.
 double CubeToBoxGap(const Rot3& rotation, const Vec3& local_centre, const Vec3& box_half, double cube_half);
 
+// The gap between a world-aligned cube (half edge cube_half) and a convex
+// solid behind the plane through the solid's point nearest the cube's
+// centre, normal to `offset`: the centre minus that point, in the frame whose
+// axes are rotation's columns (not zero). A lower bound on the cube's
+// distance to the solid; may be negative.
+double GapAcrossSupportPlane(const Rot3& rotation, const Vec3& offset, double cube_half);
+
 // The 12 triangles of a box, outward-facing (counter-clockwise seen from
 // outside), local corners min..max transformed by `to_world`.
 template <typename ToWorld>

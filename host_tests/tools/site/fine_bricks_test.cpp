@@ -365,10 +365,23 @@ constexpr double kTrenchSlabs[3][2][3] = {
     {{0, -0.75, -0.85}, {1.2, -0.5, 0}},     // behind the right wall
 };
 
+// The pole of MixedSiteJson, in the world frame: its axis along x through
+// (0.6, 0.62, 0.12), 0.9 m long, radius 0.04 m. The gap of the cube across
+// the plane normal to the cube's centre minus its nearest point of the pole.
+double PoleGapM(const double c[3], double half) {
+  const double ax = std::max(std::fabs(c[0] - 0.6) - 0.45, 0.0) * (c[0] < 0.6 ? -1 : 1);
+  const double dy = c[1] - 0.62, dz = c[2] - 0.12, rho = std::hypot(dy, dz);
+  const double out = std::max(rho - 0.04, 0.0);
+  const double oy = rho > 0 ? dy / rho * out : 0, oz = rho > 0 ? dz / rho * out : 0;
+  const double d = std::sqrt(ax * ax + oy * oy + oz * oz);
+  return d - half * (std::fabs(ax) + std::fabs(oy) + std::fabs(oz)) / d;
+}
+
 // A lower bound on the distance from the fine voxel's cube (centre p, half
 // edge `half`) to the solids, as fine_bricks.hpp promises it: the exact gap
-// to the trench's slabs, and for the kinds without a gap of their own the
-// distance at the centre less √3 half; -1 when the centre is inside one.
+// to the trench's slabs, the pole's gap across its supporting plane, and for
+// the kinds without a gap of their own the distance at the centre less √3
+// half; -1 when the centre is inside one.
 double PlainCubeGapM(const tools::site::Site& site, const tools::Vec3& p, double half) {
   if (site.Distance(p) <= 0) return -1;
   double best = std::numeric_limits<double>::infinity();
@@ -376,6 +389,8 @@ double PlainCubeGapM(const tools::site::Site& site, const tools::Vec3& p, double
   for (const auto& o : site.obstacles) {
     if (o->Kind() == tools::site::ObstacleKind::kTrench) {
       for (const auto& slab : kTrenchSlabs) best = std::min(best, CubeToAabbM(c, half, slab[0], slab[1]));
+    } else if (o->Kind() == tools::site::ObstacleKind::kCylinder) {
+      best = std::min(best, PoleGapM(c, half));
     } else {
       best = std::min(best, o->Distance(p) - std::sqrt(3.0) * half);
     }
