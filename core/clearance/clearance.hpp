@@ -40,7 +40,10 @@ inline constexpr std::int32_t kOutsideMapClearanceUm = -(std::int32_t{1} << 30);
 // (tools/firmware_profile.sh, docs/cycle-budget.md "The work budget"), of
 // each kind of work the clearance passes and the filter do.
 inline constexpr std::uint32_t kWorkPerSphereRead =
-    125;  // a sphere's voxel in a pass, its brick lookup and share of the pose
+    125;  // a sphere's voxel in a pass and its share of the link's set-up
+// A brick lookup on top of its sphere's read (the index and the fine code):
+// only the bucket's passes look them up (ClearanceEvaluator).
+inline constexpr std::uint32_t kWorkPerBrickRead = 40;
 inline constexpr std::uint32_t kWorkPerNeighbourRead =
     90;                                                // Λ, the normals, the band's faces: a located voxel's neighbour
 inline constexpr std::uint32_t kWorkPerPose = 10000;   // one IK/FK evaluation of a candidate configuration
@@ -81,9 +84,9 @@ struct WorkCounter {
   // The work done so far, with `extra_sphere_reads` not yet counted.
   std::uint64_t Units(std::uint32_t extra_sphere_reads = 0) const {
     const std::uint64_t sphere_reads = std::uint64_t{voxel_reads} - neighbour_reads + extra_sphere_reads;
-    return sphere_reads * kWorkPerSphereRead + std::uint64_t{neighbour_reads} * kWorkPerNeighbourRead +
-           std::uint64_t{poses} * kWorkPerPose + std::uint64_t{sphere_pair_tests} * kWorkPerPairTest +
-           std::uint64_t{utility_passes} * kWorkPerUtilityPass +
+    return sphere_reads * kWorkPerSphereRead + std::uint64_t{brick_reads} * kWorkPerBrickRead +
+           std::uint64_t{neighbour_reads} * kWorkPerNeighbourRead + std::uint64_t{poses} * kWorkPerPose +
+           std::uint64_t{sphere_pair_tests} * kWorkPerPairTest + std::uint64_t{utility_passes} * kWorkPerUtilityPass +
            std::uint64_t{capsule_box_tests} * kWorkPerCapsuleBoxTest +
            std::uint64_t{capsule_tests} * kWorkPerCapsuleTest + std::uint64_t{capsule_values} * kWorkPerCapsuleValue;
   }

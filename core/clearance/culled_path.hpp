@@ -82,9 +82,10 @@ std::int32_t CulledLinkClearance(const VoxelMapView& map, const LinkModel& link,
   const std::int32_t cull_at = fx::SaturateToInt32(std::int64_t{exact_below_um} + 2 * hd + x.step + kCullSlackUm);
   std::int32_t link_min = fx::kInt32Max;
   std::uint32_t reads = 0;
-  const std::uint32_t read_cap = work.ReadCap(kWorkPerSphereRead);  // the cycle's work budget
-  for (std::uint32_t b = 0; b < cluster_count; ++b) {               // bounded by kMaxClusters, checked at build
-    if (work.StopAtReadCap(reads, read_cap)) break;                 // a partial link decides nothing (WorkCounter)
+  // The cycle's work budget; with bricks each read may add a brick lookup.
+  const std::uint32_t read_cap = work.ReadCap(kWorkPerSphereRead + (map.has_bricks() ? kWorkPerBrickRead : 0));
+  for (std::uint32_t b = 0; b < cluster_count; ++b) {  // bounded by kMaxClusters, checked at build
+    if (work.StopAtReadCap(reads, read_cap)) break;    // a partial link decides nothing (WorkCounter)
     const std::uint32_t begin = b * kClusterSize;
     const std::uint32_t end = begin + kClusterSize < link.sphere_count ? begin + kClusterSize : link.sphere_count;
     std::int32_t fb = 0;

@@ -6,6 +6,7 @@ namespace core {
 
 void ClearanceEvaluator::Bind(const VoxelMapView& map, const ManipulatorModel& model, ClearancePath path) {
   map_ = map;
+  coarse_map_ = map.CoarseOnly();
   model_ = model;
   path_ = path;
   if (path == ClearancePath::kExact) {
@@ -22,14 +23,14 @@ std::int32_t ClearanceEvaluator::Link(std::uint32_t l, const PoseUm& pose, std::
   if (l >= model_.LinkCount()) return fx::kInt32Max;  // no spheres to read
   const LinkModel& link = model_.links[l];
   switch (path_) {
-    case ClearancePath::kExact: return EvaluateLinkClearance(map_, link, pose, work);
+    case ClearancePath::kExact: return EvaluateLinkClearance(LinkMap(l), link, pose, work);
     case ClearancePath::kCulled:
-      return EvaluateLinkClearanceCulled(map_, link, clusters_, l, pose, exact_below_um, work);
+      return EvaluateLinkClearanceCulled(LinkMap(l), link, clusters_, l, pose, exact_below_um, work);
     case ClearancePath::kCulledMemo: break;
   }
   LinkClearanceMemo::Entry& e = memo_.link[l];
   if (e.Holds(pose, exact_below_um)) return e.value_um;
-  e.value_um = EvaluateLinkClearanceCulled(map_, link, clusters_, l, pose, exact_below_um, work);
+  e.value_um = EvaluateLinkClearanceCulled(LinkMap(l), link, clusters_, l, pose, exact_below_um, work);
   e.valid = !work.stopped;  // a link the budget stopped is partial: never remembered
   if (work.stopped) return e.value_um;
   e.pose = pose;
@@ -42,8 +43,8 @@ std::int32_t ClearanceEvaluator::Link(std::uint32_t l, const PoseUm& pose, std::
                                       WorkCounter& work, SphereMarks& marks) {
   if (l >= model_.LinkCount()) return fx::kInt32Max;
   const LinkModel& link = model_.links[l];
-  if (path_ == ClearancePath::kExact) return EvaluateLinkClearance(map_, link, pose, work, marks);
-  return EvaluateLinkClearanceCulled(map_, link, clusters_, l, pose, exact_below_um, work, marks);
+  if (path_ == ClearancePath::kExact) return EvaluateLinkClearance(LinkMap(l), link, pose, work, marks);
+  return EvaluateLinkClearanceCulled(LinkMap(l), link, clusters_, l, pose, exact_below_um, work, marks);
 }
 
 void ClearanceEvaluator::Manipulator(const PoseUm* poses, std::int32_t exact_below_um, ClearanceReport& out,

@@ -14,6 +14,7 @@
 #include "core/clearance/self_clearance.hpp"
 #include "core/clearance/utility_clearance.hpp"
 #include "core/fixed/rotation.hpp"
+#include "core/kinematics/excavator_params.hpp"
 #include "core/map/voxel_map.hpp"
 #include "core/model/sphere_model.hpp"
 #include "core/status.hpp"
@@ -58,7 +59,14 @@ class ClearanceEvaluator {
   const ManipulatorModel& model() const { return model_; }
   ClearancePath path() const { return path_; }
 
-  // f_m of link l posed by `pose`. On kExact the plain value; on the culled
+  // Only the bucket, the tool that cuts along the stencils, reads the map's
+  // fine bricks. Every other link reads the coarse bound alone: it is as
+  // conservative, and a pass then looks up at most the bucket's spheres in
+  // bricks, which keeps the work budget's largest step below its default
+  // (core/cycle/work_budget.cpp).
+  const VoxelMapView& LinkMap(std::uint32_t l) const { return l == kLinkBucket ? map_ : coarse_map_; }
+
+  // f_m of link l posed by `pose`, on LinkMap(l). On kExact the plain value; on the culled
   // paths never above it, and on the maps tools/site writes the plain value
   // below exact_below_um and at least exact_below_um otherwise
   // (cluster_bounds.hpp). INT32_MAX for a link the model does not have.
@@ -96,6 +104,7 @@ class ClearanceEvaluator {
 
  private:
   VoxelMapView map_{};
+  VoxelMapView coarse_map_{};  // map_ without its bricks
   ManipulatorModel model_{};
   ClusterBounds clusters_{};  // built for model_ on the culled paths, covering no link on kExact
   LinkClearanceMemo memo_{};  // used on kCulledMemo only

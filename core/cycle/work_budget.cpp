@@ -14,10 +14,12 @@ std::uint32_t MinCycleWorkBudget(const ManipulatorModel& model) {
   // product stays far below 2^32.
   const std::uint32_t bucket = model.link_count > kLinkBucket ? model.links[kLinkBucket].sphere_count : 0;
   const std::uint32_t clusters = ClusterCount(model);
-  const std::uint32_t pass = (model.TotalSpheres() + clusters) * kWorkPerSphereRead + kWorkPerPose;
+  // Only the bucket's spheres look up bricks (ClearanceEvaluator::LinkMap).
+  const std::uint32_t bricks = bucket * kWorkPerBrickRead;
+  const std::uint32_t pass = (model.TotalSpheres() + clusters) * kWorkPerSphereRead + bricks + kWorkPerPose;
   const std::uint32_t lambda = kMaxReadsPerSlipperyMask * bucket * kWorkPerNeighbourRead;
   const std::uint32_t band_faces = MaxVoxelReadsPerApproachBand(bucket) - bucket;
-  const std::uint32_t band = (bucket + clusters) * kWorkPerSphereRead + band_faces * kWorkPerNeighbourRead;
+  const std::uint32_t band = (bucket + clusters) * kWorkPerSphereRead + bricks + band_faces * kWorkPerNeighbourRead;
   const std::uint32_t larger = pass > lambda ? pass : lambda;
   return larger > band ? larger : band;
 }

@@ -4,8 +4,9 @@
 //
 // The work is counted in work units, upper bounds of Cortex-M7 instructions
 // per kind of work (core/clearance/clearance.hpp, kWorkPer*): a sphere's
-// voxel read in a pass, a neighbour read of Λ, the normals or the band, a
-// candidate pose (IK and FK), a self-collision pair test. Every such piece
+// voxel read in a pass, a brick lookup (the bucket's only), a neighbour
+// read of Λ, the normals or the band, a candidate pose (IK and FK), a
+// self-collision pair test. Every such piece
 // of the cycle counts: the monitor's pass and pose, the approach band, f_r
 // at the reference, the candidate, Λ, the normals and the slide's
 // re-checks. The monitor and f_r always complete; everything else stops at
@@ -33,7 +34,7 @@ struct ControllerConfig;
 // frames, the sensor checks, telemetry: about 25,000 M7 instructions) it
 // keeps the Cortex-M7 cycle within 200,000 instructions (docs/cycle-budget.md,
 // "The work budget", measured on the boards' paper-size model and on the
-// three reference digs, whose wide brick bands make a sphere's read dearer).
+// three reference digs).
 inline constexpr std::uint32_t kDefaultCycleWorkBudget = 155000;
 
 // The largest single step a continued decision must fit: one whole culled

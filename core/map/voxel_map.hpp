@@ -149,6 +149,15 @@ class VoxelMapView {
   Result<VoxelMapView> WithBricks(const BrickGrid& bricks) const;
 
   bool has_bricks() const { return bricks_.brick_count != 0; }
+  // The same map without its bricks: every value is the coarse bound.
+  VoxelMapView CoarseOnly() const {
+    VoxelMapView coarse = *this;
+    coarse.bricks_ = BrickGrid{};
+    coarse.brick_bytes_ = 0;
+    coarse.fine_half_diagonal_um_ = 0;
+    coarse.band_limit_ = -1;
+    return coarse;
+  }
   const BrickGrid& bricks() const { return bricks_; }
   std::int32_t fine_half_diagonal_um() const { return fine_half_diagonal_um_; }
 

@@ -444,9 +444,11 @@ TEST(Controller, EveryCycleStaysWithinItsWorkBudgetAndStillSlides) {
     h.config.cycle_work_budget = budget;
     EXPECT_EQ(core::InitController(h.tables.view, h.config, h.state), core::Status::kOk);
     const core::ManipulatorModel& model = h.state.clearance.model();
-    const std::uint64_t pass =
-        (model.TotalSpheres() + core::ClusterCount(model)) * core::kWorkPerSphereRead + core::kWorkPerPose;
-    const std::uint64_t cluster = (1 + core::kClusterSize) * core::kWorkPerSphereRead;
+    const std::uint64_t bucket =
+        model.LinkCount() > core::kLinkBucket ? model.links[core::kLinkBucket].sphere_count : 0;
+    const std::uint64_t pass = (model.TotalSpheres() + core::ClusterCount(model)) * core::kWorkPerSphereRead +
+                               bucket * core::kWorkPerBrickRead + core::kWorkPerPose;
+    const std::uint64_t cluster = (1 + core::kClusterSize) * (core::kWorkPerSphereRead + core::kWorkPerBrickRead);
     EXPECT_EQ(h.state.work_budget, std::max(budget, core::MinCycleWorkBudget(model)));
     over = deferred = slides = 0;
     for (int i = 0; i < 3000; ++i) {

@@ -3,7 +3,8 @@
 // and a box, distances computed here independently of the core), at random
 // points, on brick borders and across the coarse-to-fine transition; the
 // fast path agrees with the plain one bit for bit; bricks tighten the bound
-// near the surface; WithBricks refuses every index out of range.
+// near the surface; only the bucket link looks them up; WithBricks refuses
+// every index out of range.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -13,6 +14,8 @@
 #include <vector>
 
 #include "core/clearance/clearance.hpp"
+#include "core/clearance/evaluator.hpp"
+#include "core/kinematics/excavator_params.hpp"
 #include "core/map/voxel_map.hpp"
 
 namespace {
@@ -223,6 +226,57 @@ TEST(BrickMap, TheFastPathAgreesWithThePlainOneBitForBit) {
   EXPECT_EQ(fast_work.brick_reads, plain_work.brick_reads);
   EXPECT_GT(fast_work.brick_reads, 0u);
   EXPECT_LE(fast_work.brick_reads, fast_work.voxel_reads);
+}
+
+// Only the bucket reads the bricks (ClearanceEvaluator::LinkMap): the same
+// spheres give the fine value on the bucket, looking bricks up, and the
+// coarse one on every other link, without a brick lookup, on every path.
+TEST(BrickMap, OnlyTheBucketLinkLooksUpBricks) {
+  const BrickScene s;
+  std::mt19937 rng(9);
+  // Near the ground (z <= 0.43 m) and the box, inside the band.
+  std::uniform_int_distribution<std::int32_t> x(0, 16 * kRho - 1), y(0, 12 * kRho - 1), z(450000, 700000),
+      r(10000, 40000);
+  std::vector<core::SphereUm> spheres(64);
+  for (auto& sp : spheres) sp = {{x(rng), y(rng), z(rng)}, r(rng)};
+  core::ManipulatorModel model{};
+  model.link_count = core::kExcavatorLinkCount;
+  for (std::uint32_t l = 0; l < model.link_count; ++l) {
+    model.links[l] = {spheres.data(), static_cast<std::uint32_t>(spheres.size()),
+                      l == core::kLinkBucket ? core::LinkMode::kSlippery : core::LinkMode::kSticky};
+  }
+  core::WorkCounter w_fine, w_coarse;
+  const std::int32_t fine = core::EvaluateLinkClearance(s.map, model.links[0], core::kIdentityPose, w_fine);
+  const std::int32_t coarse = core::EvaluateLinkClearance(s.coarse, model.links[0], core::kIdentityPose, w_coarse);
+  ASSERT_GT(w_fine.brick_reads, 0u);
+  ASSERT_GT(fine, coarse) << "the spheres should lie where the bricks tighten the bound";
+  EXPECT_EQ(core::EvaluateLinkClearance(s.map.CoarseOnly(), model.links[0], core::kIdentityPose, w_coarse), coarse);
+  for (const auto path :
+       {core::ClearancePath::kExact, core::ClearancePath::kCulled, core::ClearancePath::kCulledMemo}) {
+    core::ClearanceEvaluator evaluator(s.map, model, path);
+    for (std::uint32_t l = 0; l < model.link_count; ++l) {
+      core::WorkCounter work;
+      // Below every value: the culled paths give the exact minimum.
+      const std::int32_t got = evaluator.Link(l, core::kIdentityPose, 2000000, work);
+      EXPECT_EQ(got, l == core::kLinkBucket ? fine : coarse) << "link " << l;
+      EXPECT_EQ(work.brick_reads > 0, l == core::kLinkBucket) << "link " << l;
+      // A brick lookup is charged on top of its read.
+      EXPECT_EQ(work.Units(), std::uint64_t{work.voxel_reads} * core::kWorkPerSphereRead +
+                                  std::uint64_t{work.brick_reads} * core::kWorkPerBrickRead)
+          << "link " << l;
+    }
+  }
+  // A budget of every read at the coarse charge: the sticky link's pass
+  // fits, the bucket's stops, since each of its reads may look a brick up.
+  core::ClearanceEvaluator culled(s.map, model, core::ClearancePath::kCulled);
+  core::WorkCounter probe;
+  (void)culled.Link(0, core::kIdentityPose, 2000000, probe);
+  for (const std::uint32_t l : {std::uint32_t{0}, std::uint32_t{core::kLinkBucket}}) {
+    core::WorkCounter work;
+    work.work_limit = std::uint64_t{probe.voxel_reads} * core::kWorkPerSphereRead;
+    (void)culled.Link(l, core::kIdentityPose, 2000000, work);
+    EXPECT_EQ(work.stopped, l == core::kLinkBucket) << "link " << l;
+  }
 }
 
 // The image stores the directory only over the box of superblocks that name
