@@ -8,6 +8,7 @@
 
 #include <sys/resource.h>
 
+#include "core/cycle/work_budget.hpp"
 #include "core/tables/tables_view.hpp"
 #include "tools/common/atomic_file.hpp"
 #include "tools/common/cli_args.hpp"
@@ -160,6 +161,15 @@ void PrintLinks(const core::TablesView& view) {
     std::printf("  %-16s %-8s %5u spheres, radius %.3f..%.3f m\n", view.link_names[l],
                 lm.mode == core::LinkMode::kSlippery ? "slippery" : "sticky", lm.sphere_count, Um(rmin), Um(rmax));
   }
+  // The cycle's budget must admit the model's largest single step: a model
+  // whose step passes the default raises the budget, and with it the
+  // cycle's worst case (docs/cycle-budget.md, "The work budget").
+  const std::uint32_t step = core::MinCycleWorkBudget(model);
+  std::printf("work budget   largest step %u units; the default budget %u units%s\n", step,
+              core::kDefaultCycleWorkBudget,
+              step > core::kDefaultCycleWorkBudget
+                  ? " is raised to it, and the cycle's worst case grows with it (docs/cycle-budget.md)"
+                  : " admits it");
 }
 
 // The buried utilities, sticky for every link: one line per capsule.

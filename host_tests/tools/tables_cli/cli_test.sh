@@ -47,6 +47,8 @@ case "$case_name" in
     no_temp_files .
     run 0 "$tables" inspect out.img
     has "CRC-32"; has "ok"; has "tiny-test-excavator"; has "histogram"; has "5 links"
+    grep -Eq '^work budget   largest step [0-9]+ units; the default budget 155000 units admits it$' <<<"$out" ||
+      fail "no work budget line: $out"
     has "base (0.100, -0.200, 0.000) m, heading 90.00 deg"; has "suggested k 0.200 m"
     id="$(sed -n 's/^machine .*id \(0x[0-9a-f]*\)$/\1/p' <<<"$out")"
     [ -n "$id" ] || fail "no machine id in inspect output"
