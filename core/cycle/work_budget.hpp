@@ -6,10 +6,9 @@
 // per kind of work (core/clearance/clearance.hpp, kWorkPer*): a sphere's
 // voxel read in a pass, a brick lookup (the bucket's only), a neighbour
 // read of Λ, the normals or the band, a candidate pose (IK and FK), a
-// self-collision pair test. Every such piece
-// of the cycle counts: the monitor's pass and pose, the approach band, f_r
-// at the reference, the candidate, Λ, the normals and the slide's
-// re-checks. The monitor and f_r always complete; everything else stops at
+// self-collision pair test. Every such piece of the cycle counts: the
+// monitor's pass and pose, the approach band, f_r at the reference, the
+// candidate, Λ, the normals and the slide's re-checks. The monitor and f_r always complete; everything else stops at
 // the next cluster of 16 spheres, contact sphere or pose once the budget is
 // reached. A decision that does not fit is deferred: the machine holds its
 // setpoint (zero motion, which is always safe) and the next cycle continues

@@ -84,7 +84,10 @@ double Site::DistanceBelow(const Vec3& p, double cap_m) const {
 
 double Site::CubeDistanceBelow(const Vec3& centre, double half_m, double cap_m) const {
   double best = cap_m;
-  for (const auto& o : obstacles) best = std::min(best, o->CubeDistanceBelow(centre, half_m, best));
+  for (const auto& o : obstacles) {
+    best = std::min(best, o->CubeDistanceBelow(centre, half_m, best));
+    if (best < 0) break;  // the centre is inside a solid; and no cap below 0 is passed on
+  }
   return best;
 }
 

@@ -102,7 +102,7 @@ class Obstacle {
   // known to be >= cap_m.
   virtual Probe Query(const Vec3& p, double cap_m) const = 0;
   // A lower bound on the distance from any point of the world-aligned cube
-  // centre ± half_m to the solid, min cap_m, or -1 when the centre lies
+  // centre ± half_m to the solid, min cap_m (>= 0), or -1 when the centre lies
   // inside the solid: what a fine code stores. The default follows from the
   // distance being 1-Lipschitz, Query(centre) - √3 half_m; kinds that know
   // their shape override it with the cube-to-solid gap, which gains up to
