@@ -41,7 +41,7 @@ inline constexpr std::uint32_t kDefaultCycleWorkBudget = 155000;
 // budget at least this large completes at least one step in every cycle
 // whose monitor is proven by the last setpoint, which a held machine
 // reaches: so every deferred decision is taken within a bounded number of
-// cycles (at most 7 steps: band, candidate, Λ, normals, three re-checks).
+// cycles (at most 8 steps: band, candidate, Λ, normals, four re-checks).
 std::uint32_t MinCycleWorkBudget(const ManipulatorModel& model);
 
 // The budget the controller uses: the configured one (the default for 0),

@@ -200,7 +200,8 @@ bool StartSlide(ClearanceEvaluator& clearance, const PoseUm* current, const Vec3
 // slide, then the step out along the normal. Otherwise it compares what Λ
 // and the tangent keep of the command: the larger first, and after a failed
 // tangent the step out before Λ, since a tangent that fails on a slope has
-// met the map's voxel steps, which stepping out crosses. An empty list when
+// met the map's voxel steps, which stepping out crosses. Last, above a
+// surface that faces up, the step straight up (Rise). An empty list when
 // the normals are flat. False when the budget stopped the normals (p
 // unchanged).
 bool BuildTangentList(const VoxelMapView& map, const Vec3Um& command_um, const FilterSettings& settings,
@@ -215,7 +216,8 @@ bool BuildTangentList(const VoxelMapView& map, const Vec3Um& command_um, const F
   const Vec3Um masked = ApplyMask(p.lambda, command_um);
   std::uint64_t kept_um2 = 0;
   const SlideCandidate slide{TangentSlide(command_um, normal, &kept_um2), FilterOutcome::kSlidTangent};
-  const SlideCandidate climb{Climb(command_um, normal), FilterOutcome::kClimbed};
+  const std::int64_t step_um = LengthUm(command_um);
+  const SlideCandidate climb{Climb(step_um, normal), FilterOutcome::kClimbed};
   const SlideCandidate mask{masked, FilterOutcome::kSlid};
   if (MaskFirst(command_um, masked)) {  // Λ was tried
     p.list[0] = slide;
@@ -232,13 +234,15 @@ bool BuildTangentList(const VoxelMapView& map, const Vec3Um& command_um, const F
     p.list[2] = climb;
     p.count = 3;
   }
+  // Last, so that it changes nothing where an earlier candidate passes.
+  if (normal.z > 0) p.list[p.count++] = {Rise(step_um), FilterOutcome::kClimbed};
   AddCurls(settings, p);
   return true;
 }
 
 // Slippery, once the command collided with the commanded link in contact,
 // from wherever p stopped: Λ, then the candidates in the slide rule's order,
-// each re-checked over the whole manipulator (at most 3 re-checks, 6 with
+// each re-checked over the whole manipulator (at most 4 re-checks, 6 with
 // curl in contact). The
 // slide's outcome with r filled, kDeferred, or why none passed.
 FilterOutcome ContinueSlide(ClearanceEvaluator& clearance, const PoseUm* current, const Vec3Um& command_um,

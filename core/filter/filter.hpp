@@ -116,19 +116,19 @@ struct FilterResult {
 // Documented worst case of voxel reads in one call: the current
 // configuration, the commanded one and the re-check read every sphere once;
 // the Λ step reads at most 8 voxels per sphere of the commanded link. The
-// tangent rule adds two more re-checks (tangent, climb) and 6 reads per
-// commanded-link sphere.
+// tangent rule adds three more re-checks (tangent, step out, rise) and 6
+// reads per commanded-link sphere.
 // Curl in contact re-checks two more candidates, curled.
 constexpr std::uint32_t MaxVoxelReadsPerFilter(std::uint32_t total_spheres, std::uint32_t commanded_link_spheres,
                                                SlideRule slide = SlideRule::kPaperMask, bool curl_in_contact = false) {
-  const std::uint32_t rechecks = (slide == SlideRule::kPaperMask ? 1 : 3) + (curl_in_contact ? 2 : 0);
+  const std::uint32_t rechecks = (slide == SlideRule::kPaperMask ? 1 : 4) + (curl_in_contact ? 2 : 0);
   const std::uint32_t normals = slide == SlideRule::kPaperMask ? 0 : kMaxReadsPerCodeGradient;
   return (2 + rechecks) * total_spheres + (kMaxReadsPerSlipperyMask + normals) * commanded_link_spheres;
 }
 
-// The most candidates one list holds: three, and two curled ones when the
+// The most candidates one list holds: four, and two curled ones when the
 // command curls in contact (FilterSettings::curl_in_contact).
-inline constexpr std::uint32_t kMaxSlideCandidates = 5;
+inline constexpr std::uint32_t kMaxSlideCandidates = 6;
 
 // One candidate of the slippery rule and the outcome it gives when its
 // re-check passes.

@@ -55,13 +55,14 @@ Vec3Um TangentSlide(const Vec3Um& d_um, const DirectionQ14& n, std::uint64_t* ke
           fx::SaturateToInt32(tz + fx::DivRound(n.z * lift, kQ14One))};
 }
 
-Vec3Um Climb(const Vec3Um& d_um, const DirectionQ14& n) {
-  const std::int64_t size = fx::Isqrt64(static_cast<std::uint64_t>(std::int64_t{d_um.x} * d_um.x) +
-                                        static_cast<std::uint64_t>(std::int64_t{d_um.y} * d_um.y) +
-                                        static_cast<std::uint64_t>(std::int64_t{d_um.z} * d_um.z));
-  return {fx::SaturateToInt32(fx::DivRound(n.x * size, kQ14One)),
-          fx::SaturateToInt32(fx::DivRound(n.y * size, kQ14One)),
-          fx::SaturateToInt32(fx::DivRound(n.z * size, kQ14One))};
+std::int64_t LengthUm(const Vec3Um& d_um) { return fx::Isqrt64(NormSquaredUm2(d_um)); }
+
+Vec3Um Climb(std::int64_t length_um, const DirectionQ14& n) {
+  return {fx::SaturateToInt32(fx::DivRound(n.x * length_um, kQ14One)),
+          fx::SaturateToInt32(fx::DivRound(n.y * length_um, kQ14One)),
+          fx::SaturateToInt32(fx::DivRound(n.z * length_um, kQ14One))};
 }
+
+Vec3Um Rise(std::int64_t length_um) { return {0, 0, fx::SaturateToInt32(length_um)}; }
 
 }  // namespace core

@@ -78,7 +78,17 @@ inline constexpr std::int32_t kLiftDivisor = 4;
 // for any int32 command below 2^30.
 Vec3Um TangentSlide(const Vec3Um& d_um, const DirectionQ14& n, std::uint64_t* kept_um2);
 
+// |d| in µm, rounded down: the length of the two steps below, computed once.
+std::int64_t LengthUm(const Vec3Um& d_um);
+
 // A step of |d| straight out along n: where the slide itself fails.
-Vec3Um Climb(const Vec3Um& d_um, const DirectionQ14& n);
+Vec3Um Climb(std::int64_t length_um, const DirectionQ14& n);
+
+// A step of |d| straight up: where the step out fails too, above a surface
+// that faces up (n.z > 0). Why: an arm at a joint limit cannot follow n (a
+// bucket at full reach cannot step out along a slope that leans away), and
+// its clipped pose meets the surface, so without this the bucket would stay
+// frozen on the slope. Rising from a surface below never comes nearer it.
+Vec3Um Rise(std::int64_t length_um);
 
 }  // namespace core

@@ -354,7 +354,7 @@ TEST(Controller, ContactCyclesCountTheirReChecks) {
   for (int i = 0; i < 3000; ++i) {
     const auto out = h.Cycle(Cmd(700, 0, -700, 0));
     const auto& t = out.telemetry;
-    ASSERT_LE(t.clearance_passes, 6);  // monitor, X_m, candidate, at most three re-checks
+    ASSERT_LE(t.clearance_passes, 7);  // monitor, X_m, candidate, at most four re-checks
     if (core::IsSlide(t.outcome)) {
       ++slides;
       ASSERT_GE(t.clearance_passes, 2);  // the candidate and the slide's re-check at least

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <random>
 #include <utility>
 #include <vector>
@@ -62,7 +63,10 @@ class Rig {
   core::FilterResult Filter(const core::Vec3Um& command_um, std::int32_t k_um, std::uint32_t link) {
     const core::ManipulatorModel model = Model();
     const std::vector<core::PoseUm> poses = Poses();
-    core::TranslateOneLink motion{poses.data(), model.link_count, link};
+    const core::TranslateOneLink translate{poses.data(), model.link_count, link};
+    auto motion = [&](const core::Vec3Um& t, core::Attitude a, core::PoseUm* out) {
+      return (!reachable_ || reachable_(t)) && translate(t, a, out);
+    };
     core::PoseProvider provider(motion);
     core::ClearanceEvaluator clearance(view_, model, core::ClearancePath::kExact);
     for (const core::CapsuleUm& c : utilities_) clearance.AddUtility(c);
@@ -71,6 +75,10 @@ class Rig {
 
   // A buried utility, sticky for every link, for later Filter() calls.
   void AddUtility(const core::CapsuleUm& capsule) { utilities_.push_back(capsule); }
+
+  // The translations the machine can make, for later Filter() calls: a joint
+  // at its limit makes the others unreachable (all by default).
+  void SetReachable(std::function<bool(const core::Vec3Um&)> reachable) { reachable_ = std::move(reachable); }
 
   // The slide rule of later Filter() calls (the paper's Λ by default).
   void SetSlideRule(core::SlideRule slide) { slide_ = slide; }
@@ -91,6 +99,7 @@ class Rig {
   core::FilterWorkspace workspace_{};
   core::SlideRule slide_ = core::SlideRule::kPaperMask;
   std::vector<core::CapsuleUm> utilities_;
+  std::function<bool(const core::Vec3Um&)> reachable_;
 };
 
 // The random scenes of the property tests, on the standard grid: three

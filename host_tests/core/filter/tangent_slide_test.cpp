@@ -81,9 +81,16 @@ TEST(TangentSlide, RemovesTheNormalComponentAndLiftsByAQuarterOfTheSlide) {
 TEST(TangentSlide, ClimbStepsStraightOutByTheCommandsLength) {
   const DirectionQ14 normal = Unit(1, 0, 2);
   const Vec3Um d{30000, -40000, 0};  // 5 cm
-  const Vec3Um c = core::Climb(d, normal);
+  const Vec3Um c = core::Climb(core::LengthUm(d), normal);
   EXPECT_NEAR(Length(c), 50000.0, 3.0);
   EXPECT_NEAR(Dot(c, normal), 50000.0, 3.0);
+}
+
+TEST(TangentSlide, RiseStepsStraightUpByTheCommandsLength) {
+  EXPECT_EQ(core::LengthUm({30000, -40000, 0}), 50000);
+  EXPECT_EQ(core::LengthUm({0, 0, -7000}), 7000);
+  EXPECT_EQ(core::Rise(core::LengthUm({30000, -40000, 0})), (Vec3Um{0, 0, 50000}));
+  EXPECT_EQ(core::Rise(0), (Vec3Um{0, 0, 0}));
 }
 
 TEST(TangentSlide, OpposedGradientsGiveNoDirection) {
@@ -152,24 +159,31 @@ struct ClimbRun {
   double progress_m;  // along the slope, up it
   std::map<FilterOutcome, int> outcomes;
   double worst_true_clearance_um;
+  int rises;  // climbs straight up
 };
+
+// The arm at its reach limit towards -x, the way the slope's normal leans:
+// no step can move the link that way.
+bool BeforeReachLimit(const core::Vec3Um& t) { return t.x >= 0; }
 
 // A slippery sphere of r = 5 cm, 30 cm from a 30° slope, pushed "in and
 // down" (2 cm in x, 2 cm down per step) into it 120 times; the machine
 // executes what the filter passes.
-ClimbRun PushIntoSlope(SlideRule rule) {
+ClimbRun PushIntoSlope(SlideRule rule, bool at_reach_limit = false) {
   const double a = 30.0 * M_PI / 180.0;
   const ref::Scene scene = Slope(30.0);
   Rig rig(ref::BuildMap(scene, filter_test::StandardGrid()));
   rig.SetSlideRule(rule);
+  if (at_reach_limit) rig.SetReachable(BeforeReachLimit);
   const Vec3Um start{static_cast<std::int32_t>(1.4e6 - std::sin(a) * 3.0e5), 2000000,
                      static_cast<std::int32_t>(1.5e6 + (1.4e6 - 2.0e6) * std::tan(a) + std::cos(a) * 3.0e5)};
   const std::int32_t radius = 50000, k = 50000;
   const std::uint32_t link = rig.AddLink({{{0, 0, 0}, radius}}, LinkMode::kSlippery, start);
-  ClimbRun run{0, {}, 1e300};
+  ClimbRun run{0, {}, 1e300, 0};
   for (int step = 0; step < 120; ++step) {
     const core::FilterResult r = rig.Filter({20000, 0, -20000}, k, link);
     ++run.outcomes[r.outcome];
+    run.rises += r.outcome == FilterOutcome::kClimbed && r.command_um.x == 0 && r.command_um.y == 0 ? 1 : 0;
     rig.Move(link, r.command_um);
     const Vec3Um p = rig.links()[link].pose.translation_um;
     run.worst_true_clearance_um =
@@ -198,6 +212,23 @@ TEST(TangentSlide, SlidesUpASlopeThatStopsThePapersRuleAndStaysClearOfK) {
   // Safety in exact geometry, for both.
   EXPECT_GE(paper.worst_true_clearance_um, 50000.0);
   EXPECT_GE(tangent.worst_true_clearance_um, 50000.0);
+}
+
+// The same slope with the arm at a limit that stops every step along the
+// normal: where the tangent slide meets a voxel step, the climb fails too, and
+// only the step straight up lets the slide go on.
+TEST(TangentSlide, RisesStraightUpWhereALimitStopsTheClimbAlongTheNormal) {
+  const ClimbRun free = PushIntoSlope(SlideRule::kMaskThenTangent);
+  const ClimbRun limited = PushIntoSlope(SlideRule::kMaskThenTangent, true);
+  for (const auto& [o, n] : limited.outcomes) std::printf("at the limit: %s %d\n", core::FilterOutcomeName(o), n);
+  std::printf("progress up the slope: free %.3f m, at the limit %.3f m, %d rises\n", free.progress_m,
+              limited.progress_m, limited.rises);
+  EXPECT_EQ(free.rises, 0);  // the climb along the normal always passed there
+  EXPECT_GT(limited.rises, 0);
+  EXPECT_EQ(limited.outcomes.count(FilterOutcome::kRecheckFailed), 0u);
+  EXPECT_EQ(limited.outcomes.count(FilterOutcome::kUnreachable), 0u);
+  EXPECT_GT(limited.progress_m, 0.6 * free.progress_m);
+  EXPECT_GE(limited.worst_true_clearance_um, 50000.0);
 }
 
 // Random scenes and commands: whatever the tangent rule passes is acceptable

@@ -88,8 +88,8 @@ TEST(WorkBudget, AContinuedDecisionIsTheUnbudgetedOneWithinItsLimit) {
       const Continued b = FilterWithin(rig, budgeted, cmd, {k, link, slide, 0, limit});
       const core::FilterResult& u = unbudgeted.last;
       ASSERT_NE(b.last.outcome, FilterOutcome::kDeferred) << "no decision within 16 calls";
-      // Band, candidate, Λ, the normals and three re-checks: at most 6 in the filter.
-      ASSERT_LE(b.calls, 6);
+      // Band, candidate, Λ, the normals and four re-checks: at most 7 in the filter.
+      ASSERT_LE(b.calls, 7);
       ASSERT_EQ(b.last.outcome, u.outcome) << core::FilterOutcomeName(u.outcome) << " trial " << trial;
       ASSERT_EQ(b.last.command_um, u.command_um);
       ASSERT_EQ(b.last.accepted.manipulator_um, u.accepted.manipulator_um);
