@@ -47,40 +47,61 @@ void EvaluateSphereClearances(const VoxelMapView& map, const ManipulatorModel& m
   }
 }
 
-Status LocateMarkedSpheres(const VoxelMapView& map, const LinkModel& link, const PoseUm& pose,
-                           const std::uint32_t* bits, VoxelIndex* out, std::uint32_t capacity, std::uint32_t& located) {
-  located = 0;
-  const FastLink f = PrepareLink(map, pose);
-  const Reciprocal inv = MakeReciprocal<kWideHost>(map.geometry());
-  const VoxelGridGeometry& g = map.geometry();
+namespace {
+
+// The marked spheres of a link in order, each placed by locate(centre, v):
+// one loop per form, so that each keeps its own constants in registers. The
+// count is a local: the stores to `out` could alias `located`.
+template <typename Locate>
+Status ForMarkedSpheres(const LinkModel& link, const std::uint32_t* bits, VoxelIndex* out, std::uint32_t capacity,
+                        std::uint32_t& located, Locate locate) {
+  const SphereUm* const spheres = link.spheres;
+  const std::uint32_t count = link.sphere_count;
+  std::uint32_t n = 0;
+  Status status = Status::kOk;
   // The marked spheres only, in order: a slide marks a few of the bucket's.
-  const std::uint32_t words = (link.sphere_count + 31) / 32;  // bounded by the table, checked at load
-  for (std::uint32_t w = 0; w < words; ++w) {
+  const std::uint32_t words = (count + 31) / 32;  // bounded by the table, checked at load
+  for (std::uint32_t w = 0; w < words && status == Status::kOk; ++w) {
     for (std::uint32_t left = bits[w]; left != 0; left &= left - 1) {  // at most 32 steps
       const std::uint32_t s = w * 32 + static_cast<std::uint32_t>(std::countr_zero(left));
-      if (s >= link.sphere_count) break;
-      if (located >= capacity) return Status::kResourceExhausted;
-      const Vec3Um& c = link.spheres[s].centre_um;
-      VoxelIndex v{};
-      bool inside = false;
-      if (f.usable && inv.usable) {
-        const std::uint64_t vx = AxisSum<kWideHost>(f.r[0], f.k[0], c.x, c.y, c.z);
-        const std::uint64_t vy = AxisSum<kWideHost>(f.r[1], f.k[1], c.x, c.y, c.z);
-        const std::uint64_t vz = AxisSum<kWideHost>(f.r[2], f.k[2], c.x, c.y, c.z);
-        if (OffsetsFit32(vx, vy, vz)) {
-          v = {VoxelIndex32<kWideHost>(inv, Offset32<kWideHost>(vx)),
-               VoxelIndex32<kWideHost>(inv, Offset32<kWideHost>(vy)),
-               VoxelIndex32<kWideHost>(inv, Offset32<kWideHost>(vz))};
-          inside = v.i < g.nx && v.j < g.ny && v.k < g.nz;
-        }
-      } else {
-        inside = map.Locate(Apply(pose, c), v);
+      if (s >= count) break;
+      if (n >= capacity) {
+        status = Status::kResourceExhausted;
+        break;
       }
-      if (!inside) return Status::kOutOfRange;
-      out[located++] = v;
+      VoxelIndex v{};
+      if (!locate(spheres[s].centre_um, v)) {
+        status = Status::kOutOfRange;
+        break;
+      }
+      out[n++] = v;
     }
   }
-  return Status::kOk;
+  located = n;
+  return status;
+}
+
+}  // namespace
+
+Status LocateMarkedSpheres(const VoxelMapView& map, const LinkModel& link, const PoseUm& pose,
+                           const std::uint32_t* bits, VoxelIndex* out, std::uint32_t capacity, std::uint32_t& located) {
+  const FastLink f = PrepareLink(map, pose);
+  const Reciprocal inv = MakeReciprocal<kWideHost>(map.geometry());
+  if (!f.usable || !inv.usable) {
+    return ForMarkedSpheres(link, bits, out, capacity, located,
+                            [&](const Vec3Um& c, VoxelIndex& v) { return map.Locate(Apply(pose, c), v); });
+  }
+  const VoxelGridGeometry& g = map.geometry();
+  const std::uint32_t nx = g.nx, ny = g.ny, nz = g.nz;
+  return ForMarkedSpheres(link, bits, out, capacity, located, [&f, &inv, nx, ny, nz](const Vec3Um& c, VoxelIndex& v) {
+    const std::uint64_t vx = AxisSum<kWideHost>(f.r[0], f.k[0], c.x, c.y, c.z);
+    const std::uint64_t vy = AxisSum<kWideHost>(f.r[1], f.k[1], c.x, c.y, c.z);
+    const std::uint64_t vz = AxisSum<kWideHost>(f.r[2], f.k[2], c.x, c.y, c.z);
+    if (!OffsetsFit32(vx, vy, vz)) return false;
+    v = {VoxelIndex32<kWideHost>(inv, Offset32<kWideHost>(vx)), VoxelIndex32<kWideHost>(inv, Offset32<kWideHost>(vy)),
+         VoxelIndex32<kWideHost>(inv, Offset32<kWideHost>(vz))};
+    return v.i < nx && v.j < ny && v.k < nz;
+  });
 }
 
 }  // namespace core
