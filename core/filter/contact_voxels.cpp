@@ -54,6 +54,7 @@ LambdaMask ContactLambda(const VoxelMapView& map, const VoxelIndex* voxels, Cont
                          std::uint32_t count, const Vec3Um& command_um, WorkCounter& work) {
   if (count > kMaxSpheres) count = kMaxSpheres;
   LambdaMask lambda{};
+  const SlipperyCommand command = PrepareSlippery(command_um);
   ForNeighbourhoods(work, count, kMaxReadsPerSlipperyMask, [&](std::uint32_t c) {
     const std::uint32_t first = repeats.first[c];
     if (first != c) {
@@ -61,7 +62,7 @@ LambdaMask ContactLambda(const VoxelMapView& map, const VoxelIndex* voxels, Cont
       return;
     }
     const std::uint32_t before = work.voxel_reads;
-    lambda = And(lambda, SlipperyMask(map, voxels[c], command_um, work));
+    lambda = And(lambda, SlipperyMask(map, voxels[c], command, work));
     repeats.mask_reads[c] = static_cast<std::uint8_t>(work.voxel_reads - before);
   });
   return lambda;

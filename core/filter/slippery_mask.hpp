@@ -37,4 +37,14 @@ inline constexpr std::uint32_t kMaxReadsPerSlipperyMask = 8;
 // component (ties go to x, then y: the first of equals, as in the paper).
 LambdaMask SlipperyMask(const VoxelMapView& map, const VoxelIndex& v_a, const Vec3Um& d, WorkCounter& work);
 
+// What SlipperyMask needs of the command: its signs and magnitudes, the same
+// for every sphere of a contact list, so they are worked out once.
+struct SlipperyCommand {
+  int sx, sy, sz;            // -1, 0 or 1
+  std::uint32_t ax, ay, az;  // |d.x|, |d.y|, |d.z|
+};
+SlipperyCommand PrepareSlippery(const Vec3Um& d);
+// SlipperyMask(map, v_a, d, work) for d = the prepared command.
+LambdaMask SlipperyMask(const VoxelMapView& map, const VoxelIndex& v_a, const SlipperyCommand& d, WorkCounter& work);
+
 }  // namespace core

@@ -22,10 +22,8 @@ bool Normalise(std::int64_t vx, std::int64_t vy, std::int64_t vz, DirectionQ14& 
 
 CodeGradientSteps CodeGradient(const VoxelMapView& map, const VoxelIndex& v, WorkCounter& work) {
   const VoxelMapView::Neighbourhood around(map, v);
-  auto code = [&](int di, int dj, int dk) {
-    ++work.voxel_reads;
-    return std::int32_t{around.At(di, dj, dk)};
-  };
+  work.voxel_reads += kMaxReadsPerCodeGradient;  // the six faces below, counted at once
+  auto code = [&](int di, int dj, int dk) { return std::int32_t{around.At(di, dj, dk)}; };
   return {code(1, 0, 0) - code(-1, 0, 0), code(0, 1, 0) - code(0, -1, 0), code(0, 0, 1) - code(0, 0, -1)};
 }
 
