@@ -34,9 +34,10 @@ namespace {
 // A cluster's bounding sphere B from the voxel at its centre, when B lies
 // inside the map on every axis (then so does every member's centre, and the
 // offsets are in [0, 2^32), so the reciprocal index is exact): true with
-// *bound_um set, after one voxel read; false when B is not inside.
+// *bound_um set, after one voxel read; false when B is not inside. Inlined:
+// called once per cluster, passing its arguments cost as much as its body.
 template <bool kWide>
-bool ClusterBoundClearance(const FastContext& x, const FastLink& f, const VoxelGridGeometry& g,
+[[gnu::always_inline]] inline bool ClusterBoundClearance(const FastContext& x, const FastLink& f, const VoxelGridGeometry& g,
                            const std::int64_t (&extent_um)[3], const SphereUm& bound, std::int32_t& bound_um) {
   const std::int32_t cx = bound.centre_um.x, cy = bound.centre_um.y, cz = bound.centre_um.z;
   const std::uint64_t vx = AxisSum<kWide>(f.r[0], f.k[0], cx, cy, cz);
