@@ -145,6 +145,9 @@ class DesignSurface final : public Obstacle {
     if (Inside(p)) return {0, d};
     return {d, 0};
   }
+  double CubeDistanceBelow(const Vec3& centre, double half, double cap) const override {
+    return detail::CubeGapToBoundary(*this, bvh_, 0, centre, half, cap);
+  }
   bool Inside(const Vec3& p) const override {
     double z = 0;
     return p.z >= bottom_ && index_.SurfaceAt(p.x, p.y, z) && p.z <= z;

@@ -83,6 +83,26 @@ double DistSq(const Vec3& a, const Vec3& b) {
   return Dot(d, d);
 }
 
+// Distance between the world-aligned cube centre ± half and the box (0 when
+// they overlap).
+double CubeAabbGap(const mesh::Aabb& box, const Vec3& c, double half) {
+  const double dx = std::max({box.min.x - (c.x + half), 0.0, (c.x - half) - box.max.x});
+  const double dy = std::max({box.min.y - (c.y + half), 0.0, (c.y - half) - box.max.y});
+  const double dz = std::max({box.min.z - (c.z + half), 0.0, (c.z - half) - box.max.z});
+  return std::sqrt(dx * dx + dy * dy + dz * dz);
+}
+
+// The gap between the projections of the cube centre ± half and of t onto
+// the direction of v (not zero): a lower bound on their distance whatever v
+// is, since both are projected, so a rounded normal costs tightness only.
+double GapAlong(const Vec3& v, const Vec3& centre, double half, const mesh::Triangle& t) {
+  const Vec3 u = v * (1 / Norm(v));
+  const double c = Dot(u, centre), r = half * (std::fabs(u.x) + std::fabs(u.y) + std::fabs(u.z));
+  const double lo = Min3(Dot(u, t.a), Dot(u, t.b), Dot(u, t.c));
+  const double hi = Max3(Dot(u, t.a), Dot(u, t.b), Dot(u, t.c));
+  return std::max(lo - (c + r), (c - r) - hi);
+}
+
 }  // namespace
 
 ClosestPoint ClosestPointOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
@@ -123,6 +143,19 @@ ClosestPoint ClosestPointOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b,
   const double denom = 1.0 / (va + vb + vc);
   const double v = vb * denom, w = vc * denom;
   return {a + ab * v + ac * w, Feature::kFace};
+}
+
+double CubeTriangleGapBelow(const Vec3& centre, double half, const mesh::Triangle& t) {
+  mesh::Aabb box = EmptyAabb();
+  Grow(box, t.a);
+  Grow(box, t.b);
+  Grow(box, t.c);
+  double gap = CubeAabbGap(box, centre, half);
+  const Vec3 n = Cross(t.b - t.a, t.c - t.a);
+  if (Dot(n, n) > 0) gap = std::max(gap, GapAlong(n, centre, half, t));
+  const Vec3 offset = centre - ClosestPointOnTriangle(centre, t.a, t.b, t.c).point;
+  if (Dot(offset, offset) > 0) gap = std::max(gap, GapAlong(offset, centre, half, t));
+  return std::max(gap, 0.0);
 }
 
 // ---------------------------------------------------------------- BVH
@@ -179,23 +212,47 @@ std::uint32_t TriangleBvh::Build(std::uint32_t begin, std::uint32_t end, std::ve
   return index;
 }
 
-TriangleBvh::Nearest TriangleBvh::Query(const Vec3& p, double cap) const {
-  Nearest best;
-  best.distance_sq = std::isfinite(cap) ? cap * cap : std::numeric_limits<double>::infinity();
-  if (nodes_.empty()) return best;
+// Visits the leaves nearest first by box_gap (a lower bound on what any
+// triangle inside a box can give), skipping every box whose gap is not below
+// bound, which leaf may lower. Depth is O(log n) for a median split, far
+// below the stack size.
+template <typename BoxGap, typename Leaf>
+void TriangleBvh::Walk(const double& bound, BoxGap box_gap, Leaf leaf) const {
+  if (nodes_.empty()) return;
   struct Entry {
     std::uint32_t node;
-    double dist_sq;
+    double gap;
   };
   Entry stack[128];
   int top = 0;
-  stack[top++] = {0, AabbDistanceSq(nodes_[0].box, p)};
+  stack[top++] = {0, box_gap(nodes_[0].box)};
   while (top > 0) {
     const Entry e = stack[--top];
-    if (e.dist_sq >= best.distance_sq) continue;
+    if (e.gap >= bound) continue;
     const Node& n = nodes_[e.node];
     if (n.count > 0) {
-      for (std::uint32_t i = n.first; i < n.first + n.count; ++i) {
+      for (std::uint32_t i = n.first; i < n.first + n.count; ++i) leaf(i);
+      continue;
+    }
+    const std::uint32_t l = e.node + 1, r = n.first;
+    const double gl = box_gap(nodes_[l].box), gr = box_gap(nodes_[r].box);
+    // The nearer child on top of the stack.
+    if (gl <= gr) {
+      stack[top++] = {r, gr};
+      stack[top++] = {l, gl};
+    } else {
+      stack[top++] = {l, gl};
+      stack[top++] = {r, gr};
+    }
+  }
+}
+
+TriangleBvh::Nearest TriangleBvh::Query(const Vec3& p, double cap) const {
+  Nearest best;
+  best.distance_sq = std::isfinite(cap) ? cap * cap : std::numeric_limits<double>::infinity();
+  Walk(
+      best.distance_sq, [&](const mesh::Aabb& box) { return AabbDistanceSq(box, p); },
+      [&](std::uint32_t i) {
         const auto& t = triangles_[i];
         const ClosestPoint cp = ClosestPointOnTriangle(p, t.a, t.b, t.c);
         const double d = DistSq(p, cp.point);
@@ -205,21 +262,16 @@ TriangleBvh::Nearest TriangleBvh::Query(const Vec3& p, double cap) const {
           best.triangle = i;
           best.closest = cp;
         }
-      }
-      continue;
-    }
-    const std::uint32_t l = e.node + 1, r = n.first;
-    const double dl = AabbDistanceSq(nodes_[l].box, p), dr = AabbDistanceSq(nodes_[r].box, p);
-    // Nearer child on top of the stack. Depth is O(log n) for a median
-    // split, far below the stack size.
-    if (dl <= dr) {
-      stack[top++] = {r, dr};
-      stack[top++] = {l, dl};
-    } else {
-      stack[top++] = {l, dl};
-      stack[top++] = {r, dr};
-    }
-  }
+      });
+  return best;
+}
+
+double TriangleBvh::CubeGapBelow(const Vec3& centre, double half, double cap) const {
+  double best = cap;
+  // Every triangle's gap is at least its box's, so at least its node's.
+  Walk(
+      best, [&](const mesh::Aabb& box) { return CubeAabbGap(box, centre, half); },
+      [&](std::uint32_t i) { best = std::min(best, CubeTriangleGapBelow(centre, half, triangles_[i])); });
   return best;
 }
 

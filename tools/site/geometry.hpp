@@ -76,6 +76,16 @@ struct ClosestPoint {
 // §5.1.5); degenerate triangles fall back to their edges.
 ClosestPoint ClosestPointOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
 
+// A lower bound on the distance from any point of the world-aligned cube
+// centre ± half to triangle t (0 when they may touch): the best of three
+// gaps, each a lower bound. To t's bounding box; and between the two
+// projected onto t's normal, and onto the offset from t's point nearest the
+// centre (each from the projected corners and vertices, so rounding in
+// either direction cannot make it claim too much). Facing t's face the
+// last two are the cube's exact gap, where the Lipschitz bound from the
+// centre gives up (√3 - 1) half.
+double CubeTriangleGapBelow(const Vec3& centre, double half, const mesh::Triangle& t);
+
 // Bounding volume hierarchy over a triangle soup for nearest-triangle
 // queries.
 class TriangleBvh {
@@ -91,6 +101,9 @@ class TriangleBvh {
   };
   // The nearest triangle strictly closer than `cap` (found = false if none).
   Nearest Query(const Vec3& p, double cap) const;
+  // min(cap, the least CubeTriangleGapBelow over the triangles): a lower
+  // bound on the distance from the cube centre ± half to the nearest one.
+  double CubeGapBelow(const Vec3& centre, double half, double cap) const;
 
   const std::vector<mesh::Triangle>& triangles() const { return triangles_; }
   mesh::Aabb bounds() const { return nodes_.empty() ? EmptyAabb() : nodes_[0].box; }
@@ -102,6 +115,8 @@ class TriangleBvh {
     std::uint32_t count = 0;  // > 0: leaf
   };
   std::uint32_t Build(std::uint32_t begin, std::uint32_t end, std::vector<Vec3>& centroids);
+  template <typename BoxGap, typename Leaf>
+  void Walk(const double& bound, BoxGap box_gap, Leaf leaf) const;
 
   std::vector<mesh::Triangle> triangles_;
   std::vector<Node> nodes_;

@@ -32,6 +32,9 @@ class HeightfieldObstacle final : public Obstacle {
     if (Inside(p)) return {0, d};
     return {d, 0};
   }
+  double CubeDistanceBelow(const Vec3& centre, double half, double cap) const override {
+    return detail::CubeGapToBoundary(*this, bvh_, 0, centre, half, cap);
+  }
   bool Inside(const Vec3& p) const override {
     return p.x >= grid_.x0 && p.x <= grid_.XMax() && p.y >= grid_.y0 && p.y <= grid_.YMax() && p.z >= bottom_ &&
            p.z <= grid_.Height(p.x, p.y);

@@ -61,6 +61,9 @@ class MeshSolid final : public Obstacle {
     if (winding_.Inside(p)) return {0, d};
     return {std::min(d - grow_, cap), 0};
   }
+  double CubeDistanceBelow(const Vec3& centre, double half, double cap) const override {
+    return detail::CubeGapToBoundary(*this, bvh_, grow_, centre, half, cap);
+  }
   bool Inside(const Vec3& p) const override {
     return geo::AabbDistanceSq(bounds_, p) == 0 && (winding_.Inside(p) || NearSurface(p));
   }
@@ -100,6 +103,9 @@ class MeshSheet final : public Obstacle {
     const double d = n.found ? std::sqrt(n.distance_sq) : cap + radius_;
     if (d <= radius_) return {0, radius_ - d};
     return {std::min(d - radius_, cap), 0};
+  }
+  double CubeDistanceBelow(const Vec3& centre, double half, double cap) const override {
+    return detail::CubeGapToBoundary(*this, bvh_, radius_, centre, half, cap);
   }
   bool Inside(const Vec3& p) const override { return radius_ > 0 && bvh_.Query(p, radius_).found; }
   mesh::Aabb Bounds() const override { return bounds_; }

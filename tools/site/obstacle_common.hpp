@@ -39,6 +39,17 @@ inline mesh::Aabb PosedBoxBounds(const Pose& pose, const Vec3& lo, const Vec3& h
   return b;
 }
 
+// Obstacle::CubeDistanceBelow for a kind whose solid is bounded by exactly
+// bvh's triangles, grown by `grow` (0 but for meshes): -1 where Query finds
+// the centre inside, else the cube's gap to the triangles less grow, within
+// [0, cap]. A cube that reaches into the solid from a centre outside it
+// crosses the boundary, so its gap to the triangles is 0 there.
+inline double CubeGapToBoundary(const Obstacle& o, const geo::TriangleBvh& bvh, double grow, const Vec3& centre,
+                                double half, double cap) {
+  if (o.Query(centre, cap + half).distance_m <= 0) return -1;
+  return std::clamp(bvh.CubeGapBelow(centre, half, cap + grow) - grow, 0.0, cap);
+}
+
 // The highest point of the initial soil surface.
 inline double SoilMax(const Soil& soil) {
   if (soil.heights_m.empty()) return soil.surface_z_m;

@@ -18,6 +18,7 @@
 #include "site_test_support.hpp"
 #include "tools/common/mesh_stl_io.hpp"
 #include "tools/common/tool_error.hpp"
+#include "tools/site/geometry.hpp"
 #include "tools/site/site.hpp"
 
 namespace {
@@ -379,9 +380,11 @@ double PoleGapM(const double c[3], double half) {
 
 // A lower bound on the distance from the fine voxel's cube (centre p, half
 // edge `half`) to the solids, as fine_bricks.hpp promises it: the exact gap
-// to the trench's slabs, the pole's gap across its supporting plane, and for
-// the kinds without a gap of their own the distance at the centre less √3
-// half; -1 when the centre is inside one.
+// to the trench's slabs, the pole's gap across its supporting plane, the
+// least of the per-triangle bounds over every triangle of the block and the
+// terrain (by brute force, where the generator walks a BVH), and for the
+// kinds without a gap of their own the distance at the centre less √3 half;
+// -1 when the centre is inside one.
 double PlainCubeGapM(const tools::site::Site& site, const tools::Vec3& p, double half) {
   if (site.Distance(p) <= 0) return -1;
   double best = std::numeric_limits<double>::infinity();
@@ -391,6 +394,10 @@ double PlainCubeGapM(const tools::site::Site& site, const tools::Vec3& p, double
       for (const auto& slab : kTrenchSlabs) best = std::min(best, CubeToAabbM(c, half, slab[0], slab[1]));
     } else if (o->Kind() == tools::site::ObstacleKind::kCylinder) {
       best = std::min(best, PoleGapM(c, half));
+    } else if ((o->Kind() == tools::site::ObstacleKind::kMesh ||
+                o->Kind() == tools::site::ObstacleKind::kHeightfield) &&
+               o->Distance(p) - std::sqrt(3.0) * half < 0.3) {  // beyond, both saturate the 1 mm codes
+      for (const auto& t : o->Triangulate()) best = std::min(best, tools::site::geo::CubeTriangleGapBelow(p, half, t));
     } else {
       best = std::min(best, o->Distance(p) - std::sqrt(3.0) * half);
     }

@@ -218,6 +218,75 @@ TEST(Obstacles, HeightfieldIsExactAndInterpolatesAsDocumented) {
   EXPECT_EQ(tris.size(), 2u * 3 * 2 + 2u * 2 * (3 + 2) + 2u);
 }
 
+// Over a flat terrain, beside a mesh's face and above a sheet, a cube's
+// bound is its exact gap: the distance at the centre less the half edge,
+// where the Lipschitz bound would take √3 times that.
+TEST(Obstacles, TriangleBoundedKindsGiveTheExactGapOfACubeFacingAFace) {
+  HeightGrid g;
+  g.cols = 5;
+  g.rows = 5;
+  g.x0 = 0;
+  g.y0 = 0;
+  g.cell = 0.5;
+  g.heights.assign(25, 0.3);
+  auto flat = MakeHeightfield(g, -1);
+  EXPECT_NEAR(flat->CubeDistanceBelow({1.1, 0.9, 0.3 + 0.1}, 0.0125, 1e9), 0.1 - 0.0125, 1e-12);
+  EXPECT_NEAR(flat->CubeDistanceBelow({2.0 + 0.2, 1.3, 0.0}, 0.05, 1e9), 0.2 - 0.05, 1e-12);  // its side wall
+  EXPECT_EQ(flat->CubeDistanceBelow({1.1, 0.9, 0.2}, 0.0125, 1e9), -1.0);
+  EXPECT_NEAR(flat->CubeDistanceBelow({1.1, 0.9, 0.4}, 0.0125, 0.05), 0.05, 1e-12);  // capped
+
+  tools::mesh::Mesh m;
+  m.triangles = BoxTriangles({0, 0, 0}, {0.5, 0.7, 0.3}, {Vec3{0, 0, 0}, {3, 0, 0}});
+  auto box = MakeMesh(m);
+  EXPECT_NEAR(box->CubeDistanceBelow({3.1, 0.2, 0.3 + 0.15}, 0.0125, 1e9), 0.15 - 0.0125, 1e-12);
+  EXPECT_EQ(box->CubeDistanceBelow({3.1, 0.2, 0.1}, 0.0125, 1e9), -1.0);
+
+  MeshShape plate;
+  plate.solid = false;
+  plate.thickness_m = 0.1;
+  plate.surface = {{{0, 0, 0}, {2, 0, 0}, {2, 2, 0}}, {{0, 0, 0}, {2, 2, 0}, {0, 2, 0}}};
+  auto sheet = MakeMeshShape(plate);
+  EXPECT_NEAR(sheet->CubeDistanceBelow({0.7, 1.3, -0.25}, 0.0125, 1e9), 0.25 - 0.05 - 0.0125, 1e-12);
+  EXPECT_EQ(sheet->CubeDistanceBelow({0.7, 1.3, 0.04}, 0.0125, 1e9), -1.0);
+  ExpectMatches(
+      *sheet,
+      [&](const Vec3& p) {
+        double best = 1e300;
+        for (const auto& t : plate.surface) best = std::min(best, tools::mesh::PointTriangleDistance(p, t));
+        return std::max(0.0, best - 0.05);
+      },
+      0, 21);
+}
+
+// The cube-to-triangle bound never exceeds the exact distance from any of
+// 7^3 points of the cube, for random and nearly degenerate triangles.
+TEST(Geometry, ACubesGapToATriangleIsALowerBound) {
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<double> u(-1, 1);
+  int tight = 0;
+  for (int n = 0; n < 3000; ++n) {
+    const Vec3 a{u(rng), u(rng), u(rng)}, b{u(rng), u(rng), u(rng)};
+    // A third of them slivers: c a hair off the segment ab.
+    const Vec3 c =
+        n % 3 == 0 ? a + (b - a) * 0.5 + Vec3{1e-9 * u(rng), 1e-9 * u(rng), 0} : Vec3{u(rng), u(rng), u(rng)};
+    const tools::mesh::Triangle t{a, b, c};
+    const Vec3 centre{1.5 * u(rng), 1.5 * u(rng), 1.5 * u(rng)};
+    const double half = 0.01 + 0.2 * (u(rng) + 1) / 2;
+    const double bound = geo::CubeTriangleGapBelow(centre, half, t);
+    double nearest = 1e300;
+    for (int i = 0; i < 343; ++i) {
+      const Vec3 q = centre + Vec3{(i % 7 - 3) / 3.0, (i / 7 % 7 - 3) / 3.0, (i / 49 - 3) / 3.0} * half;
+      nearest = std::min(nearest, tools::mesh::PointTriangleDistance(q, t));
+    }
+    ASSERT_GE(bound, 0.0);
+    ASSERT_LE(bound, nearest + 1e-12) << n;
+    const double lipschitz = tools::mesh::PointTriangleDistance(centre, t) - std::sqrt(3.0) * half;
+    ASSERT_GE(bound, lipschitz - 1e-12) << n;
+    tight += bound > lipschitz + 1e-3 ? 1 : 0;
+  }
+  EXPECT_GT(tight, 1000);  // it gains on most
+}
+
 TEST(Obstacles, StencilsAreTheirDocumentedSlabs) {
   const RefPose pose{Vec3{0, 0, 35} * kDeg, {2, 1, 0.2}};
   const Pose p = Pose::FromRpy(pose.rpy, pose.t);
