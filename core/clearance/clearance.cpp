@@ -92,6 +92,19 @@ Status LocateMarkedSpheres(const VoxelMapView& map, const LinkModel& link, const
                             [&](const Vec3Um& c, VoxelIndex& v) { return map.Locate(Apply(pose, c), v); });
   }
   const VoxelGridGeometry& g = map.geometry();
+  if constexpr (kWideHost) {  // V against its bounds, as VoxelOf (fast_path.hpp)
+    const std::uint32_t rho = static_cast<std::uint32_t>(g.voxel_um);
+    const std::uint64_t lx = OffsetLimit(g.nx, rho), ly = OffsetLimit(g.ny, rho), lz = OffsetLimit(g.nz, rho);
+    return ForMarkedSpheres(link, bits, out, capacity, located, [&f, &inv, lx, ly, lz](const Vec3Um& c, VoxelIndex& v) {
+      const std::uint64_t vx = AxisSum<kWideHost>(f.r[0], f.k[0], c.x, c.y, c.z);
+      const std::uint64_t vy = AxisSum<kWideHost>(f.r[1], f.k[1], c.x, c.y, c.z);
+      const std::uint64_t vz = AxisSum<kWideHost>(f.r[2], f.k[2], c.x, c.y, c.z);
+      if (vx >= lx || vy >= ly || vz >= lz) return false;
+      v = {VoxelIndex32<kWideHost>(inv, Offset32<kWideHost>(vx)), VoxelIndex32<kWideHost>(inv, Offset32<kWideHost>(vy)),
+           VoxelIndex32<kWideHost>(inv, Offset32<kWideHost>(vz))};
+      return true;
+    });
+  }
   const std::uint32_t nx = g.nx, ny = g.ny, nz = g.nz;
   return ForMarkedSpheres(link, bits, out, capacity, located, [&f, &inv, nx, ny, nz](const Vec3Um& c, VoxelIndex& v) {
     const std::uint64_t vx = AxisSum<kWideHost>(f.r[0], f.k[0], c.x, c.y, c.z);

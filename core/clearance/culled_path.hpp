@@ -37,8 +37,9 @@ namespace {
 // *bound_um set, after one voxel read; false when B is not inside. Inlined:
 // called once per cluster, passing its arguments cost as much as its body.
 template <bool kWide>
-[[gnu::always_inline]] inline bool ClusterBoundClearance(const FastContext& x, const FastLink& f, const VoxelGridGeometry& g,
-                           const std::int64_t (&extent_um)[3], const SphereUm& bound, std::int32_t& bound_um) {
+[[gnu::always_inline]] inline bool ClusterBoundClearance(const FastContext& x, const FastLink& f,
+                                                         const VoxelGridGeometry& g, const std::int64_t (&extent_um)[3],
+                                                         const SphereUm& bound, std::int32_t& bound_um) {
   const std::int32_t cx = bound.centre_um.x, cy = bound.centre_um.y, cz = bound.centre_um.z;
   const std::uint64_t vx = AxisSum<kWide>(f.r[0], f.k[0], cx, cy, cz);
   const std::uint64_t vy = AxisSum<kWide>(f.r[1], f.k[1], cx, cy, cz);
@@ -74,7 +75,7 @@ std::int32_t CulledLinkClearance(const VoxelMapView& map, const LinkModel& link,
   const VoxelGridGeometry& g = map.geometry();
   const Reciprocal inv = MakeReciprocal<kWide>(g);
   if (!f.usable || !inv.culls || !NormWithinClusterSlack(f)) return LinkClearance<kWide>(map, link, pose, work, sink);
-  const FastContext x = MakeContext(map, f, inv);
+  const FastContext x = MakeContext<kWide>(map, f, inv);
   const std::int64_t extent_um[3] = {std::int64_t{g.nx} * g.voxel_um, std::int64_t{g.ny} * g.voxel_um,
                                      std::int64_t{g.nz} * g.voxel_um};
   // T + 2 hd + δ + slack, clamped to int32: f(B) < 2^28 never reaches a

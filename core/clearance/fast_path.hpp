@@ -210,11 +210,21 @@ struct FastContext {
   const VoxelMapView* map;  // its bricks, read only within the band
   std::int32_t band_limit;  // coarse codes above it have no brick; -1 without bricks
   std::uint32_t rho;
+  std::uint64_t v_limit[3];  // the 64-bit host's bound on V_a (VoxelOf); 0 on a 32-bit core
 };
 
-[[maybe_unused]] FastContext MakeContext(const VoxelMapView& map, const FastLink& f, const Reciprocal& inv) {
+// min(n * rho, 2^32) * 2^30: below 2^62.
+inline std::uint64_t OffsetLimit(std::uint32_t n, std::uint32_t rho) {
+  const std::uint64_t extent = std::uint64_t{n} * rho;
+  constexpr std::uint64_t k2To32 = std::uint64_t{1} << 32;
+  return (extent < k2To32 ? extent : k2To32) << kQ30Bits;
+}
+
+template <bool kWide>
+FastContext MakeContext(const VoxelMapView& map, const FastLink& f, const Reciprocal& inv) {
   const VoxelGridGeometry& g = map.geometry();
   const std::int32_t band_limit = map.has_bricks() ? std::int32_t{map.bricks().band_max_code} : -1;
+  const std::uint32_t rho = static_cast<std::uint32_t>(g.voxel_um);
   return {f,
           inv,
           g.nx,
@@ -226,7 +236,33 @@ struct FastContext {
           -map.half_diagonal_um(),
           &map,
           band_limit,
-          static_cast<std::uint32_t>(g.voxel_um)};
+          rho,
+          {kWide ? OffsetLimit(g.nx, rho) : 0, kWide ? OffsetLimit(g.ny, rho) : 0, kWide ? OffsetLimit(g.nz, rho) : 0}};
+}
+
+// The voxel (i, j, k) of offsets V (above); false when it lies outside the
+// map. On a 64-bit host, V_a < min(n_a * rho, 2^32) * 2^30 <=> d_a < 2^32
+// and d_a < n_a * rho <=> d_a < 2^32 and i_a < n_a (the reciprocal is exact
+// below the extent and at least the dimension beyond it): the same test as
+// the 32-bit core's, in three compares of V, with no index computed for a
+// sphere outside.
+template <bool kWide>
+[[gnu::always_inline]] inline bool VoxelOf(const FastContext& x, std::uint64_t vx, std::uint64_t vy, std::uint64_t vz,
+                                           std::uint32_t& i, std::uint32_t& j, std::uint32_t& k) {
+  if constexpr (kWide) {
+    if (vx >= x.v_limit[0] || vy >= x.v_limit[1] || vz >= x.v_limit[2]) return false;
+    i = VoxelIndex32<kWide>(x.inv, Offset32<kWide>(vx));
+    j = VoxelIndex32<kWide>(x.inv, Offset32<kWide>(vy));
+    k = VoxelIndex32<kWide>(x.inv, Offset32<kWide>(vz));
+    return true;
+  } else {
+    // The high words: all three offsets in [0, 2^32) (proof above).
+    if (!OffsetsFit32(vx, vy, vz)) return false;
+    i = VoxelIndex32<kWide>(x.inv, Offset32<kWide>(vx));
+    j = VoxelIndex32<kWide>(x.inv, Offset32<kWide>(vy));
+    k = VoxelIndex32<kWide>(x.inv, Offset32<kWide>(vz));
+    return i < x.nx && j < x.ny && k < x.nz;
+  }
 }
 
 // Spheres [begin, end) of a table by the fast path: calls sink(s, c) and
@@ -252,26 +288,21 @@ template <bool kWide, typename Sink>
     const std::uint64_t vz = AxisSum<kWide>(x.f.r[2], x.f.k[2], cx, cy, cz);
     std::int32_t c = kOutsideMapClearanceUm;
     bool read = false;
-    // The high words: all three offsets in [0, 2^32) (proof above).
-    if (OffsetsFit32(vx, vy, vz)) {
-      const std::uint32_t i = VoxelIndex32<kWide>(x.inv, Offset32<kWide>(vx));
-      const std::uint32_t j = VoxelIndex32<kWide>(x.inv, Offset32<kWide>(vy));
-      const std::uint32_t k = VoxelIndex32<kWide>(x.inv, Offset32<kWide>(vz));
-      if (i < x.nx && j < x.ny && k < x.nz) {
-        // PointClearanceUm, then SphereClearanceUm's radius.
-        const std::uint8_t code = x.codes[k * x.stride_z + j * x.nx + i];
-        std::int32_t point = std::int32_t{code} * x.step + x.minus_hd;
-        if (std::int32_t{code} <= x.band_limit) [[unlikely]] {  // a surface near: the brick, if any
-          // The offsets are below the extent (the index is inside): 32 bits.
-          const std::uint32_t dx = static_cast<std::uint32_t>(Offset32<kWide>(vx)) - i * x.rho;
-          const std::uint32_t dy = static_cast<std::uint32_t>(Offset32<kWide>(vy)) - j * x.rho;
-          const std::uint32_t dz = static_cast<std::uint32_t>(Offset32<kWide>(vz)) - k * x.rho;
-          point = x.map->FinePointUm(point, x.map->BrickOf(i, j, k), dx, dy, dz);
-          ++bricks;
-        }
-        c = SubSat32(point, sphere.radius_um);
-        read = true;
+    std::uint32_t i = 0, j = 0, k = 0;
+    if (VoxelOf<kWide>(x, vx, vy, vz, i, j, k)) {
+      // PointClearanceUm, then SphereClearanceUm's radius.
+      const std::uint8_t code = x.codes[k * x.stride_z + j * x.nx + i];
+      std::int32_t point = std::int32_t{code} * x.step + x.minus_hd;
+      if (std::int32_t{code} <= x.band_limit) [[unlikely]] {  // a surface near: the brick, if any
+        // The offsets are below the extent (the index is inside): 32 bits.
+        const std::uint32_t dx = static_cast<std::uint32_t>(Offset32<kWide>(vx)) - i * x.rho;
+        const std::uint32_t dy = static_cast<std::uint32_t>(Offset32<kWide>(vy)) - j * x.rho;
+        const std::uint32_t dz = static_cast<std::uint32_t>(Offset32<kWide>(vz)) - k * x.rho;
+        point = x.map->FinePointUm(point, x.map->BrickOf(i, j, k), dx, dy, dz);
+        ++bricks;
       }
+      c = SubSat32(point, sphere.radius_um);
+      read = true;
     }
     outside += read ? 0u : 1u;
     local_sink(s, c);
@@ -298,7 +329,7 @@ std::int32_t LinkClearance(const VoxelMapView& map, const LinkModel& link, const
     }
     return link_min;
   }
-  const FastContext x = MakeContext(map, f, inv);
+  const FastContext x = MakeContext<kWide>(map, f, inv);
   std::int32_t link_min = fx::kInt32Max;
   const std::uint32_t outside =
       FastSpheres<kWide>(x, link.spheres, 0, link.sphere_count, link_min, sink, work.brick_reads);
