@@ -60,8 +60,9 @@ constexpr bool kWideHost = sizeof(void*) >= 8;
 // a test of the high word alone; then d_a is the low 32 bits of V_a >> 30.
 // The sign term only matters in a tie (s_a = 2^29 mod 2^30: the low 30 bits
 // of K_a + s_a are all zero), and only then is s_a worked out, so the common
-// case pays one test for the rounding. A 64-bit host adds [s_a < 0] always
-// (two instructions, no branch): the same V_a.
+// case pays one test for the rounding. A 64-bit host does the same: adding
+// [s_a < 0] always costs more than the test there, in instructions and in
+// the registers that hold s_a.
 struct FastLink {
   std::int32_t r[3][3];
   std::uint64_t k[3];  // K_a modulo 2^64
@@ -93,8 +94,9 @@ struct FastLink {
 
 // V_a of one axis (above), modulo 2^64. Each product is exact (|R_ij| <=
 // 1.25 * 2^30, so |s_a| <= 3.75 * 2^61 < 2^63 too).
-// kWide: the 64-bit host's form (kWideHost below); the 32-bit core's form
-// otherwise. Both give the same values; tests run both on the host.
+// kWide: the 64-bit host's form (kWideHost below), which tests the low 30
+// bits with a mask; the 32-bit core's form shifts them out, which sets the
+// flags. Both give the same values; tests run both on the host.
 template <bool kWide>
 inline std::uint64_t AxisSum(const std::int32_t (&row)[3], std::uint64_t k, std::int32_t cx, std::int32_t cy,
                              std::int32_t cz) {
@@ -102,10 +104,8 @@ inline std::uint64_t AxisSum(const std::int32_t (&row)[3], std::uint64_t k, std:
   const std::uint64_t p1 = static_cast<std::uint64_t>(std::int64_t{row[1]} * cy);
   const std::uint64_t p2 = static_cast<std::uint64_t>(std::int64_t{row[2]} * cz);
   const std::uint64_t v = k + p0 + p1 + p2;
-  if constexpr (kWide) {  // a 64-bit host adds the sign: two instructions, no branch
-    return v + static_cast<std::uint64_t>(static_cast<std::int64_t>(p0 + p1 + p2) >> 63);
-  }
-  if ((static_cast<std::uint32_t>(v) << 2) != 0) [[likely]]
+  const bool tie = kWide ? (v & 0x3FFFFFFFu) == 0 : (static_cast<std::uint32_t>(v) << 2) == 0;
+  if (!tie) [[likely]]
     return v;
   // A tie: half away from zero. s_a = V_a - K_a (|s_a| < 2^63: exact), not
   // the products again, so the common path stays one SMLAL chain.
