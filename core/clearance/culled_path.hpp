@@ -45,18 +45,19 @@ template <bool kWide>
   const std::uint64_t vy = AxisSum<kWide>(f.r[1], f.k[1], cx, cy, cz);
   const std::uint64_t vz = AxisSum<kWide>(f.r[2], f.k[2], cx, cy, cz);
   const std::int32_t rb = bound.radius_um;  // in [0, 2^30) as built; any rb >= 0 is handled alike
-  if (!OffsetsFit32(vx, vy, vz)) return false;
-  const std::uint32_t dx = static_cast<std::uint32_t>(Offset32<kWide>(vx));
-  const std::uint32_t dy = static_cast<std::uint32_t>(Offset32<kWide>(vy));
-  const std::uint32_t dz = static_cast<std::uint32_t>(Offset32<kWide>(vz));
-  if (std::int64_t{dx} < rb || std::int64_t{dy} < rb || std::int64_t{dz} < rb ||
-      std::int64_t{dx} + rb >= extent_um[0] || std::int64_t{dy} + rb >= extent_um[1] ||
-      std::int64_t{dz} + rb >= extent_um[2]) {
+  // A 64-bit host has V_a >> 30 in full (below 2^34): at or above 2^32 it
+  // fails the extent test below (extent < 2^32), so it needs no fit test.
+  if (!kWide && !OffsetsFit32(vx, vy, vz)) return false;
+  const std::int64_t dx = static_cast<std::int64_t>(Offset32<kWide>(vx));
+  const std::int64_t dy = static_cast<std::int64_t>(Offset32<kWide>(vy));
+  const std::int64_t dz = static_cast<std::int64_t>(Offset32<kWide>(vz));
+  if (dx < rb || dy < rb || dz < rb || dx + rb >= extent_um[0] || dy + rb >= extent_um[1] || dz + rb >= extent_um[2]) {
     return false;
   }
   // 32-bit divisions, exact (and one per cluster): no reciprocal needed.
   const std::uint32_t rho = static_cast<std::uint32_t>(g.voxel_um);
-  const std::uint32_t i = dx / rho, j = dy / rho, k = dz / rho;
+  const std::uint32_t i = static_cast<std::uint32_t>(dx) / rho, j = static_cast<std::uint32_t>(dy) / rho,
+                      k = static_cast<std::uint32_t>(dz) / rho;
   // Saturated like the sphere values: the minimum and the comparison
   // (cull_at > INT32_MIN) are those of the unsaturated value.
   const std::int32_t point = std::int32_t{x.codes[k * x.stride_z + j * x.nx + i]} * x.step + x.minus_hd;
