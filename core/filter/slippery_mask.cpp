@@ -75,7 +75,8 @@ LambdaMask SlipperyMask(const VoxelMapView& map, const VoxelIndex& v_a, const Sl
   LambdaMask m;
   if (codes != nullptr && v_a.i >= 1 && v_a.j >= 1 && v_a.k >= 1 && v_a.i + 1 < g.nx && v_a.j + 1 < g.ny &&
       v_a.k + 1 < g.nz) {
-    // Inside, as Neighbourhood's interior: the three steps' offsets once.
+    // Not on the border (InteriorCentre's test, inline: through its pointer
+    // the compiler keeps less in registers here): the steps' offsets once.
     const std::ptrdiff_t stride_y = g.nx;
     const std::ptrdiff_t stride_z = stride_y * g.ny;
     const std::uint8_t* const centre = codes + (v_a.k * stride_z + v_a.j * stride_y + v_a.i);

@@ -21,8 +21,13 @@ bool Normalise(std::int64_t vx, std::int64_t vy, std::int64_t vz, DirectionQ14& 
 }  // namespace
 
 CodeGradientSteps CodeGradient(const VoxelMapView& map, const VoxelIndex& v, WorkCounter& work) {
+  work.voxel_reads += kMaxReadsPerCodeGradient;               // the six faces below, counted at once
+  if (const std::uint8_t* const c = map.InteriorCentre(v)) {  // not on the border: fixed offsets
+    const std::ptrdiff_t sy = map.geometry().nx;
+    const std::ptrdiff_t sz = sy * map.geometry().ny;
+    return {std::int32_t{c[1]} - c[-1], std::int32_t{c[sy]} - c[-sy], std::int32_t{c[sz]} - c[-sz]};
+  }
   const VoxelMapView::Neighbourhood around(map, v);
-  work.voxel_reads += kMaxReadsPerCodeGradient;  // the six faces below, counted at once
   auto code = [&](int di, int dj, int dk) { return std::int32_t{around.At(di, dj, dk)}; };
   return {code(1, 0, 0) - code(-1, 0, 0), code(0, 1, 0) - code(0, -1, 0), code(0, 0, 1) - code(0, 0, -1)};
 }

@@ -103,6 +103,17 @@ class VoxelMapView {
 
   std::uint8_t CodeAt(const VoxelIndex& v) const { return CodeAt(v, 0, 0, 0); }
 
+  // v's code in codes() when v is not on the map's border (its 26 neighbours
+  // lie inside too), for rules that read them at fixed offsets; nullptr
+  // otherwise, and without codes.
+  const std::uint8_t* InteriorCentre(const VoxelIndex& v) const {
+    const VoxelGridGeometry& g = geometry_;
+    if (codes_ != nullptr && v.i >= 1 && v.j >= 1 && v.k >= 1 && v.i + 1 < g.nx && v.j + 1 < g.ny && v.k + 1 < g.nz) {
+      return codes_ + (v.k * (std::size_t{g.nx} * g.ny) + std::size_t{v.j} * g.nx + v.i);
+    }
+    return nullptr;
+  }
+
   // The 3 x 3 x 3 neighbourhood of a voxel, for rules that read several
   // neighbours (Λ, the code gradient): exactly CodeAt(v, di, dj, dk), with
   // the bounds checked once when v is not on the map's border.
@@ -110,10 +121,8 @@ class VoxelMapView {
    public:
     Neighbourhood(const VoxelMapView& map, const VoxelIndex& v)
         : map_(map), v_(v), stride_y_(map.geometry_.nx), stride_z_(std::size_t{map.geometry_.nx} * map.geometry_.ny) {
-      const VoxelGridGeometry& g = map.geometry_;
-      interior_ = map.codes_ != nullptr && v.i >= 1 && v.j >= 1 && v.k >= 1 && v.i + 1 < g.nx && v.j + 1 < g.ny &&
-                  v.k + 1 < g.nz;
-      if (interior_) centre_ = map.codes_ + (v.k * stride_z_ + std::size_t{v.j} * stride_y_ + v.i);
+      centre_ = map.InteriorCentre(v);
+      interior_ = centre_ != nullptr;
     }
     std::uint8_t At(int di, int dj, int dk) const {
       if (!interior_) return map_.CodeAt(v_, di, dj, dk);
