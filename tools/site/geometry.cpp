@@ -307,30 +307,47 @@ void PointKdTree::Build(std::size_t begin, std::size_t end, int depth) {
   Build(mid + 1, end, depth + 1);
 }
 
-void PointKdTree::Search(std::size_t begin, std::size_t end, const Vec3& p, double& best_sq) const {
+template <typename BoxSq, typename PointSq>
+void PointKdTree::Search(std::size_t begin, std::size_t end, const Vec3& p, BoxSq box_sq, PointSq dist_sq,
+                         double& best_sq) const {
   if (begin >= end) return;
   const std::size_t mid = begin + (end - begin) / 2;
   // Prune on the subtree's tight box: far more selective than the split
   // plane alone when the points lie on a surface far from the query.
-  if (AabbDistanceSq(boxes_[mid], p) >= best_sq) return;
+  if (box_sq(boxes_[mid]) >= best_sq) return;
   const Vec3& m = points_[mid];
-  const double d = DistSq(p, m);
+  const double d = dist_sq(m);
   if (d < best_sq) best_sq = d;
   if (end - begin == 1) return;
   const int axis = axis_[mid];
   const double diff = axis == 0 ? p.x - m.x : (axis == 1 ? p.y - m.y : p.z - m.z);
   if (diff < 0) {
-    Search(begin, mid, p, best_sq);
-    Search(mid + 1, end, p, best_sq);
+    Search(begin, mid, p, box_sq, dist_sq, best_sq);
+    Search(mid + 1, end, p, box_sq, dist_sq, best_sq);
   } else {
-    Search(mid + 1, end, p, best_sq);
-    Search(begin, mid, p, best_sq);
+    Search(mid + 1, end, p, box_sq, dist_sq, best_sq);
+    Search(begin, mid, p, box_sq, dist_sq, best_sq);
   }
 }
 
 double PointKdTree::NearestSq(const Vec3& p, double cap) const {
   double best = std::isfinite(cap) ? cap * cap : std::numeric_limits<double>::infinity();
-  Search(0, points_.size(), p, best);
+  Search(
+      0, points_.size(), p, [&](const mesh::Aabb& box) { return AabbDistanceSq(box, p); },
+      [&](const Vec3& q) { return DistSq(p, q); }, best);
+  return best;
+}
+
+double PointKdTree::CubeNearestSq(const Vec3& centre, double half, double cap) const {
+  double best = std::isfinite(cap) ? cap * cap : std::numeric_limits<double>::infinity();
+  const mesh::Aabb cube{centre - Vec3{half, half, half}, centre + Vec3{half, half, half}};
+  Search(
+      0, points_.size(), centre,
+      [&](const mesh::Aabb& box) {
+        const double gap = CubeAabbGap(box, centre, half);
+        return gap * gap;
+      },
+      [&](const Vec3& q) { return AabbDistanceSq(cube, q); }, best);
   return best;
 }
 

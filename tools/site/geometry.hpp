@@ -129,12 +129,18 @@ class PointKdTree {
   explicit PointKdTree(std::vector<Vec3> points);
   // Squared distance to the nearest point, or cap*cap when none is closer.
   double NearestSq(const Vec3& p, double cap) const;
+  // The same from the world-aligned cube centre ± half: its exact squared
+  // distance to the nearest point, or cap*cap when none is closer.
+  double CubeNearestSq(const Vec3& centre, double half, double cap) const;
   const std::vector<Vec3>& points() const { return points_; }
   mesh::Aabb bounds() const { return bounds_; }
 
  private:
   void Build(std::size_t begin, std::size_t end, int depth);
-  void Search(std::size_t begin, std::size_t end, const Vec3& p, double& best_sq) const;
+  // best_sq = min(best_sq, the least dist_sq over the points), pruning every
+  // subtree whose box's box_sq is not below it; p orders the children.
+  template <typename BoxSq, typename PointSq>
+  void Search(std::size_t begin, std::size_t end, const Vec3& p, BoxSq box_sq, PointSq dist_sq, double& best_sq) const;
 
   std::vector<Vec3> points_;
   std::vector<std::uint8_t> axis_;  // split axis of each subtree's median element

@@ -24,6 +24,11 @@ class PointCloudObstacle final : public Obstacle {
     const double nn = std::sqrt(tree_.NearestSq(p, cap + radius_));
     return {std::min(cap, std::max(0.0, nn - radius_)), std::max(0.0, radius_ - nn)};
   }
+  // Exact: the cube's distance to the nearest point, less the radius.
+  double CubeDistanceBelow(const Vec3& centre, double half, double cap) const override {
+    if (Query(centre, cap + half).distance_m <= 0) return -1;
+    return std::clamp(std::sqrt(tree_.CubeNearestSq(centre, half, cap + radius_)) - radius_, 0.0, cap);
+  }
   bool Inside(const Vec3& p) const override { return tree_.NearestSq(p, radius_ * 2 + 1) <= radius_ * radius_; }
   mesh::Aabb Bounds() const override {
     mesh::Aabb b = tree_.bounds();

@@ -258,6 +258,17 @@ TEST(Obstacles, TriangleBoundedKindsGiveTheExactGapOfACubeFacingAFace) {
       0, 21);
 }
 
+// A point cloud's cube bound is the cube's exact distance to the nearest
+// ball: facing one along an axis, and off a corner of the cube.
+TEST(Obstacles, APointCloudGivesTheExactGapOfACube) {
+  auto cloud = MakePointCloud({{0, 0, 0}, {3, 0, 0}}, 0.1);
+  EXPECT_NEAR(cloud->CubeDistanceBelow({0.5, 0.01, -0.005}, 0.0125, 1e9), 0.5 - 0.0125 - 0.1, 1e-12);
+  EXPECT_NEAR(cloud->CubeDistanceBelow({0.3, 0.3, 0.3}, 0.05, 1e9), std::sqrt(3 * 0.25 * 0.25) - 0.1, 1e-12);
+  EXPECT_NEAR(cloud->CubeDistanceBelow({2.6, 0, 0}, 0.05, 1e9), 0.35 - 0.1, 1e-12);  // the second point
+  EXPECT_EQ(cloud->CubeDistanceBelow({0.05, 0, 0}, 0.0125, 1e9), -1.0);
+  EXPECT_NEAR(cloud->CubeDistanceBelow({0.5, 0, 0}, 0.0125, 0.2), 0.2, 1e-12);  // capped
+}
+
 // The cube-to-triangle bound never exceeds the exact distance from any of
 // 7^3 points of the cube, for random and nearly degenerate triangles.
 TEST(Geometry, ACubesGapToATriangleIsALowerBound) {
