@@ -23,11 +23,9 @@ std::int32_t MaxSphereNormUm(const LinkModel& link) {
 std::uint32_t MaxVoxelReadsPerCycle(const ManipulatorModel& model, SlideRule slide, bool approach_band,
                                     bool curl_in_contact) {
   const std::uint32_t bucket = model.link_count > kLinkBucket ? model.links[kLinkBucket].sphere_count : 0;
-  // Culled passes (monitor, current, candidate, re-checks: one for Λ, four
-  // under the tangent rule) may each read one voxel per cluster on top of
-  // their spheres.
-  const std::uint32_t rechecks = (slide == SlideRule::kPaperMask ? 1 : 4) + (curl_in_contact ? 2 : 0);
-  const std::uint32_t culled_passes = 3 + rechecks;
+  // Culled passes (monitor, current, candidate, re-checks) may each read one
+  // voxel per cluster on top of their spheres.
+  const std::uint32_t culled_passes = 3 + MaxRechecksPerFilter(slide, curl_in_contact);
   // With an approach band, its pass over the bucket (one more culled pass).
   const std::uint32_t band = approach_band ? MaxVoxelReadsPerApproachBand(bucket) + ClusterCount(model) : 0;
   return MaxVoxelReadsPerFilter(model.TotalSpheres(), bucket, slide, curl_in_contact) + model.TotalSpheres() +

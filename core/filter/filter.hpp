@@ -113,6 +113,13 @@ struct FilterResult {
   std::uint32_t clearance_passes;  // whole-manipulator passes run: X_m (unless known), the candidate, re-checks
 };
 
+// The most re-checks one decision runs: Λ's under the paper's rule; under the
+// tangent rule four (Λ or the tangent list's mask, the tangent, the step out,
+// the rise); two more, curled, with curl in contact.
+constexpr std::uint32_t MaxRechecksPerFilter(SlideRule slide, bool curl_in_contact) {
+  return (slide == SlideRule::kPaperMask ? 1u : 4u) + (curl_in_contact ? 2u : 0u);
+}
+
 // Documented worst case of voxel reads in one call: the current
 // configuration, the commanded one and the re-check read every sphere once;
 // the Λ step reads at most 8 voxels per sphere of the commanded link. The
@@ -121,7 +128,7 @@ struct FilterResult {
 // Curl in contact re-checks two more candidates, curled.
 constexpr std::uint32_t MaxVoxelReadsPerFilter(std::uint32_t total_spheres, std::uint32_t commanded_link_spheres,
                                                SlideRule slide = SlideRule::kPaperMask, bool curl_in_contact = false) {
-  const std::uint32_t rechecks = (slide == SlideRule::kPaperMask ? 1 : 4) + (curl_in_contact ? 2 : 0);
+  const std::uint32_t rechecks = MaxRechecksPerFilter(slide, curl_in_contact);
   const std::uint32_t normals = slide == SlideRule::kPaperMask ? 0 : kMaxReadsPerCodeGradient;
   return (2 + rechecks) * total_spheres + (kMaxReadsPerSlipperyMask + normals) * commanded_link_spheres;
 }
